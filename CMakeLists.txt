@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.16)
+project(firas VERSION 0.1 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+add_compile_options(-Wall -Wextra)
+# POSIX clocks, getopt_long, sigaction in C11 mode.
+add_compile_definitions(_GNU_SOURCE)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+set(FIRAS_INCLUDE_DIR ${CMAKE_SOURCE_DIR}/include)
+
+enable_testing()
+add_subdirectory(lcmtypes)
+add_subdirectory(model)
+add_subdirectory(plant)
+add_subdirectory(execution)
+add_subdirectory(tools)
+add_subdirectory(tests)

@@ -1,0 +1,39 @@
+/**
+ * @file bus.h
+ * @brief Channel names and message checks shared by every process.
+ */
+#ifndef FIRAS_BUS_H
+#define FIRAS_BUS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FIRAS_CH_ARM_STATE   "ARM_STATE"
+#define FIRAS_CH_ARM_COMMAND "ARM_COMMAND"
+#define FIRAS_CH_EXEC_TASK   "EXEC_TASK"
+#define FIRAS_CH_EXEC_STATUS "EXEC_STATUS"
+
+/** Longest channel name (prefix included) the processes accept. */
+#define FIRAS_CHANNEL_MAX 128
+
+/**
+ * Writes prefix + base into out. Returns 0, or -1 if it does not fit in
+ * out_len bytes (out is then an empty string).
+ */
+int firas_channel_name(char *out, size_t out_len, const char *prefix,
+                       const char *base);
+
+/** 1 if all n values are finite (n == 0 gives 1), else 0. */
+int firas_all_finite(const double *v, int n);
+
+/** Monotonic wall clock, ns. */
+int64_t firas_wall_ns(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

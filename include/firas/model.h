@@ -1,0 +1,91 @@
+/**
+ * @file model.h
+ * @brief Serial-chain kinematics and dynamics (model/data split).
+ *
+ * A firas_model_t is built once from a scenario and never changes; a
+ * firas_data_t is the workspace for one thread. Functions that take a data
+ * read the configuration last given to firas_fk(); none allocates.
+ *
+ * Frames: link i (0-based) is moved by joint i. Its frame is
+ *   T_i = T_{i-1} * origin_i * motion_i(q_i),   T_{-1} = base,
+ * motion a rotation about (revolute) or translation along (prismatic) the
+ * joint axis. Matrices are row-major; a Jacobian is 3 x n.
+ */
+#ifndef FIRAS_MODEL_H
+#define FIRAS_MODEL_H
+
+#include "firas/scenario.h"
+#include "firas/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct firas_model firas_model_t;
+typedef struct firas_data firas_data_t;
+
+/** Builds the model of sc's arm. *out is owned by the caller. */
+firas_status_t firas_model_create(const firas_scenario_t *sc,
+                                  firas_model_t **out);
+void firas_model_destroy(firas_model_t *model); /**< NULL is a no-op */
+int firas_model_num_joints(const firas_model_t *model);
+
+firas_status_t firas_data_create(const firas_model_t *model,
+                                 firas_data_t **out);
+void firas_data_destroy(firas_data_t *data); /**< NULL is a no-op */
+
+/** Forward kinematics of every link frame at q (n values). */
+firas_status_t firas_fk(const firas_model_t *model, firas_data_t *data,
+                        const double *q);
+
+/** Link frame `link` in the world: R (3x3 row-major), p (m). */
+firas_status_t firas_link_pose(const firas_model_t *model,
+                               const firas_data_t *data, int link,
+                               double R[9], double p[3]);
+
+/** World position (m) of a point given in the frame of `link`. */
+firas_status_t firas_point_position(const firas_model_t *model,
+                                    const firas_data_t *data, int link,
+                                    const double p_link[3], double p_world[3]);
+
+/**
+ * Linear Jacobian (3 x n, row-major, m/rad or m/m) of a point fixed on
+ * `link`, given in that link's frame. Columns of joints after `link` are 0.
+ */
+firas_status_t firas_point_jacobian(const firas_model_t *model,
+                                    const firas_data_t *data, int link,
+                                    const double p_link[3], double *J);
+
+/** Angular Jacobian (3 x n, row-major) of `link`. */
+firas_status_t firas_link_angular_jacobian(const firas_model_t *model,
+                                           const firas_data_t *data, int link,
+                                           double *Jw);
+
+/** Tool point position (m) and its Jacobian (3 x n). J may be NULL. */
+firas_status_t firas_tool(const firas_model_t *model, const firas_data_t *data,
+                          double x[3], double *J);
+
+/**
+ * Gravity compensation F_g (n values, N.m or N): the joint torques that
+ * cancel gravity, F_g = -sum_i m_i J_ci' g.
+ */
+firas_status_t firas_gravity_torque(const firas_model_t *model,
+                                    firas_data_t *data, double *tau_g);
+
+/** Joint-space mass matrix M(q) (n x n row-major, symmetric positive definite). */
+firas_status_t firas_mass_matrix(const firas_model_t *model,
+                                 firas_data_t *data, double *M);
+
+/** Kinetic energy 1/2 qd' M qd at the current configuration, J. */
+firas_status_t firas_kinetic_energy(const firas_model_t *model,
+                                    firas_data_t *data, const double *qd,
+                                    double *T);
+
+/** Gravity potential U_g = -sum_i m_i g . c_i, J (zero at the world origin). */
+firas_status_t firas_potential_energy(const firas_model_t *model,
+                                      const firas_data_t *data, double *U);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,109 @@
+/**
+ * @file scenario.h
+ * @brief A run's description, loaded from a scenario JSON file.
+ *
+ * Keys, units and defaults are documented in docs/scenarios.md. Loading
+ * validates everything; a bad file yields FIRAS_ERR_SCENARIO and one line
+ * "FILE: JSON.PATH: what was expected" in the caller's error buffer.
+ * The struct is plain data of fixed size: copy it freely.
+ */
+#ifndef FIRAS_SCENARIO_H
+#define FIRAS_SCENARIO_H
+
+#include <stddef.h>
+
+#include "firas/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FIRAS_MAX_JOINTS 16
+#define FIRAS_MAX_PLAN 32
+#define FIRAS_NAME_LEN 64
+#define FIRAS_ERR_LEN 512
+
+typedef struct {
+  double xyz[3]; /**< translation, m */
+  double rpy[3]; /**< URDF fixed-axis roll, pitch, yaw, rad: R = Rz(y) Ry(p) Rx(r) */
+} firas_pose_t;
+
+typedef enum {
+  FIRAS_JOINT_REVOLUTE = 0,
+  FIRAS_JOINT_PRISMATIC = 1
+} firas_joint_type_t;
+
+/** One joint and the link it moves (URDF style). */
+typedef struct {
+  char name[FIRAS_NAME_LEN];
+  firas_joint_type_t type;
+  firas_pose_t origin; /**< joint frame in the parent link frame */
+  double axis[3];      /**< unit axis in the joint frame (normalised on load) */
+  double lower, upper; /**< position limits, rad or m; lower < upper */
+  double effort;       /**< torque/force limit, N.m or N; > 0 */
+  double velocity;     /**< speed limit, rad/s or m/s; > 0 */
+  /* link */
+  double mass;       /**< kg, > 0 */
+  double com[3];     /**< centre of mass in the link frame, m */
+  double inertia[6]; /**< ixx iyy izz ixy ixz iyz about the com, link axes, kg.m^2 */
+  int inertia_given; /**< 0: inertia was computed as a solid capsule */
+  double tip[3];     /**< capsule runs from the link origin to tip (link frame), m */
+  double radius;     /**< capsule radius, m; > 0 */
+} firas_joint_spec_t;
+
+typedef enum { FIRAS_OP_MOVE = 0 } firas_op_type_t;
+
+/** One operation of the plan. */
+typedef struct {
+  firas_op_type_t op;
+  double goal[3];      /**< tool goal, world frame, m */
+  double tolerance;    /**< m, > 0 */
+  double rest_speed;   /**< m/s, > 0; "at rest" below it */
+  double timeout_s;    /**< s of sim time, > 0 */
+} firas_plan_op_t;
+
+typedef struct {
+  double kp[3];       /**< N/m per world axis, >= 0 */
+  double xi1;         /**< joint damping, >= 0 */
+  double xi2;         /**< Cartesian damping, N.s/m, >= 0 */
+  double stall_time_s;/**< s, > 0 */
+} firas_control_spec_t;
+
+typedef struct {
+  double dt_s;       /**< plant step, s, > 0 */
+  double watchdog_s; /**< wall time without a valid command before braking, s */
+} firas_sim_spec_t;
+
+typedef struct {
+  char name[FIRAS_NAME_LEN];
+  double gravity[3]; /**< m/s^2, world frame */
+  firas_pose_t base; /**< base of the chain in the world */
+  int num_joints;    /**< 1..FIRAS_MAX_JOINTS */
+  firas_joint_spec_t joints[FIRAS_MAX_JOINTS];
+  double tool[3];    /**< tool point in the last link frame, m */
+  double q0[FIRAS_MAX_JOINTS]; /**< initial configuration, strictly inside the limits */
+  firas_control_spec_t control;
+  int num_ops;
+  firas_plan_op_t plan[FIRAS_MAX_PLAN];
+  firas_sim_spec_t sim;
+} firas_scenario_t;
+
+/**
+ * Loads and validates a scenario file.
+ * @param path  file to read
+ * @param out   filled on success (zeroed first)
+ * @param err   receives one line on failure (may be NULL)
+ * @return FIRAS_OK, FIRAS_ERR_IO (cannot read), FIRAS_ERR_SCENARIO (invalid)
+ */
+firas_status_t firas_scenario_load(const char *path, firas_scenario_t *out,
+                                   char *err, size_t err_len);
+
+/** Same as firas_scenario_load, from JSON text; `source` names it in errors. */
+firas_status_t firas_scenario_parse(const char *json, const char *source,
+                                    firas_scenario_t *out, char *err,
+                                    size_t err_len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
