@@ -24,6 +24,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 set(FIRAS_INCLUDE_DIR ${CMAKE_SOURCE_DIR}/include)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
 add_subdirectory(lcmtypes)

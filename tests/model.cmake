@@ -1,0 +1,22 @@
+# model/: kinematics and dynamics against finite differences, and against
+# Orocos KDL as an independent implementation.
+add_library(firas_test_fixtures STATIC ${CMAKE_CURRENT_LIST_DIR}/model_fixtures.c)
+target_link_libraries(firas_test_fixtures PUBLIC firas_model)
+target_compile_definitions(firas_test_fixtures PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+target_include_directories(firas_test_fixtures PUBLIC ${CMAKE_CURRENT_LIST_DIR})
+
+# Link a test with these to count the allocations of the code under test.
+set(FIRAS_WRAP_ALLOC ${CMAKE_CURRENT_LIST_DIR}/alloc_counter.c)
+set(FIRAS_WRAP_ALLOC_FLAGS -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+
+add_executable(test_model ${CMAKE_CURRENT_LIST_DIR}/test_model.c ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_model PRIVATE firas_test_fixtures PkgConfig::CHECK m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+add_test(NAME model.kinematics_dynamics COMMAND test_model)
+
+pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
+add_executable(test_model_kdl ${CMAKE_CURRENT_LIST_DIR}/test_model_kdl.cpp)
+target_link_libraries(test_model_kdl PRIVATE firas_test_fixtures PkgConfig::KDL
+  PkgConfig::CHECK Eigen3::Eigen)
+add_test(NAME model.against_kdl COMMAND test_model_kdl)

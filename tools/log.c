@@ -1,0 +1,113 @@
+#include "firas/log.h"
+
+#include <lcm/eventlog.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/bus.h"
+
+/* A growable array of decoded messages of one type. */
+#define APPEND(log, arr, num, cap, type, ev)                                   \
+  do {                                                                          \
+    if ((num) == (cap)) {                                                       \
+      int nc = (cap) ? 2 * (cap) : 1024;                                        \
+      type *na = realloc((log)->arr, (size_t)nc * sizeof(type));                \
+      if (!na)                                                                  \
+        goto nomem;                                                             \
+      (log)->arr = na;                                                          \
+      (cap) = nc;                                                               \
+    }                                                                           \
+    if (type##_decode((ev)->data, 0, (ev)->datalen, &(log)->arr[num]) < 0)      \
+      (log)->num_undecoded++;                                                   \
+    else                                                                        \
+      (num)++;                                                                  \
+  } while (0)
+
+firas_status_t firas_log_load(const char *path, const char *prefix,
+                              firas_log_t **out)
+{
+  if (!path || !out)
+    return FIRAS_ERR_INVALID_ARG;
+  *out = NULL;
+  char ch_state[FIRAS_CHANNEL_MAX], ch_cmd[FIRAS_CHANNEL_MAX],
+      ch_task[FIRAS_CHANNEL_MAX], ch_status[FIRAS_CHANNEL_MAX];
+  if (firas_channel_name(ch_state, sizeof ch_state, prefix, FIRAS_CH_ARM_STATE) ||
+      firas_channel_name(ch_cmd, sizeof ch_cmd, prefix, FIRAS_CH_ARM_COMMAND) ||
+      firas_channel_name(ch_task, sizeof ch_task, prefix, FIRAS_CH_EXEC_TASK) ||
+      firas_channel_name(ch_status, sizeof ch_status, prefix, FIRAS_CH_EXEC_STATUS))
+    return FIRAS_ERR_INVALID_ARG;
+  lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
+  if (!el)
+    return FIRAS_ERR_IO;
+  firas_log_t *log = calloc(1, sizeof *log);
+  if (!log) {
+    lcm_eventlog_destroy(el);
+    return FIRAS_ERR_NOMEM;
+  }
+  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0;
+  lcm_eventlog_event_t *ev;
+  while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
+    log->num_events++;
+    if (!strcmp(ev->channel, ch_state))
+      APPEND(log, states, log->num_states, cap_s, firas_arm_state_t, ev);
+    else if (!strcmp(ev->channel, ch_cmd))
+      APPEND(log, commands, log->num_commands, cap_c, firas_arm_command_t, ev);
+    else if (!strcmp(ev->channel, ch_task))
+      APPEND(log, tasks, log->num_tasks, cap_t, firas_exec_task_t, ev);
+    else if (!strcmp(ev->channel, ch_status))
+      APPEND(log, statuses, log->num_statuses, cap_st, firas_exec_status_t, ev);
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(el);
+  *out = log;
+  return FIRAS_OK;
+nomem:
+  lcm_eventlog_free_event(ev);
+  lcm_eventlog_destroy(el);
+  firas_log_destroy(log);
+  return FIRAS_ERR_NOMEM;
+}
+
+void firas_log_destroy(firas_log_t *log)
+{
+  if (!log)
+    return;
+  for (int i = 0; i < log->num_states; i++)
+    firas_arm_state_t_decode_cleanup(&log->states[i]);
+  for (int i = 0; i < log->num_commands; i++)
+    firas_arm_command_t_decode_cleanup(&log->commands[i]);
+  for (int i = 0; i < log->num_tasks; i++)
+    firas_exec_task_t_decode_cleanup(&log->tasks[i]);
+  for (int i = 0; i < log->num_statuses; i++)
+    firas_exec_status_t_decode_cleanup(&log->statuses[i]);
+  free(log->states);
+  free(log->commands);
+  free(log->tasks);
+  free(log->statuses);
+  free(log);
+}
+
+const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id)
+{
+  for (int i = log->num_tasks - 1; i >= 0; i--)
+    if (log->tasks[i].task_id == task_id)
+      return &log->tasks[i];
+  return NULL;
+}
+
+const firas_arm_command_t *firas_log_command_for(const firas_log_t *log,
+                                                 int64_t tick, int *hint)
+{
+  int start = hint ? *hint : 0;
+  const firas_arm_command_t *found = NULL;
+  for (int i = start; i < log->num_commands; i++) {
+    if (log->commands[i].tick == tick) {
+      found = &log->commands[i];
+      if (hint)
+        *hint = i;
+    } else if (found && log->commands[i].tick > tick) {
+      break;
+    }
+  }
+  return found;
+}
