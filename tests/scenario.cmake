@@ -1,0 +1,45 @@
+# Scenario files: the loader's unit tests (one ctest per Check case) and the
+# firas-scenario-check command line.
+add_executable(test_scenario ${CMAKE_CURRENT_LIST_DIR}/test_scenario.c)
+target_link_libraries(test_scenario PRIVATE firas_model PkgConfig::CHECK m)
+target_compile_definitions(test_scenario PRIVATE
+  FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
+foreach(case shipped values inertia errors)
+  add_test(NAME scenario.${case} COMMAND test_scenario ${case})
+endforeach()
+
+# sh -c SCRIPT check EXE ARGS...: $1 is the checker, $2... its arguments.
+function(firas_scenario_cli_test name script)
+  add_test(NAME scenario.${name}
+    COMMAND sh -c "${script}" check $<TARGET_FILE:firas-scenario-check> ${ARGN})
+endfunction()
+
+set(scn ${PROJECT_SOURCE_DIR}/scenarios)
+set(bad ${CMAKE_CURRENT_LIST_DIR}/data/bad)
+firas_scenario_cli_test(cli_good
+  "out=$(\"$1\" \"$2\" \"$3\" \"$4\") || exit 1
+   printf '%s\\n' \"$out\"
+   printf '%s\\n' \"$out\" | grep -qxF \"$2: ok (4 joints, 1 op)\" &&
+   printf '%s\\n' \"$out\" | grep -qxF \"$3: ok (3 joints, 1 op)\" &&
+   printf '%s\\n' \"$out\" | grep -qxF \"$4: ok (6 joints, 1 op)\""
+  ${scn}/theta4.json ${scn}/rotheta2.json ${scn}/ram.json)
+firas_scenario_cli_test(cli_bad
+  "err=$(\"$1\" \"$2\" 2>&1 >/dev/null)
+   rc=$?
+   printf '%s\\n' \"$err\"
+   [ \"$rc\" -eq 2 ] &&
+   printf '%s\\n' \"$err\" | grep -qF \"$2: arm.joints[0].link.mass: expected a number > 0\""
+  ${bad}/mass_negative.json)
+firas_scenario_cli_test(cli_mixed
+  "out=$(\"$1\" \"$2\" \"$3\" 2>/dev/null)
+   rc=$?
+   printf '%s\\n' \"$out\"
+   [ \"$rc\" -eq 2 ] && printf '%s\\n' \"$out\" | grep -qxF \"$3: ok (4 joints, 1 op)\""
+  ${bad}/zero_axis.json ${scn}/theta4.json)
+firas_scenario_cli_test(cli_usage
+  "\"$1\" >/dev/null 2>&1
+   [ $? -eq 2 ] || exit 1
+   \"$1\" --bogus >/dev/null 2>&1
+   [ $? -eq 2 ] || exit 1
+   \"$1\" --help | grep -q '^usage: firas-scenario-check'")

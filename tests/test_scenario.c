@@ -1,0 +1,718 @@
+/*
+ * Scenario loading: the shipped files, the default (capsule) inertia, and
+ * the one-line error for every kind of broken file in tests/data/bad/.
+ *
+ * usage: test_scenario [shipped|values|inertia|errors]   (no argument: all)
+ */
+#include <check.h>
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "firas/scenario.h"
+
+#ifndef FIRAS_SCENARIO_DIR
+#error "FIRAS_SCENARIO_DIR must name the scenarios/ directory"
+#endif
+#ifndef FIRAS_TEST_DATA_DIR
+#error "FIRAS_TEST_DATA_DIR must name tests/data"
+#endif
+
+#define MINIMAL FIRAS_TEST_DATA_DIR "/minimal.json"
+#define BAD_DIR FIRAS_TEST_DATA_DIR "/bad"
+
+static const double PI = 3.14159265358979323846;
+
+/* ---- helpers ------------------------------------------------------------- */
+
+static char *read_text(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  ck_assert_ptr_nonnull(s);
+  ck_assert_uint_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = '\0';
+  fclose(f);
+  return s;
+}
+
+/* text with its only occurrence of `from` replaced by `to` (caller frees). */
+static char *variant(const char *text, const char *from, const char *to)
+{
+  const char *at = strstr(text, from);
+  ck_assert_msg(at != NULL, "'%s' not in the template", from);
+  ck_assert_msg(strstr(at + 1, from) == NULL, "'%s' not unique", from);
+  size_t head = (size_t)(at - text), lf = strlen(from), lt = strlen(to);
+  char *s = malloc(strlen(text) - lf + lt + 1);
+  ck_assert_ptr_nonnull(s);
+  memcpy(s, text, head);
+  memcpy(s + head, to, lt);
+  strcpy(s + head + lt, at + lf);
+  return s;
+}
+
+/* The minimal valid scenario with one edit, parsed; returns the status. */
+static firas_status_t parse_edit(const char *from, const char *to,
+                                 firas_scenario_t *sc, char *err)
+{
+  char *base = read_text(MINIMAL);
+  char *text = variant(base, from, to);
+  firas_status_t st =
+      firas_scenario_parse(text, "edit.json", sc, err, FIRAS_ERR_LEN);
+  free(text);
+  free(base);
+  return st;
+}
+
+static void parse_edit_ok(const char *from, const char *to,
+                          firas_scenario_t *sc)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = parse_edit(from, to, sc, err);
+  ck_assert_msg(st == FIRAS_OK, "edit '%s' -> '%s': %s", from, to, err);
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+  size_t a = strlen(s), b = strlen(suffix);
+  return a >= b && strcmp(s + a - b, suffix) == 0;
+}
+
+#define ck_assert_close(a, b, tol)                                             \
+  ck_assert_msg(fabs((a) - (b)) <= (tol), "%s = %.12g, expected %.12g (+-%g)", \
+                #a, (double)(a), (double)(b), (double)(tol))
+
+/* ---- shipped scenarios --------------------------------------------------- */
+
+static firas_scenario_t sc; /* large; one per process is enough */
+
+START_TEST(test_shipped_all_load)
+{
+  DIR *d = opendir(FIRAS_SCENARIO_DIR);
+  ck_assert_ptr_nonnull(d);
+  int count = 0;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    if (!ends_with(e->d_name, ".json")) continue;
+    char path[1024], err[FIRAS_ERR_LEN];
+    snprintf(path, sizeof path, "%s/%s", FIRAS_SCENARIO_DIR, e->d_name);
+    firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+    ck_assert_msg(st == FIRAS_OK, "%s", err);
+    /* the name is the file's stem, so a run's outputs are recognisable */
+    ck_assert_uint_eq(strlen(sc.name) + 5, strlen(e->d_name));
+    ck_assert_int_eq(strncmp(sc.name, e->d_name, strlen(sc.name)), 0);
+    for (int i = 0; i < sc.num_joints; i++) {
+      ck_assert(sc.q0[i] > sc.joints[i].lower);
+      ck_assert(sc.q0[i] < sc.joints[i].upper);
+    }
+    count++;
+  }
+  closedir(d);
+  ck_assert_int_ge(count, 3);
+}
+END_TEST
+
+static void load_shipped(const char *name)
+{
+  char path[1024], err[FIRAS_ERR_LEN];
+  snprintf(path, sizeof path, "%s/%s.json", FIRAS_SCENARIO_DIR, name);
+  ck_assert_msg(firas_scenario_load(path, &sc, err, sizeof err) == FIRAS_OK,
+                "%s", err);
+}
+
+static int count_type(firas_joint_type_t t)
+{
+  int n = 0;
+  for (int i = 0; i < sc.num_joints; i++) n += sc.joints[i].type == t;
+  return n;
+}
+
+START_TEST(test_shipped_arms)
+{
+  load_shipped("theta4");
+  ck_assert_int_eq(sc.num_joints, 4);
+  ck_assert_int_eq(count_type(FIRAS_JOINT_REVOLUTE), 4);
+  ck_assert_int_eq(sc.num_ops, 1);
+
+  load_shipped("rotheta2");
+  ck_assert_int_eq(sc.num_joints, 3);
+  ck_assert_int_eq(count_type(FIRAS_JOINT_REVOLUTE), 2);
+  ck_assert_int_eq(count_type(FIRAS_JOINT_PRISMATIC), 1);
+  for (int i = 0; i < sc.num_joints; i++) /* OXZ plane: rotations about y */
+    if (sc.joints[i].type == FIRAS_JOINT_REVOLUTE)
+      ck_assert_close(fabs(sc.joints[i].axis[1]), 1.0, 1e-12);
+  ck_assert_int_eq(sc.num_ops, 1);
+
+  load_shipped("ram");
+  ck_assert_int_eq(sc.num_joints, 6);
+  ck_assert_int_eq(sc.num_ops, 1);
+  const firas_joint_spec_t *hand = &sc.joints[5];
+  ck_assert_int_eq(hand->inertia_given, 1);
+  ck_assert(hand->inertia[2] < 1e-3); /* the light distal link */
+}
+END_TEST
+
+START_TEST(test_theta4_values)
+{
+  load_shipped("theta4");
+  ck_assert_str_eq(sc.name, "theta4");
+  ck_assert_close(sc.gravity[2], -9.81, 0);
+  const firas_joint_spec_t *j = &sc.joints[1];
+  ck_assert_str_eq(j->name, "j2");
+  ck_assert_int_eq(j->type, FIRAS_JOINT_REVOLUTE);
+  ck_assert_close(j->origin.xyz[2], 0.4, 0);
+  ck_assert_close(j->axis[1], 1.0, 0);
+  ck_assert_close(j->lower, -2.6, 0);
+  ck_assert_close(j->upper, 2.6, 0);
+  ck_assert_close(j->effort, 50, 0);
+  ck_assert_close(j->velocity, 4, 0);
+  ck_assert_close(j->mass, 2.0, 0);
+  ck_assert_close(j->com[2], 0.175, 0);
+  ck_assert_close(j->tip[2], 0.35, 0);
+  ck_assert_close(j->radius, 0.035, 0);
+  ck_assert_int_eq(j->inertia_given, 0);
+  ck_assert_close(sc.tool[2], 0.25, 0);
+  ck_assert_close(sc.q0[2], 0.4, 0);
+  ck_assert_close(sc.control.kp[0], 60, 0);
+  ck_assert_close(sc.control.xi1, 2.0, 0);
+  ck_assert_close(sc.control.xi2, 30.0, 0);
+  ck_assert_int_eq(sc.plan[0].op, FIRAS_OP_MOVE);
+  ck_assert_close(sc.plan[0].goal[0], 0.7, 0);
+  ck_assert_close(sc.plan[0].tolerance, 0.005, 0);
+  ck_assert_close(sc.plan[0].timeout_s, 8, 0);
+  ck_assert_close(sc.sim.dt_s, 0.001, 0);
+  /* defaults of the optional keys */
+  ck_assert_close(sc.control.stall_time_s, 0.5, 0);
+  ck_assert_close(sc.plan[0].rest_speed, 0.002, 0);
+  ck_assert_close(sc.sim.watchdog_s, 0.02, 0);
+}
+END_TEST
+
+/* ---- values: what the loader makes of valid input ------------------------ */
+
+START_TEST(test_kp_scalar)
+{
+  parse_edit_ok("\"kp\": [60, 60, 60]", "\"kp\": 25", &sc);
+  for (int k = 0; k < 3; k++) ck_assert_close(sc.control.kp[k], 25, 0);
+  parse_edit_ok("\"kp\": [60, 60, 60]", "\"kp\": [0, 10, 20]", &sc);
+  ck_assert_close(sc.control.kp[0], 0, 0);
+  ck_assert_close(sc.control.kp[2], 20, 0);
+}
+END_TEST
+
+START_TEST(test_axis_normalised)
+{
+  parse_edit_ok("\"axis\": [0, 1, 0]", "\"axis\": [0, 2.5, 0]", &sc);
+  ck_assert_close(sc.joints[0].axis[1], 1.0, 1e-15);
+  parse_edit_ok("\"axis\": [0, 1, 0]", "\"axis\": [1, 1, 0]", &sc);
+  ck_assert_close(sc.joints[0].axis[0], sqrt(0.5), 1e-15);
+  ck_assert_close(sc.joints[0].axis[1], sqrt(0.5), 1e-15);
+  ck_assert_close(sc.joints[0].axis[2], 0.0, 0);
+}
+END_TEST
+
+START_TEST(test_optional_keys)
+{
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30, \"stall_time\": 1.25", &sc);
+  ck_assert_close(sc.control.stall_time_s, 1.25, 0);
+  parse_edit_ok("\"timeout\": 8", "\"timeout\": 8, \"rest_speed\": 0.004", &sc);
+  ck_assert_close(sc.plan[0].rest_speed, 0.004, 0);
+  parse_edit_ok("\"dt\": 0.001", "\"dt\": 0.01, \"watchdog\": 0.1", &sc);
+  ck_assert_close(sc.sim.dt_s, 0.01, 0);
+  ck_assert_close(sc.sim.watchdog_s, 0.1, 0);
+  /* kp 0 and xi 0 are legitimate: floating arm, undamped arm */
+  parse_edit_ok("\"kp\": [60, 60, 60], \"xi1\": 2, \"xi2\": 30",
+                "\"kp\": 0, \"xi1\": 0, \"xi2\": 0", &sc);
+  ck_assert_close(sc.control.kp[1], 0, 0);
+}
+END_TEST
+
+START_TEST(test_comments_and_description)
+{
+  parse_edit_ok("\"gravity\"",
+                "\"description\": \"free text\", \"_todo\": [1, {\"x\": 2}],\n"
+                "  \"gravity\"", &sc);
+  parse_edit_ok("\"mass\": 1.0", "\"_why\": \"a comment\", \"mass\": 1.0", &sc);
+  ck_assert_close(sc.joints[0].mass, 1.0, 0);
+}
+END_TEST
+
+START_TEST(test_limits_range)
+{
+  /* revolute limits exactly at +-pi are allowed, beyond are not */
+  parse_edit_ok("\"lower\": -2, \"upper\": 2",
+                "\"lower\": -3.141592653589793, \"upper\": 3.141592653589793",
+                &sc);
+  ck_assert_close(sc.joints[0].upper, PI, 0);
+  /* a prismatic joint's limits are lengths: no pi bound */
+  char *base = read_text(MINIMAL);
+  char *a = variant(base, "\"type\": \"revolute\"", "\"type\": \"prismatic\"");
+  char *b = variant(a, "\"lower\": -2, \"upper\": 2",
+                    "\"lower\": -5, \"upper\": 5");
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_parse(b, "p.json", &sc, err, sizeof err) ==
+                    FIRAS_OK, "%s", err);
+  ck_assert_int_eq(sc.joints[0].type, FIRAS_JOINT_PRISMATIC);
+  ck_assert_close(sc.joints[0].upper, 5, 0);
+  free(b);
+  free(a);
+  free(base);
+}
+END_TEST
+
+/* A chain of n copies of the minimal joint (names j0 .. j{n-1}). */
+static char *chain_text(int n)
+{
+  char *base = read_text(MINIMAL);
+  const char *start = strstr(base, "      {\"name\": \"j1\"");
+  const char *stop = strstr(base, "\n    ],");
+  ck_assert(start != NULL && stop != NULL);
+  size_t jl = (size_t)(stop - start);
+  size_t cap = strlen(base) + (size_t)n * (jl + 16) + (size_t)n * 8 + 64;
+  char *s = malloc(cap);
+  ck_assert_ptr_nonnull(s);
+  size_t len = (size_t)(start - base);
+  memcpy(s, base, len);
+  for (int i = 0; i < n; i++) {
+    char *joint = malloc(jl + 1), name[32];
+    memcpy(joint, start, jl);
+    joint[jl] = '\0';
+    snprintf(name, sizeof name, "\"j%d\"", i);
+    char *renamed = variant(joint, "\"j1\"", name);
+    len += (size_t)sprintf(s + len, "%s%s", i ? ",\n" : "", renamed);
+    free(renamed);
+    free(joint);
+  }
+  const char *q = strstr(stop, "\"q\": [0.5]");
+  ck_assert_ptr_nonnull(q);
+  memcpy(s + len, stop, (size_t)(q - stop));
+  len += (size_t)(q - stop);
+  len += (size_t)sprintf(s + len, "\"q\": [");
+  for (int i = 0; i < n; i++) len += (size_t)sprintf(s + len, "%s0.5", i ? ", " : "");
+  strcpy(s + len, q + strlen("\"q\": [0.5"));
+  free(base);
+  return s;
+}
+
+START_TEST(test_max_joints)
+{
+  char err[FIRAS_ERR_LEN];
+  char *text = chain_text(FIRAS_MAX_JOINTS);
+  ck_assert_msg(firas_scenario_parse(text, "chain.json", &sc, err,
+                                     sizeof err) == FIRAS_OK, "%s", err);
+  ck_assert_int_eq(sc.num_joints, FIRAS_MAX_JOINTS);
+  ck_assert_str_eq(sc.joints[FIRAS_MAX_JOINTS - 1].name, "j15");
+  free(text);
+  text = chain_text(FIRAS_MAX_JOINTS + 1);
+  ck_assert_int_eq(firas_scenario_parse(text, "chain.json", &sc, err,
+                                        sizeof err), FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strncmp(err, "chain.json: arm.joints: expected", 32) == 0,
+                "%s", err);
+  free(text);
+}
+END_TEST
+
+START_TEST(test_given_inertia)
+{
+  parse_edit_ok("\"mass\": 1.0, ",
+                "\"mass\": 1.0, \"inertia\": [0.02, 0.03, 0.04, 0.001, "
+                "-0.002, 0.003], ", &sc);
+  const firas_joint_spec_t *j = &sc.joints[0];
+  ck_assert_int_eq(j->inertia_given, 1);
+  const double want[6] = {0.02, 0.03, 0.04, 0.001, -0.002, 0.003};
+  for (int k = 0; k < 6; k++) ck_assert_close(j->inertia[k], want[k], 0);
+}
+END_TEST
+
+START_TEST(test_failure_leaves_zeroes)
+{
+  char err[FIRAS_ERR_LEN];
+  static const firas_scenario_t zero;
+  ck_assert_int_eq(parse_edit("\"dt\": 0.001", "\"dt\": -1", &sc, err),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_int_eq(memcmp(&sc, &zero, sizeof sc), 0);
+}
+END_TEST
+
+/* ---- inertia ------------------------------------------------------------- */
+
+/* Capsule along +z from 0 to L: principal moments about its centre, from
+ * the textbook cylinder and hemisphere formulas. */
+static void capsule_reference(double m, double r, double L, double *axial,
+                              double *transverse)
+{
+  double v_cyl = PI * r * r * L, v_hemi = 2.0 / 3.0 * PI * r * r * r;
+  double rho = m / (v_cyl + 2 * v_hemi);
+  double m_cyl = rho * v_cyl, m_hemi = rho * v_hemi;
+  double d = L / 2 + 3 * r / 8; /* hemisphere com from the capsule centre */
+  *axial = m_cyl * r * r / 2 + 2 * (2.0 / 5.0) * m_hemi * r * r;
+  *transverse = m_cyl * (3 * r * r + L * L) / 12 +
+                2 * (83.0 / 320.0 * m_hemi * r * r + m_hemi * d * d);
+}
+
+static const firas_joint_spec_t *capsule_link(const char *mass, const char *com,
+                                              const char *tip,
+                                              const char *radius)
+{
+  char link[256];
+  snprintf(link, sizeof link,
+           "\"link\": {\"mass\": %s, \"com\": %s,\n"
+           "                \"shape\": {\"tip\": %s, \"radius\": %s}}",
+           mass, com, tip, radius);
+  parse_edit_ok("\"link\": {\"mass\": 1.0, \"com\": [0, 0, 0.15],\n"
+                "                \"shape\": {\"tip\": [0, 0, 0.3], \"radius\": 0.03}}",
+                link, &sc);
+  ck_assert_int_eq(sc.joints[0].inertia_given, 0);
+  return &sc.joints[0];
+}
+
+START_TEST(test_capsule_along_z)
+{
+  const firas_joint_spec_t *j =
+      capsule_link("2.0", "[0, 0, 0.2]", "[0, 0, 0.4]", "0.05");
+  double axial, transverse;
+  capsule_reference(2.0, 0.05, 0.4, &axial, &transverse);
+  ck_assert_close(j->inertia[0], transverse, 1e-12);
+  ck_assert_close(j->inertia[1], transverse, 1e-12);
+  ck_assert_close(j->inertia[2], axial, 1e-12);
+  for (int k = 3; k < 6; k++) ck_assert_close(j->inertia[k], 0, 1e-15);
+  /* sanity of the reference itself: between a bare rod and a long cylinder */
+  ck_assert(transverse > 2.0 * 0.4 * 0.4 / 12);
+}
+END_TEST
+
+START_TEST(test_capsule_along_x_offset_com)
+{
+  /* along x: ixx is the axial moment; com moved 0.1 off the centre along y
+   * adds m d^2 to ixx and izz (parallel axes), not to iyy */
+  const firas_joint_spec_t *j =
+      capsule_link("1.5", "[0.15, 0.1, 0]", "[0.3, 0, 0]", "0.04");
+  double axial, transverse;
+  capsule_reference(1.5, 0.04, 0.3, &axial, &transverse);
+  ck_assert_close(j->inertia[0], axial + 1.5 * 0.01, 1e-12);
+  ck_assert_close(j->inertia[1], transverse, 1e-12);
+  ck_assert_close(j->inertia[2], transverse + 1.5 * 0.01, 1e-12);
+  for (int k = 3; k < 6; k++) ck_assert_close(j->inertia[k], 0, 1e-15);
+}
+END_TEST
+
+START_TEST(test_capsule_sphere)
+{
+  /* tip at the origin: the capsule degenerates to a solid sphere */
+  const firas_joint_spec_t *j =
+      capsule_link("3.0", "[0, 0, 0]", "[0, 0, 0]", "0.1");
+  for (int k = 0; k < 3; k++)
+    ck_assert_close(j->inertia[k], 2.0 / 5.0 * 3.0 * 0.01, 1e-15);
+  for (int k = 3; k < 6; k++) ck_assert_close(j->inertia[k], 0, 0);
+}
+END_TEST
+
+/* Oblique capsule, com off its centre: against a direct numerical
+ * integration of (|r|^2 E - r r') dm over the solid, r from the com. */
+START_TEST(test_capsule_numerical)
+{
+  const double m = 2.0, rad = 0.05, tip[3] = {0.2, 0.1, 0.25};
+  const double com[3] = {0.12, 0.03, 0.1};
+  const firas_joint_spec_t *j =
+      capsule_link("2.0", "[0.12, 0.03, 0.1]", "[0.2, 0.1, 0.25]", "0.05");
+  const int N = 160;
+  double lo[3], hi[3], h[3], S[6] = {0}, L2 = 0;
+  for (int a = 0; a < 3; a++) {
+    lo[a] = fmin(0, tip[a]) - rad;
+    hi[a] = fmax(0, tip[a]) + rad;
+    h[a] = (hi[a] - lo[a]) / N;
+    L2 += tip[a] * tip[a];
+  }
+  long inside = 0;
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < N; k++)
+      for (int l = 0; l < N; l++) {
+        double p[3] = {lo[0] + (i + 0.5) * h[0], lo[1] + (k + 0.5) * h[1],
+                       lo[2] + (l + 0.5) * h[2]};
+        double t = (p[0] * tip[0] + p[1] * tip[1] + p[2] * tip[2]) / L2;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        double dx = p[0] - t * tip[0], dy = p[1] - t * tip[1],
+               dz = p[2] - t * tip[2];
+        if (dx * dx + dy * dy + dz * dz > rad * rad) continue;
+        double x = p[0] - com[0], y = p[1] - com[1], z = p[2] - com[2];
+        S[0] += y * y + z * z;
+        S[1] += x * x + z * z;
+        S[2] += x * x + y * y;
+        S[3] -= x * y;
+        S[4] -= x * z;
+        S[5] -= y * z;
+        inside++;
+      }
+  double tr = 0;
+  for (int k = 0; k < 6; k++) S[k] *= m / (double)inside;
+  tr = S[0] + S[1] + S[2];
+  for (int k = 0; k < 6; k++)
+    ck_assert_close(j->inertia[k], S[k], 2e-3 * tr);
+  /* the check has teeth: the com offset changes the answer far more */
+  ck_assert(fabs(S[3]) > 2e-2 * tr);
+}
+END_TEST
+
+/* ---- errors -------------------------------------------------------------- */
+
+/* Each broken file, the location its error must name, and a fragment of
+ * what it must say. A location starting with ':' is LINE:COL of a syntax
+ * error; otherwise it is the JSON path. */
+static const struct {
+  const char *file, *where, *says;
+} bad_files[] = {
+    {"com_short.json", "arm.joints[0].link.com", "array of 3"},
+    {"description_number.json", "description", "a string"},
+    {"dt_too_large.json", "sim.dt", "(0, 0.01]"},
+    {"duplicate_joint_name.json", "arm.joints[1].name", "unique"},
+    {"effort_string.json", "arm.joints[0].limits.effort", "got the string"},
+    {"empty_file.json", ":1:1", "end of input"},
+    {"empty_plan.json", "plan", "1 to 32 operations"},
+    {"gravity_element_string.json", "gravity[1]", "finite number"},
+    {"gravity_short.json", "gravity", "array of 3"},
+    {"gravity_string.json", "gravity", "array of 3"},
+    {"huge_negative_com.json", "arm.joints[0].link.com[1]", "-inf"},
+    {"huge_number.json", "arm.joints[0].limits.effort", "inf"},
+    {"inertia_negative.json", "arm.joints[0].link.inertia", "positive-definite"},
+    {"inertia_not_pd.json", "arm.joints[0].link.inertia", "positive-definite"},
+    {"inertia_short.json", "arm.joints[0].link.inertia", "array of 6"},
+    {"inertia_triangle.json", "arm.joints[0].link.inertia", "physically"},
+    {"joint_not_object.json", "arm.joints[0]", "an object"},
+    {"kp_negative.json", "control.kp[1]", ">= 0"},
+    {"kp_object.json", "control.kp", "or an array"},
+    {"kp_scalar_negative.json", "control.kp", ">= 0"},
+    {"lower_ge_upper.json", "arm.joints[0].limits.upper", "above lower"},
+    {"mass_negative.json", "arm.joints[0].link.mass", "> 0, got -1"},
+    {"mass_zero.json", "arm.joints[0].link.mass", "> 0, got 0"},
+    {"missing_mass.json", "arm.joints[0].link.mass", "missing"},
+    {"missing_rpy.json", "arm.base.rpy", "missing"},
+    {"missing_sim.json", "sim", "missing"},
+    {"missing_velocity.json", "arm.joints[0].limits.velocity", "missing"},
+    {"name_empty.json", "name", "1 to 63"},
+    {"name_too_long.json", "name", "70 characters"},
+    {"no_joints.json", "arm.joints", "1 to 16 joints"},
+    {"q_on_limit.json", "initial.q[0]", "strictly inside"},
+    {"q_outside_limits.json", "initial.q[0]", "strictly inside"},
+    {"q_wrong_length.json", "initial.q", "one per joint"},
+    {"radius_zero.json", "arm.joints[0].link.shape.radius", "> 0"},
+    {"repeated_key.json", "arm.joints[0].link.mass", "once"},
+    {"rest_speed_negative.json", "plan[0].rest_speed", "> 0"},
+    {"revolute_lower_beyond_pi.json", "arm.joints[0].limits.lower", "[-pi, pi]"},
+    {"revolute_upper_beyond_pi.json", "arm.joints[0].limits.upper", "[-pi, pi]"},
+    {"second_joint_mass.json", "arm.joints[1].link.mass", "> 0"},
+    {"stall_time_zero.json", "control.stall_time", "> 0"},
+    {"syntax_missing_comma.json", ":15:3", "syntax error"},
+    {"syntax_nan.json", ":10:41", "near 'NaN"},
+    {"syntax_trailing.json", ":20:1", "syntax error"},
+    {"syntax_truncated.json", ":16:1", "end of input"},
+    {"tolerance_zero.json", "plan[0].tolerance", "> 0"},
+    {"too_many_joints.json", "arm.joints", "17 elements"},
+    {"too_many_ops.json", "plan", "33 elements"},
+    {"top_level_array.json", "(top level)", "an object"},
+    {"unknown_joint_type.json", "arm.joints[0].type", "\"prismatic\""},
+    {"unknown_key_link.json", "arm.joints[0].link.masss", "unknown key"},
+    {"unknown_key_plan.json", "plan[0].timout", "unknown key"},
+    {"unknown_key_top.json", "obstacles", "unknown key"},
+    {"unknown_op.json", "plan[0].op", "\"move\""},
+    {"watchdog_negative.json", "sim.watchdog", "> 0"},
+    {"xi1_negative.json", "control.xi1", ">= 0"},
+    {"zero_axis.json", "arm.joints[0].axis", "non-zero"},
+};
+#define NUM_BAD ((int)(sizeof bad_files / sizeof bad_files[0]))
+
+START_TEST(test_bad_file)
+{
+  const char *file = bad_files[_i].file;
+  char path[1024], err[FIRAS_ERR_LEN], want[1400];
+  snprintf(path, sizeof path, "%s/%s", BAD_DIR, file);
+  memset(err, 'x', sizeof err);
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  ck_assert_msg(st == FIRAS_ERR_SCENARIO, "%s: status %d, err '%s'", file,
+                (int)st, st == FIRAS_OK ? "" : err);
+  ck_assert_msg(strchr(err, '\n') == NULL, "%s: not one line: %s", file, err);
+  ck_assert_msg(strlen(err) < sizeof err - 1, "%s: truncated: %s", file, err);
+  /* FILE: PATH: expected ...   or   FILE:LINE:COL: expected ... */
+  if (bad_files[_i].where[0] == ':')
+    snprintf(want, sizeof want, "%s%s: expected ", path, bad_files[_i].where);
+  else
+    snprintf(want, sizeof want, "%s: %s: expected ", path, bad_files[_i].where);
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0,
+                "%s:\n  got  '%s'\n  want '%s...'", file, err, want);
+  ck_assert_msg(strstr(err, bad_files[_i].says) != NULL,
+                "%s: '%s' does not say '%s'", file, err, bad_files[_i].says);
+}
+END_TEST
+
+/* Every file in tests/data/bad/ is in the table, and vice versa. */
+START_TEST(test_bad_dir_matches_table)
+{
+  DIR *d = opendir(BAD_DIR);
+  ck_assert_ptr_nonnull(d);
+  int seen = 0;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    if (e->d_name[0] == '.') continue;
+    int found = 0;
+    for (int i = 0; i < NUM_BAD; i++)
+      found |= strcmp(bad_files[i].file, e->d_name) == 0;
+    ck_assert_msg(found, "%s/%s has no entry in bad_files[]", BAD_DIR,
+                  e->d_name);
+    seen++;
+  }
+  closedir(d);
+  ck_assert_int_eq(seen, NUM_BAD);
+  ck_assert_int_ge(NUM_BAD, 15);
+}
+END_TEST
+
+START_TEST(test_minimal_is_valid)
+{
+  /* the template every bad file derives from is itself fine */
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(MINIMAL, &sc, err, sizeof err) == FIRAS_OK,
+                "%s", err);
+  ck_assert_str_eq(err, "");
+}
+END_TEST
+
+START_TEST(test_io_errors)
+{
+  char err[FIRAS_ERR_LEN];
+  const char *missing = BAD_DIR "/no-such-file.json";
+  ck_assert_int_eq(firas_scenario_load(missing, &sc, err, sizeof err),
+                   FIRAS_ERR_IO);
+  ck_assert_msg(strncmp(err, missing, strlen(missing)) == 0, "%s", err);
+  ck_assert_msg(strstr(err, strerror(ENOENT)) != NULL, "%s", err);
+  ck_assert_int_eq(firas_scenario_load(BAD_DIR, &sc, err, sizeof err),
+                   FIRAS_ERR_IO);
+  ck_assert_msg(strstr(err, strerror(EISDIR)) != NULL, "%s", err);
+}
+END_TEST
+
+START_TEST(test_nul_byte)
+{
+  char path[] = "/tmp/firas-scenario-XXXXXX";
+  int fd = mkstemp(path);
+  ck_assert_int_ge(fd, 0);
+  ck_assert_int_eq(write(fd, "{}\0{\"x\": 1}", 11), 11);
+  close(fd);
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  unlink(path);
+  ck_assert_int_eq(st, FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "NUL byte") != NULL, "%s", err);
+}
+END_TEST
+
+START_TEST(test_api_arguments)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(firas_scenario_load(NULL, &sc, err, sizeof err),
+                   FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_scenario_load(MINIMAL, NULL, err, sizeof err),
+                   FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_scenario_parse(NULL, "x", &sc, err, sizeof err),
+                   FIRAS_ERR_INVALID_ARG);
+  /* no error buffer: still a status, no crash */
+  ck_assert_int_eq(firas_scenario_parse("[]", "x", &sc, NULL, 0),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_int_eq(firas_scenario_load(MINIMAL, &sc, NULL, 0), FIRAS_OK);
+  /* a short buffer is truncated, never overrun */
+  char small[12];
+  memset(small, 'x', sizeof small);
+  ck_assert_int_eq(firas_scenario_parse("[]", "source.json", &sc, small, 8),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_str_eq(small, "source.");
+  ck_assert_int_eq(small[8], 'x');
+  /* an unnamed source */
+  ck_assert_int_eq(firas_scenario_parse("{", NULL, &sc, err, sizeof err),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strncmp(err, "<string>:1:2: expected valid JSON", 33) == 0,
+                "%s", err);
+}
+END_TEST
+
+START_TEST(test_message_stays_one_line)
+{
+  /* a key with a newline in it (JSON escape) must not break the line */
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(parse_edit("\"mass\": 1.0", "\"ma\\nss\": 1.0", &sc, err),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strchr(err, '\n') == NULL, "%s", err);
+  ck_assert_msg(strncmp(err, "edit.json: arm.joints[0].link.ma?ss: ", 37) == 0,
+                "%s", err);
+}
+END_TEST
+
+/* ---- runner -------------------------------------------------------------- */
+
+static Suite *scenario_suite(const char *only)
+{
+  Suite *s = suite_create("scenario");
+  TCase *tc;
+  if (only == NULL || strcmp(only, "shipped") == 0) {
+    tc = tcase_create("shipped");
+    tcase_add_test(tc, test_shipped_all_load);
+    tcase_add_test(tc, test_shipped_arms);
+    tcase_add_test(tc, test_theta4_values);
+    suite_add_tcase(s, tc);
+  }
+  if (only == NULL || strcmp(only, "values") == 0) {
+    tc = tcase_create("values");
+    tcase_add_test(tc, test_kp_scalar);
+    tcase_add_test(tc, test_axis_normalised);
+    tcase_add_test(tc, test_optional_keys);
+    tcase_add_test(tc, test_comments_and_description);
+    tcase_add_test(tc, test_limits_range);
+    tcase_add_test(tc, test_max_joints);
+    tcase_add_test(tc, test_given_inertia);
+    tcase_add_test(tc, test_failure_leaves_zeroes);
+    suite_add_tcase(s, tc);
+  }
+  if (only == NULL || strcmp(only, "inertia") == 0) {
+    tc = tcase_create("inertia");
+    tcase_add_test(tc, test_capsule_along_z);
+    tcase_add_test(tc, test_capsule_along_x_offset_com);
+    tcase_add_test(tc, test_capsule_sphere);
+    tcase_add_test(tc, test_capsule_numerical);
+    tcase_set_timeout(tc, 60);
+    suite_add_tcase(s, tc);
+  }
+  if (only == NULL || strcmp(only, "errors") == 0) {
+    tc = tcase_create("errors");
+    tcase_add_test(tc, test_minimal_is_valid);
+    tcase_add_loop_test(tc, test_bad_file, 0, NUM_BAD);
+    tcase_add_test(tc, test_bad_dir_matches_table);
+    tcase_add_test(tc, test_io_errors);
+    tcase_add_test(tc, test_nul_byte);
+    tcase_add_test(tc, test_api_arguments);
+    tcase_add_test(tc, test_message_stays_one_line);
+    suite_add_tcase(s, tc);
+  }
+  return s;
+}
+
+int main(int argc, char **argv)
+{
+  const char *only = argc > 1 ? argv[1] : NULL;
+  if (argc > 2 || (only != NULL && strcmp(only, "shipped") != 0 &&
+                   strcmp(only, "values") != 0 &&
+                   strcmp(only, "inertia") != 0 &&
+                   strcmp(only, "errors") != 0)) {
+    fprintf(stderr, "usage: test_scenario [shipped|values|inertia|errors]\n");
+    return 2;
+  }
+  SRunner *sr = srunner_create(scenario_suite(only));
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed == 0 ? 0 : 1;
+}
