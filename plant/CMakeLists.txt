@@ -1,0 +1,8 @@
+# The plant: the arm as ODE rigid bodies (plant.c, a library so the tests
+# can drive it directly) and the firas-plant process on the bus (main.c).
+add_library(firas_plant_core STATIC plant.c)
+target_include_directories(firas_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(firas_plant_core PUBLIC firas_model PkgConfig::ODE m)
+
+add_executable(firas-plant main.c)
+target_link_libraries(firas-plant PRIVATE firas_plant_core firas_lcmtypes)

@@ -1,0 +1,654 @@
+/*
+ * firas-plant as a process on a private LCM bus (run under tools/netns.sh).
+ * The test is the controller stand-in: it subscribes ARM_STATE, answers with
+ * ARM_COMMAND (gravity compensation from the model, plus whatever a test
+ * injects), and every check reads the states that crossed the bus.
+ *
+ * usage: test_plant_bus [TCASE]   (gravity, watchdog_lockstep,
+ *        watchdog_realtime, bad_commands, determinism, explode)
+ */
+#include <check.h>
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <glob.h>
+#include <math.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include "firas/bus.h"
+#include "firas/model.h"
+#include "firas/scenario.h"
+#include "firas_arm_command_t.h"
+#include "firas_arm_state_t.h"
+
+#define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
+#define MS 1000000LL
+
+extern char **environ;
+
+typedef struct {
+  int64_t tick, utime, applied, dropped, misses, recv_ns;
+  int32_t faults, nj;
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+} rec_t;
+
+typedef struct sess sess_t;
+/* Called before the valid answer to state st: may publish bad commands. */
+typedef void (*inject_fn)(sess_t *s, const rec_t *st);
+
+struct sess {
+  lcm_t *lcm;
+  char ch_state[FIRAS_CHANNEL_MAX], ch_cmd[FIRAS_CHANNEL_MAX];
+  firas_scenario_t sc;
+  firas_model_t *model;
+  firas_data_t *data;
+  int n;
+  rec_t *recs;
+  int nrec, cap;
+  int64_t last_answered;
+  int64_t silent_from; /* do not answer states with tick >= this */
+  double sin_amp;      /* extra sinusoidal torque, N.m */
+  double huge_at[2];   /* tick -> +1e6, tick -> -1e6 on every joint */
+  inject_fn inject;
+  double sent[4096][FIRAS_MAX_JOINTS]; /* valid command sent per tick */
+  int injected_before[4096];           /* bad commands sent before tick k */
+  int injected;
+};
+
+/* ---- processes ---------------------------------------------------------- */
+
+static pid_t spawn(const char *const *argv, const char *stderr_path)
+{
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (stderr_path)
+    posix_spawn_file_actions_addopen(&fa, 2, stderr_path,
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  int rc = posix_spawn(&pid, argv[0], &fa, NULL, (char *const *)argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ck_assert_msg(rc == 0, "spawn %s: %s", argv[0], strerror(rc));
+  return pid;
+}
+
+/* ---- bus ------------------------------------------------------------------ */
+
+static void send_cmd(sess_t *s, int64_t tick, int nj, const double *tau)
+{
+  firas_arm_command_t c = {.utime = 0, .tick = tick, .num_joints = nj,
+                           .tau = (double *)tau, .task_id = 0};
+  ck_assert_int_eq(firas_arm_command_t_publish(s->lcm, s->ch_cmd, &c), 0);
+}
+
+static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
+                     const firas_arm_state_t *m, void *user)
+{
+  (void)ch;
+  sess_t *s = user;
+  if (s->nrec == s->cap) {
+    s->cap = s->cap ? 2 * s->cap : 4096;
+    s->recs = realloc(s->recs, sizeof(rec_t) * (size_t)s->cap);
+  }
+  rec_t *r = &s->recs[s->nrec++];
+  memset(r, 0, sizeof *r);
+  r->recv_ns = firas_wall_ns();
+  (void)rbuf;
+  r->tick = m->tick, r->utime = m->utime, r->faults = m->faults;
+  r->applied = m->commands_applied, r->dropped = m->commands_dropped;
+  r->misses = m->deadline_misses, r->nj = m->num_joints;
+  ck_assert_int_eq(m->num_joints, s->n);
+  memcpy(r->q, m->q, sizeof(double) * (size_t)s->n);
+  memcpy(r->qd, m->qd, sizeof(double) * (size_t)s->n);
+  memcpy(r->tau, m->tau, sizeof(double) * (size_t)s->n);
+
+  if (m->tick <= s->last_answered || m->tick >= s->silent_from)
+    return;
+  double tau[FIRAS_MAX_JOINTS];
+  firas_fk(s->model, s->data, m->q);
+  firas_gravity_torque(s->model, s->data, tau);
+  for (int i = 0; i < s->n; i++) {
+    tau[i] += s->sin_amp * sin(0.01 * (double)m->tick * (i + 1));
+    if (m->tick == (int64_t)s->huge_at[0])
+      tau[i] = 1e6;
+    if (m->tick == (int64_t)s->huge_at[1])
+      tau[i] = -1e6;
+  }
+  if (s->inject)
+    s->inject(s, r);
+  if (m->tick < 4096) {
+    memcpy(s->sent[m->tick], tau, sizeof(double) * (size_t)s->n);
+    s->injected_before[m->tick] = s->injected;
+  }
+  send_cmd(s, m->tick, s->n, tau);
+  s->last_answered = m->tick;
+}
+
+static void sess_open(sess_t *s, const char *scenario, const char *prefix)
+{
+  memset(s, 0, sizeof *s);
+  char err[FIRAS_ERR_LEN] = "";
+  ck_assert_msg(firas_scenario_load(scenario, &s->sc, err, sizeof err) ==
+                    FIRAS_OK, "%s", err);
+  s->n = s->sc.num_joints;
+  ck_assert_int_eq(firas_model_create(&s->sc, &s->model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(s->model, &s->data), FIRAS_OK);
+  s->lcm = lcm_create(NULL);
+  ck_assert_msg(s->lcm != NULL, "lcm_create");
+  firas_channel_name(s->ch_state, sizeof s->ch_state, prefix, "ARM_STATE");
+  firas_channel_name(s->ch_cmd, sizeof s->ch_cmd, prefix, "ARM_COMMAND");
+  firas_arm_state_t_subscribe(s->lcm, s->ch_state, on_state, s);
+  s->last_answered = -1;
+  s->silent_from = INT64_MAX;
+  s->huge_at[0] = s->huge_at[1] = -1;
+}
+
+static void sess_close(sess_t *s)
+{
+  lcm_destroy(s->lcm);
+  firas_data_destroy(s->data);
+  firas_model_destroy(s->model);
+  free(s->recs);
+}
+
+static void pump_ms(sess_t *s, int ms)
+{
+  int64_t end = firas_wall_ns() + ms * MS;
+  while (firas_wall_ns() < end)
+    lcm_handle_timeout(s->lcm, 5);
+}
+
+/* Serves the bus until pid exits; its exit status, or -1 on timeout. */
+static int pump_until_exit(sess_t *s, pid_t pid, double timeout_s)
+{
+  int64_t end = firas_wall_ns() + (int64_t)(timeout_s * 1e9);
+  int status;
+  while (firas_wall_ns() < end) {
+    lcm_handle_timeout(s->lcm, 5);
+    pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) {
+      pump_ms(s, 50); /* whatever is still in the socket */
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+static int stop_plant(sess_t *s, pid_t pid)
+{
+  kill(pid, SIGTERM);
+  return pump_until_exit(s, pid, 5);
+}
+
+static void tool_of(sess_t *s, const double *q, double x[3])
+{
+  firas_fk(s->model, s->data, q);
+  firas_tool(s->model, s->data, x, NULL);
+}
+static double dist(const double a[3], const double b[3])
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+              (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+static void all_finite_or_fail(const sess_t *s)
+{
+  for (int k = 0; k < s->nrec; k++) {
+    const rec_t *r = &s->recs[k];
+    ck_assert_msg(firas_all_finite(r->q, s->n) && firas_all_finite(r->qd, s->n) &&
+                      firas_all_finite(r->tau, s->n),
+                  "non-finite state at tick %lld", (long long)r->tick);
+  }
+}
+
+/* Writes a copy of a scenario with edits; returns its path (static buf). */
+typedef void (*edit_fn)(cJSON *root, const void *arg);
+static const char *scenario_copy(const char *src, const char *tag, edit_fn edit,
+                                 const void *arg)
+{
+  static char path[512];
+  FILE *f = fopen(src, "rb");
+  ck_assert_msg(f != NULL, "open %s", src);
+  static char text[1 << 16];
+  size_t len = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[len] = '\0';
+  cJSON *root = cJSON_Parse(text);
+  ck_assert_msg(root != NULL, "parse %s", src);
+  edit(root, arg);
+  char *out = cJSON_Print(root);
+  const char *tmp = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+  snprintf(path, sizeof path, "%s/firas_plant_test_%d_%s.json", tmp,
+           (int)getpid(), tag);
+  f = fopen(path, "wb");
+  ck_assert_msg(f != NULL, "write %s", path);
+  fputs(out, f);
+  fclose(f);
+  free(out);
+  cJSON_Delete(root);
+  return path;
+}
+
+/* ---- 1. gravity: F_g alone holds the arm anywhere ----------------------- */
+
+typedef struct { int n; double q[FIRAS_MAX_JOINTS]; } qvec_t;
+static void edit_q0(cJSON *root, const void *arg)
+{
+  const qvec_t *v = arg;
+  cJSON *init = cJSON_GetObjectItem(root, "initial");
+  cJSON_ReplaceItemInObject(init, "q", cJSON_CreateDoubleArray(v->q, v->n));
+}
+
+START_TEST(gravity_holds_anywhere)
+{
+  glob_t g;
+  ck_assert_int_eq(glob(FIRAS_SCENARIO_DIR "/*.json", 0, NULL, &g), 0);
+  unsigned seed = 20240601u;
+  double worst = 0;
+  for (size_t f = 0; f < g.gl_pathc; f++) {
+    for (int c = 0; c < 4; c++) {
+      sess_t *s = calloc(1, sizeof *s);
+      sess_open(s, g.gl_pathv[f], "G_");
+      qvec_t v = {.n = s->n};
+      for (int i = 0; i < s->n; i++) {
+        const firas_joint_spec_t *j = &s->sc.joints[i];
+        double lo = j->lower + 0.1 * (j->upper - j->lower);
+        double hi = j->upper - 0.1 * (j->upper - j->lower);
+        v.q[i] = c == 0 ? s->sc.q0[i]
+                        : lo + (hi - lo) * (rand_r(&seed) / (double)RAND_MAX);
+      }
+      const char *path = scenario_copy(g.gl_pathv[f], "gravity", edit_q0, &v);
+      const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
+                            "--prefix", "G_", "--duration", "2", NULL};
+      int64_t t0 = firas_wall_ns();
+      pid_t pid = spawn(argv, NULL);
+      int rc = pump_until_exit(s, pid, 30);
+      double wall = (firas_wall_ns() - t0) * 1e-9;
+      unlink(path);
+      ck_assert_msg(rc == 0, "plant exit %d", rc);
+      all_finite_or_fail(s);
+      ck_assert_msg(s->nrec >= 2001, "%d states", s->nrec);
+      const rec_t *last = &s->recs[s->nrec - 1];
+      ck_assert_int_eq(last->tick, 2000);
+      ck_assert_int_eq(last->utime, 2000000);
+      ck_assert_int_eq(last->applied, 2000);
+      ck_assert_int_eq(last->dropped, 0);
+      double x0[3], x[3], drift = 0;
+      tool_of(s, s->recs[0].q, x0);
+      for (int i = 0; i < s->n; i++)
+        ck_assert_msg(fabs(s->recs[0].q[i] - v.q[i]) < 1e-12,
+                      "state 0 q[%d] %g, asked %g", i, s->recs[0].q[i],
+                      v.q[i]);
+      for (int k = 0; k < s->nrec; k++) {
+        tool_of(s, s->recs[k].q, x);
+        drift = fmax(drift, dist(x, x0));
+        ck_assert_int_eq(s->recs[k].faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
+      }
+      printf("gravity %s config %d: tool drift over 2 s %.3e mm "
+             "(%.0f lockstep ticks/s wall, incl. start-up)\n",
+             s->sc.name, c, drift * 1e3, 2000 / wall);
+      ck_assert_msg(drift < 1e-3, "%s config %d: drift %g m", s->sc.name, c,
+                    drift);
+      worst = fmax(worst, drift);
+      sess_close(s);
+      free(s);
+    }
+  }
+  printf("gravity: worst drift %.3e mm\n", worst * 1e3);
+  globfree(&g);
+}
+END_TEST
+
+/* ---- 2. watchdog ----------------------------------------------------------- */
+
+static void watchdog_run(int lockstep)
+{
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, THETA4, "W_");
+  const int wd_ms = lockstep ? 20 : 50; /* realtime: via --watchdog-ms */
+  const char *argv_l[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
+                          "--prefix", "W_", NULL};
+  const char *argv_r[] = {FIRAS_PLANT_EXE, "--scenario", THETA4,
+                          "--watchdog-ms", "50", "--prefix", "W_", NULL};
+  s->sin_amp = 1.5; /* the arm is moving when the controller goes quiet */
+  s->silent_from = lockstep ? 0 : 500;
+  pid_t pid = spawn(lockstep ? argv_l : argv_r, NULL);
+  if (lockstep) {
+    /* A late controller: until the first command the plant must not step,
+     * only offer state 0 again every ~20 ms, flagged WAITING. */
+    pump_ms(s, 150);
+    ck_assert_msg(s->nrec >= 4 && s->nrec <= 9, "%d offers of state 0 in 150 ms",
+                  s->nrec);
+    for (int k = 0; k < s->nrec; k++) {
+      ck_assert_int_eq(s->recs[k].tick, 0);
+      ck_assert_int_eq(s->recs[k].faults, FIRAS_ARM_STATE_T_FAULT_WAITING);
+      ck_assert_int_eq(memcmp(s->recs[k].q, s->recs[0].q, sizeof(double) * 4), 0);
+    }
+    printf("lockstep, no controller yet: state 0 offered %d times in 150 ms\n",
+           s->nrec);
+    s->silent_from = 500;
+  }
+  int64_t end = firas_wall_ns() + 20000 * MS;
+  while (s->last_answered < 499 && firas_wall_ns() < end)
+    lcm_handle_timeout(s->lcm, 5);
+  ck_assert_msg(s->last_answered == 499, "controller phase did not complete");
+  int silent_idx = s->nrec; /* states from here on are not answered */
+  pump_ms(s, 300);
+  int resume_idx = s->nrec;
+  s->silent_from = INT64_MAX; /* the controller comes back */
+  pump_ms(s, 300);
+  ck_assert_int_eq(stop_plant(s, pid), 0);
+  all_finite_or_fail(s);
+
+  /* The controller's last answer went out for tick 499 on receipt of
+   * state 499; silence starts when state 500 arrives unanswered. */
+  const rec_t *r500 = NULL;
+  for (int k = 0; k < s->nrec && !r500; k++)
+    if (s->recs[k].tick == 500)
+      r500 = &s->recs[k];
+  ck_assert(r500 != NULL);
+  int64_t t_quiet = s->recs[silent_idx - 1].recv_ns; /* state 499 */
+  const rec_t *first_wd = NULL;
+  int braked = 0;
+  double x0[3], xs[3] = {0}, x[3], stop = 0, drift = 0, vmax = 0;
+  for (int k = silent_idx; k < resume_idx; k++) {
+    const rec_t *r = &s->recs[k];
+    /* State 500 may still carry the answer to 499 (real time: applied at
+     * the next wall-clock step); nothing after it. */
+    if (k > silent_idx)
+      ck_assert_int_eq(r->applied, lockstep ? 500 : s->recs[silent_idx].applied);
+    if (r->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG) {
+      if (!first_wd) { /* from the last unbraked state on */
+        first_wd = r;
+        const rec_t *prev = &s->recs[k - 1];
+        tool_of(s, prev->q, x0);
+        for (int i = 0; i < s->n; i++)
+          vmax = fmax(vmax, fabs(prev->qd[i]));
+      }
+      braked++;
+      tool_of(s, r->q, x);
+      stop = fmax(stop, dist(x, x0));
+      /* Stopped after 50 braked steps: from then on the brake holds. */
+      if (braked == 50)
+        memcpy(xs, x, sizeof xs);
+      if (braked > 50)
+        drift = fmax(drift, dist(x, xs));
+    } else {
+      ck_assert_msg(!first_wd, "watchdog flag cleared while silent (tick %lld)",
+                    (long long)r->tick);
+    }
+  }
+  ck_assert_msg(first_wd != NULL, "no FAULT_WATCHDOG within 300 ms of silence");
+  double react_ms = (first_wd->recv_ns - t_quiet) * 1e-6;
+  printf("watchdog (%s, %d ms): flag after %.2f ms of silence (tick %lld), "
+         "%d braked states in %.0f ms; braked from %.2f rad/s within %.2f mm, "
+         "then drift %.3e mm\n",
+         lockstep ? "lockstep" : "real time", wd_ms, react_ms,
+         (long long)first_wd->tick, braked,
+         (s->recs[resume_idx - 1].recv_ns - first_wd->recv_ns) * 1e-6, vmax,
+         stop * 1e3, drift * 1e3);
+  ck_assert_msg(react_ms >= wd_ms - 2 && react_ms <= wd_ms + 30,
+                "watchdog reacted after %.2f ms (watchdog %d ms)", react_ms,
+                wd_ms);
+  ck_assert_msg(braked >= 150, "plant published only %d states while braked",
+                braked);
+  ck_assert_msg(vmax > 0.05, "arm was not moving when braking began (%g)",
+                vmax);
+  ck_assert_msg(stop < 0.02, "brake took %g m to stop the arm", stop);
+  ck_assert_msg(drift < 1e-4, "arm drifted %g m while braked", drift);
+  for (int k = silent_idx + 1; k < resume_idx; k++)
+    ck_assert_int_eq(s->recs[k].tick, s->recs[k - 1].tick + 1);
+
+  /* Back under control: the flag clears and commands are applied again. */
+  int cleared = -1;
+  for (int k = resume_idx; k < s->nrec && cleared < 0; k++)
+    if (!(s->recs[k].faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG))
+      cleared = k;
+  ck_assert_msg(cleared >= 0, "watchdog flag never cleared after resume");
+  const rec_t *last = &s->recs[s->nrec - 1];
+  ck_assert_int_eq(last->faults, 0);
+  ck_assert_msg(last->applied > s->recs[resume_idx - 1].applied + 100,
+                "applied %lld -> %lld", (long long)s->recs[resume_idx - 1].applied,
+                (long long)last->applied);
+  printf("watchdog: resumed %.2f ms after the controller came back, "
+         "%lld commands applied at the end\n",
+         (s->recs[cleared].recv_ns - s->recs[resume_idx - 1].recv_ns) * 1e-6,
+         (long long)last->applied);
+  if (!lockstep) {
+    /* Real time: one tick per state, utime exact, started braked. */
+    ck_assert_int_eq(s->recs[0].faults, FIRAS_ARM_STATE_T_FAULT_WATCHDOG |
+                                            FIRAS_ARM_STATE_T_FAULT_WAITING);
+    for (int k = silent_idx; k < s->nrec; k++)
+      ck_assert_int_eq(s->recs[k].faults & FIRAS_ARM_STATE_T_FAULT_WAITING, 0);
+    for (int k = 1; k < s->nrec; k++) {
+      ck_assert_int_eq(s->recs[k].tick, s->recs[k - 1].tick + 1);
+      ck_assert_int_eq(s->recs[k].utime, s->recs[k].tick * 1000);
+    }
+    double span = (last->recv_ns - s->recs[0].recv_ns) * 1e-9;
+    printf("real time: %lld ticks in %.3f s wall (%.1f ticks/s), %lld "
+           "deadline misses\n",
+           (long long)last->tick, span, last->tick / span,
+           (long long)last->misses);
+    ck_assert_msg(fabs(last->tick / span - 1000) < 100, "rate %g",
+                  last->tick / span);
+  }
+  sess_close(s);
+  free(s);
+}
+
+START_TEST(watchdog_lockstep) { watchdog_run(1); }
+END_TEST
+START_TEST(watchdog_realtime) { watchdog_run(0); }
+END_TEST
+
+/* ---- 3. bad commands ------------------------------------------------------- */
+
+static void inject_bad(sess_t *s, const rec_t *st)
+{
+  double bad[FIRAS_MAX_JOINTS + 1];
+  for (int i = 0; i <= s->n; i++)
+    bad[i] = 777.0; /* a finite value that must never show up as tau */
+  int64_t k = st->tick;
+  switch (k) {
+  case 20: bad[1] = NAN; send_cmd(s, k, s->n, bad); break;
+  case 30: bad[0] = INFINITY; send_cmd(s, k, s->n, bad); break;
+  case 40: bad[3] = -INFINITY; send_cmd(s, k, s->n, bad); break;
+  case 50: send_cmd(s, k, s->n - 1, bad); break;
+  case 60: send_cmd(s, k, s->n + 1, bad); break;
+  case 70: send_cmd(s, k - 1, s->n, bad); break; /* stale */
+  case 80: send_cmd(s, k + 1, s->n, bad); break; /* future */
+  case 90: {                                   /* not an arm_command_t */
+    unsigned char junk[40];
+    for (int i = 0; i < 40; i++)
+      junk[i] = (unsigned char)(i * 37 + 11);
+    lcm_publish(s->lcm, s->ch_cmd, junk, sizeof junk);
+    break;
+  }
+  case 100: { /* truncated arm_command_t */
+    firas_arm_command_t c = {.tick = k, .num_joints = s->n, .tau = bad};
+    unsigned char buf[512];
+    int len = firas_arm_command_t_encode(buf, 0, sizeof buf, &c);
+    lcm_publish(s->lcm, s->ch_cmd, buf, (unsigned)len / 2);
+    break;
+  }
+  default: return;
+  }
+  s->injected++;
+}
+
+START_TEST(bad_commands_dropped)
+{
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, THETA4, "B_");
+  s->inject = inject_bad;
+  s->huge_at[0] = 150, s->huge_at[1] = 151;
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
+                        "--prefix", "B_", "--duration", "0.3", NULL};
+  pid_t pid = spawn(argv, NULL);
+  ck_assert_int_eq(pump_until_exit(s, pid, 20), 0);
+  all_finite_or_fail(s);
+  ck_assert_int_eq(s->injected, 9);
+  const rec_t *last = &s->recs[s->nrec - 1];
+  ck_assert_int_eq(last->tick, 300);
+  ck_assert_int_eq(last->dropped, 9);
+  ck_assert_int_eq(last->applied, 300);
+  for (int k = 0; k < s->nrec; k++) {
+    const rec_t *r = &s->recs[k];
+    if (r->tick == 0)
+      continue;
+    /* State t shows exactly the command answering t-1, clamped. */
+    for (int i = 0; i < s->n; i++) {
+      double e = s->sc.joints[i].effort, want = s->sent[r->tick - 1][i];
+      want = want > e ? e : (want < -e ? -e : want);
+      ck_assert_msg(r->tau[i] == want, "tick %lld tau[%d] %.17g, sent %.17g",
+                    (long long)r->tick, i, r->tau[i], want);
+      ck_assert(r->tau[i] != 777.0);
+    }
+    ck_assert_msg(r->dropped == s->injected_before[r->tick - 1],
+                  "tick %lld: dropped %lld", (long long)r->tick,
+                  (long long)r->dropped);
+    ck_assert_int_eq(r->applied, r->tick);
+  }
+  for (int k = 0; k < s->nrec; k++)
+    if (s->recs[k].tick == 151 || s->recs[k].tick == 152)
+      for (int i = 0; i < s->n; i++)
+        ck_assert(fabs(s->recs[k].tau[i]) == s->sc.joints[i].effort);
+  printf("bad commands: %d injected, %lld dropped, %lld applied; 1e6 N.m "
+         "clamped to the efforts\n",
+         s->injected, (long long)last->dropped, (long long)last->applied);
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
+/* ---- 4. lockstep determinism ----------------------------------------------- */
+
+static sess_t *det_run(void)
+{
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, THETA4, "D_");
+  s->sin_amp = 4.0;
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
+                        "--prefix", "D_", "--duration", "1.5", NULL};
+  int64_t t0 = firas_wall_ns();
+  pid_t pid = spawn(argv, NULL);
+  ck_assert_int_eq(pump_until_exit(s, pid, 30), 0);
+  printf("determinism run: %d states in %.3f s wall\n", s->nrec,
+         (firas_wall_ns() - t0) * 1e-9);
+  return s;
+}
+
+START_TEST(lockstep_is_deterministic)
+{
+  sess_t *a = det_run(), *b = det_run();
+  /* Drop the repeated state 0 offered while waiting for the first command. */
+  int ia = 0, ib = 0;
+  while (ia + 1 < a->nrec && a->recs[ia + 1].tick == 0)
+    ia++;
+  while (ib + 1 < b->nrec && b->recs[ib + 1].tick == 0)
+    ib++;
+  ck_assert_int_eq(a->nrec - ia, 1501);
+  ck_assert_int_eq(b->nrec - ib, 1501);
+  double moved = 0;
+  for (int k = 0; k < 1501; k++) {
+    const rec_t *x = &a->recs[ia + k], *y = &b->recs[ib + k];
+    ck_assert_int_eq(x->tick, k);
+    ck_assert_int_eq(y->tick, k);
+    ck_assert_int_eq(x->utime, y->utime);
+    ck_assert_msg(memcmp(x->q, y->q, sizeof(double) * (size_t)a->n) == 0 &&
+                      memcmp(x->qd, y->qd, sizeof(double) * (size_t)a->n) == 0 &&
+                      memcmp(x->tau, y->tau, sizeof(double) * (size_t)a->n) == 0,
+                  "runs differ at tick %d", k);
+    ck_assert_int_eq(x->applied, y->applied);
+    for (int i = 0; i < a->n; i++)
+      moved = fmax(moved, fabs(x->q[i] - a->recs[ia].q[i]));
+  }
+  printf("determinism: 1501 states bit-identical, arm moved up to %.3f rad\n",
+         moved);
+  ck_assert_msg(moved > 0.01, "the arm did not move (%g)", moved);
+  sess_close(a);
+  sess_close(b);
+  free(a);
+  free(b);
+}
+END_TEST
+
+/* ---- 5. an exploding state stops the plant ---------------------------------- */
+
+static void edit_effort(cJSON *root, const void *arg)
+{
+  (void)arg;
+  cJSON *j = cJSON_GetArrayItem(
+      cJSON_GetObjectItem(cJSON_GetObjectItem(root, "arm"), "joints"), 3);
+  cJSON *lim = cJSON_GetObjectItem(j, "limits");
+  cJSON_ReplaceItemInObject(lim, "effort", cJSON_CreateNumber(1e12));
+}
+
+START_TEST(explosion_stops_with_status_3)
+{
+  const char *path = scenario_copy(THETA4, "explode", edit_effort, NULL);
+  char logpath[600];
+  snprintf(logpath, sizeof logpath, "%s.stderr", path);
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, path, "E_");
+  s->huge_at[0] = 50; /* 1e6 on every joint; j4 (effort 1e12) takes it */
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
+                        "--prefix", "E_", "--duration", "1", NULL};
+  pid_t pid = spawn(argv, logpath);
+  int rc = pump_until_exit(s, pid, 20);
+  char text[4096] = "";
+  FILE *f = fopen(logpath, "r");
+  if (f) {
+    size_t len = fread(text, 1, sizeof text - 1, f);
+    text[len] = '\0';
+    fclose(f);
+  }
+  unlink(path);
+  unlink(logpath);
+  printf("explode: exit %d, plant said:\n%s", rc, text);
+  ck_assert_int_eq(rc, 3);
+  ck_assert_msg(strstr(text, "unstable at tick 51: joint") != NULL, "%s", text);
+  all_finite_or_fail(s);
+  int64_t maxtick = 0;
+  for (int k = 0; k < s->nrec; k++) {
+    maxtick = s->recs[k].tick > maxtick ? s->recs[k].tick : maxtick;
+    for (int i = 0; i < s->n; i++)
+      ck_assert(fabs(s->recs[k].qd[i]) <= 50 * s->sc.joints[i].velocity);
+  }
+  ck_assert_int_eq(maxtick, 50); /* the bad state 51 never went out */
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
+int main(int argc, char **argv)
+{
+  Suite *s = suite_create("plant_bus");
+  struct { const char *name; const TTest *t; } cases[] = {
+      {"gravity", gravity_holds_anywhere},
+      {"watchdog_lockstep", watchdog_lockstep},
+      {"watchdog_realtime", watchdog_realtime},
+      {"bad_commands", bad_commands_dropped},
+      {"determinism", lockstep_is_deterministic},
+      {"explode", explosion_stops_with_status_3}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    TCase *tc = tcase_create(cases[i].name);
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, cases[i].t);
+    suite_add_tcase(s, tc);
+  }
+  SRunner *sr = srunner_create(s);
+  srunner_run(sr, NULL, argc > 1 ? argv[1] : NULL, CK_VERBOSE);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? 1 : 0;
+}
