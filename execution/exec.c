@@ -1,0 +1,374 @@
+#include "exec.h"
+
+#include <lcm/lcm_coretypes.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/bus.h"
+#include "firas_arm_state_t.h"
+
+#define US_PER_S 1e6
+
+struct exec_node {
+  const firas_model_t *model;
+  firas_control_t *ctl;
+  int n;
+  int status_every;
+  FILE *log;
+
+  /* ARM_STATE freshness */
+  int have_state;
+  int64_t last_tick, last_utime;
+
+  /* task: current, and the one that replaces it at the next state */
+  int have_task, have_pending;
+  firas_exec_task_t task, pending;
+  int64_t latest_task_id; /* highest id accepted (current or pending) */
+
+  /* status state machine (sim time, us) */
+  int8_t state;
+  int64_t task_start_utime;
+  int64_t slow_since_utime; /* speed below rest_speed since then */
+
+  int64_t dropped;
+  int64_t states_seen;
+  int control_failures;
+
+  /* rate-limited drop log */
+  int64_t drop_log_ns;
+  int64_t drops_unlogged;
+
+  firas_control_info_t info;
+  double tau[FIRAS_MAX_JOINTS];
+  firas_arm_command_t cmd;
+  firas_exec_status_t status;
+};
+
+int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *s)
+{
+  int pos = 0, r;
+  int64_t hash;
+#define DEC(type, ptr, cnt)                                                  \
+  do {                                                                       \
+    r = __##type##_decode_array(buf, pos, len - pos, (ptr), (cnt));          \
+    if (r < 0)                                                               \
+      return -1;                                                             \
+    pos += r;                                                                \
+  } while (0)
+  if (!buf || len < 0 || !s)
+    return -1;
+  DEC(int64_t, &hash, 1);
+  if (hash != __firas_arm_state_t_get_hash())
+    return -1;
+  DEC(int64_t, &s->utime, 1);
+  DEC(int64_t, &s->tick, 1);
+  DEC(int32_t, &s->num_joints, 1);
+  if (s->num_joints < 0 || s->num_joints > FIRAS_MAX_JOINTS)
+    return -2;
+  double *arrays[] = {s->q, s->qd, s->tau};
+  for (int a = 0; a < 3; a++) {
+    if ((r = firas_decode_doubles(buf, pos, len, arrays[a], s->num_joints)) < 0)
+      return -1;
+    pos += r;
+  }
+  DEC(int32_t, &s->faults, 1);
+  DEC(int64_t, &s->commands_applied, 1);
+  DEC(int64_t, &s->commands_dropped, 1);
+  DEC(int64_t, &s->deadline_misses, 1);
+#undef DEC
+  return 0;
+}
+
+const char *exec_state_name(int8_t state)
+{
+  switch (state) {
+  case FIRAS_EXEC_STATUS_T_IDLE: return "IDLE";
+  case FIRAS_EXEC_STATUS_T_MOVING: return "MOVING";
+  case FIRAS_EXEC_STATUS_T_REACHED: return "REACHED";
+  case FIRAS_EXEC_STATUS_T_STALLED: return "STALLED";
+  case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
+  default: return "?";
+  }
+}
+
+firas_status_t exec_node_create(const firas_model_t *model,
+                                const firas_control_options_t *copt,
+                                int status_every, FILE *log, exec_node_t **out)
+{
+  if (out)
+    *out = NULL;
+  if (!model || !out || status_every < 1)
+    return FIRAS_ERR_INVALID_ARG;
+  exec_node_t *nd = calloc(1, sizeof *nd);
+  if (!nd)
+    return FIRAS_ERR_NOMEM;
+  firas_control_options_t o = copt ? *copt : firas_control_options_default();
+  o.log = log;
+  firas_status_t st = firas_control_create(model, &o, &nd->ctl);
+  if (st != FIRAS_OK) {
+    free(nd);
+    return st;
+  }
+  nd->model = model;
+  nd->n = firas_model_num_joints(model);
+  nd->status_every = status_every;
+  nd->log = log;
+  nd->state = FIRAS_EXEC_STATUS_T_IDLE;
+  nd->info.damping_scale_min = 1.0;
+  nd->info.stiffness_scale = 1.0;
+  nd->info.damping_joint = -1;
+  nd->cmd.tau = nd->tau;
+  nd->status.damping_scale_min = 1.0;
+  *out = nd;
+  return FIRAS_OK;
+}
+
+void exec_node_destroy(exec_node_t *node)
+{
+  if (!node)
+    return;
+  firas_control_destroy(node->ctl);
+  free(node);
+}
+
+/* One clear line per bad message, at most one a second; the rest summed. */
+static void drop(exec_node_t *nd, const char *fmt, ...)
+{
+  nd->dropped++;
+  nd->status.messages_dropped = nd->dropped;
+  if (!nd->log)
+    return;
+  int64_t now = firas_wall_ns();
+  if (nd->drop_log_ns != 0 && now - nd->drop_log_ns < 1000000000LL) {
+    nd->drops_unlogged++;
+    return;
+  }
+  char line[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (nd->drops_unlogged > 0)
+    fprintf(nd->log,
+            "firas-execution: dropped: %s (%lld more dropped since the last "
+            "line; %lld in all)\n",
+            line, (long long)nd->drops_unlogged, (long long)nd->dropped);
+  else
+    fprintf(nd->log, "firas-execution: dropped: %s (%lld in all)\n", line,
+            (long long)nd->dropped);
+  nd->drop_log_ns = now;
+  nd->drops_unlogged = 0;
+}
+
+void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
+{
+  drop(nd, "%s: %s", channel, why);
+}
+
+static int pos_finite(double v) { return isfinite(v) && v > 0; }
+static int nonneg_finite(double v) { return isfinite(v) && v >= 0; }
+
+int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
+{
+  if (t->task_id <= 0) {
+    drop(nd, "EXEC_TASK: task_id %lld, expected > 0", (long long)t->task_id);
+    return -1;
+  }
+  if (t->task_id < nd->latest_task_id) {
+    drop(nd, "EXEC_TASK: task_id %lld older than %lld", (long long)t->task_id,
+         (long long)nd->latest_task_id);
+    return -1;
+  }
+  if (t->task_id == nd->latest_task_id)
+    return 1;
+  if (!firas_all_finite(t->goal, 3)) {
+    drop(nd, "EXEC_TASK %lld: goal not finite", (long long)t->task_id);
+    return -1;
+  }
+  for (int i = 0; i < 3; i++)
+    if (!nonneg_finite(t->kp[i])) {
+      drop(nd, "EXEC_TASK %lld: kp[%d] = %g, expected finite >= 0",
+           (long long)t->task_id, i, t->kp[i]);
+      return -1;
+    }
+  if (!nonneg_finite(t->xi1) || !nonneg_finite(t->xi2)) {
+    drop(nd, "EXEC_TASK %lld: xi1 %g xi2 %g, expected finite >= 0",
+         (long long)t->task_id, t->xi1, t->xi2);
+    return -1;
+  }
+  if (!pos_finite(t->tolerance) || !pos_finite(t->rest_speed) ||
+      !pos_finite(t->stall_time_s)) {
+    drop(nd,
+         "EXEC_TASK %lld: tolerance %g rest_speed %g stall_time_s %g, "
+         "expected finite > 0",
+         (long long)t->task_id, t->tolerance, t->rest_speed, t->stall_time_s);
+    return -1;
+  }
+  nd->pending = *t;
+  nd->have_pending = 1;
+  nd->latest_task_id = t->task_id;
+  return 0;
+}
+
+static int check_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
+{
+  if (rc == -1) {
+    drop(nd, "ARM_STATE: cannot decode (truncated or not an arm_state_t)");
+    return 0;
+  }
+  if (rc == -2 || s->num_joints != nd->n) {
+    drop(nd, "ARM_STATE tick %lld: num_joints %d, the model has %d",
+         (long long)s->tick, (int)s->num_joints, nd->n);
+    return 0;
+  }
+  if (s->tick < 0 || s->utime < 0) {
+    drop(nd, "ARM_STATE: negative tick %lld / utime %lld", (long long)s->tick,
+         (long long)s->utime);
+    return 0;
+  }
+  if (!firas_all_finite(s->q, s->num_joints) ||
+      !firas_all_finite(s->qd, s->num_joints) ||
+      !firas_all_finite(s->tau, s->num_joints)) {
+    drop(nd, "ARM_STATE tick %lld: non-finite q, qd or tau",
+         (long long)s->tick);
+    return 0;
+  }
+  if (nd->have_state && (s->tick < nd->last_tick || s->utime < nd->last_utime)) {
+    drop(nd, "ARM_STATE: tick %lld utime %lld older than tick %lld utime %lld",
+         (long long)s->tick, (long long)s->utime, (long long)nd->last_tick,
+         (long long)nd->last_utime);
+    return 0;
+  }
+  return 1;
+}
+
+/* The status state machine documented in exec.h. */
+static int8_t next_state(exec_node_t *nd, const exec_arm_state_t *s)
+{
+  const firas_exec_task_t *t = &nd->task;
+  const firas_control_info_t *in = &nd->info;
+  const int8_t cur = nd->state;
+  /* FAULT_WAITING only says the lockstep plant waits for our first command. */
+  if (s->faults & ~FIRAS_ARM_STATE_T_FAULT_WAITING) {
+    nd->slow_since_utime = s->utime; /* braking is not a stall */
+    return FIRAS_EXEC_STATUS_T_FAULT;
+  }
+  if (in->speed >= t->rest_speed)
+    nd->slow_since_utime = s->utime;
+
+  int reached = in->distance <= t->tolerance && in->speed <= t->rest_speed;
+  if (cur == FIRAS_EXEC_STATUS_T_REACHED &&
+      in->distance <= EXEC_REACHED_EXIT * t->tolerance &&
+      in->speed <= EXEC_REACHED_EXIT * t->rest_speed)
+    reached = 1;
+  if (reached)
+    return FIRAS_EXEC_STATUS_T_REACHED;
+  if (cur == FIRAS_EXEC_STATUS_T_REACHED)
+    nd->slow_since_utime = s->utime; /* knocked away: a fresh stall clock */
+  if ((double)(s->utime - nd->slow_since_utime) >= t->stall_time_s * US_PER_S)
+    return FIRAS_EXEC_STATUS_T_STALLED;
+  return FIRAS_EXEC_STATUS_T_MOVING;
+}
+
+static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
+{
+  firas_exec_status_t *o = &nd->status;
+  o->utime = s->utime;
+  o->tick = s->tick;
+  o->task_id = nd->have_task ? nd->task.task_id : 0;
+  o->state = nd->state;
+  if (nd->have_task) {
+    const firas_control_info_t *in = &nd->info;
+    for (int i = 0; i < 3; i++) {
+      o->tool[i] = in->tool[i];
+      o->goal[i] = nd->task.goal[i];
+    }
+    o->distance = in->distance;
+    o->speed = in->speed;
+    o->kinetic_energy = in->kinetic_energy;
+    o->attraction_energy = in->attraction_energy;
+    o->damping_bounded = (int8_t)in->damping_bounded;
+    o->damping_scale_min = in->damping_scale_min;
+    o->num_saturated = in->num_saturated;
+  }
+  o->messages_dropped = nd->dropped;
+}
+
+int exec_on_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
+{
+  if (!check_state(nd, rc, s))
+    return 0;
+  nd->have_state = 1;
+  nd->last_tick = s->tick;
+  nd->last_utime = s->utime;
+  nd->states_seen++;
+  int out = 0;
+  int periodic = nd->states_seen % nd->status_every == 0;
+
+  int task_changed = 0;
+  if (nd->have_pending) {
+    nd->task = nd->pending;
+    nd->have_pending = 0;
+    nd->have_task = 1;
+    nd->task_start_utime = s->utime;
+    /* an arm at rest gets EXEC_STALL_GRACE_S before its stall clock runs */
+    nd->slow_since_utime = s->utime + (int64_t)(EXEC_STALL_GRACE_S * US_PER_S);
+    nd->state = FIRAS_EXEC_STATUS_T_MOVING;
+    task_changed = 1;
+  }
+  if (!nd->have_task) { /* stay silent towards the arm */
+    if (periodic) {
+      fill_status(nd, s);
+      out |= EXEC_SEND_STATUS;
+    }
+    return out;
+  }
+
+  firas_control_task_t ct;
+  memcpy(ct.goal, nd->task.goal, sizeof ct.goal);
+  memcpy(ct.kp, nd->task.kp, sizeof ct.kp);
+  ct.xi1 = nd->task.xi1;
+  ct.xi2 = nd->task.xi2;
+  firas_status_t st =
+      firas_control_step(nd->ctl, &ct, s->q, s->qd, nd->tau, &nd->info);
+  if (st != FIRAS_OK) {
+    /* no command: the plant's watchdog brakes rather than apply garbage */
+    nd->control_failures++;
+    if (nd->log && (nd->control_failures & (nd->control_failures - 1)) == 0)
+      fprintf(nd->log,
+              "firas-execution: tick %lld: control law failed (%s), no "
+              "command sent (%d failures)\n",
+              (long long)s->tick, firas_strerror(st), nd->control_failures);
+    return 0;
+  }
+  nd->cmd.utime = s->utime;
+  nd->cmd.tick = s->tick;
+  nd->cmd.num_joints = nd->n;
+  nd->cmd.task_id = nd->task.task_id;
+  out |= EXEC_SEND_COMMAND;
+
+  int8_t prev = nd->state;
+  nd->state = next_state(nd, s);
+  if (nd->state != prev || task_changed || periodic) {
+    fill_status(nd, s);
+    out |= EXEC_SEND_STATUS;
+  }
+  return out;
+}
+
+const firas_arm_command_t *exec_node_command(const exec_node_t *nd)
+{
+  return &nd->cmd;
+}
+
+const firas_exec_status_t *exec_node_status(const exec_node_t *nd)
+{
+  return &nd->status;
+}
+
+const firas_control_info_t *exec_node_info(const exec_node_t *nd)
+{
+  return &nd->info;
+}

@@ -1,0 +1,95 @@
+/*
+ * The execution process's logic without the bus: message checks, the task,
+ * the status state machine. main.c only moves bytes; the tests drive this
+ * directly. Internal to execution/ and its tests.
+ */
+#ifndef FIRAS_EXECUTION_EXEC_H
+#define FIRAS_EXECUTION_EXEC_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "firas/control.h"
+#include "firas/model.h"
+#include "firas/scenario.h"
+#include "firas_arm_command_t.h"
+#include "firas_exec_status_t.h"
+#include "firas_exec_task_t.h"
+
+/* An arm_state_t decoded into fixed storage (lcm-gen's decode mallocs). */
+typedef struct {
+  int64_t utime, tick;
+  int32_t num_joints;
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  int32_t faults;
+  int64_t commands_applied, commands_dropped, deadline_misses;
+} exec_arm_state_t;
+
+/*
+ * Decodes an LCM-encoded firas_arm_state_t without allocating.
+ * Returns 0; -1 truncated or not an arm_state_t (fingerprint); -2
+ * num_joints outside 0..FIRAS_MAX_JOINTS (out->num_joints is then set).
+ */
+int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *out);
+
+/*
+ * Status states, from each answered ARM_STATE (sim time = state utime):
+ *   IDLE     no task yet (ARM_STATE is not answered at all).
+ *   FAULT    the state's faults has any bit but FAULT_WAITING set (WAITING
+ *            only says the lockstep plant waits for our first command).
+ *   REACHED  distance <= tolerance and speed <= rest_speed; with hysteresis,
+ *            it is left only when distance > 1.5 tolerance or speed > 1.5
+ *            rest_speed, so noise at the boundary does not flood the bus.
+ *   STALLED  not REACHED and the tool speed stayed < rest_speed for
+ *            stall_time_s. The stall clock restarts whenever speed >=
+ *            rest_speed, on leaving REACHED and during FAULT, and starts
+ *            EXEC_STALL_GRACE_S after the task did (an arm at rest needs a
+ *            moment to get going). Speed >= rest_speed again: MOVING.
+ *   MOVING   otherwise. A new task starts in MOVING.
+ */
+
+/* Grace period after a task starts before a slow arm can count as stalled:
+ * the attraction has to set an arm at rest moving first. */
+#define EXEC_STALL_GRACE_S 0.2
+/* Hysteresis: REACHED holds until distance > EXEC_REACHED_EXIT *
+ * tolerance or speed > EXEC_REACHED_EXIT * rest_speed. */
+#define EXEC_REACHED_EXIT 1.5
+
+typedef struct exec_node exec_node_t;
+
+/* model is borrowed (outlives the node). NULL log: silent. */
+firas_status_t exec_node_create(const firas_model_t *model,
+                                const firas_control_options_t *copt,
+                                int status_every, FILE *log,
+                                exec_node_t **out);
+void exec_node_destroy(exec_node_t *node);
+
+/* What a message asks the caller to publish. */
+enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
+
+/*
+ * An EXEC_TASK arrived (decoded). Validates it; a new task_id becomes the
+ * current task at the next state. Returns 0 accepted, 1 repeat (no-op),
+ * -1 dropped (counted, logged).
+ */
+int exec_on_task(exec_node_t *node, const firas_exec_task_t *task);
+
+/* An EXEC_TASK that could not be decoded. Counted and logged. */
+void exec_on_bad_message(exec_node_t *node, const char *channel,
+                         const char *why);
+
+/*
+ * An ARM_STATE arrived (decode result rc from exec_decode_arm_state).
+ * Returns a mask of EXEC_SEND_*: the command and status to publish are in
+ * exec_node_command() / exec_node_status(). Never allocates.
+ */
+int exec_on_state(exec_node_t *node, int rc, const exec_arm_state_t *st);
+
+const firas_arm_command_t *exec_node_command(const exec_node_t *node);
+const firas_exec_status_t *exec_node_status(const exec_node_t *node);
+/* Last control info (valid once a command was sent). */
+const firas_control_info_t *exec_node_info(const exec_node_t *node);
+
+const char *exec_state_name(int8_t state);
+
+#endif

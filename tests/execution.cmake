@@ -1,0 +1,31 @@
+# execution/: the control law (test_control), the process logic without a
+# bus (test_exec), and the process on a private bus (netns.sh).
+add_executable(test_control ${CMAKE_CURRENT_LIST_DIR}/test_control.c)
+target_link_libraries(test_control PRIVATE firas_control PkgConfig::CHECK m
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+target_compile_definitions(test_control PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.control_law COMMAND test_control)
+
+add_executable(test_exec ${CMAKE_CURRENT_LIST_DIR}/test_exec.c)
+target_link_libraries(test_exec PRIVATE firas_exec PkgConfig::CHECK m
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+target_compile_definitions(test_exec PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.process_logic COMMAND test_exec)
+
+# The process on a private bus against a tiny fake plant.
+add_executable(exec_fakeplant ${CMAKE_CURRENT_LIST_DIR}/exec_fakeplant.c)
+target_link_libraries(exec_fakeplant PRIVATE firas_model firas_lcmtypes)
+add_test(NAME execution.fake_plant
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/execution_smoke.sh
+          ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+set_tests_properties(execution.fake_plant PROPERTIES TIMEOUT 60)
+
+# The closed loop: plant --lockstep, execution, plan; firas-plan must exit 0.
+if(TARGET firas-plant)
+  add_test(NAME execution.closed_loop_theta4
+    COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/execution_closed_loop.sh
+            ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+  set_tests_properties(execution.closed_loop_theta4 PROPERTIES TIMEOUT 90)
+endif()

@@ -1,0 +1,818 @@
+/* The execution level's control law (include/firas/control.h): each term
+ * against an independent computation from the model's functions, the
+ * output check, the damping bound in a simulated joint-space loop, chains
+ * up to 12 joints, and no allocation per tick.
+ *
+ * Linked with --wrap=malloc/calloc/realloc: g_count_allocs counts every
+ * allocation made while it is set. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "firas/control.h"
+#include "firas/model.h"
+#include "firas/scenario.h"
+
+#define N FIRAS_MAX_JOINTS
+
+/* ---- allocation counter */
+static int g_count_allocs;
+static long g_allocs;
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t a, size_t b);
+void *__real_realloc(void *p, size_t n);
+void *__wrap_malloc(size_t n)
+{
+  if (g_count_allocs)
+    g_allocs++;
+  return __real_malloc(n);
+}
+void *__wrap_calloc(size_t a, size_t b)
+{
+  if (g_count_allocs)
+    g_allocs++;
+  return __real_calloc(a, b);
+}
+void *__wrap_realloc(void *p, size_t n)
+{
+  if (g_count_allocs)
+    g_allocs++;
+  return __real_realloc(p, n);
+}
+
+/* ---- fixtures */
+static firas_scenario_t sc;
+static firas_model_t *model;
+static firas_data_t *data;
+static firas_control_t *ctl;
+
+static void load_json(const char *json)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_parse(json, "test", &sc, err, sizeof err);
+  ck_assert_msg(st == FIRAS_OK, "scenario: %s", err);
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+}
+
+static void load_file(const char *name)
+{
+  char path[512], err[FIRAS_ERR_LEN];
+  snprintf(path, sizeof path, "%s/%s", FIRAS_SCENARIO_DIR, name);
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  ck_assert_msg(st == FIRAS_OK, "scenario: %s", err);
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+}
+
+/* Controller with unlimited effort (so terms can be compared) unless
+ * `clamp`, silent log. */
+static void make_ctl(int clamp)
+{
+  firas_control_options_t o = firas_control_options_from_scenario(&sc);
+  if (!clamp)
+    for (int j = 0; j < N; j++)
+      o.effort[j] = INFINITY;
+  o.log = NULL;
+  ck_assert_int_eq(firas_control_create(model, &o, &ctl), FIRAS_OK);
+}
+
+static void unload(void)
+{
+  firas_control_destroy(ctl);
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  ctl = NULL;
+  data = NULL;
+  model = NULL;
+}
+
+/* A serial chain of n joints in JSON: axes cycle y, x, z, every third
+ * joint prismatic along z; the last link can be made a light wrist roll
+ * (axis along the link, 50 g, 1 cm radius). */
+static void chain_json(int n, int light_wrist, char *buf, size_t len)
+{
+  size_t o = 0;
+  o += snprintf(buf + o, len - o,
+                "{\"name\":\"chain%d\",\"gravity\":[0,0,-9.81],\"arm\":{"
+                "\"base\":{\"xyz\":[0,0,0],\"rpy\":[0,0,0]},\"joints\":[",
+                n);
+  for (int i = 0; i < n; i++) {
+    int wrist = light_wrist && i == n - 1;
+    int prism = !wrist && i % 3 == 2;
+    const char *axis = wrist ? "[0,0,1]" : (i % 3 == 0 ? "[0,1,0]" : i % 3 == 1 ? "[1,0,0]" : "[0,0,1]");
+    double L = wrist ? 0.04 : 0.3 - 0.015 * i;
+    double m = wrist ? 0.05 : 2.0 - 0.12 * i;
+    double r = wrist ? 0.01 : 0.04;
+    o += snprintf(buf + o, len - o,
+                  "%s{\"name\":\"j%d\",\"type\":\"%s\",\"origin\":{\"xyz\":[0,0,%g],"
+                  "\"rpy\":[0,0,0]},\"axis\":%s,\"limits\":{\"lower\":%s,"
+                  "\"upper\":%s,\"effort\":%g,\"velocity\":4},\"link\":{"
+                  "\"mass\":%g,\"com\":[0,0,%g],\"shape\":{\"tip\":[0,0,%g],"
+                  "\"radius\":%g}}}",
+                  i ? "," : "", i, prism ? "prismatic" : "revolute",
+                  i ? 0.3 - 0.015 * (i - 1) : 0.0, axis, prism ? "-0.1" : "-2.6",
+                  prism ? "0.1" : "2.6", 40.0 - 2 * i, m, L / 2, L, r);
+  }
+  o += snprintf(buf + o, len - o,
+                "],\"tool\":[%s,0,%g]},\"initial\":{\"q\":[", light_wrist ? "0.02" : "0",
+                light_wrist ? 0.05 : 0.1);
+  for (int i = 0; i < n; i++)
+    o += snprintf(buf + o, len - o, "%s%g", i ? "," : "", (i % 3 == 2 && !(light_wrist && i == n - 1)) ? 0.02 : 0.1 * ((i % 4) + 1));
+  o += snprintf(buf + o, len - o,
+                "]},\"control\":{\"kp\":[60,60,60],\"xi1\":2.0,\"xi2\":30.0},"
+                "\"plan\":[{\"op\":\"move\",\"goal\":[0.3,0.1,0.5],"
+                "\"tolerance\":0.005,\"timeout\":8}],\"sim\":{\"dt\":0.001}}");
+  ck_assert(o < len);
+}
+
+static void sample_q(double *q, double *qd, unsigned seed)
+{
+  srand(seed);
+  for (int j = 0; j < sc.num_joints; j++) {
+    const firas_joint_spec_t *js = &sc.joints[j];
+    double u = (double)rand() / RAND_MAX;
+    q[j] = js->lower + (0.1 + 0.8 * u) * (js->upper - js->lower);
+    qd[j] = 0.5 * ((double)rand() / RAND_MAX - 0.5);
+  }
+}
+
+static firas_control_task_t task_of(double kp, double xi1, double xi2)
+{
+  firas_control_task_t t = {{0.5, 0.1, 0.4}, {kp, kp, kp}, xi1, xi2};
+  return t;
+}
+
+/* Hand computation: tau = g - J'Kp(x - goal) - xi1 qd - xi2 J'J qd. */
+static void hand_law(const firas_control_task_t *t, const double *q,
+                     const double *qd, double *tau)
+{
+  const int n = sc.num_joints;
+  double x[3], J[3 * N], g[N], xd[3] = {0, 0, 0};
+  ck_assert_int_eq(firas_fk(model, data, q), FIRAS_OK);
+  ck_assert_int_eq(firas_tool(model, data, x, J), FIRAS_OK);
+  ck_assert_int_eq(firas_gravity_torque(model, data, g), FIRAS_OK);
+  for (int r = 0; r < 3; r++)
+    for (int j = 0; j < n; j++)
+      xd[r] += J[r * n + j] * qd[j];
+  for (int j = 0; j < n; j++) {
+    double fa = 0, fd = 0;
+    for (int r = 0; r < 3; r++) {
+      fa -= J[r * n + j] * t->kp[r] * (x[r] - t->goal[r]);
+      fd -= t->xi2 * J[r * n + j] * xd[r];
+    }
+    tau[j] = g[j] + fa + fd - t->xi1 * qd[j];
+  }
+}
+
+static double tol_of(const double *a, int n)
+{
+  double m = 0;
+  for (int j = 0; j < n; j++)
+    m = fmax(m, fabs(a[j]));
+  return 1e-9 * (1 + m);
+}
+
+/* ---- small dense linear algebra for the checks (independent of Eigen) */
+static int cholesky(const double *A, int n, double *L)
+{
+  memset(L, 0, sizeof(double) * n * n);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j <= i; j++) {
+      double s = A[i * n + j];
+      for (int k = 0; k < j; k++)
+        s -= L[i * n + k] * L[j * n + k];
+      if (i == j) {
+        if (s <= 0)
+          return -1;
+        L[i * n + i] = sqrt(s);
+      } else {
+        L[i * n + j] = s / L[j * n + j];
+      }
+    }
+  return 0;
+}
+
+/* x = A^-1 b with A = L L'. */
+static void chol_solve(const double *L, int n, const double *b, double *x)
+{
+  double y[N];
+  for (int i = 0; i < n; i++) {
+    double s = b[i];
+    for (int k = 0; k < i; k++)
+      s -= L[i * n + k] * y[k];
+    y[i] = s / L[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = y[i];
+    for (int k = i + 1; k < n; k++)
+      s -= L[k * n + i] * x[k];
+    x[i] = s / L[i * n + i];
+  }
+}
+
+/* Largest eigenvalue of a symmetric matrix, cyclic Jacobi. */
+static double sym_max_eig(double *A, int n)
+{
+  for (int sweep = 0; sweep < 100; sweep++) {
+    double off = 0;
+    for (int p = 0; p < n; p++)
+      for (int q = p + 1; q < n; q++)
+        off += A[p * n + q] * A[p * n + q];
+    if (off < 1e-30)
+      break;
+    for (int p = 0; p < n; p++)
+      for (int q = p + 1; q < n; q++) {
+        double apq = A[p * n + q];
+        if (fabs(apq) < 1e-300)
+          continue;
+        double theta = (A[q * n + q] - A[p * n + p]) / (2 * apq);
+        double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
+        double c = 1 / sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < n; k++) {
+          double akp = A[k * n + p], akq = A[k * n + q];
+          A[k * n + p] = c * akp - s * akq;
+          A[k * n + q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < n; k++) {
+          double apk = A[p * n + k], aqk = A[q * n + k];
+          A[p * n + k] = c * apk - s * aqk;
+          A[q * n + k] = s * apk + c * aqk;
+        }
+      }
+  }
+  double m = -INFINITY;
+  for (int i = 0; i < n; i++)
+    m = fmax(m, A[i * n + i]);
+  return m;
+}
+
+/* The damping matrix the controller applied at q: tau is affine in qd. */
+static void applied_damping(const firas_control_task_t *t, const double *q,
+                            double *Dp, firas_control_info_t *info)
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0}, e[N], tau0[N], tau1[N];
+  ck_assert_int_eq(firas_control_step(ctl, t, q, zero, tau0, info), FIRAS_OK);
+  for (int j = 0; j < n; j++) {
+    memset(e, 0, sizeof e);
+    e[j] = 1;
+    ck_assert_int_eq(firas_control_step(ctl, t, q, e, tau1, NULL), FIRAS_OK);
+    for (int i = 0; i < n; i++)
+      Dp[i * n + j] = -(tau1[i] - tau0[i]);
+  }
+}
+
+/* ---- tests */
+
+START_TEST(gravity_term_alone)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  firas_control_task_t t = task_of(0, 0, 0);
+  double q[N], qd[N], tau[N], g[N];
+  for (unsigned s = 1; s <= 20; s++) {
+    sample_q(q, qd, s);
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_OK);
+    firas_fk(model, data, q);
+    firas_gravity_torque(model, data, g);
+    for (int j = 0; j < sc.num_joints; j++)
+      ck_assert_double_eq_tol(tau[j], g[j], tol_of(g, sc.num_joints));
+  }
+  unload();
+}
+END_TEST
+
+START_TEST(law_matches_hand_computation)
+{
+  /* theta4 and a 12-joint spatial chain, gains small enough not to bound */
+  static char json[16384];
+  for (int which = 0; which < 2; which++) {
+    if (which == 0) {
+      load_file("theta4.json");
+    } else {
+      chain_json(12, 0, json, sizeof json);
+      load_json(json);
+    }
+    make_ctl(0);
+    firas_control_task_t t = task_of(40, 0.05, 0.5);
+    t.kp[1] = 25;
+    t.kp[2] = 70;
+    double q[N], qd[N], tau[N], ref[N];
+    firas_control_info_t info;
+    for (unsigned s = 1; s <= 20; s++) {
+      sample_q(q, qd, s);
+      ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+      ck_assert_double_eq(info.damping_scale_min, 1.0);
+      ck_assert_double_eq(info.stiffness_scale, 1.0);
+      ck_assert_int_eq(info.num_saturated, 0);
+      hand_law(&t, q, qd, ref);
+      for (int j = 0; j < sc.num_joints; j++)
+        ck_assert_double_eq_tol(tau[j], ref[j], tol_of(ref, sc.num_joints));
+      /* info against the model */
+      double x[3], T;
+      firas_tool(model, data, x, NULL);
+      firas_kinetic_energy(model, data, qd, &T);
+      double d2 = 0, va = 0;
+      for (int r = 0; r < 3; r++) {
+        ck_assert_double_eq_tol(info.tool[r], x[r], 1e-12);
+        d2 += (x[r] - t.goal[r]) * (x[r] - t.goal[r]);
+        va += 0.5 * t.kp[r] * (x[r] - t.goal[r]) * (x[r] - t.goal[r]);
+      }
+      ck_assert_double_eq_tol(info.distance, sqrt(d2), 1e-12);
+      ck_assert_double_eq_tol(info.attraction_energy, va, 1e-9 * (1 + va));
+      ck_assert_double_eq_tol(info.kinetic_energy, T, 1e-9 * (1 + T));
+    }
+    unload();
+  }
+}
+END_TEST
+
+START_TEST(attraction_pulls_tool_toward_goal)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  firas_control_task_t t = task_of(60, 0, 0);
+  double q[N], qd[N], zero[N] = {0}, tau[N], g[N], x[3], J[3 * N];
+  const int n = sc.num_joints;
+  for (unsigned s = 1; s <= 20; s++) {
+    sample_q(q, qd, s);
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, zero, tau, NULL), FIRAS_OK);
+    firas_fk(model, data, q);
+    firas_tool(model, data, x, J);
+    firas_gravity_torque(model, data, g);
+    double d0 = 0, dot = 0, ta[N];
+    for (int r = 0; r < 3; r++)
+      d0 += (x[r] - t.goal[r]) * (x[r] - t.goal[r]);
+    /* tau_a . J'(x_F - x) > 0: along the joint-space direction that moves
+     * the tool toward the goal */
+    for (int j = 0; j < n; j++) {
+      ta[j] = tau[j] - g[j];
+      double dj = 0;
+      for (int r = 0; r < 3; r++)
+        dj += J[r * n + j] * (t.goal[r] - x[r]);
+      dot += ta[j] * dj;
+    }
+    ck_assert(dot > 0);
+    /* a small virtual displacement along tau_a brings the tool closer */
+    double q2[N], x2[3], d1 = 0;
+    for (int j = 0; j < n; j++)
+      q2[j] = q[j] + 1e-5 * ta[j];
+    firas_fk(model, data, q2);
+    firas_tool(model, data, x2, NULL);
+    for (int r = 0; r < 3; r++)
+      d1 += (x2[r] - t.goal[r]) * (x2[r] - t.goal[r]);
+    ck_assert_msg(d1 < d0, "seed %u: %g !< %g", s, d1, d0);
+  }
+  unload();
+}
+END_TEST
+
+START_TEST(output_clamped_and_counted)
+{
+  load_file("theta4.json");
+  firas_control_t *free_ctl;
+  firas_control_options_t o = firas_control_options_from_scenario(&sc);
+  for (int j = 0; j < N; j++)
+    o.effort[j] = INFINITY;
+  o.log = NULL;
+  ck_assert_int_eq(firas_control_create(model, &o, &free_ctl), FIRAS_OK);
+  make_ctl(1);
+  firas_control_task_t t = task_of(3000, 0, 0);
+  t.goal[0] = -0.6;
+  double q[N], qd[N], tau[N], raw[N];
+  firas_control_info_t info;
+  int total = 0;
+  for (unsigned s = 1; s <= 20; s++) {
+    sample_q(q, qd, s);
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+    ck_assert_int_eq(firas_control_step(free_ctl, &t, q, qd, raw, NULL), FIRAS_OK);
+    int sat = 0;
+    for (int j = 0; j < sc.num_joints; j++) {
+      const double e = sc.joints[j].effort;
+      ck_assert(fabs(tau[j]) <= e);
+      if (fabs(raw[j]) > e) {
+        sat++;
+        ck_assert_double_eq(tau[j], raw[j] > 0 ? e : -e);
+      } else {
+        ck_assert_double_eq(tau[j], raw[j]);
+      }
+    }
+    ck_assert_int_eq(info.num_saturated, sat);
+    total += sat;
+  }
+  ck_assert(total > 0); /* the case was exercised */
+  firas_control_destroy(free_ctl);
+  unload();
+}
+END_TEST
+
+START_TEST(bad_input_rejected)
+{
+  load_file("theta4.json");
+  make_ctl(1);
+  firas_control_task_t t = task_of(60, 2, 30);
+  double q[N], qd[N], tau[N];
+  sample_q(q, qd, 3);
+  for (int j = 0; j < N; j++)
+    tau[j] = 12345;
+  q[2] = NAN;
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_NONFINITE);
+  sample_q(q, qd, 3);
+  qd[1] = INFINITY;
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_NONFINITE);
+  sample_q(q, qd, 3);
+  t.goal[1] = NAN;
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_NONFINITE);
+  t = task_of(60, 2, 30);
+  t.xi2 = INFINITY;
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_NONFINITE);
+  t = task_of(60, 2, 30);
+  t.kp[0] = -1;
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_INVALID_ARG);
+  t = task_of(60, -2, 30);
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_ERR_INVALID_ARG);
+  for (int j = 0; j < N; j++)
+    ck_assert_double_eq(tau[j], 12345); /* untouched on error */
+  t = task_of(60, 2, 30);
+  ck_assert_int_eq(firas_control_step(NULL, &t, q, qd, tau, NULL), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_step(ctl, NULL, q, qd, tau, NULL), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_step(ctl, &t, NULL, qd, tau, NULL), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, NULL, NULL), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_OK);
+
+  /* create's argument checks */
+  firas_control_t *c2 = (firas_control_t *)&t;
+  firas_control_options_t o = firas_control_options_default();
+  ck_assert_int_eq(firas_control_create(NULL, &o, &c2), FIRAS_ERR_INVALID_ARG);
+  ck_assert_ptr_null(c2);
+  ck_assert_int_eq(firas_control_create(model, &o, NULL), FIRAS_ERR_INVALID_ARG);
+  o.dt_s = 0;
+  ck_assert_int_eq(firas_control_create(model, &o, &c2), FIRAS_ERR_INVALID_ARG);
+  o = firas_control_options_default();
+  o.damping_margin = 2.5;
+  ck_assert_int_eq(firas_control_create(model, &o, &c2), FIRAS_ERR_INVALID_ARG);
+  o = firas_control_options_default();
+  o.effort[1] = NAN;
+  ck_assert_int_eq(firas_control_create(model, &o, &c2), FIRAS_ERR_INVALID_ARG);
+  o.effort[1] = 0;
+  ck_assert_int_eq(firas_control_create(model, &o, &c2), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_create(model, NULL, &c2), FIRAS_OK);
+  firas_control_destroy(c2);
+  firas_control_destroy(NULL);
+  unload();
+}
+END_TEST
+
+/* Joint-space rigid-body dynamics M qdd + c(q, qd) + G = tau with the
+ * model's M and G, Coriolis c = Mdot qd - 1/2 d/dq(qd' M qd) by central
+ * differences of M; semi-implicit Euler at dt, as a fixed-step plant does. */
+static void sim_step(const double *tau, double *q, double *qd, double dt)
+{
+  const int n = sc.num_joints;
+  double M[N * N], Mp[N * N], Mm[N * N], L[N * N], g[N], c[N] = {0}, rhs[N] = {0},
+      acc[N];
+  const double h = 1e-6;
+  for (int k = 0; k < n; k++) {
+    double qk = q[k];
+    q[k] = qk + h;
+    firas_fk(model, data, q);
+    firas_mass_matrix(model, data, Mp);
+    q[k] = qk - h;
+    firas_fk(model, data, q);
+    firas_mass_matrix(model, data, Mm);
+    q[k] = qk;
+    double quad = 0;
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) {
+        double dM = (Mp[i * n + j] - Mm[i * n + j]) / (2 * h);
+        c[i] += dM * qd[k] * qd[j];
+        quad += qd[i] * dM * qd[j];
+      }
+    c[k] -= 0.5 * quad;
+  }
+  firas_fk(model, data, q);
+  firas_mass_matrix(model, data, M);
+  firas_gravity_torque(model, data, g);
+  for (int i = 0; i < n; i++)
+    rhs[i] = tau[i] - g[i] - c[i];
+  ck_assert_int_eq(cholesky(M, n, L), 0);
+  chol_solve(L, n, rhs, acc);
+  for (int i = 0; i < n; i++) {
+    qd[i] += dt * acc[i];
+    q[i] += dt * qd[i];
+  }
+}
+
+static double energy(const firas_control_task_t *t, const double *q,
+                     const double *qd)
+{
+  double T, x[3], va = 0;
+  firas_fk(model, data, q);
+  firas_kinetic_energy(model, data, qd, &T);
+  firas_tool(model, data, x, NULL);
+  for (int r = 0; r < 3; r++)
+    va += 0.5 * t->kp[r] * (x[r] - t->goal[r]) * (x[r] - t->goal[r]);
+  return T + va;
+}
+
+START_TEST(damping_bound_keeps_light_wrist_stable)
+{
+  static char json[8192];
+  chain_json(3, 1, json, sizeof json);
+  load_json(json);
+  make_ctl(0);
+  const int n = sc.num_joints;
+  const double dt = sc.sim.dt_s;
+  firas_control_task_t t = task_of(0, 2.0, 30.0); /* ordinary gains */
+  double q0[N], q[N], qd[N], tau[N], M[N * N];
+  for (int j = 0; j < n; j++) {
+    q0[j] = sc.q0[j];
+    qd[j] = 1.0;
+  }
+  /* the wrist really is too light for xi1 at dt */
+  firas_fk(model, data, q0);
+  firas_mass_matrix(model, data, M);
+  const double m_w = M[(n - 1) * n + (n - 1)];
+  ck_assert_msg(t.xi1 * dt / m_w > 2, "wrist inertia %g not light enough", m_w);
+
+  /* unbounded (the hand law): diverges within 50 ticks */
+  memcpy(q, q0, sizeof q);
+  const double E0 = energy(&t, q0, qd);
+  double E = E0;
+  for (int k = 0; k < 50 && isfinite(E) && E < 1e6 * E0; k++) {
+    hand_law(&t, q, qd, tau);
+    sim_step(tau, q, qd, dt);
+    E = energy(&t, q, qd);
+  }
+  ck_assert_msg(!isfinite(E) || E >= 1e6 * E0, "unbounded run did not diverge: %g", E);
+
+  /* bounded: energy never increases and decays */
+  for (int j = 0; j < n; j++)
+    qd[j] = 1.0;
+  memcpy(q, q0, sizeof q);
+  firas_control_info_t info;
+  double Eprev = E0, smin = 1;
+  for (int k = 0; k < 2000; k++) {
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+    smin = fmin(smin, info.damping_scale_min);
+    if (k == 0) {
+      ck_assert_int_eq(info.damping_bounded, 1);
+      ck_assert_int_eq(info.damping_joint, n - 1);
+      ck_assert(info.damping_scale_min < 1);
+      printf("light wrist: inertia %.3g kg.m^2, xi1 dt / m = %.0f, damping "
+             "scale %.4g on joint %d\n",
+             m_w, t.xi1 * dt / m_w, info.damping_scale_min, info.damping_joint);
+    }
+    sim_step(tau, q, qd, dt);
+    E = energy(&t, q, qd);
+    ck_assert_msg(E <= Eprev * (1 + 1e-6) + 1e-12, "tick %d: energy %g > %g", k,
+                  E, Eprev);
+    Eprev = E;
+  }
+  ck_assert_int_eq(info.damping_bounded, 1); /* sticky */
+  ck_assert_msg(E < 1e-3 * E0, "energy %g did not decay from %g", E, E0);
+  printf("light wrist: energy %.3g J -> %.3g J in 2 s, min scale %.4g\n", E0, E,
+         smin);
+  unload();
+}
+END_TEST
+
+/* For any chain up to 12 joints and any gains, the applied damping D' is
+ * symmetric PSD, each joint within dt D'_jj (M^-1)_jj <= alpha and
+ * dt lambda_max(M^-1 D') <= alpha; with modest gains it is D itself. */
+START_TEST(damping_bound_any_chain)
+{
+  static char json[16384];
+  const int n = _i;
+  chain_json(n, n >= 3 && n % 2, json, sizeof json);
+  load_json(json);
+  make_ctl(0);
+  const double dt = sc.sim.dt_s, alpha = firas_control_options_default().damping_margin;
+  const double gains[][2] = {{0, 0}, {2, 30}, {50, 500}, {1e4, 1e5}, {0, 1e6}};
+  for (unsigned s = 1; s <= 3; s++)
+    for (size_t gi = 0; gi < sizeof gains / sizeof gains[0]; gi++) {
+      double q[N], qd[N], Dp[N * N], M[N * N], L[N * N], A[N * N], B[N * N];
+      sample_q(q, qd, s);
+      firas_control_task_t t = task_of(60, gains[gi][0], gains[gi][1]);
+      firas_control_info_t info;
+      applied_damping(&t, q, Dp, &info);
+      firas_fk(model, data, q);
+      firas_mass_matrix(model, data, M);
+      ck_assert_int_eq(cholesky(M, n, L), 0);
+      double scale = 0;
+      for (int i = 0; i < n * n; i++)
+        scale = fmax(scale, fabs(Dp[i]));
+      for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+          ck_assert_double_eq_tol(Dp[i * n + j], Dp[j * n + i], 1e-9 * (1 + scale));
+      /* A = L^-1 D' L^-T: columns of D' solved, then rows */
+      for (int j = 0; j < n; j++) {
+        double col[N], y[N];
+        for (int i = 0; i < n; i++)
+          col[i] = Dp[i * n + j];
+        for (int i = 0; i < n; i++) { /* forward: y = L^-1 col */
+          double v = col[i];
+          for (int k = 0; k < i; k++)
+            v -= L[i * n + k] * y[k];
+          y[i] = v / L[i * n + i];
+        }
+        for (int i = 0; i < n; i++)
+          B[i * n + j] = y[i];
+      }
+      for (int i = 0; i < n; i++) { /* A = L^-1 B' (B' = D' L^-T... symmetric) */
+        double y[N];
+        for (int r = 0; r < n; r++) {
+          double v = B[i * n + r];
+          for (int k = 0; k < r; k++)
+            v -= L[r * n + k] * y[k];
+          y[r] = v / L[r * n + r];
+        }
+        for (int r = 0; r < n; r++)
+          A[r * n + i] = y[r];
+      }
+      for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++)
+          A[i * n + j] = A[j * n + i] = 0.5 * (A[i * n + j] + A[j * n + i]);
+      double lam = sym_max_eig(A, n);
+      ck_assert_msg(dt * lam <= alpha * (1 + 1e-6),
+                    "n %d gains %g/%g: dt lambda_max %g > %g", n, gains[gi][0],
+                    gains[gi][1], dt * lam, alpha);
+      for (int j = 0; j < n; j++) {
+        double e[N] = {0}, minv[N];
+        e[j] = 1;
+        chol_solve(L, n, e, minv);
+        ck_assert(Dp[j * n + j] >= -1e-12);
+        ck_assert(dt * Dp[j * n + j] * minv[j] <= alpha * (1 + 1e-6));
+      }
+      if (gi == 1 && info.damping_scale_min == 1.0) {
+        /* not bounded: exactly the hand law */
+        double tau[N], ref[N];
+        ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, NULL), FIRAS_OK);
+        hand_law(&t, q, qd, ref);
+        for (int j = 0; j < n; j++)
+          ck_assert_double_eq_tol(tau[j], ref[j], tol_of(ref, n));
+      }
+      if (gi >= 3)
+        ck_assert(info.damping_scale_min < 1 && info.damping_bounded);
+    }
+  unload();
+}
+END_TEST
+
+/* Stiffness guard: an absurd kp is scaled down so dt^2 omega^2 <= beta;
+ * ordinary kp is untouched (checked in law_matches_hand_computation). */
+START_TEST(stiffness_guard_only_for_absurd_gains)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  double q[N], qd[N], tau[N];
+  firas_control_info_t info;
+  sample_q(q, qd, 5);
+  firas_control_task_t t = task_of(5000, 2, 30);
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+  ck_assert_double_eq(info.stiffness_scale, 1.0);
+  t = task_of(1e9, 2, 30);
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+  ck_assert(info.stiffness_scale < 1.0);
+  ck_assert_int_eq(info.stiffness_bounded, 1);
+  unload();
+}
+END_TEST
+
+/* Energy (kinetic + V_a) never increases along a simulated run of theta4
+ * toward its goal, and the tool gets there. */
+START_TEST(lyapunov_along_a_run)
+{
+  load_file("theta4.json");
+  make_ctl(1);
+  const int n = sc.num_joints;
+  firas_control_task_t t;
+  memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
+  memcpy(t.kp, sc.control.kp, sizeof t.kp);
+  t.xi1 = sc.control.xi1;
+  t.xi2 = sc.control.xi2;
+  double q[N], qd[N] = {0}, tau[N];
+  memcpy(q, sc.q0, sizeof q);
+  firas_control_info_t info;
+  double Eprev = energy(&t, q, qd), E0 = Eprev, worst = 0;
+  for (int k = 0; k < 6000; k++) {
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+    ck_assert_int_eq(info.num_saturated, 0);
+    sim_step(tau, q, qd, sc.sim.dt_s);
+    double E = energy(&t, q, qd);
+    worst = fmax(worst, (E - Eprev) / E0);
+    Eprev = E;
+  }
+  printf("theta4 run: V %.3g J -> %.3g J, worst step increase %.2g of V0, "
+         "distance %.3g m\n", E0, Eprev, worst, info.distance);
+  ck_assert_msg(worst < 1e-4, "energy rose by %g of V0 in one tick", worst);
+  ck_assert(info.distance < sc.plan[0].tolerance);
+  (void)n;
+  unload();
+}
+END_TEST
+
+START_TEST(no_allocation_per_tick)
+{
+  static char json[16384];
+  chain_json(12, 1, json, sizeof json);
+  for (int which = 0; which < 2; which++) {
+    if (which == 0)
+      load_file("theta4.json");
+    else
+      load_json(json);
+    make_ctl(1);
+    firas_control_task_t t = task_of(60, 200, 3000); /* bounds: both paths */
+    double q[N], qd[N], tau[N];
+    firas_control_info_t info;
+    sample_q(q, qd, 7);
+    g_allocs = 0;
+    g_count_allocs = 1;
+    for (int k = 0; k < 200; k++) {
+      q[0] += 1e-3;
+      firas_control_step(ctl, &t, q, qd, tau, &info);
+    }
+    g_count_allocs = 0;
+    ck_assert_int_eq(g_allocs, 0);
+    ck_assert(info.damping_bounded);
+    unload();
+  }
+}
+END_TEST
+
+static int cmp_ll(const void *a, const void *b)
+{
+  long long x = *(const long long *)a, y = *(const long long *)b;
+  return x < y ? -1 : x > y;
+}
+
+static long long now_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* Not a pass/fail figure: prints the tick's compute time. */
+START_TEST(tick_compute_time)
+{
+  static char json[16384];
+  static long long ns[20000];
+  for (int which = 0; which < 3; which++) {
+    if (which == 0)
+      load_file("theta4.json");
+    else if (which == 1)
+      load_file("ram.json");
+    else {
+      chain_json(12, 1, json, sizeof json);
+      load_json(json);
+    }
+    make_ctl(1);
+    for (int g = 0; g < 2; g++) {
+      firas_control_task_t t = g ? task_of(60, 200, 3000) : task_of(60, 2, 30);
+      double q[N], qd[N], tau[N];
+      sample_q(q, qd, 9);
+      const int K = 20000;
+      for (int k = 0; k < K; k++) {
+        q[k % sc.num_joints] += 1e-6;
+        long long a = now_ns();
+        firas_control_step(ctl, &t, q, qd, tau, NULL);
+        ns[k] = now_ns() - a;
+      }
+      qsort(ns, K, sizeof ns[0], cmp_ll);
+      printf("tick compute %s (%d joints), %s gains: median %lld ns, p99 %lld ns\n",
+             sc.name, sc.num_joints, g ? "bounding" : "scenario", ns[K / 2],
+             ns[K * 99 / 100]);
+    }
+    unload();
+  }
+}
+END_TEST
+
+int main(void)
+{
+  Suite *s = suite_create("control");
+  TCase *tc = tcase_create("law");
+  tcase_set_timeout(tc, 120);
+  tcase_add_test(tc, gravity_term_alone);
+  tcase_add_test(tc, law_matches_hand_computation);
+  tcase_add_test(tc, attraction_pulls_tool_toward_goal);
+  tcase_add_test(tc, output_clamped_and_counted);
+  tcase_add_test(tc, bad_input_rejected);
+  tcase_add_test(tc, damping_bound_keeps_light_wrist_stable);
+  tcase_add_loop_test(tc, damping_bound_any_chain, 1, 13);
+  tcase_add_test(tc, stiffness_guard_only_for_absurd_gains);
+  tcase_add_test(tc, lyapunov_along_a_run);
+  tcase_add_test(tc, no_allocation_per_tick);
+  tcase_add_test(tc, tick_compute_time);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? 1 : 0;
+}
