@@ -106,10 +106,12 @@ int main(int argc, char **argv)
     cJSON_AddNumberToObject(o, "saturated_ticks", t->saturated_ticks);
     cJSON_AddItemToArray(tasks, o);
   }
-  printf("  limits: closest %.1f mm (joint %s); peak torque %.0f%% of effort\n",
-         1e3 * m.min_limit_margin,
-         m.min_limit_joint >= 0 ? sc.joints[m.min_limit_joint].name : "-",
-         100 * m.max_effort_ratio);
+  if (m.min_limit_joint >= 0) {
+    const firas_joint_spec_t *j = &sc.joints[m.min_limit_joint];
+    printf("  limits: closest approach %.4f %s (joint %s); peak torque %.0f%% of effort\n",
+           m.min_limit_margin, j->type == FIRAS_JOINT_PRISMATIC ? "m" : "rad", j->name,
+           100 * m.max_effort_ratio);
+  }
   printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps\n",
          m.watchdog_ticks, (long long)m.commands_dropped, (long long)m.deadline_misses,
          m.tick_gaps);

@@ -7,20 +7,32 @@
 #include "firas/bus.h"
 
 /* A growable array of decoded messages of one type. */
-#define APPEND(log, arr, num, cap, type, ev)                                   \
-  do {                                                                          \
-    if ((num) == (cap)) {                                                       \
-      int nc = (cap) ? 2 * (cap) : 1024;                                        \
-      type *na = realloc((log)->arr, (size_t)nc * sizeof(type));                \
-      if (!na)                                                                  \
-        goto nomem;                                                             \
-      (log)->arr = na;                                                          \
-      (cap) = nc;                                                               \
-    }                                                                           \
-    if (type##_decode((ev)->data, 0, (ev)->datalen, &(log)->arr[num]) < 0)      \
-      (log)->num_undecoded++;                                                   \
-    else                                                                        \
-      (num)++;                                                                  \
+static int grow(void **arr, int cap, size_t size)
+{
+  void *na = realloc(*arr, (size_t)cap * size);
+  if (!na)
+    return -1;
+  *arr = na;
+  return 0;
+}
+
+/* Decodes ev into arr[num] (growing arr, and wall[] when given). */
+#define APPEND(log, arr, wall, num, cap, type, ev)                             \
+  do {                                                                         \
+    if ((num) == (cap)) {                                                      \
+      int nc = (cap) ? 2 * (cap) : 1024;                                       \
+      if (grow((void **)&(log)->arr, nc, sizeof(type)) ||                      \
+          (wall && grow((void **)wall, nc, sizeof(int64_t))))                  \
+        goto nomem;                                                            \
+      (cap) = nc;                                                              \
+    }                                                                          \
+    if (type##_decode((ev)->data, 0, (ev)->datalen, &(log)->arr[num]) < 0) {   \
+      (log)->num_undecoded++;                                                  \
+    } else {                                                                   \
+      if (wall)                                                                \
+        (*(int64_t **)(wall))[num] = (ev)->timestamp;                          \
+      (num)++;                                                                 \
+    }                                                                          \
   } while (0)
 
 firas_status_t firas_log_load(const char *path, const char *prefix,
@@ -49,13 +61,13 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     if (!strcmp(ev->channel, ch_state))
-      APPEND(log, states, log->num_states, cap_s, firas_arm_state_t, ev);
+      APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t, ev);
     else if (!strcmp(ev->channel, ch_cmd))
-      APPEND(log, commands, log->num_commands, cap_c, firas_arm_command_t, ev);
+      APPEND(log, commands, &log->command_wall_us, log->num_commands, cap_c, firas_arm_command_t, ev);
     else if (!strcmp(ev->channel, ch_task))
-      APPEND(log, tasks, log->num_tasks, cap_t, firas_exec_task_t, ev);
+      APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t, ev);
     else if (!strcmp(ev->channel, ch_status))
-      APPEND(log, statuses, log->num_statuses, cap_st, firas_exec_status_t, ev);
+      APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t, ev);
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
@@ -81,6 +93,8 @@ void firas_log_destroy(firas_log_t *log)
   for (int i = 0; i < log->num_statuses; i++)
     firas_exec_status_t_decode_cleanup(&log->statuses[i]);
   free(log->states);
+  free(log->state_wall_us);
+  free(log->command_wall_us);
   free(log->commands);
   free(log->tasks);
   free(log->statuses);

@@ -30,6 +30,16 @@ int firas_channel_name(char *out, size_t out_len, const char *prefix,
 /** 1 if all n values are finite (n == 0 gives 1), else 0. */
 int firas_all_finite(const double *v, int n);
 
+/**
+ * Decodes n LCM doubles at buf + pos (len bytes in all) into out, without
+ * allocating. Use it instead of lcm_coretypes.h's __double_decode_array,
+ * which writes doubles through an int64_t pointer: under strict aliasing
+ * the compiler may then check stale values. Returns the bytes read, or -1
+ * if the buffer is too short or n is out of [0, FIRAS_DECODE_MAX].
+ */
+#define FIRAS_DECODE_MAX 64
+int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n);
+
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);
 

@@ -22,7 +22,9 @@ extern "C" {
 
 typedef struct {
   firas_arm_state_t *states;     int num_states;
+  int64_t *state_wall_us;        /**< lcm-logger's receive time of each state, us */
   firas_arm_command_t *commands; int num_commands;
+  int64_t *command_wall_us;      /**< receive time of each command, us */
   firas_exec_task_t *tasks;      int num_tasks;
   firas_exec_status_t *statuses; int num_statuses;
   int num_events;    /**< every event in the file, any channel */

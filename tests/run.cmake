@@ -1,0 +1,18 @@
+# Each shipped scenario end to end (plant, execution, plan, lcm-logger),
+# judged from the log.
+add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
+target_link_libraries(test_run PRIVATE firas_log PkgConfig::CHECK m)
+foreach(s theta4 rotheta2 ram)
+  add_test(NAME run.${s}
+    COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
+  set_tests_properties(run.${s} PROPERTIES TIMEOUT 120)
+endforeach()
+
+# Faults: the execution process killed mid-run and restarted.
+add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c)
+target_link_libraries(test_fault PRIVATE firas_log PkgConfig::CHECK m)
+add_test(NAME run.kill_execution
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# A shipped scenario end to end through the README's run command, then
+# judged from its log. Run inside tools/netns.sh (a private bus).
+# usage: run_scenario.sh BUILD_DIR SCENARIO [test_run options]
+set -euo pipefail
+build=$1 scenario=$2
+shift 2
+out=$(mktemp -d "${TMPDIR:-/tmp}/firas-run.XXXXXX")
+trap 'rm -rf "$out"' EXIT
+root=$(cd "$(dirname "$0")/.." && pwd)
+FIRAS_BUILD_DIR=$build "$root/firas" run --out "$out" "$scenario" || {
+  echo "run failed (status $?); its process logs:"
+  tail -n 20 "$out"/*.txt
+  exit 1
+}
+test -s "$out/summary.json"
+"$build/bin/test_run" "$scenario" "$out/run.lcmlog" "$@"

@@ -1,0 +1,141 @@
+/* Judges a whole run from its lcm-logger file: what crossed the bus,
+ * evaluated with the model. Usage: test_run SCENARIO RUN.lcmlog
+ * [--energy-tol J] (the default tolerance on a tick's energy rise is
+ * measured for semi-implicit Euler at the scenario's dt; see below). */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/log.h"
+#include "firas/metrics.h"
+
+static const char *scenario_path, *log_path;
+static double energy_tol = -1;
+static firas_scenario_t sc;
+static firas_log_t *lg;
+static firas_model_t *model;
+static firas_data_t *data;
+static firas_run_metrics_t m;
+
+static void setup(void)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(scenario_path, &sc, err, sizeof err) == FIRAS_OK,
+                "%s", err);
+  ck_assert_int_eq(firas_log_load(log_path, "", &lg), FIRAS_OK);
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  ck_assert_int_eq(firas_run_metrics(&sc, model, data, lg, &m), FIRAS_OK);
+}
+
+static void teardown(void)
+{
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  firas_log_destroy(lg);
+}
+
+START_TEST(log_is_complete)
+{
+  ck_assert_int_gt(m.num_states, 100);
+  ck_assert_int_eq(lg->num_undecoded, 0);
+  ck_assert_int_eq(m.first_tick, 0);
+  ck_assert_msg(m.tick_gaps == 0, "%d ticks missing from the log", m.tick_gaps);
+  /* One command per state, except the last state(s) before shutdown. */
+  ck_assert_int_ge(lg->num_commands, m.num_states - 5);
+}
+END_TEST
+
+START_TEST(every_goal_reached_and_at_rest)
+{
+  ck_assert_int_eq(m.num_tasks, sc.num_ops);
+  for (int i = 0; i < m.num_tasks; i++) {
+    const firas_task_metrics_t *t = &m.tasks[i];
+    const firas_plan_op_t *op = &sc.plan[i];
+    for (int k = 0; k < 3; k++)
+      ck_assert_double_eq(t->goal[k], op->goal[k]);
+    ck_assert_msg(t->final_distance <= op->tolerance,
+                  "task %d ends %.2f mm from its goal (tolerance %.2f mm)", i,
+                  1e3 * t->final_distance, 1e3 * op->tolerance);
+    ck_assert_msg(t->final_speed <= op->rest_speed, "task %d: tool still moving at %.4f m/s",
+                  i, t->final_speed);
+    ck_assert_msg(t->time_to_tolerance_s >= 0 && t->time_to_tolerance_s <= op->timeout_s,
+                  "task %d: reached after %.3f s (timeout %.3f s)", i,
+                  t->time_to_tolerance_s, op->timeout_s);
+  }
+}
+END_TEST
+
+START_TEST(plant_saw_no_fault)
+{
+  ck_assert_int_eq(m.watchdog_ticks, 0);
+  ck_assert_int_eq(m.commands_dropped, 0);
+}
+END_TEST
+
+START_TEST(commands_finite_and_within_effort)
+{
+  for (int i = 0; i < lg->num_commands; i++) {
+    const firas_arm_command_t *c = &lg->commands[i];
+    ck_assert_int_eq(c->num_joints, sc.num_joints);
+    for (int j = 0; j < c->num_joints; j++) {
+      ck_assert(isfinite(c->tau[j]));
+      ck_assert_double_le(fabs(c->tau[j]), sc.joints[j].effort);
+    }
+  }
+  ck_assert_double_le(m.max_effort_ratio, 1.0);
+}
+END_TEST
+
+START_TEST(joints_strictly_inside_limits)
+{
+  ck_assert_msg(m.min_limit_margin > 0, "joint %d reached its limit (margin %g)",
+                m.min_limit_joint, m.min_limit_margin);
+}
+END_TEST
+
+/* Lyapunov: without saturation T + V_a never increases. Semi-implicit Euler
+ * at dt is not exactly energy-consistent; the tolerance per tick is relative
+ * to the run's starting energy. */
+START_TEST(energy_never_increases)
+{
+  for (int i = 0; i < m.num_tasks; i++) {
+    const firas_task_metrics_t *t = &m.tasks[i];
+    double tol = energy_tol >= 0 ? energy_tol : 1e-4 * t->energy_start;
+    ck_assert_msg(t->max_energy_rise <= tol,
+                  "task %d: T + V_a rose by %.3g J in one tick (tolerance %.3g J, H0 %.3g J)",
+                  i, t->max_energy_rise, tol, t->energy_start);
+  }
+}
+END_TEST
+
+int main(int argc, char **argv)
+{
+  if (argc < 3) {
+    fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J]\n");
+    return 2;
+  }
+  scenario_path = argv[1];
+  log_path = argv[2];
+  for (int i = 3; i + 1 < argc; i += 2)
+    if (!strcmp(argv[i], "--energy-tol"))
+      energy_tol = atof(argv[i + 1]);
+  Suite *s = suite_create("run");
+  TCase *tc = tcase_create("from_log");
+  tcase_add_checked_fixture(tc, setup, teardown);
+  tcase_set_timeout(tc, 60);
+  tcase_add_test(tc, log_is_complete);
+  tcase_add_test(tc, every_goal_reached_and_at_rest);
+  tcase_add_test(tc, plant_saw_no_fault);
+  tcase_add_test(tc, commands_finite_and_within_effort);
+  tcase_add_test(tc, joints_strictly_inside_limits);
+  tcase_add_test(tc, energy_never_increases);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

@@ -1,0 +1,199 @@
+/* firas-bench: the measuring parts of the benchmark (tools/bench.sh runs
+ * them and prints the table).
+ *   firas-bench control SCENARIO [TICKS]   execution tick compute time
+ *   firas-bench pong                       answers every PING with a PONG
+ *   firas-bench ping [SECONDS]             round trips per second to pong
+ *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
+ *                                          deadline misses over a window
+ * LCM URL from LCM_DEFAULT_URL: run inside tools/netns.sh. */
+#include <lcm/lcm.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/bus.h"
+#include "firas/control.h"
+#include "firas_arm_state_t.h"
+
+static int cmp_i64(const void *a, const void *b)
+{
+  int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+  return (x > y) - (x < y);
+}
+
+static int bench_control(const char *path, int ticks)
+{
+  static firas_scenario_t sc;
+  char err[FIRAS_ERR_LEN];
+  if (firas_scenario_load(path, &sc, err, sizeof err) != FIRAS_OK) {
+    fprintf(stderr, "%s\n", err);
+    return 2;
+  }
+  firas_model_t *model = NULL;
+  firas_control_t *ctl = NULL;
+  firas_control_options_t opt = firas_control_options_from_scenario(&sc);
+  opt.log = NULL;
+  if (firas_model_create(&sc, &model) != FIRAS_OK ||
+      firas_control_create(model, &opt, &ctl) != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: cannot build the controller for %s\n", path);
+    return 2;
+  }
+  firas_control_task_t task = {.xi1 = sc.control.xi1, .xi2 = sc.control.xi2};
+  memcpy(task.goal, sc.plan[0].goal, sizeof task.goal);
+  memcpy(task.kp, sc.control.kp, sizeof task.kp);
+  int64_t *ns = malloc((size_t)ticks * sizeof *ns);
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  srand48(7);
+  for (int k = 0; k < ticks; k++) {
+    /* A fresh state every tick, as a run has: no cache is warm for free. */
+    for (int i = 0; i < sc.num_joints; i++) {
+      const firas_joint_spec_t *j = &sc.joints[i];
+      q[i] = j->lower + (j->upper - j->lower) * drand48();
+      qd[i] = j->velocity * (drand48() - 0.5);
+    }
+    int64_t t0 = firas_wall_ns();
+    firas_control_step(ctl, &task, q, qd, tau, NULL);
+    ns[k] = firas_wall_ns() - t0;
+  }
+  qsort(ns, (size_t)ticks, sizeof *ns, cmp_i64);
+  printf("%s %d %lld %lld\n", sc.name, sc.num_joints, (long long)ns[ticks / 2],
+         (long long)ns[(int)(0.99 * ticks)]);
+  free(ns);
+  firas_control_destroy(ctl);
+  firas_model_destroy(model);
+  return 0;
+}
+
+/* Ping-pong carries an ARM_STATE-sized message (6 joints) each way. */
+typedef struct {
+  lcm_t *lcm;
+  int64_t count;
+  int64_t last_tick;
+} pp_t;
+
+static void on_ping(const lcm_recv_buf_t *rbuf, const char *ch,
+                    const firas_arm_state_t *msg, void *user)
+{
+  (void)rbuf;
+  (void)ch;
+  pp_t *pp = user;
+  firas_arm_state_t_publish(pp->lcm, "PONG", msg);
+}
+
+static void on_pong(const lcm_recv_buf_t *rbuf, const char *ch,
+                    const firas_arm_state_t *msg, void *user)
+{
+  (void)rbuf;
+  (void)ch;
+  pp_t *pp = user;
+  pp->last_tick = msg->tick;
+  pp->count++;
+}
+
+static int bench_pingpong(int ping, double seconds)
+{
+  pp_t pp = {.lcm = lcm_create(NULL)};
+  if (!pp.lcm) {
+    fprintf(stderr, "firas-bench: cannot create LCM\n");
+    return 3;
+  }
+  double v[6] = {0};
+  firas_arm_state_t msg = {.num_joints = 6, .q = v, .qd = v, .tau = v};
+  if (!ping) {
+    firas_arm_state_t_subscribe(pp.lcm, "PING", on_ping, &pp);
+    int64_t end = firas_wall_ns() + (int64_t)(seconds * 1e9);
+    while (firas_wall_ns() < end)
+      lcm_handle_timeout(pp.lcm, 100);
+    lcm_destroy(pp.lcm);
+    return 0;
+  }
+  firas_arm_state_t_subscribe(pp.lcm, "PONG", on_pong, &pp);
+  /* Wait for the pong process to answer before timing. */
+  int64_t give_up = firas_wall_ns() + 5000000000LL;
+  while (pp.count == 0 && firas_wall_ns() < give_up) {
+    firas_arm_state_t_publish(pp.lcm, "PING", &msg);
+    lcm_handle_timeout(pp.lcm, 50);
+  }
+  if (pp.count == 0) {
+    fprintf(stderr, "firas-bench: no pong\n");
+    return 3;
+  }
+  pp.count = 0;
+  int64_t t0 = firas_wall_ns(), end = t0 + (int64_t)(seconds * 1e9);
+  while (firas_wall_ns() < end) {
+    msg.tick++;
+    firas_arm_state_t_publish(pp.lcm, "PING", &msg);
+    while (pp.last_tick != msg.tick)
+      if (lcm_handle_timeout(pp.lcm, 100) <= 0)
+        break; /* a lost datagram: send the next one */
+  }
+  printf("%.0f\n", (double)pp.count / ((double)(firas_wall_ns() - t0) * 1e-9));
+  lcm_destroy(pp.lcm);
+  return 0;
+}
+
+typedef struct {
+  int64_t first_tick, last_tick, first_ns, last_ns, misses0, misses;
+  int seen;
+} watch_t;
+
+static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
+                     const firas_arm_state_t *msg, void *user)
+{
+  (void)rbuf;
+  (void)ch;
+  watch_t *w = user;
+  if (msg->faults & FIRAS_ARM_STATE_T_FAULT_WAITING)
+    return; /* lockstep, not started yet */
+  if (!w->seen++) {
+    w->first_tick = msg->tick;
+    w->first_ns = firas_wall_ns();
+    w->misses0 = msg->deadline_misses;
+  }
+  w->last_tick = msg->tick;
+  w->last_ns = firas_wall_ns();
+  w->misses = msg->deadline_misses;
+}
+
+static int bench_watch(double seconds, const char *prefix)
+{
+  lcm_t *lcm = lcm_create(NULL);
+  char ch[FIRAS_CHANNEL_MAX];
+  if (!lcm || firas_channel_name(ch, sizeof ch, prefix, FIRAS_CH_ARM_STATE)) {
+    fprintf(stderr, "firas-bench: cannot create LCM\n");
+    return 3;
+  }
+  watch_t w = {0};
+  firas_arm_state_t_subscribe(lcm, ch, on_state, &w);
+  int64_t give_up = firas_wall_ns() + 10000000000LL;
+  while (w.seen < 2 && firas_wall_ns() < give_up)
+    lcm_handle_timeout(lcm, 100);
+  int64_t end = firas_wall_ns() + (int64_t)(seconds * 1e9);
+  while (firas_wall_ns() < end)
+    lcm_handle_timeout(lcm, 100);
+  lcm_destroy(lcm);
+  if (w.seen < 2 || w.last_ns == w.first_ns) {
+    fprintf(stderr, "firas-bench: no ARM_STATE on %s\n", ch);
+    return 3;
+  }
+  printf("%.0f %lld %lld\n",
+         (double)(w.last_tick - w.first_tick) / ((double)(w.last_ns - w.first_ns) * 1e-9),
+         (long long)(w.misses - w.misses0), (long long)(w.last_tick - w.first_tick));
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc >= 3 && !strcmp(argv[1], "control"))
+    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 20000);
+  if (argc >= 2 && !strcmp(argv[1], "pong"))
+    return bench_pingpong(0, argc > 2 ? atof(argv[2]) : 30);
+  if (argc >= 2 && !strcmp(argv[1], "ping"))
+    return bench_pingpong(1, argc > 2 ? atof(argv[2]) : 3);
+  if (argc >= 2 && !strcmp(argv[1], "watch"))
+    return bench_watch(argc > 2 ? atof(argv[2]) : 3, argc > 3 ? argv[3] : "");
+  fprintf(stderr, "usage: firas-bench control SCENARIO [TICKS] | pong [S] | ping [S] | "
+                  "watch [S] [PREFIX]\n");
+  return 2;
+}
