@@ -61,7 +61,9 @@ firas_status_t firas_run_metrics(const firas_scenario_t *sc,
       out->tick_gaps += (int)(s->tick - out->last_tick - 1);
     out->num_states++;
     out->last_tick = s->tick;
-    if (s->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG)
+    /* Braked before any command (real time) is the start, not a fault. */
+    if ((s->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG) &&
+        !(s->faults & FIRAS_ARM_STATE_T_FAULT_WAITING))
       out->watchdog_ticks++;
     out->commands_dropped = s->commands_dropped;
     out->deadline_misses = s->deadline_misses;

@@ -42,7 +42,7 @@ typedef struct {
   int num_states;
   int64_t first_tick, last_tick;
   int tick_gaps;          /**< missing ticks between consecutive states */
-  int watchdog_ticks;     /**< states flagged FAULT_WATCHDOG */
+  int watchdog_ticks;     /**< states braked by the watchdog after control started */
   int64_t commands_dropped; /**< plant's count at the last state */
   int64_t deadline_misses;  /**< plant's count at the last state */
   double sim_time_s;
