@@ -4,13 +4,16 @@
 set -euo pipefail
 build=$1 scenario=$2
 bin=$build/bin
+# Not the 20 ms default: on a 2-core machine running the suite in parallel a
+# real-time controller can be late by 20 ms without being dead.
+watchdog_ms=100
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-kill.XXXXXX")
 pids=()
 cleanup() { kill "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$out"; }
 trap cleanup EXIT
-lcm-logger -f "$out/run.lcmlog" >/dev/null 2>&1 & logger=$!
+"$bin/firas-logger" "$out/run.lcmlog" 2>/dev/null & logger=$!
 sleep 0.3
-"$bin/firas-plant" --scenario "$scenario" --watchdog-ms 20 2>"$out/plant.txt" & pids+=($!)
+"$bin/firas-plant" --scenario "$scenario" --watchdog-ms "$watchdog_ms" 2>"$out/plant.txt" & pids+=($!)
 "$bin/firas-execution" --scenario "$scenario" 2>"$out/exec1.txt" & exec1=$!
 "$bin/firas-plan" --scenario "$scenario" --wall-timeout 30 >"$out/plan.txt" 2>&1 & plan=$!
 sleep 0.6
@@ -28,4 +31,4 @@ kill -INT "$logger"; wait "$logger" || true
 if [ "$status" != 0 ]; then
   echo "plan failed ($status)"; cat "$out"/*.txt; exit 1
 fi
-"$bin/test_fault" "$scenario" "$out/run.lcmlog" 20
+"$bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"

@@ -14,4 +14,8 @@ FIRAS_BUILD_DIR=$build "$root/firas" run --out "$out" "$scenario" || {
   exit 1
 }
 test -s "$out/summary.json"
-"$build/bin/test_run" "$scenario" "$out/run.lcmlog" "$@"
+"$build/bin/test_run" "$scenario" "$out/run.lcmlog" "$@" || {
+  echo "lcm-logger said:"; cat "$out/logger.txt"
+  echo "UDP counters of this bus:"; grep "^Udp:" /proc/net/snmp
+  exit 1
+}

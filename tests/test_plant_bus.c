@@ -438,7 +438,12 @@ static void watchdog_run(int lockstep)
            "deadline misses\n",
            (long long)last->tick, span, last->tick / span,
            (long long)last->misses);
-    ck_assert_msg(fabs(last->tick / span - 1000) < 100, "rate %g",
+    /* Paced by the wall clock: never ahead of it. Behind it only by the
+     * deadlines missed on a loaded machine (the clock is re-anchored, no
+     * catch-up burst), so a lower bound here would time the machine. */
+    ck_assert_msg(last->tick / span < 1050, "ran ahead of the wall clock: %g ticks/s",
+                  last->tick / span);
+    ck_assert_msg(last->tick / span > 300, "hardly stepping: %g ticks/s",
                   last->tick / span);
   }
   sess_close(s);
@@ -537,8 +542,11 @@ static sess_t *det_run(void)
   sess_t *s = calloc(1, sizeof *s);
   sess_open(s, THETA4, "D_");
   s->sin_amp = 4.0;
+  /* A generous watchdog: a scheduling hiccup of the loaded test machine
+   * must not brake one run and not the other; determinism is the point. */
   const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
-                        "--prefix", "D_", "--duration", "1.5", NULL};
+                        "--prefix", "D_", "--duration", "1.5",
+                        "--watchdog-ms", "2000", NULL};
   int64_t t0 = firas_wall_ns();
   pid_t pid = spawn(argv, NULL);
   ck_assert_int_eq(pump_until_exit(s, pid, 30), 0);

@@ -10,3 +10,6 @@ include(${CMAKE_CURRENT_LIST_DIR}/plan.cmake)
 
 add_executable(firas-bench firas_bench.c)
 target_link_libraries(firas-bench PRIVATE firas_control firas_lcmtypes)
+
+add_executable(firas-logger firas_logger.c)
+target_link_libraries(firas-logger PRIVATE firas_lcmtypes)
