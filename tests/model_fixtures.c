@@ -22,7 +22,7 @@ void fixture_chain_json(int n, char *buf, size_t len)
         "\"velocity\": 3}, \"link\": {\"mass\": %.2f, \"com\": [0.01, -0.01, 0.08], ",
         i ? "," : "", i, prismatic ? "prismatic" : "revolute", i ? 0.16 : 0.0,
         0.1 * (i % 4), -0.2 * (i % 3), 0.3 * (i % 2), axes[i % 4],
-        prismatic ? "-0.1" : "-2.5", prismatic ? "0.3" : "2.5", 2.0 - 0.1 * i);
+        prismatic ? "-0.25" : "-2.5", prismatic ? "0.3" : "2.5", 2.0 - 0.1 * i);
     if (i % 2)
       OUT("\"inertia\": [0.02, 0.025, 0.012, 0.002, -0.001, 0.0015], ");
     OUT("\"shape\": {\"tip\": [0, 0, 0.16], \"radius\": 0.03}}}");
@@ -31,7 +31,7 @@ void fixture_chain_json(int n, char *buf, size_t len)
   for (int i = 0; i < n; i++)
     OUT("%s0.1", i ? ", " : "");
   OUT("]}, \"control\": {\"kp\": 50, \"xi1\": 1, \"xi2\": 20}, "
-      "\"plan\": [{\"op\": \"move\", \"goal\": [0.3, 0.2, 0.9], \"tolerance\": 0.005, "
+      "\"plan\": [{\"op\": \"move\", \"goal\": [0.8, -0.9, 0.9], \"tolerance\": 0.005, "
       "\"timeout\": 8}], \"sim\": {\"dt\": 0.001}}");
 #undef OUT
 }

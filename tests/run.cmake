@@ -16,3 +16,14 @@ add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)
+
+# Any serial chain: a generated 12-joint spatial arm, end to end.
+add_executable(make_chain ${CMAKE_CURRENT_LIST_DIR}/make_chain.c)
+target_link_libraries(make_chain PRIVATE firas_test_fixtures)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/chain12.json
+  COMMAND make_chain 12 ${CMAKE_BINARY_DIR}/chain12.json DEPENDS make_chain)
+add_custom_target(chain12_scenario ALL DEPENDS ${CMAKE_BINARY_DIR}/chain12.json)
+add_test(NAME run.chain12
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_BINARY_DIR}/chain12.json)
+set_tests_properties(run.chain12 PROPERTIES TIMEOUT 120)
