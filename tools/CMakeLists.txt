@@ -13,3 +13,5 @@ target_link_libraries(firas-bench PRIVATE firas_control firas_lcmtypes)
 
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_lcmtypes)
+
+add_subdirectory(render)

@@ -16,6 +16,7 @@ extern "C" {
 #define FIRAS_CH_ARM_COMMAND "ARM_COMMAND"
 #define FIRAS_CH_EXEC_TASK   "EXEC_TASK"
 #define FIRAS_CH_EXEC_STATUS "EXEC_STATUS"
+#define FIRAS_CH_SCENARIO    "SCENARIO"
 
 /** Longest channel name (prefix included) the processes accept. */
 #define FIRAS_CHANNEL_MAX 128

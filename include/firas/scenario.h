@@ -51,6 +51,59 @@ typedef struct {
   double radius;     /**< capsule radius, m; > 0 */
 } firas_joint_spec_t;
 
+/* ---- Environment (obstacles issue) ------------------------------------ */
+
+#define FIRAS_MAX_OBJECTS 16
+#define FIRAS_MAX_OBJECT_PRIMS 8 /**< primitives per object; voids likewise */
+#define FIRAS_MAX_PSPS 256
+
+typedef enum {
+  FIRAS_PRIM_BOX = 0,      /**< size: half-extents a, b, c */
+  FIRAS_PRIM_CYLINDER,     /**< size: radius, half_height (axis z) */
+  FIRAS_PRIM_CONE,         /**< size: base radius, half_height (axis z, apex at +z) */
+  FIRAS_PRIM_SPHERE,       /**< size: radius (loader copies it to all three) */
+  FIRAS_PRIM_ELLIPSOID,    /**< size: semi-axes a, b, c */
+  FIRAS_PRIM_SUPERQUADRIC  /**< size: semi-axes a, b, c; exponents given */
+} firas_prim_type_t;
+
+/** One primitive: a true shape and its implicit superquadric envelope. */
+typedef struct {
+  firas_prim_type_t type;
+  firas_pose_t pose;   /**< primitive frame in the world */
+  double size[3];      /**< m, meaning per type above; all > 0 after loading */
+  double exponents[3]; /**< superquadric only (given, each >= 2): f = sum |x_i/a_i|^e_i - 1;
+                            0 for the other types (their envelope is fixed, see world.h) */
+} firas_prim_spec_t;
+
+typedef enum {
+  FIRAS_CONTACT_PHYSICAL = 0, /**< the arm bumps into it (ODE contact joints) */
+  FIRAS_CONTACT_SENSED = 1    /**< contacts are detected and reported only */
+} firas_contact_mode_t;
+
+/** An object: theta = union of primitives minus union of voids (paper II.1). */
+typedef struct {
+  char name[FIRAS_NAME_LEN];
+  int num_primitives; /**< >= 1 */
+  firas_prim_spec_t primitives[FIRAS_MAX_OBJECT_PRIMS];
+  int num_voids;      /**< >= 0; each void lies inside the union of primitives */
+  firas_prim_spec_t voids[FIRAS_MAX_OBJECT_PRIMS];
+  double eta;         /**< repulsion gain (object's own, else control.eta), > 0 */
+  double influence;   /**< m from the surface (own, else control.influence), > 0 */
+  firas_contact_mode_t contact;
+} firas_object_spec_t;
+
+typedef enum {
+  FIRAS_POTENTIAL_PAPER = 0,   /**< V = eta (1/f - 1/f0)^2 on the envelope f */
+  FIRAS_POTENTIAL_DISTANCE = 1 /**< V = 1/2 eta (1/rho - 1/rho0)^2 on the true distance */
+} firas_potential_form_t;
+
+/** A potential-submitted point: fixed on a link, with the link's radius around it. */
+typedef struct {
+  int link;         /**< 0..num_joints-1 */
+  double point[3];  /**< in the link frame, m */
+  double radius;    /**< m, >= 0: clearance is measured from this sphere's surface */
+} firas_psp_spec_t;
+
 typedef enum { FIRAS_OP_MOVE = 0 } firas_op_type_t;
 
 /** One operation of the plan. */
@@ -67,6 +120,15 @@ typedef struct {
   double xi1;         /**< joint damping, >= 0 */
   double xi2;         /**< Cartesian damping, N.s/m, >= 0 */
   double stall_time_s;/**< s, > 0 */
+  /* obstacles and joint limits */
+  firas_potential_form_t potential; /**< default paper */
+  double eta;            /**< default object repulsion gain, > 0 */
+  double influence;      /**< default object influence distance, m, > 0 */
+  double eta_q;          /**< joint-limit barrier gain, >= 0 (0: no barrier) */
+  double rho_q[FIRAS_MAX_JOINTS]; /**< barrier reach per joint, rad or m, > 0
+                                       (control.rho_q, or the joint's limits.rho_q) */
+  double approach_speed; /**< m/s, > 0: bound on a PSP's speed toward an
+                              object inside its influence */
 } firas_control_spec_t;
 
 typedef struct {
@@ -83,6 +145,11 @@ typedef struct {
   double tool[3];    /**< tool point in the last link frame, m */
   double q0[FIRAS_MAX_JOINTS]; /**< initial configuration, strictly inside the limits */
   firas_control_spec_t control;
+  int num_objects;
+  firas_object_spec_t objects[FIRAS_MAX_OBJECTS];
+  int psps_given;    /**< 1: "psps" key given, else placed by firas_psps_auto() */
+  int num_psps;
+  firas_psp_spec_t psps[FIRAS_MAX_PSPS];
   int num_ops;
   firas_plan_op_t plan[FIRAS_MAX_PLAN];
   firas_sim_spec_t sim;

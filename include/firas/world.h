@@ -1,0 +1,127 @@
+/**
+ * @file world.h
+ * @brief The environment: primitives, their implicit envelopes, true
+ *        distances and meshes; objects with voids; PSP placement.
+ *
+ * Every primitive has a true shape (box, cylinder, cone, sphere, ellipsoid,
+ * superquadric) and an implicit envelope f (paper II.1): f = 0 on the
+ * envelope, f > 0 outside, f < 0 inside. The envelopes are superquadrics
+ * in the primitive frame, f = sum_i |x_i / s_i|^e_i - 1 (per type, see
+ * docs/world.md for the exact s_i, e_i and how close each envelope is to
+ * the true shape). Distances are to the TRUE shape, signed (< 0 inside).
+ *
+ * All functions are pure and allocation-free except the mesh builders.
+ */
+#ifndef FIRAS_WORLD_H
+#define FIRAS_WORLD_H
+
+#include "firas/scenario.h"
+#include "firas/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** A primitive ready for evaluation (built once from its spec). */
+typedef struct {
+  firas_prim_type_t type;
+  double R[9];         /**< primitive frame rotation in the world, row-major */
+  double p[3];         /**< primitive frame origin in the world, m */
+  double size[3];      /**< as in firas_prim_spec_t, m */
+  double axes[3];      /**< envelope semi-axes s_i, m */
+  double exponents[3]; /**< envelope exponents e_i (>= 2) */
+  double offset[3];    /**< envelope centre in the primitive frame, m (cone: not at the origin) */
+} firas_primitive_t;
+
+/** Builds a primitive from its spec. FIRAS_ERR_INVALID_ARG on a bad spec. */
+firas_status_t firas_primitive_init(const firas_prim_spec_t *spec,
+                                    firas_primitive_t *out);
+
+/**
+ * Envelope value f at world point x, and its world gradient (grad may be
+ * NULL). Finite for every finite x.
+ */
+double firas_primitive_f(const firas_primitive_t *prim, const double x[3],
+                         double grad[3]);
+
+/**
+ * Signed distance (m) from world point x to the true shape's surface,
+ * negative inside; grad (may be NULL) receives its gradient (unit where
+ * defined).
+ */
+double firas_primitive_distance(const firas_primitive_t *prim,
+                                const double x[3], double grad[3]);
+
+/**
+ * The envelope level f0 > 0 that the potential's influence reaches when
+ * its distance from the surface is `influence_m`: chosen so that every
+ * point within influence_m of the true surface has f <= f0 (documented in
+ * docs/world.md).
+ */
+double firas_primitive_f0(const firas_primitive_t *prim, double influence_m);
+
+/** An object: union of primitives minus union of voids. */
+typedef struct {
+  int num_primitives;
+  firas_primitive_t primitives[FIRAS_MAX_OBJECT_PRIMS];
+  double f0[FIRAS_MAX_OBJECT_PRIMS];       /**< per primitive */
+  int num_voids;
+  firas_primitive_t voids[FIRAS_MAX_OBJECT_PRIMS];
+  double f0_void[FIRAS_MAX_OBJECT_PRIMS];  /**< per void, for -f */
+  double eta, influence;
+  firas_contact_mode_t contact;
+} firas_object_t;
+
+firas_status_t firas_object_init(const firas_object_spec_t *spec,
+                                 firas_object_t *out);
+
+/**
+ * Signed distance (m) from world point x to the object's solid
+ * (primitives minus voids): > 0 in free space (outside every primitive, or
+ * inside a void), < 0 inside the material. grad may be NULL.
+ */
+double firas_object_distance(const firas_object_t *obj, const double x[3],
+                             double grad[3]);
+
+/** A triangle mesh in the world frame, counter-clockwise seen from outside. */
+typedef struct {
+  int num_vertices;
+  double *vertices; /**< 3 * num_vertices */
+  int num_triangles;
+  int *triangles;   /**< 3 * num_triangles vertex indices */
+} firas_mesh_t;
+
+/**
+ * Mesh of the primitive's true surface (resolution: segments around a
+ * circle, >= 8). Allocates; free with firas_mesh_free.
+ */
+firas_status_t firas_primitive_mesh(const firas_primitive_t *prim,
+                                    int resolution, firas_mesh_t *out);
+
+/** Mesh of the envelope's level set f = level (level > -1). */
+firas_status_t firas_envelope_mesh(const firas_primitive_t *prim, double level,
+                                   int resolution, firas_mesh_t *out);
+
+/**
+ * Mesh of an object's material surface: the primitives' surfaces outside
+ * every void and the voids' surfaces inside the primitives, turned inward,
+ * so that a void is a cavity one can collide with from inside.
+ */
+firas_status_t firas_object_mesh(const firas_object_t *obj, int resolution,
+                                 firas_mesh_t *out);
+
+void firas_mesh_free(firas_mesh_t *mesh); /**< NULL or empty is a no-op */
+
+/**
+ * Places PSPs along every link capsule of sc (from the link origin to its
+ * tip, with its radius) so that no gap between neighbouring PSP spheres is
+ * wider than the link radius, plus one at the tool point.
+ * @return FIRAS_OK, FIRAS_ERR_SIZE if more than max are needed.
+ */
+firas_status_t firas_psps_auto(const firas_scenario_t *sc,
+                               firas_psp_spec_t *out, int max, int *num);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,1 @@
+# the renderer (issue 4): being written
