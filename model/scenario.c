@@ -8,6 +8,9 @@
  */
 #include "firas/scenario.h"
 
+#include "firas/model.h"
+#include "firas/world.h"
+
 #include <cJSON.h>
 #include <errno.h>
 #include <math.h>
@@ -24,6 +27,11 @@
 #define DEFAULT_REST_SPEED 0.002
 #define DEFAULT_WATCHDOG_S 0.02
 #define MAX_DT_S 0.01
+#define DEFAULT_RHO_Q 0.2          /* rad or m, capped at a quarter of the range */
+#define DEFAULT_APPROACH_SPEED 0.25 /* m/s */
+#define MAX_EXPONENT 100.0         /* superquadric exponents in [2, 100] */
+#define VOID_MESH_RESOLUTION 32    /* segments around, for the void check */
+#define VOID_TOLERANCE 1e-7        /* m: a void may touch its primitives' surface */
 
 #define TRY(expr)                                                              \
   do {                                                                         \
@@ -36,6 +44,13 @@ typedef struct {
   char *err;
   size_t err_len;
 } ctx_t;
+
+/* What the file says that has no field of its own in firas_scenario_t until
+ * a later section resolves it (per-joint overrides, per-object overrides). */
+typedef struct {
+  double rho_q[FIRAS_MAX_JOINTS]; /* arm.joints[i].limits.rho_q, NAN if absent */
+  int eta_given[FIRAS_MAX_OBJECTS], influence_given[FIRAS_MAX_OBJECTS];
+} pending_t;
 
 /* A closed or open interval; an infinite end means "no bound". */
 typedef struct {
@@ -171,6 +186,8 @@ static const char *array_text(int count, range_t r, char *buf, size_t n)
   const char *s = count == 1 ? "" : "s";
   if (b[0] == '\0')
     snprintf(buf, n, "an array of %d finite number%s", count, s);
+  else if (count == 1)
+    snprintf(buf, n, "an array of 1 number %s", b);
   else
     snprintf(buf, n, "an array of %d number%s, each %s", count, s, b);
   return buf;
@@ -457,10 +474,11 @@ static firas_status_t parse_pose(const ctx_t *c, const cJSON *obj,
 }
 
 static firas_status_t parse_limits(const ctx_t *c, const cJSON *obj,
-                                   const char *path, firas_joint_spec_t *j)
+                                   const char *path, firas_joint_spec_t *j,
+                                   double *rho_q)
 {
   static const char *const keys[] = {"lower", "upper", "effort", "velocity",
-                                     NULL};
+                                     "rho_q", NULL};
   static const char *const pi_note =
       "(a revolute joint's limits must lie within [-pi, pi] for the plant's "
       "hinge stops)";
@@ -478,7 +496,13 @@ static firas_status_t parse_limits(const ctx_t *c, const cJSON *obj,
                           : "(above lower)",
                  NULL, &j->upper));
   TRY(get_number(c, o, p, "effort", POSITIVE, NULL, NULL, &j->effort));
-  return get_number(c, o, p, "velocity", POSITIVE, NULL, NULL, &j->velocity);
+  TRY(get_number(c, o, p, "velocity", POSITIVE, NULL, NULL, &j->velocity));
+  /* the two barriers of a joint must not overlap */
+  const double nan = NAN;
+  range_t reach = {0, (j->upper - j->lower) / 2, 1, 0};
+  return get_number(c, o, p, "rho_q", reach,
+                    "(the joint-limit barrier's reach, at most half the range)",
+                    &nan, rho_q);
 }
 
 static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
@@ -517,7 +541,8 @@ static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
 }
 
 static firas_status_t parse_joint(const ctx_t *c, const cJSON *obj,
-                                  const char *path, firas_joint_spec_t *j)
+                                  const char *path, firas_joint_spec_t *j,
+                                  double *rho_q)
 {
   static const char *const keys[] = {"name", "type", "origin", "axis",
                                      "limits", "link", NULL};
@@ -547,12 +572,12 @@ static firas_status_t parse_joint(const ctx_t *c, const cJSON *obj,
                 a[0], a[1], a[2]);
   }
   for (int k = 0; k < 3; k++) a[k] /= norm;
-  TRY(parse_limits(c, obj, path, j));
+  TRY(parse_limits(c, obj, path, j, rho_q));
   return parse_link(c, obj, path, j);
 }
 
 static firas_status_t parse_arm(const ctx_t *c, const cJSON *root,
-                                firas_scenario_t *s)
+                                firas_scenario_t *s, pending_t *pend)
 {
   static const char *const keys[] = {"base", "joints", "tool", NULL};
   const cJSON *arm, *joints;
@@ -572,7 +597,7 @@ static firas_status_t parse_arm(const ctx_t *c, const cJSON *root,
   cJSON_ArrayForEach(e, joints) {
     char p[PATH_LEN];
     path_index(p, jp, i);
-    TRY(parse_joint(c, e, p, &s->joints[i]));
+    TRY(parse_joint(c, e, p, &s->joints[i], &pend->rho_q[i]));
     for (int k = 0; k < i; k++)
       if (strcmp(s->joints[k].name, s->joints[i].name) == 0) {
         char np[PATH_LEN], name[FIRAS_NAME_LEN];
@@ -614,13 +639,47 @@ static firas_status_t parse_initial(const ctx_t *c, const cJSON *root,
   return FIRAS_OK;
 }
 
-static firas_status_t parse_control(const ctx_t *c, const cJSON *root,
-                                    firas_control_spec_t *ctl)
+/* obj[key] as one of the strings in `choices` (NULL-terminated); its index
+ * in *out. def < 0 makes the key required, else it is the default index. */
+static firas_status_t get_choice(const ctx_t *c, const cJSON *obj,
+                                 const char *path, const char *key,
+                                 const char *const *choices, int def, int *out)
 {
-  static const char *const keys[] = {"kp", "xi1", "xi2", "stall_time", NULL};
+  char what[160] = "", p[PATH_LEN];
+  const cJSON *it;
+  GOT_BUF;
+  for (const char *const *ch = choices; *ch != NULL; ch++) {
+    size_t len = strlen(what);
+    snprintf(what + len, sizeof what - len, "%s\"%s\"",
+             ch == choices ? "" : ch[1] == NULL ? " or " : ", ", *ch);
+  }
+  TRY(member(c, obj, path, key, what, def < 0, &it, p));
+  if (it == NULL) {
+    *out = def;
+    return FIRAS_OK;
+  }
+  if (cJSON_IsString(it))
+    for (int i = 0; choices[i] != NULL; i++)
+      if (strcmp(choices[i], it->valuestring) == 0) {
+        *out = i;
+        return FIRAS_OK;
+      }
+  return fail(c, p, "expected %s, got %s", what, GOT(it));
+}
+
+static firas_status_t parse_control(const ctx_t *c, const cJSON *root,
+                                    firas_scenario_t *s, const pending_t *pend)
+{
+  static const char *const keys[] = {"kp", "xi1", "xi2", "stall_time",
+                                     "potential", "eta", "influence", "eta_q",
+                                     "rho_q", "approach_speed", NULL};
+  static const char *const potentials[] = {"paper", "distance", NULL};
   static const char *const kp_what =
       "a number >= 0 or an array of 3 numbers, each >= 0 (N/m)";
-  const double stall = DEFAULT_STALL_TIME_S;
+  static const char *const needed = "(required when there are objects)";
+  const double stall = DEFAULT_STALL_TIME_S, zero = 0.0, nan = NAN,
+               approach = DEFAULT_APPROACH_SPEED;
+  firas_control_spec_t *ctl = &s->control;
   const cJSON *o, *kp;
   char p[PATH_LEN], kpp[PATH_LEN];
   GOT_BUF;
@@ -636,8 +695,460 @@ static firas_status_t parse_control(const ctx_t *c, const cJSON *root,
   }
   TRY(get_number(c, o, p, "xi1", NONNEGATIVE, NULL, NULL, &ctl->xi1));
   TRY(get_number(c, o, p, "xi2", NONNEGATIVE, NULL, NULL, &ctl->xi2));
-  return get_number(c, o, p, "stall_time", POSITIVE, NULL, &stall,
-                    &ctl->stall_time_s);
+  TRY(get_number(c, o, p, "stall_time", POSITIVE, NULL, &stall,
+                 &ctl->stall_time_s));
+
+  int form;
+  TRY(get_choice(c, o, p, "potential", potentials, FIRAS_POTENTIAL_PAPER,
+                 &form));
+  ctl->potential = (firas_potential_form_t)form;
+  /* 0 stands for "not given" when there is no object to use them on */
+  int objects = s->num_objects > 0;
+  static const char *const gains[] = {"eta", "influence"};
+  double *gain_out[] = {&ctl->eta, &ctl->influence};
+  for (int g = 0; g < 2; g++) {
+    char gp[PATH_LEN];
+    path_key(gp, p, gains[g]);
+    if (objects && cJSON_GetObjectItemCaseSensitive(o, gains[g]) == NULL)
+      return fail(c, gp, "expected a number > 0 %s, got %s", needed,
+                  GOT(NULL));
+    TRY(get_number(c, o, p, gains[g], POSITIVE, objects ? needed : NULL,
+                   &zero, gain_out[g]));
+  }
+  TRY(get_number(c, o, p, "eta_q", NONNEGATIVE, NULL, &zero, &ctl->eta_q));
+  TRY(get_number(c, o, p, "approach_speed", POSITIVE, NULL, &approach,
+                 &ctl->approach_speed));
+
+  /* Joint-limit barrier reach: the joint's own limits.rho_q, else
+   * control.rho_q, else min(DEFAULT_RHO_Q, range / 4). */
+  double rho;
+  char rp[PATH_LEN];
+  TRY(get_number(c, o, p, "rho_q", POSITIVE, NULL, &nan, &rho));
+  path_key(rp, p, "rho_q");
+  for (int i = 0; i < s->num_joints; i++) {
+    const firas_joint_spec_t *j = &s->joints[i];
+    double range = j->upper - j->lower;
+    if (!isnan(pend->rho_q[i])) {
+      ctl->rho_q[i] = pend->rho_q[i];
+    } else if (!isnan(rho)) {
+      if (!(rho <= range / 2))
+        return fail(c, rp, "expected a number > 0 and at most half of every "
+                    "joint's range (the two barriers of a joint must not "
+                    "overlap), got %.10g, more than half the range %.10g of "
+                    "joint \"%s\" (give that joint its own limits.rho_q)",
+                    rho, range, j->name);
+      ctl->rho_q[i] = rho;
+    } else {
+      ctl->rho_q[i] = fmin(DEFAULT_RHO_Q, range / 4);
+    }
+  }
+  return FIRAS_OK;
+}
+
+/* ---- objects ------------------------------------------------------------- */
+
+static const char *const prim_types[] = {"box",       "cylinder", "cone",
+                                         "sphere",    "ellipsoid",
+                                         "superquadric", NULL};
+/* How many numbers "size" holds per type, and what they are. */
+static const int prim_size_len[] = {3, 2, 2, 1, 3, 3};
+static const char *const prim_size_what[] = {
+    "[a, b, c] half-extents", "[radius, half_height]",
+    "[radius, half_height]",  "[radius]",
+    "[a, b, c] semi-axes",    "[a, b, c] semi-axes"};
+
+static firas_status_t parse_primitive(const ctx_t *c, const cJSON *obj,
+                                      const char *path, firas_prim_spec_t *pr)
+{
+  static const char *const keys[] = {"type", "xyz", "rpy", "size", "exponents",
+                                     NULL};
+  const range_t exp_range = {2.0, MAX_EXPONENT, 0, 0};
+  GOT_BUF;
+  if (!cJSON_IsObject(obj))
+    return fail(c, path, "expected an object (a primitive), got %s", GOT(obj));
+  TRY(check_keys(c, obj, path, keys));
+  int type;
+  TRY(get_choice(c, obj, path, "type", prim_types, -1, &type));
+  pr->type = (firas_prim_type_t)type;
+  TRY(get_vector(c, obj, path, "xyz", 3, ANY, pr->pose.xyz));
+  const cJSON *it;
+  char p[PATH_LEN];
+  TRY(member(c, obj, path, "rpy", "", 0, &it, p));
+  if (it != NULL) TRY(to_vector(c, it, p, 3, ANY, pr->pose.rpy));
+
+  char want[160], arr_what[96];
+  int n = prim_size_len[type];
+  snprintf(want, sizeof want, "%s for a %s: %s", prim_size_what[type],
+           prim_types[type], array_text(n, POSITIVE, arr_what, sizeof arr_what));
+  TRY(member(c, obj, path, "size", want, 1, &it, p));
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != n)
+    return fail(c, p, "expected %s, got %s", want, GOT(it));
+  TRY(to_vector(c, it, p, n, POSITIVE, pr->size));
+  if (pr->type == FIRAS_PRIM_SPHERE) pr->size[1] = pr->size[2] = pr->size[0];
+  /* cylinder, cone: the third entry repeats the radius so all are > 0 */
+  if (n == 2) pr->size[2] = pr->size[0];
+
+  int sq = pr->type == FIRAS_PRIM_SUPERQUADRIC;
+  TRY(member(c, obj, path, "exponents",
+             array_text(3, exp_range, want, sizeof want), sq, &it, p));
+  if (it != NULL && !sq)
+    return fail(c, p, "expected no exponents for a %s (only a superquadric "
+                "has them), got %s", prim_types[type], GOT(it));
+  if (sq) TRY(to_vector(c, it, p, 3, exp_range, pr->exponents));
+  return FIRAS_OK;
+}
+
+/* obj[key]: an array of lo..FIRAS_MAX_OBJECT_PRIMS primitives. */
+static firas_status_t parse_prim_list(const ctx_t *c, const cJSON *obj,
+                                      const char *path, const char *key, int lo,
+                                      firas_prim_spec_t *out, int *num)
+{
+  char what[96], p[PATH_LEN];
+  const cJSON *arr;
+  GOT_BUF;
+  snprintf(what, sizeof what, "an array of %d to %d %s", lo,
+           FIRAS_MAX_OBJECT_PRIMS, lo ? "primitives" : "voids (primitives)");
+  TRY(member(c, obj, path, key, what, lo > 0, &arr, p));
+  *num = 0;
+  if (arr == NULL) return FIRAS_OK;
+  int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : -1;
+  if (n < lo || n > FIRAS_MAX_OBJECT_PRIMS)
+    return fail(c, p, "expected %s, got %s", what, GOT(arr));
+  int i = 0;
+  const cJSON *e;
+  cJSON_ArrayForEach(e, arr) {
+    char ep[PATH_LEN];
+    path_index(ep, p, i);
+    TRY(parse_primitive(c, e, ep, &out[i]));
+    i++;
+  }
+  *num = n;
+  return FIRAS_OK;
+}
+
+static firas_status_t parse_object(const ctx_t *c, const cJSON *obj,
+                                   const char *path, firas_object_spec_t *ob,
+                                   int *eta_given, int *influence_given)
+{
+  static const char *const keys[] = {"name", "primitives", "voids", "eta",
+                                     "influence", "contact", NULL};
+  static const char *const contacts[] = {"physical", "sensed", NULL};
+  const double zero = 0.0;
+  GOT_BUF;
+  if (!cJSON_IsObject(obj))
+    return fail(c, path, "expected an object (an obstacle), got %s", GOT(obj));
+  TRY(check_keys(c, obj, path, keys));
+  TRY(get_name(c, obj, path, "name", ob->name));
+  TRY(parse_prim_list(c, obj, path, "primitives", 1, ob->primitives,
+                      &ob->num_primitives));
+  TRY(parse_prim_list(c, obj, path, "voids", 0, ob->voids, &ob->num_voids));
+  /* 0 until parse_control's values fill them in */
+  TRY(get_number(c, obj, path, "eta", POSITIVE, NULL, &zero, &ob->eta));
+  TRY(get_number(c, obj, path, "influence", POSITIVE, NULL, &zero,
+                 &ob->influence));
+  *eta_given = ob->eta > 0;
+  *influence_given = ob->influence > 0;
+  int mode;
+  TRY(get_choice(c, obj, path, "contact", contacts, FIRAS_CONTACT_PHYSICAL,
+                 &mode));
+  ob->contact = (firas_contact_mode_t)mode;
+  return FIRAS_OK;
+}
+
+static firas_status_t parse_objects(const ctx_t *c, const cJSON *root,
+                                    firas_scenario_t *s, pending_t *pend)
+{
+  char p[PATH_LEN], what[64];
+  const cJSON *arr;
+  GOT_BUF;
+  snprintf(what, sizeof what, "an array of 0 to %d objects", FIRAS_MAX_OBJECTS);
+  TRY(member(c, root, "", "objects", what, 0, &arr, p));
+  s->num_objects = 0;
+  if (arr == NULL) return FIRAS_OK;
+  int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : -1;
+  if (n < 0 || n > FIRAS_MAX_OBJECTS)
+    return fail(c, p, "expected %s, got %s", what, GOT(arr));
+  int i = 0;
+  const cJSON *e;
+  cJSON_ArrayForEach(e, arr) {
+    char ep[PATH_LEN];
+    path_index(ep, p, i);
+    firas_object_spec_t *ob = &s->objects[i];
+    TRY(parse_object(c, e, ep, ob, &pend->eta_given[i],
+                     &pend->influence_given[i]));
+    for (int k = 0; k < i; k++)
+      if (strcmp(s->objects[k].name, ob->name) == 0) {
+        char np[PATH_LEN], name[FIRAS_NAME_LEN];
+        path_key(np, ep, "name");
+        printable(name, sizeof name, ob->name, FIRAS_NAME_LEN);
+        return fail(c, np, "expected a unique object name, got \"%s\" (also "
+                    "%s[%d].name)", name, p, k);
+      }
+    i++;
+  }
+  s->num_objects = n;
+  return FIRAS_OK;
+}
+
+/* Objects without their own eta / influence take control's. */
+static void resolve_object_gains(firas_scenario_t *s, const pending_t *pend)
+{
+  for (int i = 0; i < s->num_objects; i++) {
+    if (!pend->eta_given[i]) s->objects[i].eta = s->control.eta;
+    if (!pend->influence_given[i])
+      s->objects[i].influence = s->control.influence;
+  }
+}
+
+/* ---- PSPs ---------------------------------------------------------------- */
+
+static firas_status_t parse_psp(const ctx_t *c, const cJSON *obj,
+                                const char *path, const firas_scenario_t *s,
+                                firas_psp_spec_t *psp)
+{
+  static const char *const keys[] = {"link", "point", "radius", NULL};
+  char what[128], p[PATH_LEN];
+  const cJSON *it;
+  GOT_BUF;
+  if (!cJSON_IsObject(obj))
+    return fail(c, path, "expected an object (a PSP), got %s", GOT(obj));
+  TRY(check_keys(c, obj, path, keys));
+  snprintf(what, sizeof what, "a link index 0 to %d or the name of the joint "
+           "that moves the link", s->num_joints - 1);
+  TRY(member(c, obj, path, "link", what, 1, &it, p));
+  psp->link = -1;
+  if (cJSON_IsNumber(it)) {
+    double v = it->valuedouble;
+    if (isfinite(v) && v == floor(v) && v >= 0 && v < s->num_joints)
+      psp->link = (int)v;
+  } else if (cJSON_IsString(it)) {
+    for (int i = 0; i < s->num_joints; i++)
+      if (strcmp(s->joints[i].name, it->valuestring) == 0) psp->link = i;
+  }
+  if (psp->link < 0)
+    return fail(c, p, "expected %s, got %s%s", what, GOT(it),
+                cJSON_IsString(it) ? " (no such joint)" : "");
+  TRY(get_vector(c, obj, path, "point", 3, ANY, psp->point));
+  return get_number(c, obj, path, "radius", NONNEGATIVE, NULL, NULL,
+                    &psp->radius);
+}
+
+static firas_status_t parse_psps(const ctx_t *c, const cJSON *root,
+                                 firas_scenario_t *s)
+{
+  char p[PATH_LEN], what[64];
+  const cJSON *arr;
+  GOT_BUF;
+  snprintf(what, sizeof what, "an array of 1 to %d PSPs", FIRAS_MAX_PSPS);
+  TRY(member(c, root, "", "psps", what, 0, &arr, p));
+  if (arr == NULL) {
+    s->psps_given = 0;
+    int needed = 0;
+    firas_status_t st =
+        firas_psps_auto(s, s->psps, FIRAS_MAX_PSPS, &needed);
+    if (st == FIRAS_ERR_SIZE)
+      return fail(c, "arm.joints", "expected links that need at most %d PSPs "
+                  "in all (automatic placement, no \"psps\" key), got %d "
+                  "needed; give \"psps\" or thicker links", FIRAS_MAX_PSPS,
+                  needed);
+    if (st != FIRAS_OK)
+      return fail(c, "arm.joints", "expected links on which PSPs can be "
+                  "placed, got status %d from firas_psps_auto", (int)st);
+    s->num_psps = needed;
+    return FIRAS_OK;
+  }
+  int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : -1;
+  if (n < 1 || n > FIRAS_MAX_PSPS)
+    return fail(c, p, "expected %s, got %s", what, GOT(arr));
+  int i = 0;
+  const cJSON *e;
+  cJSON_ArrayForEach(e, arr) {
+    char ep[PATH_LEN];
+    path_index(ep, p, i);
+    TRY(parse_psp(c, e, ep, s, &s->psps[i]));
+    i++;
+  }
+  s->psps_given = 1;
+  s->num_psps = n;
+  return FIRAS_OK;
+}
+
+/* ---- geometry: voids inside their objects, the start pose clear --------- */
+
+static void prim_path(char out[PATH_LEN], int object, int is_void, int k)
+{
+  mark_truncated(out, snprintf(out, PATH_LEN, "objects[%d].%s[%d]", object,
+                               is_void ? "voids" : "primitives", k));
+}
+
+/*
+ * Every vertex of each void's true-surface mesh must lie inside (or on) the
+ * union of its object's primitives. The mesh is inscribed in a curved
+ * surface, so a void may bulge out between vertices by at most its size
+ * times 1 - cos(pi / VOID_MESH_RESOLUTION) (0.5 %).
+ */
+static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
+                                  const firas_object_t *objs)
+{
+  for (int i = 0; i < s->num_objects; i++) {
+    const firas_object_t *ob = &objs[i];
+    for (int v = 0; v < ob->num_voids; v++) {
+      char p[PATH_LEN];
+      prim_path(p, i, 1, v);
+      firas_mesh_t mesh = {0, NULL, 0, NULL};
+      firas_status_t st =
+          firas_primitive_mesh(&ob->voids[v], VOID_MESH_RESOLUTION, &mesh);
+      if (st != FIRAS_OK)
+        return fail(c, p, "expected a void whose surface can be meshed, got "
+                    "status %d from firas_primitive_mesh", (int)st);
+      double worst = -INFINITY, at[3] = {0, 0, 0};
+      for (int k = 0; k < mesh.num_vertices; k++) {
+        const double *x = &mesh.vertices[3 * k];
+        double d = INFINITY; /* outside the union: > 0 */
+        for (int m = 0; m < ob->num_primitives; m++)
+          d = fmin(d, firas_primitive_distance(&ob->primitives[m], x, NULL));
+        if (!(d <= worst)) {
+          worst = d;
+          memcpy(at, x, sizeof at);
+        }
+      }
+      firas_mesh_free(&mesh);
+      if (!(worst <= VOID_TOLERANCE))
+        return fail(c, p, "expected a void inside the union of object \"%s\"'s "
+                    "primitives, got a surface point [%.4g, %.4g, %.4g] %.4g m "
+                    "outside them", s->objects[i].name, at[0], at[1], at[2],
+                    worst);
+    }
+  }
+  return FIRAS_OK;
+}
+
+/* Smallest clearance (m) of the sphere (x, r) from every object; which one. */
+static double clearance(const firas_scenario_t *s, const firas_object_t *objs,
+                        const double x[3], double r, int *which)
+{
+  double best = INFINITY;
+  for (int i = 0; i < s->num_objects; i++) {
+    double d = firas_object_distance(&objs[i], x, NULL) - r;
+    if (d < best || isnan(d)) {
+      best = d;
+      *which = i;
+      if (isnan(d)) break;
+    }
+  }
+  return best;
+}
+
+/* Axis samples per link for the start-pose check: spacing <= radius / 8. */
+#define CAPSULE_SAMPLES_MAX 4096
+
+/*
+ * At q0, every link capsule (its axis sampled at most radius / 8 apart, the
+ * capsule being the axis swept by the radius) and every PSP sphere must
+ * keep a positive clearance from every object.
+ */
+static firas_status_t check_start_clear(const ctx_t *c,
+                                        const firas_scenario_t *s,
+                                        const firas_object_t *objs,
+                                        firas_model_t *model,
+                                        firas_data_t *data)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  if (firas_fk(model, data, s->q0) != FIRAS_OK)
+    return fail(c, "initial.q", "expected a configuration the kinematics "
+                "accept, got a failure of firas_fk");
+  for (int i = 0; i < s->num_joints; i++) {
+    const firas_joint_spec_t *j = &s->joints[i];
+    const double *t = j->tip;
+    double L = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    int n = (int)ceil(L / (j->radius / 8));
+    if (n > CAPSULE_SAMPLES_MAX) n = CAPSULE_SAMPLES_MAX;
+    /* the deepest point of the link, so the message says how far in */
+    double worst = INFINITY, at[3] = {0, 0, 0};
+    int worst_obj = 0;
+    for (int k = 0; k <= n; k++) {
+      double u = n > 0 ? (double)k / n : 0.0;
+      double pl[3] = {u * t[0], u * t[1], u * t[2]}, pw[3];
+      int which = 0;
+      firas_point_position(model, data, i, pl, pw);
+      double d = clearance(s, objs, pw, j->radius, &which);
+      if (!(d >= worst)) {
+        worst = d;
+        worst_obj = which;
+        memcpy(at, pw, sizeof at);
+      }
+    }
+    if (!(worst > 0))
+      return fail(c, "initial.q", "expected a start configuration clear of "
+                  "every object, got link %d (joint \"%s\") %.4g m into "
+                  "object \"%s\" at [%.4g, %.4g, %.4g]", i, j->name, -worst,
+                  s->objects[worst_obj].name, at[0], at[1], at[2]);
+  }
+  for (int k = 0; k < s->num_psps; k++) {
+    const firas_psp_spec_t *psp = &s->psps[k];
+    double pw[3];
+    int which = 0;
+    firas_point_position(model, data, psp->link, psp->point, pw);
+    double d = clearance(s, objs, pw, psp->radius, &which);
+    if (!(d > 0))
+      return fail(c, "initial.q", "expected a start configuration clear of "
+                  "every object, got PSP %d on link %d (joint \"%s\") %.4g m "
+                  "into object \"%s\" at [%.4g, %.4g, %.4g]", k, psp->link,
+                  s->joints[psp->link].name, -d, s->objects[which].name, pw[0],
+                  pw[1], pw[2]);
+  }
+  return FIRAS_OK;
+}
+
+static firas_status_t check_geometry(const ctx_t *c, const firas_scenario_t *s)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  firas_object_t *objs = calloc((size_t)s->num_objects, sizeof *objs);
+  firas_model_t *model = NULL;
+  firas_data_t *data = NULL;
+  firas_status_t st = FIRAS_OK;
+  if (objs == NULL) {
+    st = fail(c, "objects", "expected objects that fit in memory, got an "
+              "allocation failure");
+    goto done;
+  }
+  for (int i = 0; i < s->num_objects && st == FIRAS_OK; i++) {
+    const firas_object_spec_t *spec = &s->objects[i];
+    char p[PATH_LEN];
+    firas_primitive_t tmp;
+    /* name the primitive a world function refuses, if it is one */
+    for (int k = 0; k < spec->num_primitives && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->primitives[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 0, k);
+        st = fail(c, p, "expected a primitive the world model accepts, got "
+                  "one firas_primitive_init refuses");
+      }
+    for (int k = 0; k < spec->num_voids && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->voids[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 1, k);
+        st = fail(c, p, "expected a void the world model accepts, got one "
+                  "firas_primitive_init refuses");
+      }
+    if (st == FIRAS_OK && firas_object_init(spec, &objs[i]) != FIRAS_OK) {
+      mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
+      st = fail(c, p, "expected an object the world model accepts, got one "
+                "firas_object_init refuses");
+    }
+  }
+  if (st == FIRAS_OK) st = check_voids(c, s, objs);
+  if (st != FIRAS_OK) goto done;
+  if (firas_model_create(s, &model) != FIRAS_OK ||
+      firas_data_create(model, &data) != FIRAS_OK) {
+    st = fail(c, "arm", "expected an arm the kinematics accept, got a failure "
+              "of firas_model_create");
+    goto done;
+  }
+  st = check_start_clear(c, s, objs, model, data);
+done:
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  free(objs);
+  return st;
 }
 
 static firas_status_t parse_op(const ctx_t *c, const cJSON *obj,
@@ -707,8 +1218,9 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
                                  firas_scenario_t *s)
 {
   static const char *const keys[] = {"name", "description", "gravity", "arm",
-                                     "initial", "control", "plan", "sim",
-                                     NULL};
+                                     "initial", "objects", "control", "psps",
+                                     "plan", "sim", NULL};
+  pending_t pend;
   GOT_BUF;
   if (!cJSON_IsObject(root))
     return fail(c, "(top level)", "expected an object, got %s", GOT(root));
@@ -718,11 +1230,17 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
   if (desc != NULL && !cJSON_IsString(desc))
     return fail(c, "description", "expected a string, got %s", GOT(desc));
   TRY(get_vector(c, root, "", "gravity", 3, ANY, s->gravity));
-  TRY(parse_arm(c, root, s));
+  memset(&pend, 0, sizeof pend);
+  TRY(parse_arm(c, root, s, &pend));
   TRY(parse_initial(c, root, s));
-  TRY(parse_control(c, root, &s->control));
+  TRY(parse_objects(c, root, s, &pend));
+  TRY(parse_control(c, root, s, &pend));
+  resolve_object_gains(s, &pend);
+  TRY(parse_psps(c, root, s));
   TRY(parse_plan(c, root, s));
-  return parse_sim(c, root, &s->sim);
+  TRY(parse_sim(c, root, &s->sim));
+  /* last: needs the whole arm, the objects and the PSPs */
+  return check_geometry(c, s);
 }
 
 /* ---- entry points -------------------------------------------------------- */

@@ -43,3 +43,21 @@ firas_scenario_cli_test(cli_usage
    \"$1\" --bogus >/dev/null 2>&1
    [ $? -eq 2 ] || exit 1
    \"$1\" --help | grep -q '^usage: firas-scenario-check'")
+
+# Automatic PSP placement: coverage of every link capsule, tool point, limits.
+add_executable(test_psps ${CMAKE_CURRENT_LIST_DIR}/test_psps.c)
+target_link_libraries(test_psps PRIVATE firas_model PkgConfig::CHECK m)
+target_compile_definitions(test_psps PRIVATE
+  FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+foreach(case coverage rules)
+  add_test(NAME scenario.psps_${case} COMMAND test_psps ${case})
+endforeach()
+
+# A start pose inside an obstacle: one line naming initial.q, exit 2.
+firas_scenario_cli_test(cli_start_in_obstacle
+  "err=$(\"$1\" \"$2\" 2>&1 >/dev/null)
+   rc=$?
+   printf '%s\\n' \"$err\"
+   [ \"$rc\" -eq 2 ] && [ $(printf '%s\\n' \"$err\" | wc -l) -eq 1 ] &&
+   printf '%s\\n' \"$err\" | grep -qF \"$2: initial.q: expected a start configuration clear of every object, got link 0 (joint \\\"j1\\\")\""
+  ${bad}/initial_in_obstacle.json)

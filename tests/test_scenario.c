@@ -342,6 +342,208 @@ START_TEST(test_failure_leaves_zeroes)
 }
 END_TEST
 
+/* ---- objects, barriers, PSPs --------------------------------------------- */
+
+#define OBJECTS FIRAS_TEST_DATA_DIR "/objects.json"
+
+/* tests/data/objects.json with one edit (to == NULL: none), parsed. */
+static firas_status_t parse_objects_edit(const char *from, const char *to,
+                                         firas_scenario_t *out, char *err)
+{
+  char *base = read_text(OBJECTS);
+  char *text = to != NULL ? variant(base, from, to) : base;
+  firas_status_t st =
+      firas_scenario_parse(text, "edit.json", out, err, FIRAS_ERR_LEN);
+  if (text != base) free(text);
+  free(base);
+  return st;
+}
+
+static void objects_edit_ok(const char *from, const char *to)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = parse_objects_edit(from, to, &sc, err);
+  ck_assert_msg(st == FIRAS_OK, "edit '%s' -> '%s': %s", from ? from : "",
+                to ? to : "", err);
+}
+
+static void assert_vec(const double *got, double a, double b, double c)
+{
+  ck_assert_close(got[0], a, 0);
+  ck_assert_close(got[1], b, 0);
+  ck_assert_close(got[2], c, 0);
+}
+
+START_TEST(test_objects_values)
+{
+  objects_edit_ok(NULL, NULL);
+  ck_assert_int_eq(sc.num_objects, 3);
+
+  const firas_object_spec_t *o = &sc.objects[0];
+  ck_assert_str_eq(o->name, "block");
+  ck_assert_int_eq(o->num_primitives, 2);
+  ck_assert_int_eq(o->num_voids, 0);
+  ck_assert_int_eq(o->primitives[0].type, FIRAS_PRIM_BOX);
+  assert_vec(o->primitives[0].pose.xyz, 0.6, 0, 0.1);
+  assert_vec(o->primitives[0].pose.rpy, 0, 0, 0.3);
+  assert_vec(o->primitives[0].size, 0.05, 0.1, 0.15);
+  assert_vec(o->primitives[0].exponents, 0, 0, 0);
+  ck_assert_int_eq(o->primitives[1].type, FIRAS_PRIM_CYLINDER);
+  assert_vec(o->primitives[1].pose.rpy, 0, 0, 0); /* rpy's default */
+  /* [radius, half_height]; the third repeats the radius */
+  assert_vec(o->primitives[1].size, 0.04, 0.05, 0.04);
+  ck_assert_close(o->eta, 1.5, 0); /* control's */
+  ck_assert_close(o->influence, 0.1, 0);
+  ck_assert_int_eq(o->contact, FIRAS_CONTACT_PHYSICAL); /* the default */
+
+  o = &sc.objects[1];
+  ck_assert_str_eq(o->name, "shell");
+  ck_assert_int_eq(o->num_voids, 1);
+  ck_assert_int_eq(o->voids[0].type, FIRAS_PRIM_SPHERE);
+  assert_vec(o->voids[0].size, 0.15, 0.15, 0.15); /* radius copied */
+  assert_vec(o->voids[0].pose.xyz, -0.6, 0, 0.2);
+  ck_assert_close(o->eta, 2.5, 0); /* its own */
+  ck_assert_close(o->influence, 0.08, 0);
+  ck_assert_int_eq(o->contact, FIRAS_CONTACT_SENSED);
+
+  o = &sc.objects[2];
+  ck_assert_int_eq(o->num_primitives, 4);
+  ck_assert_int_eq(o->primitives[0].type, FIRAS_PRIM_CONE);
+  assert_vec(o->primitives[0].size, 0.1, 0.2, 0.1);
+  ck_assert_int_eq(o->primitives[1].type, FIRAS_PRIM_ELLIPSOID);
+  assert_vec(o->primitives[1].size, 0.1, 0.05, 0.08);
+  assert_vec(o->primitives[1].exponents, 0, 0, 0);
+  ck_assert_int_eq(o->primitives[2].type, FIRAS_PRIM_SUPERQUADRIC);
+  assert_vec(o->primitives[2].size, 0.1, 0.1, 0.05);
+  assert_vec(o->primitives[2].exponents, 4, 4, 2);
+  assert_vec(o->primitives[2].pose.rpy, 0.1, 0.2, 0.3);
+  ck_assert_int_eq(o->primitives[3].type, FIRAS_PRIM_SPHERE);
+  assert_vec(o->primitives[3].size, 0.07, 0.07, 0.07);
+  ck_assert_int_eq(o->contact, FIRAS_CONTACT_PHYSICAL);
+
+  const firas_control_spec_t *ctl = &sc.control;
+  ck_assert_int_eq(ctl->potential, FIRAS_POTENTIAL_DISTANCE);
+  ck_assert_close(ctl->eta, 1.5, 0);
+  ck_assert_close(ctl->influence, 0.1, 0);
+  ck_assert_close(ctl->eta_q, 0.05, 0);
+  ck_assert_close(ctl->rho_q[0], 0.3, 0); /* the joint's own beats control's */
+  ck_assert_close(ctl->approach_speed, 0.3, 0);
+
+  ck_assert_int_eq(sc.psps_given, 1);
+  ck_assert_int_eq(sc.num_psps, 2);
+  ck_assert_int_eq(sc.psps[0].link, 0);
+  assert_vec(sc.psps[0].point, 0, 0, 0.15);
+  ck_assert_close(sc.psps[0].radius, 0.03, 0);
+  ck_assert_int_eq(sc.psps[1].link, 0); /* given by the joint's name */
+  assert_vec(sc.psps[1].point, 0, 0, 0.3);
+}
+END_TEST
+
+START_TEST(test_barrier_defaults)
+{
+  /* no objects, no new keys: the loader's defaults */
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30", &sc);
+  const firas_control_spec_t *ctl = &sc.control;
+  ck_assert_int_eq(sc.num_objects, 0);
+  ck_assert_int_eq(ctl->potential, FIRAS_POTENTIAL_PAPER);
+  ck_assert_close(ctl->eta, 0, 0);       /* unused without objects */
+  ck_assert_close(ctl->influence, 0, 0);
+  ck_assert_close(ctl->eta_q, 0, 0);     /* no barrier unless asked for */
+  ck_assert_close(ctl->rho_q[0], 0.2, 0); /* range 4: min(0.2, 4/4) */
+  ck_assert_close(ctl->approach_speed, 0.25, 0);
+  ck_assert_int_eq(sc.psps_given, 0);
+  /* the automatic PSPs: 0.3 m at radius 0.03, spacing <= 0.06: 5 intervals,
+   * 6 spheres; the tool is the tip, so the last one serves it */
+  ck_assert_int_eq(sc.num_psps, 6);
+  ck_assert_close(sc.psps[5].point[2], 0.3, 1e-15);
+  ck_assert_close(sc.psps[2].point[2], 0.12, 1e-15);
+  ck_assert_close(sc.psps[2].radius, 0.03, 0);
+
+  /* a short range caps the default reach at a quarter of it */
+  parse_edit_ok("\"lower\": -2, \"upper\": 2", "\"lower\": 0.3, \"upper\": 0.7",
+                &sc);
+  ck_assert_close(sc.control.rho_q[0], 0.1, 1e-15);
+  /* "objects": [] is no object: eta and influence stay optional */
+  parse_edit_ok("\"initial\"", "\"objects\": [], \"initial\"", &sc);
+  ck_assert_int_eq(sc.num_objects, 0);
+  /* control's rho_q applies to a joint without its own */
+  objects_edit_ok(", \"rho_q\": 0.3}", "}");
+  ck_assert_close(sc.control.rho_q[0], 0.25, 0);
+  /* the paper's form by name; eta_q 0 and the largest rho_q are accepted */
+  objects_edit_ok("\"potential\": \"distance\"", "\"potential\": \"paper\"");
+  ck_assert_int_eq(sc.control.potential, FIRAS_POTENTIAL_PAPER);
+  objects_edit_ok("\"eta_q\": 0.05, \"rho_q\": 0.25",
+                  "\"eta_q\": 0, \"rho_q\": 2");
+  ck_assert_close(sc.control.eta_q, 0, 0);
+  objects_edit_ok("\"rho_q\": 0.3}", "\"rho_q\": 2}");
+  ck_assert_close(sc.control.rho_q[0], 2, 0);
+  /* without "psps" the objects' scenario gets automatic ones too */
+  objects_edit_ok("\"psps\": [\n    {\"link\": 0, \"point\": [0, 0, 0.15], "
+                  "\"radius\": 0.03},\n    {\"link\": \"j1\", \"point\": "
+                  "[0, 0, 0.3], \"radius\": 0.03}\n  ],\n", "");
+  ck_assert_int_eq(sc.psps_given, 0);
+  ck_assert_int_eq(sc.num_psps, 6);
+}
+END_TEST
+
+/* A sphere obstacle of radius 0.05 on the link's axis beyond its tip: the
+ * start clearance of the link is `gap` (m); the given PSP at the tip has
+ * radius psp_r. The check must fire exactly at contact. */
+static firas_status_t sphere_beyond_tip(double gap, double psp_r, char *err)
+{
+  double u[3] = {sin(0.5), 0, cos(0.5)}, d = 0.3 + 0.03 + 0.05 + gap;
+  char to[160], psp[96];
+  snprintf(to, sizeof to, "{\"type\": \"sphere\", \"xyz\": [%.17g, 0, %.17g], "
+           "\"size\": [0.05]}", u[0] * d, u[2] * d);
+  snprintf(psp, sizeof psp, "\"point\": [0, 0, 0.3], \"radius\": %.17g", psp_r);
+  char *base = read_text(OBJECTS);
+  char *a = variant(base, "{\"type\": \"sphere\", \"xyz\": [0, 0.6, 1.0], "
+                          "\"size\": [0.07]}", to);
+  char *b = variant(a, "\"point\": [0, 0, 0.3], \"radius\": 0.03", psp);
+  firas_status_t st = firas_scenario_parse(b, "edit.json", &sc, err,
+                                           FIRAS_ERR_LEN);
+  free(b);
+  free(a);
+  free(base);
+  return st;
+}
+
+START_TEST(test_start_clearance)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(sphere_beyond_tip(1e-4, 0.03, err) == FIRAS_OK, "%s", err);
+  ck_assert_int_eq(sphere_beyond_tip(-1e-4, 0.03, err), FIRAS_ERR_SCENARIO);
+  const char *want = "edit.json: initial.q: expected a start configuration "
+                     "clear of every object, got link 0 (joint \"j1\")";
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0, "%s", err);
+  ck_assert_msg(strstr(err, "into object \"odd\"") != NULL, "%s", err);
+  /* a PSP sphere wider than the link counts too */
+  ck_assert_msg(sphere_beyond_tip(0.02, 0.0499, err) == FIRAS_OK, "%s", err);
+  ck_assert_int_eq(sphere_beyond_tip(0.02, 0.0501, err), FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "initial.q: expected a start configuration clear "
+                       "of every object, got PSP 1 on link 0") != NULL,
+                "%s", err);
+  /* inside a void is free space: a void around the whole arm is fine */
+  objects_edit_ok("\"xyz\": [-0.6, 0, 0.2], \"size\": [0.2, 0.2, 0.2]}],\n"
+                  "     \"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, "
+                  "0.2], \"size\": [0.15]}]",
+                  "\"xyz\": [0, 0, 0], \"size\": [0.5, 0.5, 0.5]}],\n"
+                  "     \"voids\": [{\"type\": \"box\", \"xyz\": [0, 0, 0], "
+                  "\"size\": [0.4, 0.4, 0.4]}]");
+  /* ... but not a void too small for it */
+  ck_assert_int_eq(
+      parse_objects_edit("\"xyz\": [-0.6, 0, 0.2], \"size\": [0.2, 0.2, 0.2]}],\n"
+                         "     \"voids\": [{\"type\": \"sphere\", \"xyz\": "
+                         "[-0.6, 0, 0.2], \"size\": [0.15]}]",
+                         "\"xyz\": [0, 0, 0], \"size\": [0.5, 0.5, 0.5]}],\n"
+                         "     \"voids\": [{\"type\": \"box\", \"xyz\": [0, 0, "
+                         "0.1], \"size\": [0.4, 0.4, 0.15]}]", &sc, err),
+      FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "initial.q") != NULL &&
+                strstr(err, "object \"shell\"") != NULL, "%s", err);
+}
+END_TEST
+
 /* ---- inertia ------------------------------------------------------------- */
 
 /* Capsule along +z from 0 to L: principal moments about its centre, from
@@ -470,6 +672,14 @@ static const struct {
   const char *file, *where, *says;
 } bad_files[] = {
     {"com_short.json", "arm.joints[0].link.com", "array of 3"},
+    {"ctl_approach_speed_zero.json", "control.approach_speed", "> 0"},
+    {"ctl_eta_missing.json", "control.eta", "required when there are objects"},
+    {"ctl_eta_q_negative.json", "control.eta_q", ">= 0"},
+    {"ctl_eta_zero.json", "control.eta", "> 0"},
+    {"ctl_influence_missing.json", "control.influence", "required when there are objects"},
+    {"ctl_influence_negative.json", "control.influence", "> 0"},
+    {"ctl_rho_q_too_large.json", "control.rho_q", "half the range 4 of joint \"j1\""},
+    {"ctl_unknown_potential.json", "control.potential", "\"paper\" or \"distance\""},
     {"description_number.json", "description", "a string"},
     {"dt_too_large.json", "sim.dt", "(0, 0.01]"},
     {"duplicate_joint_name.json", "arm.joints[1].name", "unique"},
@@ -485,7 +695,11 @@ static const struct {
     {"inertia_not_pd.json", "arm.joints[0].link.inertia", "positive-definite"},
     {"inertia_short.json", "arm.joints[0].link.inertia", "array of 6"},
     {"inertia_triangle.json", "arm.joints[0].link.inertia", "physically"},
+    {"initial_in_obstacle.json", "initial.q", "link 0 (joint \"j1\")"},
+    {"initial_psp_in_obstacle.json", "initial.q", "PSP 1 on link 0"},
+    {"initial_touching_obstacle.json", "initial.q", "into object \"odd\""},
     {"joint_not_object.json", "arm.joints[0]", "an object"},
+    {"joint_rho_q_zero.json", "arm.joints[0].limits.rho_q", "in (0, 2]"},
     {"kp_negative.json", "control.kp[1]", ">= 0"},
     {"kp_object.json", "control.kp", "or an array"},
     {"kp_scalar_negative.json", "control.kp", ">= 0"},
@@ -499,6 +713,37 @@ static const struct {
     {"name_empty.json", "name", "1 to 63"},
     {"name_too_long.json", "name", "70 characters"},
     {"no_joints.json", "arm.joints", "1 to 16 joints"},
+    {"obj_duplicate_name.json", "objects[2].name", "unique object name"},
+    {"obj_eta_negative.json", "objects[1].eta", "> 0"},
+    {"obj_exponent_small.json", "objects[2].primitives[2].exponents[1]", "in [2, 100]"},
+    {"obj_exponents_for_box.json", "objects[0].primitives[0].exponents", "only a superquadric"},
+    {"obj_exponents_missing.json", "objects[2].primitives[2].exponents", "missing"},
+    {"obj_influence_zero.json", "objects[1].influence", "> 0, got 0"},
+    {"obj_missing_xyz.json", "objects[2].primitives[0].xyz", "missing"},
+    {"obj_no_primitives.json", "objects[1].primitives", "1 to 8 primitives"},
+    {"obj_not_array.json", "objects", "an array of 0 to 16 objects"},
+    {"obj_size_length_box.json", "objects[0].primitives[0].size", "half-extents for a box"},
+    {"obj_size_length_cylinder.json", "objects[0].primitives[1].size", "[radius, half_height] for a cylinder"},
+    {"obj_size_length_sphere.json", "objects[2].primitives[3].size", "[radius] for a sphere"},
+    {"obj_size_negative.json", "objects[2].primitives[3].size[0]", "> 0, got -0.07"},
+    {"obj_size_zero.json", "objects[0].primitives[0].size[1]", "> 0, got 0"},
+    {"obj_too_many.json", "objects", "17 elements"},
+    {"obj_too_many_primitives.json", "objects[0].primitives", "9 elements"},
+    {"obj_too_many_voids.json", "objects[1].voids", "0 to 8 voids"},
+    {"obj_type_missing.json", "objects[2].primitives[0].type", "missing"},
+    {"obj_unknown_contact.json", "objects[1].contact", "\"physical\" or \"sensed\""},
+    {"obj_unknown_key_primitive.json", "objects[0].primitives[1].sizes", "unknown key"},
+    {"obj_unknown_type.json", "objects[2].primitives[0].type", "\"superquadric\", got the string \"pyramid\""},
+    {"obj_void_outside.json", "objects[1].voids[0]", "inside the union"},
+    {"psp_link_fraction.json", "psps[0].link", "got 0.5"},
+    {"psp_link_negative.json", "psps[0].link", "0 to 0"},
+    {"psp_link_out_of_range.json", "psps[0].link", "0 to 0"},
+    {"psp_link_unknown_name.json", "psps[1].link", "no such joint"},
+    {"psp_point_short.json", "psps[0].point", "array of 3"},
+    {"psp_radius_negative.json", "psps[0].radius", ">= 0"},
+    {"psps_auto_too_many.json", "arm.joints", "at most 256 PSPs"},
+    {"psps_empty.json", "psps", "1 to 256 PSPs"},
+    {"psps_too_many.json", "psps", "257 elements"},
     {"q_on_limit.json", "initial.q[0]", "strictly inside"},
     {"q_outside_limits.json", "initial.q[0]", "strictly inside"},
     {"q_wrong_length.json", "initial.q", "one per joint"},
@@ -675,6 +920,10 @@ static Suite *scenario_suite(const char *only)
     tcase_add_test(tc, test_max_joints);
     tcase_add_test(tc, test_given_inertia);
     tcase_add_test(tc, test_failure_leaves_zeroes);
+    tcase_add_test(tc, test_objects_values);
+    tcase_add_test(tc, test_barrier_defaults);
+    tcase_add_test(tc, test_start_clearance);
+    tcase_set_timeout(tc, 60); /* world distances are slow in a Debug build */
     suite_add_tcase(s, tc);
   }
   if (only == NULL || strcmp(only, "inertia") == 0) {
@@ -695,6 +944,7 @@ static Suite *scenario_suite(const char *only)
     tcase_add_test(tc, test_nul_byte);
     tcase_add_test(tc, test_api_arguments);
     tcase_add_test(tc, test_message_stays_one_line);
+    tcase_set_timeout(tc, 60);
     suite_add_tcase(s, tc);
   }
   return s;
