@@ -23,6 +23,14 @@
 #define EXIT_USAGE 2
 #define EXIT_UNSTABLE 3
 #define WAITING_REPUBLISH_NS 20000000LL /* lockstep: state 0 every 20 ms */
+#define SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s of wall time */
+#define SCENARIO_MAX_BYTES (4 << 20)    /* largest scenario file accepted */
+
+/* The generated firas_scenario_t (lcmtypes/scenario_t.lcm) has the same C
+ * name as the scenario struct of firas/scenario.h, so its header cannot be
+ * included here: the message is encoded below with lcm_coretypes.h, field
+ * by field in the .lcm's order, under the generated type's fingerprint. */
+int64_t __firas_scenario_t_get_hash(void);
 #define DEFAULT_WATCHDOG_S 0.020
 
 static volatile sig_atomic_t g_stop;
@@ -59,6 +67,14 @@ typedef struct {
   int64_t applied, dropped, misses;
   int braking, waiting;
 
+  /* SCENARIO: the file's text, read once; the encoded message, rebuilt
+   * (in place, same size) with the current utime before each publication. */
+  char ch_scenario[FIRAS_CHANNEL_MAX];
+  char *scenario_text;
+  uint8_t *scenario_buf;
+  int scenario_len;
+  int64_t next_scenario_ns;
+
   /* Outgoing state, preallocated. */
   firas_arm_state_t msg;
   double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
@@ -69,15 +85,17 @@ static void usage(FILE *f)
 {
   fprintf(f,
           "usage: " PROG " --scenario FILE [options]\n"
-          "Simulates the scenario's arm (ODE) on the LCM bus: publishes "
-          "ARM_STATE every step, applies ARM_COMMAND torques.\n"
+          "Simulates the scenario's arm (ODE) among its objects on the LCM "
+          "bus: publishes ARM_STATE every step (with link-object contacts\n"
+          "and distances), SCENARIO (the file's text) at start and every "
+          "second, applies ARM_COMMAND torques.\n"
           "  --scenario FILE    scenario JSON (required)\n"
           "  --lockstep         step only when the command answering the last "
           "state arrives (deterministic)\n"
           "                     default: real time, one step per dt of wall "
           "time, zero-order hold\n"
           "  --prefix P         channel prefix (P + ARM_STATE, P + "
-          "ARM_COMMAND)\n"
+          "ARM_COMMAND, P + SCENARIO)\n"
           "  --lcm-url URL      LCM provider URL (default: $LCM_DEFAULT_URL "
           "or LCM's default)\n"
           "  --watchdog-ms MS   brake after MS ms of wall time without a "
@@ -316,21 +334,111 @@ static void sleep_until(int64_t t_ns)
 
 /* ---- state out ---------------------------------------------------------- */
 
+static int64_t sim_utime(const runner_t *r)
+{
+  /* llround of the product, not tick * round(dt): exact for any dt that is
+   * a whole number of us (1 ms -> 1000 us per tick) and never drifting for
+   * the others. */
+  return llround((double)firas_plant_tick(r->plant) * r->sc.sim.dt_s * 1e6);
+}
+
+/* Encodes the SCENARIO message (utime, name, path, json) at utime; returns
+ * its length or -1. With buf NULL, only the length. */
+static int encode_scenario(runner_t *r, uint8_t *buf, int maxlen, int64_t utime)
+{
+  int64_t hash = __firas_scenario_t_get_hash();
+  char *name = r->sc.name, *path = (char *)r->opt.scenario,
+       *json = r->scenario_text;
+  if (!buf)
+    return 8 + __int64_t_encoded_array_size(&utime, 1) +
+           __string_encoded_array_size(&name, 1) +
+           __string_encoded_array_size(&path, 1) +
+           __string_encoded_array_size(&json, 1);
+  int pos = 0, k;
+  if ((k = __int64_t_encode_array(buf, pos, maxlen - pos, &hash, 1)) < 0)
+    return -1;
+  pos += k;
+  if ((k = __int64_t_encode_array(buf, pos, maxlen - pos, &utime, 1)) < 0)
+    return -1;
+  pos += k;
+  char **fields[3] = {&name, &path, &json};
+  for (int i = 0; i < 3; i++) {
+    if ((k = __string_encode_array(buf, pos, maxlen - pos, fields[i], 1)) < 0)
+      return -1;
+    pos += k;
+  }
+  return pos;
+}
+
+/* Reads the scenario file (once, at start) and sizes the message buffer. */
+static int scenario_setup(runner_t *r)
+{
+  FILE *f = fopen(r->opt.scenario, "rb");
+  if (!f) {
+    fprintf(stderr, PROG ": %s: cannot read: %s\n", r->opt.scenario,
+            strerror(errno));
+    return -1;
+  }
+  r->scenario_text = malloc(SCENARIO_MAX_BYTES + 1);
+  size_t len = r->scenario_text
+                   ? fread(r->scenario_text, 1, SCENARIO_MAX_BYTES + 1, f)
+                   : 0;
+  int bad = !r->scenario_text || ferror(f);
+  fclose(f);
+  if (bad || len > SCENARIO_MAX_BYTES) {
+    fprintf(stderr, PROG ": %s: %s\n", r->opt.scenario,
+            bad ? "cannot read" : "larger than 4 MiB");
+    return -1;
+  }
+  if (memchr(r->scenario_text, '\0', len)) {
+    fprintf(stderr, PROG ": %s: contains a NUL byte: not a JSON text\n",
+            r->opt.scenario);
+    return -1;
+  }
+  r->scenario_text[len] = '\0';
+  r->scenario_len = encode_scenario(r, NULL, 0, 0);
+  r->scenario_buf = malloc((size_t)r->scenario_len);
+  if (!r->scenario_buf) {
+    fprintf(stderr, PROG ": out of memory\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* Publishes SCENARIO now and schedules the next one a second later. */
+static int publish_scenario(runner_t *r)
+{
+  int len = encode_scenario(r, r->scenario_buf, r->scenario_len, sim_utime(r));
+  if (len != r->scenario_len ||
+      lcm_publish(r->lcm, r->ch_scenario, r->scenario_buf, (unsigned)len) != 0) {
+    fprintf(stderr, PROG ": publishing %s failed\n", r->ch_scenario);
+    return -1;
+  }
+  r->next_scenario_ns = firas_wall_ns() + SCENARIO_PERIOD_NS;
+  return 0;
+}
+
 static int publish(runner_t *r)
 {
   firas_arm_state_t *m = &r->msg;
   int64_t tick = firas_plant_tick(r->plant);
+  if (firas_wall_ns() >= r->next_scenario_ns && publish_scenario(r))
+    return -1;
   firas_plant_state(r->plant, r->q, r->qd, r->tau);
   m->tick = tick;
-  /* llround of the product, not tick * round(dt): exact for any dt that is
-   * a whole number of us (1 ms -> 1000 us per tick) and never drifting for
-   * the others. */
-  m->utime = llround((double)tick * r->sc.sim.dt_s * 1e6);
+  m->utime = sim_utime(r);
   m->faults = (r->braking ? FIRAS_ARM_STATE_T_FAULT_WATCHDOG : 0) |
               (r->waiting ? FIRAS_ARM_STATE_T_FAULT_WAITING : 0);
   m->commands_applied = r->applied;
   m->commands_dropped = r->dropped;
   m->deadline_misses = r->misses;
+  firas_plant_truth_t gt;
+  firas_plant_ground_truth(r->plant, &gt);
+  m->num_contacts = gt.num_contacts;
+  m->max_penetration = gt.max_penetration;
+  m->min_distance = gt.min_distance;
+  m->closest_link = gt.closest_link;
+  m->closest_object = gt.closest_object;
   int len = firas_arm_state_t_encode(r->buf, 0, (int)sizeof r->buf, m);
   if (len < 0 || lcm_publish(r->lcm, r->ch_state, r->buf, (unsigned)len) != 0) {
     fprintf(stderr, PROG ": publishing %s failed\n", r->ch_state);
@@ -475,10 +583,14 @@ int main(int argc, char **argv)
     return EXIT_USAGE;
   }
   r.n = r.sc.num_joints;
+  if (scenario_setup(&r))
+    return EXIT_USAGE;
   if (firas_channel_name(r.ch_state, sizeof r.ch_state, r.opt.prefix,
                          FIRAS_CH_ARM_STATE) ||
       firas_channel_name(r.ch_cmd, sizeof r.ch_cmd, r.opt.prefix,
-                         FIRAS_CH_ARM_COMMAND)) {
+                         FIRAS_CH_ARM_COMMAND) ||
+      firas_channel_name(r.ch_scenario, sizeof r.ch_scenario, r.opt.prefix,
+                         FIRAS_CH_SCENARIO)) {
     fprintf(stderr, PROG ": --prefix: too long (channel names are at most %d "
                          "characters)\n", FIRAS_CHANNEL_MAX - 1);
     return EXIT_USAGE;
@@ -492,9 +604,12 @@ int main(int argc, char **argv)
                     ? (int64_t)ceil(r.opt.duration_s / r.sc.sim.dt_s - 1e-9)
                     : -1;
 
-  if (firas_plant_create(&r.sc, &r.plant, err, sizeof err) != FIRAS_OK) {
+  firas_status_t pst = firas_plant_create(&r.sc, &r.plant, err, sizeof err);
+  if (pst != FIRAS_OK) {
     fprintf(stderr, PROG ": %s\n", err);
-    return 1;
+    /* Geometry the user wrote (an object ODE or the world model refuses)
+     * is a scenario error. */
+    return pst == FIRAS_ERR_INVALID_ARG ? EXIT_USAGE : 1;
   }
   r.lcm = lcm_create(r.opt.lcm_url);
   if (!r.lcm) {
@@ -529,8 +644,24 @@ int main(int argc, char **argv)
                  "%lld deadline misses\n",
             (long long)firas_plant_tick(r.plant), (long long)r.applied,
             (long long)r.dropped, (long long)r.misses);
+  if (rc == 0) {
+    firas_plant_costs_t pc;
+    firas_plant_costs(r.plant, &pc);
+    if (r.sc.num_objects > 0 && pc.measures > 0)
+      fprintf(stderr,
+              PROG ": ground truth per step: collision %.2f us, min_distance "
+                   "%.2f us (worst %.2f us wall), %.1f distance evaluations "
+                   "(at most %lld)\n",
+              pc.collide_s / (double)pc.measures * 1e6,
+              pc.distance_s / (double)pc.measures * 1e6,
+              pc.distance_max_s * 1e6,
+              (double)pc.distance_evals / (double)pc.measures,
+              (long long)pc.distance_evals_max);
+  }
   lcm_unsubscribe(r.lcm, sub);
   lcm_destroy(r.lcm);
   firas_plant_destroy(r.plant);
+  free(r.scenario_text);
+  free(r.scenario_buf);
   return rc;
 }

@@ -6,10 +6,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <ode/ode.h>
 
 #include "firas/model.h"
+#include "firas/world.h"
 
 /*
  * Constraint parameters. dWorldStep solves the joint constraints directly
@@ -24,6 +26,46 @@
 #define PLANT_ERP 0.2
 #define PLANT_CFM 1e-10
 
+/*
+ * Contacts (link against object). Each contact point becomes an ODE contact
+ * joint for the next step:
+ * - no bounce: an arm hitting an obstacle stops, it does not rebound
+ *   (restitution of padded metal is small, and a rebound would only add an
+ *   impulse the controller never commanded);
+ * - Coulomb friction mu = 0.5 with ODE's pyramid approximation
+ *   (dContactApprox1: the friction bound follows the normal force), a
+ *   plausible metal-on-metal/plastic value; the links slide along a surface
+ *   under a large tangential push rather than sticking for ever;
+ * - soft_erp 0.2, soft_cfm 1e-6: with dt = 1 ms that is a contact spring of
+ *   ERP / (dt CFM) = 2e8 N/m (a 1 kN push sinks 5 um) and damping (1 - ERP)
+ *   / CFM = 8e5 N.s/m, i.e. practically rigid, yet the small CFM keeps the
+ *   LCP well posed when several contact points and the joint chain over-
+ *   constrain a link (contact points on one face are redundant);
+ * - surface layer 0.5 mm: contacts may sink that deep before ODE corrects
+ *   them, which removes the make/break chatter of a resting contact; the
+ *   correcting velocity is capped at 0.5 m/s, so an arm that starts inside
+ *   an object is pushed out, not shot out.
+ * At most PLANT_PAIR_CONTACTS points per link-geom pair and
+ * PLANT_MAX_CONTACTS joints per step (beyond that points are still counted).
+ */
+#define PLANT_CONTACT_MU 0.5
+#define PLANT_CONTACT_ERP 0.2
+#define PLANT_CONTACT_CFM 1e-6
+#define PLANT_SURFACE_LAYER 0.0005
+#define PLANT_MAX_CORRECTING_VEL 0.5
+#define PLANT_PAIR_CONTACTS 8
+#define PLANT_MAX_CONTACTS 64
+/* Segments around a circle for the meshed primitives and objects. */
+#define PLANT_MESH_RES 32
+#define PLANT_MAX_OBJ_GEOMS (FIRAS_MAX_OBJECTS * FIRAS_MAX_OBJECT_PRIMS)
+/* dWorldStep's working memory, reserved at creation (see reserve_memory). */
+#define PLANT_STEP_MEMORY (4u << 20)
+
+/* What a geom stands for: a link (object = -1) or an object (link = -1). */
+typedef struct {
+  int link, object;
+} geom_tag_t;
+
 struct firas_plant {
   firas_scenario_t sc;
   firas_model_t *model;
@@ -32,9 +74,27 @@ struct firas_plant {
   int64_t tick;
 
   dWorldID world;
-  dSpaceID space;          /* collision space: empty until contacts exist */
+  dSpaceID space;          /* the links' capsules */
+  dSpaceID obj_space;      /* the objects' geoms (static: no body) */
   dJointGroupID contacts;  /* contact joints, emptied after every step */
   dBodyID body[FIRAS_MAX_JOINTS];
+  dGeomID link_geom[FIRAS_MAX_JOINTS];
+  geom_tag_t link_tag[FIRAS_MAX_JOINTS];
+  int num_obj_geoms;
+  dGeomID obj_geom[PLANT_MAX_OBJ_GEOMS];
+  geom_tag_t obj_tag[PLANT_MAX_OBJ_GEOMS];
+  dTriMeshDataID tri_data[PLANT_MAX_OBJ_GEOMS];
+  firas_mesh_t mesh[PLANT_MAX_OBJ_GEOMS];
+  dTriIndex *tri_index[PLANT_MAX_OBJ_GEOMS];
+  firas_object_t *obj; /* sc.num_objects world-model objects (distances) */
+
+  /* Collision results of the current state: the physical contact points
+   * (made joints at the next step), the counts, the distances. */
+  int num_joint_contacts;
+  dContact contact[PLANT_MAX_CONTACTS];
+  dContactGeom scratch[PLANT_PAIR_CONTACTS];
+  firas_plant_truth_t truth;
+  firas_plant_costs_t costs;
   dJointID joint[FIRAS_MAX_JOINTS];
   int brake_on;
 
@@ -113,10 +173,15 @@ static firas_status_t place_bodies(firas_plant_t *p, const double *q)
   return FIRAS_OK;
 }
 
-/*
- * World and collision space. Contacts (obstacles, self-collision) are a
- * later issue: collide() is where a dSpaceCollide into p->contacts goes.
- */
+static int64_t now_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* World and collision spaces: links in one, objects in the other, so that
+ * dSpaceCollide2 pairs links with objects only (never link-link). */
 static void world_setup(firas_plant_t *p)
 {
   p->world = dWorldCreate();
@@ -126,11 +191,308 @@ static void world_setup(firas_plant_t *p)
   dWorldSetERP(p->world, PLANT_ERP);
   dWorldSetCFM(p->world, PLANT_CFM);
   dWorldSetAutoDisableFlag(p->world, 0);
+  dWorldSetContactSurfaceLayer(p->world, PLANT_SURFACE_LAYER);
+  dWorldSetContactMaxCorrectingVel(p->world, PLANT_MAX_CORRECTING_VEL);
   p->space = dSimpleSpaceCreate(0);
+  p->obj_space = dSimpleSpaceCreate(0);
   p->contacts = dJointGroupCreate(0);
 }
 
-static void collide(firas_plant_t *p) { (void)p; }
+/*
+ * Allocation happens here, never in a step: dWorldStep's working memory is
+ * reserved for the largest system (all joints plus PLANT_MAX_CONTACTS
+ * contact joints) and the world's stepper synchronisation objects are made
+ * by one throwaway step (the caller puts the bodies back at rest where they
+ * were), and the contact group's storage is grown to PLANT_MAX_CONTACTS
+ * joints once (dJointGroupEmpty keeps its arenas).
+ */
+static void reserve_memory(firas_plant_t *p)
+{
+  dWorldStepReserveInfo ri = {.struct_size = sizeof ri,
+                              .reserve_factor = 1.2f,
+                              .reserve_minimum = PLANT_STEP_MEMORY};
+  dWorldSetStepMemoryReservationPolicy(p->world, &ri);
+  dWorldStep(p->world, p->sc.sim.dt_s);
+  dContact c;
+  memset(&c, 0, sizeof c);
+  for (int k = 0; k < PLANT_MAX_CONTACTS; k++)
+    dJointCreateContact(p->world, p->contacts, &c);
+  dJointGroupEmpty(p->contacts);
+}
+
+/*
+ * ODE's trimesh colliders (OPCODE) collect the triangles a query touches in
+ * a per-thread container that grows on demand and keeps its size: one query
+ * per mesh by a capsule and a sphere (the links' shapes) enclosing the whole
+ * mesh grows it to the largest mesh now, so that no step ever has to.
+ */
+static void warm_colliders(firas_plant_t *p)
+{
+  for (int k = 0; k < p->num_obj_geoms; k++) {
+    if (!p->tri_data[k])
+      continue;
+    dReal bb[6];
+    dGeomGetAABB(p->obj_geom[k], bb);
+    double c[3], r = 0;
+    for (int i = 0; i < 3; i++) {
+      c[i] = 0.5 * (bb[2 * i] + bb[2 * i + 1]);
+      r += 0.25 * (bb[2 * i + 1] - bb[2 * i]) * (bb[2 * i + 1] - bb[2 * i]);
+    }
+    r = sqrt(r) + 0.01;
+    dGeomID probe[2] = {dCreateCapsule(0, r, 0.01), dCreateSphere(0, r)};
+    for (int i = 0; i < 2; i++) {
+      dGeomSetPosition(probe[i], c[0], c[1], c[2]);
+      dCollide(probe[i], p->obj_geom[k], PLANT_PAIR_CONTACTS, p->scratch,
+               sizeof p->scratch[0]);
+      dGeomDestroy(probe[i]);
+    }
+  }
+}
+
+/* Near callback: one link geom against one object geom. */
+static void near_cb(void *data, dGeomID g1, dGeomID g2)
+{
+  firas_plant_t *p = data;
+  if (dGeomIsSpace(g1) || dGeomIsSpace(g2)) {
+    dSpaceCollide2(g1, g2, data, near_cb);
+    return;
+  }
+  const geom_tag_t *t1 = dGeomGetData(g1), *t2 = dGeomGetData(g2);
+  if (!t1 || !t2)
+    return;
+  if (t1->link < 0) { /* make g1 the link */
+    dGeomID g = g1;
+    g1 = g2, g2 = g;
+    const geom_tag_t *t = t1;
+    t1 = t2, t2 = t;
+  }
+  if (t1->link < 0 || t2->object < 0)
+    return;
+  int physical = p->sc.objects[t2->object].contact == FIRAS_CONTACT_PHYSICAL;
+  int room = PLANT_MAX_CONTACTS - p->num_joint_contacts;
+  int n;
+  if (physical && room >= PLANT_PAIR_CONTACTS) {
+    dContact *c = &p->contact[p->num_joint_contacts];
+    n = dCollide(g1, g2, PLANT_PAIR_CONTACTS, &c[0].geom, sizeof(dContact));
+    for (int k = 0; k < n; k++) {
+      dSurfaceParameters *s = &c[k].surface;
+      memset(s, 0, sizeof *s);
+      s->mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      s->mu = PLANT_CONTACT_MU;
+      s->soft_erp = PLANT_CONTACT_ERP;
+      s->soft_cfm = PLANT_CONTACT_CFM;
+      if (c[k].geom.depth > p->truth.max_penetration)
+        p->truth.max_penetration = c[k].geom.depth;
+    }
+    p->num_joint_contacts += n;
+  } else {
+    n = dCollide(g1, g2, PLANT_PAIR_CONTACTS, p->scratch, sizeof p->scratch[0]);
+    for (int k = 0; k < n; k++)
+      if (p->scratch[k].depth > p->truth.max_penetration)
+        p->truth.max_penetration = p->scratch[k].depth;
+  }
+  p->truth.num_contacts += n;
+}
+
+/* Collision detection at the current state. */
+static void collide(firas_plant_t *p)
+{
+  p->num_joint_contacts = 0;
+  p->truth.num_contacts = 0;
+  p->truth.max_penetration = 0;
+  if (p->num_obj_geoms > 0)
+    dSpaceCollide2((dGeomID)p->space, (dGeomID)p->obj_space, p, near_cb);
+}
+
+/* The contact joints for the next step, from the last collide(). */
+static void make_contact_joints(firas_plant_t *p)
+{
+  for (int k = 0; k < p->num_joint_contacts; k++) {
+    dJointID j = dJointCreateContact(p->world, p->contacts, &p->contact[k]);
+    dJointAttach(j, dGeomGetBody(p->contact[k].geom.g1), 0);
+  }
+}
+
+/* World position of link i's origin and tip, from its ODE body. */
+static void link_segment(const firas_plant_t *p, int i, double a[3],
+                         double b[3])
+{
+  const firas_joint_spec_t *js = &p->sc.joints[i];
+  const dReal *R = dBodyGetRotation(p->body[i]);
+  const dReal *c = dBodyGetPosition(p->body[i]);
+  for (int k = 0; k < 3; k++) {
+    double rc = R[4 * k] * js->com[0] + R[4 * k + 1] * js->com[1] +
+                R[4 * k + 2] * js->com[2];
+    double rt = R[4 * k] * js->tip[0] + R[4 * k + 1] * js->tip[1] +
+                R[4 * k + 2] * js->tip[2];
+    a[k] = c[k] - rc;
+    b[k] = a[k] + rt;
+  }
+}
+
+/* Distance of link surface to object at axis parameter t (m from a). */
+static double surf_dist(firas_plant_t *p, int obj, const double a[3],
+                        const double u[3], double t, double r)
+{
+  double x[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
+  p->costs.distance_evals++;
+  return firas_object_distance(&p->obj[obj], x, NULL) - r;
+}
+
+/*
+ * min_distance: the smallest over links and objects of the object's signed
+ * distance along the link's axis, minus the link radius (the capsule's
+ * surface distance is its axis distance minus its radius). A true distance
+ * is 1-Lipschitz, so on an axis interval [a, b] with end values da, db the
+ * minimum is at least (da + db - (b - a)) / 2. Branch and bound on that:
+ * each (link, object) pair gets a lower bound from its midpoint (d_mid -
+ * L / 2) and the pairs are visited from the most promising one; a pair's
+ * axis is sampled coarsely (PLANT_DIST_COARSE apart) and every interval
+ * whose bound is below the best so far is halved until it is at most
+ * FIRAS_PLANT_DISTANCE_SPACING long. The result is never more than half
+ * that spacing above the true minimum over the whole axis (the guarantee
+ * of sampling every 5 mm, at a fraction of the evaluations); a golden-
+ * section search around the best point then refines it (exact where the
+ * distance is unimodal there, as it is near a convex primitive).
+ */
+#define PLANT_DIST_COARSE 0.04
+#define PLANT_DIST_STACK 128
+#define PLANT_DIST_GOLDEN 16
+
+typedef struct {
+  double a[3], u[3], len, r;
+} axis_t;
+
+typedef struct {
+  double lo, hi, dlo, dhi;
+} interval_t;
+
+typedef struct {
+  double bound;
+  int link, obj;
+} pair_t;
+
+static void min_distance(firas_plant_t *p)
+{
+  firas_plant_truth_t *t = &p->truth;
+  t->min_distance = FIRAS_PLANT_NO_DISTANCE;
+  t->closest_link = t->closest_object = -1;
+  const int no = p->sc.num_objects;
+  if (no == 0)
+    return;
+  const double h = FIRAS_PLANT_DISTANCE_SPACING;
+  axis_t ax[FIRAS_MAX_JOINTS];
+  pair_t pairs[FIRAS_MAX_JOINTS * FIRAS_MAX_OBJECTS];
+  int np = 0;
+  for (int i = 0; i < p->n; i++) {
+    double b[3];
+    axis_t *x = &ax[i];
+    link_segment(p, i, x->a, b);
+    x->len = sqrt((b[0] - x->a[0]) * (b[0] - x->a[0]) +
+                  (b[1] - x->a[1]) * (b[1] - x->a[1]) +
+                  (b[2] - x->a[2]) * (b[2] - x->a[2]));
+    for (int k = 0; k < 3; k++)
+      x->u[k] = x->len > 0 ? (b[k] - x->a[k]) / x->len : 0.0;
+    x->r = p->sc.joints[i].radius;
+    for (int j = 0; j < no; j++) {
+      double dm = surf_dist(p, j, x->a, x->u, 0.5 * x->len, x->r);
+      pair_t pr = {isfinite(dm) ? dm - 0.5 * x->len : -INFINITY, i, j};
+      int k = np++; /* insertion sort by bound */
+      while (k > 0 && pairs[k - 1].bound > pr.bound) {
+        pairs[k] = pairs[k - 1];
+        k--;
+      }
+      pairs[k] = pr;
+    }
+  }
+  double best = INFINITY, best_t = 0;
+  interval_t stack[PLANT_DIST_STACK];
+  for (int q = 0; q < np; q++) {
+    if (pairs[q].bound >= best)
+      break; /* sorted: no other pair can do better */
+    const int i = pairs[q].link, j = pairs[q].obj;
+    const axis_t *x = &ax[i];
+    int n = (int)ceil(x->len / PLANT_DIST_COARSE);
+    if (n > PLANT_DIST_STACK / 2)
+      n = PLANT_DIST_STACK / 2;
+    int top = 0;
+    double tprev = 0, dprev = surf_dist(p, j, x->a, x->u, 0, x->r);
+    for (int k = 0; k <= n; k++) {
+      double tk = n > 0 ? x->len * k / n : 0.0;
+      double dk = k == 0 ? dprev : surf_dist(p, j, x->a, x->u, tk, x->r);
+      if (!(dk >= best)) { /* NaN counts as the worst */
+        best = dk, best_t = tk;
+        t->closest_link = i, t->closest_object = j;
+      }
+      if (k > 0)
+        stack[top++] = (interval_t){tprev, tk, dprev, dk};
+      tprev = tk, dprev = dk;
+    }
+    while (top > 0) {
+      interval_t v = stack[--top];
+      double w = v.hi - v.lo;
+      if (w <= h || 0.5 * (v.dlo + v.dhi - w) >= best)
+        continue;
+      double tm = 0.5 * (v.lo + v.hi);
+      double dm = surf_dist(p, j, x->a, x->u, tm, x->r);
+      if (!(dm >= best)) {
+        best = dm, best_t = tm;
+        t->closest_link = i, t->closest_object = j;
+      }
+      if (top + 2 > PLANT_DIST_STACK) /* cannot happen: depth <= 8 + n */
+        continue;
+      stack[top++] = (interval_t){v.lo, tm, v.dlo, dm};
+      stack[top++] = (interval_t){tm, v.hi, dm, v.dhi};
+    }
+  }
+  /* Refine around the best point. */
+  if (t->closest_link >= 0 && ax[t->closest_link].len > 0 && isfinite(best)) {
+    const double g = 0.5 * (sqrt(5.0) - 1.0);
+    const axis_t *x = &ax[t->closest_link];
+    int j = t->closest_object;
+    double lo = fmax(0.0, best_t - h), hi = fmin(x->len, best_t + h);
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    double f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
+    double f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
+    for (int it = 0; it < PLANT_DIST_GOLDEN; it++) {
+      if (f1 < f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - g * (hi - lo);
+        f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + g * (hi - lo);
+        f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
+      }
+    }
+    best = fmin(best, fmin(f1, f2));
+  }
+  t->min_distance = best;
+}
+
+/* Contacts and distances of the current state, timed (the costs count
+ * only the measures of steps: the first, at creation, pays the cold start). */
+static void measure(firas_plant_t *p, int in_step)
+{
+  int64_t e0 = p->costs.distance_evals;
+  int64_t t0 = now_ns();
+  collide(p);
+  int64_t t1 = now_ns();
+  min_distance(p);
+  int64_t t2 = now_ns();
+  if (!in_step) {
+    p->costs.distance_evals = e0;
+    return;
+  }
+  p->costs.measures++;
+  if (p->costs.distance_evals - e0 > p->costs.distance_evals_max)
+    p->costs.distance_evals_max = p->costs.distance_evals - e0;
+  p->costs.collide_s += (double)(t1 - t0) * 1e-9;
+  double ds = (double)(t2 - t1) * 1e-9;
+  p->costs.distance_s += ds;
+  if (ds > p->costs.distance_max_s)
+    p->costs.distance_max_s = ds;
+}
 
 static void set_param(firas_plant_t *p, int i, int param, double v)
 {
@@ -191,6 +553,212 @@ static void read_state(firas_plant_t *p)
   }
 }
 
+/* Rotation (ODE layout) taking z onto the unit vector u. */
+static void rot_z_to(const double u[3], dMatrix3 m)
+{
+  /* Rodrigues about z x u; u = -z: a half turn about x. */
+  double c = u[2], ax = -u[1], ay = u[0]; /* z x u = (-uy, ux, 0) */
+  double R[9];
+  if (c < -1.0 + 1e-12) {
+    double h[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1};
+    memcpy(R, h, sizeof R);
+  } else {
+    double k = 1.0 / (1.0 + c);
+    double K[9] = {0, 0, ay, 0, 0, -ax, -ay, ax, 0};
+    double KK[9];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        KK[3 * i + j] = 0;
+        for (int l = 0; l < 3; l++)
+          KK[3 * i + j] += K[3 * i + l] * K[3 * l + j];
+      }
+    for (int i = 0; i < 9; i++)
+      R[i] = (i % 4 == 0 ? 1.0 : 0.0) + K[i] + k * KK[i];
+  }
+  to_ode_rot(R, m);
+}
+
+/* Every link: a capsule from its origin to shape.tip (a sphere if the tip
+ * is the origin), on its body; ODE offsets are in the body's frame, whose
+ * origin is the link's centre of mass. */
+static firas_status_t build_links(firas_plant_t *p, char *err, size_t err_len)
+{
+  for (int i = 0; i < p->n; i++) {
+    const firas_joint_spec_t *js = &p->sc.joints[i];
+    const double *t = js->tip;
+    double len = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    dGeomID g;
+    double mid[3];
+    if (len > 1e-9) {
+      g = dCreateCapsule(p->space, js->radius, len);
+      double u[3] = {t[0] / len, t[1] / len, t[2] / len};
+      dMatrix3 m;
+      rot_z_to(u, m);
+      dGeomSetBody(g, p->body[i]);
+      dGeomSetOffsetRotation(g, m);
+      for (int k = 0; k < 3; k++)
+        mid[k] = 0.5 * t[k] - js->com[k];
+    } else {
+      g = dCreateSphere(p->space, js->radius);
+      dGeomSetBody(g, p->body[i]);
+      for (int k = 0; k < 3; k++)
+        mid[k] = -js->com[k];
+    }
+    if (!g) {
+      set_err(err, err_len, "plant: link of joint %s: ODE refused its capsule",
+              js->name);
+      return FIRAS_ERR_INVALID_ARG;
+    }
+    dGeomSetOffsetPosition(g, mid[0], mid[1], mid[2]);
+    p->link_tag[i] = (geom_tag_t){i, -1};
+    dGeomSetData(g, &p->link_tag[i]);
+    p->link_geom[i] = g;
+  }
+  return FIRAS_OK;
+}
+
+/* Rotation R = Rz(y) Ry(p) Rx(r), row-major. */
+static void rpy_matrix(const double rpy[3], double R[9])
+{
+  double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]),
+         sp = sin(rpy[1]), cy = cos(rpy[2]), sy = sin(rpy[2]);
+  double M[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+                 -sp,     cp * sr,                cp * cr};
+  memcpy(R, M, sizeof M);
+}
+
+/* A static trimesh in the object space from a world-frame mesh (owned by
+ * the plant from here on, even on failure). */
+static firas_status_t add_trimesh(firas_plant_t *p, firas_mesh_t *mesh,
+                                  int object, const char *what, char *err,
+                                  size_t err_len)
+{
+  int k = p->num_obj_geoms;
+  p->mesh[k] = *mesh;
+  memset(mesh, 0, sizeof *mesh);
+  p->num_obj_geoms++;
+  const firas_mesh_t *m = &p->mesh[k];
+  if (m->num_vertices < 4 || m->num_triangles < 4 || !m->vertices ||
+      !m->triangles) {
+    set_err(err, err_len, "plant: object %s: %s: empty mesh",
+            p->sc.objects[object].name, what);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  p->tri_index[k] = malloc(sizeof(dTriIndex) * 3 * (size_t)m->num_triangles);
+  if (!p->tri_index[k]) {
+    set_err(err, err_len, "plant: out of memory");
+    return FIRAS_ERR_NOMEM;
+  }
+  for (int i = 0; i < 3 * m->num_triangles; i++) {
+    if (m->triangles[i] < 0 || m->triangles[i] >= m->num_vertices) {
+      set_err(err, err_len, "plant: object %s: %s: bad mesh index",
+              p->sc.objects[object].name, what);
+      return FIRAS_ERR_INVALID_ARG;
+    }
+    p->tri_index[k][i] = (dTriIndex)m->triangles[i];
+  }
+  p->tri_data[k] = dGeomTriMeshDataCreate();
+  dGeomTriMeshDataBuildDouble(p->tri_data[k], m->vertices, 3 * sizeof(double),
+                              m->num_vertices, p->tri_index[k],
+                              3 * m->num_triangles, 3 * sizeof(dTriIndex));
+  /* No dGeomTriMeshDataPreprocess2 (BUILD_CONCAVE_EDGES): with it ODE's
+   * capsule-trimesh collider dropped the first ~1.4 mm of penetration into
+   * a meshed cone (no contact until then), without it contacts start at
+   * the surface with the right depth (measured). */
+  p->obj_geom[k] = dCreateTriMesh(p->obj_space, p->tri_data[k], 0, 0, 0);
+  return FIRAS_OK;
+}
+
+/*
+ * Every object: box, cylinder and sphere as ODE's own geoms; cone,
+ * ellipsoid and superquadric as a trimesh of the true surface; an object
+ * with voids as one trimesh of its material surface (voids are cavities
+ * turned inward, and ODE's trimesh collides one-sided, from the side the
+ * triangles face, so a link inside a void meets its inner walls).
+ */
+static firas_status_t build_objects(firas_plant_t *p, char *err,
+                                    size_t err_len)
+{
+  int no = p->sc.num_objects;
+  if (no < 0 || no > FIRAS_MAX_OBJECTS) {
+    set_err(err, err_len, "plant: %d objects (at most %d)", no,
+            FIRAS_MAX_OBJECTS);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  if (no == 0)
+    return FIRAS_OK;
+  p->obj = calloc((size_t)no, sizeof *p->obj);
+  if (!p->obj) {
+    set_err(err, err_len, "plant: out of memory");
+    return FIRAS_ERR_NOMEM;
+  }
+  for (int j = 0; j < no; j++) {
+    const firas_object_spec_t *os = &p->sc.objects[j];
+    firas_status_t st = firas_object_init(os, &p->obj[j]);
+    if (st != FIRAS_OK) {
+      set_err(err, err_len, "plant: object %s: rejected by the world model: %s",
+              os->name, firas_strerror(st));
+      return st;
+    }
+    int first = p->num_obj_geoms;
+    if (os->num_voids > 0) {
+      firas_mesh_t m = {0};
+      st = firas_object_mesh(&p->obj[j], PLANT_MESH_RES, &m);
+      if (st == FIRAS_OK)
+        st = add_trimesh(p, &m, j, "material surface", err, err_len);
+      else
+        set_err(err, err_len, "plant: object %s: no mesh of its material "
+                "surface: %s", os->name, firas_strerror(st));
+      if (st != FIRAS_OK)
+        return st;
+    } else {
+      for (int k = 0; k < os->num_primitives; k++) {
+        const firas_prim_spec_t *ps = &os->primitives[k];
+        const double *sz = ps->size;
+        dGeomID g = 0;
+        switch (ps->type) {
+        case FIRAS_PRIM_BOX:
+          g = dCreateBox(p->obj_space, 2 * sz[0], 2 * sz[1], 2 * sz[2]);
+          break;
+        case FIRAS_PRIM_CYLINDER:
+          g = dCreateCylinder(p->obj_space, sz[0], 2 * sz[1]);
+          break;
+        case FIRAS_PRIM_SPHERE:
+          g = dCreateSphere(p->obj_space, sz[0]);
+          break;
+        default: {
+          firas_mesh_t m = {0};
+          st = firas_primitive_mesh(&p->obj[j].primitives[k], PLANT_MESH_RES,
+                                    &m);
+          if (st == FIRAS_OK)
+            st = add_trimesh(p, &m, j, "primitive surface", err, err_len);
+          else
+            set_err(err, err_len, "plant: object %s: primitive %d: no mesh "
+                    "of its surface: %s", os->name, k, firas_strerror(st));
+          if (st != FIRAS_OK)
+            return st;
+          continue; /* a mesh is in world coordinates already */
+        }
+        }
+        int n = p->num_obj_geoms++;
+        p->obj_geom[n] = g;
+        double R[9];
+        dMatrix3 m;
+        rpy_matrix(ps->pose.rpy, R);
+        to_ode_rot(R, m);
+        dGeomSetRotation(g, m);
+        dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);
+      }
+    }
+    for (int k = first; k < p->num_obj_geoms; k++) {
+      p->obj_tag[k] = (geom_tag_t){-1, j};
+      dGeomSetData(p->obj_geom[k], &p->obj_tag[k]);
+    }
+  }
+  return FIRAS_OK;
+}
+
 firas_status_t firas_plant_create(const firas_scenario_t *sc,
                                   firas_plant_t **out, char *err,
                                   size_t err_len)
@@ -203,6 +771,9 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
   *out = NULL;
   if (!ode_initialised) {
     dInitODE2(0);
+    /* The colliders' per-thread caches (trimesh), now rather than at the
+     * first contact. */
+    dAllocateODEDataForThread(dAllocateMaskAll);
     ode_initialised = 1;
   }
   firas_plant_t *p = calloc(1, sizeof *p);
@@ -305,6 +876,15 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
     memcpy(Rprev, R, sizeof Rprev);
   }
 
+  st = build_links(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_objects(p, err, err_len);
+  if (st != FIRAS_OK) {
+    firas_plant_destroy(p);
+    return st;
+  }
+  warm_colliders(p);
+  reserve_memory(p); /* steps once: before placing the arm at q0 */
   st = place_bodies(p, sc->q0);
   if (st != FIRAS_OK) {
     set_err(err, err_len, "plant: forward kinematics failed: %s",
@@ -314,6 +894,7 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
   }
   memcpy(p->q, sc->q0, sizeof(double) * (size_t)p->n);
   read_state(p);
+  measure(p, 0);
   *out = p;
   return FIRAS_OK;
 }
@@ -325,7 +906,16 @@ void firas_plant_destroy(firas_plant_t *p)
   if (p->contacts)
     dJointGroupDestroy(p->contacts);
   if (p->space)
-    dSpaceDestroy(p->space);
+    dSpaceDestroy(p->space); /* destroys the geoms in it */
+  if (p->obj_space)
+    dSpaceDestroy(p->obj_space);
+  for (int k = 0; k < p->num_obj_geoms; k++) {
+    if (p->tri_data[k])
+      dGeomTriMeshDataDestroy(p->tri_data[k]);
+    free(p->tri_index[k]);
+    firas_mesh_free(&p->mesh[k]);
+  }
+  free(p->obj);
   if (p->world)
     dWorldDestroy(p->world); /* also destroys its bodies and joints */
   firas_data_destroy(p->data);
@@ -336,6 +926,28 @@ void firas_plant_destroy(firas_plant_t *p)
 int firas_plant_num_joints(const firas_plant_t *p) { return p ? p->n : 0; }
 
 int64_t firas_plant_tick(const firas_plant_t *p) { return p ? p->tick : 0; }
+
+void firas_plant_ground_truth(const firas_plant_t *p, firas_plant_truth_t *out)
+{
+  if (!out)
+    return;
+  if (!p) {
+    *out = (firas_plant_truth_t){0, 0, FIRAS_PLANT_NO_DISTANCE, -1, -1};
+    return;
+  }
+  *out = p->truth;
+}
+
+void firas_plant_costs(const firas_plant_t *p, firas_plant_costs_t *out)
+{
+  if (!out)
+    return;
+  if (!p) {
+    memset(out, 0, sizeof *out);
+    return;
+  }
+  *out = p->costs;
+}
 
 void firas_plant_state(const firas_plant_t *p, double *q, double *qd,
                        double *tau)
@@ -376,6 +988,8 @@ firas_status_t firas_plant_debug_displace(firas_plant_t *p, int link,
     return FIRAS_ERR_INVALID_ARG;
   const dReal *b = dBodyGetPosition(p->body[link]);
   dBodySetPosition(p->body[link], b[0] + dx, b[1] + dy, b[2] + dz);
+  if (isfinite(dx) && isfinite(dy) && isfinite(dz))
+    measure(p, 0);
   return FIRAS_OK;
 }
 
@@ -413,12 +1027,15 @@ firas_status_t firas_plant_step(firas_plant_t *p, const double *tau_cmd,
     else
       dJointAddSliderForce(p->joint[i], p->tau[i]);
   }
-  collide(p);
+  make_contact_joints(p);
   dWorldStep(p->world, p->sc.sim.dt_s);
   dJointGroupEmpty(p->contacts);
   p->tick++;
   read_state(p);
-  return firas_plant_check(p, err, err_len);
+  firas_status_t st = firas_plant_check(p, err, err_len);
+  if (st == FIRAS_OK)
+    measure(p, 1); /* never on a non-finite state: ODE's colliders assert */
+  return st;
 }
 
 static const char *unit_pos(const firas_joint_spec_t *js)

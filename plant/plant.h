@@ -7,6 +7,15 @@
  * at the position limits. Joint coordinates read back from ODE equal the
  * model's q (same zero, same sign: see firas_plant_create).
  *
+ * Collision: every object of the scenario is real ODE geometry (box,
+ * cylinder and sphere natively; cone, ellipsoid, superquadric as a triangle
+ * mesh of the true surface; an object with voids as one mesh of its
+ * material surface, voids as cavities), every link a capsule from its frame
+ * origin to shape.tip (a sphere when the tip is at the origin) on its body.
+ * Links collide with objects only. Contacts are ODE contact joints (the arm
+ * bumps) unless the object's contact mode is FIRAS_CONTACT_SENSED; either
+ * way they are counted (firas_plant_ground_truth).
+ *
  * Nothing here allocates after firas_plant_create().
  */
 #ifndef FIRAS_PLANT_H
@@ -31,8 +40,37 @@ typedef struct firas_plant firas_plant_t;
 /** Joint axis misalignment (rad) above which the constraints have failed. */
 #define FIRAS_PLANT_MAX_AXIS_ERR 0.05
 
+/** Largest spacing (m) of the distance samples along a link's axis. */
+#define FIRAS_PLANT_DISTANCE_SPACING 0.005
+/** min_distance when the scenario has no objects, m. */
+#define FIRAS_PLANT_NO_DISTANCE 1e9
+
+/** Ground truth of the current state (the one firas_plant_state returns). */
+typedef struct {
+  int num_contacts;       /**< link-object contact points ODE found */
+  double max_penetration; /**< deepest of them, m (0: none) */
+  double min_distance;    /**< smallest distance between a link surface and
+                               an object, m (< 0: penetrating);
+                               FIRAS_PLANT_NO_DISTANCE without objects */
+  int closest_link;       /**< link of min_distance, -1 without objects */
+  int closest_object;     /**< object of min_distance, -1 without objects */
+} firas_plant_truth_t;
+
+/** What the ground truth costs, summed over the steps since creation (the
+ *  update at creation is not counted). */
+typedef struct {
+  int64_t measures;          /**< ground-truth updates (one per step) */
+  double collide_s;          /**< total wall time in collision detection, s */
+  double distance_s;         /**< total wall time in min_distance, s */
+  double distance_max_s;     /**< worst single min_distance, s (wall time:
+                                  includes any preemption) */
+  int64_t distance_evals;    /**< firas_object_distance calls in all */
+  int64_t distance_evals_max;/**< most calls in one update */
+} firas_plant_costs_t;
+
 /**
- * Builds the ODE world for sc's arm at sc->q0, at rest, brakes off.
+ * Builds the ODE world for sc's arm at sc->q0, at rest, brakes off, and
+ * sc's objects as collision geometry.
  * @param err receives one line on failure (may be NULL)
  * @return FIRAS_OK, FIRAS_ERR_INVALID_ARG, FIRAS_ERR_NOMEM
  */
@@ -59,6 +97,14 @@ int firas_plant_num_joints(const firas_plant_t *plant);
 firas_status_t firas_plant_step(firas_plant_t *plant, const double *tau_cmd,
                                 int brake, char *err, size_t err_len);
 
+/** Contacts and distances at the current state (computed after every step
+ *  and at creation; the physical contacts found act during the next step). */
+void firas_plant_ground_truth(const firas_plant_t *plant,
+                              firas_plant_truth_t *out);
+
+/** Cost figures of the ground truth; out receives zeros for NULL plant. */
+void firas_plant_costs(const firas_plant_t *plant, firas_plant_costs_t *out);
+
 /** Steps taken since creation. */
 int64_t firas_plant_tick(const firas_plant_t *plant);
 
@@ -73,7 +119,8 @@ firas_status_t firas_plant_body_pose(const firas_plant_t *plant, int link,
                                      double R[9], double p[3]);
 
 /** For tests only: moves link `link`'s body by (dx, dy, dz) m in the world,
- *  tearing its joints, so the constraint check can be exercised. */
+ *  tearing its joints, so the constraint check can be exercised. The
+ *  ground truth is recomputed for the displaced body. */
 firas_status_t firas_plant_debug_displace(firas_plant_t *plant, int link,
                                           double dx, double dy, double dz);
 

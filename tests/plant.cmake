@@ -1,26 +1,37 @@
 # Plant tests: the ODE core against the model (no bus), and the firas-plant
 # process on a private LCM bus (each multi-process test in its own network
 # namespace via ${FIRAS_NETNS}).
-add_executable(test_plant_unit ${CMAKE_CURRENT_LIST_DIR}/test_plant_unit.c)
+# test_plant_alloc.c counts every allocation of the process (ODE included)
+# for the no-allocation-in-a-step test.
+add_executable(test_plant_unit ${CMAKE_CURRENT_LIST_DIR}/test_plant_unit.c
+  ${CMAKE_CURRENT_LIST_DIR}/test_plant_alloc.c)
 target_link_libraries(test_plant_unit PRIVATE firas_plant_core PkgConfig::CHECK)
 target_compile_definitions(test_plant_unit PRIVATE
-  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
+  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
 add_test(NAME plant.unit COMMAND test_plant_unit)
 
-add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c)
+# test_plant_msg.c: the SCENARIO decoder, apart (its generated type's name
+# clashes with firas/scenario.h's).
+add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c
+  ${CMAKE_CURRENT_LIST_DIR}/test_plant_msg.c)
 target_link_libraries(test_plant_bus PRIVATE firas_model firas_lcmtypes
   PkgConfig::CHECK PkgConfig::CJSON)
 target_compile_definitions(test_plant_bus PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
+  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data"
   FIRAS_PLANT_EXE="$<TARGET_FILE:firas-plant>")
 add_dependencies(test_plant_bus firas-plant)
 foreach(tc gravity watchdog_lockstep watchdog_realtime bad_commands
-           determinism explode)
+           determinism explode contact_box contact_cylinder contact_cone
+           contact_sensed enclosure scenario_msg)
   add_test(NAME plant.${tc} COMMAND ${FIRAS_NETNS} $<TARGET_FILE:test_plant_bus> ${tc})
   set_tests_properties(plant.${tc} PROPERTIES TIMEOUT 120)
 endforeach()
 # Real-time timing checks need a core to themselves.
 set_tests_properties(plant.watchdog_realtime PROPERTIES RUN_SERIAL TRUE)
+# SCENARIO's 1 s period is timed on the wall clock.
+set_tests_properties(plant.scenario_msg PROPERTIES RUN_SERIAL TRUE)
 
 add_test(NAME plant.flags COMMAND ${FIRAS_NETNS} sh
   ${CMAKE_CURRENT_LIST_DIR}/plant_flags.sh $<TARGET_FILE:firas-plant>

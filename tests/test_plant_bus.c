@@ -5,7 +5,9 @@
  * injects), and every check reads the states that crossed the bus.
  *
  * usage: test_plant_bus [TCASE]   (gravity, watchdog_lockstep,
- *        watchdog_realtime, bad_commands, determinism, explode)
+ *        watchdog_realtime, bad_commands, determinism, explode, contact_box,
+ *        contact_cylinder, contact_cone, contact_sensed, enclosure,
+ *        scenario_msg)
  */
 #include <check.h>
 #include <cjson/cJSON.h>
@@ -30,7 +32,12 @@
 #include "firas_arm_state_t.h"
 
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
+#define PLANT_DATA FIRAS_TEST_DATA_DIR "/plant"
 #define MS 1000000LL
+
+/* tests/test_plant_msg.c: lcm-gen's decoder for SCENARIO. */
+int plant_msg_decode_scenario(const void *buf, int len, int64_t *utime,
+                              char **name, char **path, char **json);
 
 extern char **environ;
 
@@ -38,7 +45,16 @@ typedef struct {
   int64_t tick, utime, applied, dropped, misses, recv_ns;
   int32_t faults, nj;
   double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  int32_t contacts, closest_link, closest_object;
+  double penetration, min_distance;
 } rec_t;
+
+/* One SCENARIO message as it crossed the bus. */
+typedef struct {
+  int64_t utime, recv_ns;
+  int after_states; /* ARM_STATE messages received before it */
+  char *name, *path, *json;
+} scn_rec_t;
 
 typedef struct sess sess_t;
 /* Called before the valid answer to state st: may publish bad commands. */
@@ -58,6 +74,12 @@ struct sess {
   double sin_amp;      /* extra sinusoidal torque, N.m */
   double huge_at[2];   /* tick -> +1e6, tick -> -1e6 on every joint */
   inject_fn inject;
+  /* PD stand-in (pd set): joint 0 follows a target ramping from q0 at
+   * pd_rate rad/s to pd_end, on top of the gravity torque. */
+  int pd;
+  double pd_end, pd_rate;
+  scn_rec_t scn[64];
+  int nscn, scn_bad;
   double sent[4096][FIRAS_MAX_JOINTS]; /* valid command sent per tick */
   int injected_before[4096];           /* bad commands sent before tick k */
   int injected;
@@ -108,12 +130,21 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   memcpy(r->q, m->q, sizeof(double) * (size_t)s->n);
   memcpy(r->qd, m->qd, sizeof(double) * (size_t)s->n);
   memcpy(r->tau, m->tau, sizeof(double) * (size_t)s->n);
+  r->contacts = m->num_contacts, r->penetration = m->max_penetration;
+  r->min_distance = m->min_distance, r->closest_link = m->closest_link;
+  r->closest_object = m->closest_object;
 
   if (m->tick <= s->last_answered || m->tick >= s->silent_from)
     return;
   double tau[FIRAS_MAX_JOINTS];
   firas_fk(s->model, s->data, m->q);
   firas_gravity_torque(s->model, s->data, tau);
+  if (s->pd) {
+    double tgt = s->sc.q0[0] + s->pd_rate * (double)m->tick * s->sc.sim.dt_s;
+    if ((s->pd_end - tgt) * s->pd_rate < 0)
+      tgt = s->pd_end;
+    tau[0] += 30.0 * (tgt - m->q[0]) - 3.0 * m->qd[0];
+  }
   for (int i = 0; i < s->n; i++) {
     tau[i] += s->sin_amp * sin(0.01 * (double)m->tick * (i + 1));
     if (m->tick == (int64_t)s->huge_at[0])
@@ -131,6 +162,23 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   s->last_answered = m->tick;
 }
 
+static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  sess_t *s = user;
+  if (s->nscn == (int)(sizeof s->scn / sizeof s->scn[0]))
+    return;
+  scn_rec_t *r = &s->scn[s->nscn];
+  if (plant_msg_decode_scenario(rbuf->data, (int)rbuf->data_size, &r->utime,
+                                &r->name, &r->path, &r->json) != 0) {
+    s->scn_bad++;
+    return;
+  }
+  r->recv_ns = firas_wall_ns();
+  r->after_states = s->nrec;
+  s->nscn++;
+}
+
 static void sess_open(sess_t *s, const char *scenario, const char *prefix)
 {
   memset(s, 0, sizeof *s);
@@ -145,6 +193,9 @@ static void sess_open(sess_t *s, const char *scenario, const char *prefix)
   firas_channel_name(s->ch_state, sizeof s->ch_state, prefix, "ARM_STATE");
   firas_channel_name(s->ch_cmd, sizeof s->ch_cmd, prefix, "ARM_COMMAND");
   firas_arm_state_t_subscribe(s->lcm, s->ch_state, on_state, s);
+  char ch_scn[FIRAS_CHANNEL_MAX];
+  firas_channel_name(ch_scn, sizeof ch_scn, prefix, "SCENARIO");
+  lcm_subscribe(s->lcm, ch_scn, on_scenario, s);
   s->last_answered = -1;
   s->silent_from = INT64_MAX;
   s->huge_at[0] = s->huge_at[1] = -1;
@@ -152,6 +203,11 @@ static void sess_open(sess_t *s, const char *scenario, const char *prefix)
 
 static void sess_close(sess_t *s)
 {
+  for (int k = 0; k < s->nscn; k++) {
+    free(s->scn[k].name);
+    free(s->scn[k].path);
+    free(s->scn[k].json);
+  }
   lcm_destroy(s->lcm);
   firas_data_destroy(s->data);
   firas_model_destroy(s->model);
@@ -241,11 +297,15 @@ static const char *scenario_copy(const char *src, const char *tag, edit_fn edit,
 /* ---- 1. gravity: F_g alone holds the arm anywhere ----------------------- */
 
 typedef struct { int n; double q[FIRAS_MAX_JOINTS]; } qvec_t;
+/* New q0; objects removed (a random configuration may be inside one, and
+ * a contact would push the arm: this test is about gravity alone). */
 static void edit_q0(cJSON *root, const void *arg)
 {
   const qvec_t *v = arg;
   cJSON *init = cJSON_GetObjectItem(root, "initial");
   cJSON_ReplaceItemInObject(init, "q", cJSON_CreateDoubleArray(v->q, v->n));
+  cJSON_DeleteItemFromObject(root, "objects");
+  cJSON_DeleteItemFromObject(root, "psps");
 }
 
 START_TEST(gravity_holds_anywhere)
@@ -292,6 +352,12 @@ START_TEST(gravity_holds_anywhere)
         tool_of(s, s->recs[k].q, x);
         drift = fmax(drift, dist(x, x0));
         ck_assert_int_eq(s->recs[k].faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
+        /* No objects: no contact, no distance. */
+        ck_assert_int_eq(s->recs[k].contacts, 0);
+        ck_assert(s->recs[k].penetration == 0);
+        ck_assert(s->recs[k].min_distance == 1e9);
+        ck_assert_int_eq(s->recs[k].closest_link, -1);
+        ck_assert_int_eq(s->recs[k].closest_object, -1);
       }
       printf("gravity %s config %d: tool drift over 2 s %.3e mm "
              "(%.0f lockstep ticks/s wall, incl. start-up)\n",
@@ -638,6 +704,253 @@ START_TEST(explosion_stops_with_status_3)
 }
 END_TEST
 
+
+/* ---- 6. contacts: ODE's collision detection, judged from ARM_STATE -------- */
+
+typedef struct {
+  int nrec, contact_states, max_contacts, first_contact;
+  double max_pen, min_dist, q_final, q_at_first_contact;
+} bump_t;
+
+/* Lockstep run of `file` with the PD stand-in ramping joint 0 at 1 rad/s
+ * to q_end, for `duration` s of sim time. */
+static bump_t bump_run(const char *file, double q_end, const char *duration,
+                       sess_t **out)
+{
+  char path[512];
+  snprintf(path, sizeof path, PLANT_DATA "/%s.json", file);
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, path, "C_");
+  s->pd = 1, s->pd_end = q_end, s->pd_rate = q_end > s->sc.q0[0] ? 1.0 : -1.0;
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
+                        "--prefix", "C_", "--duration", duration,
+                        "--watchdog-ms", "2000", NULL};
+  pid_t pid = spawn(argv, NULL);
+  ck_assert_int_eq(pump_until_exit(s, pid, 60), 0);
+  all_finite_or_fail(s);
+  bump_t b = {.nrec = s->nrec, .first_contact = -1, .min_dist = INFINITY};
+  for (int k = 0; k < s->nrec; k++) {
+    const rec_t *r = &s->recs[k];
+    ck_assert_msg(r->contacts >= 0 && isfinite(r->penetration) &&
+                      r->penetration >= 0 && isfinite(r->min_distance),
+                  "tick %lld: contacts %d, penetration %g, min_distance %g",
+                  (long long)r->tick, r->contacts, r->penetration,
+                  r->min_distance);
+    ck_assert_int_eq(r->closest_link, 0);
+    ck_assert_int_eq(r->closest_object, 0);
+    if (r->contacts > 0) {
+      if (b.first_contact < 0) {
+        b.first_contact = (int)r->tick;
+        b.q_at_first_contact = r->q[0];
+      }
+      b.contact_states++;
+    }
+    b.max_contacts = r->contacts > b.max_contacts ? r->contacts : b.max_contacts;
+    b.max_pen = fmax(b.max_pen, r->penetration);
+    b.min_dist = fmin(b.min_dist, r->min_distance);
+  }
+  b.q_final = s->recs[s->nrec - 1].q[0];
+  printf("%s: %d states, %d in contact (up to %d points, first at tick %d, "
+         "q %.4f rad), max penetration %.3f mm, min_distance %.3f mm, final q "
+         "%.4f rad (target %.2f), final min_distance %.3f mm\n",
+         file, b.nrec, b.contact_states, b.max_contacts, b.first_contact,
+         b.q_at_first_contact, b.max_pen * 1e3, b.min_dist * 1e3, b.q_final,
+         q_end, s->recs[s->nrec - 1].min_distance * 1e3);
+  *out = s;
+  return b;
+}
+
+/* A physical object stops the link where the geometry says it first
+ * touches (q_touch, analytic) with a shallow penetration, in contact from
+ * there to the end; the ground-truth distance agrees (about zero). */
+static void physical_bump(const char *file, double q_touch)
+{
+  sess_t *s;
+  bump_t b = bump_run(file, 1.2, "2.2", &s);
+  ck_assert_msg(b.contact_states > 500, "%s: %d states in contact", file,
+                b.contact_states);
+  ck_assert_msg(b.max_pen < 0.002, "%s: penetration %g m", file, b.max_pen);
+  ck_assert_msg(fabs(b.q_at_first_contact - q_touch) < 0.02,
+                "%s: first contact at q %g, geometry says %g", file,
+                b.q_at_first_contact, q_touch);
+  ck_assert_msg(fabs(b.q_final - q_touch) < 0.02,
+                "%s: stopped at q %g, surface at %g", file, b.q_final, q_touch);
+  ck_assert_msg(b.min_dist > -0.003, "%s: min_distance %g", file, b.min_dist);
+  const rec_t *last = &s->recs[s->nrec - 1];
+  ck_assert_msg(last->contacts > 0, "%s: not in contact at the end", file);
+  ck_assert_msg(fabs(last->min_distance) < 0.002,
+                "%s: final min_distance %g", file, last->min_distance);
+  /* Until the first contact the distance is positive, and contacts come
+   * only when it is small. */
+  for (int k = 0; k < s->nrec; k++) {
+    const rec_t *r = &s->recs[k];
+    if (r->contacts > 0)
+      ck_assert_msg(r->min_distance < 0.002, "tick %lld: contact at %g m",
+                    (long long)r->tick, r->min_distance);
+    else if (r->tick < b.first_contact)
+      ck_assert_msg(r->min_distance > -0.001, "tick %lld: %g m without contact",
+                    (long long)r->tick, r->min_distance);
+  }
+  sess_close(s);
+  free(s);
+}
+
+START_TEST(contact_box) { physical_bump("bump_box", asin(0.22 / 0.45)); }
+END_TEST
+START_TEST(contact_cylinder) { physical_bump("bump_cylinder", atan(0.75)); }
+END_TEST
+START_TEST(contact_cone) { physical_bump("bump_cone", 0.7119); }
+END_TEST
+
+/* Sensed objects: the same drive passes through; contacts are reported
+ * (a solid box all along, a trimesh cone while the link crosses its
+ * surface) and the box's penetration is deep. */
+START_TEST(contact_sensed)
+{
+  sess_t *s;
+  bump_t b = bump_run("bump_box_sensed", 1.2, "2.2", &s);
+  ck_assert_msg(fabs(b.q_final - 1.2) < 0.01, "box: q %g, target 1.2", b.q_final);
+  ck_assert_msg(b.contact_states > 1000, "box: %d states in contact",
+                b.contact_states);
+  ck_assert_msg(fabs(b.q_at_first_contact - asin(0.22 / 0.45)) < 0.02,
+                "box: first contact at %g", b.q_at_first_contact);
+  ck_assert_msg(b.max_pen > 0.05, "box: penetration only %g m", b.max_pen);
+  ck_assert_msg(b.min_dist < -0.05, "box: min_distance %g", b.min_dist);
+  sess_close(s);
+  free(s);
+  b = bump_run("bump_cone_sensed", 1.2, "2.2", &s);
+  ck_assert_msg(fabs(b.q_final - 1.2) < 0.01, "cone: q %g, target 1.2", b.q_final);
+  ck_assert_msg(b.contact_states > 20, "cone: %d states in contact",
+                b.contact_states);
+  ck_assert_msg(fabs(b.q_at_first_contact - 0.7119) < 0.02,
+                "cone: first contact at %g", b.q_at_first_contact);
+  ck_assert_msg(b.max_pen > 0.01, "cone: penetration only %g m", b.max_pen);
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
+/* Analytic clearance of the enclosure.json link (length 0.45, radius 0.03,
+ * in the plane y = 0) from the void's walls at q. */
+static double enclosure_clearance(double q)
+{
+  const double L = 0.45, r = 0.03;
+  double xs[2] = {0, L * sin(q)}, zs[2] = {0, L * cos(q)};
+  double xmax = fmax(xs[0], xs[1]), xmin = fmin(xs[0], xs[1]);
+  double zmax = fmax(zs[0], zs[1]), zmin = fmin(zs[0], zs[1]);
+  double d = fmin(fmin(0.4 - xmax, xmin + 0.6), fmin(0.7 - zmax, zmin + 0.5));
+  return fmin(d, 0.25) - r;
+}
+
+/* Inside a hollow box: moving freely in the void touches nothing (and the
+ * ground-truth distance is the analytic clearance from the inner walls);
+ * driven at the inner wall x = 0.4, the link is stopped by it. */
+START_TEST(enclosure_inner_walls)
+{
+  sess_t *s;
+  bump_t b = bump_run("enclosure", 0.8, "1.8", &s);
+  ck_assert_int_eq(b.contact_states, 0);
+  ck_assert(b.max_pen == 0);
+  double worst = 0;
+  for (int k = 0; k < s->nrec; k++) {
+    double want = enclosure_clearance(s->recs[k].q[0]);
+    worst = fmax(worst, fabs(s->recs[k].min_distance - want));
+  }
+  printf("enclosure, free: min_distance within %.3e m of the analytic "
+         "clearance on every state (final %.4f m)\n", worst,
+         s->recs[s->nrec - 1].min_distance);
+  ck_assert_msg(worst < 1e-4, "min_distance off by %g m", worst);
+  ck_assert_msg(fabs(b.q_final - 0.8) < 0.01, "free run ended at q %g", b.q_final);
+  sess_close(s);
+  free(s);
+
+  b = bump_run("enclosure", 1.4, "2.5", &s);
+  double q_wall = asin(0.37 / 0.45);
+  ck_assert_msg(b.contact_states > 500, "%d states in contact", b.contact_states);
+  ck_assert_msg(b.max_pen < 0.002, "penetration %g m", b.max_pen);
+  ck_assert_msg(fabs(b.q_final - q_wall) < 0.02, "stopped at %g, wall at %g",
+                b.q_final, q_wall);
+  ck_assert_msg(fabs(b.q_at_first_contact - q_wall) < 0.02,
+                "first contact at %g, wall at %g", b.q_at_first_contact, q_wall);
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
+/* ---- 7. SCENARIO: the log is self-contained -------------------------------- */
+
+static char *read_all(const char *path, size_t *len)
+{
+  FILE *f = fopen(path, "rb");
+  ck_assert_msg(f != NULL, "open %s", path);
+  char *buf = malloc(1 << 20);
+  *len = fread(buf, 1, (1 << 20) - 1, f);
+  buf[*len] = '\0';
+  fclose(f);
+  return buf;
+}
+
+static void scenario_msg_run(int lockstep)
+{
+  const char *path = PLANT_DATA "/enclosure.json";
+  size_t len;
+  char *text = read_all(path, &len);
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, path, "S_");
+  const char *argv_l[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
+                          "--prefix", "S_", "--watchdog-ms", "2000", NULL};
+  const char *argv_r[] = {FIRAS_PLANT_EXE, "--scenario", path, "--prefix",
+                          "S_", NULL};
+  int64_t t0 = firas_wall_ns();
+  pid_t pid = spawn(lockstep ? argv_l : argv_r, NULL);
+  pump_ms(s, 2600);
+  ck_assert_int_eq(stop_plant(s, pid), 0);
+  printf("SCENARIO (%s): %d messages in %.2f s wall, %d states, %d undecodable\n",
+         lockstep ? "lockstep" : "real time", s->nscn,
+         (firas_wall_ns() - t0) * 1e-9, s->nrec, s->scn_bad);
+  ck_assert_int_eq(s->scn_bad, 0);
+  ck_assert_msg(s->nscn >= 3 && s->nscn <= 4, "%d SCENARIO messages in 2.6 s",
+                s->nscn);
+  /* At start: before any state but the first few on the bus. */
+  ck_assert_msg(s->scn[0].after_states <= 1, "first SCENARIO after %d states",
+                s->scn[0].after_states);
+  for (int k = 0; k < s->nscn; k++) {
+    const scn_rec_t *m = &s->scn[k];
+    ck_assert_str_eq(m->name, "enclosure");
+    ck_assert_str_eq(m->path, path);
+    ck_assert_msg(strlen(m->json) == len && memcmp(m->json, text, len) == 0,
+                  "message %d: json (%zu bytes) is not the file's %zu bytes",
+                  k, strlen(m->json), len);
+    /* utime: the sim time of the state published around it */
+    ck_assert(m->utime >= 0 && m->utime % 1000 == 0);
+    if (k > 0) {
+      double gap = (m->recv_ns - s->scn[k - 1].recv_ns) * 1e-9;
+      printf("  SCENARIO %d: utime %lld us, %.3f s after the previous\n", k,
+             (long long)m->utime, gap);
+      ck_assert_msg(gap > 0.9 && gap < 1.3, "gap %g s", gap);
+      ck_assert(m->utime >= s->scn[k - 1].utime);
+      if (m->after_states > 0) {
+        /* no further from the last state before it than one step */
+        int64_t prev = s->recs[m->after_states - 1].utime;
+        ck_assert_msg(m->utime >= prev && m->utime <= prev + 1000,
+                      "utime %lld, last state %lld", (long long)m->utime,
+                      (long long)prev);
+      }
+    }
+  }
+  ck_assert_msg(s->scn[s->nscn - 1].utime > 0, "sim time did not advance");
+  free(text);
+  sess_close(s);
+  free(s);
+}
+
+START_TEST(scenario_msg)
+{
+  scenario_msg_run(1);
+  scenario_msg_run(0);
+}
+END_TEST
+
 int main(int argc, char **argv)
 {
   Suite *s = suite_create("plant_bus");
@@ -647,7 +960,13 @@ int main(int argc, char **argv)
       {"watchdog_realtime", watchdog_realtime},
       {"bad_commands", bad_commands_dropped},
       {"determinism", lockstep_is_deterministic},
-      {"explode", explosion_stops_with_status_3}};
+      {"explode", explosion_stops_with_status_3},
+      {"contact_box", contact_box},
+      {"contact_cylinder", contact_cylinder},
+      {"contact_cone", contact_cone},
+      {"contact_sensed", contact_sensed},
+      {"enclosure", enclosure_inner_walls},
+      {"scenario_msg", scenario_msg}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     TCase *tc = tcase_create(cases[i].name);
     tcase_set_timeout(tc, 120);

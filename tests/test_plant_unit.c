@@ -1,5 +1,7 @@
 /* Plant core (plant/plant.c) against the model, no bus: frames, signs,
- * dynamics, end stops, brake, instability detection. */
+ * dynamics, end stops, brake, instability detection; collision geometry,
+ * contacts and min_distance against analytic values; no allocation in a
+ * step. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,6 +13,9 @@
 #include "plant.h"
 
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
+#define PLANT_DATA FIRAS_TEST_DATA_DIR "/plant"
+
+extern long plant_alloc_count; /* tests/test_plant_alloc.c */
 
 static firas_scenario_t load(const char *path)
 {
@@ -124,6 +129,14 @@ START_TEST(initial_pose_matches_model)
     pose_error(&r, &scs[s], &dp, &dR);
     ck_assert_msg(dp < 1e-12 && dR < 1e-12, "dp %g dR %g", dp, dR);
     ck_assert_int_eq(firas_plant_check(r.p, NULL, 0), FIRAS_OK);
+    /* No objects: nothing to touch, no distance. */
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(r.p, &t);
+    ck_assert_int_eq(t.num_contacts, 0);
+    ck_assert(t.max_penetration == 0);
+    ck_assert(t.min_distance == FIRAS_PLANT_NO_DISTANCE);
+    ck_assert_int_eq(t.closest_link, -1);
+    ck_assert_int_eq(t.closest_object, -1);
     unrig(&r);
   }
 }
@@ -366,6 +379,351 @@ START_TEST(broken_constraint_detected)
 }
 END_TEST
 
+
+/* ---- collision geometry and ground truth ---------------------------------- */
+
+static double norm3(const double v[3])
+{
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+/* Distance from x to segment [a, b]. */
+static double seg_dist(const double a[3], const double b[3], const double x[3])
+{
+  double ab[3], ax[3], L2 = 0, t = 0;
+  for (int k = 0; k < 3; k++) {
+    ab[k] = b[k] - a[k], ax[k] = x[k] - a[k];
+    L2 += ab[k] * ab[k], t += ab[k] * ax[k];
+  }
+  t = L2 > 0 ? fmax(0.0, fmin(1.0, t / L2)) : 0.0;
+  double d[3];
+  for (int k = 0; k < 3; k++)
+    d[k] = a[k] + t * ab[k] - x[k];
+  return norm3(d);
+}
+
+static void set_sphere(firas_scenario_t *sc, int j, const double c[3],
+                       double R, firas_contact_mode_t mode)
+{
+  firas_object_spec_t *o = &sc->objects[j];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "ball%d", j);
+  o->num_primitives = 1;
+  o->primitives[0].type = FIRAS_PRIM_SPHERE;
+  memcpy(o->primitives[0].pose.xyz, c, sizeof(double) * 3);
+  o->primitives[0].size[0] = o->primitives[0].size[1] =
+      o->primitives[0].size[2] = R;
+  o->eta = 0.01;
+  o->influence = 0.1;
+  o->contact = mode;
+  if (sc->num_objects < j + 1)
+    sc->num_objects = j + 1;
+}
+
+/* World segment of link i from the model at q0. */
+static void model_segment(rig_t *r, const firas_scenario_t *sc, int i,
+                          double a[3], double b[3])
+{
+  double zero[3] = {0, 0, 0};
+  firas_fk(r->m, r->d, sc->q0);
+  firas_point_position(r->m, r->d, i, zero, a);
+  firas_point_position(r->m, r->d, i, sc->joints[i].tip, b);
+}
+
+/*
+ * The capsules sit where the model puts the links: for every link of the
+ * spatial arm (tilted joint frames, off-axis centres of mass, a prismatic
+ * joint; link 3 shortened to a sphere), a ball placed 2 mm into the
+ * capsule beside its midpoint must give ODE contacts 2 mm deep, and 2 mm
+ * clear none; min_distance must be the analytic -2 / +2 mm on that link.
+ */
+START_TEST(capsules_match_the_model)
+{
+  for (int zero_len = 0; zero_len < 2; zero_len++) {
+    firas_scenario_t base = spatial_arm();
+    if (zero_len) { /* a sphere, larger than link 2's end it sits on */
+      memset(base.joints[3].tip, 0, sizeof base.joints[3].tip);
+      base.joints[3].radius = 0.06;
+    }
+    rig_t r0 = rig(&base);
+    for (int i = 0; i < base.num_joints; i++) {
+      double a[3], b[3];
+      model_segment(&r0, &base, i, a, b);
+      /* A point along the axis and a direction normal to it whose ball
+       * stays clear of the other links (by > 4 mm). */
+      const double R = 0.03, ts[] = {0.5, 0.3, 0.7, 0.15, 0.85};
+      double ax[3], m[3] = {0}, best_m[3] = {0}, best_c[3] = {0}, best_other = -1;
+      for (int k = 0; k < 3; k++)
+        ax[k] = b[k] - a[k];
+      for (size_t ti = 0; ti < sizeof ts / sizeof ts[0]; ti++) {
+        for (int k = 0; k < 3; k++)
+          m[k] = a[k] + ts[ti] * ax[k];
+        for (int c = 0; c < 48; c++) {
+          double th = 2 * M_PI * (c % 24) / 24,
+                 e[3] = {cos(th), sin(th), (c < 24 ? 0.3 : -0.8) * cos(3 * th)};
+          if (c >= 24)
+            e[2] += 1.0;
+          double L2 = ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2];
+          double dot = e[0] * ax[0] + e[1] * ax[1] + e[2] * ax[2];
+          for (int k = 0; k < 3 && L2 > 0; k++)
+            e[k] -= dot / L2 * ax[k];
+          double ne = norm3(e);
+          if (ne < 1e-6)
+            continue;
+          double cc[3];
+          for (int k = 0; k < 3; k++)
+            cc[k] = m[k] + e[k] / ne * (base.joints[i].radius + R);
+          double other = INFINITY;
+          for (int l = 0; l < base.num_joints; l++) {
+            if (l == i)
+              continue;
+            double la[3], lb[3];
+            model_segment(&r0, &base, l, la, lb);
+            other = fmin(other, seg_dist(la, lb, cc) - R - base.joints[l].radius);
+          }
+          if (other > best_other) {
+            best_other = other;
+            memcpy(best_c, cc, sizeof cc);
+            memcpy(best_m, m, sizeof m);
+          }
+        }
+      }
+      memcpy(m, best_m, sizeof m);
+      ck_assert_msg(best_other > 0.004, "link %d: no clear side (%g)", i,
+                    best_other);
+      double dir[3];
+      for (int k = 0; k < 3; k++)
+        dir[k] = best_c[k] - m[k];
+      double nd = norm3(dir);
+      for (int g = 0; g < 2; g++) {
+        double gap = g ? 0.002 : -0.002, c[3];
+        for (int k = 0; k < 3; k++)
+          c[k] = m[k] + dir[k] / nd * (base.joints[i].radius + R + gap);
+        firas_scenario_t sc = base;
+        set_sphere(&sc, 0, c, R, FIRAS_CONTACT_PHYSICAL);
+        rig_t r = rig(&sc);
+        firas_plant_truth_t t;
+        firas_plant_ground_truth(r.p, &t);
+        printf("link %d%s, gap %+.1f mm: %d contacts, depth %.4f mm, "
+               "min_distance %+.6f mm (link %d)\n", i,
+               zero_len && i == 3 ? " (sphere)" : "", gap * 1e3,
+               t.num_contacts, t.max_penetration * 1e3, t.min_distance * 1e3,
+               t.closest_link);
+        if (gap < 0) {
+          ck_assert_msg(t.num_contacts > 0, "link %d: no contact 2 mm deep", i);
+          ck_assert_msg(fabs(t.max_penetration - 0.002) < 1e-4,
+                        "link %d: depth %g", i, t.max_penetration);
+        } else {
+          ck_assert_int_eq(t.num_contacts, 0);
+          ck_assert(t.max_penetration == 0);
+        }
+        ck_assert_int_eq(t.closest_link, i);
+        ck_assert_int_eq(t.closest_object, 0);
+        ck_assert_msg(fabs(t.min_distance - gap) < 1e-6,
+                      "link %d: min_distance %.9g, analytic %.9g", i,
+                      t.min_distance, gap);
+        unrig(&r);
+      }
+    }
+    unrig(&r0);
+  }
+}
+END_TEST
+
+/*
+ * min_distance against analytic values. distance.json: the link (radius
+ * 0.03) based at z 0.5 above a box whose top is z 0.3; tilted by a the
+ * lowest point of the capsule is the lower end's sphere. Then a ball at
+ * random places around the link: segment distance minus both radii.
+ */
+START_TEST(min_distance_is_analytic)
+{
+  firas_scenario_t base = load(PLANT_DATA "/distance.json");
+  ck_assert_int_eq(base.num_objects, 1);
+  const double r = base.joints[0].radius, L = base.joints[0].tip[2];
+  double worst = 0;
+  const double tilts[] = {0.0, 0.1, 0.3, -0.2, 0.35, 0.05};
+  for (size_t k = 0; k < sizeof tilts / sizeof tilts[0]; k++) {
+    firas_scenario_t sc = base;
+    sc.q0[0] = M_PI / 2 + tilts[k];
+    rig_t rg = rig(&sc);
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(rg.p, &t);
+    double zb = 0.5, zt = 0.5 + L * cos(sc.q0[0]);
+    double want = fmin(zb, zt) - r - 0.3;
+    printf("above box, tilt %+.2f rad: min_distance %.9f m, analytic %.9f m\n",
+           tilts[k], t.min_distance, want);
+    ck_assert_int_eq(t.closest_link, 0);
+    ck_assert_int_eq(t.closest_object, 0);
+    ck_assert_int_eq(t.num_contacts, 0);
+    ck_assert_msg(fabs(t.min_distance - want) < 1e-6, "tilt %g: %.9g vs %.9g",
+                  tilts[k], t.min_distance, want);
+    worst = fmax(worst, fabs(t.min_distance - want));
+    unrig(&rg);
+  }
+  /* A ball: the minimum is inside the segment, between samples. */
+  unsigned seed = 7;
+  double worst_ball = 0;
+  for (int k = 0; k < 40; k++) {
+    firas_scenario_t sc = base;
+    double R = 0.03 + 0.1 * rand_r(&seed) / RAND_MAX;
+    double c[3] = {-0.1 + 0.6 * rand_r(&seed) / RAND_MAX,
+                   -0.2 + 0.4 * rand_r(&seed) / RAND_MAX,
+                   0.5 + (k % 2 ? 1 : -1) * (0.065 + R + 0.2 * rand_r(&seed) / RAND_MAX)};
+    set_sphere(&sc, 0, c, R, FIRAS_CONTACT_SENSED);
+    rig_t rg = rig(&sc);
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(rg.p, &t);
+    double a[3] = {0, 0, 0.5}, b[3] = {L, 0, 0.5};
+    double want = seg_dist(a, b, c) - R - r;
+    worst_ball = fmax(worst_ball, fabs(t.min_distance - want));
+    ck_assert_msg(fabs(t.min_distance - want) < 1e-6,
+                  "ball %d at (%g %g %g) R %g: %.9g vs %.9g", k, c[0], c[1],
+                  c[2], R, t.min_distance, want);
+    unrig(&rg);
+  }
+  printf("min_distance: worst error %.3e m above the box, %.3e m to 40 balls "
+         "(sampling alone guarantees %.1f mm)\n", worst, worst_ball,
+         FIRAS_PLANT_DISTANCE_SPACING / 2 * 1e3);
+}
+END_TEST
+
+/* In-process controller stand-in: model gravity + PD toward a target that
+ * ramps from q0 at `rate` rad/s up to q_end. */
+typedef struct {
+  int contacts_steps;
+  int max_contacts;
+  double max_pen, min_dist, q_final;
+  long allocs;
+  int64_t steps;
+} drive_t;
+
+static drive_t drive(const firas_scenario_t *sc, double q_end, double rate,
+                     int steps)
+{
+  rig_t r = rig(sc);
+  drive_t d = {0, 0, 0, INFINITY, 0, 0, 0};
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  /* Only the plant's calls are counted (Check's assertions allocate). */
+  int bad = 0;
+  for (int k = 0; k < steps; k++) {
+    firas_plant_state(r.p, q, qd, NULL);
+    firas_fk(r.m, r.d, q);
+    firas_gravity_torque(r.m, r.d, tau);
+    double tgt = sc->q0[0] + rate * k * sc->sim.dt_s;
+    if ((q_end - tgt) * rate < 0)
+      tgt = q_end;
+    tau[0] += 30.0 * (tgt - q[0]) - 3.0 * qd[0];
+    firas_plant_truth_t t;
+    long a0 = plant_alloc_count;
+    bad += firas_plant_step(r.p, tau, 0, NULL, 0) != FIRAS_OK;
+    firas_plant_ground_truth(r.p, &t);
+    d.allocs += plant_alloc_count - a0;
+    if (t.num_contacts > 0)
+      d.contacts_steps++;
+    d.max_contacts = t.num_contacts > d.max_contacts ? t.num_contacts : d.max_contacts;
+    d.max_pen = fmax(d.max_pen, t.max_penetration);
+    d.min_dist = fmin(d.min_dist, t.min_distance);
+  }
+  ck_assert_int_eq(bad, 0);
+  firas_plant_state(r.p, q, NULL, NULL);
+  d.q_final = q[0];
+  firas_plant_costs_t c;
+  firas_plant_costs(r.p, &c);
+  printf("  %s: %lld steps, collision %.2f us/step, min_distance %.2f "
+         "us/step (worst %.2f us wall), %.1f evaluations/step (at most %lld)\n",
+         sc->name, (long long)c.measures, c.collide_s / c.measures * 1e6,
+         c.distance_s / c.measures * 1e6, c.distance_max_s * 1e6,
+         (double)c.distance_evals / c.measures, (long long)c.distance_evals_max);
+  unrig(&r);
+  return d;
+}
+
+/*
+ * The arm driven into a box, a cone (trimesh) and an enclosure's inner
+ * wall: contacts, shallow penetration, stopped short of the target, and
+ * not a single allocation in any step (counted process-wide, ODE included).
+ */
+START_TEST(no_allocation_in_steps_with_contacts)
+{
+  const char *files[] = {"bump_box", "bump_cone", "enclosure", "bump_box_sensed"};
+  const double q_end[] = {1.2, 1.2, 1.4, 1.2};
+  for (int f = 0; f < 4; f++) {
+    char path[512];
+    snprintf(path, sizeof path, PLANT_DATA "/%s.json", files[f]);
+    firas_scenario_t sc = load(path);
+    drive_t d = drive(&sc, q_end[f], 1.0, 2200);
+    printf("%s: %d steps in contact (up to %d points), max penetration %.3f "
+           "mm, min_distance %.3f mm, q end %.4f rad, %ld allocations in "
+           "2200 steps\n", files[f], d.contacts_steps, d.max_contacts,
+           d.max_pen * 1e3, d.min_dist * 1e3, d.q_final, d.allocs);
+    ck_assert_msg(d.allocs == 0, "%s: %ld allocations in the steps", files[f],
+                  d.allocs);
+    ck_assert_msg(d.contacts_steps > 100, "%s: %d steps in contact", files[f],
+                  d.contacts_steps);
+    if (f < 3) {
+      ck_assert_msg(d.max_pen < 0.002, "%s: penetration %g", files[f], d.max_pen);
+      ck_assert_msg(d.q_final < q_end[f] - 0.2, "%s: not stopped (q %g)",
+                    files[f], d.q_final);
+    } else {
+      ck_assert_msg(fabs(d.q_final - q_end[f]) < 0.01, "%s: q %g", files[f],
+                    d.q_final);
+    }
+  }
+}
+END_TEST
+
+/* What the ground truth costs on a busy scene: theta4 among 10 objects
+ * (boxes, cylinders, cones, a ball) near its path; printed for the report,
+ * bounded loosely (a loaded machine must not fail it). */
+START_TEST(ground_truth_cost)
+{
+  firas_scenario_t sc = load(THETA4);
+  sc.num_objects = 0;
+  for (int j = 0; j < 10; j++) {
+    firas_object_spec_t *o = &sc.objects[j];
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "o%d", j);
+    o->num_primitives = 1;
+    firas_prim_spec_t *pr = &o->primitives[0];
+    pr->type = j % 4 == 0 ? FIRAS_PRIM_BOX
+               : j % 4 == 1 ? FIRAS_PRIM_CYLINDER
+               : j % 4 == 2 ? FIRAS_PRIM_CONE : FIRAS_PRIM_SPHERE;
+    double ang = 0.6 * j - 1.5;
+    pr->pose.xyz[0] = 1.0 * sin(ang);
+    pr->pose.xyz[1] = 0.25 * (j % 3 - 1);
+    pr->pose.xyz[2] = 0.4 + 0.9 * cos(ang);
+    pr->size[0] = pr->size[1] = pr->size[2] = 0.08;
+    o->eta = 0.01, o->influence = 0.1;
+    o->contact = FIRAS_CONTACT_SENSED;
+    sc.num_objects++;
+  }
+  firas_status_t st;
+  rig_t r = rig(&sc);
+  double tau[FIRAS_MAX_JOINTS], q[FIRAS_MAX_JOINTS];
+  for (int k = 0; k < 2000; k++) {
+    firas_plant_state(r.p, q, NULL, NULL);
+    firas_fk(r.m, r.d, q);
+    firas_gravity_torque(r.m, r.d, tau);
+    for (int i = 0; i < 4; i++)
+      tau[i] += 3.0 * sin(0.003 * k * (i + 1));
+    st = firas_plant_step(r.p, tau, 0, NULL, 0);
+    ck_assert_int_eq(st, FIRAS_OK);
+  }
+  firas_plant_costs_t c;
+  firas_plant_costs(r.p, &c);
+  double per = c.distance_s / c.measures * 1e6;
+  printf("theta4 among 10 objects: collision %.2f us/step, min_distance %.2f "
+         "us/step (worst %.2f us wall), %.1f evaluations/step (at most %lld; "
+         "a plain 5 mm sampling: %d)\n", c.collide_s / c.measures * 1e6, per,
+         c.distance_max_s * 1e6, (double)c.distance_evals / c.measures,
+         (long long)c.distance_evals_max,
+         10 * (int)ceil(1.25 / FIRAS_PLANT_DISTANCE_SPACING + 4));
+  ck_assert_msg(per < 1000, "min_distance %g us per step", per);
+  unrig(&r);
+}
+END_TEST
+
 int main(int argc, char **argv)
 {
   Suite *s = suite_create("plant_unit");
@@ -380,6 +738,10 @@ int main(int argc, char **argv)
   tcase_add_test(tc, clamps_to_effort);
   tcase_add_test(tc, explosion_detected);
   tcase_add_test(tc, broken_constraint_detected);
+  tcase_add_test(tc, capsules_match_the_model);
+  tcase_add_test(tc, min_distance_is_analytic);
+  tcase_add_test(tc, no_allocation_in_steps_with_contacts);
+  tcase_add_test(tc, ground_truth_cost);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run(sr, NULL, argc > 1 ? argv[1] : NULL, CK_VERBOSE);
