@@ -96,6 +96,18 @@ START_TEST(joints_strictly_inside_limits)
 }
 END_TEST
 
+/* The plant's own collision detection is the judge of avoidance. */
+START_TEST(no_contact_ever)
+{
+  ck_assert_msg(m.contact_ticks == 0,
+                "%d states with link-object contacts (deepest %.2f mm)", m.contact_ticks,
+                1e3 * m.max_penetration);
+  if (sc.num_objects > 0)
+    ck_assert_msg(m.min_distance > 0, "a link touched an object: true distance %.2f mm",
+                  1e3 * m.min_distance);
+}
+END_TEST
+
 /* Lyapunov: without saturation T + V_a never increases. Semi-implicit Euler
  * at dt is not exactly energy-consistent; the tolerance per tick is relative
  * to the run's starting energy. */
@@ -131,6 +143,7 @@ int main(int argc, char **argv)
   tcase_add_test(tc, plant_saw_no_fault);
   tcase_add_test(tc, commands_finite_and_within_effort);
   tcase_add_test(tc, joints_strictly_inside_limits);
+  tcase_add_test(tc, no_contact_ever);
   tcase_add_test(tc, energy_never_increases);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);

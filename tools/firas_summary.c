@@ -112,6 +112,16 @@ int main(int argc, char **argv)
            m.min_limit_margin, j->type == FIRAS_JOINT_PRISMATIC ? "m" : "rad", j->name,
            100 * m.max_effort_ratio);
   }
+  if (sc.num_objects > 0) {
+    printf("  obstacles (plant's collision detection): %d states in contact (max %d points, "
+           "deepest %.2f mm); closest approach %.1f mm",
+           m.contact_ticks, m.max_contacts, 1e3 * m.max_penetration, 1e3 * m.min_distance);
+    if (m.min_distance_object >= 0 && m.min_distance_object < sc.num_objects &&
+        m.min_distance_link >= 0 && m.min_distance_link < sc.num_joints)
+      printf(" (link %s to %s at %.3f s)", sc.joints[m.min_distance_link].name,
+             sc.objects[m.min_distance_object].name, m.min_distance_time_s);
+    printf("\n");
+  }
   printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps\n",
          m.watchdog_ticks, (long long)m.commands_dropped, (long long)m.deadline_misses,
          m.tick_gaps);
@@ -126,6 +136,16 @@ int main(int argc, char **argv)
   cJSON_AddNumberToObject(root, "deadline_misses", (double)m.deadline_misses);
   cJSON_AddNumberToObject(root, "min_limit_margin", m.min_limit_margin);
   cJSON_AddNumberToObject(root, "max_effort_ratio", m.max_effort_ratio);
+  cJSON_AddNumberToObject(root, "contact_ticks", m.contact_ticks);
+  cJSON_AddNumberToObject(root, "max_contacts", m.max_contacts);
+  cJSON_AddNumberToObject(root, "max_penetration_m", m.max_penetration);
+  if (m.min_distance_object >= 0 && m.min_distance_object < sc.num_objects &&
+      m.min_distance_link >= 0 && m.min_distance_link < sc.num_joints) {
+    cJSON_AddNumberToObject(root, "min_distance_m", m.min_distance);
+    cJSON_AddStringToObject(root, "min_distance_link", sc.joints[m.min_distance_link].name);
+    cJSON_AddStringToObject(root, "min_distance_object", sc.objects[m.min_distance_object].name);
+  }
+  cJSON_AddNumberToObject(root, "min_limit_joint", m.min_limit_joint);
   int rc = all_reached ? 0 : 1;
   if (json_path) {
     char *text = cJSON_Print(root);

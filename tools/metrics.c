@@ -42,6 +42,8 @@ firas_status_t firas_run_metrics(const firas_scenario_t *sc,
   memset(out, 0, sizeof *out);
   out->min_limit_margin = INFINITY;
   out->min_limit_joint = -1;
+  out->min_distance = 1e9;
+  out->min_distance_link = out->min_distance_object = -1;
   const int n = sc->num_joints;
   const double dt = sc->sim.dt_s;
   int hint = 0;
@@ -65,6 +67,18 @@ firas_status_t firas_run_metrics(const firas_scenario_t *sc,
     if ((s->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG) &&
         !(s->faults & FIRAS_ARM_STATE_T_FAULT_WAITING))
       out->watchdog_ticks++;
+    if (s->num_contacts > 0)
+      out->contact_ticks++;
+    if (s->num_contacts > out->max_contacts)
+      out->max_contacts = s->num_contacts;
+    if (s->max_penetration > out->max_penetration)
+      out->max_penetration = s->max_penetration;
+    if (s->closest_object >= 0 && s->min_distance < out->min_distance) {
+      out->min_distance = s->min_distance;
+      out->min_distance_link = s->closest_link;
+      out->min_distance_object = s->closest_object;
+      out->min_distance_time_s = (double)s->utime * 1e-6;
+    }
     out->commands_dropped = s->commands_dropped;
     out->deadline_misses = s->deadline_misses;
     for (int i = 0; i < n; i++) {

@@ -49,6 +49,13 @@ typedef struct {
   double min_limit_margin;  /**< min over states and joints of the distance to a limit */
   int min_limit_joint;
   double max_effort_ratio;  /**< max |tau_i| / effort_i in ARM_STATE */
+  /* Ground truth from the plant's collision detection (ARM_STATE). */
+  int contact_ticks;        /**< states with at least one link-object contact */
+  int max_contacts;         /**< most contact points in one state */
+  double max_penetration;   /**< deepest penetration, m */
+  double min_distance;      /**< smallest true link-object distance, m (1e9: no object) */
+  int min_distance_link, min_distance_object; /**< where (-1: no object) */
+  double min_distance_time_s; /**< when */
   int num_tasks;
   firas_task_metrics_t tasks[FIRAS_METRICS_MAX_TASKS];
 } firas_run_metrics_t;
