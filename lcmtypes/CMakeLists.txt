@@ -24,3 +24,5 @@ target_include_directories(firas_lcmtypes PUBLIC ${gen_dir} ${FIRAS_INCLUDE_DIR}
 target_link_libraries(firas_lcmtypes PUBLIC PkgConfig::LCM m)
 # Generated code is not ours to lint.
 set_source_files_properties(${gen_srcs} PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")
+
+include(${CMAKE_CURRENT_LIST_DIR}/java.cmake)

@@ -8,7 +8,7 @@ shift 2
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 root=$(cd "$(dirname "$0")/.." && pwd)
-FIRAS_BUILD_DIR=$build "$root/firas" run --out "$out" "$scenario" || {
+FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --out "$out" "$scenario" || {
   echo "run failed (status $?); its process logs:"
   tail -n 20 "$out"/*.txt
   exit 1

@@ -7,6 +7,7 @@ target_link_libraries(firas-summary PRIVATE firas_log PkgConfig::CJSON)
 
 include(${CMAKE_CURRENT_LIST_DIR}/scenario_check.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/plan.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/progress.cmake)
 
 add_executable(firas-bench firas_bench.c)
 target_link_libraries(firas-bench PRIVATE firas_control firas_lcmtypes)

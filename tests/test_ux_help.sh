@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Every level starts alone from a shell: --help describes its flags (exit
+# 0), a wrong flag is one line and exit 2; the same for ./firas's commands.
+# usage: test_ux_help.sh BUILD
+build=$1
+source "$(dirname "$0")/test_ux_lib.sh"
+tmp=$(mktemp "${TMPDIR:-/tmp}/firas-ux-help.XXXXXX")
+trap 'rm -f "$tmp"' EXIT
+for tool in firas-plant firas-execution firas-plan firas-progress firas-render firas-summary; do
+  bin=$build/bin/$tool
+  if [ ! -x "$bin" ]; then
+    [ "$tool" = firas-render ] && { echo "$tool not built: skipped"; continue; }
+    fail "$tool is not built"
+  fi
+  "$bin" --help >"$tmp" 2>&1 || fail "$tool --help exited $?"
+  grep -q -- '--' "$tmp" || fail "$tool --help lists no flag"
+  st=0
+  "$bin" --no-such-flag >"$tmp" 2>&1 || st=$?
+  [ "$st" = 2 ] || fail "$tool --no-such-flag exited $st, expected 2"
+done
+for cmd in run replay plot; do
+  "$root/firas" "$cmd" --help | grep -q "usage: firas $cmd" || fail "./firas $cmd --help"
+done
+st=0
+err=$("$root/firas" run --timeout soon x.json 2>&1) || st=$?
+[ "$st" = 2 ] && [ "$(echo "$err" | wc -l)" = 1 ] || fail "bad --timeout: status $st, '$err'"
+st=0
+err=$("$root/firas" replay /nonexistent/run.lcmlog 2>&1) || st=$?
+[ "$st" = 2 ] && [ "$(echo "$err" | wc -l)" = 1 ] || fail "missing log: status $st, '$err'"
+echo "ok"

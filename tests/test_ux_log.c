@@ -1,0 +1,125 @@
+/* Judges the log a `./firas run` left behind, from what crossed the bus:
+ * the file reads to its last byte (no torn event), every tick from 0 to
+ * the last is there with its command, the execution reported on the task.
+ * usage: test_ux_log SCENARIO RUN.lcmlog done|interrupted
+ *   done         the plan ran to its end: every op's task ends REACHED
+ *   interrupted  stopped mid-run: the last status is not REACHED for the
+ *                last op (it really was mid-run), the log still complete */
+#include <check.h>
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "firas/log.h"
+#include "firas/metrics.h"
+
+static const char *scenario_path, *log_path;
+static int interrupted;
+static firas_scenario_t sc;
+static firas_log_t *lg;
+static firas_model_t *model;
+static firas_data_t *data;
+static firas_run_metrics_t m;
+
+static void setup(void)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(scenario_path, &sc, err, sizeof err) == FIRAS_OK,
+                "%s", err);
+  ck_assert_int_eq(firas_log_load(log_path, "", &lg), FIRAS_OK);
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  ck_assert_int_eq(firas_run_metrics(&sc, model, data, lg, &m), FIRAS_OK);
+}
+
+static void teardown(void)
+{
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  firas_log_destroy(lg);
+}
+
+/* The recorder was stopped cleanly: reading event after event ends exactly
+ * at the end of the file (a torn last event would stop the reader early). */
+START_TEST(file_reads_to_its_end)
+{
+  struct stat st;
+  ck_assert_int_eq(stat(log_path, &st), 0);
+  ck_assert_int_gt(st.st_size, 0);
+  lcm_eventlog_t *el = lcm_eventlog_create(log_path, "r");
+  ck_assert_ptr_nonnull(el);
+  lcm_eventlog_event_t *ev;
+  int n = 0;
+  while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
+    n++;
+    lcm_eventlog_free_event(ev);
+  }
+  long end = ftell(el->f);
+  lcm_eventlog_destroy(el);
+  ck_assert_int_eq(n, lg->num_events);
+  ck_assert_msg(end == (long)st.st_size, "the log's events end at byte %ld of %lld",
+                end, (long long)st.st_size);
+}
+END_TEST
+
+START_TEST(every_tick_and_its_command)
+{
+  ck_assert_int_gt(m.num_states, 500);
+  ck_assert_int_eq(lg->num_undecoded, 0);
+  ck_assert_int_eq(m.first_tick, 0);
+  ck_assert_msg(m.tick_gaps == 0, "%d ticks missing from the log", m.tick_gaps);
+  int hint = 0, missing = 0;
+  for (int i = 0; i < lg->num_states; i++) {
+    const firas_arm_state_t *s = &lg->states[i];
+    if (s->faults & FIRAS_ARM_STATE_T_FAULT_WAITING)
+      continue;
+    if (!firas_log_command_for(lg, s->tick, &hint))
+      missing++;
+  }
+  /* The last state or two may be sent after the controller stopped. */
+  ck_assert_msg(missing <= 3, "%d states without their command in the log", missing);
+}
+END_TEST
+
+START_TEST(execution_reported_the_task)
+{
+  ck_assert_int_ge(lg->num_tasks, 1);
+  ck_assert_int_gt(lg->num_statuses, 10);
+  const firas_exec_status_t *last = &lg->statuses[lg->num_statuses - 1];
+  if (interrupted) {
+    /* Stopped mid-run: the plan was not over. */
+    ck_assert_msg(!(last->task_id == sc.num_ops && last->state == FIRAS_EXEC_STATUS_T_REACHED),
+                  "the run was over before the interrupt (task %lld REACHED)",
+                  (long long)last->task_id);
+  } else {
+    ck_assert_int_eq(last->task_id, sc.num_ops);
+    ck_assert_int_eq(last->state, FIRAS_EXEC_STATUS_T_REACHED);
+  }
+}
+END_TEST
+
+int main(int argc, char **argv)
+{
+  if (argc != 4 || (strcmp(argv[3], "done") && strcmp(argv[3], "interrupted"))) {
+    fprintf(stderr, "usage: test_ux_log SCENARIO RUN.lcmlog done|interrupted\n");
+    return 2;
+  }
+  scenario_path = argv[1];
+  log_path = argv[2];
+  interrupted = !strcmp(argv[3], "interrupted");
+  Suite *s = suite_create("ux_log");
+  TCase *tc = tcase_create("from_log");
+  tcase_add_checked_fixture(tc, setup, teardown);
+  tcase_set_timeout(tc, 60);
+  tcase_add_test(tc, file_reads_to_its_end);
+  tcase_add_test(tc, every_tick_and_its_command);
+  tcase_add_test(tc, execution_reported_the_task);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
