@@ -3,6 +3,7 @@
 #include <lcm/lcm_coretypes.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,7 +45,28 @@ struct exec_node {
   double tau[FIRAS_MAX_JOINTS];
   firas_arm_command_t cmd;
   firas_exec_status_t status;
+
+  /* the field built from a task (handed to the control law) */
+  firas_field_t field;
+  /* field figures since the previous status (see exec.h) */
+  double acc_clearance[FIRAS_MAX_OBJECTS];
+  int32_t acc_psp[FIRAS_MAX_OBJECTS];
+  int acc_penetration, acc_speed_bounded;
+  double acc_margin;
+  /* what the status's arrays point to */
+  double st_clearance[FIRAS_MAX_OBJECTS];
+  int32_t st_psp[FIRAS_MAX_OBJECTS];
 };
+
+static void reset_acc(exec_node_t *nd)
+{
+  for (int i = 0; i < FIRAS_MAX_OBJECTS; i++) {
+    nd->acc_clearance[i] = FIRAS_CONTROL_FAR;
+    nd->acc_psp[i] = -1;
+  }
+  nd->acc_penetration = nd->acc_speed_bounded = 0;
+  nd->acc_margin = FIRAS_CONTROL_FAR;
+}
 
 int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *s)
 {
@@ -77,6 +99,15 @@ int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *s)
   DEC(int64_t, &s->commands_applied, 1);
   DEC(int64_t, &s->commands_dropped, 1);
   DEC(int64_t, &s->deadline_misses, 1);
+  DEC(int32_t, &s->num_contacts, 1);
+  if ((r = firas_decode_doubles(buf, pos, len, &s->max_penetration, 1)) < 0)
+    return -1;
+  pos += r;
+  if ((r = firas_decode_doubles(buf, pos, len, &s->min_distance, 1)) < 0)
+    return -1;
+  pos += r;
+  DEC(int32_t, &s->closest_link, 1);
+  DEC(int32_t, &s->closest_object, 1);
 #undef DEC
   return 0;
 }
@@ -121,6 +152,10 @@ firas_status_t exec_node_create(const firas_model_t *model,
   nd->info.damping_joint = -1;
   nd->cmd.tau = nd->tau;
   nd->status.damping_scale_min = 1.0;
+  nd->status.clearance = nd->st_clearance;
+  nd->status.closest_psp = nd->st_psp;
+  nd->status.min_limit_margin = FIRAS_CONTROL_FAR;
+  reset_acc(nd);
   *out = nd;
   return FIRAS_OK;
 }
@@ -170,6 +205,154 @@ void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
 static int pos_finite(double v) { return isfinite(v) && v > 0; }
 static int nonneg_finite(double v) { return isfinite(v) && v >= 0; }
 
+static const char *const prim_names[] = {"box",       "cylinder",  "cone",
+                                         "sphere",    "ellipsoid", "superquadric"};
+
+/* One primitive_t of a task into a spec; why names it (path). */
+static int prim_from_msg(const firas_primitive_t *m, const char *path,
+                         firas_prim_spec_t *out, char *why, size_t len)
+{
+  if (m->type < 0 || m->type > FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC) {
+    snprintf(why, len, "%s.type %d, expected 0..%d", path, m->type,
+             FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC);
+    return -1;
+  }
+  if (!firas_all_finite(m->xyz, 3) || !firas_all_finite(m->rpy, 3)) {
+    snprintf(why, len, "%s: xyz or rpy not finite", path);
+    return -1;
+  }
+  for (int i = 0; i < 3; i++)
+    if (!pos_finite(m->size[i])) {
+      snprintf(why, len, "%s.size[%d] = %g, expected finite > 0 (%s)", path, i,
+               m->size[i], prim_names[m->type]);
+      return -1;
+    }
+  const int sq = m->type == FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC;
+  for (int i = 0; i < 3; i++)
+    if (!isfinite(m->exponents[i]) || (sq && m->exponents[i] < 2.0)) {
+      snprintf(why, len, "%s.exponents[%d] = %g, expected finite%s", path, i,
+               m->exponents[i], sq ? " >= 2 (superquadric)" : "");
+      return -1;
+    }
+  memset(out, 0, sizeof *out);
+  out->type = (firas_prim_type_t)m->type;
+  memcpy(out->pose.xyz, m->xyz, sizeof out->pose.xyz);
+  memcpy(out->pose.rpy, m->rpy, sizeof out->pose.rpy);
+  memcpy(out->size, m->size, sizeof out->size);
+  if (sq)
+    memcpy(out->exponents, m->exponents, sizeof out->exponents);
+  return 0;
+}
+
+/* The field of a task into nd->field: every check of exec.h. */
+static int build_field(exec_node_t *nd, const firas_exec_task_t *t, char *why,
+                       size_t len)
+{
+  firas_field_t *f = &nd->field;
+  if (t->potential != FIRAS_EXEC_TASK_T_POTENTIAL_PAPER &&
+      t->potential != FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE) {
+    snprintf(why, len, "potential %d, expected 0 (paper) or 1 (distance)",
+             t->potential);
+    return -1;
+  }
+  if (t->num_objects < 0 || t->num_objects > FIRAS_MAX_OBJECTS ||
+      (t->num_objects > 0 && !t->objects)) {
+    snprintf(why, len, "num_objects %d, expected 0..%d", (int)t->num_objects,
+             FIRAS_MAX_OBJECTS);
+    return -1;
+  }
+  if (t->num_psps < 0 || t->num_psps > FIRAS_MAX_PSPS ||
+      (t->num_psps > 0 && !t->psps)) {
+    snprintf(why, len, "num_psps %d, expected 0..%d", (int)t->num_psps,
+             FIRAS_MAX_PSPS);
+    return -1;
+  }
+  if (!pos_finite(t->approach_speed)) {
+    snprintf(why, len, "approach_speed %g, expected finite > 0 (m/s)",
+             t->approach_speed);
+    return -1;
+  }
+  if (!nonneg_finite(t->eta_q)) {
+    snprintf(why, len, "eta_q %g, expected finite >= 0", t->eta_q);
+    return -1;
+  }
+  if (t->num_joints != nd->n || !t->rho_q) {
+    snprintf(why, len, "num_joints %d (rho_q), the model has %d",
+             (int)t->num_joints, nd->n);
+    return -1;
+  }
+  for (int j = 0; j < nd->n; j++)
+    if (!pos_finite(t->rho_q[j])) {
+      snprintf(why, len, "rho_q[%d] = %g, expected finite > 0", j, t->rho_q[j]);
+      return -1;
+    }
+  for (int k = 0; k < t->num_psps; k++) {
+    const firas_psp_t *p = &t->psps[k];
+    if (p->link < 0 || p->link >= nd->n) {
+      snprintf(why, len, "psps[%d].link %d, expected 0..%d", k, (int)p->link,
+               nd->n - 1);
+      return -1;
+    }
+    if (!firas_all_finite(p->point, 3) || !nonneg_finite(p->radius)) {
+      snprintf(why, len,
+               "psps[%d]: point [%g %g %g] radius %g, expected finite, radius >= 0",
+               k, p->point[0], p->point[1], p->point[2], p->radius);
+      return -1;
+    }
+  }
+  memset(f, 0, sizeof *f);
+  f->potential = (firas_potential_form_t)t->potential;
+  for (int i = 0; i < t->num_objects; i++) {
+    const firas_object_t *m = &t->objects[i];
+    firas_object_spec_t *spec = &f->objects[i];
+    snprintf(spec->name, sizeof spec->name, "task object %d", i);
+    if (m->num_primitives < 1 || m->num_primitives > FIRAS_MAX_OBJECT_PRIMS ||
+        !m->primitives) {
+      snprintf(why, len, "objects[%d].num_primitives %d, expected 1..%d", i,
+               (int)m->num_primitives, FIRAS_MAX_OBJECT_PRIMS);
+      return -1;
+    }
+    if (m->num_voids < 0 || m->num_voids > FIRAS_MAX_OBJECT_PRIMS ||
+        (m->num_voids > 0 && !m->voids)) {
+      snprintf(why, len, "objects[%d].num_voids %d, expected 0..%d", i,
+               (int)m->num_voids, FIRAS_MAX_OBJECT_PRIMS);
+      return -1;
+    }
+    if (!pos_finite(m->eta) || !pos_finite(m->influence)) {
+      snprintf(why, len, "objects[%d]: eta %g influence %g, expected finite > 0",
+               i, m->eta, m->influence);
+      return -1;
+    }
+    char path[64];
+    for (int j = 0; j < m->num_primitives; j++) {
+      snprintf(path, sizeof path, "objects[%d].primitives[%d]", i, j);
+      if (prim_from_msg(&m->primitives[j], path, &spec->primitives[j], why, len))
+        return -1;
+    }
+    for (int j = 0; j < m->num_voids; j++) {
+      snprintf(path, sizeof path, "objects[%d].voids[%d]", i, j);
+      if (prim_from_msg(&m->voids[j], path, &spec->voids[j], why, len))
+        return -1;
+    }
+    spec->num_primitives = m->num_primitives;
+    spec->num_voids = m->num_voids;
+    spec->eta = m->eta;
+    spec->influence = m->influence;
+    spec->contact = FIRAS_CONTACT_PHYSICAL; /* the plant's business */
+  }
+  f->num_objects = t->num_objects;
+  for (int k = 0; k < t->num_psps; k++) {
+    f->psps[k].link = t->psps[k].link;
+    memcpy(f->psps[k].point, t->psps[k].point, sizeof f->psps[k].point);
+    f->psps[k].radius = t->psps[k].radius;
+  }
+  f->num_psps = t->num_psps;
+  f->approach_speed = t->approach_speed;
+  f->eta_q = t->eta_q;
+  memcpy(f->rho_q, t->rho_q, sizeof(double) * nd->n);
+  return 0;
+}
+
 int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
 {
   if (t->task_id <= 0) {
@@ -206,7 +389,24 @@ int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
          (long long)t->task_id, t->tolerance, t->rest_speed, t->stall_time_s);
     return -1;
   }
+  char why[200];
+  if (build_field(nd, t, why, sizeof why) != 0) {
+    drop(nd, "EXEC_TASK %lld: %s", (long long)t->task_id, why);
+    return -1;
+  }
+  firas_status_t st = firas_control_set_field(nd->ctl, &nd->field);
+  if (st != FIRAS_OK) { /* build_field checked the rest: the shapes */
+    drop(nd,
+         "EXEC_TASK %lld: field rejected by the control law (%s: an object "
+         "firas_object_init refuses)",
+         (long long)t->task_id, firas_strerror(st));
+    return -1;
+  }
   nd->pending = *t;
+  /* the arrays are the caller's: the field holds our copy */
+  nd->pending.objects = NULL;
+  nd->pending.psps = NULL;
+  nd->pending.rho_q = NULL;
   nd->have_pending = 1;
   nd->latest_task_id = t->task_id;
   return 0;
@@ -233,6 +433,15 @@ static int check_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
       !firas_all_finite(s->tau, s->num_joints)) {
     drop(nd, "ARM_STATE tick %lld: non-finite q, qd or tau",
          (long long)s->tick);
+    return 0;
+  }
+  if (!isfinite(s->max_penetration) || !isfinite(s->min_distance) ||
+      s->num_contacts < 0) {
+    drop(nd,
+         "ARM_STATE tick %lld: num_contacts %d max_penetration %g "
+         "min_distance %g, expected >= 0 and finite",
+         (long long)s->tick, (int)s->num_contacts, s->max_penetration,
+         s->min_distance);
     return 0;
   }
   if (nd->have_state && (s->tick < nd->last_tick || s->utime < nd->last_utime)) {
@@ -294,6 +503,32 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
     o->num_saturated = in->num_saturated;
   }
   o->messages_dropped = nd->dropped;
+  /* field figures since the previous status, then a fresh interval */
+  const int no = nd->have_task ? nd->task.num_objects : 0;
+  o->num_objects = no;
+  for (int i = 0; i < no; i++) {
+    nd->st_clearance[i] = nd->acc_clearance[i];
+    nd->st_psp[i] = nd->acc_psp[i];
+  }
+  o->penetration = (int8_t)nd->acc_penetration;
+  o->speed_bounded = (int8_t)nd->acc_speed_bounded;
+  o->min_limit_margin = nd->acc_margin;
+  reset_acc(nd);
+}
+
+/* Folds one tick's field figures into the interval since the last status. */
+static void accumulate(exec_node_t *nd)
+{
+  const firas_control_info_t *in = &nd->info;
+  for (int i = 0; i < in->num_objects && i < FIRAS_MAX_OBJECTS; i++)
+    if (in->clearance[i] < nd->acc_clearance[i] || nd->acc_psp[i] < 0) {
+      nd->acc_clearance[i] = in->clearance[i];
+      nd->acc_psp[i] = in->closest_psp[i];
+    }
+  nd->acc_penetration |= in->penetration != 0;
+  nd->acc_speed_bounded |= in->speed_bounded != 0;
+  if (in->min_limit_margin < nd->acc_margin)
+    nd->acc_margin = in->min_limit_margin;
 }
 
 int exec_on_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
@@ -317,6 +552,7 @@ int exec_on_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
     nd->slow_since_utime = s->utime + (int64_t)(EXEC_STALL_GRACE_S * US_PER_S);
     nd->state = FIRAS_EXEC_STATUS_T_MOVING;
     task_changed = 1;
+    reset_acc(nd); /* other objects now */
   }
   if (!nd->have_task) { /* stay silent towards the arm */
     if (periodic) {
@@ -343,6 +579,7 @@ int exec_on_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
               (long long)s->tick, firas_strerror(st), nd->control_failures);
     return 0;
   }
+  accumulate(nd);
   nd->cmd.utime = s->utime;
   nd->cmd.tick = s->tick;
   nd->cmd.num_joints = nd->n;

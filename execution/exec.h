@@ -23,12 +23,18 @@ typedef struct {
   double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
   int32_t faults;
   int64_t commands_applied, commands_dropped, deadline_misses;
+  /* the plant's ground truth (not used by the law; validated: finite,
+   * num_contacts >= 0) */
+  int32_t num_contacts;
+  double max_penetration, min_distance;
+  int32_t closest_link, closest_object;
 } exec_arm_state_t;
 
 /*
  * Decodes an LCM-encoded firas_arm_state_t without allocating.
  * Returns 0; -1 truncated or not an arm_state_t (fingerprint); -2
  * num_joints outside 0..FIRAS_MAX_JOINTS (out->num_joints is then set).
+ * Values are not judged here (NaN decodes as NaN): exec_on_state does.
  */
 int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *out);
 
@@ -68,9 +74,19 @@ void exec_node_destroy(exec_node_t *node);
 enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
 
 /*
- * An EXEC_TASK arrived (decoded). Validates it; a new task_id becomes the
- * current task at the next state. Returns 0 accepted, 1 repeat (no-op),
- * -1 dropped (counted, logged).
+ * An EXEC_TASK arrived (decoded; `task` may be freed after the call: its
+ * arrays are copied). Validates every field: goal and gains finite, kp and
+ * xi >= 0, tolerance, rest_speed, stall_time_s > 0, potential 0/1,
+ * 0 <= num_objects <= FIRAS_MAX_OBJECTS, each object 1..
+ * FIRAS_MAX_OBJECT_PRIMS primitives and 0..FIRAS_MAX_OBJECT_PRIMS voids
+ * with a known type, finite pose, sizes > 0, exponents finite (>= 2 for a
+ * superquadric), eta and influence > 0; 0 <= num_psps <= FIRAS_MAX_PSPS,
+ * each on a link < n with a finite point and radius >= 0; approach_speed >
+ * 0, eta_q >= 0, num_joints == n and every rho_q > 0 (all finite). The
+ * field (objects built by firas_object_init, PSPs, barriers) is handed to
+ * the control law at once; the task itself becomes current at the next
+ * state (no tick runs in between, so both change together).
+ * Returns 0 accepted, 1 repeat (no-op), -1 dropped (counted, logged).
  */
 int exec_on_task(exec_node_t *node, const firas_exec_task_t *task);
 
@@ -87,6 +103,14 @@ int exec_on_state(exec_node_t *node, int rc, const exec_arm_state_t *st);
 
 const firas_arm_command_t *exec_node_command(const exec_node_t *node);
 const firas_exec_status_t *exec_node_status(const exec_node_t *node);
+/*
+ * The status's field figures cover every tick since the previous status:
+ * clearance[i] / closest_psp[i] the smallest clearance of object i of the
+ * task and its PSP, penetration and speed_bounded whether it happened in
+ * any of them, min_limit_margin the smallest joint-limit margin (1e9 =
+ * FIRAS_CONTROL_FAR when no tick ran). num_objects is the current task's.
+ */
+
 /* Last control info (valid once a command was sent). */
 const firas_control_info_t *exec_node_info(const exec_node_t *node);
 

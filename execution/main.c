@@ -54,7 +54,9 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
                     void *user)
 {
   app_t *a = user;
-  firas_exec_task_t t; /* fixed-size type: decoding does not allocate */
+  /* Tasks are rare: lcm-gen's decoder may allocate their arrays here (never
+   * on the per-tick ARM_STATE path); exec_on_task copies what it keeps. */
+  firas_exec_task_t t;
   if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, &t) < 0) {
     exec_on_bad_message(a->node, channel, "cannot decode an exec_task_t");
     return;
@@ -62,9 +64,14 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
   if (exec_on_task(a->node, &t) == 0)
     fprintf(stderr,
             "firas-execution: task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g "
-            "xi2 %g\n",
+            "xi2 %g; %s potential, %d objects, %d PSPs, approach_speed %g m/s, "
+            "eta_q %g\n",
             (long long)t.task_id, t.goal[0], t.goal[1], t.goal[2], t.kp[0],
-            t.kp[1], t.kp[2], t.xi1, t.xi2);
+            t.kp[1], t.kp[2], t.xi1, t.xi2,
+            t.potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance"
+                                                                : "paper",
+            (int)t.num_objects, (int)t.num_psps, t.approach_speed, t.eta_q);
+  firas_exec_task_t_decode_cleanup(&t);
 }
 
 static void usage(FILE *f)

@@ -56,6 +56,8 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch,
   (void)ch;
   (void)u;
   last_status = *m;
+  last_status.clearance = NULL; /* lcm's, valid during the call only */
+  last_status.closest_psp = NULL;
   statuses++;
 }
 
@@ -72,7 +74,10 @@ static void send_state(int64_t tick, int64_t utime, int nj, int faults,
     q[j] = sc.q0[j];
   if (nan_at >= 0)
     q[(int)nan_at] = NAN;
-  firas_arm_state_t s = {utime, tick, nj, q, qd, tau, faults, 0, 0, 0};
+  firas_arm_state_t s = {.utime = utime, .tick = tick, .num_joints = nj, .q = q,
+                         .qd = qd, .tau = tau, .faults = faults,
+                         .min_distance = 1e9, .closest_link = -1,
+                         .closest_object = -1};
   firas_arm_state_t_publish(lcm, ch_state, &s);
 }
 
@@ -149,6 +154,14 @@ int main(int argc, char **argv)
   t.tolerance = sc.plan[0].tolerance;
   t.rest_speed = sc.plan[0].rest_speed;
   t.stall_time_s = sc.control.stall_time_s;
+  /* no objects; joint barriers and the approach bound as the scenario says */
+  double rho_q[FIRAS_MAX_JOINTS];
+  memcpy(rho_q, sc.control.rho_q, sizeof rho_q);
+  t.potential = FIRAS_EXEC_TASK_T_POTENTIAL_PAPER;
+  t.approach_speed = sc.control.approach_speed;
+  t.eta_q = sc.control.eta_q;
+  t.num_joints = n;
+  t.rho_q = rho_q;
   firas_exec_task_t_publish(lcm, ch_task, &t);
   pump(20);
   end = firas_wall_ns() + 5000000000LL;

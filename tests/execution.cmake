@@ -7,6 +7,16 @@ target_compile_definitions(test_control PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME execution.control_law COMMAND test_control)
 
+# The field of forces: obstacle potentials (both forms), voids, joint-limit
+# barriers, clamp, approach-speed bound, energy, allocation, tick time.
+add_executable(test_control_field ${CMAKE_CURRENT_LIST_DIR}/test_control_field.c)
+target_link_libraries(test_control_field PRIVATE firas_control PkgConfig::CHECK m
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+target_compile_definitions(test_control_field PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.control_field COMMAND test_control_field)
+set_tests_properties(execution.control_field PROPERTIES TIMEOUT 300)
+
 add_executable(test_exec ${CMAKE_CURRENT_LIST_DIR}/test_exec.c)
 target_link_libraries(test_exec PRIVATE firas_exec PkgConfig::CHECK m
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

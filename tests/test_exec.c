@@ -43,7 +43,7 @@ static void setup(void)
   ck_assert_int_eq(firas_scenario_load(path, &sc, err, sizeof err), FIRAS_OK);
   ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
   firas_control_options_t o = firas_control_options_from_scenario(&sc);
-  ck_assert_int_eq(exec_node_create(model, &o, 10, NULL, &node), FIRAS_OK);
+  ck_assert_int_eq(exec_node_create(model, &o, 10, getenv("EXEC_TEST_LOG") ? stderr : NULL, &node), FIRAS_OK);
 }
 
 static void teardown(void)
@@ -61,15 +61,27 @@ static exec_arm_state_t state_at(int64_t tick)
   s.tick = tick;
   s.utime = tick * 1000;
   s.num_joints = sc.num_joints;
+  s.min_distance = 1e9;
+  s.closest_link = s.closest_object = -1;
   for (int j = 0; j < sc.num_joints; j++)
     s.q[j] = sc.q0[j];
   return s;
 }
 
+static double g_rho_q[FIRAS_MAX_JOINTS];
+
+/* A valid task without objects (the field's scalars filled). */
 static firas_exec_task_t task(int64_t id)
 {
   firas_exec_task_t t;
   memset(&t, 0, sizeof t);
+  for (int j = 0; j < FIRAS_MAX_JOINTS; j++)
+    g_rho_q[j] = 0.2;
+  t.potential = FIRAS_EXEC_TASK_T_POTENTIAL_PAPER;
+  t.approach_speed = 0.25;
+  t.eta_q = 0.01;
+  t.num_joints = sc.num_joints;
+  t.rho_q = g_rho_q;
   t.task_id = id;
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
@@ -87,8 +99,13 @@ START_TEST(decoder_matches_lcm_gen)
 {
   double q[4] = {0.1, -0.2, 0.3, 1e300}, qd[4] = {1, 2, 3, 4},
          tau[4] = {-1, -2, -3, NAN};
-  firas_arm_state_t m = {123456, 789, 4, q, qd, tau, 3, 11, 22, 33};
-  unsigned char buf[1024];
+  firas_arm_state_t m = {.utime = 123456, .tick = 789, .num_joints = 4, .q = q,
+                         .qd = qd, .tau = tau, .faults = 3, .commands_applied = 11,
+                         .commands_dropped = 22, .deadline_misses = 33,
+                         .num_contacts = 2, .max_penetration = 0.0015,
+                         .min_distance = -0.001, .closest_link = 3,
+                         .closest_object = 1};
+  unsigned char buf[4096];
   int len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m);
   ck_assert_int_gt(len, 0);
   exec_arm_state_t s;
@@ -111,6 +128,11 @@ START_TEST(decoder_matches_lcm_gen)
   ck_assert_int_eq(s.commands_applied, 11);
   ck_assert_int_eq(s.commands_dropped, 22);
   ck_assert_int_eq(s.deadline_misses, 33);
+  ck_assert_int_eq(s.num_contacts, 2);
+  ck_assert_double_eq(s.max_penetration, 0.0015);
+  ck_assert_double_eq(s.min_distance, -0.001);
+  ck_assert_int_eq(s.closest_link, 3);
+  ck_assert_int_eq(s.closest_object, 1);
   /* truncated anywhere: rejected */
   for (int l = 0; l < len; l++)
     ck_assert_int_eq(exec_decode_arm_state(buf, l, &s), -1);
@@ -121,7 +143,8 @@ START_TEST(decoder_matches_lcm_gen)
   ck_assert_int_eq(exec_decode_arm_state(buf, tl, &s), -1);
   /* too many joints for fixed storage */
   double big[40] = {0};
-  firas_arm_state_t m2 = {1, 1, 40, big, big, big, 0, 0, 0, 0};
+  firas_arm_state_t m2 = {.utime = 1, .tick = 1, .num_joints = 40, .q = big,
+                          .qd = big, .tau = big};
   len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m2);
   ck_assert_int_eq(exec_decode_arm_state(buf, len, &s), -2);
 }
@@ -208,6 +231,15 @@ START_TEST(bad_states_dropped_and_counted)
   s.utime = 9000; /* utime going backwards */
   EXPECT_DROP(exec_on_state(node, 0, &s));
   s = state_at(-1);
+  EXPECT_DROP(exec_on_state(node, 0, &s));
+  s = state_at(11); /* the plant's ground truth must be finite too */
+  s.min_distance = NAN;
+  EXPECT_DROP(exec_on_state(node, 0, &s));
+  s = state_at(11);
+  s.max_penetration = INFINITY;
+  EXPECT_DROP(exec_on_state(node, 0, &s));
+  s = state_at(11);
+  s.num_contacts = -1;
   EXPECT_DROP(exec_on_state(node, 0, &s));
   /* the next good state is answered */
   s = state_at(11);
@@ -395,6 +427,165 @@ START_TEST(no_allocation_per_state)
 }
 END_TEST
 
+/* ---- tasks with a field of forces */
+static firas_primitive_t g_prims[2];
+static firas_object_t g_objs[2];
+static firas_psp_t g_psps[3];
+
+/* task(id) plus a sphere (R 0.1) at `c` and a box, the tool and two link
+ * PSPs. */
+static firas_exec_task_t field_task(int64_t id, const double c[3])
+{
+  firas_exec_task_t t = task(id);
+  memset(g_prims, 0, sizeof g_prims);
+  g_prims[0].type = FIRAS_PRIMITIVE_T_TYPE_SPHERE;
+  memcpy(g_prims[0].xyz, c, sizeof g_prims[0].xyz);
+  g_prims[0].size[0] = g_prims[0].size[1] = g_prims[0].size[2] = 0.1;
+  g_prims[1].type = FIRAS_PRIMITIVE_T_TYPE_BOX;
+  g_prims[1].xyz[0] = -0.8;
+  g_prims[1].xyz[2] = 0.3;
+  g_prims[1].size[0] = g_prims[1].size[1] = g_prims[1].size[2] = 0.1;
+  for (int i = 0; i < 2; i++) {
+    memset(&g_objs[i], 0, sizeof g_objs[i]);
+    g_objs[i].num_primitives = 1;
+    g_objs[i].primitives = &g_prims[i];
+    g_objs[i].eta = 0.01;
+    g_objs[i].influence = 0.1;
+  }
+  t.num_objects = 2;
+  t.objects = g_objs;
+  memset(g_psps, 0, sizeof g_psps);
+  g_psps[0].link = sc.num_joints - 1;
+  memcpy(g_psps[0].point, sc.tool, sizeof g_psps[0].point);
+  g_psps[1].link = 1;
+  g_psps[1].point[2] = 0.2;
+  g_psps[1].radius = 0.035;
+  g_psps[2].link = 3;
+  g_psps[2].point[2] = 0.1;
+  g_psps[2].radius = 0.025;
+  t.num_psps = 3;
+  t.psps = g_psps;
+  return t;
+}
+
+static void psp_pos(const double *q, int k, double p[3])
+{
+  firas_data_t *data;
+  firas_data_create(model, &data);
+  firas_fk(model, data, q);
+  firas_point_position(model, data, g_psps[k].link, g_psps[k].point, p);
+  firas_data_destroy(data);
+}
+
+START_TEST(bad_field_tasks_dropped)
+{
+  setup();
+  const double c[3] = {2, 0, 2};
+  firas_exec_task_t good = field_task(1, c);
+  int64_t d = 0, id = 1;
+  static firas_object_t objs2[2];
+  static firas_primitive_t prim2;
+  static firas_psp_t psp2[3];
+  static double rho2[FIRAS_MAX_JOINTS];
+#define BAD_TASK(mod)                                                          do {                                                                           firas_exec_task_t b = field_task(++id, c);                                   memcpy(objs2, g_objs, sizeof objs2);                                         prim2 = g_prims[0];                                                          objs2[0].primitives = &prim2;                                                memcpy(psp2, g_psps, sizeof psp2);                                           memcpy(rho2, g_rho_q, sizeof rho2);                                          b.objects = objs2;                                                           b.psps = psp2;                                                               b.rho_q = rho2;                                                              mod;                                                                         ck_assert_msg(exec_on_task(node, &b) == -1, "accepted: %s", #mod);           ck_assert_int_eq(dropped(), ++d);                                          } while (0)
+  BAD_TASK(b.potential = 2);
+  BAD_TASK(b.potential = -1);
+  BAD_TASK(b.num_objects = FIRAS_MAX_OBJECTS + 1);
+  BAD_TASK(b.num_objects = -1);
+  BAD_TASK(b.num_psps = FIRAS_MAX_PSPS + 1);
+  BAD_TASK(b.approach_speed = 0);
+  BAD_TASK(b.approach_speed = NAN);
+  BAD_TASK(b.approach_speed = INFINITY);
+  BAD_TASK(b.eta_q = -0.1);
+  BAD_TASK(b.eta_q = NAN);
+  BAD_TASK(b.num_joints = sc.num_joints - 1);
+  BAD_TASK(rho2[1] = 0);
+  BAD_TASK(rho2[3] = NAN);
+  BAD_TASK(psp2[0].link = sc.num_joints);
+  BAD_TASK(psp2[1].link = -1);
+  BAD_TASK(psp2[2].radius = -0.01);
+  BAD_TASK(psp2[2].point[0] = NAN);
+  BAD_TASK(objs2[0].num_primitives = 0);
+  BAD_TASK(objs2[0].num_primitives = FIRAS_MAX_OBJECT_PRIMS + 1);
+  BAD_TASK(objs2[1].num_voids = -1);
+  BAD_TASK(objs2[1].eta = 0);
+  BAD_TASK(objs2[1].influence = -1);
+  BAD_TASK(objs2[0].influence = INFINITY);
+  BAD_TASK(prim2.type = 6);
+  BAD_TASK(prim2.type = -1);
+  BAD_TASK(prim2.size[1] = 0);
+  BAD_TASK(prim2.size[2] = NAN);
+  BAD_TASK(prim2.xyz[0] = INFINITY);
+  BAD_TASK(prim2.rpy[2] = NAN);
+  BAD_TASK(prim2.exponents[0] = NAN);
+  BAD_TASK(prim2.type = FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC;
+           prim2.exponents[0] = prim2.exponents[1] = prim2.exponents[2] = 1.5);
+#undef BAD_TASK
+  /* the good one (a later id) is accepted and acts */
+  good.task_id = ++id;
+  ck_assert_int_eq(exec_on_task(node, &good), 0);
+  exec_arm_state_t s = state_at(0);
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->task_id, id);
+  ck_assert_int_eq(exec_node_status(node)->num_objects, 2);
+  ck_assert_int_eq(dropped(), d);
+  teardown();
+}
+END_TEST
+
+/* Status: per object the smallest clearance over the ticks since the
+ * previous status and its PSP; penetration and the limit margin likewise;
+ * reset after each status. */
+START_TEST(field_status_over_interval)
+{
+  setup(); /* status every 10 states */
+  double tool[3];
+  tool_at_q0(tool);
+  /* joint 0 (about y through the origin) swings the tool along (z, -x):
+   * the sphere's centre 0.35 m ahead of it that way */
+  const double rr = hypot(tool[0], tool[2]);
+  double c[3] = {tool[0] + 0.35 * tool[2] / rr, tool[1], tool[2] - 0.35 * tool[0] / rr};
+  firas_exec_task_t t = field_task(1, c);
+  ck_assert_int_eq(exec_on_task(node, &t), 0);
+  /* ticks 0..9: the arm (as the plant says) moves the tool toward the sphere
+   * and back; the smallest clearance is at tick 4 */
+  double expect = 1e9;
+  int got_status = 0;
+  for (int k = 0; k < 30; k++) {
+    exec_arm_state_t s = state_at(k);
+    const int ph = k % 10;
+    const double dq = 0.04 * (ph <= 4 ? ph : 8 - ph); /* peaks at ph 4 */
+    s.q[0] += dq;
+    if (k >= 20 && ph == 6)
+      s.q[0] += 0.25; /* tick 26: the tool goes into the sphere */
+    double p[3];
+    psp_pos(s.q, 0, p);
+    double cl = sqrt((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) +
+                     (p[2] - c[2]) * (p[2] - c[2])) - 0.1;
+    if (cl < expect)
+      expect = cl;
+    int out = exec_on_state(node, 0, &s);
+    if ((out & EXEC_SEND_STATUS) && k == 0)
+      expect = 1e9; /* the task change's status closed tick 0 */
+    else if (out & EXEC_SEND_STATUS) {
+      const firas_exec_status_t *st = exec_node_status(node);
+      ck_assert_int_eq(st->num_objects, 2);
+      /* the tool (PSP 0, radius 0) is the closest to the sphere */
+      ck_assert_msg(fabs(st->clearance[0] - expect) < 1e-9, "tick %d: %g vs %g", k,
+                    st->clearance[0], expect);
+      ck_assert_int_eq(st->closest_psp[0], 0);
+      ck_assert(st->clearance[1] > 0 && st->clearance[1] < 1e9);
+      ck_assert_int_eq(st->penetration, k == 29);
+      ck_assert(st->min_limit_margin > 0 && st->min_limit_margin < 3);
+      got_status++;
+      expect = 1e9;
+    }
+  }
+  ck_assert_int_ge(got_status, 2);
+  teardown();
+}
+END_TEST
+
 int main(void)
 {
   Suite *s = suite_create("exec");
@@ -407,6 +598,8 @@ int main(void)
   tcase_add_test(tc, fault_while_plant_flags_it);
   tcase_add_test(tc, status_every_n_states);
   tcase_add_test(tc, no_allocation_per_state);
+  tcase_add_test(tc, bad_field_tasks_dropped);
+  tcase_add_test(tc, field_status_over_interval);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -4,7 +4,8 @@
  * task (republished every 50 ms of wall time until an EXEC_STATUS carries its
  * task_id, then every 250 ms so that a restarted execution picks it up), and
  * waits for REACHED (next op), STALLED, the op's sim-time timeout or the
- * wall timeout (plan failed). One line per op outcome on stdout.
+ * wall timeout (plan failed). One line per op outcome on stdout. Each task
+ * carries the scenario's field of forces (objects, PSPs, barriers).
  * Exit: 0 every op reached, 1 the plan failed, 2 usage error.
  */
 #include <getopt.h>
@@ -27,8 +28,11 @@ typedef struct {
   int64_t task_id;       /* the task we wait on */
   int seen;              /* a status carried task_id */
   int64_t first_utime;   /* utime of that first status, us */
-  firas_exec_status_t last;
+  firas_exec_status_t last; /* without its arrays */
   int fresh;             /* last is new since the caller looked */
+  double min_clearance;  /* smallest clearance over the task's statuses, m */
+  int min_object;        /* its object (-1: none) */
+  int penetration;       /* a status reported a penetration */
 } wait_t;
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
@@ -44,7 +48,67 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
     w->first_utime = msg->utime;
   }
   w->last = *msg;
+  /* the arrays are lcm's, valid only during this call */
+  w->last.clearance = NULL;
+  w->last.closest_psp = NULL;
+  for (int i = 0; i < msg->num_objects; i++)
+    if (msg->clearance[i] < w->min_clearance) {
+      w->min_clearance = msg->clearance[i];
+      w->min_object = i;
+    }
+  w->penetration |= msg->penetration != 0;
   w->fresh = 1;
+}
+
+/* The scenario's field of forces into the task message: every object with
+ * its eta and influence, the PSPs (the scenario's, or those the loader
+ * placed), the potential form, approach speed and joint barriers. The
+ * arrays point into static storage. */
+static void fill_field(const firas_scenario_t *sc, firas_exec_task_t *t)
+{
+  static firas_object_t objs[FIRAS_MAX_OBJECTS];
+  static firas_primitive_t prims[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS],
+      voids[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
+  static firas_psp_t psps[FIRAS_MAX_PSPS];
+  static double rho_q[FIRAS_MAX_JOINTS];
+  t->potential = sc->control.potential == FIRAS_POTENTIAL_DISTANCE
+                     ? FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE
+                     : FIRAS_EXEC_TASK_T_POTENTIAL_PAPER;
+  for (int i = 0; i < sc->num_objects; i++) {
+    const firas_object_spec_t *o = &sc->objects[i];
+    for (int v = 0; v < 2; v++) {
+      const firas_prim_spec_t *src = v ? o->voids : o->primitives;
+      firas_primitive_t *dst = v ? voids[i] : prims[i];
+      const int cnt = v ? o->num_voids : o->num_primitives;
+      for (int j = 0; j < cnt; j++) {
+        dst[j].type = (int8_t)src[j].type;
+        memcpy(dst[j].xyz, src[j].pose.xyz, sizeof dst[j].xyz);
+        memcpy(dst[j].rpy, src[j].pose.rpy, sizeof dst[j].rpy);
+        memcpy(dst[j].size, src[j].size, sizeof dst[j].size);
+        memcpy(dst[j].exponents, src[j].exponents, sizeof dst[j].exponents);
+      }
+    }
+    objs[i].num_primitives = o->num_primitives;
+    objs[i].primitives = prims[i];
+    objs[i].num_voids = o->num_voids;
+    objs[i].voids = voids[i];
+    objs[i].eta = o->eta;
+    objs[i].influence = o->influence;
+  }
+  t->num_objects = sc->num_objects;
+  t->objects = objs;
+  for (int k = 0; k < sc->num_psps; k++) {
+    psps[k].link = sc->psps[k].link;
+    memcpy(psps[k].point, sc->psps[k].point, sizeof psps[k].point);
+    psps[k].radius = sc->psps[k].radius;
+  }
+  t->num_psps = sc->num_psps;
+  t->psps = psps;
+  t->approach_speed = sc->control.approach_speed;
+  t->eta_q = sc->control.eta_q;
+  memcpy(rho_q, sc->control.rho_q, sizeof rho_q);
+  t->num_joints = sc->num_joints;
+  t->rho_q = rho_q;
 }
 
 static void usage(FILE *f)
@@ -158,9 +222,12 @@ int main(int argc, char **argv)
     t.rest_speed = op->rest_speed;
     t.stall_time_s = sc.control.stall_time_s;
     t.utime = w.seen ? w.last.utime : 0;
+    fill_field(&sc, &t);
 
     memset(&w, 0, sizeof w);
     w.task_id = t.task_id;
+    w.min_clearance = INFINITY;
+    w.min_object = -1;
     int64_t next_pub = 0;
     const char *outcome = NULL;
     while (!outcome) {
@@ -194,13 +261,20 @@ int main(int argc, char **argv)
     }
     if (strcmp(outcome, "REACHED") != 0)
       failed = 1;
-    if (w.seen)
+    if (w.seen) {
+      char field[160] = "";
+      if (w.min_object >= 0)
+        snprintf(field, sizeof field,
+                 ", min clearance %.4g m (object %d, the controller's "
+                 "figure)%s",
+                 w.min_clearance, w.min_object,
+                 w.penetration ? ", PENETRATION reported" : "");
       printf("op %d/%d move goal [%g %g %g]: %s at sim %.3f s (%.3f s after "
-             "start), distance %.4g m, speed %.3g m/s, last state %s\n",
+             "start), distance %.4g m, speed %.3g m/s, last state %s%s\n",
              i + 1, sc.num_ops, op->goal[0], op->goal[1], op->goal[2], outcome,
              w.last.utime * 1e-6, (w.last.utime - w.first_utime) * 1e-6,
-             w.last.distance, w.last.speed, state_name(w.last.state));
-    else
+             w.last.distance, w.last.speed, state_name(w.last.state), field);
+    } else
       printf("op %d/%d move goal [%g %g %g]: %s, no status for task %lld "
              "(is firas-execution running?)\n",
              i + 1, sc.num_ops, op->goal[0], op->goal[1], op->goal[2], outcome,

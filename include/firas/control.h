@@ -1,20 +1,83 @@
 /**
  * @file control.h
- * @brief The execution level's control law (paper §I), one tick at a time.
+ * @brief The execution level's control law (paper §I–II), one tick at a time.
  *
- *     tau = F_a + F_g + F_d,   then checked: finite, clamped to each effort
+ *     tau = F_a + F_g + F_d + F_o + F_lim + F_v,  then checked: finite,
+ *                                                 clamped to each effort
  *     F_a = -J' Kp (x - x_F)              attraction of the tool point x
  *     F_g = firas_gravity_torque()        gravity compensation
  *     F_d = -D' qd,  D = xi1 I + xi2 J'J  joint + Cartesian damping
+ *     F_o = sum_k sum_j J_k' (-grad V_j(p_k))   obstacles at the PSPs
+ *     F_lim = -dV_lim/dq                  joint-limit barriers (saturation)
+ *     F_v                                 approach-speed bound (passive)
  *
- * J is the tool point's Jacobian (3 x n). D' is D bounded so that the
- * explicit damping stays stable at the plant's step dt whatever gains the
- * user gives (see firas_control_step()).
+ * J is the tool point's Jacobian (3 x n), J_k that of PSP k. D' is D
+ * bounded so that the explicit damping stays stable at the plant's step dt
+ * whatever gains the user gives (see firas_control_step()). F_o, F_lim and
+ * F_v come from the field set by firas_control_set_field() (none at
+ * create: the law of §I alone).
+ *
+ * Obstacle potentials, per primitive j of each object and each PSP k
+ * (point p on a link, radius r of the link around it):
+ *  - paper form (FIRAS_POTENTIAL_PAPER): V = eta (1/f - 1/f0)^2 for
+ *    0 < f <= f0, 0 beyond, with f the primitive's envelope
+ *    (firas_primitive_f) evaluated at s(p) = p - r n(p), n = grad f(p) /
+ *    |grad f(p)|: the point of the PSP sphere deepest along the envelope's
+ *    normal, so the clearance is taken from the link's surface. V is a
+ *    function of p alone and the force is its exact gradient,
+ *    grad_p f(s(p)) = grad f(s) - (r / |grad f(p)|) H(p) (I - n n') grad f(s)
+ *    (the Hessian-vector product H w by a central difference of grad f; the
+ *    term vanishes when grad f(s) is parallel to n, e.g. for a sphere).
+ *    f0 = the object's firas_object_t.f0[j] (its influence distance turned
+ *    into a level by firas_object_init).
+ *  - distance form (FIRAS_POTENTIAL_DISTANCE): V = 1/2 eta (1/rho - 1/rho0)^2
+ *    for 0 < rho <= rho0, rho = firas_primitive_distance(p) - r (the true
+ *    clearance of the PSP sphere), rho0 = the object's influence.
+ *  - voids use the same with -f (or -distance): their PSPs are kept inside.
+ *    While a PSP's centre is inside a void of an object (f_void(p) < 0, or
+ *    distance < 0 in the distance form), that object's primitives whose
+ *    envelope (or shape) contains the centre do not act on it: the void is
+ *    free space carved out of them (theta = theta_p - sum theta_v).
+ *  - joint limits: V = eta_q (1/rho - 1/rho_q)^2 for 0 < rho <= rho_q with
+ *    rho = q - q_min and q_max - q, on that joint alone.
+ * Every barrier u -> k (1/u - 1/u0)^2 is continued below u_min = floor *
+ * u0 (firas_control_options_t.barrier_floor) by its tangent line, so V
+ * stays C1 and the force stays finite (its value at u_min, still pushing
+ * outward) at and through the surface: no NaN or Inf, and the force is
+ * still the exact gradient of a potential. A PSP sphere that reaches an
+ * envelope (f(s) <= 0) or a true surface (rho <= 0) sets info.penetration.
+ * Deep penetration in the paper form: once the PSP's centre itself is
+ * inside the envelope (f(p) <= 0), or the shift s overshoots through the
+ * primitive's core (f(s) <= 0 with grad f(s) . n <= 0, e.g. a link thicker
+ * than the obstacle), the level is taken at p: the force keeps pushing
+ * outward along grad f(p) (zero only at the primitive's centre); V stays
+ * finite there but is no longer continuous across that switch.
+ *
+ * Exact true distances (firas_object_distance, and firas_primitive_distance
+ * in the distance form) are only computed where they can matter: a PSP is
+ * skipped for an object when the lower bound |p - c| - R (c, R: a ball
+ * around each primitive's true shape) shows it can be neither the object's
+ * closest PSP nor inside its influence. The results are exact.
+ *
+ * Approach-speed bound (Khatib limits the velocity: with effort limits the
+ * barrier alone cannot stop an arm that arrives fast). For each PSP k and
+ * object i with the PSP sphere inside i's influence (true clearance <
+ * influence), u = the unit gradient of firas_object_distance at p_k (away
+ * from the object) and v = -u' pdot_k its approach speed. When v >
+ * approach_speed, a damping force c (v - approach_speed) u acts on the PSP:
+ * it is zero at the bound and its power, -c (v - approach_speed) v, is
+ * negative, so it only dissipates (the energy T + V_a + V_o + V_lim still
+ * never increases). c = alpha m_u / dt with m_u = 1 / (u' J_k M^-1 J_k' u)
+ * the PSP's inertia along u: the excess speed falls by the factor 1 -
+ * alpha per tick, the strongest damping explicit integration takes calmly;
+ * all such terms together are scaled so that dt lambda_max(M^-1 D_v) <=
+ * alpha (alpha = damping_margin).
  *
  * Model/data split: a firas_control_t borrows a constant firas_model_t
  * (which must outlive it) and owns every workspace it needs, allocated by
- * firas_control_create(). firas_control_step() never allocates, except for
- * the one log line it may write (see firas_control_options_t.log).
+ * firas_control_create(). firas_control_step() and firas_control_set_field()
+ * never allocate, except for the one log line step may write (see
+ * firas_control_options_t.log).
  * One firas_control_t per thread.
  */
 #ifndef FIRAS_CONTROL_H
@@ -55,6 +118,18 @@ typedef struct {
    */
   double effort[FIRAS_MAX_JOINTS];
   /**
+   * Joint position limits, rad or m (lower < upper; +-INFINITY: none).
+   * Default +-INFINITY; firas_control_options_from_scenario() fills the
+   * scenario's. Used by the joint-limit barriers and min_limit_margin.
+   */
+  double lower[FIRAS_MAX_JOINTS], upper[FIRAS_MAX_JOINTS];
+  /**
+   * Barrier floor in (0, 1): every barrier k (1/u - 1/u0)^2 is continued
+   * linearly below u = barrier_floor * u0, which bounds its force. Default
+   * 0.01 (for the distance form with 0.1 m influence: 1 mm).
+   */
+  double barrier_floor;
+  /**
    * Where to say, once per firas_control_t, that the damping or the
    * stiffness had to be bounded (which joint, which factor). Default stderr;
    * NULL: silent (the info struct still reports it).
@@ -68,6 +143,40 @@ firas_control_options_t firas_control_options_default(void);
 /** Defaults with dt_s and effort[] taken from a scenario. */
 firas_control_options_t firas_control_options_from_scenario(
     const firas_scenario_t *sc);
+
+/**
+ * The field of forces (paper II): the objects that matter now, the PSPs
+ * where the arm feels them, the joint-limit barriers and the approach-speed
+ * bound. Plain data of fixed size (~40 kB: keep it static or on the heap).
+ * Objects are given as specs; firas_control_set_field() builds them with
+ * firas_object_init() (world.h), which turns each influence into f0 per
+ * primitive. (world.h is not included here: its firas_object_t and
+ * firas_primitive_t share their names with the LCM messages object_t and
+ * primitive_t of package firas, so one file cannot include both.)
+ */
+typedef struct {
+  firas_potential_form_t potential; /**< paper or distance form */
+  int num_objects;                  /**< 0..FIRAS_MAX_OBJECTS */
+  /** Shapes, eta and influence (> 0) of each object; contact is ignored. */
+  firas_object_spec_t objects[FIRAS_MAX_OBJECTS];
+  int num_psps;                     /**< 0..FIRAS_MAX_PSPS */
+  firas_psp_spec_t psps[FIRAS_MAX_PSPS]; /**< link < n, radius >= 0 */
+  double approach_speed;            /**< m/s, > 0 (INFINITY: no bound) */
+  double eta_q;                     /**< joint barrier gain, J.rad^2 or J.m^2, >= 0 (0: none) */
+  double rho_q[FIRAS_MAX_JOINTS];   /**< barrier reach per joint, rad or m, > 0 when eta_q > 0 */
+} firas_field_t;
+
+/** Clearance / margin reported when there is nothing to measure (m). */
+#define FIRAS_CONTROL_FAR 1e9
+
+/**
+ * Builds a field from a scenario: all its objects (with their eta,
+ * influence), its PSPs (given or placed by the loader), the potential form,
+ * approach_speed, eta_q and rho_q.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL, counts out of range).
+ */
+firas_status_t firas_field_from_scenario(const firas_scenario_t *sc,
+                                         firas_field_t *out);
 
 /** What the control law is asked to do (see firas_exec_task_t). */
 typedef struct {
@@ -92,6 +201,27 @@ typedef struct {
   int damping_bounded;      /**< sticky: 1 once the damping was bounded */
   int stiffness_bounded;    /**< sticky: 1 once the stiffness was bounded */
   int num_saturated;        /**< joints whose torque was clamped this tick */
+  unsigned saturated_mask;  /**< bit j: joint j's torque was clamped this tick */
+
+  /* The field of forces, this tick. */
+  int num_objects;          /**< objects of the field */
+  /** Per object: min over PSPs of firas_object_distance(p_k) - r_k, m (< 0:
+   *  a PSP sphere penetrates the object's true solid; FIRAS_CONTROL_FAR
+   *  without PSPs) and the index of that PSP (-1 without PSPs). */
+  double clearance[FIRAS_MAX_OBJECTS];
+  int closest_psp[FIRAS_MAX_OBJECTS];
+  int penetration;          /**< a PSP sphere reached an envelope (paper: f(s)
+                                 <= 0) or a true surface (distance: rho <= 0) */
+  int num_clamped;          /**< barrier terms on their linear continuation
+                                 (u < floor u0), joints included */
+  int speed_bounded;        /**< the approach-speed bound acted on some PSP */
+  double approach_speed_max;/**< fastest approach of a PSP toward an object
+                                 inside its influence, m/s (0: none) */
+  double obstacle_energy;   /**< V_o = sum of the obstacle potentials, J */
+  double limit_energy;      /**< V_lim = sum of the joint barriers, J */
+  double min_limit_margin;  /**< min_j min(q_j - lower_j, upper_j - q_j), rad
+                                 or m (FIRAS_CONTROL_FAR without limits) */
+  int limit_joint;          /**< joint of min_limit_margin (-1: none) */
 } firas_control_info_t;
 
 /**
@@ -100,7 +230,8 @@ typedef struct {
  * @param opt    NULL for firas_control_options_default()
  * @param out    receives the handle (owned by the caller), NULL on error
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL model/out, dt_s <= 0,
- *         margins out of range, an effort <= 0 or NaN); FIRAS_ERR_SIZE (more
+ *         margins out of range, an effort <= 0 or NaN, lower >= upper or
+ *         NaN, barrier_floor outside (0, 1)); FIRAS_ERR_SIZE (more
  *         than FIRAS_MAX_JOINTS joints); FIRAS_ERR_NOMEM.
  */
 firas_status_t firas_control_create(const firas_model_t *model,
@@ -111,7 +242,23 @@ firas_status_t firas_control_create(const firas_model_t *model,
 void firas_control_destroy(firas_control_t *ctl);
 
 /**
- * One control tick at state (q, qd): tau = F_a + F_g + F_d.
+ * Sets the field of forces used by every following tick (copied: `field`
+ * may go away): checks it and builds its objects (firas_object_init) into
+ * storage allocated at create. Never allocates. NULL: no field (the law of
+ * §I alone).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL ctl, potential not 0/1, a
+ *         count out of range, a PSP link >= n or radius < 0, an object with
+ *         no primitive, eta/influence <= 0, an object firas_object_init
+ *         rejects or whose f0 is not > 0, approach_speed <= 0, eta_q < 0,
+ *         rho_q <= 0 with eta_q > 0); FIRAS_ERR_NONFINITE (a NaN). On error
+ *         the previous field stays.
+ */
+firas_status_t firas_control_set_field(firas_control_t *ctl,
+                                       const firas_field_t *field);
+
+/**
+ * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_o + F_lim +
+ * F_v (see the file comment for the field's terms).
  *
  * Damping bound. Explicit damping integrated at step dt (the plant applies
  * tau from the state at the start of its step) is stable on a joint of

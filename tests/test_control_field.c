@@ -1,0 +1,1067 @@
+/* The field of forces in the control law (include/firas/control.h): the
+ * obstacle potentials (paper and distance forms), voids, joint-limit
+ * barriers, the clamp at and through the surface, the approach-speed bound,
+ * the energy along a simulated run, no allocation per tick and the tick's
+ * compute time with 10 primitives x 30 PSPs.
+ *
+ * The reference potential V(q) below is computed here from world.h's
+ * functions alone (firas_primitive_f / _distance, firas_object_distance),
+ * following the definitions in control.h; the controller's torques are
+ * checked against its finite differences.
+ *
+ * Linked with --wrap=malloc/calloc/realloc: g_count_allocs counts every
+ * allocation made while it is set. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "firas/control.h"
+#include "firas/model.h"
+#include "firas/scenario.h"
+#include "firas/world.h"
+
+#define N FIRAS_MAX_JOINTS
+
+/* ---- allocation counter */
+static int g_count_allocs;
+static long g_allocs;
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t a, size_t b);
+void *__real_realloc(void *p, size_t n);
+void *__wrap_malloc(size_t n)
+{
+  g_allocs += g_count_allocs;
+  return __real_malloc(n);
+}
+void *__wrap_calloc(size_t a, size_t b)
+{
+  g_allocs += g_count_allocs;
+  return __real_calloc(a, b);
+}
+void *__wrap_realloc(void *p, size_t n)
+{
+  g_allocs += g_count_allocs;
+  return __real_realloc(p, n);
+}
+
+/* ---- fixtures */
+static firas_scenario_t sc;
+static firas_model_t *model;
+static firas_data_t *data;
+static firas_control_t *ctl;
+static firas_field_t field; /* what the controller was given */
+static firas_object_t objs[FIRAS_MAX_OBJECTS]; /* built here, for the reference */
+static double g_floor = 0.01;
+
+static void load_file(const char *name)
+{
+  char path[512], err[FIRAS_ERR_LEN];
+  snprintf(path, sizeof path, "%s/%s", FIRAS_SCENARIO_DIR, name);
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  ck_assert_msg(st == FIRAS_OK, "scenario: %s", err);
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  memset(&field, 0, sizeof field);
+  field.approach_speed = INFINITY;
+}
+
+/* Controller with unlimited effort unless `clamp`, silent. */
+static void make_ctl(int clamp)
+{
+  firas_control_options_t o = firas_control_options_from_scenario(&sc);
+  if (!clamp)
+    for (int j = 0; j < N; j++)
+      o.effort[j] = INFINITY;
+  o.log = NULL;
+  g_floor = o.barrier_floor;
+  ck_assert_int_eq(firas_control_create(model, &o, &ctl), FIRAS_OK);
+}
+
+static void unload(void)
+{
+  firas_control_destroy(ctl);
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  ctl = NULL;
+  data = NULL;
+  model = NULL;
+}
+
+static firas_prim_spec_t prim(firas_prim_type_t type, double x, double y,
+                              double z, double r, double p, double yaw,
+                              double a, double b, double c)
+{
+  firas_prim_spec_t s;
+  memset(&s, 0, sizeof s);
+  s.type = type;
+  s.pose.xyz[0] = x;
+  s.pose.xyz[1] = y;
+  s.pose.xyz[2] = z;
+  s.pose.rpy[0] = r;
+  s.pose.rpy[1] = p;
+  s.pose.rpy[2] = yaw;
+  s.size[0] = a;
+  s.size[1] = b;
+  s.size[2] = c;
+  if (type == FIRAS_PRIM_SUPERQUADRIC)
+    s.exponents[0] = s.exponents[1] = s.exponents[2] = 4;
+  return s;
+}
+
+/* Adds an object of one primitive (and optionally one void). */
+static int add_object(firas_prim_spec_t p, const firas_prim_spec_t *v,
+                      double eta, double influence)
+{
+  int i = field.num_objects++;
+  firas_object_spec_t *o = &field.objects[i];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "o%d", i);
+  o->num_primitives = 1;
+  o->primitives[0] = p;
+  if (v) {
+    o->num_voids = 1;
+    o->voids[0] = *v;
+  }
+  o->eta = eta;
+  o->influence = influence;
+  return i;
+}
+
+static void add_psp(int link, double x, double y, double z, double r)
+{
+  firas_psp_spec_t *p = &field.psps[field.num_psps++];
+  p->link = link;
+  p->point[0] = x;
+  p->point[1] = y;
+  p->point[2] = z;
+  p->radius = r;
+}
+
+/* PSPs along every link axis (from origin to tip, `per` each) plus the tool. */
+static void psps_along_links(int per)
+{
+  for (int l = 0; l < sc.num_joints; l++)
+    for (int k = 0; k < per; k++) {
+      double t = (k + 0.5) / per;
+      const firas_joint_spec_t *j = &sc.joints[l];
+      add_psp(l, t * j->tip[0], t * j->tip[1], t * j->tip[2], j->radius);
+    }
+  add_psp(sc.num_joints - 1, sc.tool[0], sc.tool[1], sc.tool[2], 0.0);
+}
+
+static void set_field(void)
+{
+  ck_assert_int_eq(firas_control_set_field(ctl, &field), FIRAS_OK);
+  for (int i = 0; i < field.num_objects; i++) {
+    ck_assert_int_eq(firas_object_init(&field.objects[i], &objs[i]), FIRAS_OK);
+    objs[i].eta = field.objects[i].eta;
+    objs[i].influence = field.objects[i].influence;
+  }
+}
+
+/* ---- the reference potential (control.h's definitions, from world.h) */
+
+static double ref_barrier(double u, double u0, double k)
+{
+  if (u >= u0)
+    return 0;
+  double umin = g_floor * u0, uc = u > umin ? u : umin;
+  double a = 1 / uc - 1 / u0, v = k * a * a;
+  if (u > umin)
+    return v;
+  return v - 2 * k * a / (uc * uc) * (u - umin);
+}
+
+/* sign * f (paper) or sign * distance (distance form) at x. */
+static double ref_level(const firas_primitive_t *pr, double sign, int paper,
+                        const double x[3], double g[3])
+{
+  double v = paper ? firas_primitive_f(pr, x, g) : firas_primitive_distance(pr, x, g);
+  for (int i = 0; i < 3; i++)
+    g[i] *= sign;
+  return sign * v;
+}
+
+static double ref_pair(const firas_primitive_t *pr, double sign, int paper,
+                       const double p[3], double r, double u0, double eta)
+{
+  double g[3];
+  double u = ref_level(pr, sign, paper, p, g);
+  if (!paper)
+    return ref_barrier(u - r, u0, 0.5 * eta);
+  double ng = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (r > 0 && ng > 1e-12) {
+    double s[3], gs[3];
+    for (int i = 0; i < 3; i++)
+      s[i] = p[i] - r * g[i] / ng;
+    u = ref_level(pr, sign, paper, s, gs);
+  }
+  return ref_barrier(u, u0, eta);
+}
+
+/* V_o + V_lim at q. */
+static double ref_V(const double *q)
+{
+  const int paper = field.potential == FIRAS_POTENTIAL_PAPER;
+  double V = 0;
+  firas_fk(model, data, q);
+  for (int k = 0; k < field.num_psps; k++) {
+    const firas_psp_spec_t *ps = &field.psps[k];
+    double p[3], g[3];
+    firas_point_position(model, data, ps->link, ps->point, p);
+    for (int i = 0; i < field.num_objects; i++) {
+      const firas_object_t *o = &objs[i];
+      int in_void = 0;
+      for (int v = 0; v < o->num_voids; v++)
+        if (ref_level(&o->voids[v], -1, paper, p, g) > 0) {
+          in_void = 1;
+          V += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
+                        paper ? o->f0_void[v] : o->influence, o->eta);
+        }
+      for (int j = 0; j < o->num_primitives; j++) {
+        if (in_void && ref_level(&o->primitives[j], 1, paper, p, g) < 0)
+          continue;
+        V += ref_pair(&o->primitives[j], 1, paper, p, ps->radius,
+                      paper ? o->f0[j] : o->influence, o->eta);
+      }
+    }
+  }
+  if (field.eta_q > 0)
+    for (int j = 0; j < sc.num_joints; j++) {
+      V += ref_barrier(q[j] - sc.joints[j].lower, field.rho_q[j], field.eta_q);
+      V += ref_barrier(sc.joints[j].upper - q[j], field.rho_q[j], field.eta_q);
+    }
+  return V;
+}
+
+static firas_control_task_t no_task(void)
+{
+  firas_control_task_t t;
+  memset(&t, 0, sizeof t);
+  return t;
+}
+
+/* tau - F_g at (q, qd) with no attraction and no damping: F_o + F_lim + F_v. */
+static void field_torque(const double *q, const double *qd, double *tf,
+                         firas_control_info_t *info)
+{
+  firas_control_task_t t = no_task();
+  double tau[N], g[N];
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, info), FIRAS_OK);
+  firas_fk(model, data, q);
+  firas_gravity_torque(model, data, g);
+  for (int j = 0; j < sc.num_joints; j++)
+    tf[j] = tau[j] - g[j];
+}
+
+static void sample_q(double *q, unsigned *seed, double margin)
+{
+  for (int j = 0; j < sc.num_joints; j++) {
+    const firas_joint_spec_t *js = &sc.joints[j];
+    double u = (double)rand_r(seed) / RAND_MAX;
+    q[j] = js->lower + margin + u * (js->upper - js->lower - 2 * margin);
+  }
+}
+
+/* theta4 inside an enclosure (a void) with a sphere, a tilted box, a
+ * cylinder across the plane and a superquadric; PSPs with the link radii. */
+static void theta4_world(firas_potential_form_t form)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  const double eta = form == FIRAS_POTENTIAL_PAPER ? 0.02 : 0.002;
+  add_object(prim(FIRAS_PRIM_SPHERE, 0.55, 0, 0.9, 0, 0, 0, 0.08, 0.08, 0.08), NULL,
+             eta, 0.15);
+  add_object(prim(FIRAS_PRIM_BOX, -0.45, 0, 0.95, 0, 0.3, 0, 0.06, 0.1, 0.05), NULL,
+             eta, 0.15);
+  add_object(prim(FIRAS_PRIM_CYLINDER, 0.45, 0, 0.25, M_PI / 2, 0, 0, 0.05, 0.15, 0.05),
+             NULL, eta, 0.12);
+  add_object(prim(FIRAS_PRIM_SUPERQUADRIC, -0.5, 0, 0.3, 0, 0.2, 0, 0.08, 0.2, 0.06),
+             NULL, eta, 0.1);
+  firas_prim_spec_t v = prim(FIRAS_PRIM_BOX, 0, 0, 0.6, 0, 0, 0, 1.2, 0.4, 1.1);
+  add_object(prim(FIRAS_PRIM_BOX, 0, 0, 0.6, 0, 0, 0, 1.3, 0.5, 1.2), &v, eta, 0.2);
+  psps_along_links(2);
+  field.eta_q = 0.01;
+  for (int j = 0; j < sc.num_joints; j++)
+    field.rho_q[j] = 0.4;
+  set_field();
+}
+
+/* ---- tests */
+
+/* F_o + F_lim = -dV/dq by central differences of the reference V, in both
+ * forms, at random configurations with active (unclamped) potentials; the
+ * controller's V_o + V_lim equals the reference. */
+START_TEST(forces_are_minus_gradient_of_total_potential)
+{
+  const firas_potential_form_t form = _i ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
+  theta4_world(form);
+  const int n = sc.num_joints;
+  unsigned seed = 11;
+  int checked = 0, tries = 0, radius_terms = 0;
+  double zero[N] = {0};
+  while (checked < 40 && tries < 5000) {
+    tries++;
+    double q[N], tf[N];
+    sample_q(q, &seed, 0.05);
+    firas_control_info_t info;
+    field_torque(q, zero, tf, &info);
+    if (info.penetration || info.num_clamped > 0 || info.obstacle_energy <= 0)
+      continue;
+    double V = ref_V(q);
+    ck_assert_double_eq_tol(info.obstacle_energy + info.limit_energy, V,
+                            1e-10 * (1 + V));
+    double scale = 0;
+    for (int j = 0; j < n; j++)
+      scale = fmax(scale, fabs(tf[j]));
+    for (int j = 0; j < n; j++) {
+      const double h = 1e-6;
+      double qp[N], qm[N];
+      memcpy(qp, q, sizeof qp);
+      memcpy(qm, q, sizeof qm);
+      qp[j] += h;
+      qm[j] -= h;
+      double dV = (ref_V(qp) - ref_V(qm)) / (2 * h);
+      ck_assert_msg(fabs(tf[j] + dV) <= 1e-5 * (1 + scale),
+                    "form %d q [%g %g %g %g] joint %d: tau %.9g, -dV/dq %.9g", form,
+                    q[0], q[1], q[2], q[3], j, tf[j], -dV);
+    }
+    checked++;
+    if (scale > 1e-3)
+      radius_terms++;
+  }
+  printf("%s form: forces = -dV/dq at %d configurations (%d tried, %d with "
+         "|tau| > 1e-3)\n",
+         form ? "distance" : "paper", checked, tries, radius_terms);
+  ck_assert_int_ge(checked, 40);
+  ck_assert_int_ge(radius_terms, 10);
+  unload();
+}
+END_TEST
+
+/* theta4 straight up (q = 0), PSP of radius r at the tool (1.3 m up); a
+ * sphere slides in along -x toward it. Returns the PSP's world position. */
+static void sweep_world(firas_potential_form_t form, double r, double eta)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  add_object(prim(FIRAS_PRIM_SPHERE, 1, 0, 1.3, 0, 0, 0, 0.1, 0.1, 0.1), NULL, eta, 0.1);
+  add_psp(3, sc.tool[0], sc.tool[1], sc.tool[2], r);
+  set_field();
+}
+
+static void move_sphere(double x)
+{
+  field.objects[0].primitives[0].pose.xyz[0] = x;
+  set_field();
+}
+
+/* One point of the sweep: the field torque with the sphere at x, its force
+ * component along -x (F), and the level u the barrier sees, computed from
+ * world.h directly (u0 its reach). */
+static void probe(double x, double r, int paper, const double *away, const double *p,
+                  const double *q, double *tf, double *F, double *u, double *u0,
+                  firas_control_info_t *info)
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0};
+  move_sphere(x);
+  field_torque(q, zero, tf, info);
+  double f = 0, nrm = 0;
+  for (int j = 0; j < n; j++) {
+    ck_assert(isfinite(tf[j]));
+    f += tf[j] * away[j];
+    nrm += away[j] * away[j];
+  }
+  *F = f / sqrt(nrm);
+  ck_assert(isfinite(info->obstacle_energy));
+  const firas_primitive_t *pr = &objs[0].primitives[0];
+  double g[3];
+  if (paper) {
+    double fp = firas_primitive_f(pr, p, g), ng = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    double s[3] = {p[0] - r * g[0] / ng, p[1] - r * g[1] / ng, p[2] - r * g[2] / ng};
+    *u = ng > 1e-12 ? firas_primitive_f(pr, s, NULL) : fp;
+    *u0 = objs[0].f0[0];
+  } else {
+    *u = firas_primitive_distance(pr, p, g) - r;
+    *u0 = objs[0].influence;
+  }
+}
+
+/* The barrier along the sweep: V and the force are continuous at the
+ * influence (both -> 0), grow monotonically toward the surface until the
+ * floor, stay finite at and through it, keep pushing outward (-x), and the
+ * penetration flag rises exactly when the PSP sphere reaches the envelope
+ * (paper) / true surface (distance). Both forms. */
+START_TEST(barrier_continuous_unbounded_then_clamped)
+{
+  const firas_potential_form_t form = _i ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
+  const double r = 0.03;
+  sweep_world(form, r, 0.01);
+  const int n = sc.num_joints, paper = form == FIRAS_POTENTIAL_PAPER;
+  double q[N] = {0}, J[3 * N], p[3];
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  /* direction of joint space that moves the PSP along -x (away) */
+  double away[N];
+  for (int j = 0; j < n; j++)
+    away[j] = -J[0 * n + j];
+  double prevV = -1, prevF = -1, u0 = 0, x_out = NAN, x_in = NAN, Vmid = 0, Fmid = 0;
+  int entered = 0, floor_seen = 0, pen_seen = 0, steps = 0;
+  /* the sphere's centre stays on the +x side of the PSP: "outward" is -x */
+  for (double x = p[0] + 0.45; x > p[0] + 0.002; x -= 0.0005, steps++) {
+    double tf[N], F, u;
+    firas_control_info_t info;
+    probe(x, r, paper, away, p, q, tf, &F, &u, &u0, &info);
+    const double umin = g_floor * u0;
+    ck_assert_int_eq(info.penetration, u <= 0);
+    pen_seen |= info.penetration;
+    if (u >= u0) {
+      ck_assert_double_eq(info.obstacle_energy, 0);
+      ck_assert_double_eq_tol(F, 0, 1e-12);
+      ck_assert(!entered);
+      x_out = x;
+      continue;
+    }
+    if (!entered) {
+      entered = 1;
+      x_in = x;
+    }
+    if (Vmid == 0 && u < 0.5 * u0) {
+      Vmid = info.obstacle_energy;
+      Fmid = F;
+    }
+    ck_assert_msg(F > 0, "x %g: force %g does not push away", x, F);
+    if (u > umin) {
+      /* monotone growth toward the surface */
+      ck_assert_msg(info.obstacle_energy > prevV && F > prevF,
+                    "x %g: V %g (prev %g) F %g (prev %g)", x, info.obstacle_energy,
+                    prevV, F, prevF);
+      ck_assert_int_eq(info.num_clamped, 0);
+    } else {
+      floor_seen = 1;
+      ck_assert_int_eq(info.num_clamped, 1);
+    }
+    prevV = info.obstacle_energy;
+    prevF = F;
+  }
+  ck_assert(entered && floor_seen && pen_seen && steps > 100 && Vmid > 0);
+  /* continuity at the influence: bisect to the crossing, then V and F
+   * just inside are negligible against their mid-influence values */
+  for (int it = 0; it < 40; it++) {
+    double xm = 0.5 * (x_in + x_out), tf[N], F, u;
+    firas_control_info_t info;
+    probe(xm, r, paper, away, p, q, tf, &F, &u, &u0, &info);
+    if (u >= u0)
+      x_out = xm;
+    else
+      x_in = xm;
+  }
+  double tf[N], F, u;
+  firas_control_info_t info;
+  probe(x_in, r, paper, away, p, q, tf, &F, &u, &u0, &info);
+  printf("%s form: V and F at the influence's edge (level %.6g of %.6g): %.3g J, "
+         "%.3g N; at mid-influence %.3g J, %.3g N; at the floor %.3g J, %.3g N\n",
+         paper ? "paper" : "distance", u, u0, info.obstacle_energy, F, Vmid, Fmid,
+         prevV, prevF);
+  ck_assert(u < u0);
+  ck_assert_msg(info.obstacle_energy <= 1e-12 * Vmid && F <= 1e-6 * Fmid,
+                "jump at u0: V %g F %g", info.obstacle_energy, F);
+  unload();
+}
+END_TEST
+
+/* Value and slope of the potential along the level are continuous at u0
+ * and at the floor; V' grows without bound (like 1/u^3) toward the surface. */
+START_TEST(potential_shape_along_level)
+{
+  /* the law's V against the formula, read through one PSP on the sphere's
+   * axis: distance form has u exactly = d - r (linear in x) */
+  sweep_world(FIRAS_POTENTIAL_DISTANCE, 0.0, 0.01);
+  double q[N] = {0}, zero[N] = {0}, p[3];
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, NULL);
+  const double R = 0.1, rho0 = 0.1, eta = 0.01, umin = g_floor * rho0;
+  double worst = 0;
+  for (double rho = 0.2; rho > -0.05; rho -= 0.0007) {
+    move_sphere(p[0] + R + rho);
+    double tf[N];
+    firas_control_info_t info;
+    field_torque(q, zero, tf, &info);
+    double expect;
+    if (rho >= rho0)
+      expect = 0;
+    else if (rho > umin)
+      expect = 0.5 * eta * pow(1 / rho - 1 / rho0, 2);
+    else {
+      double a = 1 / umin - 1 / rho0;
+      expect = 0.5 * eta * a * a - eta * a / (umin * umin) * (rho - umin);
+    }
+    worst = fmax(worst, fabs(info.obstacle_energy - expect) / (1 + expect));
+  }
+  ck_assert_msg(worst < 1e-9, "V off the formula by %g", worst);
+  /* one-sided slopes at u0 and at the floor agree (C1) */
+  const double h = 1e-8;
+  double at[] = {rho0, umin};
+  for (int w = 0; w < 2; w++) {
+    double V[4];
+    double xs[4] = {at[w] - 2 * h, at[w] - h, at[w] + h, at[w] + 2 * h};
+    for (int i = 0; i < 4; i++) {
+      move_sphere(p[0] + R + xs[i]);
+      double tf[N];
+      firas_control_info_t info;
+      field_torque(q, zero, tf, &info);
+      V[i] = info.obstacle_energy;
+    }
+    double left = (V[1] - V[0]) / h, right = (V[3] - V[2]) / h;
+    ck_assert_msg(fabs(left - right) <= 1e-4 * (1 + fabs(left)),
+                  "slope jump at %g: %g vs %g", at[w], left, right);
+  }
+  unload();
+}
+END_TEST
+
+/* A PSP inside an enclosure's void near its wall is pushed inward, and the
+ * primitive the void is carved from does not act on it. */
+START_TEST(void_pushes_psp_inward)
+{
+  for (int form = 0; form < 2; form++) {
+    load_file("theta4.json");
+    make_ctl(0);
+    field.potential = form;
+    /* walls: x from -0.8 to 1.45 (the void's +x wall at 1.4); tool at (0, 0, 1.3) */
+    firas_prim_spec_t v = prim(FIRAS_PRIM_BOX, 0.3, 0, 0.6, 0, 0, 0, 1.1, 0.4, 1.0);
+    add_object(prim(FIRAS_PRIM_BOX, 0.3, 0, 0.6, 0, 0, 0, 1.15, 0.45, 1.05), &v,
+               form ? 0.002 : 0.02, 0.25);
+    add_psp(3, sc.tool[0], sc.tool[1], sc.tool[2], 0.02);
+    set_field();
+    const int n = sc.num_joints;
+    /* lean the arm toward +x so the tool nears the void's +x wall */
+    double q[N] = {1.0, 0.2, 0.1, 0}, zero[N] = {0}, J[3 * N], p[3], tf[N];
+    firas_fk(model, data, q);
+    firas_tool(model, data, p, J);
+    double d = objs[0].voids[0].p[0] + 1.1 - p[0]; /* to the +x wall */
+    firas_control_info_t info;
+    field_torque(q, zero, tf, &info);
+    ck_assert_msg(d > 0.02 && d < 0.25, "tool at x %g: %g from the wall", p[0], d);
+    ck_assert_int_eq(info.penetration, 0);
+    ck_assert(info.obstacle_energy > 0);
+    /* tau = J' F with F along -x: tau parallel to J'(-x), positive factor */
+    double dot = 0, na = 0, nb = 0;
+    for (int j = 0; j < n; j++) {
+      double a = -J[0 * n + j];
+      dot += a * tf[j];
+      na += a * a;
+      nb += tf[j] * tf[j];
+    }
+    double cosang = dot / sqrt(na * nb);
+    printf("void, %s form: tool %.3f m from the wall, V %.3g J, cos(tau, J'(-x)) %.6f\n",
+           form ? "distance" : "paper", d, info.obstacle_energy, cosang);
+    ck_assert_msg(cosang > 0.95, "force not inward: cos %g", cosang);
+    /* the clearance the law reports is the true one */
+    ck_assert_double_eq_tol(info.clearance[0], d - 0.02, 1e-9);
+    ck_assert_int_eq(info.closest_psp[0], 0);
+    unload();
+  }
+}
+END_TEST
+
+/* Joint-limit barriers: zero beyond rho_q, pushing away from the limit
+ * inside it, on that joint only; the margin is reported. */
+START_TEST(limit_barriers_point_away)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  field.eta_q = 0.05;
+  for (int j = 0; j < sc.num_joints; j++)
+    field.rho_q[j] = 0.3;
+  set_field();
+  const int n = sc.num_joints;
+  double zero[N] = {0};
+  for (int j = 0; j < n; j++)
+    for (int side = 0; side < 2; side++)
+      for (int step = 0; step <= 52; step++) {
+        /* margins 0.505 .. 0.005, then on and through the limit */
+        const double m = step <= 50 ? 0.505 - 0.01 * step : (step == 51 ? 0.0 : -0.01);
+        double q[N] = {0.1, -0.2, 0.3, 0.1}, tf[N];
+        const firas_joint_spec_t *js = &sc.joints[j];
+        q[j] = side ? js->upper - m : js->lower + m;
+        firas_control_info_t info;
+        field_torque(q, zero, tf, &info);
+        for (int i = 0; i < n; i++)
+          if (i != j)
+            ck_assert_double_eq_tol(tf[i], 0, 1e-9);
+        ck_assert(isfinite(tf[j]));
+        if (m >= 0.3)
+          ck_assert_double_eq_tol(tf[j], 0, 1e-12);
+        else
+          ck_assert_msg(side ? tf[j] < 0 : tf[j] > 0,
+                        "joint %d %s margin %g: tau %g", j, side ? "upper" : "lower",
+                        m, tf[j]);
+        ck_assert_double_eq_tol(info.min_limit_margin, m, 1e-9);
+        ck_assert_int_eq(info.limit_joint, j);
+      }
+  /* without eta_q: no barrier, margin still reported */
+  field.eta_q = 0;
+  set_field();
+  double q[N] = {2.55, 0, 0, 0}, tf[N];
+  firas_control_info_t info;
+  field_torque(q, zero, tf, &info);
+  ck_assert_double_eq_tol(tf[0], 0, 1e-12);
+  ck_assert_double_eq_tol(info.min_limit_margin, 0.05, 1e-12);
+  unload();
+}
+END_TEST
+
+/* A PSP at and through the surface (and at the primitive's centre): finite
+ * torques, the penetration flag, clamped effort, outward push. */
+START_TEST(clamp_through_surface)
+{
+  for (int form = 0; form < 2; form++) {
+    sweep_world(form, 0.02, 1.0);
+    const int n = sc.num_joints;
+    double q[N] = {0}, zero[N] = {0}, p[3], J[3 * N];
+    firas_fk(model, data, q);
+    firas_tool(model, data, p, J);
+    const double xs[] = {0.1 + 0.02 - 1e-6, 0.1, 0.05, 0.001, 0.0, -0.05};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++) {
+      move_sphere(p[0] + xs[i]);
+      double tf[N];
+      firas_control_info_t info;
+      field_torque(q, zero, tf, &info);
+      for (int j = 0; j < n; j++)
+        ck_assert_msg(isfinite(tf[j]), "offset %g joint %d: %g", xs[i], j, tf[j]);
+      ck_assert(isfinite(info.obstacle_energy));
+      ck_assert_int_eq(info.penetration, 1);
+      ck_assert(info.clearance[0] <= 1e-12);
+      double F = 0;
+      for (int j = 0; j < n; j++)
+        F -= J[0 * n + j] * tf[j];
+      if (xs[i] > 0.0) /* off centre: pushed toward -x, out of the sphere */
+        ck_assert_msg(F > 0, "%s offset %g: F %g", form ? "distance" : "paper", xs[i], F);
+    }
+    /* with the scenario's efforts: clamped, finite */
+    firas_control_destroy(ctl);
+    make_ctl(1);
+    set_field();
+    move_sphere(p[0] + 0.05);
+    double tau[N];
+    firas_control_task_t t = no_task();
+    firas_control_info_t info;
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, zero, tau, &info), FIRAS_OK);
+    ck_assert(info.num_saturated > 0 && info.saturated_mask != 0);
+    for (int j = 0; j < n; j++)
+      ck_assert(fabs(tau[j]) <= sc.joints[j].effort);
+    unload();
+  }
+}
+END_TEST
+
+/* Approach-speed bound: acts only approaching, faster than the bound,
+ * inside the influence; it only dissipates; and in a simulated loop the
+ * approach speed falls to the bound within a few ticks. */
+static void sim_step(const double *tau, double *q, double *qd, double dt);
+
+START_TEST(approach_speed_bound)
+{
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = FIRAS_POTENTIAL_DISTANCE;
+  add_object(prim(FIRAS_PRIM_SPHERE, 1, 0, 1.3, 0, 0, 0, 0.1, 0.1, 0.1), NULL,
+             1e-9, 0.2); /* barely any barrier: the speed term alone */
+  add_psp(3, sc.tool[0], sc.tool[1], sc.tool[2], 0.0);
+  field.approach_speed = 0.1;
+  set_field();
+  const int n = sc.num_joints;
+  double q[N] = {0}, J[3 * N], p[3];
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  /* joint velocity moving the tool along +x at 1 m/s: qd = J' x / |J' x|^2-ish */
+  double qd_dir[N], jx2 = 0;
+  for (int j = 0; j < n; j++) {
+    qd_dir[j] = J[0 * n + j];
+    jx2 += qd_dir[j] * qd_dir[j];
+  }
+  struct { double sphere_x, speed; int expect; } cases[] = {
+      {p[0] + 0.1 + 0.1, 1.0, 1},   /* inside influence, approaching fast */
+      {p[0] + 0.1 + 0.1, 0.05, 0},  /* approaching below the bound */
+      {p[0] + 0.1 + 0.1, -1.0, 0},  /* receding */
+      {p[0] + 0.1 + 0.35, 1.0, 0},  /* outside the influence */
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    move_sphere(cases[c].sphere_x);
+    double qd[N], tf_on[N], tf_off[N];
+    for (int j = 0; j < n; j++)
+      qd[j] = cases[c].speed * qd_dir[j] / jx2; /* xdot_x = speed */
+    firas_control_info_t info, info_off;
+    field_torque(q, qd, tf_on, &info);
+    field.approach_speed = INFINITY;
+    set_field();
+    field_torque(q, qd, tf_off, &info_off);
+    field.approach_speed = 0.1;
+    set_field();
+    ck_assert_int_eq(info.speed_bounded, cases[c].expect);
+    double power = 0, diff = 0;
+    for (int j = 0; j < n; j++) {
+      power += (tf_on[j] - tf_off[j]) * qd[j];
+      diff = fmax(diff, fabs(tf_on[j] - tf_off[j]));
+    }
+    if (cases[c].expect) {
+      ck_assert_msg(power < 0, "speed term power %g >= 0", power);
+      ck_assert_double_eq_tol(info.approach_speed_max, cases[c].speed, 1e-9);
+    } else {
+      ck_assert_double_eq_tol(diff, 0, 1e-12);
+    }
+  }
+  /* loop: the tool heads for the sphere at 1 m/s inside the influence */
+  move_sphere(p[0] + 0.1 + 0.19);
+  double qd[N];
+  for (int j = 0; j < n; j++)
+    qd[j] = qd_dir[j] / jx2;
+  double v = 0;
+  int k;
+  for (k = 0; k < 40; k++) {
+    double tau[N];
+    firas_control_task_t t = no_task();
+    firas_control_info_t info;
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+    v = info.approach_speed_max;
+    if (k >= 15)
+      ck_assert_msg(v <= 0.1 * 1.02, "tick %d: approach %g m/s", k, v);
+    sim_step(tau, q, qd, sc.sim.dt_s);
+  }
+  printf("approach-speed bound: 1 m/s -> %.4f m/s (bound 0.1) within 15 ticks\n", v);
+  unload();
+}
+END_TEST
+
+/* ---- joint-space dynamics (as tests/test_control.c) */
+static int cholesky(const double *A, int n, double *L)
+{
+  memset(L, 0, sizeof(double) * n * n);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j <= i; j++) {
+      double s = A[i * n + j];
+      for (int k = 0; k < j; k++)
+        s -= L[i * n + k] * L[j * n + k];
+      if (i == j) {
+        if (s <= 0)
+          return -1;
+        L[i * n + i] = sqrt(s);
+      } else {
+        L[i * n + j] = s / L[j * n + j];
+      }
+    }
+  return 0;
+}
+
+static void chol_solve(const double *L, int n, const double *b, double *x)
+{
+  double y[N];
+  for (int i = 0; i < n; i++) {
+    double s = b[i];
+    for (int k = 0; k < i; k++)
+      s -= L[i * n + k] * y[k];
+    y[i] = s / L[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = y[i];
+    for (int k = i + 1; k < n; k++)
+      s -= L[k * n + i] * x[k];
+    x[i] = s / L[i * n + i];
+  }
+}
+
+/* M qdd + c(q, qd) + G = tau, semi-implicit Euler at dt. */
+static void sim_step(const double *tau, double *q, double *qd, double dt)
+{
+  const int n = sc.num_joints;
+  double M[N * N], Mp[N * N], Mm[N * N], L[N * N], g[N], c[N] = {0}, rhs[N] = {0},
+      acc[N];
+  const double h = 1e-6;
+  for (int k = 0; k < n; k++) {
+    double qk = q[k];
+    q[k] = qk + h;
+    firas_fk(model, data, q);
+    firas_mass_matrix(model, data, Mp);
+    q[k] = qk - h;
+    firas_fk(model, data, q);
+    firas_mass_matrix(model, data, Mm);
+    q[k] = qk;
+    double quad = 0;
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) {
+        double dM = (Mp[i * n + j] - Mm[i * n + j]) / (2 * h);
+        c[i] += dM * qd[k] * qd[j];
+        quad += qd[i] * dM * qd[j];
+      }
+    c[k] -= 0.5 * quad;
+  }
+  firas_fk(model, data, q);
+  firas_mass_matrix(model, data, M);
+  firas_gravity_torque(model, data, g);
+  for (int i = 0; i < n; i++)
+    rhs[i] = tau[i] - g[i] - c[i];
+  ck_assert_int_eq(cholesky(M, n, L), 0);
+  chol_solve(L, n, rhs, acc);
+  for (int i = 0; i < n; i++) {
+    qd[i] += dt * acc[i];
+    q[i] += dt * qd[i];
+  }
+}
+
+static double energy(const firas_control_task_t *t, const double *q, const double *qd)
+{
+  double T, x[3], va = 0;
+  double V = ref_V(q);
+  firas_fk(model, data, q);
+  firas_kinetic_energy(model, data, qd, &T);
+  firas_tool(model, data, x, NULL);
+  for (int r = 0; r < 3; r++)
+    va += 0.5 * t->kp[r] * (x[r] - t->goal[r]) * (x[r] - t->goal[r]);
+  return T + va + V;
+}
+
+/* T + V_a + V_o + V_lim never increases along a simulated run of theta4
+ * toward a goal behind a sphere, with the approach-speed bound, joint
+ * barriers and both potential forms. */
+START_TEST(energy_never_increases_with_obstacles)
+{
+  const firas_potential_form_t form = _i ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  /* the tool's way from q0 to the goal passes by this sphere */
+  /* tool from (0.895, 0.778) to (0.7, 0.5): the sphere sits beside that line */
+  add_object(prim(FIRAS_PRIM_SPHERE, 0.80, 0, 0.62, 0, 0, 0, 0.05, 0.05, 0.05), NULL,
+             form ? 0.002 : 0.05, 0.1);
+  psps_along_links(2);
+  field.approach_speed = 0.3;
+  field.eta_q = 0.01;
+  for (int j = 0; j < sc.num_joints; j++)
+    field.rho_q[j] = 0.3;
+  set_field();
+  firas_control_task_t t;
+  memset(&t, 0, sizeof t);
+  memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
+  memcpy(t.kp, sc.control.kp, sizeof t.kp);
+  t.xi1 = sc.control.xi1;
+  t.xi2 = sc.control.xi2;
+  double q[N], qd[N] = {0}, tau[N];
+  memcpy(q, sc.q0, sizeof q);
+  firas_control_info_t info;
+  double E0 = energy(&t, q, qd), Eprev = E0, worst = 0, minclear = 1e9, Vmax = 0;
+  int bounded = 0;
+  for (int k = 0; k < 5000; k++) {
+    ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+    ck_assert_msg(!info.penetration, "tick %d: penetration, clearance %g psp %d, V %g",
+                  k, info.clearance[0], info.closest_psp[0], info.obstacle_energy);
+    minclear = fmin(minclear, info.clearance[0]);
+    Vmax = fmax(Vmax, info.obstacle_energy);
+    bounded |= info.speed_bounded;
+    sim_step(tau, q, qd, sc.sim.dt_s);
+    double E = energy(&t, q, qd);
+    worst = fmax(worst, (E - Eprev) / E0);
+    Eprev = E;
+  }
+  printf("%s form run: E %.4g J -> %.4g J, worst step increase %.2g of E0, "
+         "V_o max %.3g J, min clearance %.4f m, speed bound %s, distance %.4f m\n",
+         form ? "distance" : "paper", E0, Eprev, worst, Vmax, minclear,
+         bounded ? "acted" : "idle", info.distance);
+  ck_assert_msg(Vmax > 0, "the obstacle was never felt");
+  ck_assert_msg(worst < 1e-6, "energy rose by %g of E0 in one tick", worst);
+  ck_assert(minclear > 0);
+  unload();
+}
+END_TEST
+
+/* ram with 10 primitives (5 objects of 2) x 30 PSPs: box, cylinder, cone,
+ * sphere, ellipsoid each with a superquadric on top, or (`cheap`) only the
+ * shapes whose true distance is closed-form (ellipsoid -> sphere,
+ * superquadric -> box). */
+static void ram_world(int cheap)
+{
+  load_file("ram.json");
+  make_ctl(1);
+  field.potential = FIRAS_POTENTIAL_PAPER;
+  const firas_prim_type_t types[] = {FIRAS_PRIM_BOX, FIRAS_PRIM_CYLINDER, FIRAS_PRIM_CONE,
+                                     FIRAS_PRIM_SPHERE, FIRAS_PRIM_ELLIPSOID};
+  for (int i = 0; i < 5; i++) {
+    double a = 2 * M_PI * i / 5;
+    firas_prim_spec_t p = prim(cheap && types[i] == FIRAS_PRIM_ELLIPSOID ? FIRAS_PRIM_SPHERE : types[i], 0.45 * cos(a), 0.45 * sin(a), 0.35 + 0.05 * i, 0.1,
+                               0.2, a, 0.07, 0.08, 0.06);
+    if (p.type == FIRAS_PRIM_SPHERE)
+      p.size[1] = p.size[2] = p.size[0];
+    if (types[i] == FIRAS_PRIM_CYLINDER || types[i] == FIRAS_PRIM_CONE)
+      p.size[2] = p.size[0];
+    int o = add_object(p, NULL, 0.02, 0.15);
+    /* second primitive: a superquadric on top */
+    field.objects[o].primitives[1] =
+        prim(cheap ? FIRAS_PRIM_BOX : FIRAS_PRIM_SUPERQUADRIC, 0.45 * cos(a), 0.45 * sin(a), 0.5 + 0.05 * i, 0, 0,
+             a, 0.05, 0.05, 0.05);
+    field.objects[o].num_primitives = 2;
+  }
+  psps_along_links(5); /* 6 links x 5 = 30 ... */
+  field.num_psps = 30;  /* ... keep 30: the tool is the 31st */
+  field.psps[29] = field.psps[30];
+  field.approach_speed = 0.25;
+  field.eta_q = 0.01;
+  for (int j = 0; j < sc.num_joints; j++)
+    field.rho_q[j] = 0.2;
+  set_field();
+}
+
+START_TEST(no_allocation_per_tick_with_field)
+{
+  ram_world(0);
+  double q[N], qd[N], tau[N];
+  unsigned seed = 5;
+  firas_control_task_t t;
+  memset(&t, 0, sizeof t);
+  memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
+  memcpy(t.kp, sc.control.kp, sizeof t.kp);
+  t.xi1 = sc.control.xi1;
+  t.xi2 = sc.control.xi2;
+  firas_control_info_t info;
+  int active = 0, bounded = 0;
+  g_allocs = 0;
+  g_count_allocs = 1;
+  for (int k = 0; k < 300; k++) {
+    sample_q(q, &seed, 0.1);
+    for (int j = 0; j < sc.num_joints; j++)
+      qd[j] = 2.0 * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+    firas_control_step(ctl, &t, q, qd, tau, &info);
+    active += info.obstacle_energy > 0;
+    bounded += info.speed_bounded;
+  }
+  /* set_field too (asserted after the count: Check's asserts allocate) */
+  firas_status_t st = firas_control_set_field(ctl, &field);
+  g_count_allocs = 0;
+  ck_assert_int_eq(st, FIRAS_OK);
+  ck_assert_int_eq(g_allocs, 0);
+  ck_assert_msg(active > 20 && bounded > 5, "field barely exercised: %d active, %d bounded",
+                active, bounded);
+  unload();
+}
+END_TEST
+
+static int cmp_ll(const void *a, const void *b)
+{
+  long long x = *(const long long *)a, y = *(const long long *)b;
+  return x < y ? -1 : x > y;
+}
+
+static long long now_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* Not a pass/fail figure: the tick's compute time on ram with 10
+ * primitives x 30 PSPs, at configurations near the objects and free. */
+START_TEST(tick_compute_time_with_field)
+{
+  static long long ns[20000];
+  for (int cheap = 1; cheap >= 0; cheap--) {
+    ram_world(cheap);
+    firas_control_task_t t;
+    memset(&t, 0, sizeof t);
+    memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
+    memcpy(t.kp, sc.control.kp, sizeof t.kp);
+    t.xi1 = sc.control.xi1;
+    t.xi2 = sc.control.xi2;
+    double q[N], qd[N], tau[N];
+    unsigned seed = 9;
+    firas_control_info_t info;
+    const int K = cheap ? 20000 : 4000;
+    long act = 0;
+    for (int k = 0; k < K; k++) {
+      if (k % 100 == 0) {
+        sample_q(q, &seed, 0.1);
+        for (int j = 0; j < sc.num_joints; j++)
+          qd[j] = 1.0 * ((double)rand_r(&seed) / RAND_MAX - 0.5);
+      }
+      q[k % sc.num_joints] += 1e-6;
+      long long a = now_ns();
+      firas_control_step(ctl, &t, q, qd, tau, &info);
+      ns[k] = now_ns() - a;
+      act += info.obstacle_energy > 0;
+    }
+    qsort(ns, K, sizeof ns[0], cmp_ll);
+    printf("tick compute ram, 10 primitives x 30 PSPs, %s: median %lld ns, p99 "
+           "%lld ns (%.0f%% of ticks with an active potential)\n",
+           cheap ? "box/cylinder/cone/sphere" : "with ellipsoid + 5 superquadrics",
+           ns[K / 2], ns[K * 99 / 100], 100.0 * act / K);
+    unload();
+  }
+}
+END_TEST
+
+/* firas_control_set_field's checks; a rejected field leaves the old one. */
+START_TEST(set_field_rejects_bad_fields)
+{
+  theta4_world(FIRAS_POTENTIAL_PAPER);
+  static firas_field_t good, b;
+  good = field;
+  double q[N] = {0.3, 0.5, 0.4, 0.2}, zero[N] = {0}, tf0[N], tf1[N];
+  field_torque(q, zero, tf0, NULL);
+#define BAD(mod, code)                                                       \
+  do {                                                                       \
+    b = good;                                                                \
+    mod;                                                                     \
+    ck_assert_int_eq(firas_control_set_field(ctl, &b), code);                \
+  } while (0)
+  BAD(b.potential = 2, FIRAS_ERR_INVALID_ARG);
+  BAD(b.num_objects = FIRAS_MAX_OBJECTS + 1, FIRAS_ERR_INVALID_ARG);
+  BAD(b.num_psps = -1, FIRAS_ERR_INVALID_ARG);
+  BAD(b.psps[0].link = 4, FIRAS_ERR_INVALID_ARG);
+  BAD(b.psps[1].radius = -0.01, FIRAS_ERR_INVALID_ARG);
+  BAD(b.psps[1].point[2] = NAN, FIRAS_ERR_NONFINITE);
+  BAD(b.objects[0].eta = 0, FIRAS_ERR_INVALID_ARG);
+  BAD(b.objects[1].influence = NAN, FIRAS_ERR_NONFINITE);
+  BAD(b.objects[2].num_primitives = 0, FIRAS_ERR_INVALID_ARG);
+  BAD(b.objects[2].primitives[0].size[0] = 0, FIRAS_ERR_INVALID_ARG);
+  BAD(b.approach_speed = 0, FIRAS_ERR_INVALID_ARG);
+  BAD(b.eta_q = -1, FIRAS_ERR_INVALID_ARG);
+  BAD(b.rho_q[2] = 0, FIRAS_ERR_INVALID_ARG);
+  field_torque(q, zero, tf1, NULL);
+  for (int j = 0; j < sc.num_joints; j++)
+    ck_assert_double_eq(tf1[j], tf0[j]); /* the good field still acts */
+  ck_assert_int_eq(firas_control_set_field(NULL, &good), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_control_set_field(ctl, NULL), FIRAS_OK); /* no field */
+  field_torque(q, zero, tf1, NULL);
+  for (int j = 0; j < sc.num_joints; j++)
+    ck_assert_double_eq_tol(tf1[j], 0, 1e-12);
+  unload();
+}
+END_TEST
+
+int main(void)
+{
+  Suite *s = suite_create("control_field");
+  TCase *tc = tcase_create("field");
+  tcase_set_timeout(tc, 300);
+  tcase_add_loop_test(tc, forces_are_minus_gradient_of_total_potential, 0, 2);
+  tcase_add_loop_test(tc, barrier_continuous_unbounded_then_clamped, 0, 2);
+  tcase_add_test(tc, potential_shape_along_level);
+  tcase_add_test(tc, void_pushes_psp_inward);
+  tcase_add_test(tc, limit_barriers_point_away);
+  tcase_add_test(tc, clamp_through_surface);
+  tcase_add_test(tc, approach_speed_bound);
+  tcase_add_loop_test(tc, energy_never_increases_with_obstacles, 0, 2);
+  tcase_add_test(tc, no_allocation_per_tick_with_field);
+  tcase_add_test(tc, tick_compute_time_with_field);
+  tcase_add_test(tc, set_field_rejects_bad_fields);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? 1 : 0;
+}
