@@ -1,0 +1,276 @@
+/*
+ * The renderer's core and its frames.
+ *
+ * usage: test_render unit
+ *        test_render pixels SCENARIO LOG FRAMES_DIR FPS
+ *
+ * unit:   frame schedule, planar/spatial detection, the scenario's
+ *         "camera" key, projection, text.
+ * pixels: in frames rendered by firas-render from LOG, the tool point of
+ *         the state at or before each frame's instant (read from the log
+ *         with tools/log.c, projected with the renderer's camera for
+ *         SCENARIO) has the tool's colour, the goal of the task of that
+ *         instant has the goal's colour, and a pixel away from both has
+ *         neither.
+ */
+#include <check.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/log.h"
+#include "firas/model.h"
+#include "firas/scenario.h"
+#include "render.h"
+
+#ifndef FIRAS_SCENARIO_DIR
+#error "FIRAS_SCENARIO_DIR must name the scenarios/ directory"
+#endif
+
+static const char *g_scenario, *g_log, *g_dir;
+static int g_fps;
+
+static char *read_text(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  ck_assert_ptr_nonnull(s);
+  ck_assert_uint_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = '\0';
+  fclose(f);
+  return s;
+}
+
+static void load(const char *path, firas_scenario_t *sc, firas_model_t **m)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(path, sc, err, sizeof err) == FIRAS_OK, "%s", err);
+  ck_assert_int_eq(firas_model_create(sc, m), FIRAS_OK);
+}
+
+/* ---- unit ---------------------------------------------------------------- */
+
+START_TEST(schedule)
+{
+  ck_assert_int_eq(rnd_frame_utime(0, 30), 0);
+  ck_assert_int_eq(rnd_frame_utime(1, 30), 33333);
+  ck_assert_int_eq(rnd_frame_utime(30, 30), 1000000);
+  ck_assert_int_eq(rnd_frame_utime(7, 7), 1000000);
+  ck_assert_int_eq(rnd_first_frame(0, 30), 0);
+  ck_assert_int_eq(rnd_first_frame(1, 30), 1);
+  ck_assert_int_eq(rnd_first_frame(33333, 30), 1);
+  ck_assert_int_eq(rnd_first_frame(33334, 30), 2);
+  /* first frame: the smallest k whose instant is at or after u */
+  for (int64_t u = 0; u < 200000; u += 977) {
+    int64_t k = rnd_first_frame(u, 30);
+    ck_assert(rnd_frame_utime(k, 30) >= u);
+    ck_assert(k == 0 || rnd_frame_utime(k - 1, 30) < u);
+  }
+}
+END_TEST
+
+START_TEST(planar_detection)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  double a[3];
+  load(FIRAS_SCENARIO_DIR "/theta4.json", &sc, &m);
+  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 1);
+  ck_assert(fabs(fabs(a[1]) - 1) < 1e-12);
+  firas_model_destroy(m);
+  load(FIRAS_SCENARIO_DIR "/rotheta2.json", &sc, &m); /* R, prismatic in plane, R */
+  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 1);
+  firas_model_destroy(m);
+  load(FIRAS_SCENARIO_DIR "/ram.json", &sc, &m);
+  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 0);
+  firas_model_destroy(m);
+}
+END_TEST
+
+START_TEST(default_camera)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  rnd_camera_t c;
+  /* planar theta4 (axes along y): seen along y, world x to the right, z up */
+  load(FIRAS_SCENARIO_DIR "/theta4.json", &sc, &m);
+  ck_assert_int_eq(rnd_camera_default(&sc, m, 960, 720, &c), FIRAS_OK);
+  ck_assert(fabs(c.eye[0] - c.target[0]) < 1e-9 && fabs(c.eye[2] - c.target[2]) < 1e-9);
+  ck_assert(c.eye[1] < c.target[1]);
+  double px0, py0, px1, py1, o[3] = {0, 0, 0}, x[3] = {0.5, 0, 0}, z[3] = {0, 0, 0.5};
+  ck_assert(rnd_project(&c, 960, 720, o, &px0, &py0));
+  ck_assert(rnd_project(&c, 960, 720, x, &px1, &py1));
+  ck_assert(px1 > px0 + 50 && fabs(py1 - py0) < 1e-6);
+  ck_assert(rnd_project(&c, 960, 720, z, &px1, &py1));
+  ck_assert(py1 < py0 - 50 && fabs(px1 - px0) < 1e-6);
+  /* the whole reach is in view: the tool at q0 and any stretched pose */
+  ck_assert(px0 > 0 && px0 < 960 && py0 > 0 && py0 < 720);
+  firas_model_destroy(m);
+  /* spatial ram: from +x, -y, above */
+  load(FIRAS_SCENARIO_DIR "/ram.json", &sc, &m);
+  ck_assert_int_eq(rnd_camera_default(&sc, m, 960, 720, &c), FIRAS_OK);
+  ck_assert(c.eye[0] > c.target[0] && c.eye[1] < c.target[1] && c.eye[2] > c.target[2]);
+  firas_model_destroy(m);
+}
+END_TEST
+
+START_TEST(camera_key)
+{
+  rnd_camera_t c;
+  char *s = NULL, err[256];
+  const char *with = "{\"name\": \"x\", \"camera\": {\"eye\": [2, -3, 1], "
+                     "\"target\": [0, 0, 0.5], \"fov\": 30}, \"b\": [1, 2.5]}";
+  ck_assert_int_eq(rnd_camera_from_json(with, &c, &s, err, sizeof err), 1);
+  ck_assert(c.eye[0] == 2 && c.eye[1] == -3 && c.eye[2] == 1 && c.target[2] == 0.5);
+  ck_assert(c.fovy_deg == 30);
+  ck_assert_ptr_null(strstr(s, "camera"));
+  ck_assert_ptr_nonnull(strstr(s, "\"b\""));
+  free(s);
+  /* projection: the target is the image centre */
+  double px, py;
+  ck_assert(rnd_project(&c, 960, 720, c.target, &px, &py));
+  ck_assert(fabs(px - 480) < 1e-9 && fabs(py - 360) < 1e-9);
+  ck_assert_int_eq(rnd_camera_from_json("{\"name\": \"x\"}", &c, &s, err, sizeof err), 0);
+  ck_assert_str_eq(s, "{\"name\": \"x\"}");
+  free(s);
+  const char *bad[] = {
+      "{\"camera\": {\"eye\": [1, 2], \"target\": [0, 0, 0]}}",
+      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, \"a\"]}}",
+      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, 0], \"fov\": 180}}",
+      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [1, 2, 3]}}",
+      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, 0], \"up\": [0, 0, 1]}}",
+      "{\"camera\": [1, 2, 3]}"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    err[0] = 0;
+    ck_assert_msg(rnd_camera_from_json(bad[i], &c, &s, err, sizeof err) == -1, "%s", bad[i]);
+    ck_assert(strlen(err) > 0 && !strchr(err, '\n'));
+    free(s);
+  }
+}
+END_TEST
+
+START_TEST(text)
+{
+  unsigned char img[3 * 40 * 10] = {0}, white[3] = {255, 255, 255};
+  int w = rnd_text(img, 40, 10, 0, 0, 1, white, "T1");
+  ck_assert_int_eq(w, 12);
+  ck_assert_int_eq(rnd_text_width("T1", 1), 11);
+  /* T's top bar: row 0, columns 0..4 lit; column 5 (the gap) dark */
+  for (int x = 0; x < 5; x++)
+    ck_assert_int_eq(img[3 * x], 255);
+  ck_assert_int_eq(img[3 * 5], 0);
+  /* T's stem at column 2, rows 1..6; not at column 0 */
+  for (int y = 1; y < 7; y++) {
+    ck_assert_int_eq(img[3 * (y * 40 + 2)], 255);
+    ck_assert_int_eq(img[3 * (y * 40 + 0)], 0);
+  }
+}
+END_TEST
+
+/* ---- pixels -------------------------------------------------------------- */
+
+static int pixel_is(const unsigned char *rgb, int w, int h, double px, double py,
+                    int r, int g, int b)
+{
+  int x = (int)floor(px), y = (int)floor(py);
+  if (x < 0 || y < 0 || x >= w || y >= h)
+    return 0;
+  const unsigned char *p = rgb + 3 * ((size_t)y * w + x);
+  return abs(p[0] - r) <= 2 && abs(p[1] - g) <= 2 && abs(p[2] - b) <= 2;
+}
+
+START_TEST(tool_and_goal_pixels)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  firas_data_t *d;
+  load(g_scenario, &sc, &m);
+  ck_assert_int_eq(firas_data_create(m, &d), FIRAS_OK);
+  char *json = read_text(g_scenario), *stripped, err[256];
+  rnd_camera_t cam;
+  int has = rnd_camera_from_json(json, &cam, &stripped, err, sizeof err);
+  ck_assert_int_ge(has, 0);
+  free(stripped);
+  free(json);
+  firas_log_t *log;
+  ck_assert_int_eq(firas_log_load(g_log, "", &log), FIRAS_OK);
+  ck_assert_int_gt(log->num_states, 1);
+  int64_t last_k = log->states[log->num_states - 1].utime * g_fps / 1000000;
+  int checked = 0, goals = 0;
+  for (int64_t k = 0; k <= last_k; k += 3) {
+    int64_t t = rnd_frame_utime(k, g_fps);
+    const firas_arm_state_t *s = NULL;
+    for (int i = 0; i < log->num_states && log->states[i].utime <= t; i++)
+      s = &log->states[i];
+    ck_assert_ptr_nonnull(s);
+    const firas_exec_task_t *task = NULL;
+    for (int i = 0; i < log->num_tasks; i++)
+      if (log->tasks[i].utime <= t)
+        task = &log->tasks[i];
+    char path[4096];
+    snprintf(path, sizeof path, "%s/frame_%06lld.png", g_dir, (long long)k);
+    int w, h;
+    unsigned char *rgb;
+    ck_assert_msg(rnd_png_read(path, &w, &h, &rgb) == FIRAS_OK, "cannot read %s", path);
+    if (!has)
+      ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+    double x[3], px, py, gx = -1e9, gy = -1e9;
+    ck_assert_int_eq(firas_fk(m, d, s->q), FIRAS_OK);
+    ck_assert_int_eq(firas_tool(m, d, x, NULL), FIRAS_OK);
+    ck_assert(rnd_project(&cam, w, h, x, &px, &py));
+    ck_assert_msg(pixel_is(rgb, w, h, px, py, RND_TOOL_RGB),
+                  "frame %lld: pixel (%.1f, %.1f) of the tool at [%.3f %.3f %.3f] "
+                  "is not the tool's colour", (long long)k, px, py, x[0], x[1], x[2]);
+    /* the tool marker is small: 3 radii away the tool colour is gone */
+    double off = 3 * RND_TOOL_MARKER_PX;
+    ck_assert(!pixel_is(rgb, w, h, px + off, py, RND_TOOL_RGB));
+    ck_assert(!pixel_is(rgb, w, h, px, py + off, RND_TOOL_RGB));
+    if (task && rnd_project(&cam, w, h, task->goal, &gx, &gy) &&
+        hypot(gx - px, gy - py) > 3 * (RND_TOOL_MARKER_PX + RND_GOAL_MARKER_PX)) {
+      ck_assert_msg(pixel_is(rgb, w, h, gx, gy, RND_GOAL_RGB),
+                    "frame %lld: the goal's pixel (%.1f, %.1f) is not the goal's colour",
+                    (long long)k, gx, gy);
+      goals++;
+    }
+    free(rgb);
+    checked++;
+  }
+  ck_assert_int_ge(checked, 5);
+  ck_assert_int_ge(goals, 3);
+  firas_log_destroy(log);
+  firas_data_destroy(d);
+  firas_model_destroy(m);
+}
+END_TEST
+
+int main(int argc, char **argv)
+{
+  Suite *s = suite_create("render");
+  TCase *tc = tcase_create("render");
+  tcase_set_timeout(tc, 60);
+  if (argc == 2 && !strcmp(argv[1], "unit")) {
+    tcase_add_test(tc, schedule);
+    tcase_add_test(tc, planar_detection);
+    tcase_add_test(tc, default_camera);
+    tcase_add_test(tc, camera_key);
+    tcase_add_test(tc, text);
+  } else if (argc == 6 && !strcmp(argv[1], "pixels")) {
+    g_scenario = argv[2], g_log = argv[3], g_dir = argv[4], g_fps = atoi(argv[5]);
+    tcase_add_test(tc, tool_and_goal_pixels);
+  } else {
+    fprintf(stderr, "usage: test_render unit | pixels SCENARIO LOG DIR FPS\n");
+    return 2;
+  }
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed ? 1 : 0;
+}

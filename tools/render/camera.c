@@ -1,0 +1,353 @@
+/* Camera (default framing, scenario override, matrices, projection) and the
+ * frame schedule. Pure functions: the tests project with exactly these. */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render.h"
+
+#define DEG (M_PI / 180.0)
+#define DEFAULT_FOV 40.0
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+  double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                 a[0] * b[1] - a[1] * b[0]};
+  memcpy(o, t, sizeof t);
+}
+static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
+static int normalize3(double a[3])
+{
+  double n = norm3(a);
+  if (!(n > 1e-12))
+    return -1;
+  a[0] /= n, a[1] /= n, a[2] /= n;
+  return 0;
+}
+static void mat_vec(const double R[9], const double v[3], double o[3])
+{
+  for (int i = 0; i < 3; i++)
+    o[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+}
+
+int rnd_is_planar(const firas_scenario_t *sc, const firas_model_t *model,
+                  double axis[3])
+{
+  firas_data_t *d = NULL;
+  if (firas_data_create(model, &d) != FIRAS_OK)
+    return 0;
+  int planar = 0;
+  double a[3] = {0, 0, 0};
+  double world_axes[FIRAS_MAX_JOINTS][3];
+  if (firas_fk(model, d, sc->q0) == FIRAS_OK) {
+    int have = 0, ok = 1;
+    for (int i = 0; i < sc->num_joints; i++) {
+      double R[9], p[3];
+      firas_link_pose(model, d, i, R, p);
+      /* A joint's motion leaves its own axis unchanged: R_i axis_i is the
+       * axis in the world whatever q_i. */
+      mat_vec(R, sc->joints[i].axis, world_axes[i]);
+      normalize3(world_axes[i]);
+      if (sc->joints[i].type == FIRAS_JOINT_REVOLUTE && !have) {
+        memcpy(a, world_axes[i], sizeof a);
+        have = 1;
+      }
+    }
+    for (int i = 0; have && i < sc->num_joints; i++) {
+      double c = dot3(world_axes[i], a);
+      if (sc->joints[i].type == FIRAS_JOINT_REVOLUTE)
+        ok = ok && fabs(fabs(c) - 1.0) < 1e-9;
+      else
+        ok = ok && fabs(c) < 1e-9;
+    }
+    planar = have && ok;
+  }
+  firas_data_destroy(d);
+  if (planar && axis)
+    memcpy(axis, a, 3 * sizeof(double));
+  return planar;
+}
+
+/* Grows box [lo, hi] to hold a sphere of radius r at c. */
+static void grow(double lo[3], double hi[3], const double c[3], double r)
+{
+  for (int i = 0; i < 3; i++) {
+    if (c[i] - r < lo[i])
+      lo[i] = c[i] - r;
+    if (c[i] + r > hi[i])
+      hi[i] = c[i] + r;
+  }
+}
+
+static void orient(double f[3], double up[3], double r[3], const double f_in[3],
+                   const double up_in[3])
+{
+  memcpy(f, f_in, 3 * sizeof(double));
+  normalize3(f);
+  cross3(f, up_in, r);
+  if (normalize3(r)) { /* up parallel to f: any perpendicular */
+    double alt[3] = {0, 1, 0};
+    cross3(f, alt, r);
+    normalize3(r);
+  }
+  cross3(r, f, up);
+  normalize3(up);
+}
+
+firas_status_t rnd_camera_default(const firas_scenario_t *sc,
+                                  const firas_model_t *model, int width,
+                                  int height, rnd_camera_t *cam)
+{
+  if (!sc || !model || !cam || width <= 0 || height <= 0)
+    return FIRAS_ERR_INVALID_ARG;
+  firas_data_t *d = NULL;
+  if (firas_data_create(model, &d) != FIRAS_OK)
+    return FIRAS_ERR_NOMEM;
+  double R[9], base[3];
+  firas_status_t st = firas_fk(model, d, sc->q0);
+  if (st == FIRAS_OK)
+    st = firas_link_pose(model, d, 0, R, base);
+  firas_data_destroy(d);
+  if (st != FIRAS_OK)
+    return st;
+
+  /* The arm's reach from its first joint: every offset, prismatic travel,
+   * the tool, plus the thickest capsule. */
+  double reach = norm3(sc->tool), rmax = 0;
+  for (int i = 0; i < sc->num_joints; i++) {
+    const firas_joint_spec_t *j = &sc->joints[i];
+    if (i > 0)
+      reach += norm3(j->origin.xyz);
+    if (j->type == FIRAS_JOINT_PRISMATIC)
+      reach += fmax(fabs(j->lower), fabs(j->upper));
+    if (i == sc->num_joints - 1 && norm3(j->tip) > norm3(sc->tool))
+      reach += norm3(j->tip) - norm3(sc->tool);
+    if (j->radius > rmax)
+      rmax = j->radius;
+  }
+  reach += rmax;
+  if (!(reach > 1e-3))
+    reach = 1e-3;
+
+  double axis[3];
+  int planar = rnd_is_planar(sc, model, axis);
+  /* Points to frame: the reach (a disc in the arm's plane, else a sphere)
+   * clipped a little under the floor, the objects, the goals. */
+  enum { MAXP = 512 };
+  double pts[MAXP][3];
+  int np = 0;
+  double floor_z = fmin(0.0, base[2]) - 0.15 * reach;
+  double e1[3], e2[3], z[3] = {0, 0, 1}, x[3] = {1, 0, 0};
+  if (planar) {
+    cross3(axis, fabs(axis[2]) < 0.9 ? z : x, e1);
+    normalize3(e1);
+    cross3(axis, e1, e2);
+  }
+  for (int k = 0; k < 72; k++)
+    for (int l = 0; l < (planar ? 1 : 5); l++) {
+      double th = k * 5 * DEG, ph = planar ? 0 : (-60 + 30 * l) * DEG;
+      double *p = pts[np++];
+      for (int i = 0; i < 3; i++)
+        p[i] = planar ? base[i] + reach * (cos(th) * e1[i] + sin(th) * e2[i])
+                      : base[i] + reach * (i == 0   ? cos(ph) * cos(th)
+                                           : i == 1 ? cos(ph) * sin(th)
+                                                    : sin(ph));
+      if (p[2] < floor_z)
+        p[2] = floor_z;
+    }
+  if (!planar) {
+    memcpy(pts[np], base, sizeof pts[np]);
+    pts[np++][2] += reach;
+  }
+  for (int o = 0; o < sc->num_objects; o++) {
+    const firas_object_spec_t *ob = &sc->objects[o];
+    for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP - FIRAS_MAX_PLAN; i++) {
+      const firas_prim_spec_t *p = &ob->primitives[i];
+      double r = norm3(p->size);
+      for (int k = 0; k < 6; k++) {
+        memcpy(pts[np], p->pose.xyz, sizeof pts[np]);
+        pts[np++][k / 2] += k % 2 ? r : -r;
+      }
+    }
+  }
+  for (int i = 0; i < sc->num_ops; i++)
+    memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (int k = 0; k < np; k++)
+    grow(lo, hi, pts[k], 0);
+  double target[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double fwd[3], up_hint[3] = {0, 0, 1};
+  if (planar) {
+    if (fabs(axis[2]) > 0.99) { /* horizontal plane: from above */
+      fwd[0] = 0, fwd[1] = 0, fwd[2] = -1;
+      up_hint[0] = 0, up_hint[1] = 1, up_hint[2] = 0;
+    } else { /* look along the axis, sign so that world x is to the right */
+      double r[3];
+      cross3(axis, up_hint, r);
+      double sx = fabs(r[0]) > 1e-9 ? r[0] : r[1];
+      double sg = sx >= 0 ? 1 : -1;
+      fwd[0] = sg * axis[0], fwd[1] = sg * axis[1], fwd[2] = sg * axis[2];
+    }
+  } else { /* three-quarter view: eye at azimuth -45 deg, elevation 30 deg */
+    double az = -45 * DEG, el = 30 * DEG;
+    fwd[0] = -cos(el) * cos(az), fwd[1] = -cos(el) * sin(az), fwd[2] = -sin(el);
+  }
+  double f[3], u[3], r[3];
+  orient(f, u, r, fwd, up_hint);
+
+  /* The nearest eye distance at which every point is inside the view:
+   * |v.r| <= tan(fovx/2) (dist + v.f), likewise for u; 5 % margin. */
+  double ty = tan(DEFAULT_FOV * DEG / 2), tx = ty * width / height;
+  double dist = 0;
+  for (int k = 0; k < np; k++) {
+    double v[3] = {pts[k][0] - target[0], pts[k][1] - target[1], pts[k][2] - target[2]};
+    double need = fmax(fabs(dot3(v, r)) / (0.95 * tx), fabs(dot3(v, u)) / (0.95 * ty)) -
+                  dot3(v, f);
+    if (need > dist)
+      dist = need;
+  }
+  if (!(dist > 1e-3))
+    dist = 1.0;
+  for (int i = 0; i < 3; i++) {
+    cam->target[i] = target[i];
+    cam->eye[i] = target[i] - dist * f[i];
+    cam->up[i] = u[i];
+  }
+  cam->fovy_deg = DEFAULT_FOV;
+  return FIRAS_OK;
+}
+
+static int read_vec3(const cJSON *obj, const char *key, double out[3])
+{
+  const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
+  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 3)
+    return -1;
+  for (int i = 0; i < 3; i++) {
+    const cJSON *v = cJSON_GetArrayItem(a, i);
+    if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble))
+      return -1;
+    out[i] = v->valuedouble;
+  }
+  return 0;
+}
+
+int rnd_camera_from_json(const char *json, rnd_camera_t *cam, char **stripped,
+                         char *err, size_t err_len)
+{
+  if (stripped)
+    *stripped = NULL;
+  cJSON *root = cJSON_Parse(json);
+  if (!root) { /* let the scenario loader report the syntax error */
+    if (stripped)
+      *stripped = strdup(json);
+    return 0;
+  }
+  const cJSON *c = cJSON_GetObjectItemCaseSensitive(root, "camera");
+  int ret = 0;
+  if (c) {
+    ret = 1;
+    rnd_camera_t k = {.fovy_deg = DEFAULT_FOV};
+    const cJSON *fov = cJSON_GetObjectItemCaseSensitive(c, "fov");
+    const char *what = NULL;
+    if (!cJSON_IsObject(c))
+      what = "camera: expected an object";
+    else if (read_vec3(c, "eye", k.eye))
+      what = "camera.eye: expected an array of 3 numbers, m";
+    else if (read_vec3(c, "target", k.target))
+      what = "camera.target: expected an array of 3 numbers, m";
+    else if (fov && !(cJSON_IsNumber(fov) && fov->valuedouble > 1 &&
+                      fov->valuedouble < 170))
+      what = "camera.fov: expected a number of degrees in (1, 170)";
+    else {
+      for (const cJSON *it = c->child; it && !what; it = it->next)
+        if (strcmp(it->string, "eye") && strcmp(it->string, "target") &&
+            strcmp(it->string, "fov"))
+          what = "camera: unknown key (expected eye, target, fov)";
+    }
+    double dir[3] = {k.target[0] - k.eye[0], k.target[1] - k.eye[1],
+                     k.target[2] - k.eye[2]};
+    if (!what && normalize3(dir))
+      what = "camera: eye and target must differ";
+    if (what) {
+      if (err)
+        snprintf(err, err_len, "%s", what);
+      ret = -1;
+    } else {
+      if (fov)
+        k.fovy_deg = fov->valuedouble;
+      double up_hint[3] = {0, 0, 1}, f[3], r[3];
+      if (fabs(dir[2]) > 0.999)
+        up_hint[0] = 0, up_hint[1] = 1, up_hint[2] = 0;
+      orient(f, k.up, r, dir, up_hint);
+      *cam = k;
+    }
+    cJSON_DeleteItemFromObjectCaseSensitive(root, "camera");
+    if (stripped)
+      *stripped = cJSON_PrintUnformatted(root);
+  } else if (stripped) {
+    *stripped = strdup(json);
+  }
+  cJSON_Delete(root);
+  return ret;
+}
+
+void rnd_camera_matrices(const rnd_camera_t *cam, int width, int height,
+                         double view[16], double proj[16])
+{
+  double f[3] = {cam->target[0] - cam->eye[0], cam->target[1] - cam->eye[1],
+                 cam->target[2] - cam->eye[2]};
+  double dist = norm3(f), s[3], u[3];
+  normalize3(f);
+  cross3(f, cam->up, s);
+  normalize3(s);
+  cross3(s, f, u);
+  memset(view, 0, 16 * sizeof(double));
+  for (int i = 0; i < 3; i++) {
+    view[4 * i + 0] = s[i];
+    view[4 * i + 1] = u[i];
+    view[4 * i + 2] = -f[i];
+  }
+  view[12] = -dot3(s, cam->eye);
+  view[13] = -dot3(u, cam->eye);
+  view[14] = dot3(f, cam->eye);
+  view[15] = 1;
+  double n = 0.02 * dist, fa = 20 * dist;
+  double t = 1.0 / tan(cam->fovy_deg * DEG / 2), aspect = (double)width / height;
+  memset(proj, 0, 16 * sizeof(double));
+  proj[0] = t / aspect;
+  proj[5] = t;
+  proj[10] = (fa + n) / (n - fa);
+  proj[11] = -1;
+  proj[14] = 2 * fa * n / (n - fa);
+}
+
+int rnd_project(const rnd_camera_t *cam, int width, int height,
+                const double X[3], double *px, double *py)
+{
+  double V[16], P[16], e[4], c[4];
+  rnd_camera_matrices(cam, width, height, V, P);
+  for (int i = 0; i < 4; i++)
+    e[i] = V[i] * X[0] + V[4 + i] * X[1] + V[8 + i] * X[2] + V[12 + i];
+  for (int i = 0; i < 4; i++)
+    c[i] = P[i] * e[0] + P[4 + i] * e[1] + P[8 + i] * e[2] + P[12 + i] * e[3];
+  if (!(c[3] > 0))
+    return 0;
+  *px = (c[0] / c[3] + 1) / 2 * width;
+  *py = (1 - c[1] / c[3]) / 2 * height;
+  return 1;
+}
+
+int64_t rnd_frame_utime(int64_t k, int fps) { return k * 1000000 / fps; }
+
+int64_t rnd_first_frame(int64_t u, int fps)
+{
+  if (u <= 0)
+    return 0;
+  return (u * fps + 999999) / 1000000;
+}

@@ -1,0 +1,600 @@
+/* The scene, drawn off-screen with OSMesa and legacy fixed-function GL.
+ *
+ * Every GL state the frame depends on is set explicitly in each frame, no
+ * clock or random number is read: the same inputs give the same pixels.
+ * Static geometry (floor, objects, envelopes, capsules) lives in display
+ * lists built once. Drawing order: floor, opaque solids (lit), translucent
+ * envelopes, then on top without depth test the trail, PSPs, goal and tool
+ * markers (flat colours the tests look for), then the text overlay
+ * written into the read-back image. */
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/bus.h"
+#include "firas/world.h"
+#include "render.h"
+
+#define MESH_RES 32 /* segments around a circle for the world's meshes */
+
+struct rnd_scene {
+  OSMesaContext ctx;
+  int w, h;
+  unsigned char *rgba; /* OSMesa's colour buffer, bottom-up */
+  unsigned char *rgb;  /* the frame, top-down */
+  rnd_camera_t cam;
+  double V[16], P[16];
+  firas_scenario_t sc;
+  firas_model_t *model;
+  firas_data_t *data;
+  int num_objects;
+  firas_object_t objects[FIRAS_MAX_OBJECTS];
+  GLuint floor_list, objects_list, envelopes_list, sphere_list, cylinder_list;
+  GLuint link_lists[FIRAS_MAX_JOINTS];
+  int envelopes;
+  double *trail;
+  int trail_n, trail_cap;
+  int64_t last_k;
+};
+
+/* ---- geometry ----------------------------------------------------------- */
+
+/* Capsule of radius r along z from 0 to L (L = 0: a sphere). */
+static void emit_capsule(double L, double r, int slices, int stacks)
+{
+  int rings = 2 * (stacks + 1);
+  for (int i = 0; i + 1 < rings; i++) {
+    glBegin(GL_TRIANGLE_STRIP);
+    for (int s = 0; s <= slices; s++) {
+      double th = 2 * M_PI * (s % slices) / slices;
+      for (int k = 0; k < 2; k++) {
+        int ring = i + 1 - k;
+        int top = ring > stacks;
+        int j = top ? ring - (stacks + 1) : ring;
+        double phi = top ? M_PI / 2 * j / stacks : -M_PI / 2 + M_PI / 2 * j / stacks;
+        double n[3] = {cos(phi) * cos(th), cos(phi) * sin(th), sin(phi)};
+        glNormal3dv(n);
+        glVertex3d(r * n[0], r * n[1], (top ? L : 0) + r * n[2]);
+      }
+    }
+    glEnd();
+  }
+}
+
+/* Closed cylinder of radius 1 along z from -1 to 1. */
+static void emit_cylinder(int slices)
+{
+  glBegin(GL_QUAD_STRIP);
+  for (int s = 0; s <= slices; s++) {
+    double th = 2 * M_PI * (s % slices) / slices;
+    glNormal3d(cos(th), sin(th), 0);
+    glVertex3d(cos(th), sin(th), 1);
+    glVertex3d(cos(th), sin(th), -1);
+  }
+  glEnd();
+  for (int side = -1; side <= 1; side += 2) {
+    glBegin(GL_TRIANGLE_FAN);
+    glNormal3d(0, 0, side);
+    glVertex3d(0, 0, side);
+    for (int s = 0; s <= slices; s++) {
+      double th = side * 2 * M_PI * (s % slices) / slices;
+      glVertex3d(cos(th), sin(th), side);
+    }
+    glEnd();
+  }
+}
+
+/* A world mesh with flat (per-triangle) normals. */
+static void emit_mesh(const firas_mesh_t *m)
+{
+  glBegin(GL_TRIANGLES);
+  for (int t = 0; t < m->num_triangles; t++) {
+    const int *tri = m->triangles + 3 * t;
+    if (tri[0] < 0 || tri[1] < 0 || tri[2] < 0 || tri[0] >= m->num_vertices ||
+        tri[1] >= m->num_vertices || tri[2] >= m->num_vertices)
+      continue;
+    const double *a = m->vertices + 3 * tri[0], *b = m->vertices + 3 * tri[1],
+                 *c = m->vertices + 3 * tri[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                   u[0] * v[1] - u[1] * v[0]};
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 0))
+      continue;
+    glNormal3d(n[0] / l, n[1] / l, n[2] / l);
+    glVertex3dv(a);
+    glVertex3dv(b);
+    glVertex3dv(c);
+  }
+  glEnd();
+}
+
+/* Column-major transform T(p) * R * B where B's third column is unit d. */
+static void frame_along(const double R[9], const double p[3], const double d[3],
+                        double s, double M[16])
+{
+  double b3[3] = {d[0], d[1], d[2]}, t[3] = {1, 0, 0};
+  if (fabs(b3[0]) > 0.9)
+    t[0] = 0, t[1] = 1;
+  double b1[3] = {t[1] * b3[2] - t[2] * b3[1], t[2] * b3[0] - t[0] * b3[2],
+                  t[0] * b3[1] - t[1] * b3[0]};
+  double l = sqrt(b1[0] * b1[0] + b1[1] * b1[1] + b1[2] * b1[2]);
+  b1[0] /= l, b1[1] /= l, b1[2] /= l;
+  double b2[3] = {b3[1] * b1[2] - b3[2] * b1[1], b3[2] * b1[0] - b3[0] * b1[2],
+                  b3[0] * b1[1] - b3[1] * b1[0]};
+  const double *B[3] = {b1, b2, b3};
+  memset(M, 0, 16 * sizeof(double));
+  for (int c = 0; c < 3; c++)
+    for (int r = 0; r < 3; r++)
+      M[4 * c + r] = s * (R[3 * r] * B[c][0] + R[3 * r + 1] * B[c][1] +
+                          R[3 * r + 2] * B[c][2]);
+  M[12] = p[0], M[13] = p[1], M[14] = p[2], M[15] = 1;
+}
+
+static void build_floor(rnd_scene_t *s)
+{
+  double dist = sqrt(pow(s->cam.eye[0] - s->cam.target[0], 2) +
+                     pow(s->cam.eye[1] - s->cam.target[1], 2) +
+                     pow(s->cam.eye[2] - s->cam.target[2], 2));
+  double ext = ceil(fmin(fmax(1.5 * dist, 1.0), 20.0));
+  double step = ext <= 4 ? 0.1 : 0.5;
+  double cx = round(s->cam.target[0]), cy = round(s->cam.target[1]);
+  int n = (int)lround(ext / step);
+  s->floor_list = glGenLists(1);
+  glNewList(s->floor_list, GL_COMPILE);
+  glDisable(GL_LIGHTING);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1, 1);
+  glColor3ub(214, 218, 222);
+  glBegin(GL_QUADS);
+  glVertex3d(cx - ext, cy - ext, 0);
+  glVertex3d(cx + ext, cy - ext, 0);
+  glVertex3d(cx + ext, cy + ext, 0);
+  glVertex3d(cx - ext, cy + ext, 0);
+  glEnd();
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glLineWidth(1);
+  glBegin(GL_LINES);
+  for (int i = -n; i <= n; i++) {
+    double c = i * step;
+    int major = (int)lround(c * 10) % 10 == 0;
+    if (major)
+      glColor3ub(150, 156, 162);
+    else
+      glColor3ub(188, 193, 198);
+    glVertex3d(cx + c, cy - ext, 0);
+    glVertex3d(cx + c, cy + ext, 0);
+    glVertex3d(cx - ext, cy + c, 0);
+    glVertex3d(cx + ext, cy + c, 0);
+  }
+  glEnd();
+  glEndList();
+}
+
+static firas_status_t build_world(rnd_scene_t *s, char *err, size_t err_len)
+{
+  s->objects_list = glGenLists(1);
+  s->envelopes_list = glGenLists(1);
+  glNewList(s->objects_list, GL_COMPILE);
+  for (int o = 0; o < s->num_objects; o++) {
+    firas_mesh_t m = {0};
+    static const GLubyte tint[4][3] = {
+        {214, 140, 80}, {176, 150, 110}, {200, 110, 100}, {150, 160, 120}};
+    glColor3ubv(tint[o % 4]);
+    if (firas_object_mesh(&s->objects[o], MESH_RES, &m) != FIRAS_OK) {
+      glEndList();
+      snprintf(err, err_len, "object %d (%s): no mesh", o, s->sc.objects[o].name);
+      return FIRAS_ERR_INVALID_ARG;
+    }
+    emit_mesh(&m);
+    firas_mesh_free(&m);
+  }
+  glEndList();
+  glNewList(s->envelopes_list, GL_COMPILE);
+  for (int o = 0; s->envelopes && o < s->num_objects; o++) {
+    const firas_object_t *ob = &s->objects[o];
+    for (int i = 0; i < ob->num_primitives; i++) {
+      firas_mesh_t m = {0};
+      double f0 = firas_primitive_f0(&ob->primitives[i], ob->influence);
+      if (firas_envelope_mesh(&ob->primitives[i], f0, MESH_RES, &m) != FIRAS_OK) {
+        glEndList();
+        snprintf(err, err_len, "object %d (%s): no envelope mesh", o,
+                 s->sc.objects[o].name);
+        return FIRAS_ERR_INVALID_ARG;
+      }
+      emit_mesh(&m);
+      firas_mesh_free(&m);
+    }
+  }
+  glEndList();
+  return FIRAS_OK;
+}
+
+/* ---- life cycle --------------------------------------------------------- */
+
+firas_status_t rnd_scene_create(const firas_scenario_t *sc,
+                                const rnd_camera_t *cam, int width, int height,
+                                int envelopes, rnd_scene_t **out, char *err,
+                                size_t err_len)
+{
+  char dummy[8];
+  if (!err)
+    err = dummy, err_len = sizeof dummy;
+  err[0] = 0;
+  if (!sc || !cam || !out || width <= 0 || height <= 0)
+    return FIRAS_ERR_INVALID_ARG;
+  *out = NULL;
+  rnd_scene_t *s = calloc(1, sizeof *s);
+  if (!s)
+    return FIRAS_ERR_NOMEM;
+  s->w = width, s->h = height, s->cam = *cam, s->sc = *sc;
+  s->envelopes = envelopes;
+  s->last_k = INT64_MIN;
+  rnd_camera_matrices(cam, width, height, s->V, s->P);
+  firas_status_t st = FIRAS_ERR_NOMEM;
+  s->rgba = malloc((size_t)width * height * 4);
+  s->rgb = malloc((size_t)width * height * 3);
+  if (!s->rgba || !s->rgb)
+    goto fail;
+  if ((st = firas_model_create(sc, &s->model)) != FIRAS_OK ||
+      (st = firas_data_create(s->model, &s->data)) != FIRAS_OK) {
+    snprintf(err, err_len, "cannot build the arm's model (%s)", firas_strerror(st));
+    goto fail;
+  }
+  for (int o = 0; o < sc->num_objects; o++) {
+    if ((st = firas_object_init(&sc->objects[o], &s->objects[o])) != FIRAS_OK) {
+      snprintf(err, err_len, "object %d (%s): %s", o, sc->objects[o].name,
+               firas_strerror(st));
+      goto fail;
+    }
+    s->num_objects++;
+  }
+  st = FIRAS_ERR_IO;
+  s->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
+  if (!s->ctx) {
+    snprintf(err, err_len, "OSMesaCreateContextExt failed");
+    goto fail;
+  }
+  if (!OSMesaMakeCurrent(s->ctx, s->rgba, GL_UNSIGNED_BYTE, width, height)) {
+    snprintf(err, err_len, "OSMesaMakeCurrent failed (size %dx%d)", width, height);
+    goto fail;
+  }
+  build_floor(s);
+  if ((st = build_world(s, err, err_len)) != FIRAS_OK)
+    goto fail;
+  s->sphere_list = glGenLists(1);
+  glNewList(s->sphere_list, GL_COMPILE);
+  emit_capsule(0, 1, 24, 8);
+  glEndList();
+  s->cylinder_list = glGenLists(1);
+  glNewList(s->cylinder_list, GL_COMPILE);
+  emit_cylinder(24);
+  glEndList();
+  for (int i = 0; i < sc->num_joints; i++) {
+    const firas_joint_spec_t *j = &sc->joints[i];
+    double L = sqrt(j->tip[0] * j->tip[0] + j->tip[1] * j->tip[1] + j->tip[2] * j->tip[2]);
+    s->link_lists[i] = glGenLists(1);
+    glNewList(s->link_lists[i], GL_COMPILE);
+    emit_capsule(L, j->radius, 24, 6);
+    glEndList();
+  }
+  if (glGetError() != GL_NO_ERROR) {
+    snprintf(err, err_len, "OpenGL error while building the scene");
+    goto fail;
+  }
+  *out = s;
+  return FIRAS_OK;
+fail:
+  rnd_scene_destroy(s);
+  return st;
+}
+
+void rnd_scene_destroy(rnd_scene_t *s)
+{
+  if (!s)
+    return;
+  if (s->ctx)
+    OSMesaDestroyContext(s->ctx);
+  firas_data_destroy(s->data);
+  firas_model_destroy(s->model);
+  free(s->trail);
+  free(s->rgba);
+  free(s->rgb);
+  free(s);
+}
+
+/* ---- one frame ---------------------------------------------------------- */
+
+void rnd_psp_colour(int have_object, double r, float rgb[3])
+{
+  if (!have_object) {
+    rgb[0] = rgb[1] = rgb[2] = 0.55f;
+  } else if (r >= 1) {
+    rgb[0] = 0.15f, rgb[1] = 0.75f, rgb[2] = 0.2f;
+  } else if (r <= 0) {
+    rgb[0] = 0.45f, rgb[1] = 0.0f, rgb[2] = 0.05f;
+  } else if (r >= 0.5) { /* yellow -> green */
+    float t = (float)((r - 0.5) / 0.5);
+    rgb[0] = 1.0f - 0.85f * t, rgb[1] = 0.9f - 0.15f * t, rgb[2] = 0.2f * t;
+  } else { /* red -> yellow */
+    float t = (float)(r / 0.5);
+    rgb[0] = 1.0f, rgb[1] = 0.9f * t, rgb[2] = 0.0f;
+  }
+}
+
+static void set_lights(void)
+{
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity(); /* lights fixed to the camera */
+  GLfloat amb[4] = {0.32f, 0.32f, 0.34f, 1};
+  GLfloat p0[4] = {-0.4f, 0.6f, 1.0f, 0}, d0[4] = {0.72f, 0.72f, 0.70f, 1};
+  GLfloat p1[4] = {0.6f, -0.3f, 0.5f, 0}, d1[4] = {0.22f, 0.22f, 0.25f, 1};
+  GLfloat spec[4] = {0.3f, 0.3f, 0.3f, 1}, none[4] = {0, 0, 0, 1};
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, amb);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glLightfv(GL_LIGHT0, GL_POSITION, p0);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, d0);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, none);
+  glLightfv(GL_LIGHT1, GL_POSITION, p1);
+  glLightfv(GL_LIGHT1, GL_DIFFUSE, d1);
+  glLightfv(GL_LIGHT1, GL_SPECULAR, none);
+  glLightfv(GL_LIGHT1, GL_AMBIENT, none);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_LIGHT1);
+  GLfloat mspec[4] = {0.25f, 0.25f, 0.25f, 1};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, mspec);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glEnable(GL_COLOR_MATERIAL);
+}
+
+/* 2-D disc in pixel coordinates (the ortho pass). */
+static void disc(double x, double y, double r)
+{
+  glBegin(GL_TRIANGLE_FAN);
+  glVertex2d(x, y);
+  for (int i = 0; i <= 32; i++)
+    glVertex2d(x + r * cos(2 * M_PI * (i % 32) / 32), y + r * sin(2 * M_PI * (i % 32) / 32));
+  glEnd();
+}
+
+static void square(double x, double y, double r)
+{
+  glBegin(GL_QUADS);
+  glVertex2d(x - r, y - r);
+  glVertex2d(x + r, y - r);
+  glVertex2d(x + r, y + r);
+  glVertex2d(x - r, y + r);
+  glEnd();
+}
+
+static const char *state_name(int8_t st)
+{
+  switch (st) {
+  case 0: return "IDLE";
+  case 1: return "MOVING";
+  case 2: return "REACHED";
+  case 3: return "STALLED";
+  case 4: return "FAULT";
+  default: return "?";
+  }
+}
+
+static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
+{
+  int scale = s->w >= 640 ? 2 : 1;
+  char l1[160], l2[200], dist[32], clear[40];
+  snprintf(l1, sizeof l1, "%.40s  T = %.3f S", s->sc.name, f->utime * 1e-6);
+  if (f->have_status)
+    snprintf(dist, sizeof dist, "%.4f M", f->distance);
+  else
+    snprintf(dist, sizeof dist, "-");
+  if (f->have_status && f->have_clearance)
+    snprintf(clear, sizeof clear, "%.4f M", f->min_clearance);
+  else
+    snprintf(clear, sizeof clear, "-");
+  snprintf(l2, sizeof l2, "GOAL %s  %s  MIN CLEARANCE %s", dist,
+           f->have_status ? state_name(f->state) : "NO STATUS", clear);
+  int pad = 4 * scale, lh = 10 * scale;
+  int bw = rnd_text_width(l1, scale), w2 = rnd_text_width(l2, scale);
+  if (w2 > bw)
+    bw = w2;
+  int x1 = bw + 2 * pad, y1 = 2 * lh + 2 * pad - 3 * scale;
+  for (int y = 0; y < y1 && y < s->h; y++)
+    for (int x = 0; x < x1 && x < s->w; x++) {
+      unsigned char *p = s->rgb + 3 * ((size_t)y * s->w + x);
+      p[0] = (unsigned char)(p[0] / 3), p[1] = (unsigned char)(p[1] / 3),
+      p[2] = (unsigned char)(p[2] / 3);
+    }
+  static const unsigned char white[3] = {255, 255, 255};
+  rnd_text(s->rgb, s->w, s->h, pad, pad, scale, white, l1);
+  rnd_text(s->rgb, s->w, s->h, pad, pad + lh, scale, white, l2);
+}
+
+firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
+                                const unsigned char **rgb)
+{
+  if (!s || !f || !rgb || !f->q || f->num_joints != s->sc.num_joints)
+    return FIRAS_ERR_INVALID_ARG;
+  if (!firas_all_finite(f->q, f->num_joints))
+    return FIRAS_ERR_NONFINITE;
+  firas_status_t st = firas_fk(s->model, s->data, f->q);
+  if (st != FIRAS_OK)
+    return st;
+  if (!OSMesaMakeCurrent(s->ctx, s->rgba, GL_UNSIGNED_BYTE, s->w, s->h))
+    return FIRAS_ERR_IO;
+  double tool[3];
+  firas_tool(s->model, s->data, tool, NULL);
+  if (f->k != s->last_k) { /* the trail: the tool at every frame so far */
+    if (s->trail_n == s->trail_cap) {
+      int nc = s->trail_cap ? 2 * s->trail_cap : 1024;
+      double *nt = realloc(s->trail, (size_t)nc * 3 * sizeof(double));
+      if (!nt)
+        return FIRAS_ERR_NOMEM;
+      s->trail = nt, s->trail_cap = nc;
+    }
+    memcpy(s->trail + 3 * s->trail_n++, tool, sizeof tool);
+    s->last_k = f->k;
+  }
+
+  glViewport(0, 0, s->w, s->h);
+  glDisable(GL_DITHER);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_FOG);
+  glShadeModel(GL_SMOOTH);
+  glEnable(GL_NORMALIZE);
+  glClearColor(0.93f, 0.94f, 0.96f, 1);
+  glClearDepth(1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(s->P);
+  set_lights();
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(s->V);
+
+  glCallList(s->floor_list);
+
+  glEnable(GL_LIGHTING);
+  glCallList(s->objects_list);
+  /* Base plate, links (capsules), joints. */
+  {
+    double R[9], p[3], M[16];
+    firas_link_pose(s->model, s->data, 0, R, p);
+    double z[3] = {0, 0, 1}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double r0 = s->sc.joints[0].radius;
+    frame_along(I, p, z, 1, M);
+    glPushMatrix();
+    glMultMatrixd(M);
+    glScaled(2.2 * r0, 2.2 * r0, 0.25 * r0);
+    glColor3ub(70, 74, 80);
+    glCallList(s->cylinder_list);
+    glPopMatrix();
+  }
+  for (int i = 0; i < s->sc.num_joints; i++) {
+    const firas_joint_spec_t *j = &s->sc.joints[i];
+    double R[9], p[3], M[16];
+    firas_link_pose(s->model, s->data, i, R, p);
+    double L = sqrt(j->tip[0] * j->tip[0] + j->tip[1] * j->tip[1] + j->tip[2] * j->tip[2]);
+    double d[3] = {0, 0, 1};
+    if (L > 1e-9)
+      d[0] = j->tip[0] / L, d[1] = j->tip[1] / L, d[2] = j->tip[2] / L;
+    frame_along(R, p, d, 1, M);
+    glPushMatrix();
+    glMultMatrixd(M);
+    if (i % 2)
+      glColor3ub(110, 150, 205);
+    else
+      glColor3ub(70, 110, 170);
+    glCallList(s->link_lists[i]);
+    glPopMatrix();
+    /* joint: a dark cylinder along a revolute axis, a sphere otherwise */
+    frame_along(R, p, j->axis, 1, M);
+    glPushMatrix();
+    glMultMatrixd(M);
+    glColor3ub(55, 58, 64);
+    if (j->type == FIRAS_JOINT_REVOLUTE) {
+      glScaled(1.3 * j->radius, 1.3 * j->radius, 1.25 * j->radius);
+      glCallList(s->cylinder_list);
+    } else {
+      glScaled(1.2 * j->radius, 1.2 * j->radius, 1.2 * j->radius);
+      glCallList(s->sphere_list);
+    }
+    glPopMatrix();
+  }
+
+  /* Translucent envelopes: blended, not writing depth. */
+  if (s->envelopes) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glColor4ub(90, 150, 230, 56);
+    glCallList(s->envelopes_list);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glDisable(GL_LIGHTING);
+
+  /* On top: trail, PSPs. */
+  glDisable(GL_DEPTH_TEST);
+  if (s->trail_n > 1) {
+    glLineWidth(2);
+    glColor3ub(240, 130, 20);
+    glBegin(GL_LINE_STRIP);
+    for (int i = 0; i < s->trail_n; i++)
+      glVertex3dv(s->trail + 3 * i);
+    glEnd();
+  }
+  const firas_psp_spec_t *psps = f->psps ? f->psps : s->sc.psps;
+  int num_psps = f->psps ? f->num_psps : s->sc.num_psps;
+  for (int pass = 0; pass < 2; pass++) {
+    glPointSize(pass ? 5 : 8);
+    glBegin(GL_POINTS);
+    for (int i = 0; i < num_psps; i++) {
+      int link = psps[i].link;
+      double rad = psps[i].radius, pw[3];
+      if (link < 0 || link >= s->sc.num_joints ||
+          firas_point_position(s->model, s->data, link, psps[i].point, pw) != FIRAS_OK)
+        continue;
+      if (pass == 0) {
+        glColor3ub(20, 20, 20);
+      } else {
+        double best = INFINITY;
+        for (int o = 0; o < s->num_objects; o++) {
+          double c = firas_object_distance(&s->objects[o], pw, NULL) - rad;
+          double r = c / s->objects[o].influence;
+          if (r < best)
+            best = r;
+        }
+        float col[3];
+        rnd_psp_colour(s->num_objects > 0, best, col);
+        glColor3fv(col);
+      }
+      glVertex3dv(pw);
+    }
+    glEnd();
+  }
+
+  /* Pixel-space markers: goal, then the tool (on top of everything). */
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, s->w, s->h, 0, -1, 1);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  double px, py;
+  if (f->have_goal && rnd_project(&s->cam, s->w, s->h, f->goal, &px, &py)) {
+    glColor3ub(20, 20, 20);
+    square(px, py, RND_GOAL_MARKER_PX + 2);
+    glColor3ub(RND_GOAL_RGB);
+    square(px, py, RND_GOAL_MARKER_PX);
+  }
+  if (rnd_project(&s->cam, s->w, s->h, tool, &px, &py)) {
+    glColor3ub(20, 20, 20);
+    disc(px, py, RND_TOOL_MARKER_PX + 2);
+    glColor3ub(RND_TOOL_RGB);
+    disc(px, py, RND_TOOL_MARKER_PX);
+  }
+  glFinish();
+  if (glGetError() != GL_NO_ERROR)
+    return FIRAS_ERR_IO;
+
+  /* OSMesa's buffer is bottom-up RGBA: the frame is top-down RGB. */
+  for (int y = 0; y < s->h; y++) {
+    const unsigned char *src = s->rgba + (size_t)4 * s->w * (s->h - 1 - y);
+    unsigned char *dst = s->rgb + (size_t)3 * s->w * y;
+    for (int x = 0; x < s->w; x++)
+      dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1],
+      dst[3 * x + 2] = src[4 * x + 2];
+  }
+  overlay(s, f);
+  *rgb = s->rgb;
+  return FIRAS_OK;
+}
