@@ -209,12 +209,12 @@ static const char *const prim_names[] = {"box",       "cylinder",  "cone",
                                          "sphere",    "ellipsoid", "superquadric"};
 
 /* One primitive_t of a task into a spec; why names it (path). */
-static int prim_from_msg(const firas_primitive_t *m, const char *path,
+static int prim_from_msg(const firas_primitive_msg_t *m, const char *path,
                          firas_prim_spec_t *out, char *why, size_t len)
 {
-  if (m->type < 0 || m->type > FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC) {
+  if (m->type < 0 || m->type > FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC) {
     snprintf(why, len, "%s.type %d, expected 0..%d", path, m->type,
-             FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC);
+             FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC);
     return -1;
   }
   if (!firas_all_finite(m->xyz, 3) || !firas_all_finite(m->rpy, 3)) {
@@ -227,7 +227,7 @@ static int prim_from_msg(const firas_primitive_t *m, const char *path,
                m->size[i], prim_names[m->type]);
       return -1;
     }
-  const int sq = m->type == FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC;
+  const int sq = m->type == FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC;
   for (int i = 0; i < 3; i++)
     if (!isfinite(m->exponents[i]) || (sq && m->exponents[i] < 2.0)) {
       snprintf(why, len, "%s.exponents[%d] = %g, expected finite%s", path, i,
@@ -303,7 +303,7 @@ static int build_field(exec_node_t *nd, const firas_exec_task_t *t, char *why,
   memset(f, 0, sizeof *f);
   f->potential = (firas_potential_form_t)t->potential;
   for (int i = 0; i < t->num_objects; i++) {
-    const firas_object_t *m = &t->objects[i];
+    const firas_object_msg_t *m = &t->objects[i];
     firas_object_spec_t *spec = &f->objects[i];
     snprintf(spec->name, sizeof spec->name, "task object %d", i);
     if (m->num_primitives < 1 || m->num_primitives > FIRAS_MAX_OBJECT_PRIMS ||

@@ -15,8 +15,8 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
   set(FIRAS_LCMTYPES_JAR ${jar_dir}/firas_lcmtypes.jar)
   set(jar_lcm_files)
   set(jar_java_files)
-  foreach(t arm_state_t arm_command_t exec_task_t exec_status_t primitive_t
-            object_t psp_t scenario_t)
+  foreach(t arm_state_t arm_command_t exec_task_t exec_status_t primitive_msg_t
+            object_msg_t psp_t scenario_msg_t)
     list(APPEND jar_lcm_files ${firas_jar_lcm_dir}/${t}.lcm)
     list(APPEND jar_java_files ${jar_dir}/java/firas/${t}.java)
   endforeach()

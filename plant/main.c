@@ -17,6 +17,7 @@
 #include "firas/scenario.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
+#include "firas_scenario_msg_t.h"
 #include "plant.h"
 
 #define PROG "firas-plant"
@@ -26,11 +27,6 @@
 #define SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s of wall time */
 #define SCENARIO_MAX_BYTES (4 << 20)    /* largest scenario file accepted */
 
-/* The generated firas_scenario_t (lcmtypes/scenario_t.lcm) has the same C
- * name as the scenario struct of firas/scenario.h, so its header cannot be
- * included here: the message is encoded below with lcm_coretypes.h, field
- * by field in the .lcm's order, under the generated type's fingerprint. */
-int64_t __firas_scenario_t_get_hash(void);
 #define DEFAULT_WATCHDOG_S 0.020
 
 static volatile sig_atomic_t g_stop;
@@ -342,32 +338,17 @@ static int64_t sim_utime(const runner_t *r)
   return llround((double)firas_plant_tick(r->plant) * r->sc.sim.dt_s * 1e6);
 }
 
-/* Encodes the SCENARIO message (utime, name, path, json) at utime; returns
- * its length or -1. With buf NULL, only the length. */
+/* Encodes the SCENARIO message at utime into buf (NULL: only its length);
+ * the buffer is sized once at start, so publishing never allocates. */
 static int encode_scenario(runner_t *r, uint8_t *buf, int maxlen, int64_t utime)
 {
-  int64_t hash = __firas_scenario_t_get_hash();
-  char *name = r->sc.name, *path = (char *)r->opt.scenario,
-       *json = r->scenario_text;
+  firas_scenario_msg_t m = {.utime = utime,
+                            .name = r->sc.name,
+                            .path = (char *)r->opt.scenario,
+                            .json = r->scenario_text};
   if (!buf)
-    return 8 + __int64_t_encoded_array_size(&utime, 1) +
-           __string_encoded_array_size(&name, 1) +
-           __string_encoded_array_size(&path, 1) +
-           __string_encoded_array_size(&json, 1);
-  int pos = 0, k;
-  if ((k = __int64_t_encode_array(buf, pos, maxlen - pos, &hash, 1)) < 0)
-    return -1;
-  pos += k;
-  if ((k = __int64_t_encode_array(buf, pos, maxlen - pos, &utime, 1)) < 0)
-    return -1;
-  pos += k;
-  char **fields[3] = {&name, &path, &json};
-  for (int i = 0; i < 3; i++) {
-    if ((k = __string_encode_array(buf, pos, maxlen - pos, fields[i], 1)) < 0)
-      return -1;
-    pos += k;
-  }
-  return pos;
+    return firas_scenario_msg_t_encoded_size(&m);
+  return firas_scenario_msg_t_encode(buf, 0, maxlen, &m);
 }
 
 /* Reads the scenario file (once, at start) and sizes the message buffer. */

@@ -11,10 +11,7 @@ target_compile_definitions(test_plant_unit PRIVATE
   FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
 add_test(NAME plant.unit COMMAND test_plant_unit)
 
-# test_plant_msg.c: the SCENARIO decoder, apart (its generated type's name
-# clashes with firas/scenario.h's).
-add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c
-  ${CMAKE_CURRENT_LIST_DIR}/test_plant_msg.c)
+add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c)
 target_link_libraries(test_plant_bus PRIVATE firas_model firas_lcmtypes
   PkgConfig::CHECK PkgConfig::CJSON)
 target_compile_definitions(test_plant_bus PRIVATE

@@ -18,7 +18,7 @@
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
-#include "scn_msg.h"
+#include "firas_scenario_msg_t.h"
 
 #define T0 1700000000000000LL /* event timestamps: T0 + utime */
 
@@ -71,9 +71,11 @@ static char *slurp(const char *path)
 static void put_scenario(int64_t utime, const char *name, const char *path,
                          const char *json)
 {
-  void *buf;
-  int len;
-  if (rnd_scenario_msg_encode(utime, name, path, json, &buf, &len)) {
+  firas_scenario_msg_t m = {.utime = utime, .name = (char *)name,
+                            .path = (char *)path, .json = (char *)json};
+  int len = firas_scenario_msg_t_encoded_size(&m);
+  void *buf = malloc((size_t)len);
+  if (!buf || firas_scenario_msg_t_encode(buf, 0, len, &m) != len) {
     fprintf(stderr, "render_make_log: encode failed\n");
     exit(1);
   }

@@ -428,8 +428,8 @@ START_TEST(no_allocation_per_state)
 END_TEST
 
 /* ---- tasks with a field of forces */
-static firas_primitive_t g_prims[2];
-static firas_object_t g_objs[2];
+static firas_primitive_msg_t g_prims[2];
+static firas_object_msg_t g_objs[2];
 static firas_psp_t g_psps[3];
 
 /* task(id) plus a sphere (R 0.1) at `c` and a box, the tool and two link
@@ -438,10 +438,10 @@ static firas_exec_task_t field_task(int64_t id, const double c[3])
 {
   firas_exec_task_t t = task(id);
   memset(g_prims, 0, sizeof g_prims);
-  g_prims[0].type = FIRAS_PRIMITIVE_T_TYPE_SPHERE;
+  g_prims[0].type = FIRAS_PRIMITIVE_MSG_T_TYPE_SPHERE;
   memcpy(g_prims[0].xyz, c, sizeof g_prims[0].xyz);
   g_prims[0].size[0] = g_prims[0].size[1] = g_prims[0].size[2] = 0.1;
-  g_prims[1].type = FIRAS_PRIMITIVE_T_TYPE_BOX;
+  g_prims[1].type = FIRAS_PRIMITIVE_MSG_T_TYPE_BOX;
   g_prims[1].xyz[0] = -0.8;
   g_prims[1].xyz[2] = 0.3;
   g_prims[1].size[0] = g_prims[1].size[1] = g_prims[1].size[2] = 0.1;
@@ -483,8 +483,8 @@ START_TEST(bad_field_tasks_dropped)
   const double c[3] = {2, 0, 2};
   firas_exec_task_t good = field_task(1, c);
   int64_t d = 0, id = 1;
-  static firas_object_t objs2[2];
-  static firas_primitive_t prim2;
+  static firas_object_msg_t objs2[2];
+  static firas_primitive_msg_t prim2;
   static firas_psp_t psp2[3];
   static double rho2[FIRAS_MAX_JOINTS];
 #define BAD_TASK(mod)                                                          do {                                                                           firas_exec_task_t b = field_task(++id, c);                                   memcpy(objs2, g_objs, sizeof objs2);                                         prim2 = g_prims[0];                                                          objs2[0].primitives = &prim2;                                                memcpy(psp2, g_psps, sizeof psp2);                                           memcpy(rho2, g_rho_q, sizeof rho2);                                          b.objects = objs2;                                                           b.psps = psp2;                                                               b.rho_q = rho2;                                                              mod;                                                                         ck_assert_msg(exec_on_task(node, &b) == -1, "accepted: %s", #mod);           ck_assert_int_eq(dropped(), ++d);                                          } while (0)
@@ -518,7 +518,7 @@ START_TEST(bad_field_tasks_dropped)
   BAD_TASK(prim2.xyz[0] = INFINITY);
   BAD_TASK(prim2.rpy[2] = NAN);
   BAD_TASK(prim2.exponents[0] = NAN);
-  BAD_TASK(prim2.type = FIRAS_PRIMITIVE_T_TYPE_SUPERQUADRIC;
+  BAD_TASK(prim2.type = FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC;
            prim2.exponents[0] = prim2.exponents[1] = prim2.exponents[2] = 1.5);
 #undef BAD_TASK
   /* the good one (a later id) is accepted and acts */

@@ -30,14 +30,11 @@
 #include "firas/scenario.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
+#include "firas_scenario_msg_t.h"
 
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
 #define PLANT_DATA FIRAS_TEST_DATA_DIR "/plant"
 #define MS 1000000LL
-
-/* tests/test_plant_msg.c: lcm-gen's decoder for SCENARIO. */
-int plant_msg_decode_scenario(const void *buf, int len, int64_t *utime,
-                              char **name, char **path, char **json);
 
 extern char **environ;
 
@@ -169,11 +166,17 @@ static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
   if (s->nscn == (int)(sizeof s->scn / sizeof s->scn[0]))
     return;
   scn_rec_t *r = &s->scn[s->nscn];
-  if (plant_msg_decode_scenario(rbuf->data, (int)rbuf->data_size, &r->utime,
-                                &r->name, &r->path, &r->json) != 0) {
+  firas_scenario_msg_t m;
+  if (firas_scenario_msg_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) !=
+      (int)rbuf->data_size) {
     s->scn_bad++;
     return;
   }
+  r->utime = m.utime;
+  r->name = strdup(m.name);
+  r->path = strdup(m.path);
+  r->json = strdup(m.json);
+  firas_scenario_msg_t_decode_cleanup(&m);
   r->recv_ns = firas_wall_ns();
   r->after_states = s->nrec;
   s->nscn++;

@@ -66,8 +66,8 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
  * arrays point into static storage. */
 static void fill_field(const firas_scenario_t *sc, firas_exec_task_t *t)
 {
-  static firas_object_t objs[FIRAS_MAX_OBJECTS];
-  static firas_primitive_t prims[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS],
+  static firas_object_msg_t objs[FIRAS_MAX_OBJECTS];
+  static firas_primitive_msg_t prims[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS],
       voids[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
   static firas_psp_t psps[FIRAS_MAX_PSPS];
   static double rho_q[FIRAS_MAX_JOINTS];
@@ -78,7 +78,7 @@ static void fill_field(const firas_scenario_t *sc, firas_exec_task_t *t)
     const firas_object_spec_t *o = &sc->objects[i];
     for (int v = 0; v < 2; v++) {
       const firas_prim_spec_t *src = v ? o->voids : o->primitives;
-      firas_primitive_t *dst = v ? voids[i] : prims[i];
+      firas_primitive_msg_t *dst = v ? voids[i] : prims[i];
       const int cnt = v ? o->num_voids : o->num_primitives;
       for (int j = 0; j < cnt; j++) {
         dst[j].type = (int8_t)src[j].type;

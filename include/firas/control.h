@@ -150,9 +150,7 @@ firas_control_options_t firas_control_options_from_scenario(
  * bound. Plain data of fixed size (~40 kB: keep it static or on the heap).
  * Objects are given as specs; firas_control_set_field() builds them with
  * firas_object_init() (world.h), which turns each influence into f0 per
- * primitive. (world.h is not included here: its firas_object_t and
- * firas_primitive_t share their names with the LCM messages object_t and
- * primitive_t of package firas, so one file cannot include both.)
+ * primitive.
  */
 typedef struct {
   firas_potential_form_t potential; /**< paper or distance form */

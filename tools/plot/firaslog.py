@@ -15,7 +15,7 @@ import numpy as np
 try:
     import lcm
     from firas import (arm_command_t, arm_state_t, exec_status_t, exec_task_t,
-                       scenario_t)
+                       scenario_msg_t)
 except ImportError as e:  # pragma: no cover - said once, clearly
     raise SystemExit(f"firas plot: {e}: run it through ./firas plot (it sets up "
                      "build/venv and lcm-gen's Python types)")
@@ -46,7 +46,7 @@ def _decode_all(path, prefix):
                 prefix + "ARM_COMMAND": ("command", arm_command_t),
                 prefix + "EXEC_TASK": ("task", exec_task_t),
                 prefix + "EXEC_STATUS": ("status", exec_status_t),
-                prefix + "SCENARIO": ("scenario", scenario_t)}
+                prefix + "SCENARIO": ("scenario", scenario_msg_t)}
     out = {k: [] for k, _ in channels.values()}
     bad = 0
     try:

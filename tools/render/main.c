@@ -34,7 +34,7 @@
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
 #include "render.h"
-#include "scn_msg.h"
+#include "firas_scenario_msg_t.h"
 
 #define PROG "firas-render"
 /* A frame is finalised once states reach this far past its instant, so
@@ -515,9 +515,14 @@ static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
 {
   (void)ch;
   app_t *a = user;
-  int64_t u;
-  char *json = NULL;
-  if (rnd_scenario_msg_decode(rbuf->data, (int)rbuf->data_size, &u, &json)) {
+  firas_scenario_msg_t m;
+  if (firas_scenario_msg_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+    a->invalid++;
+    return;
+  }
+  char *json = m.json ? strdup(m.json) : NULL;
+  firas_scenario_msg_t_decode_cleanup(&m);
+  if (!json) {
     a->invalid++;
     return;
   }

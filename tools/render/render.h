@@ -8,11 +8,6 @@
  * its centre at (i + 0.5, j + 0.5). Frame k of a run is the picture at the
  * sim-time instant t_k = floor(k * 1e6 / fps) us, showing the latest
  * ARM_STATE with utime <= t_k.
- *
- * This header sees no lcm-gen type: lcm-gen's firas_object_t,
- * firas_primitive_t and firas_scenario_t (object_t.lcm, primitive_t.lcm,
- * scenario_t.lcm) have the same names as world.h's and scenario.h's
- * structs, so no translation unit can include both.
  */
 #ifndef FIRAS_RENDER_H
 #define FIRAS_RENDER_H
