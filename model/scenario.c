@@ -1214,12 +1214,38 @@ static firas_status_t parse_sim(const ctx_t *c, const cJSON *root,
                     &sim->watchdog_s);
 }
 
+static firas_status_t parse_camera(const ctx_t *c, const cJSON *root,
+                                   firas_camera_spec_t *cam)
+{
+  static const char *const keys[] = {"eye", "target", "fov", NULL};
+  const double fov = 40.0;
+  const cJSON *o;
+  char p[PATH_LEN];
+  if (!cJSON_GetObjectItemCaseSensitive(root, "camera"))
+    return FIRAS_OK;
+  TRY(get_object(c, root, "", "camera", keys, &o, p));
+  TRY(get_vector(c, o, p, "eye", 3, ANY, cam->eye));
+  TRY(get_vector(c, o, p, "target", 3, ANY, cam->target));
+  TRY(get_number(c, o, p, "fov", (range_t){1, 170, 1, 1}, "degrees", &fov,
+                 &cam->fov_deg));
+  double d2 = 0;
+  for (int k = 0; k < 3; k++)
+    d2 += (cam->target[k] - cam->eye[k]) * (cam->target[k] - cam->eye[k]);
+  if (d2 < 1e-12) {
+    char tp[PATH_LEN];
+    path_key(tp, p, "target");
+    return fail(c, tp, "expected a point other than camera.eye, got the same point");
+  }
+  cam->given = 1;
+  return FIRAS_OK;
+}
+
 static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
                                  firas_scenario_t *s)
 {
   static const char *const keys[] = {"name", "description", "gravity", "arm",
                                      "initial", "objects", "control", "psps",
-                                     "plan", "sim", NULL};
+                                     "plan", "sim", "camera", NULL};
   pending_t pend;
   GOT_BUF;
   if (!cJSON_IsObject(root))
@@ -1238,6 +1264,7 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
   resolve_object_gains(s, &pend);
   TRY(parse_psps(c, root, s));
   TRY(parse_plan(c, root, s));
+  TRY(parse_camera(c, root, &s->camera));
   TRY(parse_sim(c, root, &s->sim));
   /* last: needs the whole arm, the objects and the PSPs */
   return check_geometry(c, s);

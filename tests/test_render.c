@@ -32,21 +32,6 @@
 static const char *g_scenario, *g_log, *g_dir;
 static int g_fps;
 
-static char *read_text(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  ck_assert_msg(f != NULL, "cannot open %s: %s", path, strerror(errno));
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  ck_assert_ptr_nonnull(s);
-  ck_assert_uint_eq(fread(s, 1, (size_t)n, f), (size_t)n);
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 static void load(const char *path, firas_scenario_t *sc, firas_model_t **m)
 {
   char err[FIRAS_ERR_LEN];
@@ -122,36 +107,22 @@ END_TEST
 
 START_TEST(camera_key)
 {
+  /* The loader validates the "camera" key (tests/data/bad/camera_*.json);
+   * here the camera it gives looks where it says. */
+  const firas_camera_spec_t spec = {.given = 1, .eye = {2, -3, 1},
+                                    .target = {0, 0, 0.5}, .fov_deg = 30};
   rnd_camera_t c;
-  char *s = NULL, err[256];
-  const char *with = "{\"name\": \"x\", \"camera\": {\"eye\": [2, -3, 1], "
-                     "\"target\": [0, 0, 0.5], \"fov\": 30}, \"b\": [1, 2.5]}";
-  ck_assert_int_eq(rnd_camera_from_json(with, &c, &s, err, sizeof err), 1);
+  rnd_camera_from_spec(&spec, &c);
   ck_assert(c.eye[0] == 2 && c.eye[1] == -3 && c.eye[2] == 1 && c.target[2] == 0.5);
   ck_assert(c.fovy_deg == 30);
-  ck_assert_ptr_null(strstr(s, "camera"));
-  ck_assert_ptr_nonnull(strstr(s, "\"b\""));
-  free(s);
-  /* projection: the target is the image centre */
+  ck_assert(fabs(c.up[0] * 2 + c.up[1] * -3 + c.up[2] * 0.5) < 1e-12 || c.up[2] > 0);
   double px, py;
   ck_assert(rnd_project(&c, 960, 720, c.target, &px, &py));
   ck_assert(fabs(px - 480) < 1e-9 && fabs(py - 360) < 1e-9);
-  ck_assert_int_eq(rnd_camera_from_json("{\"name\": \"x\"}", &c, &s, err, sizeof err), 0);
-  ck_assert_str_eq(s, "{\"name\": \"x\"}");
-  free(s);
-  const char *bad[] = {
-      "{\"camera\": {\"eye\": [1, 2], \"target\": [0, 0, 0]}}",
-      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, \"a\"]}}",
-      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, 0], \"fov\": 180}}",
-      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [1, 2, 3]}}",
-      "{\"camera\": {\"eye\": [1, 2, 3], \"target\": [0, 0, 0], \"up\": [0, 0, 1]}}",
-      "{\"camera\": [1, 2, 3]}"};
-  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    err[0] = 0;
-    ck_assert_msg(rnd_camera_from_json(bad[i], &c, &s, err, sizeof err) == -1, "%s", bad[i]);
-    ck_assert(strlen(err) > 0 && !strchr(err, '\n'));
-    free(s);
-  }
+  /* A point above the target is above the image centre. */
+  const double above[3] = {0, 0, 0.8};
+  ck_assert(rnd_project(&c, 960, 720, above, &px, &py));
+  ck_assert(py < 360);
 }
 END_TEST
 
@@ -192,12 +163,10 @@ START_TEST(tool_and_goal_pixels)
   firas_data_t *d;
   load(g_scenario, &sc, &m);
   ck_assert_int_eq(firas_data_create(m, &d), FIRAS_OK);
-  char *json = read_text(g_scenario), *stripped, err[256];
   rnd_camera_t cam;
-  int has = rnd_camera_from_json(json, &cam, &stripped, err, sizeof err);
-  ck_assert_int_ge(has, 0);
-  free(stripped);
-  free(json);
+  const int has = sc.camera.given;
+  if (has)
+    rnd_camera_from_spec(&sc.camera, &cam);
   firas_log_t *log;
   ck_assert_int_eq(firas_log_load(g_log, "", &log), FIRAS_OK);
   ck_assert_int_gt(log->num_states, 1);

@@ -131,6 +131,14 @@ typedef struct {
                               object inside its influence */
 } firas_control_spec_t;
 
+/** How the renderer looks at the scene (optional "camera" key). */
+typedef struct {
+  int given;         /**< 0: the renderer chooses (planar arm in its plane, else 3/4 view) */
+  double eye[3];     /**< camera position, world, m */
+  double target[3];  /**< point looked at, world, m (!= eye); up is world z */
+  double fov_deg;    /**< vertical field of view, degrees, in (1, 170); default 40 */
+} firas_camera_spec_t;
+
 typedef struct {
   double dt_s;       /**< plant step, s, > 0 */
   double watchdog_s; /**< wall time without a valid command before braking, s */
@@ -153,6 +161,7 @@ typedef struct {
   int num_ops;
   firas_plan_op_t plan[FIRAS_MAX_PLAN];
   firas_sim_spec_t sim;
+  firas_camera_spec_t camera;
 } firas_scenario_t;
 
 /**

@@ -223,78 +223,21 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   return FIRAS_OK;
 }
 
-static int read_vec3(const cJSON *obj, const char *key, double out[3])
+void rnd_camera_from_spec(const firas_camera_spec_t *spec, rnd_camera_t *cam)
 {
-  const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
-  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 3)
-    return -1;
-  for (int i = 0; i < 3; i++) {
-    const cJSON *v = cJSON_GetArrayItem(a, i);
-    if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble))
-      return -1;
-    out[i] = v->valuedouble;
+  double dir[3] = {spec->target[0] - spec->eye[0], spec->target[1] - spec->eye[1],
+                   spec->target[2] - spec->eye[2]};
+  normalize3(dir);
+  /* Up is world z, unless looking straight up or down. */
+  double up_hint[3] = {0, 0, 1}, f[3], r[3];
+  if (fabs(dir[2]) > 0.999)
+    up_hint[0] = 0, up_hint[1] = 1, up_hint[2] = 0;
+  for (int k = 0; k < 3; k++) {
+    cam->eye[k] = spec->eye[k];
+    cam->target[k] = spec->target[k];
   }
-  return 0;
-}
-
-int rnd_camera_from_json(const char *json, rnd_camera_t *cam, char **stripped,
-                         char *err, size_t err_len)
-{
-  if (stripped)
-    *stripped = NULL;
-  cJSON *root = cJSON_Parse(json);
-  if (!root) { /* let the scenario loader report the syntax error */
-    if (stripped)
-      *stripped = strdup(json);
-    return 0;
-  }
-  const cJSON *c = cJSON_GetObjectItemCaseSensitive(root, "camera");
-  int ret = 0;
-  if (c) {
-    ret = 1;
-    rnd_camera_t k = {.fovy_deg = DEFAULT_FOV};
-    const cJSON *fov = cJSON_GetObjectItemCaseSensitive(c, "fov");
-    const char *what = NULL;
-    if (!cJSON_IsObject(c))
-      what = "camera: expected an object";
-    else if (read_vec3(c, "eye", k.eye))
-      what = "camera.eye: expected an array of 3 numbers, m";
-    else if (read_vec3(c, "target", k.target))
-      what = "camera.target: expected an array of 3 numbers, m";
-    else if (fov && !(cJSON_IsNumber(fov) && fov->valuedouble > 1 &&
-                      fov->valuedouble < 170))
-      what = "camera.fov: expected a number of degrees in (1, 170)";
-    else {
-      for (const cJSON *it = c->child; it && !what; it = it->next)
-        if (strcmp(it->string, "eye") && strcmp(it->string, "target") &&
-            strcmp(it->string, "fov"))
-          what = "camera: unknown key (expected eye, target, fov)";
-    }
-    double dir[3] = {k.target[0] - k.eye[0], k.target[1] - k.eye[1],
-                     k.target[2] - k.eye[2]};
-    if (!what && normalize3(dir))
-      what = "camera: eye and target must differ";
-    if (what) {
-      if (err)
-        snprintf(err, err_len, "%s", what);
-      ret = -1;
-    } else {
-      if (fov)
-        k.fovy_deg = fov->valuedouble;
-      double up_hint[3] = {0, 0, 1}, f[3], r[3];
-      if (fabs(dir[2]) > 0.999)
-        up_hint[0] = 0, up_hint[1] = 1, up_hint[2] = 0;
-      orient(f, k.up, r, dir, up_hint);
-      *cam = k;
-    }
-    cJSON_DeleteItemFromObjectCaseSensitive(root, "camera");
-    if (stripped)
-      *stripped = cJSON_PrintUnformatted(root);
-  } else if (stripped) {
-    *stripped = strdup(json);
-  }
-  cJSON_Delete(root);
-  return ret;
+  orient(f, cam->up, r, dir, up_hint);
+  cam->fovy_deg = spec->fov_deg;
 }
 
 void rnd_camera_matrices(const rnd_camera_t *cam, int width, int height,

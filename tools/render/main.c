@@ -163,26 +163,14 @@ static char *read_file(const char *path)
   return b;
 }
 
-/* Scenario, model and camera from JSON text (the "camera" key read here,
- * then removed for the loader, which does not know it yet). */
+/* Scenario, model and camera from JSON text. */
 static int setup_scenario(const char *json, const char *source,
                           firas_scenario_t *sc, firas_model_t **model,
                           rnd_camera_t *cam, int w, int h, char *err,
                           size_t err_len)
 {
-  char *stripped = NULL, e[FIRAS_ERR_LEN];
-  int has_cam = rnd_camera_from_json(json, cam, &stripped, e, sizeof e);
-  if (has_cam < 0) {
-    snprintf(err, err_len, "%s: %s", source, e);
-    free(stripped);
-    return -1;
-  }
-  if (!stripped) {
-    snprintf(err, err_len, "out of memory");
-    return -1;
-  }
-  firas_status_t st = firas_scenario_parse(stripped, source, sc, e, sizeof e);
-  free(stripped);
+  char e[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_parse(json, source, sc, e, sizeof e);
   if (st != FIRAS_OK) {
     snprintf(err, err_len, "%s", e);
     return -1;
@@ -191,7 +179,9 @@ static int setup_scenario(const char *json, const char *source,
     snprintf(err, err_len, "%s: cannot build the model: %s", source, firas_strerror(st));
     return -1;
   }
-  if (!has_cam && (st = rnd_camera_default(sc, *model, w, h, cam)) != FIRAS_OK) {
+  if (sc->camera.given)
+    rnd_camera_from_spec(&sc->camera, cam);
+  else if ((st = rnd_camera_default(sc, *model, w, h, cam)) != FIRAS_OK) {
     snprintf(err, err_len, "%s: no default camera: %s", source, firas_strerror(st));
     return -1;
   }

@@ -56,15 +56,8 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
                                   const firas_model_t *model, int width,
                                   int height, rnd_camera_t *cam);
 
-/**
- * Reads the optional top-level "camera": {"eye": [x,y,z], "target":
- * [x,y,z], "fov": deg} of a scenario's JSON text into cam (fov optional,
- * default 40) and writes to *stripped (malloc'd, caller frees; may be NULL)
- * the same JSON without that key, for the scenario loader.
- * @return 1 camera given, 0 none, -1 invalid (one line in err)
- */
-int rnd_camera_from_json(const char *json, rnd_camera_t *cam, char **stripped,
-                         char *err, size_t err_len);
+/** The scenario's own camera (spec validated by the loader), up from world z. */
+void rnd_camera_from_spec(const firas_camera_spec_t *spec, rnd_camera_t *cam);
 
 /** Column-major 4x4 view and projection matrices (OpenGL's convention). */
 void rnd_camera_matrices(const rnd_camera_t *cam, int width, int height,
