@@ -102,7 +102,10 @@ void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
   if (fs >= f0)
     return;
   double V, dV;
-  o->clamped = barrier(fs, f0, floor * f0, k, &V, &dV);
+  // f is dimensionless and f0 can be >> 1 (exponent 8, influence larger
+  // than the primitive): the floor is floor * f0 but never above floor
+  // itself, so the barrier keeps growing until just outside the envelope.
+  o->clamped = barrier(fs, f0, std::fmin(floor * f0, floor), k, &V, &dV);
   o->active = 1;
   o->penetrates = fs <= 0.0;
   o->V = V;

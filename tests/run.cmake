@@ -2,7 +2,7 @@
 # judged from the log.
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_log PkgConfig::CHECK m)
-foreach(s theta4 rotheta2 ram)
+foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
@@ -27,3 +27,9 @@ add_test(NAME run.chain12
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_BINARY_DIR}/chain12.json)
 set_tests_properties(run.chain12 PROPERTIES TIMEOUT 120)
+
+# Fig. 5's other half: without the barrier the joint hits its end stop.
+add_test(NAME run.saturation_without_barrier
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/without_barrier.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/saturation.json j3)
+set_tests_properties(run.saturation_without_barrier PROPERTIES TIMEOUT 120)

@@ -164,11 +164,18 @@ static void set_field(void)
 
 /* ---- the reference potential (control.h's definitions, from world.h) */
 
-static double ref_barrier(double u, double u0, double k)
+/* The floor below which a barrier goes on linearly: floor * u0, and for
+ * the dimensionless envelope level never above floor itself. */
+static double ref_floor(int paper, double u0)
+{
+  return paper ? fmin(g_floor * u0, g_floor) : g_floor * u0;
+}
+
+static double ref_barrier(double u, double u0, double umin, double k)
 {
   if (u >= u0)
     return 0;
-  double umin = g_floor * u0, uc = u > umin ? u : umin;
+  double uc = u > umin ? u : umin;
   double a = 1 / uc - 1 / u0, v = k * a * a;
   if (u > umin)
     return v;
@@ -191,7 +198,7 @@ static double ref_pair(const firas_primitive_t *pr, double sign, int paper,
   double g[3];
   double u = ref_level(pr, sign, paper, p, g);
   if (!paper)
-    return ref_barrier(u - r, u0, 0.5 * eta);
+    return ref_barrier(u - r, u0, ref_floor(0, u0), 0.5 * eta);
   double ng = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   if (r > 0 && ng > 1e-12) {
     double s[3], gs[3];
@@ -199,7 +206,7 @@ static double ref_pair(const firas_primitive_t *pr, double sign, int paper,
       s[i] = p[i] - r * g[i] / ng;
     u = ref_level(pr, sign, paper, s, gs);
   }
-  return ref_barrier(u, u0, eta);
+  return ref_barrier(u, u0, ref_floor(1, u0), eta);
 }
 
 /* V_o + V_lim at q. */
@@ -231,8 +238,10 @@ static double ref_V(const double *q)
   }
   if (field.eta_q > 0)
     for (int j = 0; j < sc.num_joints; j++) {
-      V += ref_barrier(q[j] - sc.joints[j].lower, field.rho_q[j], field.eta_q);
-      V += ref_barrier(sc.joints[j].upper - q[j], field.rho_q[j], field.eta_q);
+      V += ref_barrier(q[j] - sc.joints[j].lower, field.rho_q[j],
+                       ref_floor(0, field.rho_q[j]), field.eta_q);
+      V += ref_barrier(sc.joints[j].upper - q[j], field.rho_q[j],
+                       ref_floor(0, field.rho_q[j]), field.eta_q);
     }
   return V;
 }
@@ -418,7 +427,7 @@ START_TEST(barrier_continuous_unbounded_then_clamped)
     double tf[N], F, u;
     firas_control_info_t info;
     probe(x, r, paper, away, p, q, tf, &F, &u, &u0, &info);
-    const double umin = g_floor * u0;
+    const double umin = ref_floor(paper, u0);
     ck_assert_int_eq(info.penetration, u <= 0);
     pen_seen |= info.penetration;
     if (u >= u0) {

@@ -1,7 +1,7 @@
 /* Judges a whole run from its lcm-logger file: what crossed the bus,
  * evaluated with the model. Usage: test_run SCENARIO RUN.lcmlog
- * [--energy-tol J] (the default tolerance on a tick's energy rise is
- * measured for semi-implicit Euler at the scenario's dt; see below). */
+ * [--energy-tol J] [--expect-limit JOINT] (see energy_never_increases and
+ * joints_strictly_inside_limits). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +13,7 @@
 
 static const char *scenario_path, *log_path;
 static double energy_tol = -1;
+static const char *expect_limit;
 static firas_scenario_t sc;
 static firas_log_t *lg;
 static firas_model_t *model;
@@ -89,10 +90,23 @@ START_TEST(commands_finite_and_within_effort)
 }
 END_TEST
 
+/* Every joint strictly inside its limits on every tick; or, with
+ * --expect-limit NAME (a run without the barrier), that joint on its stop. */
 START_TEST(joints_strictly_inside_limits)
 {
-  ck_assert_msg(m.min_limit_margin > 0, "joint %d reached its limit (margin %g)",
-                m.min_limit_joint, m.min_limit_margin);
+  for (int j = 0; j < sc.num_joints; j++) {
+    double margin = INFINITY;
+    for (int k = 0; k < lg->num_states; k++) {
+      const double q = lg->states[k].q[j];
+      margin = fmin(margin, fmin(q - sc.joints[j].lower, sc.joints[j].upper - q));
+    }
+    if (expect_limit && !strcmp(expect_limit, sc.joints[j].name))
+      ck_assert_msg(margin <= 1e-3, "joint %s never reached its limit (margin %g)",
+                    sc.joints[j].name, margin);
+    else
+      ck_assert_msg(margin > 0, "joint %s reached its limit (margin %g)",
+                    sc.joints[j].name, margin);
+  }
 }
 END_TEST
 
@@ -113,9 +127,16 @@ END_TEST
  * to the run's starting energy. */
 START_TEST(energy_never_increases)
 {
+  /* T + V_a is the Lyapunov function of the closed loop of paper section I;
+   * obstacles and barriers add their potentials to it (checked on the
+   * control law itself in tests/test_control_field.c). */
+  if (sc.num_objects > 0 || sc.control.eta_q > 0) {
+    printf("energy: T + V_a alone is not the Lyapunov function with obstacles or barriers\n");
+    return;
+  }
   for (int i = 0; i < m.num_tasks; i++) {
     const firas_task_metrics_t *t = &m.tasks[i];
-    double tol = energy_tol >= 0 ? energy_tol : 1e-4 * t->energy_start;
+    double tol = energy_tol >= 0 ? energy_tol : 1e-6 * t->energy_start;
     ck_assert_msg(t->max_energy_rise <= tol,
                   "task %d: T + V_a rose by %.3g J in one tick (tolerance %.3g J, H0 %.3g J)",
                   i, t->max_energy_rise, tol, t->energy_start);
@@ -126,7 +147,7 @@ END_TEST
 int main(int argc, char **argv)
 {
   if (argc < 3) {
-    fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J]\n");
+    fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n");
     return 2;
   }
   scenario_path = argv[1];
@@ -134,6 +155,12 @@ int main(int argc, char **argv)
   for (int i = 3; i + 1 < argc; i += 2)
     if (!strcmp(argv[i], "--energy-tol"))
       energy_tol = atof(argv[i + 1]);
+    else if (!strcmp(argv[i], "--expect-limit"))
+      expect_limit = argv[i + 1];
+    else {
+      fprintf(stderr, "test_run: unknown option %s\n", argv[i]);
+      return 2;
+    }
   Suite *s = suite_create("run");
   TCase *tc = tcase_create("from_log");
   tcase_add_checked_fixture(tc, setup, teardown);

@@ -41,7 +41,8 @@
  *  - joint limits: V = eta_q (1/rho - 1/rho_q)^2 for 0 < rho <= rho_q with
  *    rho = q - q_min and q_max - q, on that joint alone.
  * Every barrier u -> k (1/u - 1/u0)^2 is continued below u_min = floor *
- * u0 (firas_control_options_t.barrier_floor) by its tangent line, so V
+ * u0 (firas_control_options_t.barrier_floor; for the envelope level f,
+ * min(floor * f0, floor), since f0 can be far above 1) by its tangent line, so V
  * stays C1 and the force stays finite (its value at u_min, still pushing
  * outward) at and through the surface: no NaN or Inf, and the force is
  * still the exact gradient of a potential. A PSP sphere that reaches an

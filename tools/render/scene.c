@@ -31,7 +31,7 @@ struct rnd_scene {
   firas_data_t *data;
   int num_objects;
   firas_object_t objects[FIRAS_MAX_OBJECTS];
-  GLuint floor_list, objects_list, envelopes_list, sphere_list, cylinder_list;
+  GLuint floor_list, objects_list, hollow_list, envelopes_list, sphere_list, cylinder_list;
   GLuint link_lists[FIRAS_MAX_JOINTS];
   int envelopes;
   double *trail;
@@ -177,22 +177,29 @@ static void build_floor(rnd_scene_t *s)
 static firas_status_t build_world(rnd_scene_t *s, char *err, size_t err_len)
 {
   s->objects_list = glGenLists(1);
+  s->hollow_list = glGenLists(1);
   s->envelopes_list = glGenLists(1);
-  glNewList(s->objects_list, GL_COMPILE);
-  for (int o = 0; o < s->num_objects; o++) {
-    firas_mesh_t m = {0};
-    static const GLubyte tint[4][3] = {
-        {214, 140, 80}, {176, 150, 110}, {200, 110, 100}, {150, 160, 120}};
-    glColor3ubv(tint[o % 4]);
-    if (firas_object_mesh(&s->objects[o], MESH_RES, &m) != FIRAS_OK) {
-      glEndList();
-      snprintf(err, err_len, "object %d (%s): no mesh", o, s->sc.objects[o].name);
-      return FIRAS_ERR_INVALID_ARG;
+  /* Solid objects, then those with voids (an enclosure), which are drawn
+   * translucent so that the arm inside them stays visible. */
+  for (int hollow = 0; hollow < 2; hollow++) {
+    glNewList(hollow ? s->hollow_list : s->objects_list, GL_COMPILE);
+    for (int o = 0; o < s->num_objects; o++) {
+      if ((s->objects[o].num_voids > 0) != hollow)
+        continue;
+      firas_mesh_t m = {0};
+      static const GLubyte tint[4][3] = {
+          {214, 140, 80}, {176, 150, 110}, {200, 110, 100}, {150, 160, 120}};
+      glColor4ub(tint[o % 4][0], tint[o % 4][1], tint[o % 4][2], hollow ? 90 : 255);
+      if (firas_object_mesh(&s->objects[o], MESH_RES, &m) != FIRAS_OK) {
+        glEndList();
+        snprintf(err, err_len, "object %d (%s): no mesh", o, s->sc.objects[o].name);
+        return FIRAS_ERR_INVALID_ARG;
+      }
+      emit_mesh(&m);
+      firas_mesh_free(&m);
     }
-    emit_mesh(&m);
-    firas_mesh_free(&m);
+    glEndList();
   }
-  glEndList();
   glNewList(s->envelopes_list, GL_COMPILE);
   for (int o = 0; s->envelopes && o < s->num_objects; o++) {
     const firas_object_t *ob = &s->objects[o];
@@ -511,16 +518,17 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
     glPopMatrix();
   }
 
-  /* Translucent envelopes: blended, not writing depth. */
+  /* Translucent: hollow objects, then envelopes; blended, no depth writes. */
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glCallList(s->hollow_list);
   if (s->envelopes) {
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
     glColor4ub(90, 150, 230, 56);
     glCallList(s->envelopes_list);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
   }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
   glDisable(GL_LIGHTING);
 
   /* On top: trail, PSPs. */
