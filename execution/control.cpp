@@ -71,9 +71,39 @@ inline double level(const firas_primitive_t *pr, double sign, const Vec3 &x,
   return sign * v;
 }
 
-// Paper form at the sphere's point s(p) = p - r n(p), n = grad g / |grad g|:
-// exact gradient of V(g(s(p))) (see control.h). g(p) and its gradient are
-// given (the caller needed them for the void test).
+// Unit direction n(p) in which the PSP sphere's worst point lies: s = p - r n
+// is the point of the sphere nearest the primitive's true surface. For the
+// types whose envelope is not their shape (box, cylinder, cone: the
+// envelope is tight at corners and rims) it is the true distance's
+// gradient, so that g(s) > 0 proves the sphere clear of the shape; for the
+// others (envelope = shape) the envelope's own normal. Returns 0 if there
+// is no direction (p at the core).
+inline bool uses_distance(const firas_primitive_t *pr)
+{
+  return pr->type == FIRAS_PRIM_BOX || pr->type == FIRAS_PRIM_CYLINDER ||
+         pr->type == FIRAS_PRIM_CONE;
+}
+
+inline int worst_direction(const firas_primitive_t *pr, double sign, const Vec3 &p,
+                           const Vec3 &gradp, Vec3 &n)
+{
+  if (uses_distance(pr)) {
+    double g[3];
+    firas_primitive_distance(pr, p.data(), g);
+    n = sign * Vec3(g[0], g[1], g[2]);
+  } else {
+    n = gradp;
+  }
+  const double nn = n.norm();
+  if (!(nn > 1e-12))
+    return 0;
+  n /= nn;
+  return 1;
+}
+
+// Paper form at the sphere's worst point s(p) = p - r n(p) (see
+// worst_direction): exact gradient of V(g(s(p))) (see control.h). g(p) and
+// its gradient are given (the caller needed them for the void test).
 void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
                 double gp, const Vec3 &gradp, double r, double f0, double k,
                 double floor, PairOut *o)
@@ -81,17 +111,15 @@ void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
   o->active = o->clamped = o->penetrates = 0;
   o->V = 0.0;
   o->force.setZero();
-  const double ng = gradp.norm();
   Vec3 s = p, gs = gradp;
   double fs = gp;
   // Deep penetration (the PSP's centre inside the envelope, or the shift
   // overshooting through the primitive's core): the level at p itself
   // gives the outward direction; V is then only continuous up to the
   // penetration, which is flagged (see control.h).
-  bool shift = r > 0.0 && ng > 1e-12 && gp > 0.0;
   Vec3 n = Vec3::Zero();
+  bool shift = r > 0.0 && gp > 0.0 && worst_direction(pr, sign, p, gradp, n);
   if (shift) {
-    n = gradp / ng;
     s = p - r * n;
     fs = level(pr, sign, s, gs);
     if (fs <= 0.0 && gs.dot(n) <= 0.0) { // s went past the core
@@ -109,20 +137,31 @@ void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
   o->active = 1;
   o->penetrates = fs <= 0.0;
   o->V = V;
-  Vec3 grad = gs; // d g(s(p)) / dp
+  Vec3 grad = gs; // d g(s(p)) / dp = (I - r dn/dp)' grad g(s)
   if (shift) {
-    // - (r / |grad g(p)|) H(p) w, w = (I - n n') grad g(s): H w by a central
-    // difference of grad g along w (w is second order in r: small).
-    const Vec3 w = gs - n * n.dot(gs);
-    const double nw = w.norm();
-    if (nw > 1e-14 * (1.0 + gs.norm())) {
-      const double scale = std::max(pr->axes[0], std::max(pr->axes[1], pr->axes[2]));
-      const double h = 1e-6 * (scale > 0 && std::isfinite(scale) ? scale : 1.0);
-      const Vec3 wh = w / nw;
-      Vec3 ga, gb;
-      level(pr, sign, p + h * wh, ga);
-      level(pr, sign, p - h * wh, gb);
-      grad -= (r / ng) * ((ga - gb) * (nw / (2.0 * h)));
+    const double scale = std::max(pr->axes[0], std::max(pr->axes[1], pr->axes[2]));
+    const double h = 1e-6 * (scale > 0 && std::isfinite(scale) ? scale : 1.0);
+    if (uses_distance(pr)) {
+      // n = grad d (unit): dn/dp is d's Hessian, symmetric; its product
+      // with grad g(s) by a central difference of n along it.
+      const double nw = gs.norm();
+      const Vec3 wh = nw > 0.0 ? Vec3(gs / nw) : Vec3::Zero();
+      Vec3 na, nb, ga = Vec3::Zero(), gb = Vec3::Zero(); // unused by the distance types
+      if (nw > 0.0 && worst_direction(pr, sign, p + h * wh, ga, na) &&
+          worst_direction(pr, sign, p - h * wh, gb, nb))
+        grad -= r * ((na - nb) * (nw / (2.0 * h)));
+    } else {
+      // n = grad g / |grad g|: (dn/dp)' v = H (I - n n') v / |grad g|, H w
+      // by a central difference of grad g along w = (I - n n') grad g(s).
+      const Vec3 w = gs - n * n.dot(gs);
+      const double nw = w.norm();
+      if (nw > 1e-14 * (1.0 + gs.norm())) {
+        const Vec3 wh = w / nw;
+        Vec3 ga, gb;
+        level(pr, sign, p + h * wh, ga);
+        level(pr, sign, p - h * wh, gb);
+        grad -= (r / gradp.norm()) * ((ga - gb) * (nw / (2.0 * h)));
+      }
     }
   }
   o->force = -dV * grad;

@@ -1,13 +1,15 @@
 /*
  * Automatic PSP placement (world.h: firas_psps_auto).
  *
- * Along every link capsule, from the link origin to its tip, spheres of the
- * link radius r are placed evenly, both ends included, at most
- * PSP_SPACING_RADII * r apart. With 2 r the neighbouring spheres touch:
- * there is no gap at all along the axis (the contract allows up to r, i.e.
- * a spacing of 3 r), and a point of the capsule's surface is at most
- * (sqrt(2) - 1) r = 0.41 r from the nearest PSP sphere (0.80 r at 3 r), so
- * the clearance the PSPs see is never more than 0.41 r above the link's.
+ * Along every link capsule (radius r), from the link origin to its tip, PSPs
+ * are placed evenly, both ends included, at most PSP_SPACING_RADII * r = r
+ * apart (the contract allows a gap up to r). Each PSP's radius is that of
+ * the sphere that covers its stretch of the capsule, sqrt(r^2 + (s/2)^2)
+ * with s the spacing (at most 1.118 r): the spheres together contain the
+ * whole capsule, so a PSP clearance > 0 proves the link clear, and the
+ * clearance the PSPs see is never more than 0.118 r below the link's.
+ * (With spheres of the link radius itself, a box edge could touch the link
+ * between two of them while both stayed clear.)
  * A link of zero length (tip at the origin) gets one PSP at its origin.
  *
  * A link's first PSP is left out when it would repeat the previous link's
@@ -28,7 +30,7 @@
 
 #include "firas/world.h"
 
-#define PSP_SPACING_RADII 2.0
+#define PSP_SPACING_RADII 1.0
 #define SAME_POINT_M 1e-12
 
 static double dist3(const double a[3], const double b[3])
@@ -81,18 +83,19 @@ firas_status_t firas_psps_auto(const firas_scenario_t *sc,
     if (ratio > 1e6) return FIRAS_ERR_SIZE; /* far beyond any max */
     int k = L > 0 ? (int)ceil(ratio * (1 - 1e-12)) : 0;
     if (L > 0 && k < 1) k = 1;
+    const double half = k > 0 ? 0.5 * L / k : 0.0, R = sqrt(r * r + half * half);
     int first = 0;
     if (i > 0) {
       const firas_joint_spec_t *prev = &sc->joints[i - 1];
       if (j->type == FIRAS_JOINT_REVOLUTE &&
           dist3(j->origin.xyz, prev->tip) <= SAME_POINT_M &&
-          r <= prev->radius)
+          R <= prev_psp.radius)
         first = 1;
     }
     for (int m = first; m <= k; m++) {
       double u = k > 0 ? (double)m / k : 0.0;
       double p[3] = {u * t[0], u * t[1], u * t[2]};
-      emit(out, max, &n, &prev_psp, i, p, r);
+      emit(out, max, &n, &prev_psp, i, p, R);
     }
   }
   int last = sc->num_joints - 1;

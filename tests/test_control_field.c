@@ -199,11 +199,20 @@ static double ref_pair(const firas_primitive_t *pr, double sign, int paper,
   double u = ref_level(pr, sign, paper, p, g);
   if (!paper)
     return ref_barrier(u - r, u0, ref_floor(0, u0), 0.5 * eta);
-  double ng = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-  if (r > 0 && ng > 1e-12) {
+  /* The sphere's worst point: along the true distance's gradient where the
+   * envelope is not the shape (box, cylinder, cone), else the envelope's. */
+  double n[3] = {g[0], g[1], g[2]};
+  if (pr->type == FIRAS_PRIM_BOX || pr->type == FIRAS_PRIM_CYLINDER ||
+      pr->type == FIRAS_PRIM_CONE) {
+    firas_primitive_distance(pr, p, n);
+    for (int i = 0; i < 3; i++)
+      n[i] *= sign;
+  }
+  double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (r > 0 && nn > 1e-12 && u > 0) {
     double s[3], gs[3];
     for (int i = 0; i < 3; i++)
-      s[i] = p[i] - r * g[i] / ng;
+      s[i] = p[i] - r * n[i] / nn;
     u = ref_level(pr, sign, paper, s, gs);
   }
   return ref_barrier(u, u0, ref_floor(1, u0), eta);

@@ -185,10 +185,10 @@ static void check_coverage(const char *what, int configs, double *worst_axis,
             sl[k] = pl[k] + r * (cos(ang) * e1[k] + sin(ang) * e2[k]);
           firas_point_position(model, data, i, sl, pw);
           double ds = to_psps((const double(*)[3])centres, num, pw);
-          ck_assert_msg(ds <= (sqrt(2.0) - 1) * r + 1e-9,
-                        "%s: config %d, link %d, surface at %.4f: %.4g m from "
-                        "every PSP sphere, more than (sqrt 2 - 1) r", what, c,
-                        i, u, ds);
+          /* the spheres contain the whole capsule */
+          ck_assert_msg(ds <= 1e-9,
+                        "%s: config %d, link %d, surface at %.4f: %.4g m "
+                        "outside every PSP sphere", what, c, i, u, ds);
           *worst_surface = fmax(*worst_surface, ds / r);
         }
       }
@@ -262,10 +262,11 @@ START_TEST(test_spacing_and_ends)
     for (int k = 0; k < num - 1; k++) /* the tool's is the last */
       if (psps[k].link == i) {
         if (first < 0) first = k;
-        if (last >= 0) /* neighbours on the axis touch or overlap */
-          ck_assert_double_le(dist3(psps[k].point, psps[last].point),
-                              2 * j->radius * (1 + 1e-12));
-        ck_assert_close(psps[k].radius, j->radius, 0);
+        if (last >= 0) { /* at most r apart, each covering its stretch */
+          const double s = dist3(psps[k].point, psps[last].point);
+          ck_assert_double_le(s, j->radius * (1 + 1e-12));
+          ck_assert_close(psps[k].radius, sqrt(j->radius * j->radius + s * s / 4), 1e-12);
+        }
         last = k;
       }
     ck_assert_int_ge(last, 0);
@@ -275,7 +276,8 @@ START_TEST(test_spacing_and_ends)
     ck_assert_double_le(dist3(psps[last].point, j->tip), 1e-15);
     int shared = i > 0 && j->type == FIRAS_JOINT_REVOLUTE &&
                  dist3(j->origin.xyz, sc.joints[i - 1].tip) < 1e-12 &&
-                 j->radius <= sc.joints[i - 1].radius;
+                 j->radius <= sc.joints[i - 1].radius &&
+                 psps[first].radius <= sc.joints[i - 1].radius * 1.2;
     if (!shared) ck_assert_double_le(dist3(psps[first].point, zero), 1e-15);
   }
 }

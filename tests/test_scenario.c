@@ -452,12 +452,13 @@ START_TEST(test_barrier_defaults)
   ck_assert_close(ctl->rho_q[0], 0.2, 0); /* range 4: min(0.2, 4/4) */
   ck_assert_close(ctl->approach_speed, 0.25, 0);
   ck_assert_int_eq(sc.psps_given, 0);
-  /* the automatic PSPs: 0.3 m at radius 0.03, spacing <= 0.06: 5 intervals,
-   * 6 spheres; the tool is the tip, so the last one serves it */
-  ck_assert_int_eq(sc.num_psps, 6);
-  ck_assert_close(sc.psps[5].point[2], 0.3, 1e-15);
-  ck_assert_close(sc.psps[2].point[2], 0.12, 1e-15);
-  ck_assert_close(sc.psps[2].radius, 0.03, 0);
+  /* the automatic PSPs: 0.3 m at radius 0.03, spacing <= 0.03: 10
+   * intervals, 11 spheres, each covering its 0.03 m of capsule; the tool is
+   * the tip, so the last one serves it */
+  ck_assert_int_eq(sc.num_psps, 11);
+  ck_assert_close(sc.psps[10].point[2], 0.3, 1e-15);
+  ck_assert_close(sc.psps[4].point[2], 0.12, 1e-15);
+  ck_assert_close(sc.psps[4].radius, sqrt(0.03 * 0.03 + 0.015 * 0.015), 1e-15);
 
   /* a short range caps the default reach at a quarter of it */
   parse_edit_ok("\"lower\": -2, \"upper\": 2", "\"lower\": 0.3, \"upper\": 0.7",
@@ -482,7 +483,7 @@ START_TEST(test_barrier_defaults)
                   "\"radius\": 0.03},\n    {\"link\": \"j1\", \"point\": "
                   "[0, 0, 0.3], \"radius\": 0.03}\n  ],\n", "");
   ck_assert_int_eq(sc.psps_given, 0);
-  ck_assert_int_eq(sc.num_psps, 6);
+  ck_assert_int_eq(sc.num_psps, 11);
 }
 END_TEST
 
