@@ -796,17 +796,28 @@ static firas_status_t step(firas_control_t *c, const firas_control_task_t *task,
   for (int j = 0; j < n; j++)
     if (!std::isfinite(c->tau(j)))
       return FIRAS_ERR_NONFINITE;
+  // Saturation keeps the direction: gravity support in full, everything
+  // else (attraction, field, damping) scaled by one factor so that every
+  // joint is within its effort. Clamping each joint alone would turn the
+  // command, e.g. against one barrier while two of them push (a link
+  // squeezed between two objects). What still exceeds an effort (gravity
+  // alone beyond it) is then clamped.
   int nsat = 0;
   unsigned satmask = 0;
+  double scale = 1.0;
   for (int j = 0; j < n; j++) {
-    const double lim = c->opt.effort[j];
-    double t = c->tau(j);
-    if (t > lim || t < -lim) {
-      t = t > lim ? lim : -lim;
+    const double lim = c->opt.effort[j], g = c->tau_g[j], r = c->tau(j) - g;
+    if (std::fabs(c->tau(j)) > lim) {
       nsat++;
       satmask |= 1u << j;
+      if (r != 0.0)
+        scale = std::fmin(scale, std::fmax(0.0, ((r > 0 ? lim : -lim) - g) / r));
     }
-    tau_out[j] = t;
+  }
+  for (int j = 0; j < n; j++) {
+    const double lim = c->opt.effort[j], g = c->tau_g[j];
+    const double t = g + scale * (c->tau(j) - g);
+    tau_out[j] = t > lim ? lim : t < -lim ? -lim : t;
   }
 
   // --- report

@@ -390,18 +390,32 @@ START_TEST(output_clamped_and_counted)
     sample_q(q, qd, s);
     ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
     ck_assert_int_eq(firas_control_step(free_ctl, &t, q, qd, raw, NULL), FIRAS_OK);
-    int sat = 0;
+    /* Saturation keeps the direction: tau = g + k (raw - g) with the
+     * largest k <= 1 that puts every joint within its effort. */
+    double g[N];
+    firas_fk(model, data, q);
+    firas_gravity_torque(model, data, g);
+    int sat = 0, at_limit = 0;
+    double k = -1;
     for (int j = 0; j < sc.num_joints; j++) {
       const double e = sc.joints[j].effort;
-      ck_assert(fabs(tau[j]) <= e);
-      if (fabs(raw[j]) > e) {
-        sat++;
-        ck_assert_double_eq(tau[j], raw[j] > 0 ? e : -e);
-      } else {
-        ck_assert_double_eq(tau[j], raw[j]);
+      ck_assert(fabs(tau[j]) <= e * (1 + 1e-12));
+      sat += fabs(raw[j]) > e;
+      at_limit += fabs(fabs(tau[j]) - e) <= 1e-9 * e;
+      if (fabs(raw[j] - g[j]) > 1e-9) {
+        const double kj = (tau[j] - g[j]) / (raw[j] - g[j]);
+        if (k < 0)
+          k = kj;
+        ck_assert_double_eq_tol(kj, k, 1e-9); /* one factor for all joints */
       }
     }
     ck_assert_int_eq(info.num_saturated, sat);
+    if (sat) {
+      ck_assert(k >= 0 && k < 1);
+      ck_assert_int_ge(at_limit, 1); /* the largest factor: some joint at its limit */
+    } else {
+      ck_assert(k < 0 || fabs(k - 1) < 1e-12);
+    }
     total += sat;
   }
   ck_assert(total > 0); /* the case was exercised */

@@ -3,7 +3,9 @@
  * @brief The execution level's control law (paper §I–II), one tick at a time.
  *
  *     tau = F_a + F_g + F_d + F_o + F_lim + F_v,  then checked: finite,
- *                                                 clamped to each effort
+ *           and within each effort: if a joint would exceed it, F_g is kept
+ *           and all the rest scaled by one factor (the command keeps its
+ *           direction), whatever still exceeds an effort is clamped
  *     F_a = -J' Kp (x - x_F)              attraction of the tool point x
  *     F_g = firas_gravity_torque()        gravity compensation
  *     F_d = -D' qd,  D = xi1 I + xi2 J'J  joint + Cartesian damping
@@ -199,8 +201,8 @@ typedef struct {
   double stiffness_scale;   /**< factor applied to F_a this tick (1: none) */
   int damping_bounded;      /**< sticky: 1 once the damping was bounded */
   int stiffness_bounded;    /**< sticky: 1 once the stiffness was bounded */
-  int num_saturated;        /**< joints whose torque was clamped this tick */
-  unsigned saturated_mask;  /**< bit j: joint j's torque was clamped this tick */
+  int num_saturated;        /**< joints whose torque exceeded its effort this tick */
+  unsigned saturated_mask;  /**< bit j: joint j's torque exceeded its effort this tick */
 
   /* The field of forces, this tick. */
   int num_objects;          /**< objects of the field */
