@@ -33,3 +33,7 @@ for s in "${scenarios[@]}"; do
   wait "$plant" "$exec" "$plan" 2>/dev/null || true
   printf '%-10s %3s %12s %12s %16s %15s of %s\n' "$name" "$n" "$med" "$p99" "$rate" "$misses" "$ticks"
 done
+
+read -r name n med p99 nobj npsp < <("$bin/firas-bench" field "$root/scenarios/ram.json" 5000)
+echo "execution tick among obstacles ($name, $nobj primitives x $npsp PSPs): median $med ns, p99 $p99 ns"
+"$bin/firas-render" --bench

@@ -1,6 +1,7 @@
 /* firas-bench: the measuring parts of the benchmark (tools/bench.sh runs
  * them and prints the table).
  *   firas-bench control SCENARIO [TICKS]   execution tick compute time
+ *   firas-bench field SCENARIO [TICKS]     the same among 10 primitives, 30 PSPs
  *   firas-bench pong                       answers every PING with a PONG
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
@@ -22,7 +23,36 @@ static int cmp_i64(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-static int bench_control(const char *path, int ticks)
+/* The field of the "field" benchmark: ten primitives of every kind around
+ * the arm's start, beyond its reach of the start pose, and the scenario's
+ * automatic PSPs (or its first 30). */
+static void bench_field(const firas_scenario_t *sc, firas_field_t *f)
+{
+  static const firas_prim_type_t types[] = {FIRAS_PRIM_BOX, FIRAS_PRIM_CYLINDER,
+                                            FIRAS_PRIM_CONE, FIRAS_PRIM_SPHERE,
+                                            FIRAS_PRIM_BOX};
+  firas_field_from_scenario(sc, f);
+  f->num_objects = 10;
+  for (int i = 0; i < 10; i++) {
+    firas_object_spec_t *o = &f->objects[i];
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "o%d", i);
+    o->num_primitives = 1;
+    firas_prim_spec_t *p = &o->primitives[0];
+    p->type = types[i % 5];
+    const double a = 2 * 3.14159265358979 * i / 10;
+    p->pose.xyz[0] = 0.9 * cos(a);
+    p->pose.xyz[1] = 0.9 * sin(a);
+    p->pose.xyz[2] = 0.3 + 0.05 * i;
+    p->size[0] = p->size[1] = p->size[2] = 0.06;
+    o->eta = 0.002;
+    o->influence = 0.6; /* wide: every PSP feels most objects */
+  }
+  if (f->num_psps > 30)
+    f->num_psps = 30;
+}
+
+static int bench_control(const char *path, int ticks, int with_field)
 {
   static firas_scenario_t sc;
   char err[FIRAS_ERR_LEN];
@@ -38,6 +68,14 @@ static int bench_control(const char *path, int ticks)
       firas_control_create(model, &opt, &ctl) != FIRAS_OK) {
     fprintf(stderr, "firas-bench: cannot build the controller for %s\n", path);
     return 2;
+  }
+  static firas_field_t field;
+  if (with_field) {
+    bench_field(&sc, &field);
+    if (firas_control_set_field(ctl, &field) != FIRAS_OK) {
+      fprintf(stderr, "firas-bench: the benchmark field was refused\n");
+      return 2;
+    }
   }
   firas_control_task_t task = {.xi1 = sc.control.xi1, .xi2 = sc.control.xi2};
   memcpy(task.goal, sc.plan[0].goal, sizeof task.goal);
@@ -57,8 +95,11 @@ static int bench_control(const char *path, int ticks)
     ns[k] = firas_wall_ns() - t0;
   }
   qsort(ns, (size_t)ticks, sizeof *ns, cmp_i64);
-  printf("%s %d %lld %lld\n", sc.name, sc.num_joints, (long long)ns[ticks / 2],
+  printf("%s %d %lld %lld", sc.name, sc.num_joints, (long long)ns[ticks / 2],
          (long long)ns[(int)(0.99 * ticks)]);
+  if (with_field)
+    printf(" %d %d", field.num_objects, field.num_psps);
+  printf("\n");
   free(ns);
   firas_control_destroy(ctl);
   firas_model_destroy(model);
@@ -186,14 +227,16 @@ static int bench_watch(double seconds, const char *prefix)
 int main(int argc, char **argv)
 {
   if (argc >= 3 && !strcmp(argv[1], "control"))
-    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 20000);
+    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 20000, 0);
+  if (argc >= 3 && !strcmp(argv[1], "field"))
+    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 5000, 1);
   if (argc >= 2 && !strcmp(argv[1], "pong"))
     return bench_pingpong(0, argc > 2 ? atof(argv[2]) : 30);
   if (argc >= 2 && !strcmp(argv[1], "ping"))
     return bench_pingpong(1, argc > 2 ? atof(argv[2]) : 3);
   if (argc >= 2 && !strcmp(argv[1], "watch"))
     return bench_watch(argc > 2 ? atof(argv[2]) : 3, argc > 3 ? argv[3] : "");
-  fprintf(stderr, "usage: firas-bench control SCENARIO [TICKS] | pong [S] | ping [S] | "
+  fprintf(stderr, "usage: firas-bench control|field SCENARIO [TICKS] | pong [S] | ping [S] | "
                   "watch [S] [PREFIX]\n");
   return 2;
 }
