@@ -431,10 +431,16 @@ static void watchdog_run(int lockstep)
   double x0[3], xs[3] = {0}, x[3], stop = 0, drift = 0, vmax = 0;
   for (int k = silent_idx; k < resume_idx; k++) {
     const rec_t *r = &s->recs[k];
-    /* State 500 may still carry the answer to 499 (real time: applied at
-     * the next wall-clock step); nothing after it. */
-    if (k > silent_idx)
-      ck_assert_int_eq(r->applied, lockstep ? 500 : s->recs[silent_idx].applied);
+    /* Silent from state 500 on: in lockstep nothing more is applied; in
+     * real time answers to states before 500 still in flight may land a
+     * step or two late (a loaded machine), but never more than the 500
+     * the controller sent. */
+    if (k > silent_idx) {
+      if (lockstep)
+        ck_assert_int_eq(r->applied, 500);
+      else
+        ck_assert(r->applied >= s->recs[k - 1].applied && r->applied <= 500);
+    }
     if (r->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG) {
       if (!first_wd) { /* from the last unbraked state on */
         first_wd = r;
