@@ -1,6 +1,7 @@
 # execution/: the control law (test_control), the process logic without a
 # bus (test_exec), and the process on a private bus (netns.sh).
-add_executable(test_control ${CMAKE_CURRENT_LIST_DIR}/test_control.c)
+add_executable(test_control ${CMAKE_CURRENT_LIST_DIR}/test_control.c
+  ${CMAKE_CURRENT_LIST_DIR}/joint_sim.c)
 target_link_libraries(test_control PRIVATE firas_control PkgConfig::CHECK m
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 target_compile_definitions(test_control PRIVATE
@@ -9,7 +10,8 @@ add_test(NAME execution.control_law COMMAND test_control)
 
 # The field of forces: obstacle potentials (both forms), voids, joint-limit
 # barriers, clamp, approach-speed bound, energy, allocation, tick time.
-add_executable(test_control_field ${CMAKE_CURRENT_LIST_DIR}/test_control_field.c)
+add_executable(test_control_field ${CMAKE_CURRENT_LIST_DIR}/test_control_field.c
+  ${CMAKE_CURRENT_LIST_DIR}/joint_sim.c)
 target_link_libraries(test_control_field PRIVATE firas_control PkgConfig::CHECK m
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 target_compile_definitions(test_control_field PRIVATE

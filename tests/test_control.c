@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "firas/control.h"
+#include "joint_sim.h"
 #include "firas/model.h"
 #include "firas/scenario.h"
 
@@ -176,43 +177,6 @@ static double tol_of(const double *a, int n)
   return 1e-9 * (1 + m);
 }
 
-/* ---- small dense linear algebra for the checks (independent of Eigen) */
-static int cholesky(const double *A, int n, double *L)
-{
-  memset(L, 0, sizeof(double) * n * n);
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j <= i; j++) {
-      double s = A[i * n + j];
-      for (int k = 0; k < j; k++)
-        s -= L[i * n + k] * L[j * n + k];
-      if (i == j) {
-        if (s <= 0)
-          return -1;
-        L[i * n + i] = sqrt(s);
-      } else {
-        L[i * n + j] = s / L[j * n + j];
-      }
-    }
-  return 0;
-}
-
-/* x = A^-1 b with A = L L'. */
-static void chol_solve(const double *L, int n, const double *b, double *x)
-{
-  double y[N];
-  for (int i = 0; i < n; i++) {
-    double s = b[i];
-    for (int k = 0; k < i; k++)
-      s -= L[i * n + k] * y[k];
-    y[i] = s / L[i * n + i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double s = y[i];
-    for (int k = i + 1; k < n; k++)
-      s -= L[k * n + i] * x[k];
-    x[i] = s / L[i * n + i];
-  }
-}
 
 /* Largest eigenvalue of a symmetric matrix, cyclic Jacobi. */
 static double sym_max_eig(double *A, int n)
@@ -481,44 +445,10 @@ START_TEST(bad_input_rejected)
 }
 END_TEST
 
-/* Joint-space rigid-body dynamics M qdd + c(q, qd) + G = tau with the
- * model's M and G, Coriolis c = Mdot qd - 1/2 d/dq(qd' M qd) by central
- * differences of M; semi-implicit Euler at dt, as a fixed-step plant does. */
+/* The joint-space plant of these tests (tests/joint_sim.c). */
 static void sim_step(const double *tau, double *q, double *qd, double dt)
 {
-  const int n = sc.num_joints;
-  double M[N * N], Mp[N * N], Mm[N * N], L[N * N], g[N], c[N] = {0}, rhs[N] = {0},
-      acc[N];
-  const double h = 1e-6;
-  for (int k = 0; k < n; k++) {
-    double qk = q[k];
-    q[k] = qk + h;
-    firas_fk(model, data, q);
-    firas_mass_matrix(model, data, Mp);
-    q[k] = qk - h;
-    firas_fk(model, data, q);
-    firas_mass_matrix(model, data, Mm);
-    q[k] = qk;
-    double quad = 0;
-    for (int i = 0; i < n; i++)
-      for (int j = 0; j < n; j++) {
-        double dM = (Mp[i * n + j] - Mm[i * n + j]) / (2 * h);
-        c[i] += dM * qd[k] * qd[j];
-        quad += qd[i] * dM * qd[j];
-      }
-    c[k] -= 0.5 * quad;
-  }
-  firas_fk(model, data, q);
-  firas_mass_matrix(model, data, M);
-  firas_gravity_torque(model, data, g);
-  for (int i = 0; i < n; i++)
-    rhs[i] = tau[i] - g[i] - c[i];
-  ck_assert_int_eq(cholesky(M, n, L), 0);
-  chol_solve(L, n, rhs, acc);
-  for (int i = 0; i < n; i++) {
-    qd[i] += dt * acc[i];
-    q[i] += dt * qd[i];
-  }
+  ck_assert_int_eq(test_joint_sim_step(model, data, tau, q, qd, dt), 0);
 }
 
 static double energy(const firas_control_task_t *t, const double *q,
@@ -616,7 +546,7 @@ START_TEST(damping_bound_any_chain)
       applied_damping(&t, q, Dp, &info);
       firas_fk(model, data, q);
       firas_mass_matrix(model, data, M);
-      ck_assert_int_eq(cholesky(M, n, L), 0);
+      ck_assert_int_eq(test_cholesky(M, n, L), 0);
       double scale = 0;
       for (int i = 0; i < n * n; i++)
         scale = fmax(scale, fabs(Dp[i]));
@@ -658,7 +588,7 @@ START_TEST(damping_bound_any_chain)
       for (int j = 0; j < n; j++) {
         double e[N] = {0}, minv[N];
         e[j] = 1;
-        chol_solve(L, n, e, minv);
+        test_chol_solve(L, n, e, minv);
         ck_assert(Dp[j * n + j] >= -1e-12);
         ck_assert(dt * Dp[j * n + j] * minv[j] <= alpha * (1 + 1e-6));
       }

@@ -19,6 +19,7 @@
 #include <time.h>
 
 #include "firas/control.h"
+#include "joint_sim.h"
 #include "firas/model.h"
 #include "firas/scenario.h"
 #include "firas/world.h"
@@ -758,79 +759,10 @@ START_TEST(approach_speed_bound)
 }
 END_TEST
 
-/* ---- joint-space dynamics (as tests/test_control.c) */
-static int cholesky(const double *A, int n, double *L)
-{
-  memset(L, 0, sizeof(double) * n * n);
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j <= i; j++) {
-      double s = A[i * n + j];
-      for (int k = 0; k < j; k++)
-        s -= L[i * n + k] * L[j * n + k];
-      if (i == j) {
-        if (s <= 0)
-          return -1;
-        L[i * n + i] = sqrt(s);
-      } else {
-        L[i * n + j] = s / L[j * n + j];
-      }
-    }
-  return 0;
-}
-
-static void chol_solve(const double *L, int n, const double *b, double *x)
-{
-  double y[N];
-  for (int i = 0; i < n; i++) {
-    double s = b[i];
-    for (int k = 0; k < i; k++)
-      s -= L[i * n + k] * y[k];
-    y[i] = s / L[i * n + i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double s = y[i];
-    for (int k = i + 1; k < n; k++)
-      s -= L[k * n + i] * x[k];
-    x[i] = s / L[i * n + i];
-  }
-}
-
-/* M qdd + c(q, qd) + G = tau, semi-implicit Euler at dt. */
+/* ---- joint-space dynamics (tests/joint_sim.c) */
 static void sim_step(const double *tau, double *q, double *qd, double dt)
 {
-  const int n = sc.num_joints;
-  double M[N * N], Mp[N * N], Mm[N * N], L[N * N], g[N], c[N] = {0}, rhs[N] = {0},
-      acc[N];
-  const double h = 1e-6;
-  for (int k = 0; k < n; k++) {
-    double qk = q[k];
-    q[k] = qk + h;
-    firas_fk(model, data, q);
-    firas_mass_matrix(model, data, Mp);
-    q[k] = qk - h;
-    firas_fk(model, data, q);
-    firas_mass_matrix(model, data, Mm);
-    q[k] = qk;
-    double quad = 0;
-    for (int i = 0; i < n; i++)
-      for (int j = 0; j < n; j++) {
-        double dM = (Mp[i * n + j] - Mm[i * n + j]) / (2 * h);
-        c[i] += dM * qd[k] * qd[j];
-        quad += qd[i] * dM * qd[j];
-      }
-    c[k] -= 0.5 * quad;
-  }
-  firas_fk(model, data, q);
-  firas_mass_matrix(model, data, M);
-  firas_gravity_torque(model, data, g);
-  for (int i = 0; i < n; i++)
-    rhs[i] = tau[i] - g[i] - c[i];
-  ck_assert_int_eq(cholesky(M, n, L), 0);
-  chol_solve(L, n, rhs, acc);
-  for (int i = 0; i < n; i++) {
-    qd[i] += dt * acc[i];
-    q[i] += dt * qd[i];
-  }
+  ck_assert_int_eq(test_joint_sim_step(model, data, tau, q, qd, dt), 0);
 }
 
 static double energy(const firas_control_task_t *t, const double *q, const double *qd)
