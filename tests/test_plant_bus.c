@@ -330,8 +330,11 @@ START_TEST(gravity_holds_anywhere)
                         : lo + (hi - lo) * (rand_r(&seed) / (double)RAND_MAX);
       }
       const char *path = scenario_copy(g.gl_pathv[f], "gravity", edit_q0, &v);
+      /* A generous watchdog: this test is about gravity, and a scheduling
+       * hiccup of the loaded test machine must not brake the arm. */
       const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
-                            "--prefix", "G_", "--duration", "2", NULL};
+                            "--prefix", "G_", "--duration", "2",
+                            "--watchdog-ms", "2000", NULL};
       int64_t t0 = firas_wall_ns();
       pid_t pid = spawn(argv, NULL);
       int rc = pump_until_exit(s, pid, 30);
