@@ -574,8 +574,10 @@ START_TEST(bad_commands_dropped)
   sess_open(s, THETA4, "B_");
   s->inject = inject_bad;
   s->huge_at[0] = 150, s->huge_at[1] = 151;
+  /* Not a watchdog test: a loaded machine must not brake it. */
   const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
-                        "--prefix", "B_", "--duration", "0.3", NULL};
+                        "--prefix", "B_", "--duration", "0.3",
+                        "--watchdog-ms", "2000", NULL};
   pid_t pid = spawn(argv, NULL);
   ck_assert_int_eq(pump_until_exit(s, pid, 20), 0);
   all_finite_or_fail(s);
