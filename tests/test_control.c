@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "firas/control.h"
 #include "joint_sim.h"
@@ -688,55 +687,6 @@ START_TEST(no_allocation_per_tick)
 }
 END_TEST
 
-static int cmp_ll(const void *a, const void *b)
-{
-  long long x = *(const long long *)a, y = *(const long long *)b;
-  return x < y ? -1 : x > y;
-}
-
-static long long now_ns(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec * 1000000000LL + ts.tv_nsec;
-}
-
-/* Not a pass/fail figure: prints the tick's compute time. */
-START_TEST(tick_compute_time)
-{
-  static char json[16384];
-  static long long ns[20000];
-  for (int which = 0; which < 3; which++) {
-    if (which == 0)
-      load_file("theta4.json");
-    else if (which == 1)
-      load_file("ram.json");
-    else {
-      chain_json(12, 1, json, sizeof json);
-      load_json(json);
-    }
-    make_ctl(1);
-    for (int g = 0; g < 2; g++) {
-      firas_control_task_t t = g ? task_of(60, 200, 3000) : task_of(60, 2, 30);
-      double q[N], qd[N], tau[N];
-      sample_q(q, qd, 9);
-      const int K = 20000;
-      for (int k = 0; k < K; k++) {
-        q[k % sc.num_joints] += 1e-6;
-        long long a = now_ns();
-        firas_control_step(ctl, &t, q, qd, tau, NULL);
-        ns[k] = now_ns() - a;
-      }
-      qsort(ns, K, sizeof ns[0], cmp_ll);
-      printf("tick compute %s (%d joints), %s gains: median %lld ns, p99 %lld ns\n",
-             sc.name, sc.num_joints, g ? "bounding" : "scenario", ns[K / 2],
-             ns[K * 99 / 100]);
-    }
-    unload();
-  }
-}
-END_TEST
-
 int main(void)
 {
   Suite *s = suite_create("control");
@@ -752,7 +702,6 @@ int main(void)
   tcase_add_test(tc, stiffness_guard_only_for_absurd_gains);
   tcase_add_test(tc, lyapunov_along_a_run);
   tcase_add_test(tc, no_allocation_per_tick);
-  tcase_add_test(tc, tick_compute_time);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "firas/control.h"
 #include "joint_sim.h"
@@ -900,59 +899,6 @@ START_TEST(no_allocation_per_tick_with_field)
 }
 END_TEST
 
-static int cmp_ll(const void *a, const void *b)
-{
-  long long x = *(const long long *)a, y = *(const long long *)b;
-  return x < y ? -1 : x > y;
-}
-
-static long long now_ns(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec * 1000000000LL + ts.tv_nsec;
-}
-
-/* Not a pass/fail figure: the tick's compute time on ram with 10
- * primitives x 30 PSPs, at configurations near the objects and free. */
-START_TEST(tick_compute_time_with_field)
-{
-  static long long ns[20000];
-  for (int cheap = 1; cheap >= 0; cheap--) {
-    ram_world(cheap);
-    firas_control_task_t t;
-    memset(&t, 0, sizeof t);
-    memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
-    memcpy(t.kp, sc.control.kp, sizeof t.kp);
-    t.xi1 = sc.control.xi1;
-    t.xi2 = sc.control.xi2;
-    double q[N], qd[N], tau[N];
-    unsigned seed = 9;
-    firas_control_info_t info;
-    const int K = cheap ? 20000 : 4000;
-    long act = 0;
-    for (int k = 0; k < K; k++) {
-      if (k % 100 == 0) {
-        sample_q(q, &seed, 0.1);
-        for (int j = 0; j < sc.num_joints; j++)
-          qd[j] = 1.0 * ((double)rand_r(&seed) / RAND_MAX - 0.5);
-      }
-      q[k % sc.num_joints] += 1e-6;
-      long long a = now_ns();
-      firas_control_step(ctl, &t, q, qd, tau, &info);
-      ns[k] = now_ns() - a;
-      act += info.obstacle_energy > 0;
-    }
-    qsort(ns, K, sizeof ns[0], cmp_ll);
-    printf("tick compute ram, 10 primitives x 30 PSPs, %s: median %lld ns, p99 "
-           "%lld ns (%.0f%% of ticks with an active potential)\n",
-           cheap ? "box/cylinder/cone/sphere" : "with ellipsoid + 5 superquadrics",
-           ns[K / 2], ns[K * 99 / 100], 100.0 * act / K);
-    unload();
-  }
-}
-END_TEST
-
 /* firas_control_set_field's checks; a rejected field leaves the old one. */
 START_TEST(set_field_rejects_bad_fields)
 {
@@ -1006,7 +952,6 @@ int main(void)
   tcase_add_test(tc, approach_speed_bound);
   tcase_add_loop_test(tc, energy_never_increases_with_obstacles, 0, 2);
   tcase_add_test(tc, no_allocation_per_tick_with_field);
-  tcase_add_test(tc, tick_compute_time_with_field);
   tcase_add_test(tc, set_field_rejects_bad_fields);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
