@@ -719,7 +719,12 @@ START_TEST(ground_truth_cost)
          c.distance_max_s * 1e6, (double)c.distance_evals / c.measures,
          (long long)c.distance_evals_max,
          10 * (int)ceil(1.25 / FIRAS_PLANT_DISTANCE_SPACING + 4));
-  ck_assert_msg(per < 1000, "min_distance %g us per step", per);
+  /* Counted, not timed (timing is the benchmark's): the bounded search
+   * must stay far below plain sampling's evaluations. */
+  const int plain = 10 * (int)ceil(1.25 / FIRAS_PLANT_DISTANCE_SPACING + 4);
+  ck_assert_msg((double)c.distance_evals / c.measures < 0.25 * plain,
+                "min_distance: %.1f evaluations per step (plain sampling %d)",
+                (double)c.distance_evals / c.measures, plain);
   unrig(&r);
 }
 END_TEST
