@@ -831,33 +831,6 @@ START_TEST(evaluation_does_not_allocate)
 }
 END_TEST
 
-static double now_s(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-START_TEST(cost_per_call)
-{
-  make(_i);
-  enum { M = 2000 };
-  static double pts[M][3];
-  for (int n = 0; n < M; n++) rand_point(2.0, pts[n]);
-  double g[3], acc = 0;
-  double t0 = now_s();
-  for (int n = 0; n < M; n++) acc += firas_primitive_f(&P, pts[n], g);
-  double t1 = now_s();
-  for (int n = 0; n < M; n++) acc += firas_primitive_distance(&P, pts[n], g);
-  double t2 = now_s();
-  acc += firas_primitive_f0(&P, 0.1);
-  double t3 = now_s();
-  ck_assert(isfinite(acc));
-  printf("world: %-12s cost: f+grad %.2f us, distance+grad %.2f us, f0 %.2f ms\n", shape_name[_i],
-         1e6 * (t1 - t0) / M, 1e6 * (t2 - t1) / M, 1e3 * (t3 - t2));
-}
-END_TEST
-
 int main(void)
 {
   SRunner *sr = srunner_create(NULL);
@@ -872,7 +845,7 @@ int main(void)
       {"influence", {f0_covers_the_influence_distance, void_envelope_and_f0}, 1},
       {"mesh", {primitive_mesh_on_surface_closed_outward}, 1},
       {"object", {hollow_box_distance_and_mesh, open_enclosure_mesh_has_an_opening, object_union_and_influence}, 0},
-      {"robust", {no_nan_anywhere, cost_per_call}, 1},
+      {"robust", {no_nan_anywhere}, 1},
       {"robust_args", {bad_arguments, evaluation_does_not_allocate}, 0},
   };
   for (size_t s = 0; s < sizeof suites / sizeof suites[0]; s++) {
