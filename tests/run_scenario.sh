@@ -8,7 +8,10 @@ shift 2
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 root=$(cd "$(dirname "$0")/.." && pwd)
-FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --out "$out" "$scenario" || {
+# A generous watchdog: these runs judge the motion, and on a loaded 2-core
+# machine a process can be late by 20 ms without being dead (the watchdog
+# itself is tested by plant.watchdog_* and run.kill_execution).
+FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --watchdog-ms 500 --out "$out" "$scenario" || {
   echo "run failed (status $?); its process logs:"
   tail -n 20 "$out"/*.txt
   exit 1

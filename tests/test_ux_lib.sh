@@ -29,3 +29,8 @@ count_pngs() {
 }
 
 fail() { echo "FAIL: $*"; exit 1; }
+
+# The runs here judge the user's view of a run; on a loaded 2-core machine a
+# process can be late by 20 ms without being dead, which would brake the arm
+# (the watchdog itself is tested by plant.watchdog_* and run.kill_execution).
+UX_WATCHDOG_MS=500

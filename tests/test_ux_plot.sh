@@ -9,7 +9,7 @@ source "$(dirname "$0")/test_ux_lib.sh"
 [ -x "$build/venv/bin/python" ] || { echo "no $build/venv: run ./firas test (or ./firas plot) to create it"; exit 1; }
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-plot.XXXXXX")
 trap 'rm -rf "$out"' EXIT
-"$root/firas" run --no-render --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 ||
+"$root/firas" run --watchdog-ms "$UX_WATCHDOG_MS" --no-render --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 ||
   { cat "$out/stdout.txt"; fail "./firas run failed"; }
 rm "$out/run/scenario.json"  # the scenario must come from the log
 "$root/firas" plot --out "$out/plots" "$out/run/run.lcmlog" >"$out/plot.txt" 2>&1 ||

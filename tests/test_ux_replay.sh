@@ -8,7 +8,7 @@ source "$(dirname "$0")/test_ux_lib.sh"
 [ -x "$build/bin/firas-render" ] || { echo "firas-render is not built: skipped"; exit 77; }
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-replay.XXXXXX")
 trap 'rm -rf "$out"' EXIT
-"$root/firas" run --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 ||
+"$root/firas" run --watchdog-ms "$UX_WATCHDOG_MS" --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 ||
   { cat "$out/stdout.txt"; fail "./firas run failed"; }
 mkdir "$out/alone"
 cp "$out/run/run.lcmlog" "$out/alone/"

@@ -8,7 +8,7 @@ source "$(dirname "$0")/test_ux_lib.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 status=0
-"$root/firas" run --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 || status=$?
+"$root/firas" run --watchdog-ms "$UX_WATCHDOG_MS" --out "$out/run" "$scenario" >"$out/stdout.txt" 2>&1 || status=$?
 cat "$out/stdout.txt"
 [ "$status" = 0 ] || fail "./firas run exited $status"
 # Progress: plain lines (not a terminal), the task moving, then reached.

@@ -84,7 +84,10 @@ def run_scene(sc, tmp, i):
     with open(path, "w") as f:
         json.dump(sc, f, indent=1)
     out = os.path.join(tmp, f"out{i}")
-    proc = subprocess.run([FIRAS, "run", "--out", out, path], stdout=subprocess.PIPE,
+    # No frames (not looked at here); a watchdog that a loaded machine's
+    # scheduling cannot trip (these runs judge avoidance, not the watchdog).
+    proc = subprocess.run([FIRAS, "run", "--no-render", "--watchdog-ms", "500",
+                           "--out", out, path], stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, text=True)
     if proc.returncode == 2:
         return None, proc.stdout  # the loader refused it (e.g. start inside an object)
