@@ -1,5 +1,8 @@
 # Every part adds its tests in a tests/<part>.cmake of its own.
 set(FIRAS_NETNS ${CMAKE_SOURCE_DIR}/tools/netns.sh)
+# Link a test with these to count the allocations of the code under test.
+set(FIRAS_WRAP_ALLOC ${CMAKE_CURRENT_SOURCE_DIR}/alloc_counter.c)
+set(FIRAS_WRAP_ALLOC_FLAGS -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 file(GLOB part_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 list(SORT part_tests)
 foreach(f ${part_tests})

@@ -6,10 +6,6 @@ target_compile_definitions(firas_test_fixtures PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 target_include_directories(firas_test_fixtures PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 
-# Link a test with these to count the allocations of the code under test.
-set(FIRAS_WRAP_ALLOC ${CMAKE_CURRENT_LIST_DIR}/alloc_counter.c)
-set(FIRAS_WRAP_ALLOC_FLAGS -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
-
 add_executable(test_model ${CMAKE_CURRENT_LIST_DIR}/test_model.c ${FIRAS_WRAP_ALLOC})
 target_link_libraries(test_model PRIVATE firas_test_fixtures PkgConfig::CHECK m
   ${FIRAS_WRAP_ALLOC_FLAGS})

@@ -3,8 +3,8 @@
  * output check, the damping bound in a simulated joint-space loop, chains
  * up to 12 joints, and no allocation per tick.
  *
- * Linked with --wrap=malloc/calloc/realloc: g_count_allocs counts every
- * allocation made while it is set. */
+ * Linked with --wrap=malloc/calloc/realloc (tests/alloc_counter.c): the
+ * no-allocation checks count every allocation between two points. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,30 +18,7 @@
 
 #define N FIRAS_MAX_JOINTS
 
-/* ---- allocation counter */
-static int g_count_allocs;
-static long g_allocs;
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t a, size_t b);
-void *__real_realloc(void *p, size_t n);
-void *__wrap_malloc(size_t n)
-{
-  if (g_count_allocs)
-    g_allocs++;
-  return __real_malloc(n);
-}
-void *__wrap_calloc(size_t a, size_t b)
-{
-  if (g_count_allocs)
-    g_allocs++;
-  return __real_calloc(a, b);
-}
-void *__wrap_realloc(void *p, size_t n)
-{
-  if (g_count_allocs)
-    g_allocs++;
-  return __real_realloc(p, n);
-}
+extern long alloc_counter; /* tests/alloc_counter.c (linked with --wrap) */
 
 /* ---- fixtures */
 static firas_scenario_t sc;
@@ -673,14 +650,13 @@ START_TEST(no_allocation_per_tick)
     double q[N], qd[N], tau[N];
     firas_control_info_t info;
     sample_q(q, qd, 7);
-    g_allocs = 0;
-    g_count_allocs = 1;
+    const long allocs0 = alloc_counter;
     for (int k = 0; k < 200; k++) {
       q[0] += 1e-3;
       firas_control_step(ctl, &t, q, qd, tau, &info);
     }
-    g_count_allocs = 0;
-    ck_assert_int_eq(g_allocs, 0);
+    const long allocs = alloc_counter - allocs0;
+    ck_assert_int_eq(allocs, 0);
     ck_assert(info.damping_bounded);
     unload();
   }

@@ -9,8 +9,8 @@
  * following the definitions in control.h; the controller's torques are
  * checked against its finite differences.
  *
- * Linked with --wrap=malloc/calloc/realloc: g_count_allocs counts every
- * allocation made while it is set. */
+ * Linked with --wrap=malloc/calloc/realloc (tests/alloc_counter.c): the
+ * no-allocation checks count every allocation between two points. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -25,27 +25,7 @@
 
 #define N FIRAS_MAX_JOINTS
 
-/* ---- allocation counter */
-static int g_count_allocs;
-static long g_allocs;
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t a, size_t b);
-void *__real_realloc(void *p, size_t n);
-void *__wrap_malloc(size_t n)
-{
-  g_allocs += g_count_allocs;
-  return __real_malloc(n);
-}
-void *__wrap_calloc(size_t a, size_t b)
-{
-  g_allocs += g_count_allocs;
-  return __real_calloc(a, b);
-}
-void *__wrap_realloc(void *p, size_t n)
-{
-  g_allocs += g_count_allocs;
-  return __real_realloc(p, n);
-}
+extern long alloc_counter; /* tests/alloc_counter.c (linked with --wrap) */
 
 /* ---- fixtures */
 static firas_scenario_t sc;
@@ -878,8 +858,7 @@ START_TEST(no_allocation_per_tick_with_field)
   t.xi2 = sc.control.xi2;
   firas_control_info_t info;
   int active = 0, bounded = 0;
-  g_allocs = 0;
-  g_count_allocs = 1;
+  const long allocs0 = alloc_counter;
   for (int k = 0; k < 300; k++) {
     sample_q(q, &seed, 0.1);
     for (int j = 0; j < sc.num_joints; j++)
@@ -890,9 +869,9 @@ START_TEST(no_allocation_per_tick_with_field)
   }
   /* set_field too (asserted after the count: Check's asserts allocate) */
   firas_status_t st = firas_control_set_field(ctl, &field);
-  g_count_allocs = 0;
+  const long allocs = alloc_counter - allocs0;
   ck_assert_int_eq(st, FIRAS_OK);
-  ck_assert_int_eq(g_allocs, 0);
+  ck_assert_int_eq(allocs, 0);
   ck_assert_msg(active > 20 && bounded > 5, "field barely exercised: %d active, %d bounded",
                 active, bounded);
   unload();

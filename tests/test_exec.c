@@ -11,26 +11,7 @@
 #include "exec.h"
 #include "firas_arm_state_t.h"
 
-static int g_count_allocs;
-static long g_allocs;
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t a, size_t b);
-void *__real_realloc(void *p, size_t n);
-void *__wrap_malloc(size_t n)
-{
-  g_allocs += g_count_allocs;
-  return __real_malloc(n);
-}
-void *__wrap_calloc(size_t a, size_t b)
-{
-  g_allocs += g_count_allocs;
-  return __real_calloc(a, b);
-}
-void *__wrap_realloc(void *p, size_t n)
-{
-  g_allocs += g_count_allocs;
-  return __real_realloc(p, n);
-}
+extern long alloc_counter; /* tests/alloc_counter.c (linked with --wrap) */
 
 static firas_scenario_t sc;
 static firas_model_t *model;
@@ -109,12 +90,11 @@ START_TEST(decoder_matches_lcm_gen)
   int len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m);
   ck_assert_int_gt(len, 0);
   exec_arm_state_t s;
-  g_allocs = 0;
-  g_count_allocs = 1;
+  const long allocs0 = alloc_counter;
   int rc = exec_decode_arm_state(buf, len, &s);
-  g_count_allocs = 0;
+  const long allocs = alloc_counter - allocs0;
   ck_assert_int_eq(rc, 0);
-  ck_assert_int_eq(g_allocs, 0);
+  ck_assert_int_eq(allocs, 0);
   ck_assert_int_eq(s.utime, 123456);
   ck_assert_int_eq(s.tick, 789);
   ck_assert_int_eq(s.num_joints, 4);
@@ -414,15 +394,14 @@ START_TEST(no_allocation_per_state)
   exec_on_task(node, &t);
   exec_arm_state_t s = state_at(0);
   exec_on_state(node, 0, &s);
-  g_allocs = 0;
-  g_count_allocs = 1;
+  const long allocs0 = alloc_counter;
   for (int k = 1; k < 500; k++) {
     s = state_at(k);
     s.q[0] += 1e-4 * k;
     exec_on_state(node, 0, &s);
   }
-  g_count_allocs = 0;
-  ck_assert_int_eq(g_allocs, 0);
+  const long allocs = alloc_counter - allocs0;
+  ck_assert_int_eq(allocs, 0);
   teardown();
 }
 END_TEST
