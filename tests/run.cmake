@@ -1,6 +1,7 @@
 # Each shipped scenario end to end (plant, execution, plan, lcm-logger),
 # judged from the log.
-add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
+add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c
+  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
 target_link_libraries(test_run PRIVATE firas_log PkgConfig::CHECK m)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles)
   add_test(NAME run.${s}
@@ -10,7 +11,8 @@ foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
 endforeach()
 
 # Faults: the execution process killed mid-run and restarted.
-add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c)
+add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c
+  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
 target_link_libraries(test_fault PRIVATE firas_log PkgConfig::CHECK m)
 add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}

@@ -8,6 +8,7 @@
 
 #include "firas/log.h"
 #include "firas/metrics.h"
+#include "run_fixture.h"
 
 static const char *scenario_path, *log_path;
 static double watchdog_ms;
@@ -17,14 +18,11 @@ static firas_model_t *model;
 static firas_data_t *data;
 static int64_t kill_us, restart_us; /* last command before, first after the gap */
 
+static const run_fixture_t fixture = {&sc, &lg, &model, &data, NULL};
+
 static void setup(void)
 {
-  char err[FIRAS_ERR_LEN];
-  ck_assert_msg(firas_scenario_load(scenario_path, &sc, err, sizeof err) == FIRAS_OK,
-                "%s", err);
-  ck_assert_int_eq(firas_log_load(log_path, "", &lg), FIRAS_OK);
-  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
-  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  run_fixture_open(&fixture, scenario_path, log_path);
   int64_t widest = 0;
   for (int i = 1; i < lg->num_commands; i++) {
     int64_t gap = lg->command_wall_us[i] - lg->command_wall_us[i - 1];
@@ -38,12 +36,7 @@ static void setup(void)
                 (long long)widest);
 }
 
-static void teardown(void)
-{
-  firas_data_destroy(data);
-  firas_model_destroy(model);
-  firas_log_destroy(lg);
-}
+static void teardown(void) { run_fixture_close(&fixture); }
 
 static double tool_speed(const firas_arm_state_t *s)
 {

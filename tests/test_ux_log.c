@@ -14,6 +14,7 @@
 
 #include "firas/log.h"
 #include "firas/metrics.h"
+#include "run_fixture.h"
 
 static const char *scenario_path, *log_path;
 static int interrupted;
@@ -23,23 +24,10 @@ static firas_model_t *model;
 static firas_data_t *data;
 static firas_run_metrics_t m;
 
-static void setup(void)
-{
-  char err[FIRAS_ERR_LEN];
-  ck_assert_msg(firas_scenario_load(scenario_path, &sc, err, sizeof err) == FIRAS_OK,
-                "%s", err);
-  ck_assert_int_eq(firas_log_load(log_path, "", &lg), FIRAS_OK);
-  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
-  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
-  ck_assert_int_eq(firas_run_metrics(&sc, model, data, lg, &m), FIRAS_OK);
-}
+static const run_fixture_t fixture = {&sc, &lg, &model, &data, &m};
 
-static void teardown(void)
-{
-  firas_data_destroy(data);
-  firas_model_destroy(model);
-  firas_log_destroy(lg);
-}
+static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
+static void teardown(void) { run_fixture_close(&fixture); }
 
 /* The recorder was stopped cleanly: reading event after event ends exactly
  * at the end of the file (a torn last event would stop the reader early). */

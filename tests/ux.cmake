@@ -3,7 +3,8 @@
 # Multi-process tests run inside ${FIRAS_NETNS}; logs are judged by
 # tests/test_ux_log.c with the log reader.
 
-add_executable(test_ux_log ${CMAKE_CURRENT_LIST_DIR}/test_ux_log.c)
+add_executable(test_ux_log ${CMAKE_CURRENT_LIST_DIR}/test_ux_log.c
+  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
 target_link_libraries(test_ux_log PRIVATE firas_log PkgConfig::CHECK m)
 
 set(ux_scenario ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
