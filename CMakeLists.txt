@@ -23,7 +23,6 @@ pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
-set(FIRAS_INCLUDE_DIR ${CMAKE_SOURCE_DIR}/include)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
@@ -31,5 +30,9 @@ add_subdirectory(lcmtypes)
 add_subdirectory(model)
 add_subdirectory(plant)
 add_subdirectory(execution)
+add_subdirectory(strategic)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+# Who may use whom (tools/arch/boundaries.cmake, docs/architecture.md).
+firas_check_boundaries()

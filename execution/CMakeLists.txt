@@ -1,7 +1,7 @@
 # The execution level: the control law (C++17/Eigen behind
-# include/firas/control.h), the process logic (C11) and the process.
+# execution/include/firas/control.h), the process logic (C11) and the process.
 add_library(firas_control STATIC control.cpp)
-target_include_directories(firas_control PUBLIC ${FIRAS_INCLUDE_DIR})
+target_include_directories(firas_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_control PUBLIC firas_model PRIVATE Eigen3::Eigen)
 set_target_properties(firas_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -9,6 +9,7 @@ set_target_properties(firas_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # the tests.
 add_library(firas_exec STATIC exec.c)
 target_include_directories(firas_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(firas_exec PROPERTIES FIRAS_PRIVATE_TO execution)
 target_link_libraries(firas_exec PUBLIC firas_control firas_lcmtypes)
 
 add_executable(firas-execution main.c)

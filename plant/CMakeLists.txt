@@ -2,6 +2,7 @@
 # can drive it directly) and the firas-plant process on the bus (main.c).
 add_library(firas_plant_core STATIC plant.c)
 target_include_directories(firas_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(firas_plant_core PROPERTIES FIRAS_PRIVATE_TO plant)
 target_link_libraries(firas_plant_core PUBLIC firas_model PkgConfig::ODE m)
 
 add_executable(firas-plant main.c)

@@ -1,13 +1,22 @@
+# The boundary check (run by the top level once every target exists).
+include(arch/boundaries.cmake)
+
 # Log reading and run figures, shared by the summary tool and the tests.
 add_library(firas_log STATIC log.c metrics.c)
+target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 
 add_executable(firas-summary firas_summary.c)
 target_link_libraries(firas-summary PRIVATE firas_log PkgConfig::CJSON)
 
-include(${CMAKE_CURRENT_LIST_DIR}/scenario_check.cmake)
-include(${CMAKE_CURRENT_LIST_DIR}/plan.cmake)
-include(${CMAKE_CURRENT_LIST_DIR}/progress.cmake)
+# Validates scenario files (docs/scenarios.md).
+add_executable(firas-scenario-check firas_scenario_check.c)
+target_link_libraries(firas-scenario-check PRIVATE firas_model)
+
+# The run's progress line, from EXEC_STATUS and ARM_STATE (./firas run
+# starts it).
+add_executable(firas-progress progress.c)
+target_link_libraries(firas-progress PRIVATE firas_lcmtypes m)
 
 add_executable(firas-bench firas_bench.c)
 target_link_libraries(firas-bench PRIVATE firas_control firas_lcmtypes)
