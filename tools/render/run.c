@@ -1,0 +1,171 @@
+/* A run of firas-render: the bus (a log through LCM's file:// provider, or
+ * live), the render thread, the receive loop, the summary. */
+#include <errno.h>
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "app.h"
+
+volatile sig_atomic_t g_stop;
+static void on_signal(int sig) { (void)sig; g_stop = 1; }
+
+static int mkdir_p(const char *dir)
+{
+  char buf[PATH_MAX];
+  if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf)
+    return -1;
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = 0;
+      if (mkdir(buf, 0777) && errno != EEXIST)
+        return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) && errno != EEXIST)
+    return -1;
+  struct stat st;
+  return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+/* Channel names and --out. */
+static rnd_outcome_t prepare(app_t *a)
+{
+  const options_t *o = &a->o;
+  char msg[PATH_MAX + 128];
+  if (firas_channel_name(a->ch_state, sizeof a->ch_state, o->prefix, FIRAS_CH_ARM_STATE) ||
+      firas_channel_name(a->ch_task, sizeof a->ch_task, o->prefix, FIRAS_CH_EXEC_TASK) ||
+      firas_channel_name(a->ch_status, sizeof a->ch_status, o->prefix, FIRAS_CH_EXEC_STATUS) ||
+      firas_channel_name(a->ch_scn, sizeof a->ch_scn, o->prefix, FIRAS_CH_SCENARIO))
+    return rnd_die_user("--prefix: too long");
+  if (mkdir_p(o->out)) {
+    snprintf(msg, sizeof msg, "--out %s: cannot create the directory: %s", o->out,
+             strerror(errno));
+    return rnd_die_user(msg);
+  }
+  return RND_DONE;
+}
+
+/* The log through file:// at full speed, after checking it is one. */
+static rnd_outcome_t open_log(const char *log, lcm_t **lcm)
+{
+  char real[PATH_MAX], url[PATH_MAX + 32], msg[PATH_MAX + 128];
+  FILE *f = fopen(log, "rb");
+  if (!f || !realpath(log, real)) {
+    snprintf(msg, sizeof msg, "%s: cannot read: %s", log, strerror(errno));
+    if (f)
+      fclose(f);
+    return rnd_die_user(msg);
+  }
+  fclose(f);
+  /* A first event, checked here: LCM's provider would print its own
+   * message about a file that is not a log. */
+  lcm_eventlog_t *el = lcm_eventlog_create(real, "r");
+  lcm_eventlog_event_t *ev = el ? lcm_eventlog_read_next_event(el) : NULL;
+  if (ev)
+    lcm_eventlog_free_event(ev);
+  if (el)
+    lcm_eventlog_destroy(el);
+  snprintf(msg, sizeof msg, "%s: not an LCM log (or empty)", log);
+  if (!ev)
+    return rnd_die_user(msg);
+  /* speed=0: as fast as the events are handled, none skipped. */
+  snprintf(url, sizeof url, "file://%s?speed=0", real);
+  if (!(*lcm = lcm_create(url)))
+    return rnd_die_user(msg);
+  return RND_DONE;
+}
+
+static rnd_outcome_t open_bus(const options_t *o, lcm_t **lcm)
+{
+  if (o->log)
+    return open_log(o->log, lcm);
+  if (!(*lcm = lcm_create(o->url)))
+    return rnd_die_user("cannot create the LCM bus (check --lcm-url / LCM_DEFAULT_URL)");
+  return RND_DONE;
+}
+
+/* Receives until the log ends, a signal, a failure or --idle. */
+static void receive(app_t *a, lcm_t *lcm)
+{
+  const options_t *o = &a->o;
+  if (!o->live) {
+    while (!g_stop && !rnd_has_failed(a) && lcm_handle(lcm) == 0)
+      ;
+    return;
+  }
+  fprintf(stderr, PROG ": listening (%s)\n", o->url ? o->url : "LCM_DEFAULT_URL");
+  while (!g_stop && !rnd_has_failed(a)) {
+    int r = lcm_handle_timeout(lcm, 100);
+    if (r < 0 && errno != EINTR)
+      break;
+    if (o->idle_s > 0 && a->have_last &&
+        (firas_wall_ns() - a->last_state_ns) * 1e-9 > o->idle_s)
+      break;
+  }
+  while (lcm_handle_timeout(lcm, 0) > 0) /* what is already queued */
+    ;
+}
+
+/* The summary and the warnings; the outcome of the run. */
+static rnd_outcome_t report(const app_t *a, int interrupted)
+{
+  const options_t *o = &a->o;
+  rnd_outcome_t ret = RND_DONE;
+  if (a->failed) {
+    fprintf(stderr, PROG ": %s\n", a->fail_msg);
+    ret = a->failed;
+  } else if (interrupted) {
+    fprintf(stderr, PROG ": interrupted: %lld frames written\n", (long long)a->frames);
+    ret = RND_FAILED;
+  } else if (!a->frames) {
+    fprintf(stderr, PROG ": no ARM_STATE %s: no frame\n", o->live ? "received" : "in the log");
+    ret = RND_USER;
+  } else {
+    printf(PROG ": %lld frames (%06lld..%06lld) at %d fps, %dx%d, in %s\n",
+           (long long)a->frames, (long long)a->first_k, (long long)a->last_k, o->fps,
+           o->width, o->height, o->out);
+  }
+  if (a->scn_differs)
+    fprintf(stderr, PROG ": warning: SCENARIO changed during the run; the first was used\n");
+  if (a->invalid)
+    fprintf(stderr, PROG ": %lld invalid messages ignored\n", (long long)a->invalid);
+  if (a->out_of_order)
+    fprintf(stderr, PROG ": %lld ARM_STATE older than the latest ignored\n",
+            (long long)a->out_of_order);
+  return ret;
+}
+
+rnd_outcome_t rnd_run(app_t *a)
+{
+  lcm_t *lcm;
+  rnd_outcome_t ret = prepare(a);
+  if (ret != RND_DONE || (ret = open_bus(&a->o, &lcm)) != RND_DONE)
+    return ret;
+  pthread_mutex_init(&a->mu, NULL);
+  pthread_cond_init(&a->cv, NULL);
+  rnd_sched_subscribe(a, lcm);
+  struct sigaction sa = {.sa_handler = on_signal};
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  pthread_t th;
+  if (pthread_create(&th, NULL, rnd_worker, a)) {
+    lcm_destroy(lcm);
+    fprintf(stderr, PROG ": cannot start the render thread\n");
+    return RND_FAILED;
+  }
+  receive(a, lcm);
+  int interrupted = a->o.log && g_stop;
+  rnd_sched_flush(a);
+  pthread_join(th, NULL);
+  lcm_destroy(lcm);
+  ret = report(a, interrupted);
+  if (ret == RND_DONE && a->o.mp4)
+    rnd_make_mp4(&a->o, a->first_k); /* its failure is said; the frames stand */
+  fflush(stdout);
+  rnd_sched_free(a);
+  return ret;
+}

@@ -1,0 +1,268 @@
+/* The frame scheduler (main thread): receives ARM_STATE, EXEC_TASK,
+ * EXEC_STATUS and SCENARIO, and turns states into frames.
+ *
+ * Frame k is the instant t_k = floor(k * 1e6 / fps) us of sim time and
+ * shows the latest ARM_STATE with utime <= t_k, the latest EXEC_TASK and
+ * EXEC_STATUS with utime <= t_k (in arrival order). Frames run from the
+ * first instant at or after the first state to the last instant at or
+ * before the last state: a run logged from utime 0 to D us gives
+ * floor(D * fps / 1e6) + 1 frames, named PREFIX%06d.png by k. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "firas_arm_state_t.h"
+#include "firas_exec_status_t.h"
+#include "firas_exec_task_t.h"
+#include "firas_scenario_msg_t.h"
+
+/* A frame is finalised once states reach this far past its instant, so
+ * that an EXEC_TASK/EXEC_STATUS of that instant arriving a little after
+ * the next state (another process) is still taken into account. */
+#define FRAME_LAG_US 50000
+
+rnd_outcome_t rnd_has_failed(app_t *a)
+{
+  pthread_mutex_lock(&a->mu);
+  rnd_outcome_t f = a->failed;
+  pthread_mutex_unlock(&a->mu);
+  return f;
+}
+
+static void push_ready(app_t *a, job_t *j)
+{
+  j->next = NULL;
+  pthread_mutex_lock(&a->mu);
+  if (a->ready_tail)
+    a->ready_tail->next = j;
+  else
+    a->ready_head = j;
+  a->ready_tail = j;
+  pthread_cond_broadcast(&a->cv);
+  pthread_mutex_unlock(&a->mu);
+}
+
+/* Latest task/status (arrival order) with utime <= t. */
+static void finalise(app_t *a, job_t *j)
+{
+  for (int i = a->num_tasks - 1; i >= 0; i--)
+    if (a->tasks[i]->utime <= j->t_us) {
+      j->task = a->tasks[i];
+      break;
+    }
+  for (int i = a->num_stats - 1; i >= 0; i--)
+    if (a->stats[i].utime <= j->t_us) {
+      j->have_status = 1;
+      j->st = a->stats[i];
+      break;
+    }
+  push_ready(a, j);
+}
+
+static void finalise_until(app_t *a, int64_t u, int all)
+{
+  while (a->pend_head && (all || a->pend_head->t_us + FRAME_LAG_US < u)) {
+    job_t *j = a->pend_head;
+    a->pend_head = j->next;
+    if (!a->pend_head)
+      a->pend_tail = NULL;
+    finalise(a, j);
+  }
+}
+
+/* Frames at instants in [last_utime, u) get the last state. */
+static int emit_frames_before(app_t *a, int64_t u, int inclusive)
+{
+  for (;;) {
+    int64_t t = rnd_frame_utime(a->next_k, a->o.fps);
+    if (inclusive ? t > u : t >= u)
+      return 0;
+    job_t *j = calloc(1, sizeof *j);
+    if (!j)
+      return -1;
+    j->k = a->next_k++;
+    j->t_us = t;
+    j->n = a->n_last;
+    memcpy(j->q, a->last_q, sizeof(double) * (size_t)a->n_last);
+    if (a->pend_tail)
+      a->pend_tail->next = j;
+    else
+      a->pend_head = j;
+    a->pend_tail = j;
+  }
+}
+
+static void on_state(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  app_t *a = user;
+  firas_arm_state_t s;
+  if (firas_arm_state_t_decode(rbuf->data, 0, (int)rbuf->data_size, &s) < 0) {
+    a->invalid++;
+    return;
+  }
+  if (s.num_joints < 1 || s.num_joints > FIRAS_MAX_JOINTS || s.utime < 0 ||
+      !firas_all_finite(s.q, s.num_joints) ||
+      (a->have_last && s.num_joints != a->n_last)) {
+    a->invalid++;
+  } else if (a->have_last && s.utime < a->last_utime) {
+    a->out_of_order++;
+  } else {
+    if (!a->have_last)
+      a->next_k = rnd_first_frame(s.utime, a->o.fps);
+    else if (emit_frames_before(a, s.utime, 0))
+      g_stop = 1;
+    a->have_last = 1;
+    a->n_last = s.num_joints;
+    a->last_utime = s.utime;
+    memcpy(a->last_q, s.q, sizeof(double) * (size_t)s.num_joints);
+    a->num_states++;
+    a->last_state_ns = firas_wall_ns();
+    finalise_until(a, s.utime, 0);
+  }
+  firas_arm_state_t_decode_cleanup(&s);
+}
+
+static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  app_t *a = user;
+  firas_exec_task_t t;
+  if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, &t) < 0) {
+    a->invalid++;
+    return;
+  }
+  int ok = t.task_id > 0 && firas_all_finite(t.goal, 3) && t.num_psps >= 0 &&
+           t.num_psps <= FIRAS_MAX_PSPS;
+  for (int i = 0; ok && i < t.num_psps; i++)
+    ok = t.psps[i].link >= 0 && t.psps[i].link < FIRAS_MAX_JOINTS &&
+         firas_all_finite(t.psps[i].point, 3) && isfinite(t.psps[i].radius) &&
+         t.psps[i].radius >= 0;
+  if (!ok) {
+    a->invalid++;
+  } else if (!a->num_tasks || a->tasks[a->num_tasks - 1]->task_id != t.task_id) {
+    task_entry_t *e = calloc(1, sizeof *e);
+    if (e && t.num_psps)
+      e->psps = calloc((size_t)t.num_psps, sizeof *e->psps);
+    if (a->num_tasks == a->cap_tasks) {
+      int nc = a->cap_tasks ? 2 * a->cap_tasks : 16;
+      task_entry_t **nt = realloc(a->tasks, (size_t)nc * sizeof *nt);
+      if (nt)
+        a->tasks = nt, a->cap_tasks = nc;
+    }
+    if (!e || (t.num_psps && !e->psps) || a->num_tasks == a->cap_tasks) {
+      if (e)
+        free(e->psps);
+      free(e);
+      g_stop = 1;
+    } else {
+      e->utime = t.utime, e->task_id = t.task_id, e->num_psps = t.num_psps;
+      memcpy(e->goal, t.goal, sizeof e->goal);
+      for (int i = 0; i < t.num_psps; i++) {
+        e->psps[i].link = t.psps[i].link;
+        memcpy(e->psps[i].point, t.psps[i].point, sizeof e->psps[i].point);
+        e->psps[i].radius = t.psps[i].radius;
+      }
+      a->tasks[a->num_tasks++] = e;
+    }
+  }
+  firas_exec_task_t_decode_cleanup(&t);
+}
+
+static void on_status(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  app_t *a = user;
+  firas_exec_status_t m;
+  if (firas_exec_status_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+    a->invalid++;
+    return;
+  }
+  if (!isfinite(m.distance) || m.num_objects < 0 ||
+      !firas_all_finite(m.clearance, m.num_objects)) {
+    a->invalid++;
+  } else {
+    if (a->num_stats == a->cap_stats) {
+      int nc = a->cap_stats ? 2 * a->cap_stats : 1024;
+      status_sum_t *ns = realloc(a->stats, (size_t)nc * sizeof *ns);
+      if (!ns) {
+        g_stop = 1;
+        firas_exec_status_t_decode_cleanup(&m);
+        return;
+      }
+      a->stats = ns, a->cap_stats = nc;
+    }
+    status_sum_t *s = &a->stats[a->num_stats++];
+    *s = (status_sum_t){.utime = m.utime, .state = m.state, .distance = m.distance};
+    for (int i = 0; i < m.num_objects; i++)
+      if (!s->have_clearance || m.clearance[i] < s->min_clearance)
+        s->have_clearance = 1, s->min_clearance = m.clearance[i];
+  }
+  firas_exec_status_t_decode_cleanup(&m);
+}
+
+static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  app_t *a = user;
+  firas_scenario_msg_t m;
+  if (firas_scenario_msg_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+    a->invalid++;
+    return;
+  }
+  char *json = m.json ? strdup(m.json) : NULL;
+  firas_scenario_msg_t_decode_cleanup(&m);
+  if (!json) {
+    a->invalid++;
+    return;
+  }
+  pthread_mutex_lock(&a->mu);
+  if (!a->scn_json) {
+    a->scn_json = json;
+    json = NULL;
+    pthread_cond_broadcast(&a->cv);
+  } else if (strcmp(a->scn_json, json)) {
+    a->scn_differs = 1;
+  }
+  pthread_mutex_unlock(&a->mu);
+  free(json);
+}
+
+
+void rnd_sched_subscribe(app_t *a, lcm_t *lcm)
+{
+  lcm_subscription_t *subs[4] = {
+      lcm_subscribe(lcm, a->ch_state, on_state, a),
+      lcm_subscribe(lcm, a->ch_task, on_task, a),
+      lcm_subscribe(lcm, a->ch_status, on_status, a),
+      lcm_subscribe(lcm, a->ch_scn, on_scenario, a)};
+  for (int i = 0; i < 4; i++)
+    lcm_subscription_set_queue_capacity(subs[i], 0); /* 0: unbounded */
+}
+
+void rnd_sched_flush(app_t *a)
+{
+  if (a->have_last && emit_frames_before(a, a->last_utime, 1) == 0)
+    finalise_until(a, 0, 1);
+  pthread_mutex_lock(&a->mu);
+  a->producer_done = 1;
+  pthread_cond_broadcast(&a->cv);
+  pthread_mutex_unlock(&a->mu);
+}
+
+void rnd_sched_free(app_t *a)
+{
+  for (int i = 0; i < a->num_tasks; i++) {
+    free(a->tasks[i]->psps);
+    free(a->tasks[i]);
+  }
+  free(a->tasks);
+  free(a->stats);
+  free(a->scn_json);
+  while (a->ready_head) {
+    job_t *j = a->ready_head;
+    a->ready_head = j->next;
+    free(j);
+  }
+}
