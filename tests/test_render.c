@@ -65,15 +65,20 @@ START_TEST(planar_detection)
   static firas_scenario_t sc;
   firas_model_t *m;
   double a[3];
+  int planar;
   load(FIRAS_SCENARIO_DIR "/theta4.json", &sc, &m);
-  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 1);
+  ck_assert_int_eq(rnd_is_planar(&sc, m, &planar, a), FIRAS_OK);
+  ck_assert_int_eq(planar, 1);
   ck_assert(fabs(fabs(a[1]) - 1) < 1e-12);
   firas_model_destroy(m);
   load(FIRAS_SCENARIO_DIR "/rotheta2.json", &sc, &m); /* R, prismatic in plane, R */
-  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 1);
+  ck_assert_int_eq(rnd_is_planar(&sc, m, &planar, a), FIRAS_OK);
+  ck_assert_int_eq(planar, 1);
   firas_model_destroy(m);
   load(FIRAS_SCENARIO_DIR "/ram.json", &sc, &m);
-  ck_assert_int_eq(rnd_is_planar(&sc, m, a), 0);
+  ck_assert_int_eq(rnd_is_planar(&sc, m, &planar, a), FIRAS_OK);
+  ck_assert_int_eq(planar, 0);
+  ck_assert_int_eq(rnd_is_planar(NULL, m, &planar, a), FIRAS_ERR_INVALID_ARG);
   firas_model_destroy(m);
 }
 END_TEST

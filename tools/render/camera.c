@@ -35,16 +35,20 @@ static void mat_vec(const double R[9], const double v[3], double o[3])
     o[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
 }
 
-int rnd_is_planar(const firas_scenario_t *sc, const firas_model_t *model,
-                  double axis[3])
+firas_status_t rnd_is_planar(const firas_scenario_t *sc, const firas_model_t *model,
+                             int *is_planar, double axis[3])
 {
+  if (!sc || !model || !is_planar)
+    return FIRAS_ERR_INVALID_ARG;
+  *is_planar = 0;
   firas_data_t *d = NULL;
-  if (firas_data_create(model, &d) != FIRAS_OK)
-    return 0;
+  firas_status_t st = firas_data_create(model, &d);
+  if (st != FIRAS_OK)
+    return st;
   int planar = 0;
   double a[3] = {0, 0, 0};
   double world_axes[FIRAS_MAX_JOINTS][3];
-  if (firas_fk(model, d, sc->q0) == FIRAS_OK) {
+  if ((st = firas_fk(model, d, sc->q0)) == FIRAS_OK) {
     int have = 0, ok = 1;
     for (int i = 0; i < sc->num_joints; i++) {
       double R[9], p[3];
@@ -70,7 +74,8 @@ int rnd_is_planar(const firas_scenario_t *sc, const firas_model_t *model,
   firas_data_destroy(d);
   if (planar && axis)
     memcpy(axis, a, 3 * sizeof(double));
-  return planar;
+  *is_planar = planar;
+  return st;
 }
 
 /* Grows box [lo, hi] to hold a sphere of radius r at c. */
@@ -99,25 +104,10 @@ static void orient(double f[3], double up[3], double r[3], const double f_in[3],
   normalize3(up);
 }
 
-firas_status_t rnd_camera_default(const firas_scenario_t *sc,
-                                  const firas_model_t *model, int width,
-                                  int height, rnd_camera_t *cam)
+/* The arm's reach from its first joint: every offset, prismatic travel,
+ * the tool, plus the thickest capsule; m, at least 1 mm. */
+static double arm_reach(const firas_scenario_t *sc)
 {
-  if (!sc || !model || !cam || width <= 0 || height <= 0)
-    return FIRAS_ERR_INVALID_ARG;
-  firas_data_t *d = NULL;
-  if (firas_data_create(model, &d) != FIRAS_OK)
-    return FIRAS_ERR_NOMEM;
-  double R[9], base[3];
-  firas_status_t st = firas_fk(model, d, sc->q0);
-  if (st == FIRAS_OK)
-    st = firas_link_pose(model, d, 0, R, base);
-  firas_data_destroy(d);
-  if (st != FIRAS_OK)
-    return st;
-
-  /* The arm's reach from its first joint: every offset, prismatic travel,
-   * the tool, plus the thickest capsule. */
   double reach = norm3(sc->tool), rmax = 0;
   for (int i = 0; i < sc->num_joints; i++) {
     const firas_joint_spec_t *j = &sc->joints[i];
@@ -133,13 +123,17 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   reach += rmax;
   if (!(reach > 1e-3))
     reach = 1e-3;
+  return reach;
+}
 
-  double axis[3];
-  int planar = rnd_is_planar(sc, model, axis);
-  /* Points to frame: the reach (a disc in the arm's plane, else a sphere)
-   * clipped a little under the floor, the objects, the goals. */
-  enum { MAXP = 512 };
-  double pts[MAXP][3];
+enum { MAXP = 512 }; /* points to frame, at most */
+
+/* Points to frame: the reach (a disc in the arm's plane, else a sphere)
+ * clipped a little under the floor, the objects, the goals. Returns how
+ * many. */
+static int frame_points(const firas_scenario_t *sc, const double base[3], double reach,
+                        int planar, const double axis[3], double pts[MAXP][3])
+{
   int np = 0;
   double floor_z = fmin(0.0, base[2]) - 0.15 * reach;
   double e1[3], e2[3], z[3] = {0, 0, 1}, x[3] = {1, 0, 0};
@@ -177,12 +171,16 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   }
   for (int i = 0; i < sc->num_ops; i++)
     memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+  return np;
+}
 
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (int k = 0; k < np; k++)
-    grow(lo, hi, pts[k], 0);
-  double target[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
-  double fwd[3], up_hint[3] = {0, 0, 1};
+/* Viewing direction and up hint: perpendicular to a planar arm's plane
+ * (world x to the right; from above when the plane is horizontal), else
+ * three-quarter view. */
+static void view_direction(int planar, const double axis[3], double fwd[3],
+                           double up_hint[3])
+{
+  up_hint[0] = 0, up_hint[1] = 0, up_hint[2] = 1;
   if (planar) {
     if (fabs(axis[2]) > 0.99) { /* horizontal plane: from above */
       fwd[0] = 0, fwd[1] = 0, fwd[2] = -1;
@@ -198,11 +196,14 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
     double az = -45 * DEG, el = 30 * DEG;
     fwd[0] = -cos(el) * cos(az), fwd[1] = -cos(el) * sin(az), fwd[2] = -sin(el);
   }
-  double f[3], u[3], r[3];
-  orient(f, u, r, fwd, up_hint);
+}
 
-  /* The nearest eye distance at which every point is inside the view:
-   * |v.r| <= tan(fovx/2) (dist + v.f), likewise for u; 5 % margin. */
+/* The nearest eye distance at which every point is inside the view:
+ * |v.r| <= tan(fovx/2) (dist + v.f), likewise for u; 5 % margin. */
+static double fit_distance(const double pts[][3], int np, const double target[3],
+                           const double f[3], const double u[3], const double r[3],
+                           int width, int height)
+{
   double ty = tan(DEFAULT_FOV * DEG / 2), tx = ty * width / height;
   double dist = 0;
   for (int k = 0; k < np; k++) {
@@ -214,6 +215,39 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   }
   if (!(dist > 1e-3))
     dist = 1.0;
+  return dist;
+}
+
+firas_status_t rnd_camera_default(const firas_scenario_t *sc,
+                                  const firas_model_t *model, int width,
+                                  int height, rnd_camera_t *cam)
+{
+  if (!sc || !model || !cam || width <= 0 || height <= 0)
+    return FIRAS_ERR_INVALID_ARG;
+  firas_data_t *d = NULL;
+  if (firas_data_create(model, &d) != FIRAS_OK)
+    return FIRAS_ERR_NOMEM;
+  double R[9], base[3];
+  firas_status_t st = firas_fk(model, d, sc->q0);
+  if (st == FIRAS_OK)
+    st = firas_link_pose(model, d, 0, R, base);
+  firas_data_destroy(d);
+  if (st != FIRAS_OK)
+    return st;
+  double reach = arm_reach(sc), axis[3];
+  int planar;
+  if ((st = rnd_is_planar(sc, model, &planar, axis)) != FIRAS_OK)
+    return st;
+  double pts[MAXP][3];
+  int np = frame_points(sc, base, reach, planar, axis, pts);
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (int k = 0; k < np; k++)
+    grow(lo, hi, pts[k], 0);
+  double target[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double fwd[3], up_hint[3], f[3], u[3], r[3];
+  view_direction(planar, axis, fwd, up_hint);
+  orient(f, u, r, fwd, up_hint);
+  double dist = fit_distance((const double(*)[3])pts, np, target, f, u, r, width, height);
   for (int i = 0; i < 3; i++) {
     cam->target[i] = target[i];
     cam->eye[i] = target[i] - dist * f[i];

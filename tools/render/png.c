@@ -7,6 +7,8 @@
 firas_status_t rnd_png_write_stream(FILE *f, int width, int height,
                                     const unsigned char *rgb)
 {
+  if (!f || !rgb || width <= 0 || height <= 0)
+    return FIRAS_ERR_INVALID_ARG;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
   if (!png)
     return FIRAS_ERR_NOMEM;
@@ -34,6 +36,8 @@ firas_status_t rnd_png_write_stream(FILE *f, int width, int height,
 firas_status_t rnd_png_write(const char *path, int width, int height,
                              const unsigned char *rgb)
 {
+  if (!path || !rgb || width <= 0 || height <= 0)
+    return FIRAS_ERR_INVALID_ARG;
   FILE *f = fopen(path, "wb");
   if (!f)
     return FIRAS_ERR_IO;
@@ -46,6 +50,8 @@ firas_status_t rnd_png_write(const char *path, int width, int height,
 firas_status_t rnd_png_read(const char *path, int *width, int *height,
                             unsigned char **rgb)
 {
+  if (!path || !width || !height || !rgb)
+    return FIRAS_ERR_INVALID_ARG;
   png_image img = {.version = PNG_IMAGE_VERSION};
   if (!png_image_begin_read_from_file(&img, path))
     return FIRAS_ERR_IO;

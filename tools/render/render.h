@@ -8,6 +8,11 @@
  * its centre at (i + 0.5, j + 0.5). Frame k of a run is the picture at the
  * sim-time instant t_k = floor(k * 1e6 / fps) us, showing the latest
  * ARM_STATE with utime <= t_k.
+ *
+ * Return convention: firas_status_t (FIRAS_OK = 0) for every function that
+ * can fail; the few that return an int return a value (a predicate, a
+ * width), said per function. Nothing here keeps global state; nothing but
+ * the scene (rnd_scene_t, one per thread) owns memory.
  */
 #ifndef FIRAS_RENDER_H
 #define FIRAS_RENDER_H
@@ -39,43 +44,67 @@ typedef struct {
 } rnd_camera_t;
 
 /**
- * 1 if every revolute axis of the model at q0 is parallel to one axis a
- * and every prismatic axis is perpendicular to it (a planar arm; *axis
- * receives a), else 0. A chain without a revolute joint is not planar.
+ * Whether the arm is planar at sc->q0: every revolute axis parallel to one
+ * axis a and every prismatic axis perpendicular to it (a chain without a
+ * revolute joint is not planar).
+ * @param model      built from sc (borrowed)
+ * @param is_planar  receives 1 (planar) or 0
+ * @param axis       receives a (unit, world) when planar; may be NULL
+ * Allocates (a firas_data_t, freed before it returns).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (sc, model or is_planar NULL);
+ *         FIRAS_ERR_NOMEM; a status of firas_fk (q0 not valid)
  */
-int rnd_is_planar(const firas_scenario_t *sc, const firas_model_t *model,
-                  double axis[3]);
+firas_status_t rnd_is_planar(const firas_scenario_t *sc,
+                             const firas_model_t *model, int *is_planar,
+                             double axis[3]);
 
 /**
- * The default camera for sc: a planar arm seen perpendicular to its plane
- * (x right, z up when the plane is vertical; from above when it is
- * horizontal), a spatial arm in three-quarter view (azimuth -45 deg,
- * elevation 30 deg); framing the arm's reach, the objects and the goals.
+ * The default camera for sc at width x height pixels: a planar arm seen
+ * perpendicular to its plane (x right, z up when the plane is vertical;
+ * from above when it is horizontal), a spatial arm in three-quarter view
+ * (azimuth -45 deg, elevation 30 deg); framing the arm's reach at q0 (cut
+ * a little under the floor), the objects and the plan's goals with a 5 %
+ * margin, 40 deg vertical field of view.
+ * @param model  built from sc (borrowed)
+ * @param cam    receives the camera (untouched on error)
+ * Allocates (a firas_data_t, freed before it returns).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL pointer, a size <= 0);
+ *         FIRAS_ERR_NOMEM; a status of firas_fk (q0 not valid)
  */
 firas_status_t rnd_camera_default(const firas_scenario_t *sc,
                                   const firas_model_t *model, int width,
                                   int height, rnd_camera_t *cam);
 
-/** The scenario's own camera (spec validated by the loader), up from world z. */
+/**
+ * The scenario's own camera (spec validated by the loader: eye != target,
+ * fov in (1, 170) deg): up is world z, or world y when looking straight up
+ * or down. No allocation; cannot fail.
+ */
 void rnd_camera_from_spec(const firas_camera_spec_t *spec, rnd_camera_t *cam);
 
-/** Column-major 4x4 view and projection matrices (OpenGL's convention). */
+/**
+ * Column-major 4x4 view and projection matrices (OpenGL's convention) of
+ * cam for a width x height image (> 0); near and far planes at 0.02 and 20
+ * times the eye-target distance. No allocation; cannot fail.
+ */
 void rnd_camera_matrices(const rnd_camera_t *cam, int width, int height,
                          double view[16], double proj[16]);
 
 /**
- * Pixel coordinates (from the top-left, see above) of world point X seen
- * by cam; returns 0 if the point is behind the camera, else 1.
+ * Pixel coordinates *px, *py (from the top-left, see above; may lie
+ * outside the image) of world point X (m) seen by cam. A predicate, not a
+ * status: returns 1 if the point is in front of the camera (then *px, *py
+ * are set), 0 if it is behind (they are not). No allocation.
  */
 int rnd_project(const rnd_camera_t *cam, int width, int height,
                 const double X[3], double *px, double *py);
 
 /* ---- Frame schedule ----------------------------------------------------- */
 
-/** Sim-time instant of frame k at fps frames per second, us. */
+/** Sim-time instant of frame k (>= 0) at fps (> 0) frames per second, us. */
 int64_t rnd_frame_utime(int64_t k, int fps);
 
-/** Index of the first frame at or after utime u (>= 0). */
+/** Index of the first frame at or after utime u (us; >= 0 returned). */
 int64_t rnd_first_frame(int64_t u, int fps);
 
 /* ---- Scene -------------------------------------------------------------- */
@@ -85,9 +114,9 @@ typedef struct {
   int64_t k;                     /**< frame index */
   int64_t utime;                 /**< the frame's instant t_k, us */
   int num_joints;
-  const double *q;               /**< the state's joint positions */
+  const double *q;               /**< the state's joint positions, rad or m */
   int have_goal;                 /**< 1 if a task (EXEC_TASK) gives the goal */
-  double goal[3];                /**< the latest task's goal, m */
+  double goal[3];                /**< the latest task's goal, m, world */
   int num_psps;                  /**< PSPs to draw (the latest task's) ... */
   const firas_psp_spec_t *psps;  /**< ... or NULL: the scenario's */
   int have_status;               /**< 1 if an EXEC_STATUS at or before t_k */
@@ -101,59 +130,82 @@ typedef struct rnd_scene rnd_scene_t;
 
 /**
  * Builds the OSMesa context and the static geometry (floor, capsules,
- * objects, envelopes when `envelopes`) for sc at width x height pixels.
- * *out is owned by the caller (rnd_scene_destroy). One scene per thread.
- * @return FIRAS_OK, FIRAS_ERR_INVALID_ARG, FIRAS_ERR_NOMEM, FIRAS_ERR_IO
- *         (OSMesa failed; err says why)
+ * objects, envelopes when `envelopes` != 0) for sc seen by cam at width x
+ * height pixels. sc and cam are copied. Allocates the scene, its model
+ * and its buffers; *out (NULL on error) is owned by the caller and freed
+ * with rnd_scene_destroy(). One scene per thread: the context is made
+ * current on the calling thread.
+ * @param err  receives one line saying why on error (may be NULL)
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL pointer, a size <= 0, an
+ *         object without a mesh); FIRAS_ERR_NOMEM; a status of the model or
+ *         of firas_object_init; FIRAS_ERR_IO (OSMesa or OpenGL failed)
  */
 firas_status_t rnd_scene_create(const firas_scenario_t *sc,
                                 const rnd_camera_t *cam, int width, int height,
                                 int envelopes, rnd_scene_t **out, char *err,
                                 size_t err_len);
-void rnd_scene_destroy(rnd_scene_t *s); /**< NULL is a no-op */
+
+/** Frees a scene and its context; NULL is a no-op. */
+void rnd_scene_destroy(rnd_scene_t *s);
 
 /**
- * Renders one frame; *rgb receives the scene's top-down RGB buffer
- * (width * height * 3 bytes, owned by the scene, valid until the next
- * call). Frames must come in increasing k (the trail keeps the tool point
- * of every frame drawn so far).
+ * Renders frame f; *rgb receives the scene's top-down RGB buffer (width *
+ * height * 3 bytes, owned by the scene, valid until the next call). Frames
+ * must come in increasing k (the trail keeps the tool point of every frame
+ * drawn so far; a k drawn again adds no point). Same inputs, same bytes.
+ * Allocates only to grow the trail (amortised doubling).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL pointer, num_joints not
+ *         the scenario's); FIRAS_ERR_NONFINITE (q); FIRAS_ERR_NOMEM (the
+ *         trail); FIRAS_ERR_IO (OSMesa or OpenGL failed); a status of
+ *         firas_fk
  */
 firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
                                 const unsigned char **rgb);
 
 /**
- * Colour of a PSP from its clearance c (m, from its sphere to the nearest
- * object's true surface) relative to that object's influence distance d:
- * r = c / d; r >= 1 green (outside every influence: no repulsion), r in
- * (0, 1) from green through yellow (r = 0.5) to red (r -> 0), r <= 0
- * (penetration) dark red. No object: grey.
+ * Colour (rgb in 0..1) of a PSP from its clearance c (m, from its sphere
+ * to the nearest object's true surface) relative to that object's
+ * influence distance d: ratio = c / d; >= 1 green (outside every
+ * influence: no repulsion), in (0, 1) from green through yellow (0.5) to
+ * red (-> 0), <= 0 (penetration) dark red. have_object 0: grey. No
+ * allocation; cannot fail.
  */
 void rnd_psp_colour(int have_object, double ratio, float rgb[3]);
 
 /* ---- Text and PNG ------------------------------------------------------- */
 
 /**
- * Draws text into a top-down RGB image with the embedded 5x7 font scaled
- * by `scale`, top-left corner at (x, y). Lower-case letters are drawn as
- * capitals; unknown characters as '?'. Returns the width drawn, px.
+ * Draws text into a top-down RGB image (width x height, 3 bytes a pixel)
+ * with the embedded 5x7 font scaled by `scale` (>= 1), top-left corner at
+ * pixel (x, y), clipped to the image. Lower-case letters are drawn as
+ * capitals; unknown characters as '?'. No allocation.
+ * @return the width drawn, px (a value, not a status)
  */
 int rnd_text(unsigned char *rgb, int width, int height, int x, int y,
              int scale, const unsigned char colour[3], const char *text);
 
-/** Width in pixels of text at `scale`. */
+/** Width in pixels of text drawn at `scale` (a value, not a status). */
 int rnd_text_width(const char *text, int scale);
 
-/** Writes a top-down RGB image as a PNG file (zlib level 3). */
+/**
+ * Writes a top-down RGB image (width x height, 3 bytes a pixel) as an
+ * 8-bit RGB PNG file at path (zlib level 3, sub filter: the same bytes for
+ * the same pixels), replacing it. Allocates only inside libpng.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL, a size <= 0);
+ *         FIRAS_ERR_NOMEM; FIRAS_ERR_IO (cannot open, write or close)
+ */
 firas_status_t rnd_png_write(const char *path, int width, int height,
                              const unsigned char *rgb);
 
-/** Same, to an open stream. */
+/** Same, to an open stream f (not closed). Same return codes. */
 firas_status_t rnd_png_write_stream(FILE *f, int width, int height,
                                     const unsigned char *rgb);
 
 /**
- * Reads an 8-bit RGB or RGBA PNG into a malloc'd top-down RGB buffer
- * (used by the tests).
+ * Reads an 8-bit RGB or RGBA PNG (alpha dropped) into a top-down RGB
+ * buffer *rgb, malloc'd: the caller frees it (used by the tests).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL); FIRAS_ERR_NOMEM;
+ *         FIRAS_ERR_IO (cannot read, or not a PNG)
  */
 firas_status_t rnd_png_read(const char *path, int *width, int *height,
                             unsigned char **rgb);

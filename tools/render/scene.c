@@ -422,32 +422,26 @@ static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
   rnd_text(s->rgb, s->w, s->h, pad, pad + lh, scale, white, l2);
 }
 
-firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
-                                const unsigned char **rgb)
+/* The tool point at every frame so far (once per k). */
+static firas_status_t trail_add(rnd_scene_t *s, int64_t k, const double tool[3])
 {
-  if (!s || !f || !rgb || !f->q || f->num_joints != s->sc.num_joints)
-    return FIRAS_ERR_INVALID_ARG;
-  if (!firas_all_finite(f->q, f->num_joints))
-    return FIRAS_ERR_NONFINITE;
-  firas_status_t st = firas_fk(s->model, s->data, f->q);
-  if (st != FIRAS_OK)
-    return st;
-  if (!OSMesaMakeCurrent(s->ctx, s->rgba, GL_UNSIGNED_BYTE, s->w, s->h))
-    return FIRAS_ERR_IO;
-  double tool[3];
-  firas_tool(s->model, s->data, tool, NULL);
-  if (f->k != s->last_k) { /* the trail: the tool at every frame so far */
-    if (s->trail_n == s->trail_cap) {
-      int nc = s->trail_cap ? 2 * s->trail_cap : 1024;
-      double *nt = realloc(s->trail, (size_t)nc * 3 * sizeof(double));
-      if (!nt)
-        return FIRAS_ERR_NOMEM;
-      s->trail = nt, s->trail_cap = nc;
-    }
-    memcpy(s->trail + 3 * s->trail_n++, tool, sizeof tool);
-    s->last_k = f->k;
+  if (k == s->last_k)
+    return FIRAS_OK;
+  if (s->trail_n == s->trail_cap) {
+    int nc = s->trail_cap ? 2 * s->trail_cap : 1024;
+    double *nt = realloc(s->trail, (size_t)nc * 3 * sizeof(double));
+    if (!nt)
+      return FIRAS_ERR_NOMEM;
+    s->trail = nt, s->trail_cap = nc;
   }
+  memcpy(s->trail + 3 * s->trail_n++, tool, 3 * sizeof(double));
+  s->last_k = k;
+  return FIRAS_OK;
+}
 
+/* Every GL state the frame depends on; camera matrices and lights. */
+static void begin_frame(const rnd_scene_t *s)
+{
   glViewport(0, 0, s->w, s->h);
   glDisable(GL_DITHER);
   glDisable(GL_BLEND);
@@ -467,58 +461,59 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
   set_lights();
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(s->V);
+}
 
-  glCallList(s->floor_list);
+/* Display list `list` in the frame T(p) R B (B: z along d), scaled. */
+static void call_along(const double R[9], const double p[3], const double d[3],
+                       const double scale[3], GLuint list)
+{
+  double M[16];
+  frame_along(R, p, d, 1, M);
+  glPushMatrix();
+  glMultMatrixd(M);
+  if (scale)
+    glScaled(scale[0], scale[1], scale[2]);
+  glCallList(list);
+  glPopMatrix();
+}
 
-  glEnable(GL_LIGHTING);
-  glCallList(s->objects_list);
-  /* Base plate, links (capsules), joints. */
-  {
-    double R[9], p[3], M[16];
-    firas_link_pose(s->model, s->data, 0, R, p);
-    double z[3] = {0, 0, 1}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    double r0 = s->sc.joints[0].radius;
-    frame_along(I, p, z, 1, M);
-    glPushMatrix();
-    glMultMatrixd(M);
-    glScaled(2.2 * r0, 2.2 * r0, 0.25 * r0);
-    glColor3ub(70, 74, 80);
-    glCallList(s->cylinder_list);
-    glPopMatrix();
-  }
+/* Base plate, links (capsules), joints (lit, at the current fk). */
+static void draw_arm(const rnd_scene_t *s)
+{
+  double R[9], p[3];
+  firas_link_pose(s->model, s->data, 0, R, p);
+  double z[3] = {0, 0, 1}, I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double r0 = s->sc.joints[0].radius;
+  glColor3ub(70, 74, 80);
+  call_along(I, p, z, (double[3]){2.2 * r0, 2.2 * r0, 0.25 * r0}, s->cylinder_list);
   for (int i = 0; i < s->sc.num_joints; i++) {
     const firas_joint_spec_t *j = &s->sc.joints[i];
-    double R[9], p[3], M[16];
     firas_link_pose(s->model, s->data, i, R, p);
     double L = sqrt(j->tip[0] * j->tip[0] + j->tip[1] * j->tip[1] + j->tip[2] * j->tip[2]);
     double d[3] = {0, 0, 1};
     if (L > 1e-9)
       d[0] = j->tip[0] / L, d[1] = j->tip[1] / L, d[2] = j->tip[2] / L;
-    frame_along(R, p, d, 1, M);
-    glPushMatrix();
-    glMultMatrixd(M);
     if (i % 2)
       glColor3ub(110, 150, 205);
     else
       glColor3ub(70, 110, 170);
-    glCallList(s->link_lists[i]);
-    glPopMatrix();
+    call_along(R, p, d, NULL, s->link_lists[i]);
     /* joint: a dark cylinder along a revolute axis, a sphere otherwise */
-    frame_along(R, p, j->axis, 1, M);
-    glPushMatrix();
-    glMultMatrixd(M);
     glColor3ub(55, 58, 64);
-    if (j->type == FIRAS_JOINT_REVOLUTE) {
-      glScaled(1.3 * j->radius, 1.3 * j->radius, 1.25 * j->radius);
-      glCallList(s->cylinder_list);
-    } else {
-      glScaled(1.2 * j->radius, 1.2 * j->radius, 1.2 * j->radius);
-      glCallList(s->sphere_list);
-    }
-    glPopMatrix();
+    if (j->type == FIRAS_JOINT_REVOLUTE)
+      call_along(R, p, j->axis,
+                 (double[3]){1.3 * j->radius, 1.3 * j->radius, 1.25 * j->radius},
+                 s->cylinder_list);
+    else
+      call_along(R, p, j->axis,
+                 (double[3]){1.2 * j->radius, 1.2 * j->radius, 1.2 * j->radius},
+                 s->sphere_list);
   }
+}
 
-  /* Translucent: hollow objects, then envelopes; blended, no depth writes. */
+/* Translucent: hollow objects, then envelopes; blended, no depth writes. */
+static void draw_translucent(const rnd_scene_t *s)
+{
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
@@ -530,17 +525,37 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_LIGHTING);
+}
 
-  /* On top: trail, PSPs. */
-  glDisable(GL_DEPTH_TEST);
-  if (s->trail_n > 1) {
-    glLineWidth(2);
-    glColor3ub(240, 130, 20);
-    glBegin(GL_LINE_STRIP);
-    for (int i = 0; i < s->trail_n; i++)
-      glVertex3dv(s->trail + 3 * i);
-    glEnd();
+static void draw_trail(const rnd_scene_t *s)
+{
+  if (s->trail_n <= 1)
+    return;
+  glLineWidth(2);
+  glColor3ub(240, 130, 20);
+  glBegin(GL_LINE_STRIP);
+  for (int i = 0; i < s->trail_n; i++)
+    glVertex3dv(s->trail + 3 * i);
+  glEnd();
+}
+
+/* The smallest clearance / influence ratio of a PSP sphere over objects. */
+static double psp_ratio(const rnd_scene_t *s, const double pw[3], double rad)
+{
+  double best = INFINITY;
+  for (int o = 0; o < s->num_objects; o++) {
+    double c = firas_object_distance(&s->objects[o], pw, NULL) - rad;
+    double r = c / s->objects[o].influence;
+    if (r < best)
+      best = r;
   }
+  return best;
+}
+
+/* The frame's PSPs (the task's, else the scenario's): a dark outline,
+ * then each coloured by its repulsion. */
+static void draw_psps(const rnd_scene_t *s, const rnd_frame_t *f)
+{
   const firas_psp_spec_t *psps = f->psps ? f->psps : s->sc.psps;
   int num_psps = f->psps ? f->num_psps : s->sc.num_psps;
   for (int pass = 0; pass < 2; pass++) {
@@ -548,30 +563,26 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
     glBegin(GL_POINTS);
     for (int i = 0; i < num_psps; i++) {
       int link = psps[i].link;
-      double rad = psps[i].radius, pw[3];
+      double pw[3];
       if (link < 0 || link >= s->sc.num_joints ||
           firas_point_position(s->model, s->data, link, psps[i].point, pw) != FIRAS_OK)
         continue;
       if (pass == 0) {
         glColor3ub(20, 20, 20);
       } else {
-        double best = INFINITY;
-        for (int o = 0; o < s->num_objects; o++) {
-          double c = firas_object_distance(&s->objects[o], pw, NULL) - rad;
-          double r = c / s->objects[o].influence;
-          if (r < best)
-            best = r;
-        }
         float col[3];
-        rnd_psp_colour(s->num_objects > 0, best, col);
+        rnd_psp_colour(s->num_objects > 0, psp_ratio(s, pw, psps[i].radius), col);
         glColor3fv(col);
       }
       glVertex3dv(pw);
     }
     glEnd();
   }
+}
 
-  /* Pixel-space markers: goal, then the tool (on top of everything). */
+/* Pixel-space markers: goal, then the tool (on top of everything). */
+static void draw_markers(const rnd_scene_t *s, const rnd_frame_t *f, const double tool[3])
+{
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glOrtho(0, s->w, s->h, 0, -1, 1);
@@ -590,11 +601,11 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
     glColor3ub(RND_TOOL_RGB);
     disc(px, py, RND_TOOL_MARKER_PX);
   }
-  glFinish();
-  if (glGetError() != GL_NO_ERROR)
-    return FIRAS_ERR_IO;
+}
 
-  /* OSMesa's buffer is bottom-up RGBA: the frame is top-down RGB. */
+/* OSMesa's buffer is bottom-up RGBA: the frame is top-down RGB. */
+static void read_back(rnd_scene_t *s)
+{
   for (int y = 0; y < s->h; y++) {
     const unsigned char *src = s->rgba + (size_t)4 * s->w * (s->h - 1 - y);
     unsigned char *dst = s->rgb + (size_t)3 * s->w * y;
@@ -602,6 +613,38 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
       dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1],
       dst[3 * x + 2] = src[4 * x + 2];
   }
+}
+
+firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
+                                const unsigned char **rgb)
+{
+  if (!s || !f || !rgb || !f->q || f->num_joints != s->sc.num_joints)
+    return FIRAS_ERR_INVALID_ARG;
+  if (!firas_all_finite(f->q, f->num_joints))
+    return FIRAS_ERR_NONFINITE;
+  firas_status_t st = firas_fk(s->model, s->data, f->q);
+  if (st != FIRAS_OK)
+    return st;
+  if (!OSMesaMakeCurrent(s->ctx, s->rgba, GL_UNSIGNED_BYTE, s->w, s->h))
+    return FIRAS_ERR_IO;
+  double tool[3];
+  firas_tool(s->model, s->data, tool, NULL);
+  if ((st = trail_add(s, f->k, tool)) != FIRAS_OK)
+    return st;
+  begin_frame(s);
+  glCallList(s->floor_list);
+  glEnable(GL_LIGHTING);
+  glCallList(s->objects_list);
+  draw_arm(s);
+  draw_translucent(s);
+  glDisable(GL_DEPTH_TEST); /* on top: trail, PSPs, markers */
+  draw_trail(s);
+  draw_psps(s, f);
+  draw_markers(s, f, tool);
+  glFinish();
+  if (glGetError() != GL_NO_ERROR)
+    return FIRAS_ERR_IO;
+  read_back(s);
   overlay(s, f);
   *rgb = s->rgb;
   return FIRAS_OK;
