@@ -1,5 +1,7 @@
 #include "firas/bus.h"
 
+#include "firas_exec_status_t.h"
+
 #include <lcm/lcm_coretypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -44,4 +46,36 @@ int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n)
     return -1;
   memcpy(out, raw, sizeof(double) * (size_t)n);
   return r;
+}
+
+firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
+{
+  if (!out)
+    return FIRAS_ERR_INVALID_ARG;
+  if (firas_channel_name(out->arm_state, sizeof out->arm_state, prefix,
+                         FIRAS_CH_ARM_STATE) ||
+      firas_channel_name(out->arm_command, sizeof out->arm_command, prefix,
+                         FIRAS_CH_ARM_COMMAND) ||
+      firas_channel_name(out->exec_task, sizeof out->exec_task, prefix,
+                         FIRAS_CH_EXEC_TASK) ||
+      firas_channel_name(out->exec_status, sizeof out->exec_status, prefix,
+                         FIRAS_CH_EXEC_STATUS) ||
+      firas_channel_name(out->scenario, sizeof out->scenario, prefix,
+                         FIRAS_CH_SCENARIO)) {
+    memset(out, 0, sizeof *out);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  return FIRAS_OK;
+}
+
+const char *firas_exec_state_name(int state)
+{
+  switch (state) {
+  case FIRAS_EXEC_STATUS_T_IDLE: return "IDLE";
+  case FIRAS_EXEC_STATUS_T_MOVING: return "MOVING";
+  case FIRAS_EXEC_STATUS_T_REACHED: return "REACHED";
+  case FIRAS_EXEC_STATUS_T_STALLED: return "STALLED";
+  case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
+  default: return "?";
+  }
 }

@@ -8,6 +8,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firas/scenario.h" /* FIRAS_MAX_JOINTS */
+#include "firas/status.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -40,6 +43,83 @@ int firas_all_finite(const double *v, int n);
  */
 #define FIRAS_DECODE_MAX 64
 int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n);
+
+/** Every channel of a run, built once from its prefix. */
+typedef struct {
+  char arm_state[FIRAS_CHANNEL_MAX];
+  char arm_command[FIRAS_CHANNEL_MAX];
+  char exec_task[FIRAS_CHANNEL_MAX];
+  char exec_status[FIRAS_CHANNEL_MAX];
+  char scenario[FIRAS_CHANNEL_MAX];
+} firas_channels_t;
+
+/**
+ * Fills out with prefix + each base name above (prefix NULL: none).
+ * Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG if out is NULL or a name would
+ *         be FIRAS_CHANNEL_MAX characters or more (out is then all empty).
+ */
+firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix);
+
+/**
+ * Name of an exec_status_t state (FIRAS_EXEC_STATUS_T_IDLE .. _FAULT):
+ * "IDLE", "MOVING", "REACHED", "STALLED", "FAULT"; "?" for any other
+ * value. A static string, never NULL.
+ */
+const char *firas_exec_state_name(int state);
+
+/*
+ * No-allocation decoders of the fixed-layout messages. lcm-gen's
+ * firas_<type>_decode mallocs every array, sized by the sender's count; a
+ * control tick must not allocate, and must not trust that count. These read
+ * the same bytes (LCM's big-endian layout, fingerprint first) into fixed
+ * storage of FIRAS_MAX_JOINTS. They do not judge values (a NaN decodes as
+ * NaN): the receiver does. Bytes after the message are ignored, as lcm-gen
+ * does. tests/test_bus.c checks them against lcm-gen's own decoder.
+ */
+
+/** Sentinels of fields a failed decode did not reach. */
+#define FIRAS_DECODE_NO_TICK INT64_MIN
+#define FIRAS_DECODE_NO_JOINTS INT32_MIN
+
+/** A firas_arm_state_t (arm_state_t.lcm: units there) in fixed storage. */
+typedef struct {
+  int64_t utime, tick;
+  int32_t num_joints;
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  int32_t faults;
+  int64_t commands_applied, commands_dropped, deadline_misses;
+  int32_t num_contacts;
+  double max_penetration, min_distance;
+  int32_t closest_link, closest_object;
+} firas_arm_state_fixed_t;
+
+/** A firas_arm_command_t (arm_command_t.lcm: units there) in fixed storage. */
+typedef struct {
+  int64_t utime, tick;
+  int32_t num_joints;
+  double tau[FIRAS_MAX_JOINTS];
+  int64_t task_id;
+} firas_arm_command_fixed_t;
+
+/**
+ * Decodes len bytes at buf (one LCM-encoded message, as a subscription
+ * hands it) into out. Never allocates. Fields are written in message
+ * order, so on failure those before the point of failure are set and
+ * tick / num_joints hold FIRAS_DECODE_NO_TICK / FIRAS_DECODE_NO_JOINTS if
+ * not reached (a receiver can still name the tick in its log line).
+ * @return FIRAS_OK;
+ *         FIRAS_ERR_INVALID_ARG: buf or out NULL, len < 0, or the first 8
+ *           bytes are not this type's fingerprint;
+ *         FIRAS_ERR_SIZE: len shorter than the message (truncated), or
+ *           num_joints outside 0..FIRAS_MAX_JOINTS (then num_joints is set
+ *           and nothing after it is read).
+ */
+firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
+                                            firas_arm_state_fixed_t *out);
+/** The same for a firas_arm_command_t. */
+firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
+                                              firas_arm_command_fixed_t *out);
 
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);

@@ -1,0 +1,181 @@
+/**
+ * @file proc.h
+ * @brief The process skeleton every level and tool of the bus shares:
+ *        flags, signals, the LCM loop, the drop log, exit codes.
+ *
+ * A main declares its flags in a table, calls firas_proc_parse(), sets the
+ * signals, and runs its node; the skeleton owns everything a process does
+ * the same way as every other:
+ *
+ *   - common flags: --scenario FILE, --prefix P, --lcm-url URL (each only
+ *     where the program takes it), --help, --version ("firas X.Y", the
+ *     CMake project version); --flag=value and --flag value both work;
+ *   - one-line errors "PROGRAM: ..." on stderr, then exit status 2;
+ *   - SIGINT / SIGTERM set a stop flag (no SA_RESTART, so a wait returns);
+ *   - the LCM loop with a timeout that ends on the flag;
+ *   - the rate-limited log of dropped messages: at most one line a second,
+ *     the rest counted and summed into the next line;
+ *   - exit codes from firas_status_t: 0 ok, 1 failed, 2 bad input, 3 fault.
+ *
+ * Nothing here allocates. The stop flag is process-global (one per
+ * process, set from a signal handler): that is why this is a library of
+ * its own (firas_proc), not part of the message library firas_lcmtypes that
+ * tests and tools link without being processes of the bus.
+ */
+#ifndef FIRAS_PROC_H
+#define FIRAS_PROC_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include <lcm/lcm.h>
+
+#include "firas/bus.h"
+#include "firas/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Kinds of a program's own flags. */
+typedef enum {
+  FIRAS_FLAG_STRING, /**< out: const char ** (points into argv) */
+  FIRAS_FLAG_INT,    /**< out: long *, base 10, within [min, max] */
+  FIRAS_FLAG_DOUBLE, /**< out: double *, finite, within [min, max]
+                          (> min when min_exclusive) */
+  FIRAS_FLAG_SWITCH  /**< out: int *, set to value; takes no argument */
+} firas_flag_kind_t;
+
+/** One of a program's own flags (a table ends with name NULL). */
+typedef struct {
+  const char *name;       /**< long name without "--", e.g. "watchdog-ms" */
+  firas_flag_kind_t kind;
+  void *out;              /**< where the value goes (see the kinds) */
+  double min, max;        /**< INT and DOUBLE: the accepted range (give
+                               both; HUGE_VAL or LONG_MAX for none) */
+  int min_exclusive;      /**< DOUBLE: 1 if the value must be > min */
+  const char *expected;   /**< INT and DOUBLE: what the error says after
+                               "expected ", e.g. "a positive number" */
+  int value;              /**< SWITCH: the value stored */
+} firas_flag_t;
+
+/** Common flags a program takes (firas_proc_spec_t.common). */
+enum {
+  FIRAS_PROC_SCENARIO = 1u,          /**< --scenario FILE */
+  FIRAS_PROC_SCENARIO_REQUIRED = 3u, /**< --scenario FILE, required */
+  FIRAS_PROC_PREFIX = 4u,            /**< --prefix P */
+  FIRAS_PROC_LCM_URL = 8u,           /**< --lcm-url URL */
+  FIRAS_PROC_BUS = 12u               /**< --prefix and --lcm-url */
+};
+
+/** What a program is: its name, --help text, flags, arguments. */
+typedef struct {
+  const char *program;        /**< "firas-plant": starts every line */
+  const char *usage;          /**< --help text, printed as is to stdout */
+  unsigned common;            /**< FIRAS_PROC_* bits */
+  const firas_flag_t *flags;  /**< own flags, ended by name NULL; may be NULL */
+  int min_args, max_args;     /**< positional arguments accepted */
+  const char *args_name;      /**< named when too few, e.g. "FILE" */
+} firas_proc_spec_t;
+
+/** A parsed command line. Strings point into argv (not owned). */
+typedef struct {
+  const char *program;  /**< spec->program */
+  const char *scenario; /**< --scenario, NULL if not given */
+  const char *prefix;   /**< --prefix, "" if not given */
+  const char *lcm_url;  /**< --lcm-url, NULL: LCM's default */
+  firas_channels_t ch;  /**< every channel of the run, from prefix */
+  char **args;          /**< the positional arguments */
+  int num_args;
+  int exit_now;         /**< 1: --help or --version was printed: exit 0 */
+} firas_proc_t;
+
+/**
+ * Parses argv against spec into out (own flags into their out pointers,
+ * which keep their defaults when a flag is not given). Prints --help or
+ * --version to stdout (then out->exit_now = 1), or one error line to
+ * stderr: "PROGRAM: unknown option '--x' (see --help)", "option '--x'
+ * needs a value", "--flag: expected EXPECTED, got 'V'", "unexpected
+ * argument 'A'", "--scenario FILE is required", "--prefix: too long".
+ * Uses getopt_long (resets optind). Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG after an error line (or NULL
+ *         arguments, or a table of more than 30 flags).
+ */
+firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
+                                char **argv, firas_proc_t *out);
+
+/**
+ * Loads p->scenario into sc (firas_scenario_load); on failure prints
+ * "PROGRAM: <the loader's one line>" to stderr. Allocates only inside the
+ * loader (freed before it returns).
+ * @return the loader's status (FIRAS_OK, FIRAS_ERR_IO, FIRAS_ERR_SCENARIO,
+ *         FIRAS_ERR_INVALID_ARG if p has no scenario).
+ */
+firas_status_t firas_proc_scenario(const firas_proc_t *p,
+                                   firas_scenario_t *sc);
+
+/** Flags for firas_proc_signals(). */
+enum { FIRAS_PROC_IGNORE_SIGPIPE = 1 };
+
+/**
+ * SIGINT and SIGTERM set the stop flag (no SA_RESTART: a blocking wait
+ * returns EINTR); with FIRAS_PROC_IGNORE_SIGPIPE, SIGPIPE is ignored (a
+ * closed pipe on stdout is then a write error, not death).
+ */
+void firas_proc_signals(unsigned flags);
+/** 1 once a signal (or firas_proc_stop) asked the process to stop. */
+int firas_proc_stopping(void);
+/** Sets the stop flag, as a signal does (async-signal-safe). */
+void firas_proc_stop(void);
+
+/**
+ * Creates the LCM instance at p->lcm_url; on failure prints "PROGRAM:
+ * cannot open LCM (URL)". lcm_create allocates; release with lcm_destroy.
+ * @return FIRAS_OK (*out set) or FIRAS_ERR_LCM (*out NULL).
+ */
+firas_status_t firas_proc_lcm(const firas_proc_t *p, lcm_t **out);
+
+/**
+ * Waits up to timeout_ms for traffic and dispatches it (lcm_handle_timeout).
+ * A failure while stopping (a signal interrupted the wait) is not one.
+ * @param handled set to 1 if a message was dispatched, else 0 (may be NULL)
+ * @return FIRAS_OK, or FIRAS_ERR_LCM after "PROGRAM: LCM failed" on stderr.
+ */
+firas_status_t firas_proc_handle(const firas_proc_t *p, lcm_t *lcm,
+                                 int timeout_ms, int *handled);
+
+/** firas_proc_handle every 100 ms until the stop flag is set.
+ *  @return FIRAS_OK (stopped) or FIRAS_ERR_LCM. */
+firas_status_t firas_proc_spin(const firas_proc_t *p, lcm_t *lcm);
+
+/**
+ * The exit status for a status: FIRAS_OK 0; bad input (a flag or file the
+ * user gave: FIRAS_ERR_INVALID_ARG, FIRAS_ERR_SCENARIO, FIRAS_ERR_IO) 2;
+ * a fault of the system run (FIRAS_ERR_UNSTABLE) 3; anything else 1.
+ */
+int firas_proc_exit_code(firas_status_t st);
+
+/**
+ * The log of dropped messages. Zero it, set program and log (NULL: count
+ * only). One rule for every process: at most one line a second of wall
+ * time; the drops in between are counted and named in the next line:
+ *   "PROGRAM: dropped: WHY (N in all)"
+ *   "PROGRAM: dropped: WHY (K more dropped since the last line; N in all)"
+ */
+typedef struct {
+  const char *program;
+  FILE *log;
+  int64_t dropped;  /**< messages dropped in all */
+  int64_t unlogged; /**< of them, dropped since the last line */
+  int64_t last_ns;  /**< wall time of the last line (0: none yet) */
+} firas_drop_log_t;
+
+/** Counts one dropped message and logs WHY (printf format) if a line is
+ *  due. Never allocates. */
+void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+#ifdef __cplusplus
+}
+#endif
+#endif
