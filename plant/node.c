@@ -1,0 +1,496 @@
+/* The plant process's logic (node.h): command intake, stepping loops,
+ * watchdog, publication. No LCM here: the bus is behind plant_io_t. */
+#include "node.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "firas/proc.h"
+#include "firas_arm_state_t.h"
+#include "firas_scenario_msg_t.h"
+#include "plant.h"
+
+#define PROG PLANT_NODE_PROG
+
+struct plant_node {
+  const firas_scenario_t *sc;
+  plant_node_options_t opt;
+  firas_channels_t ch;
+  plant_io_t io;
+  FILE *log;
+  firas_plant_t *plant;
+  int n;
+  int64_t dt_ns, watchdog_ns, max_ticks; /* max_ticks < 0: no limit */
+  double watchdog_s;
+
+  /* Command intake. The latest valid command waits in `pending` until a step
+   * takes it; `cmd` is the one being held (zero-order hold). */
+  double pending[FIRAS_MAX_JOINTS];
+  int64_t pending_tick;
+  int have_pending;
+  double cmd[FIRAS_MAX_JOINTS];
+  int64_t last_applied_tick; /* tick answered by the last applied command */
+  int64_t published_tick;    /* tick of the last published state */
+  int64_t last_valid_ns;     /* wall time the last valid command arrived */
+  int64_t applied, misses;
+  firas_drop_log_t drops;
+  int braking, waiting;
+
+  /* SCENARIO: the file's text, read once; the encoded message, rebuilt
+   * (in place, same size) with the current utime before each publication. */
+  char *scenario_text;
+  uint8_t *scenario_buf;
+  int scenario_len;
+  int64_t next_scenario_ns;
+
+  /* Outgoing state, preallocated. */
+  firas_arm_state_t msg;
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  uint8_t buf[64 + 3 * 8 * FIRAS_MAX_JOINTS + 64];
+};
+
+/* ---- command intake ---------------------------------------------------- */
+
+static void drop(plant_node_t *r, int64_t tick, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void drop(plant_node_t *r, int64_t tick, const char *fmt, ...)
+{
+  char why[160];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(why, sizeof why, fmt, ap);
+  va_end(ap);
+  if (tick != FIRAS_DECODE_NO_TICK)
+    firas_drop(&r->drops, "ARM_COMMAND tick %lld: %s", (long long)tick, why);
+  else
+    firas_drop(&r->drops, "ARM_COMMAND: %s", why);
+}
+
+/* The tick rules: lockstep takes only the answer to the last state; real
+ * time takes any tick not older than the one pending or applied and not
+ * newer than the last state. 0: accepted; -1: dropped. */
+static int check_tick(plant_node_t *r, int64_t tick)
+{
+  if (r->opt.lockstep) {
+    if (tick != r->published_tick) {
+      drop(r, tick, "%s tick: expected %lld (lockstep)",
+           tick < r->published_tick ? "stale" : "future",
+           (long long)r->published_tick);
+      return -1;
+    }
+    return 0;
+  }
+  int64_t floor = r->have_pending ? r->pending_tick : r->last_applied_tick;
+  if (tick < floor) {
+    drop(r, tick, "stale tick: older than %lld", (long long)floor);
+    return -1;
+  }
+  if (tick > r->published_tick) {
+    drop(r, tick, "future tick: latest state is %lld",
+         (long long)r->published_tick);
+    return -1;
+  }
+  return 0;
+}
+
+void plant_node_on_command(plant_node_t *r, const void *buf, int len)
+{
+  firas_arm_command_fixed_t c;
+  firas_status_t st = firas_arm_command_decode_fixed(buf, len, &c);
+  if (st == FIRAS_ERR_INVALID_ARG) {
+    drop(r, FIRAS_DECODE_NO_TICK,
+         "malformed message (not a firas.arm_command_t)");
+    return;
+  }
+  if (c.num_joints != FIRAS_DECODE_NO_JOINTS && c.num_joints != r->n) {
+    drop(r, c.tick, "num_joints %d, expected %d", (int)c.num_joints, r->n);
+    return;
+  }
+  if (st != FIRAS_OK) {
+    drop(r, c.tick, "malformed message (%u bytes, truncated)", (unsigned)len);
+    return;
+  }
+  for (int i = 0; i < r->n; i++)
+    if (!isfinite(c.tau[i])) {
+      drop(r, c.tick, "tau[%d] = %g is not finite", i, c.tau[i]);
+      return;
+    }
+  if (check_tick(r, c.tick))
+    return;
+  memcpy(r->pending, c.tau, sizeof(double) * (size_t)r->n);
+  r->pending_tick = c.tick;
+  r->have_pending = 1;
+  r->last_valid_ns = firas_wall_ns();
+}
+
+/* Moves the pending command into the held one. */
+static void take_command(plant_node_t *r)
+{
+  memcpy(r->cmd, r->pending, sizeof(double) * (size_t)r->n);
+  r->last_applied_tick = r->pending_tick;
+  r->have_pending = 0;
+  r->applied++;
+}
+
+/*
+ * Handles bus traffic until wall time until_ns, or (stop_on_cmd) until a
+ * valid command is pending, or a signal. 0 normally, -1 on a failure.
+ */
+static int pump(plant_node_t *r, int64_t until_ns, int stop_on_cmd)
+{
+  for (;;) {
+    if (r->io.stopping() || (stop_on_cmd && r->have_pending))
+      return 0;
+    int64_t rem = until_ns - firas_wall_ns();
+    if (rem < 0)
+      rem = 0;
+    int rc = r->io.wait(r->io.ctx, rem);
+    if (rc < 0)
+      return -1;
+    if (rc == 0 && rem == 0)
+      return 0;
+  }
+}
+
+static void sleep_until(const plant_node_t *r, int64_t t_ns)
+{
+  struct timespec ts = {t_ns / 1000000000LL, t_ns % 1000000000LL};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR &&
+         !r->io.stopping()) {
+  }
+}
+
+/* ---- state out ---------------------------------------------------------- */
+
+static int64_t sim_utime(const plant_node_t *r)
+{
+  /* llround of the product, not tick * round(dt): exact for any dt that is
+   * a whole number of us (1 ms -> 1000 us per tick) and never drifting for
+   * the others. */
+  return llround((double)firas_plant_tick(r->plant) * r->sc->sim.dt_s * 1e6);
+}
+
+/* Encodes the SCENARIO message at utime into buf (NULL: only its length);
+ * the buffer is sized once at start, so publishing never allocates. */
+static int encode_scenario(plant_node_t *r, uint8_t *buf, int maxlen,
+                           int64_t utime)
+{
+  firas_scenario_msg_t m = {.utime = utime,
+                            .name = (char *)r->sc->name,
+                            .path = (char *)r->opt.scenario_path,
+                            .json = r->scenario_text};
+  if (!buf)
+    return firas_scenario_msg_t_encoded_size(&m);
+  return firas_scenario_msg_t_encode(buf, 0, maxlen, &m);
+}
+
+/* Reads the scenario file (once, at start) and sizes the message buffer. */
+static firas_status_t scenario_setup(plant_node_t *r)
+{
+  const char *path = r->opt.scenario_path;
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    fprintf(r->log, PROG ": %s: cannot read: %s\n", path, strerror(errno));
+    return FIRAS_ERR_IO;
+  }
+  r->scenario_text = malloc(PLANT_SCENARIO_MAX_BYTES + 1);
+  size_t len = r->scenario_text
+                   ? fread(r->scenario_text, 1, PLANT_SCENARIO_MAX_BYTES + 1, f)
+                   : 0;
+  int bad = !r->scenario_text || ferror(f);
+  fclose(f);
+  if (bad || len > PLANT_SCENARIO_MAX_BYTES) {
+    fprintf(r->log, PROG ": %s: %s\n", path,
+            bad ? "cannot read" : "larger than 4 MiB");
+    return FIRAS_ERR_IO;
+  }
+  if (memchr(r->scenario_text, '\0', len)) {
+    fprintf(r->log, PROG ": %s: contains a NUL byte: not a JSON text\n", path);
+    return FIRAS_ERR_IO;
+  }
+  r->scenario_text[len] = '\0';
+  r->scenario_len = encode_scenario(r, NULL, 0, 0);
+  r->scenario_buf = malloc((size_t)r->scenario_len);
+  if (!r->scenario_buf) {
+    fprintf(r->log, PROG ": out of memory\n");
+    return FIRAS_ERR_NOMEM;
+  }
+  return FIRAS_OK;
+}
+
+/* Publishes SCENARIO now and schedules the next one a second later. */
+static int publish_scenario(plant_node_t *r)
+{
+  int len = encode_scenario(r, r->scenario_buf, r->scenario_len, sim_utime(r));
+  if (len != r->scenario_len ||
+      r->io.publish(r->io.ctx, r->ch.scenario, r->scenario_buf, len) != 0) {
+    fprintf(r->log, PROG ": publishing %s failed\n", r->ch.scenario);
+    return -1;
+  }
+  r->next_scenario_ns = firas_wall_ns() + PLANT_SCENARIO_PERIOD_NS;
+  return 0;
+}
+
+static int publish(plant_node_t *r)
+{
+  firas_arm_state_t *m = &r->msg;
+  int64_t tick = firas_plant_tick(r->plant);
+  if (firas_wall_ns() >= r->next_scenario_ns && publish_scenario(r))
+    return -1;
+  firas_plant_state(r->plant, r->q, r->qd, r->tau);
+  m->tick = tick;
+  m->utime = sim_utime(r);
+  m->faults = (r->braking ? FIRAS_ARM_STATE_T_FAULT_WATCHDOG : 0) |
+              (r->waiting ? FIRAS_ARM_STATE_T_FAULT_WAITING : 0);
+  m->commands_applied = r->applied;
+  m->commands_dropped = r->drops.dropped;
+  m->deadline_misses = r->misses;
+  firas_plant_truth_t gt;
+  firas_plant_ground_truth(r->plant, &gt);
+  m->num_contacts = gt.num_contacts;
+  m->max_penetration = gt.max_penetration;
+  m->min_distance = gt.min_distance;
+  m->closest_link = gt.closest_link;
+  m->closest_object = gt.closest_object;
+  int len = firas_arm_state_t_encode(r->buf, 0, (int)sizeof r->buf, m);
+  if (len < 0 || r->io.publish(r->io.ctx, r->ch.arm_state, r->buf, len) != 0) {
+    fprintf(r->log, PROG ": publishing %s failed\n", r->ch.arm_state);
+    return -1;
+  }
+  r->published_tick = tick;
+  return 0;
+}
+
+static void set_braking(plant_node_t *r, int on, const char *why)
+{
+  if (on == r->braking)
+    return;
+  r->braking = on;
+  long long t = (long long)firas_plant_tick(r->plant);
+  if (on)
+    fprintf(r->log, PROG ": watchdog: %s: braking at tick %lld\n", why, t);
+  else
+    fprintf(r->log, PROG ": watchdog: valid command received: control "
+                    "resumed at tick %lld\n", t);
+}
+
+/* step_publish's "--duration reached": not an error, the end of the run. */
+#define STEP_DONE ((firas_status_t)-1)
+
+/* One step, then publish. FIRAS_OK: go on; STEP_DONE: --duration reached;
+ * else the failure (FIRAS_ERR_UNSTABLE: nothing was published for it). */
+static firas_status_t step_publish(plant_node_t *r)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st =
+      firas_plant_step(r->plant, r->cmd, r->braking, err, sizeof err);
+  if (st != FIRAS_OK) {
+    fprintf(r->log, PROG ": %s\n", err);
+    return st;
+  }
+  if (publish(r))
+    return FIRAS_ERR_LCM;
+  if (r->max_ticks >= 0 && firas_plant_tick(r->plant) >= r->max_ticks)
+    return STEP_DONE;
+  return FIRAS_OK;
+}
+
+static firas_status_t loop_end(firas_status_t st)
+{
+  return st == STEP_DONE ? FIRAS_OK : st;
+}
+
+/* ---- loops -------------------------------------------------------------- */
+
+/* Lockstep: not a single step before the first command; state 0 offered
+ * again every 20 ms meanwhile. */
+static int lockstep_first_command(plant_node_t *r)
+{
+  r->waiting = 1;
+  if (publish(r))
+    return -1;
+  while (!r->io.stopping() && !r->have_pending) {
+    if (pump(r, firas_wall_ns() + PLANT_WAITING_REPUBLISH_NS, 1))
+      return -1;
+    if (!r->have_pending && !r->io.stopping() && publish(r))
+      return -1;
+  }
+  r->waiting = 0;
+  return 0;
+}
+
+static firas_status_t run_lockstep(plant_node_t *r)
+{
+  if (lockstep_first_command(r))
+    return FIRAS_ERR_LCM;
+  int64_t deadline = 0;
+  while (!r->io.stopping()) {
+    if (!r->braking) {
+      if (pump(r, r->last_valid_ns + r->watchdog_ns, 1))
+        return FIRAS_ERR_LCM;
+      if (r->io.stopping())
+        break;
+      if (!r->have_pending) {
+        set_braking(r, 1, "no valid command");
+        deadline = firas_wall_ns();
+      }
+    }
+    if (r->braking) {
+      /* Braked: wall-clock steps, still accepting the answer to the last
+       * published state (which resumes lockstep at once). */
+      deadline += r->dt_ns;
+      if (pump(r, deadline, 1))
+        return FIRAS_ERR_LCM;
+      if (r->io.stopping())
+        break;
+      if (r->have_pending)
+        set_braking(r, 0, NULL);
+      else
+        sleep_until(r, deadline);
+    }
+    if (r->have_pending)
+      take_command(r);
+    firas_status_t st = step_publish(r);
+    if (st != FIRAS_OK)
+      return loop_end(st);
+  }
+  return FIRAS_OK;
+}
+
+static firas_status_t run_realtime(plant_node_t *r)
+{
+  /* A real arm powers up with its brakes on: hold until the first command,
+   * flagged WATCHDOG (braked) | WAITING (no first command yet), so that a
+   * consumer can tell start-up from a controller that went silent. */
+  r->braking = 1;
+  r->waiting = 1;
+  fprintf(r->log, PROG ": watchdog: no command yet: braking\n");
+  if (publish(r))
+    return FIRAS_ERR_LCM;
+  int64_t deadline = firas_wall_ns();
+  while (!r->io.stopping()) {
+    deadline += r->dt_ns;
+    if (pump(r, deadline, 0))
+      return FIRAS_ERR_LCM;
+    sleep_until(r, deadline);
+    if (r->io.stopping())
+      break;
+    int64_t now = firas_wall_ns();
+    if (now - deadline > r->dt_ns) {
+      r->misses++;
+      deadline = now; /* re-anchor rather than burst to catch up */
+    }
+    if (r->have_pending) {
+      take_command(r);
+      r->waiting = 0;
+      set_braking(r, 0, NULL);
+    } else if (!r->braking && now - r->last_valid_ns > r->watchdog_ns) {
+      set_braking(r, 1, "no valid command");
+    }
+    firas_status_t st = step_publish(r);
+    if (st != FIRAS_OK)
+      return loop_end(st);
+  }
+  return FIRAS_OK;
+}
+
+/* ---- life cycle --------------------------------------------------------- */
+
+static void set_timing(plant_node_t *r)
+{
+  const firas_scenario_t *sc = r->sc;
+  r->watchdog_s = r->opt.watchdog_s > 0 ? r->opt.watchdog_s
+                  : sc->sim.watchdog_s > 0 ? sc->sim.watchdog_s
+                                           : PLANT_DEFAULT_WATCHDOG_S;
+  r->watchdog_ns = llround(r->watchdog_s * 1e9);
+  r->dt_ns = llround(sc->sim.dt_s * 1e9);
+  r->max_ticks = r->opt.duration_s > 0
+                     ? (int64_t)ceil(r->opt.duration_s / sc->sim.dt_s - 1e-9)
+                     : -1;
+}
+
+firas_status_t plant_node_create(const firas_scenario_t *sc,
+                                 const plant_node_options_t *opt,
+                                 const firas_channels_t *ch,
+                                 const plant_io_t *io, FILE *log,
+                                 plant_node_t **out)
+{
+  if (!out)
+    return FIRAS_ERR_INVALID_ARG;
+  *out = NULL;
+  if (!sc || !opt || !opt->scenario_path || !ch || !io || !log)
+    return FIRAS_ERR_INVALID_ARG;
+  plant_node_t *r = calloc(1, sizeof *r);
+  if (!r)
+    return FIRAS_ERR_NOMEM;
+  *r = (plant_node_t){.sc = sc, .opt = *opt, .ch = *ch, .io = *io, .log = log,
+                      .n = sc->num_joints, .last_applied_tick = -1,
+                      .published_tick = -1,
+                      .drops = {.program = PROG, .log = log}};
+  set_timing(r);
+  firas_status_t st = scenario_setup(r);
+  char err[FIRAS_ERR_LEN];
+  if (st == FIRAS_OK) {
+    st = firas_plant_create(sc, &r->plant, err, sizeof err);
+    if (st != FIRAS_OK)
+      fprintf(log, PROG ": %s\n", err);
+  }
+  if (st != FIRAS_OK) {
+    plant_node_destroy(r);
+    return st;
+  }
+  r->msg.num_joints = r->n;
+  r->msg.q = r->q;
+  r->msg.qd = r->qd;
+  r->msg.tau = r->tau;
+  r->last_valid_ns = firas_wall_ns();
+  *out = r;
+  return FIRAS_OK;
+}
+
+void plant_node_destroy(plant_node_t *r)
+{
+  if (!r)
+    return;
+  firas_plant_destroy(r->plant);
+  free(r->scenario_text);
+  free(r->scenario_buf);
+  free(r);
+}
+
+static void log_costs(const plant_node_t *r)
+{
+  firas_plant_costs_t pc;
+  firas_plant_costs(r->plant, &pc);
+  if (r->sc->num_objects > 0 && pc.measures > 0)
+    fprintf(r->log,
+            PROG ": ground truth per step: collision %.2f us, min_distance "
+                 "%.2f us (worst %.2f us wall), %.1f distance evaluations "
+                 "(at most %lld)\n",
+            pc.collide_s / (double)pc.measures * 1e6,
+            pc.distance_s / (double)pc.measures * 1e6, pc.distance_max_s * 1e6,
+            (double)pc.distance_evals / (double)pc.measures,
+            (long long)pc.distance_evals_max);
+}
+
+firas_status_t plant_node_run(plant_node_t *r)
+{
+  fprintf(r->log, PROG ": %s, %d joints, dt %g s, %s, watchdog %g ms, %s -> %s\n",
+          r->sc->name, r->n, r->sc->sim.dt_s,
+          r->opt.lockstep ? "lockstep" : "real time", r->watchdog_s * 1e3,
+          r->ch.arm_command, r->ch.arm_state);
+  firas_status_t st = r->opt.lockstep ? run_lockstep(r) : run_realtime(r);
+  if (st != FIRAS_OK)
+    return st;
+  fprintf(r->log,
+          PROG ": stopped at tick %lld: %lld commands applied, %lld dropped, "
+               "%lld deadline misses\n",
+          (long long)firas_plant_tick(r->plant), (long long)r->applied,
+          (long long)r->drops.dropped, (long long)r->misses);
+  log_costs(r);
+  return FIRAS_OK;
+}

@@ -1,0 +1,76 @@
+/*
+ * The plant process's logic without the bus: command intake (validation,
+ * the zero-order hold), the lockstep and real-time stepping loops, the
+ * watchdog, and what is published when. Internal to plant/ and its tests.
+ *
+ * The bus stays at the edge: the stepping loops wait for traffic between
+ * steps, so the node calls out through plant_io_t (wait for traffic until
+ * a wall time; publish encoded bytes on a channel) and main.c implements
+ * it on LCM, handing every ARM_COMMAND to plant_node_on_command(). A test
+ * can drive the node with an io of its own.
+ */
+#ifndef FIRAS_PLANT_NODE_H
+#define FIRAS_PLANT_NODE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "firas/bus.h"
+#include "firas/scenario.h"
+#include "firas/status.h"
+
+#define PLANT_NODE_PROG "firas-plant"
+/* lockstep: state 0 is offered again every 20 ms until the first command */
+#define PLANT_WAITING_REPUBLISH_NS 20000000LL
+#define PLANT_SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s (wall) */
+#define PLANT_SCENARIO_MAX_BYTES (4 << 20)    /* largest scenario file */
+#define PLANT_DEFAULT_WATCHDOG_S 0.020
+
+/* What the node needs from the bus. */
+typedef struct {
+  void *ctx;
+  /* Dispatches traffic (each ARM_COMMAND to plant_node_on_command) for at
+   * most timeout_ns. Returns 1 when it handled something or was
+   * interrupted, 0 when the time passed quietly, -1 on a failure (logged). */
+  int (*wait)(void *ctx, int64_t timeout_ns);
+  /* Publishes len bytes on channel. 0, or -1 on a failure. */
+  int (*publish)(void *ctx, const char *channel, const void *buf, int len);
+  /* 1 once the process was asked to stop (a signal). */
+  int (*stopping)(void);
+} plant_io_t;
+
+typedef struct {
+  const char *scenario_path; /* published on SCENARIO with the file's text */
+  int lockstep;              /* 1: step only on the answer to the last state */
+  double watchdog_s;         /* <= 0: the scenario's sim.watchdog, else 20 ms */
+  double duration_s;         /* <= 0: run until stopped */
+} plant_node_options_t;
+
+typedef struct plant_node plant_node_t;
+
+/*
+ * Builds the plant for sc (borrowed: must outlive the node), reads the
+ * scenario file once and sizes every buffer: nothing allocates after this.
+ * Logs one line to log on failure. Returns FIRAS_OK; FIRAS_ERR_IO (the file
+ * cannot be read, is over 4 MiB or holds a NUL byte); the plant's
+ * FIRAS_ERR_INVALID_ARG (geometry refused) or FIRAS_ERR_NOMEM.
+ */
+firas_status_t plant_node_create(const firas_scenario_t *sc,
+                                 const plant_node_options_t *opt,
+                                 const firas_channels_t *ch,
+                                 const plant_io_t *io, FILE *log,
+                                 plant_node_t **out);
+void plant_node_destroy(plant_node_t *node); /* NULL is a no-op */
+
+/* An ARM_COMMAND's bytes: decoded without allocating, checked (size,
+ * finite, tick), then pending for the next step; else counted, logged. */
+void plant_node_on_command(plant_node_t *node, const void *buf, int len);
+
+/* Runs until stopped or --duration. Logs the start line and, on success,
+ * the stop line and the ground-truth costs. Returns FIRAS_OK;
+ * FIRAS_ERR_UNSTABLE (the state exploded: nothing was published for it);
+ * FIRAS_ERR_LCM (waiting or publishing failed); the plant's other step
+ * errors. */
+firas_status_t plant_node_run(plant_node_t *node);
+
+#endif
