@@ -12,10 +12,10 @@
 #include <limits.h>
 #include <lcm/lcm.h>
 #include <pthread.h>
-#include <signal.h>
 #include <stdint.h>
 
 #include "firas/bus.h"
+#include "firas/proc.h"
 #include "render.h"
 
 #define PROG "firas-render"
@@ -33,7 +33,9 @@ typedef enum {
 
 /** The command line (cli.c). Strings point into argv. */
 typedef struct {
-  const char *log, *out, *scenario, *prefix, *frame_prefix, *url;
+  firas_proc_t proc; /**< the common flags; proc.ch: the run's channels */
+  const char *scenario, *url; /**< proc.scenario, proc.lcm_url */
+  const char *log, *out, *frame_prefix;
   int live, fps, width, height, envelopes, mp4, bench, bench_frames;
   double idle_s; /**< --idle, wall-clock s; 0: none */
 } options_t;
@@ -68,8 +70,6 @@ typedef struct job {
 
 typedef struct {
   options_t o;
-  char ch_state[FIRAS_CHANNEL_MAX], ch_task[FIRAS_CHANNEL_MAX],
-      ch_status[FIRAS_CHANNEL_MAX], ch_scn[FIRAS_CHANNEL_MAX];
   /* received (main thread only, except scn_json: under mu) */
   task_entry_t **tasks;
   int num_tasks, cap_tasks;
@@ -92,10 +92,6 @@ typedef struct {
   rnd_outcome_t failed; /* RND_DONE, or why the render thread stopped */
   char fail_msg[PATH_MAX + FIRAS_ERR_LEN];
 } app_t;
-
-/** Set by SIGINT/SIGTERM, or by a handler that ran out of memory: stop
- * receiving (run.c). */
-extern volatile sig_atomic_t g_stop;
 
 /* ---- cli.c ---------------------------------------------------------------- */
 

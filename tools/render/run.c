@@ -9,9 +9,6 @@
 
 #include "app.h"
 
-volatile sig_atomic_t g_stop;
-static void on_signal(int sig) { (void)sig; g_stop = 1; }
-
 static int mkdir_p(const char *dir)
 {
   char buf[PATH_MAX];
@@ -30,16 +27,10 @@ static int mkdir_p(const char *dir)
   return stat(buf, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }
 
-/* Channel names and --out. */
-static rnd_outcome_t prepare(app_t *a)
+/* --out, created. */
+static rnd_outcome_t make_out(const options_t *o)
 {
-  const options_t *o = &a->o;
   char msg[PATH_MAX + 128];
-  if (firas_channel_name(a->ch_state, sizeof a->ch_state, o->prefix, FIRAS_CH_ARM_STATE) ||
-      firas_channel_name(a->ch_task, sizeof a->ch_task, o->prefix, FIRAS_CH_EXEC_TASK) ||
-      firas_channel_name(a->ch_status, sizeof a->ch_status, o->prefix, FIRAS_CH_EXEC_STATUS) ||
-      firas_channel_name(a->ch_scn, sizeof a->ch_scn, o->prefix, FIRAS_CH_SCENARIO))
-    return rnd_die_user("--prefix: too long");
   if (mkdir_p(o->out)) {
     snprintf(msg, sizeof msg, "--out %s: cannot create the directory: %s", o->out,
              strerror(errno));
@@ -82,9 +73,7 @@ static rnd_outcome_t open_bus(const options_t *o, lcm_t **lcm)
 {
   if (o->log)
     return open_log(o->log, lcm);
-  if (!(*lcm = lcm_create(o->url)))
-    return rnd_die_user("cannot create the LCM bus (check --lcm-url / LCM_DEFAULT_URL)");
-  return RND_DONE;
+  return firas_proc_lcm(&o->proc, lcm) == FIRAS_OK ? RND_DONE : RND_USER;
 }
 
 /* Receives until the log ends, a signal, a failure or --idle. */
@@ -92,14 +81,13 @@ static void receive(app_t *a, lcm_t *lcm)
 {
   const options_t *o = &a->o;
   if (!o->live) {
-    while (!g_stop && !rnd_has_failed(a) && lcm_handle(lcm) == 0)
+    while (!firas_proc_stopping() && !rnd_has_failed(a) && lcm_handle(lcm) == 0)
       ;
     return;
   }
   fprintf(stderr, PROG ": listening (%s)\n", o->url ? o->url : "LCM_DEFAULT_URL");
-  while (!g_stop && !rnd_has_failed(a)) {
-    int r = lcm_handle_timeout(lcm, 100);
-    if (r < 0 && errno != EINTR)
+  while (!firas_proc_stopping() && !rnd_has_failed(a)) {
+    if (firas_proc_handle(&o->proc, lcm, 100, NULL) != FIRAS_OK)
       break;
     if (o->idle_s > 0 && a->have_last &&
         (firas_wall_ns() - a->last_state_ns) * 1e-9 > o->idle_s)
@@ -141,16 +129,13 @@ static rnd_outcome_t report(const app_t *a, int interrupted)
 rnd_outcome_t rnd_run(app_t *a)
 {
   lcm_t *lcm;
-  rnd_outcome_t ret = prepare(a);
+  rnd_outcome_t ret = make_out(&a->o);
   if (ret != RND_DONE || (ret = open_bus(&a->o, &lcm)) != RND_DONE)
     return ret;
   pthread_mutex_init(&a->mu, NULL);
   pthread_cond_init(&a->cv, NULL);
   rnd_sched_subscribe(a, lcm);
-  struct sigaction sa = {.sa_handler = on_signal};
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  firas_proc_signals(0);
   pthread_t th;
   if (pthread_create(&th, NULL, rnd_worker, a)) {
     lcm_destroy(lcm);
@@ -158,7 +143,7 @@ rnd_outcome_t rnd_run(app_t *a)
     return RND_FAILED;
   }
   receive(a, lcm);
-  int interrupted = a->o.log && g_stop;
+  int interrupted = a->o.log && firas_proc_stopping();
   rnd_sched_flush(a);
   pthread_join(th, NULL);
   lcm_destroy(lcm);

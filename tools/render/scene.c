@@ -379,18 +379,6 @@ static void square(double x, double y, double r)
   glEnd();
 }
 
-static const char *state_name(int8_t st)
-{
-  switch (st) {
-  case 0: return "IDLE";
-  case 1: return "MOVING";
-  case 2: return "REACHED";
-  case 3: return "STALLED";
-  case 4: return "FAULT";
-  default: return "?";
-  }
-}
-
 static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
 {
   int scale = s->w >= 640 ? 2 : 1;
@@ -405,7 +393,7 @@ static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
   else
     snprintf(clear, sizeof clear, "-");
   snprintf(l2, sizeof l2, "GOAL %s  %s  MIN CLEARANCE %s", dist,
-           f->have_status ? state_name(f->state) : "NO STATUS", clear);
+           f->have_status ? firas_exec_state_name(f->state) : "NO STATUS", clear);
   int pad = 4 * scale, lh = 10 * scale;
   int bw = rnd_text_width(l1, scale), w2 = rnd_text_width(l2, scale);
   if (w2 > bw)

@@ -112,7 +112,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
     if (!a->have_last)
       a->next_k = rnd_first_frame(s.utime, a->o.fps);
     else if (emit_frames_before(a, s.utime, 0))
-      g_stop = 1;
+      firas_proc_stop();
     a->have_last = 1;
     a->n_last = s.num_joints;
     a->last_utime = s.utime;
@@ -155,7 +155,7 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
       if (e)
         free(e->psps);
       free(e);
-      g_stop = 1;
+      firas_proc_stop();
     } else {
       e->utime = t.utime, e->task_id = t.task_id, e->num_psps = t.num_psps;
       memcpy(e->goal, t.goal, sizeof e->goal);
@@ -187,7 +187,7 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
       int nc = a->cap_stats ? 2 * a->cap_stats : 1024;
       status_sum_t *ns = realloc(a->stats, (size_t)nc * sizeof *ns);
       if (!ns) {
-        g_stop = 1;
+        firas_proc_stop();
         firas_exec_status_t_decode_cleanup(&m);
         return;
       }
@@ -233,10 +233,10 @@ static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
 void rnd_sched_subscribe(app_t *a, lcm_t *lcm)
 {
   lcm_subscription_t *subs[4] = {
-      lcm_subscribe(lcm, a->ch_state, on_state, a),
-      lcm_subscribe(lcm, a->ch_task, on_task, a),
-      lcm_subscribe(lcm, a->ch_status, on_status, a),
-      lcm_subscribe(lcm, a->ch_scn, on_scenario, a)};
+      lcm_subscribe(lcm, a->o.proc.ch.arm_state, on_state, a),
+      lcm_subscribe(lcm, a->o.proc.ch.exec_task, on_task, a),
+      lcm_subscribe(lcm, a->o.proc.ch.exec_status, on_status, a),
+      lcm_subscribe(lcm, a->o.proc.ch.scenario, on_scenario, a)};
   for (int i = 0; i < 4; i++)
     lcm_subscription_set_queue_capacity(subs[i], 0); /* 0: unbounded */
 }
