@@ -296,24 +296,6 @@ extern "C" firas_control_options_t firas_control_options_from_scenario(
   return o;
 }
 
-extern "C" firas_status_t firas_field_from_scenario(const firas_scenario_t *sc,
-                                                    firas_field_t *out)
-{
-  if (!sc || !out || sc->num_objects < 0 || sc->num_objects > FIRAS_MAX_OBJECTS ||
-      sc->num_psps < 0 || sc->num_psps > FIRAS_MAX_PSPS)
-    return FIRAS_ERR_INVALID_ARG;
-  std::memset(out, 0, sizeof *out);
-  out->potential = sc->control.potential;
-  std::memcpy(out->objects, sc->objects, sizeof(sc->objects[0]) * sc->num_objects);
-  out->num_objects = sc->num_objects;
-  std::memcpy(out->psps, sc->psps, sizeof(sc->psps[0]) * sc->num_psps);
-  out->num_psps = sc->num_psps;
-  out->approach_speed = sc->control.approach_speed;
-  out->eta_q = sc->control.eta_q;
-  std::memcpy(out->rho_q, sc->control.rho_q, sizeof out->rho_q);
-  return FIRAS_OK;
-}
-
 extern "C" firas_status_t firas_control_create(const firas_model_t *model,
                                                const firas_control_options_t *opt,
                                                firas_control_t **out)
@@ -363,23 +345,12 @@ extern "C" void firas_control_destroy(firas_control_t *ctl)
 
 static bool pos_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
-static firas_status_t check_field(const firas_control_t *c, const firas_field_t *f,
-                                  firas_object_t *built)
+// The field's objects built into `built` (firas_field_check passed): each
+// one firas_object_init accepts, with f0 > 0 for every primitive and void.
+static firas_status_t build_objects(const firas_field_t *f, firas_object_t *built)
 {
-  if (f->potential != FIRAS_POTENTIAL_PAPER && f->potential != FIRAS_POTENTIAL_DISTANCE)
-    return FIRAS_ERR_INVALID_ARG;
-  if (f->num_objects < 0 || f->num_objects > FIRAS_MAX_OBJECTS || f->num_psps < 0 ||
-      f->num_psps > FIRAS_MAX_PSPS)
-    return FIRAS_ERR_INVALID_ARG;
   for (int i = 0; i < f->num_objects; i++) {
     const firas_object_spec_t *os = &f->objects[i];
-    if (os->num_primitives < 1 || os->num_primitives > FIRAS_MAX_OBJECT_PRIMS ||
-        os->num_voids < 0 || os->num_voids > FIRAS_MAX_OBJECT_PRIMS)
-      return FIRAS_ERR_INVALID_ARG;
-    if (std::isnan(os->eta) || std::isnan(os->influence))
-      return FIRAS_ERR_NONFINITE;
-    if (!pos_finite(os->eta) || !pos_finite(os->influence))
-      return FIRAS_ERR_INVALID_ARG;
     firas_object_t *o = &built[i];
     if (firas_object_init(os, o) != FIRAS_OK)
       return FIRAS_ERR_INVALID_ARG;
@@ -395,23 +366,6 @@ static firas_status_t check_field(const firas_control_t *c, const firas_field_t 
       if (!pos_finite(o->f0_void[j]))
         return FIRAS_ERR_INVALID_ARG;
   }
-  for (int k = 0; k < f->num_psps; k++) {
-    const firas_psp_spec_t *p = &f->psps[k];
-    if (p->link < 0 || p->link >= c->n)
-      return FIRAS_ERR_INVALID_ARG;
-    if (!finite3(p->point) || !std::isfinite(p->radius))
-      return FIRAS_ERR_NONFINITE;
-    if (p->radius < 0.0)
-      return FIRAS_ERR_INVALID_ARG;
-  }
-  if (std::isnan(f->approach_speed) || !std::isfinite(f->eta_q))
-    return FIRAS_ERR_NONFINITE;
-  if (!(f->approach_speed > 0.0) || f->eta_q < 0.0)
-    return FIRAS_ERR_INVALID_ARG;
-  if (f->eta_q > 0.0)
-    for (int j = 0; j < c->n; j++)
-      if (!pos_finite(f->rho_q[j]))
-        return std::isnan(f->rho_q[j]) ? FIRAS_ERR_NONFINITE : FIRAS_ERR_INVALID_ARG;
   return FIRAS_OK;
 }
 
@@ -425,7 +379,9 @@ extern "C" firas_status_t firas_control_set_field(firas_control_t *ctl,
     return FIRAS_OK;
   }
   const int next = 1 - ctl->cur;
-  firas_status_t st = check_field(ctl, field, ctl->objbuf[next]);
+  firas_status_t st = firas_field_check(field, ctl->n, nullptr, 0);
+  if (st == FIRAS_OK)
+    st = build_objects(field, ctl->objbuf[next]);
   if (st != FIRAS_OK)
     return st;
   for (int i = 0; i < field->num_objects; i++) {

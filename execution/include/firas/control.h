@@ -88,6 +88,7 @@
 
 #include <stdio.h>
 
+#include "firas/field.h" /* firas_field_t, firas_field_from_scenario */
 #include "firas/model.h"
 #include "firas/scenario.h"
 #include "firas/status.h"
@@ -147,37 +148,8 @@ firas_control_options_t firas_control_options_default(void);
 firas_control_options_t firas_control_options_from_scenario(
     const firas_scenario_t *sc);
 
-/**
- * The field of forces (paper II): the objects that matter now, the PSPs
- * where the arm feels them, the joint-limit barriers and the approach-speed
- * bound. Plain data of fixed size (~40 kB: keep it static or on the heap).
- * Objects are given as specs; firas_control_set_field() builds them with
- * firas_object_init() (world.h), which turns each influence into f0 per
- * primitive.
- */
-typedef struct {
-  firas_potential_form_t potential; /**< paper or distance form */
-  int num_objects;                  /**< 0..FIRAS_MAX_OBJECTS */
-  /** Shapes, eta and influence (> 0) of each object; contact is ignored. */
-  firas_object_spec_t objects[FIRAS_MAX_OBJECTS];
-  int num_psps;                     /**< 0..FIRAS_MAX_PSPS */
-  firas_psp_spec_t psps[FIRAS_MAX_PSPS]; /**< link < n, radius >= 0 */
-  double approach_speed;            /**< m/s, > 0 (INFINITY: no bound) */
-  double eta_q;                     /**< joint barrier gain, J.rad^2 or J.m^2, >= 0 (0: none) */
-  double rho_q[FIRAS_MAX_JOINTS];   /**< barrier reach per joint, rad or m, > 0 when eta_q > 0 */
-} firas_field_t;
-
 /** Clearance / margin reported when there is nothing to measure (m). */
 #define FIRAS_CONTROL_FAR 1e9
-
-/**
- * Builds a field from a scenario: all its objects (with their eta,
- * influence), its PSPs (given or placed by the loader), the potential form,
- * approach_speed, eta_q and rho_q.
- * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL, counts out of range).
- */
-firas_status_t firas_field_from_scenario(const firas_scenario_t *sc,
-                                         firas_field_t *out);
 
 /** What the control law is asked to do (see firas_exec_task_t). */
 typedef struct {
@@ -244,15 +216,13 @@ void firas_control_destroy(firas_control_t *ctl);
 
 /**
  * Sets the field of forces used by every following tick (copied: `field`
- * may go away): checks it and builds its objects (firas_object_init) into
- * storage allocated at create. Never allocates. NULL: no field (the law of
- * §I alone).
- * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL ctl, potential not 0/1, a
- *         count out of range, a PSP link >= n or radius < 0, an object with
- *         no primitive, eta/influence <= 0, an object firas_object_init
- *         rejects or whose f0 is not > 0, approach_speed <= 0, eta_q < 0,
- *         rho_q <= 0 with eta_q > 0); FIRAS_ERR_NONFINITE (a NaN). On error
- *         the previous field stays.
+ * may go away): checks it with firas_field_check() (field.h) and builds its
+ * objects (firas_object_init) into storage allocated at create. Never
+ * allocates. NULL: no field (the law of §I alone).
+ * @return FIRAS_OK; firas_field_check()'s FIRAS_ERR_INVALID_ARG or
+ *         FIRAS_ERR_NONFINITE; FIRAS_ERR_INVALID_ARG (NULL ctl, an object
+ *         firas_object_init rejects or whose f0 is not > 0). On error the
+ *         previous field stays.
  */
 firas_status_t firas_control_set_field(firas_control_t *ctl,
                                        const firas_field_t *field);
