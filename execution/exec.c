@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas/task.h"
 #include "firas_arm_state_t.h"
 
 #define US_PER_S 1e6
@@ -202,200 +203,26 @@ void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
   drop(nd, "%s: %s", channel, why);
 }
 
-static int pos_finite(double v) { return isfinite(v) && v > 0; }
-static int nonneg_finite(double v) { return isfinite(v) && v >= 0; }
-
-static const char *const prim_names[] = {"box",       "cylinder",  "cone",
-                                         "sphere",    "ellipsoid", "superquadric"};
-
-/* One primitive_t of a task into a spec; why names it (path). */
-static int prim_from_msg(const firas_primitive_msg_t *m, const char *path,
-                         firas_prim_spec_t *out, char *why, size_t len)
-{
-  if (m->type < 0 || m->type > FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC) {
-    snprintf(why, len, "%s.type %d, expected 0..%d", path, m->type,
-             FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC);
-    return -1;
-  }
-  if (!firas_all_finite(m->xyz, 3) || !firas_all_finite(m->rpy, 3)) {
-    snprintf(why, len, "%s: xyz or rpy not finite", path);
-    return -1;
-  }
-  for (int i = 0; i < 3; i++)
-    if (!pos_finite(m->size[i])) {
-      snprintf(why, len, "%s.size[%d] = %g, expected finite > 0 (%s)", path, i,
-               m->size[i], prim_names[m->type]);
-      return -1;
-    }
-  const int sq = m->type == FIRAS_PRIMITIVE_MSG_T_TYPE_SUPERQUADRIC;
-  for (int i = 0; i < 3; i++)
-    if (!isfinite(m->exponents[i]) || (sq && m->exponents[i] < 2.0)) {
-      snprintf(why, len, "%s.exponents[%d] = %g, expected finite%s", path, i,
-               m->exponents[i], sq ? " >= 2 (superquadric)" : "");
-      return -1;
-    }
-  memset(out, 0, sizeof *out);
-  out->type = (firas_prim_type_t)m->type;
-  memcpy(out->pose.xyz, m->xyz, sizeof out->pose.xyz);
-  memcpy(out->pose.rpy, m->rpy, sizeof out->pose.rpy);
-  memcpy(out->size, m->size, sizeof out->size);
-  if (sq)
-    memcpy(out->exponents, m->exponents, sizeof out->exponents);
-  return 0;
-}
-
-/* The field of a task into nd->field: every check of exec.h. */
-static int build_field(exec_node_t *nd, const firas_exec_task_t *t, char *why,
-                       size_t len)
-{
-  firas_field_t *f = &nd->field;
-  if (t->potential != FIRAS_EXEC_TASK_T_POTENTIAL_PAPER &&
-      t->potential != FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE) {
-    snprintf(why, len, "potential %d, expected 0 (paper) or 1 (distance)",
-             t->potential);
-    return -1;
-  }
-  if (t->num_objects < 0 || t->num_objects > FIRAS_MAX_OBJECTS ||
-      (t->num_objects > 0 && !t->objects)) {
-    snprintf(why, len, "num_objects %d, expected 0..%d", (int)t->num_objects,
-             FIRAS_MAX_OBJECTS);
-    return -1;
-  }
-  if (t->num_psps < 0 || t->num_psps > FIRAS_MAX_PSPS ||
-      (t->num_psps > 0 && !t->psps)) {
-    snprintf(why, len, "num_psps %d, expected 0..%d", (int)t->num_psps,
-             FIRAS_MAX_PSPS);
-    return -1;
-  }
-  if (!pos_finite(t->approach_speed)) {
-    snprintf(why, len, "approach_speed %g, expected finite > 0 (m/s)",
-             t->approach_speed);
-    return -1;
-  }
-  if (!nonneg_finite(t->eta_q)) {
-    snprintf(why, len, "eta_q %g, expected finite >= 0", t->eta_q);
-    return -1;
-  }
-  if (t->num_joints != nd->n || !t->rho_q) {
-    snprintf(why, len, "num_joints %d (rho_q), the model has %d",
-             (int)t->num_joints, nd->n);
-    return -1;
-  }
-  for (int j = 0; j < nd->n; j++)
-    if (!pos_finite(t->rho_q[j])) {
-      snprintf(why, len, "rho_q[%d] = %g, expected finite > 0", j, t->rho_q[j]);
-      return -1;
-    }
-  for (int k = 0; k < t->num_psps; k++) {
-    const firas_psp_t *p = &t->psps[k];
-    if (p->link < 0 || p->link >= nd->n) {
-      snprintf(why, len, "psps[%d].link %d, expected 0..%d", k, (int)p->link,
-               nd->n - 1);
-      return -1;
-    }
-    if (!firas_all_finite(p->point, 3) || !nonneg_finite(p->radius)) {
-      snprintf(why, len,
-               "psps[%d]: point [%g %g %g] radius %g, expected finite, radius >= 0",
-               k, p->point[0], p->point[1], p->point[2], p->radius);
-      return -1;
-    }
-  }
-  memset(f, 0, sizeof *f);
-  f->potential = (firas_potential_form_t)t->potential;
-  for (int i = 0; i < t->num_objects; i++) {
-    const firas_object_msg_t *m = &t->objects[i];
-    firas_object_spec_t *spec = &f->objects[i];
-    snprintf(spec->name, sizeof spec->name, "task object %d", i);
-    if (m->num_primitives < 1 || m->num_primitives > FIRAS_MAX_OBJECT_PRIMS ||
-        !m->primitives) {
-      snprintf(why, len, "objects[%d].num_primitives %d, expected 1..%d", i,
-               (int)m->num_primitives, FIRAS_MAX_OBJECT_PRIMS);
-      return -1;
-    }
-    if (m->num_voids < 0 || m->num_voids > FIRAS_MAX_OBJECT_PRIMS ||
-        (m->num_voids > 0 && !m->voids)) {
-      snprintf(why, len, "objects[%d].num_voids %d, expected 0..%d", i,
-               (int)m->num_voids, FIRAS_MAX_OBJECT_PRIMS);
-      return -1;
-    }
-    if (!pos_finite(m->eta) || !pos_finite(m->influence)) {
-      snprintf(why, len, "objects[%d]: eta %g influence %g, expected finite > 0",
-               i, m->eta, m->influence);
-      return -1;
-    }
-    char path[64];
-    for (int j = 0; j < m->num_primitives; j++) {
-      snprintf(path, sizeof path, "objects[%d].primitives[%d]", i, j);
-      if (prim_from_msg(&m->primitives[j], path, &spec->primitives[j], why, len))
-        return -1;
-    }
-    for (int j = 0; j < m->num_voids; j++) {
-      snprintf(path, sizeof path, "objects[%d].voids[%d]", i, j);
-      if (prim_from_msg(&m->voids[j], path, &spec->voids[j], why, len))
-        return -1;
-    }
-    spec->num_primitives = m->num_primitives;
-    spec->num_voids = m->num_voids;
-    spec->eta = m->eta;
-    spec->influence = m->influence;
-    spec->contact = FIRAS_CONTACT_PHYSICAL; /* the plant's business */
-  }
-  f->num_objects = t->num_objects;
-  for (int k = 0; k < t->num_psps; k++) {
-    f->psps[k].link = t->psps[k].link;
-    memcpy(f->psps[k].point, t->psps[k].point, sizeof f->psps[k].point);
-    f->psps[k].radius = t->psps[k].radius;
-  }
-  f->num_psps = t->num_psps;
-  f->approach_speed = t->approach_speed;
-  f->eta_q = t->eta_q;
-  memcpy(f->rho_q, t->rho_q, sizeof(double) * nd->n);
-  return 0;
-}
-
 int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
 {
-  if (t->task_id <= 0) {
-    drop(nd, "EXEC_TASK: task_id %lld, expected > 0", (long long)t->task_id);
-    return -1;
-  }
-  if (t->task_id < nd->latest_task_id) {
+  if (t->task_id > 0 && t->task_id < nd->latest_task_id) {
     drop(nd, "EXEC_TASK: task_id %lld older than %lld", (long long)t->task_id,
          (long long)nd->latest_task_id);
     return -1;
   }
-  if (t->task_id == nd->latest_task_id)
+  if (t->task_id > 0 && t->task_id == nd->latest_task_id)
     return 1;
-  if (!firas_all_finite(t->goal, 3)) {
-    drop(nd, "EXEC_TASK %lld: goal not finite", (long long)t->task_id);
-    return -1;
-  }
-  for (int i = 0; i < 3; i++)
-    if (!nonneg_finite(t->kp[i])) {
-      drop(nd, "EXEC_TASK %lld: kp[%d] = %g, expected finite >= 0",
-           (long long)t->task_id, i, t->kp[i]);
-      return -1;
-    }
-  if (!nonneg_finite(t->xi1) || !nonneg_finite(t->xi2)) {
-    drop(nd, "EXEC_TASK %lld: xi1 %g xi2 %g, expected finite >= 0",
-         (long long)t->task_id, t->xi1, t->xi2);
-    return -1;
-  }
-  if (!pos_finite(t->tolerance) || !pos_finite(t->rest_speed) ||
-      !pos_finite(t->stall_time_s)) {
-    drop(nd,
-         "EXEC_TASK %lld: tolerance %g rest_speed %g stall_time_s %g, "
-         "expected finite > 0",
-         (long long)t->task_id, t->tolerance, t->rest_speed, t->stall_time_s);
-    return -1;
-  }
   char why[200];
-  if (build_field(nd, t, why, sizeof why) != 0) {
-    drop(nd, "EXEC_TASK %lld: %s", (long long)t->task_id, why);
+  if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK ||
+      firas_task_to_field(t, nd->n, &nd->field, why, sizeof why) != FIRAS_OK) {
+    if (t->task_id > 0)
+      drop(nd, "EXEC_TASK %lld: %s", (long long)t->task_id, why);
+    else
+      drop(nd, "EXEC_TASK: %s", why);
     return -1;
   }
   firas_status_t st = firas_control_set_field(nd->ctl, &nd->field);
-  if (st != FIRAS_OK) { /* build_field checked the rest: the shapes */
+  if (st != FIRAS_OK) { /* the field passed its checks: the shapes */
     drop(nd,
          "EXEC_TASK %lld: field rejected by the control law (%s: an object "
          "firas_object_init refuses)",

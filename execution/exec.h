@@ -75,17 +75,13 @@ enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
 
 /*
  * An EXEC_TASK arrived (decoded; `task` may be freed after the call: its
- * arrays are copied). Validates every field: goal and gains finite, kp and
- * xi >= 0, tolerance, rest_speed, stall_time_s > 0, potential 0/1,
- * 0 <= num_objects <= FIRAS_MAX_OBJECTS, each object 1..
- * FIRAS_MAX_OBJECT_PRIMS primitives and 0..FIRAS_MAX_OBJECT_PRIMS voids
- * with a known type, finite pose, sizes > 0, exponents finite (>= 2 for a
- * superquadric), eta and influence > 0; 0 <= num_psps <= FIRAS_MAX_PSPS,
- * each on a link < n with a finite point and radius >= 0; approach_speed >
- * 0, eta_q >= 0, num_joints == n and every rho_q > 0 (all finite). The
- * field (objects built by firas_object_init, PSPs, barriers) is handed to
- * the control law at once; the task itself becomes current at the next
- * state (no tick runs in between, so both change together).
+ * arrays are copied). Validates every field: the header with
+ * firas_task_check_header(), the field of forces with firas_task_to_field()
+ * (lcmtypes/include/firas/task.h: the message's structure, num_joints == n
+ * and every rho_q > 0, then firas_field_check()). The field (objects built
+ * by firas_object_init, PSPs, barriers) is handed to the control law at
+ * once; the task itself becomes current at the next state (no tick runs in
+ * between, so both change together).
  * Returns 0 accepted, 1 repeat (no-op), -1 dropped (counted, logged).
  */
 int exec_on_task(exec_node_t *node, const firas_exec_task_t *task);

@@ -19,9 +19,9 @@ add_custom_command(
   COMMENT "lcm-gen -c firas types")
 set(FIRAS_LCM_FILES ${lcm_files} PARENT_SCOPE)
 
-add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c)
+add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c task.c)
 target_include_directories(firas_lcmtypes PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(firas_lcmtypes PUBLIC PkgConfig::LCM m)
+target_link_libraries(firas_lcmtypes PUBLIC PkgConfig::LCM firas_model m)
 # Generated code is not ours to lint.
 set_source_files_properties(${gen_srcs} PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")
 

@@ -18,6 +18,7 @@
 
 #include "firas/bus.h"
 #include "firas/scenario.h"
+#include "firas/task.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
 
@@ -64,51 +65,15 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
  * its eta and influence, the PSPs (the scenario's, or those the loader
  * placed), the potential form, approach speed and joint barriers. The
  * arrays point into static storage. */
-static void fill_field(const firas_scenario_t *sc, firas_exec_task_t *t)
+/* The scenario's field of forces into t (arrays in static storage). */
+static firas_status_t fill_field(const firas_scenario_t *sc, firas_exec_task_t *t)
 {
-  static firas_object_msg_t objs[FIRAS_MAX_OBJECTS];
-  static firas_primitive_msg_t prims[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS],
-      voids[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
-  static firas_psp_t psps[FIRAS_MAX_PSPS];
-  static double rho_q[FIRAS_MAX_JOINTS];
-  t->potential = sc->control.potential == FIRAS_POTENTIAL_DISTANCE
-                     ? FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE
-                     : FIRAS_EXEC_TASK_T_POTENTIAL_PAPER;
-  for (int i = 0; i < sc->num_objects; i++) {
-    const firas_object_spec_t *o = &sc->objects[i];
-    for (int v = 0; v < 2; v++) {
-      const firas_prim_spec_t *src = v ? o->voids : o->primitives;
-      firas_primitive_msg_t *dst = v ? voids[i] : prims[i];
-      const int cnt = v ? o->num_voids : o->num_primitives;
-      for (int j = 0; j < cnt; j++) {
-        dst[j].type = (int8_t)src[j].type;
-        memcpy(dst[j].xyz, src[j].pose.xyz, sizeof dst[j].xyz);
-        memcpy(dst[j].rpy, src[j].pose.rpy, sizeof dst[j].rpy);
-        memcpy(dst[j].size, src[j].size, sizeof dst[j].size);
-        memcpy(dst[j].exponents, src[j].exponents, sizeof dst[j].exponents);
-      }
-    }
-    objs[i].num_primitives = o->num_primitives;
-    objs[i].primitives = prims[i];
-    objs[i].num_voids = o->num_voids;
-    objs[i].voids = voids[i];
-    objs[i].eta = o->eta;
-    objs[i].influence = o->influence;
-  }
-  t->num_objects = sc->num_objects;
-  t->objects = objs;
-  for (int k = 0; k < sc->num_psps; k++) {
-    psps[k].link = sc->psps[k].link;
-    memcpy(psps[k].point, sc->psps[k].point, sizeof psps[k].point);
-    psps[k].radius = sc->psps[k].radius;
-  }
-  t->num_psps = sc->num_psps;
-  t->psps = psps;
-  t->approach_speed = sc->control.approach_speed;
-  t->eta_q = sc->control.eta_q;
-  memcpy(rho_q, sc->control.rho_q, sizeof rho_q);
-  t->num_joints = sc->num_joints;
-  t->rho_q = rho_q;
+  static firas_field_t field;
+  static firas_task_storage_t storage;
+  firas_status_t st = firas_field_from_scenario(sc, &field);
+  if (st != FIRAS_OK)
+    return st;
+  return firas_task_from_field(&field, sc->num_joints, &storage, t);
 }
 
 static void usage(FILE *f)
@@ -222,7 +187,11 @@ int main(int argc, char **argv)
     t.rest_speed = op->rest_speed;
     t.stall_time_s = sc.control.stall_time_s;
     t.utime = w.seen ? w.last.utime : 0;
-    fill_field(&sc, &t);
+    if (fill_field(&sc, &t) != FIRAS_OK) { /* the loader bounds the counts */
+      fprintf(stderr, "firas-plan: the scenario's field does not fit a task\n");
+      failed = 1;
+      break;
+    }
 
     memset(&w, 0, sizeof w);
     w.task_id = t.task_id;

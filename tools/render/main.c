@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "firas/bus.h"
+#include "firas/task.h"
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
@@ -432,12 +433,12 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
     a->invalid++;
     return;
   }
-  int ok = t.task_id > 0 && firas_all_finite(t.goal, 3) && t.num_psps >= 0 &&
-           t.num_psps <= FIRAS_MAX_PSPS;
-  for (int i = 0; ok && i < t.num_psps; i++)
-    ok = t.psps[i].link >= 0 && t.psps[i].link < FIRAS_MAX_JOINTS &&
-         firas_all_finite(t.psps[i].point, 3) && isfinite(t.psps[i].radius) &&
-         t.psps[i].radius >= 0;
+  /* Only the goal and the PSPs are drawn, so only they are judged (the
+   * execution level judges the rest); links up to FIRAS_MAX_JOINTS, since
+   * the scenario may come later than its tasks. */
+  static firas_psp_spec_t psps[FIRAS_MAX_PSPS];
+  int ok = t.task_id > 0 && firas_all_finite(t.goal, 3) &&
+           firas_task_psps_to_field(&t, FIRAS_MAX_JOINTS, psps, NULL, 0) == FIRAS_OK;
   if (!ok) {
     a->invalid++;
   } else if (!a->num_tasks || a->tasks[a->num_tasks - 1]->task_id != t.task_id) {
@@ -458,11 +459,8 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
     } else {
       e->utime = t.utime, e->task_id = t.task_id, e->num_psps = t.num_psps;
       memcpy(e->goal, t.goal, sizeof e->goal);
-      for (int i = 0; i < t.num_psps; i++) {
-        e->psps[i].link = t.psps[i].link;
-        memcpy(e->psps[i].point, t.psps[i].point, sizeof e->psps[i].point);
-        e->psps[i].radius = t.psps[i].radius;
-      }
+      if (t.num_psps)
+        memcpy(e->psps, psps, sizeof *e->psps * (size_t)t.num_psps);
       a->tasks[a->num_tasks++] = e;
     }
   }
