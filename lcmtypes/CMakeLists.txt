@@ -24,7 +24,7 @@ add_custom_command(
   COMMENT "lcm-gen -c firas types")
 set(FIRAS_LCM_FILES ${lcm_files} PARENT_SCOPE)
 
-add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c)
+add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c task.c)
 target_include_directories(firas_lcmtypes PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # firas_model for firas_status_t and FIRAS_MAX_JOINTS (the decoders' storage).
 target_link_libraries(firas_lcmtypes PUBLIC firas_model PkgConfig::LCM m)
