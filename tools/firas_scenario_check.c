@@ -1,52 +1,265 @@
 /*
  * firas-scenario-check FILE...: validates scenario files the way every
  * firas process loads them, one line per file.
+ * firas-scenario-check --json [FILE|-]: the loaded scenario, normalised
+ * (defaults filled in, PSPs placed), as JSON on stdout: what the Python
+ * tools read instead of the raw file (docs/scenarios.md).
  */
+#include <cJSON.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "firas/scenario.h"
+
+/* ---- the dump: firas_scenario_t as JSON, field by field ---------------- */
+
+static cJSON *vec(const double *v, int n) { return cJSON_CreateDoubleArray(v, n); }
+
+static cJSON *pose(const firas_pose_t *p)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddItemToObject(o, "xyz", vec(p->xyz, 3));
+  cJSON_AddItemToObject(o, "rpy", vec(p->rpy, 3));
+  return o;
+}
+
+static cJSON *joint(const firas_joint_spec_t *j)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "name", j->name);
+  cJSON_AddStringToObject(o, "type", j->type == FIRAS_JOINT_PRISMATIC ? "prismatic" : "revolute");
+  cJSON_AddItemToObject(o, "origin", pose(&j->origin));
+  cJSON_AddItemToObject(o, "axis", vec(j->axis, 3));
+  cJSON_AddNumberToObject(o, "lower", j->lower);
+  cJSON_AddNumberToObject(o, "upper", j->upper);
+  cJSON_AddNumberToObject(o, "effort", j->effort);
+  cJSON_AddNumberToObject(o, "velocity", j->velocity);
+  cJSON_AddNumberToObject(o, "mass", j->mass);
+  cJSON_AddItemToObject(o, "com", vec(j->com, 3));
+  cJSON_AddItemToObject(o, "inertia", vec(j->inertia, 6));
+  cJSON_AddBoolToObject(o, "inertia_given", j->inertia_given);
+  cJSON_AddItemToObject(o, "tip", vec(j->tip, 3));
+  cJSON_AddNumberToObject(o, "radius", j->radius);
+  return o;
+}
+
+static const char *const PRIM_NAMES[] = {"box", "cylinder", "cone", "sphere",
+                                         "ellipsoid", "superquadric"};
+
+static cJSON *prims(const firas_prim_spec_t *p, int n)
+{
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; i < n; i++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", PRIM_NAMES[p[i].type]);
+    cJSON_AddItemToObject(o, "pose", pose(&p[i].pose));
+    cJSON_AddItemToObject(o, "size", vec(p[i].size, 3));
+    cJSON_AddItemToObject(o, "exponents", vec(p[i].exponents, 3));
+    cJSON_AddItemToArray(a, o);
+  }
+  return a;
+}
+
+static cJSON *object(const firas_object_spec_t *ob)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "name", ob->name);
+  cJSON_AddItemToObject(o, "primitives", prims(ob->primitives, ob->num_primitives));
+  cJSON_AddItemToObject(o, "voids", prims(ob->voids, ob->num_voids));
+  cJSON_AddNumberToObject(o, "eta", ob->eta);
+  cJSON_AddNumberToObject(o, "influence", ob->influence);
+  cJSON_AddStringToObject(o, "contact", ob->contact == FIRAS_CONTACT_SENSED ? "sensed" : "physical");
+  return o;
+}
+
+static cJSON *control(const firas_control_spec_t *c, int n)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddItemToObject(o, "kp", vec(c->kp, 3));
+  cJSON_AddNumberToObject(o, "xi1", c->xi1);
+  cJSON_AddNumberToObject(o, "xi2", c->xi2);
+  cJSON_AddNumberToObject(o, "stall_time_s", c->stall_time_s);
+  cJSON_AddStringToObject(o, "potential", c->potential == FIRAS_POTENTIAL_DISTANCE ? "distance" : "paper");
+  cJSON_AddNumberToObject(o, "eta", c->eta);
+  cJSON_AddNumberToObject(o, "influence", c->influence);
+  cJSON_AddNumberToObject(o, "eta_q", c->eta_q);
+  cJSON_AddItemToObject(o, "rho_q", vec(c->rho_q, n));
+  cJSON_AddNumberToObject(o, "approach_speed", c->approach_speed);
+  return o;
+}
+
+static cJSON *psps(const firas_scenario_t *sc)
+{
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; i < sc->num_psps; i++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "link", sc->psps[i].link);
+    cJSON_AddItemToObject(o, "point", vec(sc->psps[i].point, 3));
+    cJSON_AddNumberToObject(o, "radius", sc->psps[i].radius);
+    cJSON_AddItemToArray(a, o);
+  }
+  return a;
+}
+
+static cJSON *plan(const firas_scenario_t *sc)
+{
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; i < sc->num_ops; i++) {
+    const firas_plan_op_t *p = &sc->plan[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "op", "move");
+    cJSON_AddItemToObject(o, "goal", vec(p->goal, 3));
+    cJSON_AddNumberToObject(o, "tolerance", p->tolerance);
+    cJSON_AddNumberToObject(o, "rest_speed", p->rest_speed);
+    cJSON_AddNumberToObject(o, "timeout_s", p->timeout_s);
+    cJSON_AddItemToArray(a, o);
+  }
+  return a;
+}
+
+static cJSON *sim_and_camera(const firas_scenario_t *sc, cJSON *root)
+{
+  cJSON *s = cJSON_AddObjectToObject(root, "sim");
+  cJSON_AddNumberToObject(s, "dt_s", sc->sim.dt_s);
+  cJSON_AddNumberToObject(s, "watchdog_s", sc->sim.watchdog_s);
+  cJSON *c = cJSON_AddObjectToObject(root, "camera");
+  cJSON_AddBoolToObject(c, "given", sc->camera.given);
+  cJSON_AddItemToObject(c, "eye", vec(sc->camera.eye, 3));
+  cJSON_AddItemToObject(c, "target", vec(sc->camera.target, 3));
+  cJSON_AddNumberToObject(c, "fov_deg", sc->camera.fov_deg);
+  return root;
+}
+
+/* The whole of sc, in the field names of firas_scenario_t (scenario.h). */
+static cJSON *scenario_json(const firas_scenario_t *sc)
+{
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddStringToObject(root, "name", sc->name);
+  cJSON_AddItemToObject(root, "gravity", vec(sc->gravity, 3));
+  cJSON_AddItemToObject(root, "base", pose(&sc->base));
+  cJSON *joints = cJSON_AddArrayToObject(root, "joints");
+  for (int i = 0; i < sc->num_joints; i++)
+    cJSON_AddItemToArray(joints, joint(&sc->joints[i]));
+  cJSON_AddItemToObject(root, "tool", vec(sc->tool, 3));
+  cJSON_AddItemToObject(root, "q0", vec(sc->q0, sc->num_joints));
+  cJSON_AddItemToObject(root, "control", control(&sc->control, sc->num_joints));
+  cJSON *objects = cJSON_AddArrayToObject(root, "objects");
+  for (int i = 0; i < sc->num_objects; i++)
+    cJSON_AddItemToArray(objects, object(&sc->objects[i]));
+  cJSON_AddBoolToObject(root, "psps_given", sc->psps_given);
+  cJSON_AddItemToObject(root, "psps", psps(sc));
+  cJSON_AddItemToObject(root, "plan", plan(sc));
+  return sim_and_camera(sc, root);
+}
 
 static void usage(FILE *f)
 {
   fprintf(f,
           "usage: firas-scenario-check FILE...\n"
+          "       firas-scenario-check --json [FILE|-]\n"
           "Loads and validates each scenario file (docs/scenarios.md).\n"
           "Prints \"FILE: ok (N joints, M ops)\" on stdout for a valid file and\n"
           "one error line \"FILE: JSON.PATH: expected ...\" on stderr otherwise.\n"
+          "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
+          "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
           "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n");
+}
+
+/* Reads all of f into a NUL-terminated buffer (caller frees), or NULL. */
+static char *read_all(FILE *f)
+{
+  size_t len = 0, cap = 1 << 16;
+  char *buf = malloc(cap);
+  while (buf) {
+    len += fread(buf + len, 1, cap - len - 1, f);
+    if (len < cap - 1)
+      break;
+    char *nb = realloc(buf, cap *= 2);
+    if (!nb)
+      free(buf);
+    buf = nb;
+  }
+  if (buf)
+    buf[len] = '\0';
+  return buf;
+}
+
+/* Loads `path` ("-": stdin) into sc, printing the loader's line on failure. */
+static firas_status_t load(const char *path, firas_scenario_t *sc)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st;
+  if (strcmp(path, "-") == 0) {
+    char *text = read_all(stdin);
+    if (!text) {
+      fprintf(stderr, "<stdin>: cannot read: out of memory\n");
+      return FIRAS_ERR_NOMEM;
+    }
+    st = firas_scenario_parse(text, "<stdin>", sc, err, sizeof err);
+    free(text);
+  } else {
+    st = firas_scenario_load(path, sc, err, sizeof err);
+  }
+  if (st != FIRAS_OK)
+    fprintf(stderr, "%s\n", err);
+  return st;
+}
+
+static int dump(const char *path)
+{
+  static firas_scenario_t sc; /* large: keep it off the stack */
+  if (load(path, &sc) != FIRAS_OK)
+    return 2;
+  cJSON *root = scenario_json(&sc);
+  char *text = root ? cJSON_Print(root) : NULL;
+  cJSON_Delete(root);
+  if (!text || puts(text) < 0 || fflush(stdout) != 0) {
+    fprintf(stderr, "firas-scenario-check: cannot write the dump\n");
+    free(text);
+    return 2;
+  }
+  free(text);
+  return 0;
+}
+
+static int check(int argc, char **argv, int first)
+{
+  static firas_scenario_t sc;
+  int bad = 0;
+  for (int i = first; i < argc; i++) {
+    if (load(argv[i], &sc) == FIRAS_OK)
+      printf("%s: ok (%d joint%s, %d op%s)\n", argv[i], sc.num_joints,
+             sc.num_joints == 1 ? "" : "s", sc.num_ops, sc.num_ops == 1 ? "" : "s");
+    else
+      bad = 1;
+  }
+  return bad ? 2 : 0;
 }
 
 int main(int argc, char **argv)
 {
-  int first = 1;
   if (argc > 1 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
     usage(stdout);
     return 0;
   }
+  if (argc > 1 && strcmp(argv[1], "--json") == 0) {
+    if (argc > 3) {
+      usage(stderr);
+      return 2;
+    }
+    return dump(argc == 3 ? argv[2] : "-");
+  }
+  int first = 1;
   if (argc > 1 && strcmp(argv[1], "--") == 0) {
     first = 2;
   } else if (argc > 1 && argv[1][0] == '-' && argv[1][1] != '\0') {
-    fprintf(stderr, "firas-scenario-check: unknown option '%s' (try --help)\n",
-            argv[1]);
+    fprintf(stderr, "firas-scenario-check: unknown option '%s' (try --help)\n", argv[1]);
     return 2;
   }
   if (first >= argc) {
     usage(stderr);
     return 2;
   }
-  int bad = 0;
-  static firas_scenario_t sc; /* large: keep it off the stack */
-  for (int i = first; i < argc; i++) {
-    char err[FIRAS_ERR_LEN];
-    if (firas_scenario_load(argv[i], &sc, err, sizeof err) == FIRAS_OK) {
-      printf("%s: ok (%d joint%s, %d op%s)\n", argv[i], sc.num_joints,
-             sc.num_joints == 1 ? "" : "s", sc.num_ops,
-             sc.num_ops == 1 ? "" : "s");
-    } else {
-      fprintf(stderr, "%s\n", err);
-      bad = 1;
-    }
-  }
-  return bad ? 2 : 0;
+  return check(argc, argv, first);
 }

@@ -1,0 +1,7 @@
+# The tools' command lines that other tools read (firas-scenario-check --json,
+# firas-summary --series).
+add_test(NAME tools.scenario_json
+  COMMAND ${CMAKE_CURRENT_LIST_DIR}/test_tools_scenario_json.sh
+          $<TARGET_FILE:firas-scenario-check> ${CMAKE_CURRENT_LIST_DIR}/data/objects.json
+          ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
+          ${CMAKE_CURRENT_LIST_DIR}/data/bad/mass_negative.json)
