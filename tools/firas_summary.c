@@ -1,7 +1,9 @@
-/* firas-summary: the one-screen summary of a run and its summary.json,
- * computed from the run's log with the model (tools/metrics.c). */
+/* firas-summary: the one-screen summary of a run, its summary.json and the
+ * per-state series the plots draw, computed from the run's log with the
+ * model (tools/metrics.c). */
 #include <cJSON.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,13 +13,93 @@
 
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: firas-summary --scenario FILE --log RUN.lcmlog [--prefix P] [--json OUT]\n"
+  fprintf(f, "usage: firas-summary [--scenario FILE] --log RUN.lcmlog [--prefix P] [--json OUT]\n"
+             "                     [--series OUT]\n"
              "Prints the outcome and figures of a run, computed from its log;\n"
-             "--json also writes them to OUT. Exit 0 if every task of the plan\n"
-             "was reached and the arm is at rest, 1 if not, 2 on bad input.\n");
+             "--json also writes them to OUT, --series writes them with every\n"
+             "state's figures (what ./firas plot draws). The scenario is FILE,\n"
+             "else the one the log carries (SCENARIO). Exit 0 if every task of\n"
+             "the plan was reached and the arm is at rest, 1 if not, 2 on bad input.\n");
 }
 
-static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
+typedef struct {
+  const char *scenario, *log, *prefix, *json, *series;
+} options_t;
+
+/* The run: its scenario, log, model and figures. */
+typedef struct {
+  firas_scenario_t sc;
+  firas_log_t *log;
+  firas_model_t *model;
+  firas_data_t *data;
+  firas_run_metrics_t m;
+} run_t;
+
+/* 0: parsed, 1: --help given, 2: bad usage. */
+static int parse(int argc, char **argv, options_t *o)
+{
+  static const struct option opts[] = {{"scenario", required_argument, 0, 's'},
+                                       {"log", required_argument, 0, 'l'},
+                                       {"prefix", required_argument, 0, 'p'},
+                                       {"json", required_argument, 0, 'j'},
+                                       {"series", required_argument, 0, 'S'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  *o = (options_t){.prefix = ""};
+  int c;
+  while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    switch (c) {
+    case 's': o->scenario = optarg; break;
+    case 'l': o->log = optarg; break;
+    case 'p': o->prefix = optarg; break;
+    case 'j': o->json = optarg; break;
+    case 'S': o->series = optarg; break;
+    case 'h': return 1;
+    default: return 2;
+    }
+  }
+  return o->log && optind == argc ? 0 : 2;
+}
+
+/* The scenario: the file given, else the log's. One line on failure. */
+static firas_status_t load_scenario(const options_t *o, run_t *r)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st;
+  if (o->scenario) {
+    st = firas_scenario_load(o->scenario, &r->sc, err, sizeof err);
+  } else if (r->log->scenario_json) {
+    char source[FIRAS_ERR_LEN];
+    snprintf(source, sizeof source, "%s (%sSCENARIO)", o->log, o->prefix);
+    st = firas_scenario_parse(r->log->scenario_json, source, &r->sc, err, sizeof err);
+  } else {
+    snprintf(err, sizeof err, "firas-summary: %s: no %sSCENARIO message in the log "
+             "(give --scenario FILE)", o->log, o->prefix);
+    st = FIRAS_ERR_SCENARIO;
+  }
+  if (st != FIRAS_OK)
+    fprintf(stderr, "%s\n", err);
+  return st;
+}
+
+static firas_status_t load(const options_t *o, run_t *r)
+{
+  /* A scenario file is checked first, the log's once the log is read. */
+  firas_status_t st = o->scenario ? load_scenario(o, r) : FIRAS_OK;
+  if (st != FIRAS_OK)
+    return st;
+  if ((st = firas_log_load(o->log, o->prefix, &r->log)) != FIRAS_OK) {
+    fprintf(stderr, "firas-summary: %s: %s\n", o->log, firas_strerror(st));
+    return st;
+  }
+  if (!o->scenario && (st = load_scenario(o, r)) != FIRAS_OK)
+    return st;
+  if ((st = firas_model_create(&r->sc, &r->model)) != FIRAS_OK ||
+      (st = firas_data_create(r->model, &r->data)) != FIRAS_OK ||
+      (st = firas_run_metrics(&r->sc, r->model, r->data, r->log, &r->m)) != FIRAS_OK)
+    fprintf(stderr, "firas-summary: %s: %s\n", o->log, firas_strerror(st));
+  return st;
+}
 
 /* Reached: within tolerance and at rest, at the end of the task's segment. */
 static int task_reached(const firas_task_metrics_t *t, const firas_exec_task_t *task)
@@ -25,140 +107,352 @@ static int task_reached(const firas_task_metrics_t *t, const firas_exec_task_t *
   return task && t->final_distance <= task->tolerance && t->final_speed <= task->rest_speed;
 }
 
-int main(int argc, char **argv)
+static int have_min_distance(const run_t *r)
 {
-  const char *scenario = NULL, *log_path = NULL, *prefix = "", *json_path = NULL;
-  static const struct option opts[] = {{"scenario", required_argument, 0, 's'},
-                                       {"log", required_argument, 0, 'l'},
-                                       {"prefix", required_argument, 0, 'p'},
-                                       {"json", required_argument, 0, 'j'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int c;
-  while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    switch (c) {
-    case 's': scenario = optarg; break;
-    case 'l': log_path = optarg; break;
-    case 'p': prefix = optarg; break;
-    case 'j': json_path = optarg; break;
-    case 'h': usage(stdout); return 0;
-    default: usage(stderr); return 2;
-    }
-  }
-  if (!scenario || !log_path || optind != argc) {
-    usage(stderr);
-    return 2;
-  }
-  static firas_scenario_t sc;
-  char err[FIRAS_ERR_LEN];
-  if (firas_scenario_load(scenario, &sc, err, sizeof err) != FIRAS_OK) {
-    fprintf(stderr, "%s\n", err);
-    return 2;
-  }
-  firas_log_t *log = NULL;
-  firas_status_t st = firas_log_load(log_path, prefix, &log);
-  if (st != FIRAS_OK) {
-    fprintf(stderr, "firas-summary: %s: %s\n", log_path, firas_strerror(st));
-    return 2;
-  }
-  firas_model_t *model = NULL;
-  firas_data_t *data = NULL;
-  static firas_run_metrics_t m;
-  if ((st = firas_model_create(&sc, &model)) != FIRAS_OK ||
-      (st = firas_data_create(model, &data)) != FIRAS_OK ||
-      (st = firas_run_metrics(&sc, model, data, log, &m)) != FIRAS_OK) {
-    fprintf(stderr, "firas-summary: %s: %s\n", log_path, firas_strerror(st));
-    return 2;
-  }
+  const firas_run_metrics_t *m = &r->m;
+  return m->min_distance_object >= 0 && m->min_distance_object < r->sc.num_objects &&
+         m->min_distance_link >= 0 && m->min_distance_link < r->sc.num_joints;
+}
 
-  int all_reached = m.num_tasks == sc.num_ops;
-  cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
-  printf("run %s: %d states (%.3f s sim), %d tasks of %d planned\n", sc.name,
-         m.num_states, m.sim_time_s, m.num_tasks, sc.num_ops);
-  for (int i = 0; i < m.num_tasks; i++) {
-    const firas_task_metrics_t *t = &m.tasks[i];
-    const firas_exec_task_t *task = firas_log_task(log, t->task_id);
-    int ok = task_reached(t, task);
-    all_reached &= ok;
-    printf("  task %lld -> [%.3f %.3f %.3f]: %s, final error %.2f mm, speed %.4f m/s,\n"
-           "    time to tolerance %.3f s, settled %.3f s, path %.3f m / straight %.3f m"
-           " (x%.3f), overshoot %.1f mm, deviation %.1f mm\n",
-           (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2],
-           ok ? "REACHED" : "NOT REACHED", 1e3 * t->final_distance, t->final_speed,
-           t->time_to_tolerance_s, t->settling_time_s, t->path_length, t->straight,
-           t->straight > 0 ? t->path_length / t->straight : 0, 1e3 * t->overshoot,
-           1e3 * t->max_deviation);
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "task_id", (double)t->task_id);
-    cJSON_AddBoolToObject(o, "reached", ok);
-    cJSON_AddItemToObject(o, "goal", vec3(t->goal));
-    cJSON_AddItemToObject(o, "start", vec3(t->start));
-    cJSON_AddItemToObject(o, "end", vec3(t->end));
-    cJSON_AddNumberToObject(o, "final_distance_m", t->final_distance);
-    cJSON_AddNumberToObject(o, "final_speed_mps", t->final_speed);
-    cJSON_AddNumberToObject(o, "time_to_tolerance_s", t->time_to_tolerance_s);
-    cJSON_AddNumberToObject(o, "settling_time_s", t->settling_time_s);
-    cJSON_AddNumberToObject(o, "path_length_m", t->path_length);
-    cJSON_AddNumberToObject(o, "straight_m", t->straight);
-    cJSON_AddNumberToObject(o, "overshoot_m", t->overshoot);
-    cJSON_AddNumberToObject(o, "max_deviation_m", t->max_deviation);
-    cJSON_AddNumberToObject(o, "max_energy_rise_J", t->max_energy_rise);
-    cJSON_AddNumberToObject(o, "saturated_ticks", t->saturated_ticks);
-    cJSON_AddItemToArray(tasks, o);
-  }
-  if (m.min_limit_joint >= 0) {
-    const firas_joint_spec_t *j = &sc.joints[m.min_limit_joint];
+static void print_task(const firas_task_metrics_t *t, int ok)
+{
+  printf("  task %lld -> [%.3f %.3f %.3f]: %s, final error %.2f mm, speed %.4f m/s,\n"
+         "    time to tolerance %.3f s, settled %.3f s, path %.3f m / straight %.3f m"
+         " (x%.3f), overshoot %.1f mm, deviation %.1f mm\n",
+         (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2],
+         ok ? "REACHED" : "NOT REACHED", 1e3 * t->final_distance, t->final_speed,
+         t->time_to_tolerance_s, t->settling_time_s, t->path_length, t->straight,
+         t->straight > 0 ? t->path_length / t->straight : 0, 1e3 * t->overshoot,
+         1e3 * t->max_deviation);
+}
+
+/* Limits, obstacles and the plant's counters, below the tasks. */
+static void print_run(const run_t *r)
+{
+  const firas_run_metrics_t *m = &r->m;
+  if (m->min_limit_joint >= 0) {
+    const firas_joint_spec_t *j = &r->sc.joints[m->min_limit_joint];
     printf("  limits: closest approach %.4f %s (joint %s); peak torque %.0f%% of effort\n",
-           m.min_limit_margin, j->type == FIRAS_JOINT_PRISMATIC ? "m" : "rad", j->name,
-           100 * m.max_effort_ratio);
+           m->min_limit_margin, j->type == FIRAS_JOINT_PRISMATIC ? "m" : "rad", j->name,
+           100 * m->max_effort_ratio);
   }
-  if (sc.num_objects > 0) {
+  if (r->sc.num_objects > 0) {
     printf("  obstacles (plant's collision detection): %d states in contact (max %d points, "
            "deepest %.2f mm); closest approach %.1f mm",
-           m.contact_ticks, m.max_contacts, 1e3 * m.max_penetration, 1e3 * m.min_distance);
-    if (m.min_distance_object >= 0 && m.min_distance_object < sc.num_objects &&
-        m.min_distance_link >= 0 && m.min_distance_link < sc.num_joints)
-      printf(" (link %s to %s at %.3f s)", sc.joints[m.min_distance_link].name,
-             sc.objects[m.min_distance_object].name, m.min_distance_time_s);
+           m->contact_ticks, m->max_contacts, 1e3 * m->max_penetration, 1e3 * m->min_distance);
+    if (have_min_distance(r))
+      printf(" (link %s to %s at %.3f s)", r->sc.joints[m->min_distance_link].name,
+             r->sc.objects[m->min_distance_object].name, m->min_distance_time_s);
     printf("\n");
   }
   printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps\n",
-         m.watchdog_ticks, (long long)m.commands_dropped, (long long)m.deadline_misses,
-         m.tick_gaps);
-  printf("outcome: %s\n", all_reached ? "plan done" : "plan NOT done");
-  cJSON_AddStringToObject(root, "scenario", sc.name);
+         m->watchdog_ticks, (long long)m->commands_dropped, (long long)m->deadline_misses,
+         m->tick_gaps);
+}
+
+static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
+
+static cJSON *task_json(const firas_task_metrics_t *t, int ok)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "task_id", (double)t->task_id);
+  cJSON_AddBoolToObject(o, "reached", ok);
+  cJSON_AddItemToObject(o, "goal", vec3(t->goal));
+  cJSON_AddItemToObject(o, "start", vec3(t->start));
+  cJSON_AddItemToObject(o, "end", vec3(t->end));
+  cJSON_AddNumberToObject(o, "final_distance_m", t->final_distance);
+  cJSON_AddNumberToObject(o, "final_speed_mps", t->final_speed);
+  cJSON_AddNumberToObject(o, "time_to_tolerance_s", t->time_to_tolerance_s);
+  cJSON_AddNumberToObject(o, "settling_time_s", t->settling_time_s);
+  cJSON_AddNumberToObject(o, "path_length_m", t->path_length);
+  cJSON_AddNumberToObject(o, "straight_m", t->straight);
+  cJSON_AddNumberToObject(o, "overshoot_m", t->overshoot);
+  cJSON_AddNumberToObject(o, "max_deviation_m", t->max_deviation);
+  cJSON_AddNumberToObject(o, "max_energy_rise_J", t->max_energy_rise);
+  cJSON_AddNumberToObject(o, "saturated_ticks", t->saturated_ticks);
+  return o;
+}
+
+/* The run's figures in summary.json's keys. */
+static void run_json(const run_t *r, int all_reached, cJSON *root)
+{
+  const firas_run_metrics_t *m = &r->m;
+  cJSON_AddStringToObject(root, "scenario", r->sc.name);
   cJSON_AddStringToObject(root, "outcome", all_reached ? "done" : "failed");
-  cJSON_AddNumberToObject(root, "states", m.num_states);
-  cJSON_AddNumberToObject(root, "sim_time_s", m.sim_time_s);
-  cJSON_AddNumberToObject(root, "tick_gaps", m.tick_gaps);
-  cJSON_AddNumberToObject(root, "watchdog_ticks", m.watchdog_ticks);
-  cJSON_AddNumberToObject(root, "commands_dropped", (double)m.commands_dropped);
-  cJSON_AddNumberToObject(root, "deadline_misses", (double)m.deadline_misses);
-  cJSON_AddNumberToObject(root, "min_limit_margin", m.min_limit_margin);
-  cJSON_AddNumberToObject(root, "max_effort_ratio", m.max_effort_ratio);
-  cJSON_AddNumberToObject(root, "contact_ticks", m.contact_ticks);
-  cJSON_AddNumberToObject(root, "max_contacts", m.max_contacts);
-  cJSON_AddNumberToObject(root, "max_penetration_m", m.max_penetration);
-  if (m.min_distance_object >= 0 && m.min_distance_object < sc.num_objects &&
-      m.min_distance_link >= 0 && m.min_distance_link < sc.num_joints) {
-    cJSON_AddNumberToObject(root, "min_distance_m", m.min_distance);
-    cJSON_AddStringToObject(root, "min_distance_link", sc.joints[m.min_distance_link].name);
-    cJSON_AddStringToObject(root, "min_distance_object", sc.objects[m.min_distance_object].name);
+  cJSON_AddNumberToObject(root, "states", m->num_states);
+  cJSON_AddNumberToObject(root, "sim_time_s", m->sim_time_s);
+  cJSON_AddNumberToObject(root, "tick_gaps", m->tick_gaps);
+  cJSON_AddNumberToObject(root, "watchdog_ticks", m->watchdog_ticks);
+  cJSON_AddNumberToObject(root, "commands_dropped", (double)m->commands_dropped);
+  cJSON_AddNumberToObject(root, "deadline_misses", (double)m->deadline_misses);
+  cJSON_AddNumberToObject(root, "min_limit_margin", m->min_limit_margin);
+  cJSON_AddNumberToObject(root, "max_effort_ratio", m->max_effort_ratio);
+  cJSON_AddNumberToObject(root, "contact_ticks", m->contact_ticks);
+  cJSON_AddNumberToObject(root, "max_contacts", m->max_contacts);
+  cJSON_AddNumberToObject(root, "max_penetration_m", m->max_penetration);
+  if (have_min_distance(r)) {
+    cJSON_AddNumberToObject(root, "min_distance_m", m->min_distance);
+    cJSON_AddStringToObject(root, "min_distance_link", r->sc.joints[m->min_distance_link].name);
+    cJSON_AddStringToObject(root, "min_distance_object",
+                            r->sc.objects[m->min_distance_object].name);
   }
-  cJSON_AddNumberToObject(root, "min_limit_joint", m.min_limit_joint);
-  int rc = all_reached ? 0 : 1;
-  if (json_path) {
-    char *text = cJSON_Print(root);
-    FILE *f = fopen(json_path, "w");
-    if (!f || fputs(text, f) < 0 || fputc('\n', f) < 0 || fclose(f) != 0) {
-      fprintf(stderr, "firas-summary: cannot write %s\n", json_path);
+  cJSON_AddNumberToObject(root, "min_limit_joint", m->min_limit_joint);
+}
+
+/* Prints the summary and builds summary.json; *all_reached: the verdict. */
+static cJSON *summarise(const run_t *r, int *all_reached)
+{
+  const firas_run_metrics_t *m = &r->m;
+  cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
+  *all_reached = m->num_tasks == r->sc.num_ops;
+  printf("run %s: %d states (%.3f s sim), %d tasks of %d planned\n", r->sc.name,
+         m->num_states, m->sim_time_s, m->num_tasks, r->sc.num_ops);
+  for (int i = 0; i < m->num_tasks; i++) {
+    const firas_task_metrics_t *t = &m->tasks[i];
+    int ok = task_reached(t, firas_log_task(r->log, t->task_id));
+    *all_reached &= ok;
+    print_task(t, ok);
+    cJSON_AddItemToArray(tasks, task_json(t, ok));
+  }
+  print_run(r);
+  printf("outcome: %s\n", *all_reached ? "plan done" : "plan NOT done");
+  run_json(r, *all_reached, root);
+  return root;
+}
+
+static firas_status_t write_json(const char *path, const cJSON *root)
+{
+  char *text = cJSON_Print(root);
+  FILE *f = text ? fopen(path, "w") : NULL;
+  int ok = f && fputs(text, f) >= 0 && fputc('\n', f) >= 0;
+  if (f && fclose(f) != 0)
+    ok = 0;
+  free(text);
+  if (!ok)
+    fprintf(stderr, "firas-summary: cannot write %s\n", path);
+  return ok ? FIRAS_OK : FIRAS_ERR_IO;
+}
+
+/* ---- the series: every state's figures, for the plots ------------------ */
+
+static void put_num(FILE *f, double x)
+{
+  if (isfinite(x))
+    fprintf(f, "%.17g", x);
+  else
+    fputs("null", f);
+}
+
+static void put_vec(FILE *f, const double *v, int n)
+{
+  fputc('[', f);
+  for (int i = 0; i < n; i++) {
+    if (i)
+      fputc(',', f);
+    put_num(f, v[i]);
+  }
+  fputc(']', f);
+}
+
+/* The distinct states (firas_log_state_repeats), in order. */
+typedef struct {
+  const firas_arm_state_t **s;
+  firas_state_figures_t *fig;
+  int n;
+} states_t;
+
+static firas_status_t collect_states(const run_t *r, states_t *out)
+{
+  const firas_log_t *log = r->log;
+  out->n = 0;
+  out->s = malloc((size_t)(log->num_states + 1) * sizeof *out->s);
+  out->fig = malloc((size_t)(log->num_states + 1) * sizeof *out->fig);
+  if (!out->s || !out->fig)
+    return FIRAS_ERR_NOMEM;
+  for (int k = 0; k < log->num_states; k++) {
+    if (firas_log_state_repeats(log, k))
+      continue;
+    out->s[out->n] = &log->states[k];
+    firas_status_t st = firas_state_figures(&r->sc, r->model, r->data, &log->states[k],
+                                            &out->fig[out->n]);
+    if (st != FIRAS_OK)
+      return st;
+    out->n++;
+  }
+  return FIRAS_OK;
+}
+
+/* "key": [one value per state], the value written by put(f, states, k). */
+static void put_column(FILE *f, const char *key, const states_t *st, int nj,
+                       void (*put)(FILE *, const states_t *, int, int))
+{
+  fprintf(f, ",\n  \"%s\": [", key);
+  for (int k = 0; k < st->n; k++) {
+    if (k)
+      fputc(',', f);
+    put(f, st, k, nj);
+  }
+  fputc(']', f);
+}
+
+static void put_t(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  put_num(f, (double)st->s[k]->utime * 1e-6);
+}
+static void put_tick(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  fprintf(f, "%lld", (long long)st->s[k]->tick);
+}
+static void put_q(FILE *f, const states_t *st, int k, int nj) { put_vec(f, st->s[k]->q, nj); }
+static void put_tau(FILE *f, const states_t *st, int k, int nj) { put_vec(f, st->s[k]->tau, nj); }
+static void put_tool(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  put_vec(f, st->fig[k].tool, 3);
+}
+static void put_margin(FILE *f, const states_t *st, int k, int nj)
+{
+  put_vec(f, st->fig[k].limit_margin, nj);
+}
+static void put_links(FILE *f, const states_t *st, int k, int nj)
+{
+  fputc('[', f);
+  for (int i = 0; i < nj; i++) {
+    double seg[6];
+    memcpy(seg, st->fig[k].link_start[i], sizeof seg / 2);
+    memcpy(seg + 3, st->fig[k].link_tip[i], sizeof seg / 2);
+    fputs(i ? "," : "", f);
+    put_vec(f, seg, 6);
+  }
+  fputc(']', f);
+}
+static void put_contacts(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  fprintf(f, "%d", st->s[k]->num_contacts);
+}
+static void put_penetration(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  put_num(f, st->s[k]->max_penetration);
+}
+/* null: no object (as in the summary: closest_object < 0). */
+static void put_distance(FILE *f, const states_t *st, int k, int nj)
+{
+  (void)nj;
+  put_num(f, st->s[k]->closest_object >= 0 ? st->s[k]->min_distance : NAN);
+}
+
+/* Figures of the run beyond summary.json's, for ./firas results. */
+static void put_figures(FILE *f, const run_t *r)
+{
+  const firas_run_metrics_t *m = &r->m;
+  fputs(",\n  \"figures\": {\"sim_time_s\": ", f);
+  put_num(f, m->num_states ? m->last_state_time_s : NAN);
+  fputs(", \"min_psp_clearance_m\": ", f);
+  put_num(f, m->min_psp_clearance);
+  fputs(", \"min_true_distance_m\": ", f);
+  put_num(f, m->min_distance_object >= 0 ? m->min_distance : NAN);
+  fprintf(f, ", \"contact_states\": %d, \"max_penetration_m\": ", m->contact_ticks);
+  put_num(f, m->max_penetration);
+  fputs(", \"min_limit_margin\": ", f);
+  put_num(f, m->min_limit_margin);
+  fprintf(f, ", \"min_limit_joint\": \"%s\", \"joint_min_margin\": ",
+          m->min_limit_joint >= 0 ? r->sc.joints[m->min_limit_joint].name : "");
+  put_vec(f, m->joint_min_margin, r->sc.num_joints);
+  fprintf(f, ", \"final_state\": %d, \"final_distance_m\": ", m->final_state);
+  put_num(f, m->final_distance);
+  fputc('}', f);
+}
+
+/* The arm at the scenario's q0: world joint axes and tool (the plots' views). */
+static firas_status_t put_arm(FILE *f, const run_t *r)
+{
+  double axes[3 * FIRAS_MAX_JOINTS], tool[3];
+  firas_status_t st = firas_joint_axes(&r->sc, r->model, r->data, r->sc.q0, axes);
+  if (st == FIRAS_OK)
+    st = firas_tool(r->model, r->data, tool, NULL);
+  if (st != FIRAS_OK)
+    return st;
+  fputs(",\n  \"q0_joint_axes\": [", f);
+  for (int i = 0; i < r->sc.num_joints; i++) {
+    fputs(i ? "," : "", f);
+    put_vec(f, axes + 3 * i, 3);
+  }
+  fputs("],\n  \"q0_tool\": ", f);
+  put_vec(f, tool, 3);
+  return FIRAS_OK;
+}
+
+static firas_status_t put_series(FILE *f, const run_t *r, const cJSON *summary,
+                                 const states_t *st)
+{
+  const int nj = r->sc.num_joints;
+  char *text = cJSON_PrintUnformatted(summary);
+  if (!text)
+    return FIRAS_ERR_NOMEM;
+  fprintf(f, "{\"summary\": %s", text);
+  free(text);
+  put_figures(f, r);
+  firas_status_t s = put_arm(f, r);
+  if (s != FIRAS_OK)
+    return s;
+  put_column(f, "t", st, nj, put_t);
+  put_column(f, "tick", st, nj, put_tick);
+  put_column(f, "q", st, nj, put_q);
+  put_column(f, "tau", st, nj, put_tau);
+  put_column(f, "tool", st, nj, put_tool);
+  put_column(f, "links", st, nj, put_links);
+  put_column(f, "limit_margin", st, nj, put_margin);
+  put_column(f, "num_contacts", st, nj, put_contacts);
+  put_column(f, "max_penetration", st, nj, put_penetration);
+  put_column(f, "min_distance", st, nj, put_distance);
+  fputs("\n}\n", f);
+  return FIRAS_OK;
+}
+
+static firas_status_t write_series(const char *path, const run_t *r, const cJSON *summary)
+{
+  states_t st = {0};
+  firas_status_t s = collect_states(r, &st);
+  FILE *f = s == FIRAS_OK ? fopen(path, "w") : NULL;
+  if (f) {
+    s = put_series(f, r, summary, &st);
+    if (fclose(f) != 0 && s == FIRAS_OK)
+      s = FIRAS_ERR_IO;
+  } else if (s == FIRAS_OK) {
+    s = FIRAS_ERR_IO;
+  }
+  free(st.s);
+  free(st.fig);
+  if (s != FIRAS_OK)
+    fprintf(stderr, "firas-summary: cannot write %s: %s\n", path, firas_strerror(s));
+  return s;
+}
+
+int main(int argc, char **argv)
+{
+  options_t o;
+  int p = parse(argc, argv, &o);
+  if (p != 0) {
+    usage(p == 1 ? stdout : stderr);
+    return p == 1 ? 0 : 2;
+  }
+  static run_t r;
+  int rc = 2, all_reached = 0;
+  if (load(&o, &r) == FIRAS_OK) {
+    cJSON *root = summarise(&r, &all_reached);
+    rc = all_reached ? 0 : 1;
+    if (o.json && write_json(o.json, root) != FIRAS_OK)
       rc = 2;
-    }
-    free(text);
+    if (o.series && write_series(o.series, &r, root) != FIRAS_OK)
+      rc = 2;
+    cJSON_Delete(root);
   }
-  cJSON_Delete(root);
-  firas_data_destroy(data);
-  firas_model_destroy(model);
-  firas_log_destroy(log);
+  firas_data_destroy(r.data);
+  firas_model_destroy(r.model);
+  firas_log_destroy(r.log);
   return rc;
 }

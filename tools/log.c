@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas_scenario_msg_t.h"
 
 /* A growable array of decoded messages of one type. */
 static int grow(void **arr, int cap, size_t size)
@@ -35,6 +36,28 @@ static int grow(void **arr, int cap, size_t size)
     }                                                                          \
   } while (0)
 
+/* Keeps the scenario of a SCENARIO event (the last one wins). */
+static int keep_scenario(firas_log_t *log, const lcm_eventlog_event_t *ev)
+{
+  firas_scenario_msg_t m;
+  if (firas_scenario_msg_t_decode(ev->data, 0, ev->datalen, &m) < 0) {
+    log->num_undecoded++;
+    return 0;
+  }
+  char *json = strdup(m.json), *path = strdup(m.path);
+  firas_scenario_msg_t_decode_cleanup(&m);
+  if (!json || !path) {
+    free(json);
+    free(path);
+    return -1;
+  }
+  free(log->scenario_json);
+  free(log->scenario_path);
+  log->scenario_json = json;
+  log->scenario_path = path;
+  return 0;
+}
+
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out)
 {
@@ -42,11 +65,12 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     return FIRAS_ERR_INVALID_ARG;
   *out = NULL;
   char ch_state[FIRAS_CHANNEL_MAX], ch_cmd[FIRAS_CHANNEL_MAX],
-      ch_task[FIRAS_CHANNEL_MAX], ch_status[FIRAS_CHANNEL_MAX];
+      ch_task[FIRAS_CHANNEL_MAX], ch_status[FIRAS_CHANNEL_MAX], ch_scn[FIRAS_CHANNEL_MAX];
   if (firas_channel_name(ch_state, sizeof ch_state, prefix, FIRAS_CH_ARM_STATE) ||
       firas_channel_name(ch_cmd, sizeof ch_cmd, prefix, FIRAS_CH_ARM_COMMAND) ||
       firas_channel_name(ch_task, sizeof ch_task, prefix, FIRAS_CH_EXEC_TASK) ||
-      firas_channel_name(ch_status, sizeof ch_status, prefix, FIRAS_CH_EXEC_STATUS))
+      firas_channel_name(ch_status, sizeof ch_status, prefix, FIRAS_CH_EXEC_STATUS) ||
+      firas_channel_name(ch_scn, sizeof ch_scn, prefix, FIRAS_CH_SCENARIO))
     return FIRAS_ERR_INVALID_ARG;
   lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
   if (!el)
@@ -68,6 +92,8 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
       APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t, ev);
     else if (!strcmp(ev->channel, ch_status))
       APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t, ev);
+    else if (!strcmp(ev->channel, ch_scn) && keep_scenario(log, ev) < 0)
+      goto nomem;
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
@@ -98,6 +124,8 @@ void firas_log_destroy(firas_log_t *log)
   free(log->commands);
   free(log->tasks);
   free(log->statuses);
+  free(log->scenario_json);
+  free(log->scenario_path);
   free(log);
 }
 
@@ -124,4 +152,9 @@ const firas_arm_command_t *firas_log_command_for(const firas_log_t *log,
     }
   }
   return found;
+}
+
+int firas_log_state_repeats(const firas_log_t *log, int k)
+{
+  return k > 0 && k < log->num_states && log->states[k].tick == log->states[k - 1].tick;
 }

@@ -3,7 +3,10 @@
  * @brief Reads an lcm-logger file of a firas run into decoded messages.
  *
  * Used by the summary tool and by the tests that judge a run from what
- * crossed the bus. Messages are kept in log order, per channel.
+ * crossed the bus. Messages are kept in log order, per channel. A loaded
+ * log is plain data owned by the caller; the functions that read it
+ * allocate nothing and return pointers into it, valid until
+ * firas_log_destroy().
  */
 #ifndef FIRAS_LOG_H
 #define FIRAS_LOG_H
@@ -27,29 +30,48 @@ typedef struct {
   int64_t *command_wall_us;      /**< receive time of each command, us */
   firas_exec_task_t *tasks;      int num_tasks;
   firas_exec_status_t *statuses; int num_statuses;
+  char *scenario_json;  /**< the scenario's text of the last SCENARIO message
+                             (NUL-terminated), NULL if there is none */
+  char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
   int num_events;    /**< every event in the file, any channel */
   int num_undecoded; /**< events on our channels that failed to decode */
 } firas_log_t;
 
 /**
  * Loads every firas message on the channels named with `prefix` (NULL or
- * "" for none). *out is owned by the caller (firas_log_destroy).
- * @return FIRAS_OK, FIRAS_ERR_IO (cannot open), FIRAS_ERR_NOMEM
+ * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS and
+ * SCENARIO. Allocates the whole log.
+ * @param path  an lcm-logger file
+ * @param out   receives the log, owned by the caller (firas_log_destroy);
+ *              NULL on error
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL path or out, a prefix too
+ *         long for a channel name); FIRAS_ERR_IO (cannot open);
+ *         FIRAS_ERR_NOMEM. A message that does not decode is counted in
+ *         num_undecoded, not an error.
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);
-void firas_log_destroy(firas_log_t *log); /**< NULL is a no-op */
 
-/** The task with this id (the last one logged), or NULL. */
+/** Frees the log and every message in it. NULL is a no-op. */
+void firas_log_destroy(firas_log_t *log);
+
+/** The task with this id (the last one logged), or NULL. log must not be NULL. */
 const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id);
 
 /**
  * The command answering state tick `tick` (the last one logged), or NULL.
  * Commands are searched from *hint (an index kept by the caller, may be NULL)
- * so that a scan in tick order stays linear.
+ * so that a scan in tick order stays linear. log must not be NULL.
  */
 const firas_arm_command_t *firas_log_command_for(const firas_log_t *log,
                                                  int64_t tick, int *hint);
+
+/**
+ * 1 if state k has the tick of state k - 1 (the waiting state 0, republished
+ * until control starts: a run's states count it once), else 0 (also for k
+ * out of range). log must not be NULL.
+ */
+int firas_log_state_repeats(const firas_log_t *log, int k);
 
 #ifdef __cplusplus
 }

@@ -1,9 +1,20 @@
 /**
  * @file metrics.h
- * @brief Figures of a run computed from its log with the model alone.
+ * @brief Figures of a run computed from its log with the model alone: the
+ *        one implementation behind firas-summary, its --series file (which
+ *        the plots draw) and the tests that judge a run.
  *
  * Everything here is derived from what crossed the bus (ARM_STATE,
- * ARM_COMMAND, EXEC_TASK), never from what a process says about itself.
+ * ARM_COMMAND, EXEC_TASK, EXEC_STATUS), never from what a process says
+ * about itself, except where a field says it reads EXEC_STATUS.
+ *
+ * States: a log's ARM_STATE messages in order, the repeats of one tick
+ * (the waiting state 0, republished until control starts) counted once
+ * (firas_log_state_repeats()). Times are sim time, s.
+ *
+ * Model/data: `model` is built from `sc` (firas_model_create), `data` is a
+ * workspace of it (firas_data_create) that these functions overwrite.
+ * Nothing here allocates.
  */
 #ifndef FIRAS_METRICS_H
 #define FIRAS_METRICS_H
@@ -45,9 +56,12 @@ typedef struct {
   int watchdog_ticks;     /**< states braked by the watchdog after control started */
   int64_t commands_dropped; /**< plant's count at the last state */
   int64_t deadline_misses;  /**< plant's count at the last state */
-  double sim_time_s;
-  double min_limit_margin;  /**< min over states and joints of the distance to a limit */
-  int min_limit_joint;
+  double sim_time_s;        /**< (last_tick - first_tick) dt, s */
+  double last_state_time_s; /**< utime of the last state, s */
+  double min_limit_margin;  /**< min over states and joints of the distance to a
+                                 limit, rad or m (INFINITY: no state) */
+  int min_limit_joint;      /**< where (-1: no state) */
+  double joint_min_margin[FIRAS_MAX_JOINTS]; /**< the same per joint, rad or m */
   double max_effort_ratio;  /**< max |tau_i| / effort_i in ARM_STATE */
   /* Ground truth from the plant's collision detection (ARM_STATE). */
   int contact_ticks;        /**< states with at least one link-object contact */
@@ -56,14 +70,57 @@ typedef struct {
   double min_distance;      /**< smallest true link-object distance, m (1e9: no object) */
   int min_distance_link, min_distance_object; /**< where (-1: no object) */
   double min_distance_time_s; /**< when */
+  /* What the execution level reported (EXEC_STATUS). */
+  double min_psp_clearance; /**< smallest PSP-object clearance of any status, m
+                                 (INFINITY: no status with an object) */
+  int final_state;          /**< state of the last status (-1: no status) */
+  double final_distance;    /**< its distance to the goal, m (NAN: no status) */
   int num_tasks;
   firas_task_metrics_t tasks[FIRAS_METRICS_MAX_TASKS];
 } firas_run_metrics_t;
 
-/** Computes the run's figures. data is a workspace of model. */
+/**
+ * Computes the run's figures over every state of `log`.
+ * @param sc, model, data  the run's scenario, its model and a workspace
+ * @param out  filled (zeroed first); owned by the caller (large: keep it
+ *             off the stack)
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL argument);
+ *         FIRAS_ERR_SIZE (a state whose joint count is not the scenario's,
+ *         or more than FIRAS_METRICS_MAX_TASKS tasks); any status of the
+ *         model's functions.
+ */
 firas_status_t firas_run_metrics(const firas_scenario_t *sc,
                                  const firas_model_t *model, firas_data_t *data,
                                  const firas_log_t *log, firas_run_metrics_t *out);
+
+/** One state's geometry and margins: what the plots draw, per state. */
+typedef struct {
+  double tool[3];                          /**< tool point, world, m */
+  double link_start[FIRAS_MAX_JOINTS][3];  /**< each link capsule's axis from
+                                                its link origin ... m */
+  double link_tip[FIRAS_MAX_JOINTS][3];    /**< ... to its shape tip, world, m */
+  double limit_margin[FIRAS_MAX_JOINTS];   /**< min(q - lower, upper - q), rad or m */
+} firas_state_figures_t;
+
+/**
+ * Forward kinematics and limit margins of one state (its q alone).
+ * @param out  filled for the scenario's num_joints joints
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL argument);
+ *         FIRAS_ERR_SIZE (s->num_joints is not the scenario's).
+ */
+firas_status_t firas_state_figures(const firas_scenario_t *sc,
+                                   const firas_model_t *model, firas_data_t *data,
+                                   const firas_arm_state_t *s,
+                                   firas_state_figures_t *out);
+
+/**
+ * World axis (unit) of each joint at configuration q (sc->num_joints values),
+ * in axes[3 * i]: the joint frame's axis, which q_i itself leaves unchanged.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL argument); any status of
+ *         firas_fk.
+ */
+firas_status_t firas_joint_axes(const firas_scenario_t *sc, const firas_model_t *model,
+                                firas_data_t *data, const double *q, double *axes);
 
 #ifdef __cplusplus
 }
