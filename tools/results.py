@@ -10,8 +10,10 @@ enclosure, an overlay of the arm's poses). Fig. 5: scenarios/saturation.json
 with its joint-limit barrier and once more with control.eta_q = 0. A figure
 whose scenario file does not exist is skipped with a message.
 
-Every number is read from a fresh run: summary.json (tools/metrics.c, from
-the log) and the log itself (tools/plot/firaslog.py). PNGs go to
+Every number is read from a fresh run: summary.json and firas-summary
+--series (tools/metrics.c, from the log; tools/plot/firaslog.py). Scenarios
+are written here as files, and read (also back) only through the C loader
+(firas-scenario-check --json, tools/plot/firasc.py). PNGs go to
 docs/figures/. Run it through ./firas results (it sets up build/venv).
   --only 1,3   draw only these figures (docs/results.md is then left alone)
 """
@@ -26,6 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
 
 import figures  # noqa: E402
+import firasc  # noqa: E402
 import firaslog  # noqa: E402
 
 FIRAS = os.path.join(ROOT, "firas")
@@ -34,24 +37,28 @@ XI1_CANDIDATES = [0.5, 1, 2, 4, 6, 8, 12, 16, 24, 32]
 
 
 def run(scenario, tmp, tag):
-    """Runs a scenario (a dict) end to end; returns (its summary.json, its log)."""
+    """Runs a scenario (a dict in the file's keys) end to end; returns (its
+    summary.json, its log, the scenario as loaded)."""
     path = os.path.join(tmp, f"{scenario['name']}-{tag}.json")
     with open(path, "w") as f:
         json.dump(scenario, f)
-    out = os.path.join(tmp, f"out-{scenario['name']}-{tag}")
+    loaded = firasc.scenario(path=path)
+    out = os.path.join(tmp, f"out-{loaded['name']}-{tag}")
     proc = subprocess.run([FIRAS, "run", "--no-render", "--out", out, path],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if proc.returncode not in (0, 1):
         sys.exit(f"results: run {tag} of {scenario['name']} failed:\n{proc.stdout}")
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    return summary, os.path.join(out, "run.lcmlog")
+    return summary, os.path.join(out, "run.lcmlog"), loaded
 
 
 def load_scenario(name):
+    """A shipped scenario's file as JSON, to write variants of (None: no file)."""
     path = os.path.join(ROOT, "scenarios", f"{name}.json")
     if not os.path.isfile(path):
         return None, path
+    firasc.scenario(path=path)  # the loader's verdict first
     with open(path) as f:
         return json.load(f), path
 
@@ -113,32 +120,32 @@ def figs_damping(tmp, lines, draw):
         if base is None:
             print(f"results: Fig. {fig_no}: {path} does not exist; skipped")
             continue
-        cart, cart_log = run(base, tmp, "cartesian")
+        cart, cart_log, cart_sc = run(base, tmp, "cartesian")
         cart_t = cart["tasks"][0]
         best = None
         for xi1 in XI1_CANDIDATES:
             sc = json.loads(json.dumps(base))
             sc["control"]["xi1"] = xi1
             sc["control"]["xi2"] = 0
-            s, log = run(sc, tmp, f"joint-{xi1:g}")
+            s, log, loaded = run(sc, tmp, f"joint-{xi1:g}")
             t = s["tasks"][0]
             if t["settling_time_s"] < 0:
                 continue
             gap = abs(t["settling_time_s"] - cart_t["settling_time_s"])
             if best is None or gap < best[0]:
-                best = (gap, sc["control"], t, log)
+                best = (gap, loaded["control"], t, log)
         if best is None:
             sys.exit(f"results: no joint-damping run of {name} settled")
         lines.append(row(name, "joint only", best[1], best[2]))
-        lines.append(row(name, "joint + Cartesian", base["control"], cart_t))
+        lines.append(row(name, "joint + Cartesian", cart_sc["control"], cart_t))
         print(lines[-2], lines[-1], sep="\n")
         if fig_no in draw:
             png = f"fig{fig_no}_{name}.png"
             runs = [firaslog.load(cart_log), firaslog.load(best[3])]
             figures.fig_damping(
                 f"Fig. {fig_no}. Influence of damping by $\\dot{{x}}$ ({arm}) (full line)",
-                runs, [f"joint + Cartesian (xi1 {base['control']['xi1']:g}, "
-                       f"xi2 {base['control']['xi2']:g})",
+                runs, [f"joint + Cartesian (xi1 {cart_sc['control']['xi1']:g}, "
+                       f"xi2 {cart_sc['control']['xi2']:g})",
                        f"joint only (xi1 {best[1]['xi1']:g})"],
                 ["-", "--"], os.path.join(FIG_DIR, png))
             images.append(f"![Fig. {fig_no}: {arm}](figures/{png})")
@@ -156,7 +163,7 @@ def fig_scene(tmp, lines, draw, fig_no, name, title, poses, about):
         print(f"results: Fig. {fig_no}: {path} does not exist yet; skipped")
         lines += [msg, ""]
         return
-    summary, log = run(sc, tmp, "fig")
+    summary, log, _ = run(sc, tmp, "fig")
     r = firaslog.load(log)
     lines += [about, ""]
     if fig_no in draw:
@@ -174,13 +181,13 @@ def fig_saturation(tmp, lines, draw):
         print(f"results: Fig. 5: {path} does not exist yet; skipped")
         lines += ["`scenarios/saturation.json` does not exist yet: figure skipped.", ""]
         return
-    with_s, with_log = run(sc, tmp, "barrier")
+    with_s, with_log, with_sc = run(sc, tmp, "barrier")
     free = json.loads(json.dumps(sc))
     free["control"]["eta_q"] = 0
-    free_s, free_log = run(free, tmp, "no-barrier")
+    free_s, free_log, _ = run(free, tmp, "no-barrier")
     rb, rf = firaslog.load(with_log), firaslog.load(free_log)
     j = figures.saturation_joint(rf, rb)
-    eta_q = sc["control"].get("eta_q", 0)
+    eta_q = with_sc["control"]["eta_q"]
     lines += [f"`scenarios/saturation.json` as it is (joint-limit barrier, "
               f"control.eta_q = {eta_q:g}) and once more with control.eta_q = 0. "
               f"The joint shown is the one the run without the barrier brings "
@@ -193,7 +200,7 @@ def fig_saturation(tmp, lines, draw):
         print(f"wrote docs/figures/{png}")
     for label, s, r in (("with the barrier", with_s, rb), ("without (eta_q = 0)", free_s, rf)):
         lo, hi = r.arm.lower[j], r.arm.upper[j]
-        margin = float(min((r.q[:, j] - lo).min(), (hi - r.q[:, j]).min()))
+        margin = r.figures["joint_min_margin"][j]
         lines.append(f"**{label}**: joint `{r.arm.names[j]}` comes within "
                      f"{margin:.4f} of its limit [{lo:g}, {hi:g}]")
         lines.append("")

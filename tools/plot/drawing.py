@@ -15,10 +15,9 @@ def workspace_bounds(runs, view, margin=0.1):
     """A box (u, v) holding every run's arm, tool path, goals and objects."""
     us, vs = [], []
     for run in runs:
-        for q in (run.q[0], run.q[-1]):
-            segs, tool = run.arm.links(q)
-            for a, b in segs:
-                for p in (a, b):
+        for i in (0, -1):
+            for seg in run.links[i]:
+                for p in (seg[:3], seg[3:]):
                     u, v = view.project(p)
                     us.append(u)
                     vs.append(v)
@@ -42,9 +41,8 @@ def workspace_bounds(runs, view, margin=0.1):
 
 
 def tool_path(run, every=1):
-    """Tool point at every logged state (forward kinematics of ARM_STATE q)."""
-    qs = run.q[::every]
-    return np.array([run.arm.tool_point(q) for q in qs])
+    """Tool point at every logged state (the C model's, firas-summary --series)."""
+    return run.tool[::every]
 
 
 def draw_objects(ax, runs, view, bounds):
@@ -69,18 +67,18 @@ def draw_objects(ax, runs, view, bounds):
                     else "object (projection)")
 
 
-def draw_arm(ax, arm, q, view, colour=ARM_COLOUR, alpha=1.0, lw=None, label=None,
+def draw_arm(ax, run, i, view, colour=ARM_COLOUR, alpha=1.0, lw=None, label=None,
              joints=True):
-    segs, tool = arm.links(q)
-    for k, (a, b) in enumerate(segs):
-        ua, va = view.project(a)
-        ub, vb = view.project(b)
-        width = lw if lw is not None else max(1.5, 120 * arm.radius[k])
+    """The arm's link capsules at state i of the run (an index into run.t)."""
+    for k, seg in enumerate(run.links[i]):
+        ua, va = view.project(seg[:3])
+        ub, vb = view.project(seg[3:])
+        width = lw if lw is not None else max(1.5, 120 * run.arm.radius[k])
         ax.plot([ua, ub], [va, vb], color=colour, alpha=alpha, lw=width,
                 solid_capstyle="round", label=label if k == 0 else None)
         if joints:
             ax.plot([ua], [va], "o", color="white", mec=colour, ms=3, alpha=alpha)
-    return tool
+    return run.tool[i]
 
 
 def setup_axes(ax, view, bounds):

@@ -14,22 +14,13 @@ DPI = 80  # the figures are committed: keep them small
 
 
 def run_figures(run):
-    """Clearance, contacts and limit margins of a run, from its log."""
-    f = {}
-    f["sim_time_s"] = float(run.t[-1])
-    f["min_psp_clearance_m"] = (float(np.nanmin(run.clearance))
-                                if np.isfinite(run.clearance).any() else None)
-    f["min_true_distance_m"] = (float(np.nanmin(run.min_distance))
-                                if np.isfinite(run.min_distance).any() else None)
-    f["contact_states"] = int((run.num_contacts > 0).sum())
-    f["max_penetration_m"] = float(run.max_penetration.max()) if len(run.t) else 0.0
-    margin = np.minimum(run.q - run.arm.lower, run.arm.upper - run.q)
-    j = int(np.argmin(margin.min(axis=0)))
-    f["min_limit_margin"] = float(margin[:, j].min())
-    f["min_limit_joint"] = run.arm.names[j]
-    f["final_state"] = (firaslog.STATE_NAMES.get(int(run.state[-1]), "?")
-                        if len(run.state) else "none")
-    f["final_distance_m"] = float(run.distance[-1]) if len(run.distance) else float("nan")
+    """Clearance, contacts and limit margins of a run (tools/metrics.c, from
+    its log: firas-summary --series), the last status's state by name."""
+    f = dict(run.figures)
+    f["final_state"] = firaslog.STATE_NAMES.get(f["final_state"], "?") \
+        if f["final_state"] >= 0 else "none"
+    if f["final_distance_m"] is None:
+        f["final_distance_m"] = float("nan")
     return f
 
 
@@ -48,7 +39,7 @@ def _poses(ax, run, view, count, cmap="Blues"):
     idx = np.unique(np.linspace(0, end, count).astype(int))
     colours = matplotlib.colormaps[cmap](np.linspace(0.3, 1.0, len(idx)))
     for k, (i, c) in enumerate(zip(idx, colours)):
-        draw_arm(ax, run.arm, run.q[i], view, colour=c, lw=2.0, alpha=0.9,
+        draw_arm(ax, run, i, view, colour=c, lw=2.0, alpha=0.9,
                  label=f"arm every {run.t[idx[1]] - run.t[idx[0]]:.2f} s"
                  if k == 1 and len(idx) > 1 else None, joints=False)
     return idx
@@ -60,8 +51,7 @@ def fig_damping(title, runs, labels, styles, path):
     fig, axes = new_figure(len(views), (5.2, 4.4))
     for ax, view in zip(axes, views):
         bounds = workspace_bounds(runs, view)
-        draw_arm(ax, runs[0].arm, runs[0].q[0], view, colour="#9aa7bd", label="arm at start")
-        start = runs[0].arm.tool_point(runs[0].q[0])
+        start = draw_arm(ax, runs[0], 0, view, colour="#9aa7bd", label="arm at start")
         goal = runs[0].tasks[0].goal if runs[0].tasks else start
         su, sv = view.project(start)
         gu, gv = view.project(goal)
@@ -97,8 +87,7 @@ def fig_poses(title, run, path, count):
 
 def saturation_joint(run_free, run_barrier):
     """The joint the run without the barrier brings closest to a limit."""
-    margin = np.minimum(run_free.q - run_free.arm.lower, run_free.arm.upper - run_free.q)
-    return int(np.argmin(margin.min(axis=0)))
+    return int(np.argmin(run_free.figures["joint_min_margin"]))
 
 
 def fig_saturation(title, run_barrier, run_free, j, path):
@@ -130,9 +119,9 @@ def fig_saturation(title, run_barrier, run_free, j, path):
     view = firaslog.views_for(arm)[-1]
     bounds = workspace_bounds([run_barrier, run_free], view)
     draw_objects(ax, [run_barrier], view, bounds)
-    draw_arm(ax, arm, run_barrier.q[0], view, colour="#9aa7bd", label="arm at start")
-    draw_arm(ax, arm, run_barrier.q[-1], view, colour="#3b5b92", lw=2, label="end, with")
-    draw_arm(ax, arm, run_free.q[-1], view, colour="#b0b0b0", lw=2, label="end, without")
+    draw_arm(ax, run_barrier, 0, view, colour="#9aa7bd", label="arm at start")
+    draw_arm(ax, run_barrier, -1, view, colour="#3b5b92", lw=2, label="end, with")
+    draw_arm(ax, run_free, -1, view, colour="#b0b0b0", lw=2, label="end, without")
     for run, style in ((run_barrier, "-"), (run_free, "--")):
         u, v = view.project(tool_path(run, max(1, len(run.q) // 1500)))
         ax.plot(u, v, style, color="black", lw=1.2)

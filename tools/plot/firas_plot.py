@@ -30,8 +30,8 @@ def plot_trajectory(run, path):
     for ax, view in zip(axes, views):
         bounds = workspace_bounds([run], view)
         draw_objects(ax, [run], view, bounds)
-        draw_arm(ax, run.arm, run.q[0], view, colour="#9aa7bd", label="arm at start")
-        draw_arm(ax, run.arm, run.q[-1], view, label="arm at end")
+        draw_arm(ax, run, 0, view, colour="#9aa7bd", label="arm at start")
+        draw_arm(ax, run, -1, view, label="arm at end")
         u, v = view.project(pts)
         ax.plot(u, v, color="#e67e22", lw=1.5, label="tool path")
         ax.plot(u[:1], v[:1], "o", color="#e67e22", ms=5)
@@ -39,7 +39,7 @@ def plot_trajectory(run, path):
         setup_axes(ax, view, bounds)
         ax.set_title(view.title, fontsize=10)
     axes[0].legend(fontsize=8, loc="best")
-    fig.suptitle(f"{run.scenario.get('name', '')}: tool trajectory", fontsize=11)
+    fig.suptitle(f"{run.scenario['name']}: tool trajectory", fontsize=11)
     save(fig, path)
 
 
@@ -147,8 +147,8 @@ def plot_clearance(run, path):
     if drew:
         ax.axhline(0, color="#c0392b", lw=1)
         ax.legend(fontsize=8)
-        low = [np.nanmin(run.clearance) if np.isfinite(run.clearance).any() else np.inf,
-               np.nanmin(run.min_distance) if np.isfinite(run.min_distance).any() else np.inf]
+        low = [x for x in (run.figures["min_psp_clearance_m"], run.figures["min_true_distance_m"])
+               if x is not None] or [np.inf]
         ax.set_title(f"minimum clearance over time (smallest {min(low):.4f} m)", fontsize=10)
     else:
         ax.text(0.5, 0.5, "no objects in this run", ha="center", va="center",
