@@ -3,32 +3,27 @@
 # judges the log. Run inside tools/netns.sh. usage: kill_execution.sh BUILD SCENARIO
 set -euo pipefail
 build=$1 scenario=$2
-bin=$build/bin
+# A run's processes, their arguments and stop order.
+source "$(dirname "$0")/../tools/run_processes.sh"
 # Not the 20 ms default: on a 2-core machine running the suite in parallel a
 # real-time controller can be late by 20 ms without being dead.
 watchdog_ms=100
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-kill.XXXXXX")
-pids=()
-cleanup() { kill "${pids[@]}" 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$out"; }
+cleanup() { run_kill_all; wait 2>/dev/null || true; rm -rf "$out"; }
 trap cleanup EXIT
-"$bin/firas-logger" "$out/run.lcmlog" 2>/dev/null & logger=$!
-sleep 0.3
-"$bin/firas-plant" --scenario "$scenario" --watchdog-ms "$watchdog_ms" 2>"$out/plant.txt" & pids+=($!)
-"$bin/firas-execution" --scenario "$scenario" 2>"$out/exec1.txt" & exec1=$!
-"$bin/firas-plan" --scenario "$scenario" --wall-timeout 30 >"$out/plan.txt" 2>&1 & plan=$!
+RUN_BIN=$build/bin RUN_SCENARIO=$scenario RUN_LOG=$out/run.lcmlog RUN_ERR_DIR=$out
+RUN_WATCHDOG_MS=$watchdog_ms RUN_WALL_TIMEOUT=30
+run_start_all logger plant execution plan
 sleep 0.6
+exec1=$(run_pid execution)
 kill -KILL "$exec1"
 wait "$exec1" 2>/dev/null || true
 sleep 0.7
-"$bin/firas-execution" --scenario "$scenario" 2>"$out/exec2.txt" & pids+=($!)
+run_start execution "$out/exec2.txt"
 status=0
-wait "$plan" || status=$?
-kill "${pids[@]}" 2>/dev/null || true
-wait "${pids[@]}" 2>/dev/null || true
-pids=()
-sleep 0.2
-kill -INT "$logger"; wait "$logger" || true
+run_wait plan || status=$?
+run_stop_all
 if [ "$status" != 0 ]; then
   echo "plan failed ($status)"; cat "$out"/*.txt; exit 1
 fi
-"$bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"
+"$build/bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"

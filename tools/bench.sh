@@ -7,6 +7,10 @@ build=$1
 bin=$build/bin
 root=$(cd "$(dirname "$0")/.." && pwd)
 scenarios=("$root"/scenarios/theta4.json "$root"/scenarios/rotheta2.json "$root"/scenarios/ram.json)
+# A run's processes (plant, execution, plan), their arguments and stop order.
+source "$root/tools/run_processes.sh"
+RUN_BIN=$bin RUN_WALL_TIMEOUT=20
+trap run_kill_all EXIT
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 "$bin/firas-bench" pong 6 & pong=$!
@@ -18,19 +22,15 @@ printf '%-10s %3s %12s %12s %16s %22s\n' scenario n "tick_med_ns" "tick_p99_ns" 
 for s in "${scenarios[@]}"; do
   read -r name n med p99 < <("$bin/firas-bench" control "$s" 20000)
   # Lockstep: plant, execution and the plan's task; rate read off ARM_STATE.
-  "$bin/firas-plant" --scenario "$s" --lockstep 2>/dev/null & plant=$!
-  "$bin/firas-execution" --scenario "$s" 2>/dev/null & exec=$!
-  "$bin/firas-plan" --scenario "$s" --wall-timeout 20 >/dev/null 2>&1 & plan=$!
+  RUN_SCENARIO=$s RUN_PLANT_MODE=--lockstep
+  run_start_all plant execution plan
   read -r rate _ _ < <("$bin/firas-bench" watch 2)
-  kill "$plant" "$exec" "$plan" 2>/dev/null || true
-  wait "$plant" "$exec" "$plan" 2>/dev/null || true
+  run_stop_all
   # Real time: 10 s on the wall clock.
-  "$bin/firas-plant" --scenario "$s" 2>/dev/null & plant=$!
-  "$bin/firas-execution" --scenario "$s" 2>/dev/null & exec=$!
-  "$bin/firas-plan" --scenario "$s" --wall-timeout 20 >/dev/null 2>&1 & plan=$!
+  RUN_PLANT_MODE=""
+  run_start_all plant execution plan
   read -r _ misses ticks < <("$bin/firas-bench" watch 10)
-  kill "$plant" "$exec" "$plan" 2>/dev/null || true
-  wait "$plant" "$exec" "$plan" 2>/dev/null || true
+  run_stop_all
   printf '%-10s %3s %12s %12s %16s %15s of %s\n' "$name" "$n" "$med" "$p99" "$rate" "$misses" "$ticks"
 done
 
