@@ -5,3 +5,7 @@ add_test(NAME tools.scenario_json
           $<TARGET_FILE:firas-scenario-check> ${CMAKE_CURRENT_LIST_DIR}/data/objects.json
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
           ${CMAKE_CURRENT_LIST_DIR}/data/bad/mass_negative.json)
+add_test(NAME tools.series
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_tools_series.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
+set_tests_properties(tools.series PROPERTIES TIMEOUT 120)

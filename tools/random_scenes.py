@@ -4,7 +4,8 @@
 Generates N seeded scenes: Theta 4 (scenarios/theta4.json) with boxes and
 cylinders placed between its tool and the goal, runs each through
 `./firas run` (lockstep, private bus) and classifies the outcome from the
-run's summary.json, which firas-summary computes from the log alone:
+run's summary.json, which firas-summary computes from the log alone (the
+scenes are written as files; the base is read once the C loader accepts it):
 
   reached  goal reached, no contact, every joint strictly inside its limits
   stall    plan failed without contact or limit hit (a local minimum: the
@@ -26,6 +27,9 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
+import firasc  # noqa: E402  (the scenario through the C loader)
+
 FIRAS = os.path.join(ROOT, "firas")
 # Theta 4 at its initial configuration: tool and base in the OXZ plane.
 START = (0.895, 0.777)
@@ -105,8 +109,7 @@ def main():
     ap.add_argument("--out", help="keep the scenes and runs here")
     ap.add_argument("--check", action="store_true")
     args = ap.parse_args()
-    with open(os.path.join(ROOT, "scenarios", "theta4.json")) as f:
-        base = json.load(f)
+    base = firasc.scenario_file(os.path.join(ROOT, "scenarios", "theta4.json"))
     base["control"].update(CONTROL)
     rng = random.Random(args.seed)
     tmp = args.out or tempfile.mkdtemp(prefix="firas-random.")

@@ -58,9 +58,7 @@ def load_scenario(name):
     path = os.path.join(ROOT, "scenarios", f"{name}.json")
     if not os.path.isfile(path):
         return None, path
-    firasc.scenario(path=path)  # the loader's verdict first
-    with open(path) as f:
-        return json.load(f), path
+    return firasc.scenario_file(path), path
 
 
 def row(name, label, ctl, t):

@@ -3,6 +3,8 @@ their own reading of a scenario file or their own arithmetic on a log:
 
   scenario()  the scenario as the C loader reads it
               (firas-scenario-check --json, docs/scenarios.md)
+  scenario_file()  a file's JSON to write variants of, once the loader
+              accepts it (the variants are read back through scenario())
   series()    a run's figures and every state's (firas-summary --series,
               tools/metrics.c)
 
@@ -37,6 +39,15 @@ def scenario(path=None, text=None):
     if proc.returncode != 0:
         raise ToolError(proc.stderr.strip() or f"firas-scenario-check: status {proc.returncode}")
     return json.loads(proc.stdout)
+
+
+def scenario_file(path):
+    """A scenario file's own JSON (the file's keys), to write variants of,
+    once the loader has accepted it (ToolError with its line otherwise).
+    What a tool reads of a scenario comes from scenario() instead."""
+    scenario(path=path)
+    with open(path) as f:
+        return json.load(f)
 
 
 def series(log, prefix="", scenario_path=None):
