@@ -101,7 +101,7 @@ for src in file stdin; do
     name=$bad
   else
     "$check" --json - <"$bad" >"$tmp/out" 2>"$tmp/err" || rc=$?
-    name="<stdin>"
+    name=/dev/stdin
   fi
   cat "$tmp/err"
   [ "$rc" = 2 ] || fail "$src: exit $rc for a bad scenario, expected 2"

@@ -166,41 +166,13 @@ static void usage(FILE *f)
           "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n");
 }
 
-/* Reads all of f into a NUL-terminated buffer (caller frees), or NULL. */
-static char *read_all(FILE *f)
-{
-  size_t len = 0, cap = 1 << 16;
-  char *buf = malloc(cap);
-  while (buf) {
-    len += fread(buf + len, 1, cap - len - 1, f);
-    if (len < cap - 1)
-      break;
-    char *nb = realloc(buf, cap *= 2);
-    if (!nb)
-      free(buf);
-    buf = nb;
-  }
-  if (buf)
-    buf[len] = '\0';
-  return buf;
-}
-
-/* Loads `path` ("-": stdin) into sc, printing the loader's line on failure. */
+/* Loads `path` ("-": stdin, which the loader reads as /dev/stdin and names
+ * so in its errors), printing the loader's line on failure. */
 static firas_status_t load(const char *path, firas_scenario_t *sc)
 {
   char err[FIRAS_ERR_LEN];
-  firas_status_t st;
-  if (strcmp(path, "-") == 0) {
-    char *text = read_all(stdin);
-    if (!text) {
-      fprintf(stderr, "<stdin>: cannot read: out of memory\n");
-      return FIRAS_ERR_NOMEM;
-    }
-    st = firas_scenario_parse(text, "<stdin>", sc, err, sizeof err);
-    free(text);
-  } else {
-    st = firas_scenario_load(path, sc, err, sizeof err);
-  }
+  firas_status_t st = firas_scenario_load(strcmp(path, "-") == 0 ? "/dev/stdin" : path, sc,
+                                          err, sizeof err);
   if (st != FIRAS_OK)
     fprintf(stderr, "%s\n", err);
   return st;
