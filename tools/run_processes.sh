@@ -38,39 +38,37 @@ RUN_PROCESSES=(
 declare -gA RUN_PID=()    # name -> pid of the running process ("" once stopped)
 declare -gA RUN_STATUS=() # name -> its exit status, once stopped or waited for
 
-# run_field NAME COLUMN: one column of NAME's row (columns as in the header).
-run_field() {
-  local row name bin start pause stop signal grace settle out args
+# The table by column, read once: RUN_COL_<column>[name].
+declare -gA RUN_COL_bin=() RUN_COL_start=() RUN_COL_pause=() RUN_COL_stop=() \
+  RUN_COL_signal=() RUN_COL_grace=() RUN_COL_settle=() RUN_COL_stdout=() RUN_COL_args=()
+run_read_table() {
+  local row name bin start pause stop signal grace settle stdout args
   for row in "${RUN_PROCESSES[@]}"; do
-    read -r name bin start pause stop signal grace settle out args <<<"$row"
-    [ "$name" = "$1" ] && { echo "${!2}"; return 0; }
+    read -r name bin start pause stop signal grace settle stdout args <<<"$row"
+    RUN_COL_bin[$name]=$bin RUN_COL_start[$name]=$start RUN_COL_pause[$name]=$pause
+    RUN_COL_stop[$name]=$stop RUN_COL_signal[$name]=$signal RUN_COL_grace[$name]=$grace
+    RUN_COL_settle[$name]=$settle RUN_COL_stdout[$name]=$stdout RUN_COL_args[$name]=$args
   done
-  echo "run_processes: no process '$1'" >&2
-  return 1
 }
-
-# run_names COLUMN: the names in the order of COLUMN (start or stop).
-run_names() {
-  local row
-  for row in "${RUN_PROCESSES[@]}"; do
-    read -r name bin start pause stop _ <<<"$row"
-    echo "${!1} $name"
-  done | sort -n | cut -d' ' -f2
-}
+run_read_table
+# The names in start and in stop order.
+mapfile -t RUN_START_ORDER < <(for n in "${!RUN_COL_start[@]}"; do echo "${RUN_COL_start[$n]} $n"; done |
+  sort -n | cut -d' ' -f2)
+mapfile -t RUN_STOP_ORDER < <(for n in "${!RUN_COL_stop[@]}"; do echo "${RUN_COL_stop[$n]} $n"; done |
+  sort -n | cut -d' ' -f2)
 
 # run_start NAME [ERR_FILE]: starts NAME in the background with its table
 # arguments (stderr to ERR_FILE, default from RUN_ERR_DIR); replaces a
 # stopped process of that name (a restart).
 run_start() {
-  local name=$1 bin args out err argv
-  bin=$(run_field "$name" bin) || return 2
-  args=$(run_field "$name" args) out=$(run_field "$name" out)
+  local name=$1 err argv
+  [ -n "${RUN_COL_bin[$name]:-}" ] || { echo "run_processes: no process '$name'" >&2; return 2; }
   err=${2:-${RUN_ERR_DIR:+$RUN_ERR_DIR/$name.txt}}
   err=${err:-/dev/null}
-  eval "argv=($args)"
-  local run=("$RUN_BIN/$bin" "${argv[@]}")
+  eval "argv=(${RUN_COL_args[$name]})"
+  local run=("$RUN_BIN/${RUN_COL_bin[$name]}" "${argv[@]}")
   [ "${RUN_SETSID:-0}" != 1 ] || run=(setsid "${run[@]}")
-  if [ "$out" = err ]; then
+  if [ "${RUN_COL_stdout[$name]}" = err ]; then
     "${run[@]}" >"$err" 2>&1 &
   else
     "${run[@]}" 2>"$err" &
@@ -80,13 +78,12 @@ run_start() {
 
 # run_start_all NAME...: starts those processes in the table's start order.
 run_start_all() {
-  local name want pause
-  for name in $(run_names start); do
+  local name want
+  for name in "${RUN_START_ORDER[@]}"; do
     for want in "$@"; do
       [ "$want" = "$name" ] || continue
       run_start "$name" || return
-      pause=$(run_field "$name" pause)
-      [ "$pause" = 0 ] || sleep "$pause"
+      [ "${RUN_COL_pause[$name]}" = 0 ] || sleep "${RUN_COL_pause[$name]}"
     done
   done
 }
@@ -110,7 +107,7 @@ run_stop() {
   local name=$1 pid sig grace i
   pid=${RUN_PID[$name]:-}
   [ -n "$pid" ] || return 0
-  sig=$(run_field "$name" signal) grace=$(run_field "$name" grace)
+  sig=${RUN_COL_signal[$name]} grace=${RUN_COL_grace[$name]}
   kill -"$sig" "$pid" 2>/dev/null || true
   for ((i = 0; i < 20 * grace; i++)); do
     run_alive "$pid" || break
@@ -128,11 +125,10 @@ run_stop() {
 
 # run_stop_all: every started process, in the table's stop order.
 run_stop_all() {
-  local name settle
-  for name in $(run_names stop); do
+  local name
+  for name in "${RUN_STOP_ORDER[@]}"; do
     [ -n "${RUN_PID[$name]:-}" ] || continue
-    settle=$(run_field "$name" settle)
-    [ "$settle" = 0 ] || sleep "$settle"
+    [ "${RUN_COL_settle[$name]}" = 0 ] || sleep "${RUN_COL_settle[$name]}"
     run_stop "$name"
   done
 }
