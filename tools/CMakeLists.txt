@@ -16,12 +16,12 @@ target_link_libraries(firas-scenario-check PRIVATE firas_model)
 # The run's progress line, from EXEC_STATUS and ARM_STATE (./firas run
 # starts it).
 add_executable(firas-progress progress.c)
-target_link_libraries(firas-progress PRIVATE firas_lcmtypes m)
+target_link_libraries(firas-progress PRIVATE firas_proc m)
 
 add_executable(firas-bench firas_bench.c)
-target_link_libraries(firas-bench PRIVATE firas_control firas_lcmtypes)
+target_link_libraries(firas-bench PRIVATE firas_control firas_proc)
 
 add_executable(firas-logger firas_logger.c)
-target_link_libraries(firas-logger PRIVATE firas_lcmtypes)
+target_link_libraries(firas-logger PRIVATE firas_proc)
 
 add_subdirectory(render)

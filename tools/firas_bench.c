@@ -6,7 +6,8 @@
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
- * LCM URL from LCM_DEFAULT_URL: run inside tools/netns.sh. */
+ * LCM URL from --lcm-url or LCM_DEFAULT_URL: run inside tools/netns.sh.
+ * Exit: 0 measured, 2 bad arguments or scenario, 1 the bus failed. */
 #include <lcm/lcm.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +16,7 @@
 
 #include "firas/bus.h"
 #include "firas/control.h"
+#include "firas/proc.h"
 #include "firas_arm_state_t.h"
 
 static int cmp_i64(const void *a, const void *b)
@@ -52,13 +54,14 @@ static void bench_field(const firas_scenario_t *sc, firas_field_t *f)
     f->num_psps = 30;
 }
 
-static int bench_control(const char *path, int ticks, int with_field)
+static firas_status_t bench_control(const char *path, int ticks, int with_field)
 {
   static firas_scenario_t sc;
   char err[FIRAS_ERR_LEN];
-  if (firas_scenario_load(path, &sc, err, sizeof err) != FIRAS_OK) {
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  if (st != FIRAS_OK) {
     fprintf(stderr, "%s\n", err);
-    return 2;
+    return st;
   }
   firas_model_t *model = NULL;
   firas_control_t *ctl = NULL;
@@ -67,14 +70,14 @@ static int bench_control(const char *path, int ticks, int with_field)
   if (firas_model_create(&sc, &model) != FIRAS_OK ||
       firas_control_create(model, &opt, &ctl) != FIRAS_OK) {
     fprintf(stderr, "firas-bench: cannot build the controller for %s\n", path);
-    return 2;
+    return FIRAS_ERR_INVALID_ARG;
   }
   static firas_field_t field;
   if (with_field) {
     bench_field(&sc, &field);
     if (firas_control_set_field(ctl, &field) != FIRAS_OK) {
       fprintf(stderr, "firas-bench: the benchmark field was refused\n");
-      return 2;
+      return FIRAS_ERR_INVALID_ARG;
     }
   }
   firas_control_task_t task = {.xi1 = sc.control.xi1, .xi2 = sc.control.xi2};
@@ -103,7 +106,7 @@ static int bench_control(const char *path, int ticks, int with_field)
   free(ns);
   firas_control_destroy(ctl);
   firas_model_destroy(model);
-  return 0;
+  return FIRAS_OK;
 }
 
 /* Ping-pong carries an ARM_STATE-sized message (6 joints) each way. */
@@ -132,13 +135,12 @@ static void on_pong(const lcm_recv_buf_t *rbuf, const char *ch,
   pp->count++;
 }
 
-static int bench_pingpong(int ping, double seconds)
+static firas_status_t bench_pingpong(const firas_proc_t *p, int ping,
+                                     double seconds)
 {
-  pp_t pp = {.lcm = lcm_create(NULL)};
-  if (!pp.lcm) {
-    fprintf(stderr, "firas-bench: cannot create LCM\n");
-    return 3;
-  }
+  pp_t pp = {0};
+  if (firas_proc_lcm(p, &pp.lcm) != FIRAS_OK)
+    return FIRAS_ERR_LCM;
   double v[6] = {0};
   firas_arm_state_t msg = {.num_joints = 6, .q = v, .qd = v, .tau = v};
   if (!ping) {
@@ -147,7 +149,7 @@ static int bench_pingpong(int ping, double seconds)
     while (firas_wall_ns() < end)
       lcm_handle_timeout(pp.lcm, 100);
     lcm_destroy(pp.lcm);
-    return 0;
+    return FIRAS_OK;
   }
   firas_arm_state_t_subscribe(pp.lcm, "PONG", on_pong, &pp);
   /* Wait for the pong process to answer before timing. */
@@ -158,7 +160,8 @@ static int bench_pingpong(int ping, double seconds)
   }
   if (pp.count == 0) {
     fprintf(stderr, "firas-bench: no pong\n");
-    return 3;
+    lcm_destroy(pp.lcm);
+    return FIRAS_ERR_LCM;
   }
   pp.count = 0;
   int64_t t0 = firas_wall_ns(), end = t0 + (int64_t)(seconds * 1e9);
@@ -171,7 +174,7 @@ static int bench_pingpong(int ping, double seconds)
   }
   printf("%.0f\n", (double)pp.count / ((double)(firas_wall_ns() - t0) * 1e-9));
   lcm_destroy(pp.lcm);
-  return 0;
+  return FIRAS_OK;
 }
 
 typedef struct {
@@ -197,14 +200,18 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   w->misses = msg->deadline_misses;
 }
 
-static int bench_watch(double seconds, const char *prefix)
+static firas_status_t bench_watch(const firas_proc_t *p, double seconds,
+                                  const char *prefix)
 {
-  lcm_t *lcm = lcm_create(NULL);
-  char ch[FIRAS_CHANNEL_MAX];
-  if (!lcm || firas_channel_name(ch, sizeof ch, prefix, FIRAS_CH_ARM_STATE)) {
-    fprintf(stderr, "firas-bench: cannot create LCM\n");
-    return 3;
+  lcm_t *lcm = NULL;
+  firas_channels_t chs;
+  if (firas_channels_make(&chs, prefix) != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: PREFIX: too long\n");
+    return FIRAS_ERR_INVALID_ARG;
   }
+  if (firas_proc_lcm(p, &lcm) != FIRAS_OK)
+    return FIRAS_ERR_LCM;
+  const char *ch = chs.arm_state;
   watch_t w = {0};
   firas_arm_state_t_subscribe(lcm, ch, on_state, &w);
   int64_t give_up = firas_wall_ns() + 10000000000LL;
@@ -216,27 +223,49 @@ static int bench_watch(double seconds, const char *prefix)
   lcm_destroy(lcm);
   if (w.seen < 2 || w.last_ns == w.first_ns) {
     fprintf(stderr, "firas-bench: no ARM_STATE on %s\n", ch);
-    return 3;
+    return FIRAS_ERR_LCM;
   }
   printf("%.0f %lld %lld\n",
          (double)(w.last_tick - w.first_tick) / ((double)(w.last_ns - w.first_ns) * 1e-9),
          (long long)(w.misses - w.misses0), (long long)(w.last_tick - w.first_tick));
-  return 0;
+  return FIRAS_OK;
+}
+
+static const char usage[] =
+    "usage: firas-bench [--lcm-url URL] control|field SCENARIO [TICKS] | pong [S] |\n"
+    "                   ping [S] | watch [S] [PREFIX]\n"
+    "  control SCENARIO [TICKS]  execution tick compute time (default 20000)\n"
+    "  field SCENARIO [TICKS]    the same among 10 primitives, 30 PSPs (5000)\n"
+    "  pong [S]                  answers every PING with a PONG for S s (30)\n"
+    "  ping [S]                  round trips per second to pong over S s (3)\n"
+    "  watch [S] [PREFIX]        ARM_STATE rate and deadline misses over S s (3)\n";
+
+/* The measurement args names, with its arguments after it. */
+static firas_status_t run(const firas_proc_t *p, char **a, int n)
+{
+  const char *cmd = a[0];
+  if (n >= 2 && !strcmp(cmd, "control"))
+    return bench_control(a[1], n > 2 ? atoi(a[2]) : 20000, 0);
+  if (n >= 2 && !strcmp(cmd, "field"))
+    return bench_control(a[1], n > 2 ? atoi(a[2]) : 5000, 1);
+  if (!strcmp(cmd, "pong"))
+    return bench_pingpong(p, 0, n > 1 ? atof(a[1]) : 30);
+  if (!strcmp(cmd, "ping"))
+    return bench_pingpong(p, 1, n > 1 ? atof(a[1]) : 3);
+  if (!strcmp(cmd, "watch"))
+    return bench_watch(p, n > 1 ? atof(a[1]) : 3, n > 2 ? a[2] : "");
+  fprintf(stderr, "firas-bench: unknown measurement '%s' (see --help)\n", cmd);
+  return FIRAS_ERR_INVALID_ARG;
 }
 
 int main(int argc, char **argv)
 {
-  if (argc >= 3 && !strcmp(argv[1], "control"))
-    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 20000, 0);
-  if (argc >= 3 && !strcmp(argv[1], "field"))
-    return bench_control(argv[2], argc > 3 ? atoi(argv[3]) : 5000, 1);
-  if (argc >= 2 && !strcmp(argv[1], "pong"))
-    return bench_pingpong(0, argc > 2 ? atof(argv[2]) : 30);
-  if (argc >= 2 && !strcmp(argv[1], "ping"))
-    return bench_pingpong(1, argc > 2 ? atof(argv[2]) : 3);
-  if (argc >= 2 && !strcmp(argv[1], "watch"))
-    return bench_watch(argc > 2 ? atof(argv[2]) : 3, argc > 3 ? argv[3] : "");
-  fprintf(stderr, "usage: firas-bench control|field SCENARIO [TICKS] | pong [S] | ping [S] | "
-                  "watch [S] [PREFIX]\n");
-  return 2;
+  const firas_proc_spec_t spec = {
+      .program = "firas-bench", .usage = usage, .common = FIRAS_PROC_LCM_URL,
+      .min_args = 1, .max_args = 3, .args_name = "a measurement"};
+  firas_proc_t p;
+  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  if (st != FIRAS_OK || p.exit_now)
+    return firas_proc_exit_code(st);
+  return firas_proc_exit_code(run(&p, p.args, p.num_args));
 }

@@ -9,19 +9,14 @@
  * so lcm-logger loses some whenever it is scheduled a millisecond late.
  * Here the subscription's queue is unbounded (capacity 0). */
 #include <errno.h>
-#include <getopt.h>
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-#include "firas/bus.h"
-
-static volatile sig_atomic_t stop;
-static void on_signal(int sig) { (void)sig; stop = 1; }
+#include "firas/proc.h"
 
 typedef struct {
   lcm_eventlog_t *log;
@@ -43,77 +38,73 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     if (!r->failed)
       fprintf(stderr, "firas-logger: write failed: %s\n", strerror(errno));
     r->failed = 1;
-    stop = 1;
+    firas_proc_stop();
     return;
   }
   r->events++;
   r->bytes += ev.datalen;
 }
 
-static void usage(FILE *f)
+static const char usage[] =
+    "usage: firas-logger [--lcm-url URL] [--channel REGEX] [--force] FILE\n"
+    "Records the bus (all channels, or those matching REGEX) into FILE in\n"
+    "lcm-logger's format, dropping nothing, until SIGINT or SIGTERM.\n"
+    "Without --force an existing FILE is left alone (exit 2).\n"
+    "Exit status: 0 done, 2 bad flag, or FILE exists, cannot be created or\n"
+    "written, 1 LCM failed.\n";
+
+/* Records until a signal or a write failure. FIRAS_OK, FIRAS_ERR_LCM, or
+ * FIRAS_ERR_IO (a write failed). */
+static firas_status_t record(const firas_proc_t *p, lcm_t *lcm,
+                             const char *regex, recorder_t *r)
 {
-  fprintf(f, "usage: firas-logger [--lcm-url URL] [--channel REGEX] [--force] FILE\n"
-             "Records the bus (all channels, or those matching REGEX) into FILE in\n"
-             "lcm-logger's format, dropping nothing, until SIGINT or SIGTERM.\n"
-             "Without --force an existing FILE is left alone (exit 2).\n");
+  lcm_subscription_t *sub = lcm_subscribe(lcm, regex, on_message, r);
+  lcm_subscription_set_queue_capacity(sub, 0); /* 0: unbounded */
+  fprintf(stderr, "firas-logger: recording %s into %s\n", regex, p->args[0]);
+  firas_status_t st = firas_proc_spin(p, lcm);
+  /* Take what is already queued, then close the file. */
+  while (!r->failed && lcm_handle_timeout(lcm, 0) > 0)
+    ;
+  lcm_unsubscribe(lcm, sub);
+  return r->failed ? FIRAS_ERR_IO : st;
 }
 
 int main(int argc, char **argv)
 {
-  const char *url = NULL, *regex = ".*";
+  const char *regex = ".*";
   int force = 0;
-  static const struct option opts[] = {{"lcm-url", required_argument, 0, 'l'},
-                                       {"channel", required_argument, 0, 'c'},
-                                       {"force", no_argument, 0, 'f'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int c;
-  while ((c = getopt_long(argc, argv, "l:c:fh", opts, NULL)) != -1) {
-    switch (c) {
-    case 'l': url = optarg; break;
-    case 'c': regex = optarg; break;
-    case 'f': force = 1; break;
-    case 'h': usage(stdout); return 0;
-    default: usage(stderr); return 2;
-    }
-  }
-  if (optind != argc - 1) {
-    usage(stderr);
-    return 2;
-  }
-  const char *path = argv[optind];
-  struct stat st;
-  if (!force && stat(path, &st) == 0) {
+  const firas_flag_t flags[] = {
+      {.name = "channel", .kind = FIRAS_FLAG_STRING, .out = &regex},
+      {.name = "force", .kind = FIRAS_FLAG_SWITCH, .out = &force, .value = 1},
+      {0}};
+  const firas_proc_spec_t spec = {
+      .program = "firas-logger", .usage = usage, .common = FIRAS_PROC_LCM_URL,
+      .flags = flags, .min_args = 1, .max_args = 1, .args_name = "FILE"};
+  firas_proc_t p;
+  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  if (st != FIRAS_OK || p.exit_now)
+    return firas_proc_exit_code(st);
+  const char *path = p.args[0];
+  struct stat sb;
+  if (!force && stat(path, &sb) == 0) {
     fprintf(stderr, "firas-logger: %s exists (use --force to overwrite)\n", path);
-    return 2;
+    return firas_proc_exit_code(FIRAS_ERR_IO);
   }
   recorder_t r = {.log = lcm_eventlog_create(path, "w")};
   if (!r.log) {
     fprintf(stderr, "firas-logger: cannot create %s: %s\n", path, strerror(errno));
-    return 2;
+    return firas_proc_exit_code(FIRAS_ERR_IO);
   }
-  lcm_t *lcm = lcm_create(url);
-  if (!lcm) {
-    fprintf(stderr, "firas-logger: cannot create LCM on %s\n", url ? url : "the default URL");
+  lcm_t *lcm = NULL;
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK) {
     lcm_eventlog_destroy(r.log);
-    return 3;
+    return firas_proc_exit_code(st);
   }
-  lcm_subscription_t *sub = lcm_subscribe(lcm, regex, on_message, &r);
-  lcm_subscription_set_queue_capacity(sub, 0); /* 0: unbounded */
-  struct sigaction sa = {.sa_handler = on_signal};
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  fprintf(stderr, "firas-logger: recording %s into %s\n", regex, path);
-  while (!stop)
-    if (lcm_handle_timeout(lcm, 100) < 0 && errno != EINTR)
-      break;
-  /* Take what is already queued, then close the file. */
-  while (!r.failed && lcm_handle_timeout(lcm, 0) > 0)
-    ;
-  lcm_unsubscribe(lcm, sub);
+  firas_proc_signals(0);
+  st = record(&p, lcm, regex, &r);
   lcm_destroy(lcm);
   lcm_eventlog_destroy(r.log);
   fprintf(stderr, "firas-logger: %lld events, %lld bytes of messages\n", (long long)r.events,
           (long long)r.bytes);
-  return r.failed ? 3 : 0;
+  return firas_proc_exit_code(st);
 }

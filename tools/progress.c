@@ -10,21 +10,17 @@
  * line it has and exits 0).
  * Exit: 0 on a signal, 1 LCM failed, 2 usage error.
  */
-#include <getopt.h>
 #include <lcm/lcm.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "firas/bus.h"
+#include "firas/proc.h"
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
-
-static volatile sig_atomic_t g_stop;
-static void on_signal(int sig) { (void)sig; g_stop = 1; }
 
 typedef struct {
   int have_state, have_status;
@@ -39,12 +35,6 @@ typedef struct {
   double distance, speed, clearance; /* clearance: NAN when no object */
   int64_t dropped;                   /* invalid messages ignored here */
 } view_t;
-
-static const char *state_name(int s)
-{
-  static const char *names[] = {"IDLE", "MOVING", "REACHED", "STALLED", "FAULT"};
-  return s >= 0 && s <= 4 ? names[s] : "?";
-}
 
 static void on_arm_state(const lcm_recv_buf_t *rbuf, const char *channel,
                          const firas_arm_state_t *m, void *user)
@@ -95,7 +85,7 @@ static void format_line(const view_t *v, char *out, size_t len)
   if (v->have_status)
     n += snprintf(out + n, len - (size_t)n,
                   "  task %lld %-7s  distance %.4f m  speed %.3f m/s",
-                  (long long)v->task_id, state_name(v->exec_state), v->distance,
+                  (long long)v->task_id, firas_exec_state_name(v->exec_state), v->distance,
                   v->speed);
   else
     n += snprintf(out + n, len - (size_t)n, "  (no EXEC_STATUS yet)");
@@ -115,142 +105,120 @@ static void format_line(const view_t *v, char *out, size_t len)
     snprintf(out + n, len - (size_t)n, "  (plant waiting)");
 }
 
-static void usage(FILE *f)
+static const char usage[] =
+    "usage: firas-progress [--prefix P] [--lcm-url URL] [--tty|--plain] [--help]\n"
+    "Watches EXEC_STATUS and ARM_STATE and shows the run's progress until\n"
+    "SIGINT or SIGTERM.\n"
+    "  --prefix P     channel prefix (default none)\n"
+    "  --lcm-url URL  LCM provider (default $LCM_DEFAULT_URL)\n"
+    "  --tty          one line rewritten in place (default when stdout is a terminal)\n"
+    "  --plain        plain lines: one per change of task or state, else one\n"
+    "                 per second of wall time or half second of sim time,\n"
+    "                 whichever comes first (default when it is not)\n"
+    "  --version      the firas version\n"
+    "exit status: 0 stopped by a signal, 1 LCM failed, 2 usage error\n";
+
+/* What is on the screen, and when the next line is due. */
+typedef struct {
+  int tty;
+  int64_t period_ns, next_print, shown_task, next_sim_print;
+  int shown_state, dirty, line_open;
+  char line[256];
+} screen_t;
+
+/* Shows v if the task or state changed, or a line is due. */
+static void show(screen_t *o, const view_t *v)
 {
-  fprintf(f,
-          "usage: firas-progress [--prefix P] [--lcm-url URL] [--tty|--plain] [--help]\n"
-          "Watches EXEC_STATUS and ARM_STATE and shows the run's progress until\n"
-          "SIGINT or SIGTERM.\n"
-          "  --prefix P     channel prefix (default none)\n"
-          "  --lcm-url URL  LCM provider (default $LCM_DEFAULT_URL)\n"
-          "  --tty          one line rewritten in place (default when stdout is a terminal)\n"
-          "  --plain        plain lines: one per change of task or state, else one\n"
-          "                 per second of wall time or half second of sim time,\n"
-          "                 whichever comes first (default when it is not)\n"
-          "exit status: 0 stopped by a signal, 1 LCM failed, 2 usage error\n");
+  if (!v->have_state && !v->have_status)
+    return;
+  int changed = v->have_status &&
+                (v->task_id != o->shown_task || v->exec_state != o->shown_state);
+  int64_t now = firas_wall_ns();
+  int64_t utime = v->state_utime > v->status_utime ? v->state_utime : v->status_utime;
+  /* Plain lines: also every half second of sim time, so that a lockstep
+   * run faster than the wall clock still shows its course. */
+  int due = now >= o->next_print || (!o->tty && utime >= o->next_sim_print);
+  if (!changed && (!o->dirty || !due))
+    return;
+  format_line(v, o->line, sizeof o->line);
+  if (o->tty) {
+    /* Keep the line of a state that ends (the next one starts below it). */
+    printf("\r\033[K%s", o->line);
+    o->line_open = 1;
+    if (changed && v->exec_state != FIRAS_EXEC_STATUS_T_MOVING &&
+        v->exec_state != FIRAS_EXEC_STATUS_T_IDLE) {
+      printf("\n");
+      o->line_open = 0;
+    }
+  } else {
+    printf("%s\n", o->line);
+  }
+  fflush(stdout);
+  if (v->have_status) {
+    o->shown_task = v->task_id;
+    o->shown_state = v->exec_state;
+  }
+  o->dirty = 0;
+  o->next_print = now + o->period_ns;
+  o->next_sim_print = utime + 500000;
 }
 
-int main(int argc, char **argv)
+/* Watches the bus until a signal. FIRAS_OK or FIRAS_ERR_LCM. */
+static firas_status_t watch(const firas_proc_t *p, lcm_t *lcm, int tty)
 {
-  const char *prefix = "", *url = NULL;
-  int tty = isatty(STDOUT_FILENO);
-  static const struct option opts[] = {{"prefix", required_argument, 0, 'p'},
-                                       {"lcm-url", required_argument, 0, 'u'},
-                                       {"tty", no_argument, 0, 't'},
-                                       {"plain", no_argument, 0, 'P'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  opterr = 0;
-  int c;
-  while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    switch (c) {
-    case 'p': prefix = optarg; break;
-    case 'u': url = optarg; break;
-    case 't': tty = 1; break;
-    case 'P': tty = 0; break;
-    case 'h': usage(stdout); return 0;
-    default:
-      fprintf(stderr, "firas-progress: unknown or incomplete option '%s' (try --help)\n",
-              argv[optind - 1]);
-      return 2;
-    }
-  }
-  if (optind < argc) {
-    fprintf(stderr, "firas-progress: unexpected argument '%s' (try --help)\n",
-            argv[optind]);
-    return 2;
-  }
-  char ch_state[FIRAS_CHANNEL_MAX], ch_status[FIRAS_CHANNEL_MAX];
-  if (firas_channel_name(ch_state, sizeof ch_state, prefix, FIRAS_CH_ARM_STATE) ||
-      firas_channel_name(ch_status, sizeof ch_status, prefix, FIRAS_CH_EXEC_STATUS)) {
-    fprintf(stderr, "firas-progress: --prefix: too long\n");
-    return 2;
-  }
-  lcm_t *lcm = lcm_create(url);
-  if (!lcm) {
-    fprintf(stderr, "firas-progress: cannot open LCM (%s)\n", url ? url : "default URL");
-    return 1;
-  }
-  view_t v;
-  memset(&v, 0, sizeof v);
+  static view_t v;
   v.clearance = NAN;
   v.min_distance = 1e9;
   firas_arm_state_t_subscription_t *s1 =
-      firas_arm_state_t_subscribe(lcm, ch_state, on_arm_state, &v);
+      firas_arm_state_t_subscribe(lcm, p->ch.arm_state, on_arm_state, &v);
   firas_exec_status_t_subscription_t *s2 =
-      firas_exec_status_t_subscribe(lcm, ch_status, on_exec_status, &v);
+      firas_exec_status_t_subscribe(lcm, p->ch.exec_status, on_exec_status, &v);
   /* A watcher may miss states: only the latest matters. */
   firas_arm_state_t_subscription_set_queue_capacity(s1, 4);
-
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  signal(SIGPIPE, SIG_IGN);
-
-  const int64_t period_ns = tty ? 100000000LL : 1000000000LL;
-  int64_t next_print = 0;
-  int64_t shown_task = -1, next_sim_print = 0;
-  int shown_state = -1, dirty = 0, line_open = 0, status = 0;
-  char line[256];
-  while (!g_stop) {
-    int r = lcm_handle_timeout(lcm, 50);
-    if (r < 0) {
-      if (g_stop)
-        break;
-      fprintf(stderr, "firas-progress: LCM failed\n");
-      status = 1;
-      break;
-    }
-    if (r > 0)
-      dirty = 1;
-    if (!v.have_state && !v.have_status)
-      continue;
-    int changed = v.have_status && (v.task_id != shown_task || v.exec_state != shown_state);
-    int64_t now = firas_wall_ns();
-    int64_t utime = v.state_utime > v.status_utime ? v.state_utime : v.status_utime;
-    /* Plain lines: also every half second of sim time, so that a lockstep
-     * run faster than the wall clock still shows its course. */
-    int due = now >= next_print || (!tty && utime >= next_sim_print);
-    if (!changed && (!dirty || !due))
-      continue;
-    format_line(&v, line, sizeof line);
-    if (tty) {
-      /* Keep the line of a state that ends (the next one starts below it). */
-      printf("\r\033[K%s", line);
-      line_open = 1;
-      if (changed && v.exec_state != FIRAS_EXEC_STATUS_T_MOVING &&
-          v.exec_state != FIRAS_EXEC_STATUS_T_IDLE) {
-        printf("\n");
-        line_open = 0;
-      }
-    } else {
-      printf("%s\n", line);
-    }
-    fflush(stdout);
-    if (v.have_status) {
-      shown_task = v.task_id;
-      shown_state = v.exec_state;
-    }
-    dirty = 0;
-    next_print = now + period_ns;
-    next_sim_print = utime + 500000;
+  screen_t o = {.tty = tty, .period_ns = tty ? 100000000LL : 1000000000LL,
+                .shown_task = -1, .shown_state = -1};
+  firas_status_t st = FIRAS_OK;
+  while (!firas_proc_stopping() && st == FIRAS_OK) {
+    int handled = 0;
+    st = firas_proc_handle(p, lcm, 50, &handled);
+    o.dirty |= handled;
+    if (st == FIRAS_OK && !firas_proc_stopping())
+      show(&o, &v);
   }
   /* The last word: where the run was when it was stopped. */
-  if (status == 0 && (v.have_state || v.have_status)) {
-    format_line(&v, line, sizeof line);
-    if (tty && (line_open || dirty))
-      printf("\r\033[K%s\n", line);
-    else if (!tty && dirty)
-      printf("%s\n", line);
+  if (st == FIRAS_OK && (v.have_state || v.have_status)) {
+    format_line(&v, o.line, sizeof o.line);
+    if (tty && (o.line_open || o.dirty))
+      printf("\r\033[K%s\n", o.line);
+    else if (!tty && o.dirty)
+      printf("%s\n", o.line);
     fflush(stdout);
   }
   if (v.dropped)
     fprintf(stderr, "firas-progress: ignored %lld invalid messages\n", (long long)v.dropped);
   firas_arm_state_t_unsubscribe(lcm, s1);
   firas_exec_status_t_unsubscribe(lcm, s2);
+  return st;
+}
+
+int main(int argc, char **argv)
+{
+  int tty = isatty(STDOUT_FILENO);
+  const firas_flag_t flags[] = {
+      {.name = "tty", .kind = FIRAS_FLAG_SWITCH, .out = &tty, .value = 1},
+      {.name = "plain", .kind = FIRAS_FLAG_SWITCH, .out = &tty, .value = 0},
+      {0}};
+  const firas_proc_spec_t spec = {.program = "firas-progress", .usage = usage,
+                                  .common = FIRAS_PROC_BUS, .flags = flags};
+  firas_proc_t p;
+  lcm_t *lcm = NULL;
+  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  if (st != FIRAS_OK || p.exit_now)
+    return firas_proc_exit_code(st);
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
+    return firas_proc_exit_code(st);
+  firas_proc_signals(FIRAS_PROC_IGNORE_SIGPIPE);
+  st = watch(&p, lcm, tty);
   lcm_destroy(lcm);
-  return status;
+  return firas_proc_exit_code(st);
 }
