@@ -10,7 +10,7 @@ set_target_properties(firas_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(firas_exec STATIC exec.c)
 target_include_directories(firas_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_exec PROPERTIES FIRAS_PRIVATE_TO execution)
-target_link_libraries(firas_exec PUBLIC firas_control firas_lcmtypes)
+target_link_libraries(firas_exec PUBLIC firas_control firas_proc)
 
 add_executable(firas-execution main.c)
 target_link_libraries(firas-execution PRIVATE firas_exec)

@@ -1,6 +1,5 @@
 #include "exec.h"
 
-#include <lcm/lcm_coretypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -8,6 +7,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas/proc.h"
 #include "firas/task.h"
 #include "firas_arm_state_t.h"
 
@@ -34,13 +34,10 @@ struct exec_node {
   int64_t task_start_utime;
   int64_t slow_since_utime; /* speed below rest_speed since then */
 
-  int64_t dropped;
   int64_t states_seen;
   int control_failures;
 
-  /* rate-limited drop log */
-  int64_t drop_log_ns;
-  int64_t drops_unlogged;
+  firas_drop_log_t drops; /* the shared rate-limited drop log */
 
   firas_control_info_t info;
   double tau[FIRAS_MAX_JOINTS];
@@ -69,62 +66,6 @@ static void reset_acc(exec_node_t *nd)
   nd->acc_margin = FIRAS_CONTROL_FAR;
 }
 
-int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *s)
-{
-  int pos = 0, r;
-  int64_t hash;
-#define DEC(type, ptr, cnt)                                                  \
-  do {                                                                       \
-    r = __##type##_decode_array(buf, pos, len - pos, (ptr), (cnt));          \
-    if (r < 0)                                                               \
-      return -1;                                                             \
-    pos += r;                                                                \
-  } while (0)
-  if (!buf || len < 0 || !s)
-    return -1;
-  DEC(int64_t, &hash, 1);
-  if (hash != __firas_arm_state_t_get_hash())
-    return -1;
-  DEC(int64_t, &s->utime, 1);
-  DEC(int64_t, &s->tick, 1);
-  DEC(int32_t, &s->num_joints, 1);
-  if (s->num_joints < 0 || s->num_joints > FIRAS_MAX_JOINTS)
-    return -2;
-  double *arrays[] = {s->q, s->qd, s->tau};
-  for (int a = 0; a < 3; a++) {
-    if ((r = firas_decode_doubles(buf, pos, len, arrays[a], s->num_joints)) < 0)
-      return -1;
-    pos += r;
-  }
-  DEC(int32_t, &s->faults, 1);
-  DEC(int64_t, &s->commands_applied, 1);
-  DEC(int64_t, &s->commands_dropped, 1);
-  DEC(int64_t, &s->deadline_misses, 1);
-  DEC(int32_t, &s->num_contacts, 1);
-  if ((r = firas_decode_doubles(buf, pos, len, &s->max_penetration, 1)) < 0)
-    return -1;
-  pos += r;
-  if ((r = firas_decode_doubles(buf, pos, len, &s->min_distance, 1)) < 0)
-    return -1;
-  pos += r;
-  DEC(int32_t, &s->closest_link, 1);
-  DEC(int32_t, &s->closest_object, 1);
-#undef DEC
-  return 0;
-}
-
-const char *exec_state_name(int8_t state)
-{
-  switch (state) {
-  case FIRAS_EXEC_STATUS_T_IDLE: return "IDLE";
-  case FIRAS_EXEC_STATUS_T_MOVING: return "MOVING";
-  case FIRAS_EXEC_STATUS_T_REACHED: return "REACHED";
-  case FIRAS_EXEC_STATUS_T_STALLED: return "STALLED";
-  case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
-  default: return "?";
-  }
-}
-
 firas_status_t exec_node_create(const firas_model_t *model,
                                 const firas_control_options_t *copt,
                                 int status_every, FILE *log, exec_node_t **out)
@@ -147,6 +88,7 @@ firas_status_t exec_node_create(const firas_model_t *model,
   nd->n = firas_model_num_joints(model);
   nd->status_every = status_every;
   nd->log = log;
+  nd->drops = (firas_drop_log_t){.program = "firas-execution", .log = log};
   nd->state = FIRAS_EXEC_STATUS_T_IDLE;
   nd->info.damping_scale_min = 1.0;
   nd->info.stiffness_scale = 1.0;
@@ -169,34 +111,11 @@ void exec_node_destroy(exec_node_t *node)
   free(node);
 }
 
-/* One clear line per bad message, at most one a second; the rest summed. */
-static void drop(exec_node_t *nd, const char *fmt, ...)
-{
-  nd->dropped++;
-  nd->status.messages_dropped = nd->dropped;
-  if (!nd->log)
-    return;
-  int64_t now = firas_wall_ns();
-  if (nd->drop_log_ns != 0 && now - nd->drop_log_ns < 1000000000LL) {
-    nd->drops_unlogged++;
-    return;
-  }
-  char line[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (nd->drops_unlogged > 0)
-    fprintf(nd->log,
-            "firas-execution: dropped: %s (%lld more dropped since the last "
-            "line; %lld in all)\n",
-            line, (long long)nd->drops_unlogged, (long long)nd->dropped);
-  else
-    fprintf(nd->log, "firas-execution: dropped: %s (%lld in all)\n", line,
-            (long long)nd->dropped);
-  nd->drop_log_ns = now;
-  nd->drops_unlogged = 0;
-}
+/* One clear line per bad message, at most one a second; the rest summed
+ * (firas_drop, the one rule of every process). */
+#define drop(nd, ...)                                                        \
+  (firas_drop(&(nd)->drops, __VA_ARGS__),                                    \
+   (nd)->status.messages_dropped = (nd)->drops.dropped)
 
 void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
 {
@@ -239,13 +158,17 @@ int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
   return 0;
 }
 
-static int check_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
+static int check_state(exec_node_t *nd, firas_status_t rc,
+                       const exec_arm_state_t *s)
 {
-  if (rc == -1) {
+  const int bad_count = rc == FIRAS_ERR_SIZE &&
+                        s->num_joints != FIRAS_DECODE_NO_JOINTS &&
+                        (s->num_joints < 0 || s->num_joints > FIRAS_MAX_JOINTS);
+  if (rc != FIRAS_OK && !bad_count) {
     drop(nd, "ARM_STATE: cannot decode (truncated or not an arm_state_t)");
     return 0;
   }
-  if (rc == -2 || s->num_joints != nd->n) {
+  if (bad_count || s->num_joints != nd->n) {
     drop(nd, "ARM_STATE tick %lld: num_joints %d, the model has %d",
          (long long)s->tick, (int)s->num_joints, nd->n);
     return 0;
@@ -329,7 +252,7 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
     o->damping_scale_min = in->damping_scale_min;
     o->num_saturated = in->num_saturated;
   }
-  o->messages_dropped = nd->dropped;
+  o->messages_dropped = nd->drops.dropped;
   /* field figures since the previous status, then a fresh interval */
   const int no = nd->have_task ? nd->task.num_objects : 0;
   o->num_objects = no;
@@ -358,7 +281,8 @@ static void accumulate(exec_node_t *nd)
     nd->acc_margin = in->min_limit_margin;
 }
 
-int exec_on_state(exec_node_t *nd, int rc, const exec_arm_state_t *s)
+int exec_on_state(exec_node_t *nd, firas_status_t rc,
+                  const exec_arm_state_t *s)
 {
   if (!check_state(nd, rc, s))
     return 0;

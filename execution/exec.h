@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "firas/bus.h"
 #include "firas/control.h"
 #include "firas/model.h"
 #include "firas/scenario.h"
@@ -16,27 +17,11 @@
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
 
-/* An arm_state_t decoded into fixed storage (lcm-gen's decode mallocs). */
-typedef struct {
-  int64_t utime, tick;
-  int32_t num_joints;
-  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
-  int32_t faults;
-  int64_t commands_applied, commands_dropped, deadline_misses;
-  /* the plant's ground truth (not used by the law; validated: finite,
-   * num_contacts >= 0) */
-  int32_t num_contacts;
-  double max_penetration, min_distance;
-  int32_t closest_link, closest_object;
-} exec_arm_state_t;
-
-/*
- * Decodes an LCM-encoded firas_arm_state_t without allocating.
- * Returns 0; -1 truncated or not an arm_state_t (fingerprint); -2
- * num_joints outside 0..FIRAS_MAX_JOINTS (out->num_joints is then set).
- * Values are not judged here (NaN decodes as NaN): exec_on_state does.
- */
-int exec_decode_arm_state(const void *buf, int len, exec_arm_state_t *out);
+/* An arm_state_t in fixed storage, decoded by the bus library's
+ * firas_arm_state_decode_fixed() (lcm-gen's decode mallocs). The plant's
+ * ground truth in it is not used by the law, only validated (finite,
+ * num_contacts >= 0). */
+typedef firas_arm_state_fixed_t exec_arm_state_t;
 
 /*
  * Status states, from each answered ARM_STATE (sim time = state utime):
@@ -91,11 +76,14 @@ void exec_on_bad_message(exec_node_t *node, const char *channel,
                          const char *why);
 
 /*
- * An ARM_STATE arrived (decode result rc from exec_decode_arm_state).
+ * An ARM_STATE arrived (rc: firas_arm_state_decode_fixed()'s status; a
+ * failed decode is counted and logged, FIRAS_ERR_SIZE with num_joints out
+ * of 0..FIRAS_MAX_JOINTS as a wrong size, any other as undecodable).
  * Returns a mask of EXEC_SEND_*: the command and status to publish are in
  * exec_node_command() / exec_node_status(). Never allocates.
  */
-int exec_on_state(exec_node_t *node, int rc, const exec_arm_state_t *st);
+int exec_on_state(exec_node_t *node, firas_status_t rc,
+                  const exec_arm_state_t *st);
 
 const firas_arm_command_t *exec_node_command(const exec_node_t *node);
 const firas_exec_status_t *exec_node_status(const exec_node_t *node);
@@ -110,6 +98,5 @@ const firas_exec_status_t *exec_node_status(const exec_node_t *node);
 /* Last control info (valid once a command was sent). */
 const firas_control_info_t *exec_node_info(const exec_node_t *node);
 
-const char *exec_state_name(int8_t state);
 
 #endif

@@ -175,15 +175,18 @@ firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
   return check_rest(spec, argc, argv, out);
 }
 
-firas_status_t firas_proc_scenario(const firas_proc_t *p, firas_scenario_t *sc)
+firas_status_t firas_proc_start(const firas_proc_spec_t *spec, int argc,
+                                char **argv, firas_proc_t *out,
+                                firas_scenario_t *sc)
 {
-  if (!p || !p->scenario || !sc)
-    return FIRAS_ERR_INVALID_ARG;
+  firas_status_t st = firas_proc_parse(spec, argc, argv, out);
+  if (st != FIRAS_OK || out->exit_now || !sc || !out->scenario)
+    return st;
   char err[FIRAS_ERR_LEN];
   err[0] = '\0';
-  firas_status_t st = firas_scenario_load(p->scenario, sc, err, sizeof err);
+  st = firas_scenario_load(out->scenario, sc, err, sizeof err);
   if (st != FIRAS_OK)
-    fprintf(stderr, "%s: %s\n", p->program, err[0] ? err : firas_strerror(st));
+    fprintf(stderr, "%s: %s\n", out->program, err[0] ? err : firas_strerror(st));
   return st;
 }
 

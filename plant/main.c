@@ -97,16 +97,13 @@ int main(int argc, char **argv)
       .program = PROG, .usage = usage, .flags = flags,
       .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
   firas_proc_t p;
-  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  static firas_scenario_t sc; /* large: keep it off the stack */
+  firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
   if (watchdog_ms > 0)
     opt.watchdog_s = watchdog_ms * 1e-3;
   opt.scenario_path = p.scenario;
-
-  static firas_scenario_t sc; /* large: keep it off the stack */
-  if ((st = firas_proc_scenario(&p, &sc)) != FIRAS_OK)
-    return 2; /* whatever the loader's status: the user's file */
   static edge_t e;
   e.proc = &p;
   const plant_io_t io = {.ctx = &e, .wait = edge_wait,

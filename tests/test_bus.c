@@ -15,6 +15,7 @@
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
+#include "firas_exec_task_t.h"
 
 extern long alloc_counter; /* tests/alloc_counter.c */
 
@@ -111,6 +112,63 @@ START_TEST(arm_state_matches_lcm_gen)
       ck_assert_int_eq(st, FIRAS_ERR_SIZE);
     }
   }
+}
+END_TEST
+
+/* Moved from tests/test_exec.c (exec_decode_arm_state is now the bus
+ * library's decoder): one hand-made state, NaN and extremes included. */
+START_TEST(arm_state_example)
+{
+  double q[4] = {0.1, -0.2, 0.3, 1e300}, qd[4] = {1, 2, 3, 4},
+         tau[4] = {-1, -2, -3, NAN};
+  firas_arm_state_t m = {.utime = 123456, .tick = 789, .num_joints = 4, .q = q,
+                         .qd = qd, .tau = tau, .faults = 3, .commands_applied = 11,
+                         .commands_dropped = 22, .deadline_misses = 33,
+                         .num_contacts = 2, .max_penetration = 0.0015,
+                         .min_distance = -0.001, .closest_link = 3,
+                         .closest_object = 1};
+  unsigned char buf[4096];
+  int len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m);
+  ck_assert_int_gt(len, 0);
+  firas_arm_state_fixed_t s;
+  const long allocs0 = alloc_counter;
+  firas_status_t rc = firas_arm_state_decode_fixed(buf, len, &s);
+  const long allocs = alloc_counter - allocs0;
+  ck_assert_int_eq(rc, FIRAS_OK);
+  ck_assert_int_eq(allocs, 0);
+  ck_assert_int_eq(s.utime, 123456);
+  ck_assert_int_eq(s.tick, 789);
+  ck_assert_int_eq(s.num_joints, 4);
+  for (int j = 0; j < 3; j++) {
+    ck_assert_double_eq(s.q[j], q[j]);
+    ck_assert_double_eq(s.qd[j], qd[j]);
+    ck_assert_double_eq(s.tau[j], tau[j]);
+  }
+  ck_assert(isnan(s.tau[3]));
+  ck_assert_int_eq(s.faults, 3);
+  ck_assert_int_eq(s.commands_applied, 11);
+  ck_assert_int_eq(s.commands_dropped, 22);
+  ck_assert_int_eq(s.deadline_misses, 33);
+  ck_assert_int_eq(s.num_contacts, 2);
+  ck_assert_double_eq(s.max_penetration, 0.0015);
+  ck_assert_double_eq(s.min_distance, -0.001);
+  ck_assert_int_eq(s.closest_link, 3);
+  ck_assert_int_eq(s.closest_object, 1);
+  /* truncated anywhere: rejected */
+  for (int l = 0; l < len; l++)
+    ck_assert_int_eq(firas_arm_state_decode_fixed(buf, l, &s), FIRAS_ERR_SIZE);
+  /* another type: fingerprint mismatch */
+  firas_exec_task_t t;
+  memset(&t, 0, sizeof t);
+  int tl = firas_exec_task_t_encode(buf, 0, sizeof buf, &t);
+  ck_assert_int_eq(firas_arm_state_decode_fixed(buf, tl, &s), FIRAS_ERR_INVALID_ARG);
+  /* too many joints for fixed storage */
+  double big[40] = {0};
+  firas_arm_state_t m2 = {.utime = 1, .tick = 1, .num_joints = 40, .q = big,
+                          .qd = big, .tau = big};
+  len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m2);
+  ck_assert_int_eq(firas_arm_state_decode_fixed(buf, len, &s), FIRAS_ERR_SIZE);
+  ck_assert_int_eq(s.num_joints, 40);
 }
 END_TEST
 
@@ -347,6 +405,7 @@ int main(void)
   TCase *tc = tcase_create("bus");
   tcase_set_timeout(tc, 60);
   tcase_add_test(tc, arm_state_matches_lcm_gen);
+  tcase_add_test(tc, arm_state_example);
   tcase_add_test(tc, arm_command_matches_lcm_gen);
   tcase_add_test(tc, garbled_refused);
   tcase_add_test(tc, num_joints_out_of_range);

@@ -1,6 +1,7 @@
 /* The execution process's logic without a bus (execution/exec.h): the
- * allocation-free ARM_STATE decoder, message checks, task handling, the
- * IDLE/MOVING/REACHED/STALLED/FAULT machine, no allocation per state.
+ * message checks, task handling, the IDLE/MOVING/REACHED/STALLED/FAULT
+ * machine, no allocation per state (the allocation-free ARM_STATE decoder
+ * is the bus library's: tests/test_bus.c).
  * Linked with --wrap=malloc/calloc/realloc to count allocations. */
 #include <check.h>
 #include <math.h>
@@ -76,60 +77,6 @@ static firas_exec_task_t task(int64_t id)
 
 static int64_t dropped(void) { return exec_node_status(node)->messages_dropped; }
 
-START_TEST(decoder_matches_lcm_gen)
-{
-  double q[4] = {0.1, -0.2, 0.3, 1e300}, qd[4] = {1, 2, 3, 4},
-         tau[4] = {-1, -2, -3, NAN};
-  firas_arm_state_t m = {.utime = 123456, .tick = 789, .num_joints = 4, .q = q,
-                         .qd = qd, .tau = tau, .faults = 3, .commands_applied = 11,
-                         .commands_dropped = 22, .deadline_misses = 33,
-                         .num_contacts = 2, .max_penetration = 0.0015,
-                         .min_distance = -0.001, .closest_link = 3,
-                         .closest_object = 1};
-  unsigned char buf[4096];
-  int len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m);
-  ck_assert_int_gt(len, 0);
-  exec_arm_state_t s;
-  const long allocs0 = alloc_counter;
-  int rc = exec_decode_arm_state(buf, len, &s);
-  const long allocs = alloc_counter - allocs0;
-  ck_assert_int_eq(rc, 0);
-  ck_assert_int_eq(allocs, 0);
-  ck_assert_int_eq(s.utime, 123456);
-  ck_assert_int_eq(s.tick, 789);
-  ck_assert_int_eq(s.num_joints, 4);
-  for (int j = 0; j < 3; j++) {
-    ck_assert_double_eq(s.q[j], q[j]);
-    ck_assert_double_eq(s.qd[j], qd[j]);
-    ck_assert_double_eq(s.tau[j], tau[j]);
-  }
-  ck_assert(isnan(s.tau[3]));
-  ck_assert_int_eq(s.faults, 3);
-  ck_assert_int_eq(s.commands_applied, 11);
-  ck_assert_int_eq(s.commands_dropped, 22);
-  ck_assert_int_eq(s.deadline_misses, 33);
-  ck_assert_int_eq(s.num_contacts, 2);
-  ck_assert_double_eq(s.max_penetration, 0.0015);
-  ck_assert_double_eq(s.min_distance, -0.001);
-  ck_assert_int_eq(s.closest_link, 3);
-  ck_assert_int_eq(s.closest_object, 1);
-  /* truncated anywhere: rejected */
-  for (int l = 0; l < len; l++)
-    ck_assert_int_eq(exec_decode_arm_state(buf, l, &s), -1);
-  /* another type: fingerprint mismatch */
-  firas_exec_task_t t;
-  memset(&t, 0, sizeof t);
-  int tl = firas_exec_task_t_encode(buf, 0, sizeof buf, &t);
-  ck_assert_int_eq(exec_decode_arm_state(buf, tl, &s), -1);
-  /* too many joints for fixed storage */
-  double big[40] = {0};
-  firas_arm_state_t m2 = {.utime = 1, .tick = 1, .num_joints = 40, .q = big,
-                          .qd = big, .tau = big};
-  len = firas_arm_state_t_encode(buf, 0, sizeof buf, &m2);
-  ck_assert_int_eq(exec_decode_arm_state(buf, len, &s), -2);
-}
-END_TEST
-
 START_TEST(silent_before_a_task_then_answers_every_state)
 {
   setup();
@@ -194,8 +141,8 @@ START_TEST(bad_states_dropped_and_counted)
   EXPECT_DROP(exec_on_state(node, 0, &s));
   s = state_at(11);
   s.num_joints = 40;
-  EXPECT_DROP(exec_on_state(node, -2, &s));
-  EXPECT_DROP(exec_on_state(node, -1, &s));
+  EXPECT_DROP(exec_on_state(node, FIRAS_ERR_SIZE, &s));
+  EXPECT_DROP(exec_on_state(node, FIRAS_ERR_INVALID_ARG, &s));
   s = state_at(11);
   s.q[1] = NAN;
   EXPECT_DROP(exec_on_state(node, 0, &s));
@@ -569,7 +516,6 @@ int main(void)
 {
   Suite *s = suite_create("exec");
   TCase *tc = tcase_create("node");
-  tcase_add_test(tc, decoder_matches_lcm_gen);
   tcase_add_test(tc, silent_before_a_task_then_answers_every_state);
   tcase_add_test(tc, bad_states_dropped_and_counted);
   tcase_add_test(tc, reached_with_hysteresis);

@@ -105,14 +105,19 @@ firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
                                 char **argv, firas_proc_t *out);
 
 /**
- * Loads p->scenario into sc (firas_scenario_load); on failure prints
- * "PROGRAM: <the loader's one line>" to stderr. Allocates only inside the
- * loader (freed before it returns).
- * @return the loader's status (FIRAS_OK, FIRAS_ERR_IO, FIRAS_ERR_SCENARIO,
- *         FIRAS_ERR_INVALID_ARG if p has no scenario).
+ * firas_proc_parse(), then, when sc is non-NULL and --scenario was given,
+ * loads it into sc (firas_scenario_load; on failure one line "PROGRAM:
+ * <the loader's line>" on stderr). The start of every main:
+ *     if ((st = firas_proc_start(...)) != FIRAS_OK || p.exit_now)
+ *       return firas_proc_exit_code(st);
+ * Allocates only inside the loader (freed before it returns).
+ * @return FIRAS_OK (also after --help / --version: out->exit_now is 1);
+ *         FIRAS_ERR_INVALID_ARG (a flag, see firas_proc_parse) or the
+ *         loader's status (FIRAS_ERR_IO, FIRAS_ERR_SCENARIO, ...).
  */
-firas_status_t firas_proc_scenario(const firas_proc_t *p,
-                                   firas_scenario_t *sc);
+firas_status_t firas_proc_start(const firas_proc_spec_t *spec, int argc,
+                                char **argv, firas_proc_t *out,
+                                firas_scenario_t *sc);
 
 /** Flags for firas_proc_signals(). */
 enum { FIRAS_PROC_IGNORE_SIGPIPE = 1 };
