@@ -46,9 +46,13 @@ static void rd_f64s(rd_t *r, double *out, int n)
 }
 
 /* Fingerprint, utime, tick, num_joints: the head both messages share. */
-static firas_status_t rd_head(rd_t *r, int64_t hash, int64_t *utime,
-                              int64_t *tick, int32_t *num_joints)
+static firas_status_t rd_head(rd_t *r, const void *buf, int len, int64_t hash,
+                              int64_t *utime, int64_t *tick,
+                              int32_t *num_joints)
 {
+  if (!buf || len < 0)
+    return FIRAS_ERR_INVALID_ARG;
+  *r = (rd_t){.b = buf, .len = len};
   *tick = FIRAS_DECODE_NO_TICK;
   *num_joints = FIRAS_DECODE_NO_JOINTS;
   if (r->len >= 8 && rd_i64(r) != hash)
@@ -68,11 +72,11 @@ static firas_status_t rd_head(rd_t *r, int64_t hash, int64_t *utime,
 firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
                                             firas_arm_state_fixed_t *s)
 {
-  if (!buf || len < 0 || !s)
-    return FIRAS_ERR_INVALID_ARG;
-  rd_t r = {.b = buf, .len = len};
-  firas_status_t st = rd_head(&r, __firas_arm_state_t_get_hash(), &s->utime,
-                              &s->tick, &s->num_joints);
+  rd_t r;
+  firas_status_t st =
+      s ? rd_head(&r, buf, len, __firas_arm_state_t_get_hash(), &s->utime,
+                  &s->tick, &s->num_joints)
+        : FIRAS_ERR_INVALID_ARG;
   if (st != FIRAS_OK)
     return st;
   rd_f64s(&r, s->q, s->num_joints);
@@ -93,11 +97,11 @@ firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
 firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
                                               firas_arm_command_fixed_t *c)
 {
-  if (!buf || len < 0 || !c)
-    return FIRAS_ERR_INVALID_ARG;
-  rd_t r = {.b = buf, .len = len};
-  firas_status_t st = rd_head(&r, __firas_arm_command_t_get_hash(), &c->utime,
-                              &c->tick, &c->num_joints);
+  rd_t r;
+  firas_status_t st =
+      c ? rd_head(&r, buf, len, __firas_arm_command_t_get_hash(), &c->utime,
+                  &c->tick, &c->num_joints)
+        : FIRAS_ERR_INVALID_ARG;
   if (st != FIRAS_OK)
     return st;
   rd_f64s(&r, c->tau, c->num_joints);
