@@ -2,7 +2,6 @@
 
 #include "firas_exec_status_t.h"
 
-#include <lcm/lcm_coretypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -34,18 +33,6 @@ int64_t firas_wall_ns(void)
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
-}
-
-int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n)
-{
-  if (n < 0 || n > FIRAS_DECODE_MAX)
-    return -1;
-  int64_t raw[FIRAS_DECODE_MAX];
-  int r = __int64_t_decode_array(buf, pos, len - pos, raw, n);
-  if (r < 0)
-    return -1;
-  memcpy(out, raw, sizeof(double) * (size_t)n);
-  return r;
 }
 
 firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)

@@ -1,6 +1,12 @@
 /**
  * @file bus.h
- * @brief Channel names and message checks shared by every process.
+ * @brief What every process of the bus shares about the messages: channel
+ *        names, the exec state names, the no-allocation decoders of the
+ *        fixed-layout messages (ARM_STATE, ARM_COMMAND). The EXEC_TASK codec
+ *        is firas/task.h; the process skeleton firas/proc.h.
+ *
+ * Nothing here allocates; every function is thread-safe on distinct
+ * arguments.
  */
 #ifndef FIRAS_BUS_H
 #define FIRAS_BUS_H
@@ -33,16 +39,6 @@ int firas_channel_name(char *out, size_t out_len, const char *prefix,
 
 /** 1 if all n values are finite (n == 0 gives 1), else 0. */
 int firas_all_finite(const double *v, int n);
-
-/**
- * Decodes n LCM doubles at buf + pos (len bytes in all) into out, without
- * allocating. Use it instead of lcm_coretypes.h's __double_decode_array,
- * which writes doubles through an int64_t pointer: under strict aliasing
- * the compiler may then check stale values. Returns the bytes read, or -1
- * if the buffer is too short or n is out of [0, FIRAS_DECODE_MAX].
- */
-#define FIRAS_DECODE_MAX 64
-int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n);
 
 /** Every channel of a run, built once from its prefix. */
 typedef struct {
