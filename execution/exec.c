@@ -7,7 +7,6 @@
 #include <string.h>
 
 #include "firas/bus.h"
-#include "firas/proc.h"
 #include "firas/task.h"
 #include "firas_arm_state_t.h"
 

@@ -3,6 +3,7 @@
 #include "firas_exec_status_t.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -65,4 +66,31 @@ const char *firas_exec_state_name(int state)
   case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
   default: return "?";
   }
+}
+
+void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
+{
+  d->dropped++;
+  if (!d->log)
+    return;
+  int64_t now = firas_wall_ns();
+  if (d->last_ns != 0 && now - d->last_ns < 1000000000LL) {
+    d->unlogged++;
+    return;
+  }
+  char line[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (d->unlogged > 0)
+    fprintf(d->log,
+            "%s: dropped: %s (%lld more dropped since the last line; %lld in "
+            "all)\n",
+            d->program, line, (long long)d->unlogged, (long long)d->dropped);
+  else
+    fprintf(d->log, "%s: dropped: %s (%lld in all)\n", d->program, line,
+            (long long)d->dropped);
+  d->last_ns = now;
+  d->unlogged = 0;
 }

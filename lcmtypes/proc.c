@@ -5,7 +5,6 @@
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -233,31 +232,4 @@ int firas_proc_exit_code(firas_status_t st)
   case FIRAS_ERR_UNSTABLE: return 3;
   default: return 1;
   }
-}
-
-void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
-{
-  d->dropped++;
-  if (!d->log)
-    return;
-  int64_t now = firas_wall_ns();
-  if (d->last_ns != 0 && now - d->last_ns < 1000000000LL) {
-    d->unlogged++;
-    return;
-  }
-  char line[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (d->unlogged > 0)
-    fprintf(d->log,
-            "%s: dropped: %s (%lld more dropped since the last line; %lld in "
-            "all)\n",
-            d->program, line, (long long)d->unlogged, (long long)d->dropped);
-  else
-    fprintf(d->log, "%s: dropped: %s (%lld in all)\n", d->program, line,
-            (long long)d->dropped);
-  d->last_ns = now;
-  d->unlogged = 0;
 }

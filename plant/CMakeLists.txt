@@ -9,7 +9,7 @@ target_link_libraries(firas_plant_core PUBLIC firas_model PkgConfig::ODE m)
 
 add_library(firas_plant_node STATIC node.c)
 set_target_properties(firas_plant_node PROPERTIES FIRAS_PRIVATE_TO plant)
-target_link_libraries(firas_plant_node PUBLIC firas_plant_core firas_proc)
+target_link_libraries(firas_plant_node PUBLIC firas_plant_core firas_lcmtypes)
 
 add_executable(firas-plant main.c)
-target_link_libraries(firas-plant PRIVATE firas_plant_node)
+target_link_libraries(firas-plant PRIVATE firas_plant_node firas_proc)

@@ -9,7 +9,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "firas/proc.h"
 #include "firas_arm_state_t.h"
 #include "firas_scenario_msg_t.h"
 #include "plant.h"

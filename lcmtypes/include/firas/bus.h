@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "firas/scenario.h" /* FIRAS_MAX_JOINTS */
 #include "firas/status.h"
@@ -116,6 +117,26 @@ firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
 /** The same for a firas_arm_command_t. */
 firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
                                               firas_arm_command_fixed_t *out);
+
+/**
+ * The log of dropped messages. Zero it, set program and log (NULL: count
+ * only). One rule for every process: at most one line a second of wall
+ * time; the drops in between are counted and named in the next line:
+ *   "PROGRAM: dropped: WHY (N in all)"
+ *   "PROGRAM: dropped: WHY (K more dropped since the last line; N in all)"
+ */
+typedef struct {
+  const char *program;
+  FILE *log;
+  int64_t dropped;  /**< messages dropped in all */
+  int64_t unlogged; /**< of them, dropped since the last line */
+  int64_t last_ns;  /**< wall time of the last line (0: none yet) */
+} firas_drop_log_t;
+
+/** Counts one dropped message and logs WHY (printf format) if a line is
+ *  due. Never allocates. */
+void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);

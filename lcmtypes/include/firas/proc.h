@@ -1,7 +1,7 @@
 /**
  * @file proc.h
  * @brief The process skeleton every level and tool of the bus shares:
- *        flags, signals, the LCM loop, the drop log, exit codes.
+ *        flags, signals, the LCM loop, exit codes.
  *
  * A main declares its flags in a table, calls firas_proc_parse(), sets the
  * signals, and runs its node; the skeleton owns everything a process does
@@ -13,8 +13,9 @@
  *   - one-line errors "PROGRAM: ..." on stderr, then exit status 2;
  *   - SIGINT / SIGTERM set a stop flag (no SA_RESTART, so a wait returns);
  *   - the LCM loop with a timeout that ends on the flag;
- *   - the rate-limited log of dropped messages: at most one line a second,
- *     the rest counted and summed into the next line;
+ *   - (the rate-limited log of dropped messages is the bus library's,
+ *     firas_drop() in firas/bus.h, so that a level's node uses it without
+ *     linking this skeleton);
  *   - exit codes from firas_status_t: 0 ok, 1 failed, 2 bad input, 3 fault.
  *
  * Nothing here allocates. The stop flag is process-global (one per
@@ -159,26 +160,6 @@ firas_status_t firas_proc_spin(const firas_proc_t *p, lcm_t *lcm);
  * a fault of the system run (FIRAS_ERR_UNSTABLE) 3; anything else 1.
  */
 int firas_proc_exit_code(firas_status_t st);
-
-/**
- * The log of dropped messages. Zero it, set program and log (NULL: count
- * only). One rule for every process: at most one line a second of wall
- * time; the drops in between are counted and named in the next line:
- *   "PROGRAM: dropped: WHY (N in all)"
- *   "PROGRAM: dropped: WHY (K more dropped since the last line; N in all)"
- */
-typedef struct {
-  const char *program;
-  FILE *log;
-  int64_t dropped;  /**< messages dropped in all */
-  int64_t unlogged; /**< of them, dropped since the last line */
-  int64_t last_ns;  /**< wall time of the last line (0: none yet) */
-} firas_drop_log_t;
-
-/** Counts one dropped message and logs WHY (printf format) if a line is
- *  due. Never allocates. */
-void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
 
 #ifdef __cplusplus
 }
