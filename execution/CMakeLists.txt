@@ -13,4 +13,4 @@ set_target_properties(firas_exec PROPERTIES FIRAS_PRIVATE_TO execution)
 target_link_libraries(firas_exec PUBLIC firas_control firas_lcmtypes)
 
 add_executable(firas-execution main.c)
-target_link_libraries(firas-execution PRIVATE firas_exec)
+target_link_libraries(firas-execution PRIVATE firas_exec firas_proc)

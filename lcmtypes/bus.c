@@ -2,8 +2,8 @@
 
 #include "firas_exec_status_t.h"
 
-#include <lcm/lcm_coretypes.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -36,18 +36,6 @@ int64_t firas_wall_ns(void)
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n)
-{
-  if (n < 0 || n > FIRAS_DECODE_MAX)
-    return -1;
-  int64_t raw[FIRAS_DECODE_MAX];
-  int r = __int64_t_decode_array(buf, pos, len - pos, raw, n);
-  if (r < 0)
-    return -1;
-  memcpy(out, raw, sizeof(double) * (size_t)n);
-  return r;
-}
-
 firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
 {
   if (!out)
@@ -78,4 +66,31 @@ const char *firas_exec_state_name(int state)
   case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
   default: return "?";
   }
+}
+
+void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
+{
+  d->dropped++;
+  if (!d->log)
+    return;
+  int64_t now = firas_wall_ns();
+  if (d->last_ns != 0 && now - d->last_ns < 1000000000LL) {
+    d->unlogged++;
+    return;
+  }
+  char line[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (d->unlogged > 0)
+    fprintf(d->log,
+            "%s: dropped: %s (%lld more dropped since the last line; %lld in "
+            "all)\n",
+            d->program, line, (long long)d->unlogged, (long long)d->dropped);
+  else
+    fprintf(d->log, "%s: dropped: %s (%lld in all)\n", d->program, line,
+            (long long)d->dropped);
+  d->last_ns = now;
+  d->unlogged = 0;
 }

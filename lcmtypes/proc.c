@@ -5,7 +5,6 @@
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -175,15 +174,18 @@ firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
   return check_rest(spec, argc, argv, out);
 }
 
-firas_status_t firas_proc_scenario(const firas_proc_t *p, firas_scenario_t *sc)
+firas_status_t firas_proc_start(const firas_proc_spec_t *spec, int argc,
+                                char **argv, firas_proc_t *out,
+                                firas_scenario_t *sc)
 {
-  if (!p || !p->scenario || !sc)
-    return FIRAS_ERR_INVALID_ARG;
+  firas_status_t st = firas_proc_parse(spec, argc, argv, out);
+  if (st != FIRAS_OK || out->exit_now || !sc || !out->scenario)
+    return st;
   char err[FIRAS_ERR_LEN];
   err[0] = '\0';
-  firas_status_t st = firas_scenario_load(p->scenario, sc, err, sizeof err);
+  st = firas_scenario_load(out->scenario, sc, err, sizeof err);
   if (st != FIRAS_OK)
-    fprintf(stderr, "%s: %s\n", p->program, err[0] ? err : firas_strerror(st));
+    fprintf(stderr, "%s: %s\n", out->program, err[0] ? err : firas_strerror(st));
   return st;
 }
 
@@ -230,31 +232,4 @@ int firas_proc_exit_code(firas_status_t st)
   case FIRAS_ERR_UNSTABLE: return 3;
   default: return 1;
   }
-}
-
-void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
-{
-  d->dropped++;
-  if (!d->log)
-    return;
-  int64_t now = firas_wall_ns();
-  if (d->last_ns != 0 && now - d->last_ns < 1000000000LL) {
-    d->unlogged++;
-    return;
-  }
-  char line[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (d->unlogged > 0)
-    fprintf(d->log,
-            "%s: dropped: %s (%lld more dropped since the last line; %lld in "
-            "all)\n",
-            d->program, line, (long long)d->unlogged, (long long)d->dropped);
-  else
-    fprintf(d->log, "%s: dropped: %s (%lld in all)\n", d->program, line,
-            (long long)d->dropped);
-  d->last_ns = now;
-  d->unlogged = 0;
 }

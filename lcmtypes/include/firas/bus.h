@@ -1,12 +1,19 @@
 /**
  * @file bus.h
- * @brief Channel names and message checks shared by every process.
+ * @brief What every process of the bus shares about the messages: channel
+ *        names, the exec state names, the no-allocation decoders of the
+ *        fixed-layout messages (ARM_STATE, ARM_COMMAND). The EXEC_TASK codec
+ *        is firas/task.h; the process skeleton firas/proc.h.
+ *
+ * Nothing here allocates; every function is thread-safe on distinct
+ * arguments.
  */
 #ifndef FIRAS_BUS_H
 #define FIRAS_BUS_H
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "firas/scenario.h" /* FIRAS_MAX_JOINTS */
 #include "firas/status.h"
@@ -33,16 +40,6 @@ int firas_channel_name(char *out, size_t out_len, const char *prefix,
 
 /** 1 if all n values are finite (n == 0 gives 1), else 0. */
 int firas_all_finite(const double *v, int n);
-
-/**
- * Decodes n LCM doubles at buf + pos (len bytes in all) into out, without
- * allocating. Use it instead of lcm_coretypes.h's __double_decode_array,
- * which writes doubles through an int64_t pointer: under strict aliasing
- * the compiler may then check stale values. Returns the bytes read, or -1
- * if the buffer is too short or n is out of [0, FIRAS_DECODE_MAX].
- */
-#define FIRAS_DECODE_MAX 64
-int firas_decode_doubles(const void *buf, int pos, int len, double *out, int n);
 
 /** Every channel of a run, built once from its prefix. */
 typedef struct {
@@ -120,6 +117,26 @@ firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
 /** The same for a firas_arm_command_t. */
 firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
                                               firas_arm_command_fixed_t *out);
+
+/**
+ * The log of dropped messages. Zero it, set program and log (NULL: count
+ * only). One rule for every process: at most one line a second of wall
+ * time; the drops in between are counted and named in the next line:
+ *   "PROGRAM: dropped: WHY (N in all)"
+ *   "PROGRAM: dropped: WHY (K more dropped since the last line; N in all)"
+ */
+typedef struct {
+  const char *program;
+  FILE *log;
+  int64_t dropped;  /**< messages dropped in all */
+  int64_t unlogged; /**< of them, dropped since the last line */
+  int64_t last_ns;  /**< wall time of the last line (0: none yet) */
+} firas_drop_log_t;
+
+/** Counts one dropped message and logs WHY (printf format) if a line is
+ *  due. Never allocates. */
+void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);

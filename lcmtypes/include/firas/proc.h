@@ -1,7 +1,7 @@
 /**
  * @file proc.h
  * @brief The process skeleton every level and tool of the bus shares:
- *        flags, signals, the LCM loop, the drop log, exit codes.
+ *        flags, signals, the LCM loop, exit codes.
  *
  * A main declares its flags in a table, calls firas_proc_parse(), sets the
  * signals, and runs its node; the skeleton owns everything a process does
@@ -13,8 +13,9 @@
  *   - one-line errors "PROGRAM: ..." on stderr, then exit status 2;
  *   - SIGINT / SIGTERM set a stop flag (no SA_RESTART, so a wait returns);
  *   - the LCM loop with a timeout that ends on the flag;
- *   - the rate-limited log of dropped messages: at most one line a second,
- *     the rest counted and summed into the next line;
+ *   - (the rate-limited log of dropped messages is the bus library's,
+ *     firas_drop() in firas/bus.h, so that a level's node uses it without
+ *     linking this skeleton);
  *   - exit codes from firas_status_t: 0 ok, 1 failed, 2 bad input, 3 fault.
  *
  * Nothing here allocates. The stop flag is process-global (one per
@@ -105,14 +106,19 @@ firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
                                 char **argv, firas_proc_t *out);
 
 /**
- * Loads p->scenario into sc (firas_scenario_load); on failure prints
- * "PROGRAM: <the loader's one line>" to stderr. Allocates only inside the
- * loader (freed before it returns).
- * @return the loader's status (FIRAS_OK, FIRAS_ERR_IO, FIRAS_ERR_SCENARIO,
- *         FIRAS_ERR_INVALID_ARG if p has no scenario).
+ * firas_proc_parse(), then, when sc is non-NULL and --scenario was given,
+ * loads it into sc (firas_scenario_load; on failure one line "PROGRAM:
+ * <the loader's line>" on stderr). The start of every main:
+ *     if ((st = firas_proc_start(...)) != FIRAS_OK || p.exit_now)
+ *       return firas_proc_exit_code(st);
+ * Allocates only inside the loader (freed before it returns).
+ * @return FIRAS_OK (also after --help / --version: out->exit_now is 1);
+ *         FIRAS_ERR_INVALID_ARG (a flag, see firas_proc_parse) or the
+ *         loader's status (FIRAS_ERR_IO, FIRAS_ERR_SCENARIO, ...).
  */
-firas_status_t firas_proc_scenario(const firas_proc_t *p,
-                                   firas_scenario_t *sc);
+firas_status_t firas_proc_start(const firas_proc_spec_t *spec, int argc,
+                                char **argv, firas_proc_t *out,
+                                firas_scenario_t *sc);
 
 /** Flags for firas_proc_signals(). */
 enum { FIRAS_PROC_IGNORE_SIGPIPE = 1 };
@@ -154,26 +160,6 @@ firas_status_t firas_proc_spin(const firas_proc_t *p, lcm_t *lcm);
  * a fault of the system run (FIRAS_ERR_UNSTABLE) 3; anything else 1.
  */
 int firas_proc_exit_code(firas_status_t st);
-
-/**
- * The log of dropped messages. Zero it, set program and log (NULL: count
- * only). One rule for every process: at most one line a second of wall
- * time; the drops in between are counted and named in the next line:
- *   "PROGRAM: dropped: WHY (N in all)"
- *   "PROGRAM: dropped: WHY (K more dropped since the last line; N in all)"
- */
-typedef struct {
-  const char *program;
-  FILE *log;
-  int64_t dropped;  /**< messages dropped in all */
-  int64_t unlogged; /**< of them, dropped since the last line */
-  int64_t last_ns;  /**< wall time of the last line (0: none yet) */
-} firas_drop_log_t;
-
-/** Counts one dropped message and logs WHY (printf format) if a line is
- *  due. Never allocates. */
-void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
 
 #ifdef __cplusplus
 }
