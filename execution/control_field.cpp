@@ -1,0 +1,500 @@
+// The field of forces of the control law (paper II; control.h's file
+// comment): obstacle potentials at the PSPs (both forms, voids), joint-limit
+// barriers and the approach-speed bound, as the steps of field_forces().
+
+#include "control_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace {
+
+// The one barrier of the field (obstacles, voids, joint limits): u -> k (1/u
+// - 1/u0)^2 on (u_min, u0], 0 beyond u0, continued below u_min by its
+// tangent line (C1: finite value and slope at and through u = 0). dV = dV/du.
+// Returns 1 when u is on the continuation.
+int barrier(double u, double u0, double umin, double k, double *V, double *dV)
+{
+  if (u >= u0) {
+    *V = 0.0;
+    *dV = 0.0;
+    return 0;
+  }
+  const double uc = u > umin ? u : umin;
+  const double a = 1.0 / uc - 1.0 / u0;
+  const double v = k * a * a, dv = -2.0 * k * a / (uc * uc);
+  *dV = dv;
+  *V = u > umin ? v : v + dv * (u - umin);
+  return u > umin ? 0 : 1;
+}
+
+// One primitive (sign +1) or void (sign -1) acting on one PSP sphere.
+struct PairOut {
+  double V;      // potential, J
+  Vec3 force;    // -grad_p V, N
+  int active;    // inside the influence (V > 0 or continuation)
+  int clamped;   // on the barrier's linear continuation
+  int penetrates;// the sphere reached the envelope / surface
+};
+
+// Level g = sign * f at x, gradient in grad.
+inline double level(const firas_primitive_t *pr, double sign, const Vec3 &x,
+                    Vec3 &grad)
+{
+  double g[3];
+  const double v = firas_primitive_f(pr, x.data(), g);
+  grad = sign * Vec3(g[0], g[1], g[2]);
+  return sign * v;
+}
+
+// Unit direction n(p) in which the PSP sphere's worst point lies: s = p - r n
+// is the point of the sphere nearest the primitive's true surface. For the
+// types whose envelope is not their shape (box, cylinder, cone: the
+// envelope is tight at corners and rims) it is the true distance's
+// gradient, so that g(s) > 0 proves the sphere clear of the shape; for the
+// others (envelope = shape) the envelope's own normal. Returns 0 if there
+// is no direction (p at the core).
+inline bool uses_distance(const firas_primitive_t *pr)
+{
+  return pr->type == FIRAS_PRIM_BOX || pr->type == FIRAS_PRIM_CYLINDER ||
+         pr->type == FIRAS_PRIM_CONE;
+}
+
+inline int worst_direction(const firas_primitive_t *pr, double sign, const Vec3 &p,
+                           const Vec3 &gradp, Vec3 &n)
+{
+  if (uses_distance(pr)) {
+    double g[3];
+    firas_primitive_distance(pr, p.data(), g);
+    n = sign * Vec3(g[0], g[1], g[2]);
+  } else {
+    n = gradp;
+  }
+  const double nn = n.norm();
+  if (!(nn > 1e-12))
+    return 0;
+  n /= nn;
+  return 1;
+}
+
+// Paper form at the sphere's worst point s(p) = p - r n(p) (see
+// worst_direction): exact gradient of V(g(s(p))) (see control.h). g(p) and
+// its gradient are given (the caller needed them for the void test).
+void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
+                double gp, const Vec3 &gradp, double r, double f0, double k,
+                double floor, PairOut *o)
+{
+  o->active = o->clamped = o->penetrates = 0;
+  o->V = 0.0;
+  o->force.setZero();
+  Vec3 s = p, gs = gradp;
+  double fs = gp;
+  // Deep penetration (the PSP's centre inside the envelope, or the shift
+  // overshooting through the primitive's core): the level at p itself
+  // gives the outward direction; V is then only continuous up to the
+  // penetration, which is flagged (see control.h).
+  Vec3 n = Vec3::Zero();
+  bool shift = r > 0.0 && gp > 0.0 && worst_direction(pr, sign, p, gradp, n);
+  if (shift) {
+    s = p - r * n;
+    fs = level(pr, sign, s, gs);
+    if (fs <= 0.0 && gs.dot(n) <= 0.0) { // s went past the core
+      shift = false;
+      gs = gradp;
+    }
+  }
+  if (fs >= f0)
+    return;
+  double V, dV;
+  // f is dimensionless and f0 can be >> 1 (exponent 8, influence larger
+  // than the primitive): the floor is floor * f0 but never above floor
+  // itself, so the barrier keeps growing until just outside the envelope.
+  o->clamped = barrier(fs, f0, std::fmin(floor * f0, floor), k, &V, &dV);
+  o->active = 1;
+  o->penetrates = fs <= 0.0;
+  o->V = V;
+  Vec3 grad = gs; // d g(s(p)) / dp = (I - r dn/dp)' grad g(s)
+  if (shift) {
+    const double scale = std::max(pr->axes[0], std::max(pr->axes[1], pr->axes[2]));
+    const double h = 1e-6 * (scale > 0 && std::isfinite(scale) ? scale : 1.0);
+    if (uses_distance(pr)) {
+      // n = grad d (unit): dn/dp is d's Hessian, symmetric; its product
+      // with grad g(s) by a central difference of n along it.
+      const double nw = gs.norm();
+      const Vec3 wh = nw > 0.0 ? Vec3(gs / nw) : Vec3::Zero();
+      Vec3 na, nb, ga = Vec3::Zero(), gb = Vec3::Zero(); // unused by the distance types
+      if (nw > 0.0 && worst_direction(pr, sign, p + h * wh, ga, na) &&
+          worst_direction(pr, sign, p - h * wh, gb, nb))
+        grad -= r * ((na - nb) * (nw / (2.0 * h)));
+    } else {
+      // n = grad g / |grad g|: (dn/dp)' v = H (I - n n') v / |grad g|, H w
+      // by a central difference of grad g along w = (I - n n') grad g(s).
+      const Vec3 w = gs - n * n.dot(gs);
+      const double nw = w.norm();
+      if (nw > 1e-14 * (1.0 + gs.norm())) {
+        const Vec3 wh = w / nw;
+        Vec3 ga, gb;
+        level(pr, sign, p + h * wh, ga);
+        level(pr, sign, p - h * wh, gb);
+        grad -= (r / gradp.norm()) * ((ga - gb) * (nw / (2.0 * h)));
+      }
+    }
+  }
+  o->force = -dV * grad;
+}
+
+inline double lower_bound(const double c[3], double R, const double x[3])
+{
+  return std::sqrt((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) +
+                   (x[2] - c[2]) * (x[2] - c[2])) - R;
+}
+
+// Distance form: rho = sign * distance(p) - r.
+void pair_distance(double dist, const Vec3 &graddist, double r, double rho0,
+                   double k, double floor, PairOut *o)
+{
+  o->active = o->clamped = o->penetrates = 0;
+  o->V = 0.0;
+  o->force.setZero();
+  const double rho = dist - r;
+  if (rho >= rho0)
+    return;
+  double V, dV;
+  o->clamped = barrier(rho, rho0, floor * rho0, k, &V, &dV);
+  o->active = 1;
+  o->penetrates = rho <= 0.0;
+  o->V = V;
+  o->force = -dV * graddist;
+}
+
+} // namespace
+
+// Radius of a ball about the primitive's frame origin holding its true shape.
+double bound_radius(const firas_primitive_t *p)
+{
+  const double *a = p->size;
+  switch (p->type) {
+  case FIRAS_PRIM_BOX:
+  case FIRAS_PRIM_SUPERQUADRIC: // |x_i| <= a_i
+    return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  case FIRAS_PRIM_CYLINDER:
+  case FIRAS_PRIM_CONE:
+    return std::hypot(a[0], a[1]);
+  case FIRAS_PRIM_SPHERE:
+    return a[0];
+  default: // ellipsoid
+    return std::max(a[0], std::max(a[1], a[2]));
+  }
+}
+
+namespace {
+
+// Lower bound of object i's distance at x: min over its primitives' balls.
+double object_lb(const firas_control_t *c, int i, const double *x)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const int cur = c->cur;
+  double lb = INFINITY;
+  for (int j = 0; j < ob->num_primitives; j++)
+    lb = std::min(lb, lower_bound(c->bs_c[cur][i][j], c->bs_r[cur][i][j], x));
+  return lb;
+}
+
+// Joint-limit margins (always) and barriers (the paper's saturation, when
+// the field has eta_q > 0): F_lim into c->tau.
+void joint_limits(firas_control_t *c, const firas_field_t *f, const double *q,
+                  FieldInfo *fi)
+{
+  const double floor = c->opt.barrier_floor;
+  for (int j = 0; j < c->n; j++) {
+    const double lo = q[j] - c->opt.lower[j], hi = c->opt.upper[j] - q[j];
+    const double m = std::min(lo, hi);
+    if (m < fi->margin) {
+      fi->margin = m;
+      fi->margin_joint = j;
+    }
+    if (!f || f->eta_q <= 0.0)
+      continue;
+    const double rq = f->rho_q[j];
+    double V, dV;
+    if (std::isfinite(lo)) { // dV/dq = dV/drho: the force -dV pushes up
+      fi->clamped += barrier(lo, rq, floor * rq, f->eta_q, &V, &dV);
+      fi->Vlim += V;
+      c->tau(j) -= dV;
+    }
+    if (std::isfinite(hi)) { // dV/dq = -dV/drho: the force dV pushes down
+      fi->clamped += barrier(hi, rq, floor * rq, f->eta_q, &V, &dV);
+      fi->Vlim += V;
+      c->tau(j) += dV;
+    }
+  }
+}
+
+// Every PSP's world position into c->pk.
+firas_status_t psp_positions(firas_control_t *c, const firas_field_t *f)
+{
+  for (int k = 0; k < f->num_psps; k++) {
+    const firas_psp_spec_t *ps = &f->psps[k];
+    firas_status_t st =
+        firas_point_position(c->model, c->data, ps->link, ps->point, c->pk[k]);
+    if (st != FIRAS_OK)
+      return st;
+  }
+  return FIRAS_OK;
+}
+
+// Per object, the exact distance of the most promising PSP first, so the
+// bound prunes the others.
+void closest_first(firas_control_t *c, const firas_field_t *f, FieldInfo *fi)
+{
+  for (int i = 0; i < f->num_objects; i++) {
+    int best = 0;
+    double blb = INFINITY;
+    for (int k = 0; k < f->num_psps; k++) {
+      const double lb = object_lb(c, i, c->pk[k]) - f->psps[k].radius;
+      if (lb < blb) {
+        blb = lb;
+        best = k;
+      }
+    }
+    c->first_k[i] = best;
+    c->first_d[i] = firas_object_distance(&c->objects[i], c->pk[best], c->first_g[i]);
+    fi->clearance[i] = c->first_d[i] - f->psps[best].radius;
+    fi->closest_psp[i] = best;
+  }
+}
+
+// One PSP this tick: where it is, its sphere, the force on it so far, its
+// velocity (taken once, when the speed bound first needs it).
+struct Psp {
+  int k;
+  const double *pw; // world position, m
+  Vec3 p;
+  double rad;
+  Vec3 Fk = Vec3::Zero();
+  Vec3 pdot = Vec3::Zero();
+  bool have_pdot = false;
+};
+
+// True clearance of the PSP's sphere from object i (report, speed bound),
+// exact wherever it can be the minimum or inside the influence, INFINITY
+// elsewhere; its gradient into gd.
+double psp_clearance(firas_control_t *c, int i, const Psp &ps, FieldInfo *fi,
+                     double gd[3])
+{
+  const firas_object_t *ob = &c->objects[i];
+  double clear = INFINITY;
+  if (ps.k == c->first_k[i]) {
+    clear = c->first_d[i] - ps.rad;
+    std::memcpy(gd, c->first_g[i], 3 * sizeof(double));
+  } else if (object_lb(c, i, ps.pw) - ps.rad < std::max(fi->clearance[i], ob->influence)) {
+    clear = firas_object_distance(ob, ps.pw, gd) - ps.rad;
+    if (clear < fi->clearance[i]) {
+      fi->clearance[i] = clear;
+      fi->closest_psp[i] = ps.k;
+    }
+  }
+  return clear;
+}
+
+void add_pair(const PairOut &po, Psp &ps, FieldInfo *fi)
+{
+  fi->Vo += po.V;
+  ps.Fk += po.force;
+  fi->clamped += po.clamped;
+  fi->penetration |= po.penetrates;
+}
+
+// Level of each void of object i at the PSP's centre (c->void_g, > 0
+// inside); true when the centre is inside one.
+bool void_levels(firas_control_t *c, int i, const Psp &ps, bool paper)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const int cur = c->cur;
+  bool in_void = false;
+  for (int v = 0; v < ob->num_voids; v++) {
+    const firas_primitive_t *pr = &ob->voids[v];
+    if (paper) {
+      c->void_g[v] = level(pr, -1.0, ps.p, c->void_grad[v]);
+    } else if (lower_bound(c->bs_c[cur][i][ob->num_primitives + v],
+                           c->bs_r[cur][i][ob->num_primitives + v], ps.pw) >= 0.0) {
+      c->void_g[v] = -1.0; // outside the void's ball: outside the void
+      c->void_grad[v].setZero();
+    } else {
+      double g[3];
+      c->void_g[v] = -firas_primitive_distance(pr, ps.pw, g);
+      c->void_grad[v] = -Vec3(g[0], g[1], g[2]);
+    }
+    if (c->void_g[v] > 0.0)
+      in_void = true;
+  }
+  return in_void;
+}
+
+// The voids of object i that hold the PSP's centre keep it inside.
+void voids_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
+                  FieldInfo *fi)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const double floor = c->opt.barrier_floor;
+  PairOut po;
+  for (int v = 0; v < ob->num_voids; v++) {
+    if (!(c->void_g[v] > 0.0))
+      continue; // outside this void: its barrier is not for this PSP
+    if (paper)
+      pair_paper(&ob->voids[v], -1.0, ps.p, c->void_g[v], c->void_grad[v], ps.rad,
+                 ob->f0_void[v], kpot, floor, &po);
+    else
+      pair_distance(c->void_g[v], c->void_grad[v], ps.rad, ob->influence, kpot, floor,
+                    &po);
+    add_pair(po, ps, fi);
+  }
+}
+
+// The primitives of object i push the PSP out, except where a void the
+// centre is in carves them away.
+void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
+                  bool in_void, FieldInfo *fi)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const double floor = c->opt.barrier_floor;
+  const int cur = c->cur;
+  PairOut po;
+  for (int j = 0; j < ob->num_primitives; j++) {
+    const firas_primitive_t *pr = &ob->primitives[j];
+    Vec3 gp;
+    double g0;
+    if (paper) {
+      g0 = level(pr, 1.0, ps.p, gp);
+    } else {
+      if (lower_bound(c->bs_c[cur][i][j], c->bs_r[cur][i][j], ps.pw) - ps.rad >=
+          ob->influence)
+        continue; // beyond the influence: V = 0
+      double g[3];
+      g0 = firas_primitive_distance(pr, ps.pw, g);
+      gp = Vec3(g[0], g[1], g[2]);
+    }
+    if (in_void && g0 < 0.0)
+      continue; // carved out by the void the centre is in
+    if (paper)
+      pair_paper(pr, 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor, &po);
+    else
+      pair_distance(g0, gp, ps.rad, ob->influence, kpot, floor, &po);
+    add_pair(po, ps, fi);
+  }
+}
+
+// Approach-speed bound of the PSP toward object i, inside its influence:
+// the damping term into c->Dv and c->tau_v (nv counts them).
+void speed_term(firas_control_t *c, const firas_field_t *f, int i, double clear,
+                const double gd[3], Psp &ps, FieldInfo *fi, int *nv)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const Vec3 u(gd[0], gd[1], gd[2]);
+  const double nu = u.norm();
+  if (!(clear < ob->influence && nu > 1e-9))
+    return;
+  if (!ps.have_pdot) {
+    ps.pdot = c->Jk * c->qd;
+    ps.have_pdot = true;
+  }
+  const Vec3 uu = u / nu;
+  const double va = -uu.dot(ps.pdot);
+  fi->approach_max = std::max(fi->approach_max, va);
+  if (std::isfinite(f->approach_speed) && va > f->approach_speed) {
+    c->b.noalias() = c->Jk.transpose() * uu;
+    const double inv_m = (c->Linv * c->b).squaredNorm(); // u' J M^-1 J' u
+    if (inv_m > 0.0 && std::isfinite(inv_m)) {
+      const double cv = c->opt.damping_margin / (c->opt.dt_s * inv_m);
+      c->Dv.noalias() += cv * (c->b * c->b.transpose());
+      c->tau_v.noalias() += (cv * (va - f->approach_speed)) * c->b;
+      (*nv)++;
+    }
+  }
+}
+
+// Object i on the PSP: its voids, its primitives, the speed bound.
+void object_on_psp(firas_control_t *c, const firas_field_t *f, int i, Psp &ps,
+                   FieldInfo *fi, int *nv)
+{
+  const firas_object_t *ob = &c->objects[i];
+  double gd[3] = {0, 0, 0};
+  const double clear = psp_clearance(c, i, ps, fi, gd);
+  const bool paper = f->potential == FIRAS_POTENTIAL_PAPER;
+  const double kpot = paper ? ob->eta : 0.5 * ob->eta;
+  const bool in_void = void_levels(c, i, ps, paper);
+  voids_on_psp(c, i, ps, paper, kpot, fi);
+  prims_on_psp(c, i, ps, paper, kpot, in_void, fi);
+  speed_term(c, f, i, clear, gd, ps, fi, nv);
+}
+
+// Every object on PSP k; its force J_k' F_k into c->tau.
+firas_status_t psp_forces(firas_control_t *c, const firas_field_t *f, int k,
+                          FieldInfo *fi, int *nv)
+{
+  const firas_psp_spec_t *spec = &f->psps[k];
+  firas_status_t st =
+      firas_point_jacobian(c->model, c->data, spec->link, spec->point, c->Jk_raw);
+  if (st != FIRAS_OK)
+    return st;
+  const int n = c->n;
+  for (int r = 0; r < 3; r++)
+    for (int j = 0; j < n; j++)
+      c->Jk(r, j) = c->Jk_raw[r * n + j];
+  Psp ps;
+  ps.k = k;
+  ps.pw = c->pk[k];
+  ps.p = Vec3(ps.pw[0], ps.pw[1], ps.pw[2]);
+  ps.rad = spec->radius;
+  for (int i = 0; i < f->num_objects; i++)
+    object_on_psp(c, f, i, ps, fi, nv);
+  c->tau.noalias() += c->Jk.transpose() * ps.Fk;
+  return FIRAS_OK;
+}
+
+// All the speed terms together, scaled so that dt lambda_max(M^-1 D_v) <=
+// alpha, into c->tau.
+void apply_speed_bound(firas_control_t *c, FieldInfo *fi)
+{
+  const double dt = c->opt.dt_s, alpha = c->opt.damping_margin;
+  c->A.noalias() = c->Linv * c->Dv * c->Linv.transpose();
+  double g = 1.0;
+  if (dt * c->A.trace() > alpha) {
+    c->eig.compute(c->A, Eigen::EigenvaluesOnly);
+    const double lam = c->eig.eigenvalues().maxCoeff();
+    if (dt * lam > alpha)
+      g = alpha / (dt * lam);
+  }
+  c->tau.noalias() += g * c->tau_v;
+  fi->speed_bounded = 1;
+}
+
+} // namespace
+
+firas_status_t field_forces(firas_control_t *c, const double *q, FieldInfo *fi)
+{
+  const firas_field_t *f = c->have_field ? &c->field : nullptr;
+  joint_limits(c, f, q, fi);
+  if (!f)
+    return FIRAS_OK;
+  for (int i = 0; i < f->num_objects; i++) {
+    fi->clearance[i] = FIRAS_CONTROL_FAR;
+    fi->closest_psp[i] = -1;
+  }
+  if (f->num_psps == 0 || f->num_objects == 0)
+    return FIRAS_OK;
+  int nv = 0; // approach-speed terms
+  c->Dv.setZero();
+  c->tau_v.setZero();
+  firas_status_t st = psp_positions(c, f);
+  if (st != FIRAS_OK)
+    return st;
+  closest_first(c, f, fi);
+  for (int k = 0; k < f->num_psps; k++)
+    if ((st = psp_forces(c, f, k, fi, &nv)) != FIRAS_OK)
+      return st;
+  if (nv > 0)
+    apply_speed_bound(c, fi);
+  return FIRAS_OK;
+}

@@ -1,0 +1,108 @@
+// Internals of the control law (execution/control*.cpp): the controller's
+// state and workspaces, and the steps of a tick. Private to execution/.
+//
+// Every matrix has a compile-time maximum size (FIRAS_MAX_JOINTS), so Eigen
+// keeps them inline: nothing here touches the heap after create. The
+// decompositions are members for the same reason.
+#ifndef FIRAS_EXECUTION_CONTROL_INTERNAL_HPP
+#define FIRAS_EXECUTION_CONTROL_INTERNAL_HPP
+
+#include "firas/control.h"
+#include "firas/world.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+constexpr int kMax = FIRAS_MAX_JOINTS;
+using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMax>;
+using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+inline bool finite3(const double v[3])
+{
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+struct firas_control {
+  const firas_model_t *model = nullptr;
+  firas_data_t *data = nullptr;
+  int n = 0;
+  firas_control_options_t opt{};
+
+  // Raw buffers in the model API's row-major layout.
+  double J_raw[3 * kMax];
+  double M_raw[kMax * kMax];
+  double tau_g[kMax];
+  double Jk_raw[3 * kMax];
+
+  MatN M, Linv, D, A, Dv;
+  Mat3N J, Jk;
+  VecN qd, s, tau, tau_v, b;
+
+  // The field of forces (copied in by firas_control_set_field), its objects
+  // built in one of two buffers (the other one receives the next field, so
+  // a rejected field leaves the current one intact).
+  firas_field_t field{};
+  int have_field = 0;
+  firas_object_t objbuf[2][FIRAS_MAX_OBJECTS];
+  int cur = 0;
+  const firas_object_t *objects = nullptr;
+  // Bounding spheres of the true shapes (centre, radius) per object of the
+  // current field: primitives, then voids. d(x) >= |x - c| - R prunes the
+  // exact distances, some of which are costly (ellipsoid, superquadric).
+  double bs_c[2][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS][3];
+  double bs_r[2][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS];
+  // PSP world positions this tick; per object, the PSP whose exact distance
+  // was taken first (and that distance, gradient).
+  double pk[FIRAS_MAX_PSPS][3];
+  int first_k[FIRAS_MAX_OBJECTS];
+  double first_d[FIRAS_MAX_OBJECTS], first_g[FIRAS_MAX_OBJECTS][3];
+  // Per void of the object being evaluated: level and gradient at p.
+  double void_g[FIRAS_MAX_OBJECT_PRIMS];
+  Vec3 void_grad[FIRAS_MAX_OBJECT_PRIMS];
+  Eigen::LLT<MatN> llt;
+  Eigen::SelfAdjointEigenSolver<MatN> eig;
+  Eigen::SelfAdjointEigenSolver<Mat3> eig3;
+
+  int damping_bounded = 0;
+  int stiffness_bounded = 0;
+  int damping_logged = 0;
+  int stiffness_logged = 0;
+
+  explicit firas_control(int nj)
+      : n(nj), M(nj, nj), Linv(nj, nj), D(nj, nj), A(nj, nj), Dv(nj, nj),
+        J(3, nj), Jk(3, nj), qd(nj), s(nj), tau(nj), tau_v(nj), b(nj),
+        llt(nj), eig(nj)
+  {
+  }
+};
+
+// What the field adds this tick (torques into tau_field, figures into *fi).
+struct FieldInfo {
+  double clearance[FIRAS_MAX_OBJECTS];
+  int closest_psp[FIRAS_MAX_OBJECTS];
+  int penetration = 0, clamped = 0, speed_bounded = 0;
+  double approach_max = 0.0, Vo = 0.0, Vlim = 0.0;
+  double margin = FIRAS_CONTROL_FAR;
+  int margin_joint = -1;
+};
+
+// Radius of a ball about the primitive's frame origin holding its true shape
+// (control_field.cpp; set_field keeps one per primitive to prune distances).
+double bound_radius(const firas_primitive_t *p);
+
+// F_o, F_lim and F_v at the current configuration (fk done, M factored into
+// c->Linv, c->qd set). Adds them to c->tau (control_field.cpp).
+firas_status_t field_forces(firas_control_t *c, const double *q, FieldInfo *fi);
+
+// One tick of firas_control_step, arguments checked non-NULL (control_step.cpp).
+firas_status_t control_tick(firas_control_t *c, const firas_control_task_t *task,
+                            const double *q, const double *qd_in, double *tau_out,
+                            firas_control_info_t *info);
+
+#endif
