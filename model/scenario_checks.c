@@ -1,0 +1,195 @@
+/*
+ * The scenario's geometry, checked once everything is parsed: every void
+ * lies inside its object's primitives, and the start pose is clear of every
+ * object (link capsules and PSP spheres).
+ */
+#include "scenario_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/model.h"
+#include "firas/world.h"
+
+#define VOID_MESH_RESOLUTION 32    /* segments around, for the void check */
+#define VOID_TOLERANCE 1e-7        /* m: a void may touch its primitives' surface */
+
+/* ---- geometry: voids inside their objects, the start pose clear --------- */
+
+static void prim_path(char out[PATH_LEN], int object, int is_void, int k)
+{
+  scn_mark_truncated(out, snprintf(out, PATH_LEN, "objects[%d].%s[%d]", object,
+                                   is_void ? "voids" : "primitives", k));
+}
+
+/*
+ * Every vertex of each void's true-surface mesh must lie inside (or on) the
+ * union of its object's primitives. The mesh is inscribed in a curved
+ * surface, so a void may bulge out between vertices by at most its size
+ * times 1 - cos(pi / VOID_MESH_RESOLUTION) (0.5 %).
+ */
+static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
+                                  const firas_object_t *objs)
+{
+  for (int i = 0; i < s->num_objects; i++) {
+    const firas_object_t *ob = &objs[i];
+    for (int v = 0; v < ob->num_voids; v++) {
+      char p[PATH_LEN];
+      prim_path(p, i, 1, v);
+      firas_mesh_t mesh = {0, NULL, 0, NULL};
+      firas_status_t st =
+          firas_primitive_mesh(&ob->voids[v], VOID_MESH_RESOLUTION, &mesh);
+      if (st != FIRAS_OK)
+        return scn_fail(c, p, "expected a void whose surface can be meshed, got "
+                        "status %d from firas_primitive_mesh", (int)st);
+      double worst = -INFINITY, at[3] = {0, 0, 0};
+      for (int k = 0; k < mesh.num_vertices; k++) {
+        const double *x = &mesh.vertices[3 * k];
+        double d = INFINITY; /* outside the union: > 0 */
+        for (int m = 0; m < ob->num_primitives; m++)
+          d = fmin(d, firas_primitive_distance(&ob->primitives[m], x, NULL));
+        if (!(d <= worst)) {
+          worst = d;
+          memcpy(at, x, sizeof at);
+        }
+      }
+      firas_mesh_free(&mesh);
+      if (!(worst <= VOID_TOLERANCE))
+        return scn_fail(c, p, "expected a void inside the union of object \"%s\"'s "
+                        "primitives, got a surface point [%.4g, %.4g, %.4g] %.4g m "
+                        "outside them", s->objects[i].name, at[0], at[1], at[2],
+                        worst);
+    }
+  }
+  return FIRAS_OK;
+}
+
+/* Smallest clearance (m) of the sphere (x, r) from every object; which one. */
+static double clearance(const firas_scenario_t *s, const firas_object_t *objs,
+                        const double x[3], double r, int *which)
+{
+  double best = INFINITY;
+  for (int i = 0; i < s->num_objects; i++) {
+    double d = firas_object_distance(&objs[i], x, NULL) - r;
+    if (d < best || isnan(d)) {
+      best = d;
+      *which = i;
+      if (isnan(d)) break;
+    }
+  }
+  return best;
+}
+
+/* Axis samples per link for the start-pose check: spacing <= radius / 8. */
+#define CAPSULE_SAMPLES_MAX 4096
+
+/*
+ * At q0, every link capsule (its axis sampled at most radius / 8 apart, the
+ * capsule being the axis swept by the radius) and every PSP sphere must
+ * keep a positive clearance from every object.
+ */
+static firas_status_t check_start_clear(const ctx_t *c,
+                                        const firas_scenario_t *s,
+                                        const firas_object_t *objs,
+                                        firas_model_t *model,
+                                        firas_data_t *data)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  if (firas_fk(model, data, s->q0) != FIRAS_OK)
+    return scn_fail(c, "initial.q", "expected a configuration the kinematics "
+                    "accept, got a failure of firas_fk");
+  for (int i = 0; i < s->num_joints; i++) {
+    const firas_joint_spec_t *j = &s->joints[i];
+    const double *t = j->tip;
+    double L = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    int n = (int)ceil(L / (j->radius / 8));
+    if (n > CAPSULE_SAMPLES_MAX) n = CAPSULE_SAMPLES_MAX;
+    /* the deepest point of the link, so the message says how far in */
+    double worst = INFINITY, at[3] = {0, 0, 0};
+    int worst_obj = 0;
+    for (int k = 0; k <= n; k++) {
+      double u = n > 0 ? (double)k / n : 0.0;
+      double pl[3] = {u * t[0], u * t[1], u * t[2]}, pw[3];
+      int which = 0;
+      firas_point_position(model, data, i, pl, pw);
+      double d = clearance(s, objs, pw, j->radius, &which);
+      if (!(d >= worst)) {
+        worst = d;
+        worst_obj = which;
+        memcpy(at, pw, sizeof at);
+      }
+    }
+    if (!(worst > 0))
+      return scn_fail(c, "initial.q", "expected a start configuration clear of "
+                      "every object, got link %d (joint \"%s\") %.4g m into "
+                      "object \"%s\" at [%.4g, %.4g, %.4g]", i, j->name, -worst,
+                      s->objects[worst_obj].name, at[0], at[1], at[2]);
+  }
+  for (int k = 0; k < s->num_psps; k++) {
+    const firas_psp_spec_t *psp = &s->psps[k];
+    double pw[3];
+    int which = 0;
+    firas_point_position(model, data, psp->link, psp->point, pw);
+    double d = clearance(s, objs, pw, psp->radius, &which);
+    if (!(d > 0))
+      return scn_fail(c, "initial.q", "expected a start configuration clear of "
+                      "every object, got PSP %d on link %d (joint \"%s\") %.4g m "
+                      "into object \"%s\" at [%.4g, %.4g, %.4g]", k, psp->link,
+                      s->joints[psp->link].name, -d, s->objects[which].name, pw[0],
+                      pw[1], pw[2]);
+  }
+  return FIRAS_OK;
+}
+
+firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  firas_object_t *objs = calloc((size_t)s->num_objects, sizeof *objs);
+  firas_model_t *model = NULL;
+  firas_data_t *data = NULL;
+  firas_status_t st = FIRAS_OK;
+  if (objs == NULL) {
+    st = scn_fail(c, "objects", "expected objects that fit in memory, got an "
+                  "allocation failure");
+    goto done;
+  }
+  for (int i = 0; i < s->num_objects && st == FIRAS_OK; i++) {
+    const firas_object_spec_t *spec = &s->objects[i];
+    char p[PATH_LEN];
+    firas_primitive_t tmp;
+    /* name the primitive a world function refuses, if it is one */
+    for (int k = 0; k < spec->num_primitives && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->primitives[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 0, k);
+        st = scn_fail(c, p, "expected a primitive the world model accepts, got "
+                      "one firas_primitive_init refuses");
+      }
+    for (int k = 0; k < spec->num_voids && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->voids[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 1, k);
+        st = scn_fail(c, p, "expected a void the world model accepts, got one "
+                      "firas_primitive_init refuses");
+      }
+    if (st == FIRAS_OK && firas_object_init(spec, &objs[i]) != FIRAS_OK) {
+      scn_mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
+      st = scn_fail(c, p, "expected an object the world model accepts, got one "
+                    "firas_object_init refuses");
+    }
+  }
+  if (st == FIRAS_OK) st = check_voids(c, s, objs);
+  if (st != FIRAS_OK) goto done;
+  if (firas_model_create(s, &model) != FIRAS_OK ||
+      firas_data_create(model, &data) != FIRAS_OK) {
+    st = scn_fail(c, "arm", "expected an arm the kinematics accept, got a failure "
+                  "of firas_model_create");
+    goto done;
+  }
+  st = check_start_clear(c, s, objs, model, data);
+done:
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  free(objs);
+  return st;
+}
