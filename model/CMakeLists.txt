@@ -7,5 +7,5 @@ target_link_libraries(firas_model PUBLIC PkgConfig::CJSON m PRIVATE Eigen3::Eige
 # The scenario loader by concern (model/scenario_internal.h says which file
 # holds what).
 target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
-  scenario_objects.c scenario_run.c scenario_checks.c)
+  scenario_objects.c scenario_run.c scenario_checks.c clearance.c)
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)

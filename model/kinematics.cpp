@@ -16,13 +16,13 @@ using Vec3 = Eigen::Vector3d;
 using Jac = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMax>;
 using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
 
+using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
 Mat3 rpy_to_matrix(const double rpy[3])
 {
-  // URDF fixed-axis roll-pitch-yaw: R = Rz(y) Ry(p) Rx(r).
-  return (Eigen::AngleAxisd(rpy[2], Vec3::UnitZ()) *
-          Eigen::AngleAxisd(rpy[1], Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy[0], Vec3::UnitX()))
-      .toRotationMatrix();
+  RowMat3 R;
+  firas_rpy_to_matrix(rpy, R.data());
+  return R;
 }
 
 struct Link {
@@ -98,6 +98,20 @@ void copy_row_major(const Jac &J, double *out)
 } // namespace
 
 extern "C" {
+
+firas_status_t firas_rpy_to_matrix(const double rpy[3], double R[9])
+{
+  if (!rpy || !R)
+    return FIRAS_ERR_INVALID_ARG;
+  // URDF fixed-axis roll-pitch-yaw: R = Rz(y) Ry(p) Rx(r), composed as
+  // Eigen composes angle-axis rotations (through a quaternion).
+  Eigen::Map<RowMat3> out(R);
+  out = (Eigen::AngleAxisd(rpy[2], Vec3::UnitZ()) *
+         Eigen::AngleAxisd(rpy[1], Vec3::UnitY()) *
+         Eigen::AngleAxisd(rpy[0], Vec3::UnitX()))
+            .toRotationMatrix();
+  return FIRAS_OK;
+}
 
 firas_status_t firas_model_create(const firas_scenario_t *sc,
                                   firas_model_t **out)

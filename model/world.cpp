@@ -7,6 +7,8 @@
 // try block and hand back malloc'd arrays (freed by firas_mesh_free).
 #include "firas/world.h"
 
+#include "firas/model.h"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdlib>
@@ -35,15 +37,6 @@ bool finite3(const double v[3])
 }
 
 double sgn(double v) { return v < 0 ? -1.0 : 1.0; } // sgn(0) = +1
-
-Mat3 rpy_to_matrix(const double rpy[3])
-{
-  // URDF fixed-axis roll-pitch-yaw: R = Rz(y) Ry(p) Rx(r) (as in kinematics).
-  return (Eigen::AngleAxisd(rpy[2], Vec3::UnitZ()) *
-          Eigen::AngleAxisd(rpy[1], Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy[0], Vec3::UnitX()))
-      .toRotationMatrix();
-}
 
 Mat3 rot(const firas_primitive_t *p) { return Eigen::Map<const RowMat3>(p->R); }
 
@@ -848,7 +841,7 @@ firas_status_t firas_primitive_init(const firas_prim_spec_t *spec, firas_primiti
     for (int i = 0; i < 3; i++)
       if (!std::isfinite(spec->exponents[i]) || !(spec->exponents[i] >= 2)) return FIRAS_ERR_INVALID_ARG;
   out->type = spec->type;
-  Eigen::Map<RowMat3>(out->R) = rpy_to_matrix(spec->pose.rpy);
+  firas_rpy_to_matrix(spec->pose.rpy, out->R);
   for (int i = 0; i < 3; i++) {
     out->p[i] = spec->pose.xyz[i];
     out->size[i] = spec->size[i];

@@ -330,144 +330,28 @@ static void link_segment(const firas_plant_t *p, int i, double a[3],
   }
 }
 
-/* Distance of link surface to object at axis parameter t (m from a). */
-static double surf_dist(firas_plant_t *p, int obj, const double a[3],
-                        const double u[3], double t, double r)
-{
-  double x[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
-  p->costs.distance_evals++;
-  return firas_object_distance(&p->obj[obj], x, NULL) - r;
-}
-
-/*
- * min_distance: the smallest over links and objects of the object's signed
- * distance along the link's axis, minus the link radius (the capsule's
- * surface distance is its axis distance minus its radius). A true distance
- * is 1-Lipschitz, so on an axis interval [a, b] with end values da, db the
- * minimum is at least (da + db - (b - a)) / 2. Branch and bound on that:
- * each (link, object) pair gets a lower bound from its midpoint (d_mid -
- * L / 2) and the pairs are visited from the most promising one; a pair's
- * axis is sampled coarsely (PLANT_DIST_COARSE apart) and every interval
- * whose bound is below the best so far is halved until it is at most
- * FIRAS_PLANT_DISTANCE_SPACING long. The result is never more than half
- * that spacing above the true minimum over the whole axis (the guarantee
- * of sampling every 5 mm, at a fraction of the evaluations); a golden-
- * section search around the best point then refines it (exact where the
- * distance is unimodal there, as it is near a convex primitive).
- */
-#define PLANT_DIST_COARSE 0.04
-#define PLANT_DIST_STACK 128
-#define PLANT_DIST_GOLDEN 16
-
-typedef struct {
-  double a[3], u[3], len, r;
-} axis_t;
-
-typedef struct {
-  double lo, hi, dlo, dhi;
-} interval_t;
-
-typedef struct {
-  double bound;
-  int link, obj;
-} pair_t;
-
+/* min_distance: the clearance of every link capsule (from its ODE body)
+ * from every object, by the model's one capsule-object clearance, resolved
+ * to FIRAS_PLANT_DISTANCE_SPACING along the axes. */
 static void min_distance(firas_plant_t *p)
 {
   firas_plant_truth_t *t = &p->truth;
   t->min_distance = FIRAS_PLANT_NO_DISTANCE;
   t->closest_link = t->closest_object = -1;
-  const int no = p->sc.num_objects;
-  if (no == 0)
+  if (p->sc.num_objects == 0)
     return;
-  const double h = FIRAS_PLANT_DISTANCE_SPACING;
-  axis_t ax[FIRAS_MAX_JOINTS];
-  pair_t pairs[FIRAS_MAX_JOINTS * FIRAS_MAX_OBJECTS];
-  int np = 0;
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
   for (int i = 0; i < p->n; i++) {
-    double b[3];
-    axis_t *x = &ax[i];
-    link_segment(p, i, x->a, b);
-    x->len = sqrt((b[0] - x->a[0]) * (b[0] - x->a[0]) +
-                  (b[1] - x->a[1]) * (b[1] - x->a[1]) +
-                  (b[2] - x->a[2]) * (b[2] - x->a[2]));
-    for (int k = 0; k < 3; k++)
-      x->u[k] = x->len > 0 ? (b[k] - x->a[k]) / x->len : 0.0;
-    x->r = p->sc.joints[i].radius;
-    for (int j = 0; j < no; j++) {
-      double dm = surf_dist(p, j, x->a, x->u, 0.5 * x->len, x->r);
-      pair_t pr = {isfinite(dm) ? dm - 0.5 * x->len : -INFINITY, i, j};
-      int k = np++; /* insertion sort by bound */
-      while (k > 0 && pairs[k - 1].bound > pr.bound) {
-        pairs[k] = pairs[k - 1];
-        k--;
-      }
-      pairs[k] = pr;
-    }
+    link_segment(p, i, caps[i].a, caps[i].b);
+    caps[i].radius = p->sc.joints[i].radius;
   }
-  double best = INFINITY, best_t = 0;
-  interval_t stack[PLANT_DIST_STACK];
-  for (int q = 0; q < np; q++) {
-    if (pairs[q].bound >= best)
-      break; /* sorted: no other pair can do better */
-    const int i = pairs[q].link, j = pairs[q].obj;
-    const axis_t *x = &ax[i];
-    int n = (int)ceil(x->len / PLANT_DIST_COARSE);
-    if (n > PLANT_DIST_STACK / 2)
-      n = PLANT_DIST_STACK / 2;
-    int top = 0;
-    double tprev = 0, dprev = surf_dist(p, j, x->a, x->u, 0, x->r);
-    for (int k = 0; k <= n; k++) {
-      double tk = n > 0 ? x->len * k / n : 0.0;
-      double dk = k == 0 ? dprev : surf_dist(p, j, x->a, x->u, tk, x->r);
-      if (!(dk >= best)) { /* NaN counts as the worst */
-        best = dk, best_t = tk;
-        t->closest_link = i, t->closest_object = j;
-      }
-      if (k > 0)
-        stack[top++] = (interval_t){tprev, tk, dprev, dk};
-      tprev = tk, dprev = dk;
-    }
-    while (top > 0) {
-      interval_t v = stack[--top];
-      double w = v.hi - v.lo;
-      if (w <= h || 0.5 * (v.dlo + v.dhi - w) >= best)
-        continue;
-      double tm = 0.5 * (v.lo + v.hi);
-      double dm = surf_dist(p, j, x->a, x->u, tm, x->r);
-      if (!(dm >= best)) {
-        best = dm, best_t = tm;
-        t->closest_link = i, t->closest_object = j;
-      }
-      if (top + 2 > PLANT_DIST_STACK) /* cannot happen: depth <= 8 + n */
-        continue;
-      stack[top++] = (interval_t){v.lo, tm, v.dlo, dm};
-      stack[top++] = (interval_t){tm, v.hi, dm, v.dhi};
-    }
-  }
-  /* Refine around the best point. */
-  if (t->closest_link >= 0 && ax[t->closest_link].len > 0 && isfinite(best)) {
-    const double g = 0.5 * (sqrt(5.0) - 1.0);
-    const axis_t *x = &ax[t->closest_link];
-    int j = t->closest_object;
-    double lo = fmax(0.0, best_t - h), hi = fmin(x->len, best_t + h);
-    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    double f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
-    double f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
-    for (int it = 0; it < PLANT_DIST_GOLDEN; it++) {
-      if (f1 < f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - g * (hi - lo);
-        f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + g * (hi - lo);
-        f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
-      }
-    }
-    best = fmin(best, fmin(f1, f2));
-  }
-  t->min_distance = best;
+  firas_clearance_t c;
+  firas_capsules_clearance(caps, p->n, p->obj, p->sc.num_objects,
+                           FIRAS_PLANT_DISTANCE_SPACING, &c);
+  p->costs.distance_evals += c.evals;
+  t->min_distance = c.distance;
+  t->closest_link = c.capsule;
+  t->closest_object = c.object;
 }
 
 /* Contacts and distances of the current state, timed (the costs count
@@ -617,17 +501,6 @@ static firas_status_t build_links(firas_plant_t *p, char *err, size_t err_len)
   return FIRAS_OK;
 }
 
-/* Rotation R = Rz(y) Ry(p) Rx(r), row-major. */
-static void rpy_matrix(const double rpy[3], double R[9])
-{
-  double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]),
-         sp = sin(rpy[1]), cy = cos(rpy[2]), sy = sin(rpy[2]);
-  double M[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                 -sp,     cp * sr,                cp * cr};
-  memcpy(R, M, sizeof M);
-}
-
 /* A static trimesh in the object space from a world-frame mesh (owned by
  * the plant from here on, even on failure). */
 static firas_status_t add_trimesh(firas_plant_t *p, firas_mesh_t *mesh,
@@ -745,7 +618,7 @@ static firas_status_t build_objects(firas_plant_t *p, char *err,
         p->obj_geom[n] = g;
         double R[9];
         dMatrix3 m;
-        rpy_matrix(ps->pose.rpy, R);
+        firas_rpy_to_matrix(ps->pose.rpy, R);
         to_ode_rot(R, m);
         dGeomSetRotation(g, m);
         dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);

@@ -21,6 +21,16 @@
 extern "C" {
 #endif
 
+/**
+ * The one rpy -> rotation of the tree (kinematics, the world's primitives,
+ * the plant's geometry): R = Rz(yaw) Ry(pitch) Rx(roll) for URDF fixed-axis
+ * roll, pitch, yaw rpy = {r, p, y} (rad), row-major (R[3 * i + j] is row i,
+ * column j): a vector v given in the rotated frame is R v in the parent
+ * frame. Pure; does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG if a pointer is NULL (R untouched).
+ */
+firas_status_t firas_rpy_to_matrix(const double rpy[3], double R[9]);
+
 typedef struct firas_model firas_model_t;
 typedef struct firas_data firas_data_t;
 

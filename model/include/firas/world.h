@@ -15,6 +15,8 @@
 #ifndef FIRAS_WORLD_H
 #define FIRAS_WORLD_H
 
+#include <stdint.h>
+
 #include "firas/scenario.h"
 #include "firas/status.h"
 
@@ -82,6 +84,56 @@ firas_status_t firas_object_init(const firas_object_spec_t *spec,
  */
 double firas_object_distance(const firas_object_t *obj, const double x[3],
                              double grad[3]);
+
+/** At most this many capsules in one firas_capsules_clearance() call. */
+#define FIRAS_MAX_CLEARANCE_CAPSULES FIRAS_MAX_JOINTS
+
+/** A capsule in the world: the segment from a to b (m) swept by a ball of
+ *  radius `radius` (m, >= 0); a == b makes it a sphere. */
+typedef struct {
+  double a[3], b[3];
+  double radius;
+} firas_capsule_t;
+
+/** What firas_capsules_clearance() found. */
+typedef struct {
+  double distance; /**< smallest clearance, m: the capsule surface's signed
+                        distance from the object's material (< 0:
+                        penetrating); INFINITY when there is no pair */
+  int capsule;     /**< index of that capsule, -1 when there is no pair */
+  int object;      /**< index of that object, -1 when there is no pair */
+  double point[3]; /**< world point of the capsule's axis where it was found, m */
+  int64_t evals;   /**< firas_object_distance() calls made: the cost */
+} firas_clearance_t;
+
+/**
+ * The one capsule-object clearance: the smallest, over every capsule and
+ * every object, of firas_object_distance() along the capsule's axis minus
+ * its radius, found by branch and bound on the distance's Lipschitz bound
+ * (model/clearance.c explains it). The result is at most spacing_m / 2
+ * above the true minimum (as if the axes were sampled every spacing_m),
+ * then refined by a golden-section search around the best point; ties go
+ * to the lowest capsule, then object, index.
+ *
+ * Cost: a handful of firas_object_distance() calls per pair far from the
+ * best, more (about axis length / spacing_m at worst) for the pairs close
+ * to it; out->evals says how many. Pure; does not allocate (its work space,
+ * about 10 kB, is on the stack).
+ *
+ * @param caps       num_caps capsules (0..FIRAS_MAX_CLEARANCE_CAPSULES)
+ * @param objs       num_objs objects from firas_object_init (0..FIRAS_MAX_OBJECTS)
+ * @param spacing_m  resolution along the axes, m (> 0)
+ * @param out        the result (always written when not NULL)
+ * @return FIRAS_OK (also for zero capsules or objects: distance INFINITY);
+ *         FIRAS_ERR_INVALID_ARG (NULL pointer where entries are needed,
+ *         negative count, spacing_m not > 0); FIRAS_ERR_SIZE (too many
+ *         capsules or objects).
+ */
+firas_status_t firas_capsules_clearance(const firas_capsule_t *caps,
+                                        int num_caps,
+                                        const firas_object_t *objs,
+                                        int num_objs, double spacing_m,
+                                        firas_clearance_t *out);
 
 /** A triangle mesh in the world frame, counter-clockwise seen from outside. */
 typedef struct {
