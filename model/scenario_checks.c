@@ -14,6 +14,9 @@
 #include "firas/world.h"
 
 #define VOID_MESH_RESOLUTION 32    /* segments around, for the void check */
+/* m: the resolution for a PSP of radius 0 (a point: any value serves, its
+ * axis has length 0) */
+#define POINT_SPACING_M 1e-3
 #define VOID_TOLERANCE 1e-7        /* m: a void may touch its primitives' surface */
 
 /* ---- geometry: voids inside their objects, the start pose clear --------- */
@@ -66,29 +69,25 @@ static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
   return FIRAS_OK;
 }
 
-/* Smallest clearance (m) of the sphere (x, r) from every object; which one. */
+/* Clearance (m) of one capsule (or sphere: a == b) from every object, by
+ * the model's one capsule-object clearance, resolved to a radius / 8 along
+ * the axis; *which and at[] receive the object and the point. */
 static double clearance(const firas_scenario_t *s, const firas_object_t *objs,
-                        const double x[3], double r, int *which)
+                        const double a[3], const double b[3], double r,
+                        int *which, double at[3])
 {
-  double best = INFINITY;
-  for (int i = 0; i < s->num_objects; i++) {
-    double d = firas_object_distance(&objs[i], x, NULL) - r;
-    if (d < best || isnan(d)) {
-      best = d;
-      *which = i;
-      if (isnan(d)) break;
-    }
-  }
-  return best;
+  firas_capsule_t cap = {{a[0], a[1], a[2]}, {b[0], b[1], b[2]}, r};
+  firas_clearance_t res;
+  double spacing = r > 0 ? r / 8 : POINT_SPACING_M;
+  firas_capsules_clearance(&cap, 1, objs, s->num_objects, spacing, &res);
+  *which = res.object >= 0 ? res.object : 0;
+  memcpy(at, res.point, 3 * sizeof *at);
+  return res.distance;
 }
 
-/* Axis samples per link for the start-pose check: spacing <= radius / 8. */
-#define CAPSULE_SAMPLES_MAX 4096
-
 /*
- * At q0, every link capsule (its axis sampled at most radius / 8 apart, the
- * capsule being the axis swept by the radius) and every PSP sphere must
- * keep a positive clearance from every object.
+ * At q0, every link capsule (the link's axis swept by its radius) and every
+ * PSP sphere must keep a positive clearance from every object.
  */
 static firas_status_t check_start_clear(const ctx_t *c,
                                         const firas_scenario_t *s,
@@ -102,37 +101,25 @@ static firas_status_t check_start_clear(const ctx_t *c,
                     "accept, got a failure of firas_fk");
   for (int i = 0; i < s->num_joints; i++) {
     const firas_joint_spec_t *j = &s->joints[i];
-    const double *t = j->tip;
-    double L = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-    int n = (int)ceil(L / (j->radius / 8));
-    if (n > CAPSULE_SAMPLES_MAX) n = CAPSULE_SAMPLES_MAX;
+    const double origin[3] = {0, 0, 0};
+    double a[3], b[3], at[3];
+    int which;
+    firas_point_position(model, data, i, origin, a);
+    firas_point_position(model, data, i, j->tip, b);
     /* the deepest point of the link, so the message says how far in */
-    double worst = INFINITY, at[3] = {0, 0, 0};
-    int worst_obj = 0;
-    for (int k = 0; k <= n; k++) {
-      double u = n > 0 ? (double)k / n : 0.0;
-      double pl[3] = {u * t[0], u * t[1], u * t[2]}, pw[3];
-      int which = 0;
-      firas_point_position(model, data, i, pl, pw);
-      double d = clearance(s, objs, pw, j->radius, &which);
-      if (!(d >= worst)) {
-        worst = d;
-        worst_obj = which;
-        memcpy(at, pw, sizeof at);
-      }
-    }
+    double worst = clearance(s, objs, a, b, j->radius, &which, at);
     if (!(worst > 0))
       return scn_fail(c, "initial.q", "expected a start configuration clear of "
                       "every object, got link %d (joint \"%s\") %.4g m into "
                       "object \"%s\" at [%.4g, %.4g, %.4g]", i, j->name, -worst,
-                      s->objects[worst_obj].name, at[0], at[1], at[2]);
+                      s->objects[which].name, at[0], at[1], at[2]);
   }
   for (int k = 0; k < s->num_psps; k++) {
     const firas_psp_spec_t *psp = &s->psps[k];
-    double pw[3];
-    int which = 0;
+    double pw[3], at[3];
+    int which;
     firas_point_position(model, data, psp->link, psp->point, pw);
-    double d = clearance(s, objs, pw, psp->radius, &which);
+    double d = clearance(s, objs, pw, pw, psp->radius, &which, at);
     if (!(d > 0))
       return scn_fail(c, "initial.q", "expected a start configuration clear of "
                       "every object, got PSP %d on link %d (joint \"%s\") %.4g m "

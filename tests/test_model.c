@@ -311,6 +311,50 @@ START_TEST(per_tick_functions_do_not_allocate)
 }
 END_TEST
 
+/* firas_rpy_to_matrix against the closed form of R = Rz(y) Ry(p) Rx(r)
+ * (the formula the plant used to carry): the same rotation to a few ulps
+ * (measured: 1.2e-15 at worst; they round differently, Eigen composes
+ * through a quaternion), exactly the identity at rpy = 0, and a rotation
+ * (orthonormal, det +1). */
+START_TEST(rpy_is_urdf_fixed_axis_rotation)
+{
+  double R[9], I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  ck_assert_int_eq(firas_rpy_to_matrix((double[3]){0, 0, 0}, R), FIRAS_OK);
+  ck_assert_mem_eq(R, I, sizeof R);
+  ck_assert_int_eq(firas_rpy_to_matrix(NULL, R), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_rpy_to_matrix(I, NULL), FIRAS_ERR_INVALID_ARG);
+  srand48(7);
+  double worst = 0;
+  for (int k = 0; k < 10000; k++) {
+    double a[3];
+    for (int i = 0; i < 3; i++)
+      a[i] = k < 27 ? (k / (int)pow(3, i) % 3 - 1) * M_PI / 2
+                    : (2 * drand48() - 1) * M_PI;
+    double cr = cos(a[0]), sr = sin(a[0]), cp = cos(a[1]), sp = sin(a[1]),
+           cy = cos(a[2]), sy = sin(a[2]);
+    double F[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+                   sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+                   -sp,     cp * sr,                cp * cr};
+    ck_assert_int_eq(firas_rpy_to_matrix(a, R), FIRAS_OK);
+    for (int i = 0; i < 9; i++)
+      worst = fmax(worst, fabs(R[i] - F[i]));
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        double d = 0;
+        for (int l = 0; l < 3; l++)
+          d += R[3 * i + l] * R[3 * j + l];
+        ck_assert_double_eq_tol(d, (double)(i == j), 1e-14);
+      }
+    double det = R[0] * (R[4] * R[8] - R[5] * R[7]) -
+                 R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                 R[2] * (R[3] * R[7] - R[4] * R[6]);
+    ck_assert_double_eq_tol(det, 1, 1e-14);
+  }
+  ck_assert_msg(worst < 4e-15, "worst difference %g", worst);
+  fprintf(stderr, "rpy: worst difference from the closed form %g\n", worst);
+}
+END_TEST
+
 int main(void)
 {
   Suite *s = suite_create("model");
@@ -324,6 +368,7 @@ int main(void)
   tcase_add_loop_test(tc, kinetic_energy_matches_link_motion, 0, nf);
   tcase_add_loop_test(tc, per_tick_functions_do_not_allocate, 0, nf);
   tcase_add_test(tc, api_boundary_checks);
+  tcase_add_test(tc, rpy_is_urdf_fixed_axis_rotation);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -701,6 +701,70 @@ START_TEST(object_union_and_influence)
 }
 END_TEST
 
+/* firas_capsules_clearance against brute force: three random capsules near
+ * the shape under test, and a second object (a sphere) beside it. The
+ * result is a clearance actually attained at the point it names, at most
+ * half the spacing above the minimum over 2000 samples per axis, and not
+ * below that minimum by more than the samples' own resolution. */
+START_TEST(capsule_clearance_matches_brute_force)
+{
+  make(_i);
+  firas_object_spec_t os[2];
+  memset(os, 0, sizeof os);
+  os[0].num_primitives = os[1].num_primitives = 1;
+  os[0].primitives[0] = shape_spec(_i);
+  os[1].primitives[0].type = FIRAS_PRIM_SPHERE;
+  os[1].primitives[0].size[0] = os[1].primitives[0].size[1] =
+      os[1].primitives[0].size[2] = 0.1;
+  memcpy(os[1].primitives[0].pose.xyz, (double[3]){0.4, 0.3, 0.3}, 3 * sizeof(double));
+  static firas_object_t objs[2];
+  for (int j = 0; j < 2; j++) {
+    os[j].eta = os[j].influence = 0.1;
+    ck_assert_int_eq(firas_object_init(&os[j], &objs[j]), FIRAS_OK);
+  }
+  const double h = 0.005;
+  const int S = 2000;
+  for (int trial = 0; trial < 4; trial++) {
+    firas_capsule_t caps[3];
+    double brute = INFINITY, res_max = 0;
+    for (int c = 0; c < 3; c++) {
+      rand_point(2.0, caps[c].a);
+      rand_point(2.0, caps[c].b);
+      caps[c].radius = 0.01 + 0.04 * drand48();
+      double L = 0;
+      for (int i = 0; i < 3; i++)
+        L += (caps[c].b[i] - caps[c].a[i]) * (caps[c].b[i] - caps[c].a[i]);
+      res_max = fmax(res_max, sqrt(L) / S);
+      for (int k = 0; k <= S; k++)
+        for (int j = 0; j < 2; j++) {
+          double x[3];
+          for (int i = 0; i < 3; i++)
+            x[i] = caps[c].a[i] + (caps[c].b[i] - caps[c].a[i]) * k / S;
+          brute = fmin(brute, firas_object_distance(&objs[j], x, NULL) - caps[c].radius);
+        }
+    }
+    firas_clearance_t r;
+    ck_assert_int_eq(firas_capsules_clearance(caps, 3, objs, 2, h, &r), FIRAS_OK);
+    ck_assert(r.capsule >= 0 && r.capsule < 3 && r.object >= 0 && r.object < 2);
+    ck_assert(r.evals > 0);
+    ck_assert_double_eq(firas_object_distance(&objs[r.object], r.point, NULL) -
+                            caps[r.capsule].radius, r.distance);
+    ck_assert_msg(r.distance <= brute + h / 2 && r.distance >= brute - res_max / 2 - 1e-9,
+                  "%s: clearance %.9g, brute force %.9g", shape_name[_i], r.distance, brute);
+  }
+  /* no pair, and the argument checks */
+  firas_capsule_t cap = {{0, 0, 0}, {0, 0, 1}, 0.01};
+  firas_clearance_t r;
+  ck_assert_int_eq(firas_capsules_clearance(&cap, 1, objs, 0, h, &r), FIRAS_OK);
+  ck_assert(r.distance == INFINITY && r.capsule == -1 && r.object == -1);
+  ck_assert_int_eq(firas_capsules_clearance(&cap, 1, objs, 2, 0, &r), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_capsules_clearance(NULL, 1, objs, 2, h, &r), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_capsules_clearance(&cap, 1, objs, 2, h, NULL), FIRAS_ERR_INVALID_ARG);
+  ck_assert_int_eq(firas_capsules_clearance(&cap, FIRAS_MAX_CLEARANCE_CAPSULES + 1, objs, 2, h, &r),
+                   FIRAS_ERR_SIZE);
+}
+END_TEST
+
 /* ---- robustness --------------------------------------------------------- */
 
 static void all_finite(const double x[3])
@@ -840,7 +904,7 @@ int main(void)
     int loop;
   } suites[] = {
       {"envelope", {f_gradient_matches_finite_differences, f_sign_inside_on_outside, envelope_contains_true_shape}, 1},
-      {"distance", {distance_gradient_matches_finite_differences}, 1},
+      {"distance", {distance_gradient_matches_finite_differences, capsule_clearance_matches_brute_force}, 1},
       {"distance_exact", {distance_known_points, iterative_distance_on_spheres}, 0},
       {"influence", {f0_covers_the_influence_distance, void_envelope_and_f0}, 1},
       {"mesh", {primitive_mesh_on_surface_closed_outward}, 1},
