@@ -1,0 +1,207 @@
+// True signed distances (world.h: firas_primitive_distance,
+// firas_object_distance) and support points of every shape.
+// Allocation-free and exception-free.
+#include "world_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace firas_world {
+
+// ---- per-type geometry (primitive frame) -------------------------------
+
+SQ true_sq(const firas_primitive_t *p)
+{
+  SQ q;
+  for (int i = 0; i < 3; i++) {
+    q.a[i] = p->type == FIRAS_PRIM_SPHERE ? p->size[0] : p->size[i];
+    q.e[i] = p->type == FIRAS_PRIM_SUPERQUADRIC ? p->exponents[i] : 2.0;
+  }
+  return q;
+}
+
+// 2-D signed distance to the box [-A, A] x [-B, B] restricted to r >= 0 (the
+// cylinder's meridian section); g receives (d/dr, d/dz).
+double rect_sd2(double A, double B, double r, double z, double g[2])
+{
+  double qr = r - A, qz = std::fabs(z) - B;
+  double orr = std::max(qr, 0.0), oz = std::max(qz, 0.0);
+  double out = std::hypot(orr, oz);
+  if (out > 0) {
+    g[0] = orr / out;
+    g[1] = sgn(z) * oz / out;
+    return out;
+  }
+  if (qr >= qz) {
+    g[0] = 1;
+    g[1] = 0;
+    return qr;
+  }
+  g[0] = 0;
+  g[1] = sgn(z);
+  return qz;
+}
+
+// Closest point to (pr, pz) on the segment a-b.
+void seg_closest(double ar, double az, double br, double bz, double pr, double pz,
+                 double *cr, double *cz)
+{
+  double dr = br - ar, dz = bz - az;
+  double t = ((pr - ar) * dr + (pz - az) * dz) / (dr * dr + dz * dz);
+  t = std::min(1.0, std::max(0.0, t));
+  *cr = ar + t * dr;
+  *cz = az + t * dz;
+}
+
+// Signed distance in the cone's meridian half-plane (r >= 0): the triangle
+// (0,-h), (R,-h), (0,h); its boundary there is the base and the slant only.
+double cone_sd2(double R, double h, double r, double z, double g[2])
+{
+  double br, bz, sr, sz;
+  seg_closest(0, -h, R, -h, r, z, &br, &bz);
+  seg_closest(R, -h, 0, h, r, z, &sr, &sz);
+  double db = std::hypot(r - br, z - bz), ds = std::hypot(r - sr, z - sz);
+  bool inside = z >= -h && r * 2 * h + R * z <= R * h;
+  bool base = db <= ds;
+  double d = base ? db : ds;
+  double cr = base ? br : sr, cz = base ? bz : sz;
+  // the outward normal of the closest segment, for points on the surface
+  double L = std::hypot(2 * h, R);
+  double nr = base ? 0.0 : 2 * h / L, nz = base ? -1.0 : R / L;
+  if (d > 1e-300) {
+    double s = inside ? -1.0 : 1.0;
+    g[0] = s * (r - cr) / d;
+    g[1] = s * (z - cz) / d;
+    // at the rim, exactly on the surface seen from outside (r - cr) may be 0
+  } else {
+    g[0] = nr;
+    g[1] = nz;
+  }
+  return inside ? -d : d;
+}
+
+// Lifts a meridian gradient (d/dr, d/dz) to 3-D.
+Vec3 lift2(const Vec3 &x, const double g[2])
+{
+  double r = std::hypot(x[0], x[1]);
+  if (r > 0) return Vec3(g[0] * x[0] / r, g[0] * x[1] / r, g[1]);
+  return Vec3(g[0], 0, g[1]);
+}
+
+double sd_local(const firas_primitive_t *p, const Vec3 &x, Vec3 *grad)
+{
+  const double *sz = p->size;
+  Vec3 gl;
+  double d;
+  switch (p->type) {
+  case FIRAS_PRIM_BOX: {
+    Vec3 q = x.cwiseAbs() - Vec3(sz[0], sz[1], sz[2]);
+    Vec3 o = q.cwiseMax(0.0);
+    double out = o.norm();
+    if (out > 0) {
+      for (int i = 0; i < 3; i++) gl[i] = sgn(x[i]) * o[i] / out;
+      d = out;
+    } else {
+      int k;
+      d = q.maxCoeff(&k);
+      gl = Vec3::Zero();
+      gl[k] = sgn(x[k]);
+    }
+    break;
+  }
+  case FIRAS_PRIM_CYLINDER:
+  case FIRAS_PRIM_CONE: {
+    double g2[2];
+    double r = std::hypot(x[0], x[1]);
+    d = p->type == FIRAS_PRIM_CYLINDER ? rect_sd2(sz[0], sz[1], r, x[2], g2)
+                                       : cone_sd2(sz[0], sz[1], r, x[2], g2);
+    gl = lift2(x, g2);
+    break;
+  }
+  case FIRAS_PRIM_SPHERE: {
+    double n = x.norm();
+    d = n - sz[0];
+    gl = n > 0 ? Vec3(x / n) : Vec3::UnitZ();
+    break;
+  }
+  default:
+    d = sq_distance(true_sq(p), x, &gl);
+    break;
+  }
+  if (grad) *grad = gl;
+  return d;
+}
+
+// Support point of the true shape for unit direction n.
+Vec3 support_local(const firas_primitive_t *p, const Vec3 &n)
+{
+  const double *sz = p->size;
+  switch (p->type) {
+  case FIRAS_PRIM_BOX:
+    return Vec3(sgn(n[0]) * sz[0], sgn(n[1]) * sz[1], sgn(n[2]) * sz[2]);
+  case FIRAS_PRIM_CYLINDER:
+  case FIRAS_PRIM_CONE: {
+    double rn = std::hypot(n[0], n[1]);
+    double ux = rn > 0 ? n[0] / rn : 1.0, uy = rn > 0 ? n[1] / rn : 0.0;
+    if (p->type == FIRAS_PRIM_CYLINDER)
+      return Vec3(sz[0] * ux, sz[0] * uy, sgn(n[2]) * sz[1]);
+    if (n[2] * sz[1] >= sz[0] * rn - sz[1] * n[2]) return Vec3(0, 0, sz[1]); // apex
+    return Vec3(sz[0] * ux, sz[0] * uy, -sz[1]);                             // rim
+  }
+  case FIRAS_PRIM_SPHERE:
+    return sz[0] * n;
+  default:
+    return sq_support(true_sq(p), n);
+  }
+}
+
+} // namespace firas_world
+
+using namespace firas_world;
+
+extern "C" {
+
+double firas_primitive_distance(const firas_primitive_t *prim, const double x[3], double grad[3])
+{
+  if (!prim || !x || !finite3(x)) {
+    if (grad) grad[0] = grad[1] = grad[2] = 0;
+    return prim && x ? kFar : 0.0;
+  }
+  Vec3 gl;
+  double d = sd_local(prim, to_local(prim, x), &gl);
+  if (grad) to_world_dir(prim, gl, grad);
+  return d;
+}
+
+double firas_object_distance(const firas_object_t *obj, const double x[3], double grad[3])
+{
+  if (grad) grad[0] = grad[1] = grad[2] = 0;
+  if (!obj || !x || obj->num_primitives < 1) return kFar;
+  // (union of primitives) minus (union of voids): max(min_i d_i, -min_j v_j)
+  double dp = kInf, gp[3] = {0, 0, 1}, g[3];
+  for (int i = 0; i < obj->num_primitives && i < FIRAS_MAX_OBJECT_PRIMS; i++) {
+    double d = firas_primitive_distance(&obj->primitives[i], x, g);
+    if (d < dp) {
+      dp = d;
+      std::memcpy(gp, g, sizeof g);
+    }
+  }
+  double dv = kInf, gv[3] = {0, 0, 1};
+  for (int j = 0; j < obj->num_voids && j < FIRAS_MAX_OBJECT_PRIMS; j++) {
+    double d = firas_primitive_distance(&obj->voids[j], x, g);
+    if (d < dv) {
+      dv = d;
+      std::memcpy(gv, g, sizeof g);
+    }
+  }
+  if (-dv > dp) {
+    if (grad)
+      for (int i = 0; i < 3; i++) grad[i] = -gv[i];
+    return -dv;
+  }
+  if (grad) std::memcpy(grad, gp, sizeof gp);
+  return dp;
+}
+
+} // extern "C"
