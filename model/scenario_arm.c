@@ -5,6 +5,7 @@
 #include "scenario_internal.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,7 +27,7 @@ static double det3(double A[3][3])
 }
 
 /* Sylvester: a symmetric 3x3 is positive definite iff its leading minors are. */
-static int positive_definite(double A[3][3])
+static bool positive_definite(double A[3][3])
 {
   return A[0][0] > 0 && A[0][0] * A[1][1] - A[0][1] * A[1][0] > 0 &&
          det3(A) > 0;
@@ -37,16 +38,16 @@ static int positive_definite(double A[3][3])
  * positive semidefinite (the triangle inequality of the principal moments).
  * Checks every principal minor of S, with a tolerance for rounded input.
  */
-static int physically_valid(double I[3][3])
+static bool physically_valid(double I[3][3])
 {
   double tr = I[0][0] + I[1][1] + I[2][2], S[3][3];
   const double eps = 1e-9;
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) S[a][b] = (a == b ? tr / 2 : 0) - I[a][b];
   for (int a = 0; a < 3; a++) {
-    if (S[a][a] < -eps * tr) return 0;
+    if (S[a][a] < -eps * tr) return false;
     int b = (a + 1) % 3;
-    if (S[a][a] * S[b][b] - S[a][b] * S[a][b] < -eps * tr * tr) return 0;
+    if (S[a][a] * S[b][b] - S[a][b] * S[a][b] < -eps * tr * tr) return false;
   }
   return det3(S) >= -eps * tr * tr * tr;
 }

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -137,12 +138,12 @@ const char *scn_array_text(int count, range_t r, char *buf, size_t n)
   return buf;
 }
 
-static int in_range(double v, range_t r)
+static bool in_range(double v, range_t r)
 {
-  if (!isfinite(v)) return 0;
-  if (r.lo_open ? !(v > r.lo) : !(v >= r.lo)) return 0;
-  if (r.hi_open ? !(v < r.hi) : !(v <= r.hi)) return 0;
-  return 1;
+  if (!isfinite(v)) return false;
+  if (r.lo_open ? !(v > r.lo) : !(v >= r.lo)) return false;
+  if (r.hi_open ? !(v < r.hi) : !(v <= r.hi)) return false;
+  return true;
 }
 
 /* ---- paths and members --------------------------------------------------- */

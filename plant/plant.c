@@ -2,6 +2,7 @@
 #include "plant.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -111,6 +112,11 @@ struct firas_plant {
 };
 
 static int ode_initialised;
+
+static firas_status_t build_bodies(firas_plant_t *p, char *err,
+                                   size_t err_len);
+static firas_status_t build_joints(firas_plant_t *p, char *err,
+                                   size_t err_len);
 
 static void set_err(char *err, size_t len, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -543,6 +549,46 @@ static firas_status_t add_trimesh(firas_plant_t *p, firas_mesh_t *mesh,
   return FIRAS_OK;
 }
 
+/* Primitive k of object j: box, cylinder and sphere as ODE's own geoms at
+ * the primitive's pose, the other shapes as a trimesh of the true surface. */
+static firas_status_t add_primitive(firas_plant_t *p, int j, int k, char *err,
+                                    size_t err_len)
+{
+  const firas_prim_spec_t *ps = &p->sc.objects[j].primitives[k];
+  const double *sz = ps->size;
+  dGeomID g = 0;
+  switch (ps->type) {
+  case FIRAS_PRIM_BOX:
+    g = dCreateBox(p->obj_space, 2 * sz[0], 2 * sz[1], 2 * sz[2]);
+    break;
+  case FIRAS_PRIM_CYLINDER:
+    g = dCreateCylinder(p->obj_space, sz[0], 2 * sz[1]);
+    break;
+  case FIRAS_PRIM_SPHERE:
+    g = dCreateSphere(p->obj_space, sz[0]);
+    break;
+  default: {
+    firas_mesh_t m = {0};
+    firas_status_t st =
+        firas_primitive_mesh(&p->obj[j].primitives[k], PLANT_MESH_RES, &m);
+    if (st == FIRAS_OK)
+      return add_trimesh(p, &m, j, "primitive surface", err, err_len);
+    set_err(err, err_len, "plant: object %s: primitive %d: no mesh of its "
+            "surface: %s", p->sc.objects[j].name, k, firas_strerror(st));
+    return st; /* a mesh is in world coordinates already */
+  }
+  }
+  int n = p->num_obj_geoms++;
+  p->obj_geom[n] = g;
+  double R[9];
+  dMatrix3 m;
+  firas_rpy_to_matrix(ps->pose.rpy, R);
+  to_ode_rot(R, m);
+  dGeomSetRotation(g, m);
+  dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);
+  return FIRAS_OK;
+}
+
 /*
  * Every object: box, cylinder and sphere as ODE's own geoms; cone,
  * ellipsoid and superquadric as a trimesh of the true surface; an object
@@ -586,43 +632,10 @@ static firas_status_t build_objects(firas_plant_t *p, char *err,
       if (st != FIRAS_OK)
         return st;
     } else {
-      for (int k = 0; k < os->num_primitives; k++) {
-        const firas_prim_spec_t *ps = &os->primitives[k];
-        const double *sz = ps->size;
-        dGeomID g = 0;
-        switch (ps->type) {
-        case FIRAS_PRIM_BOX:
-          g = dCreateBox(p->obj_space, 2 * sz[0], 2 * sz[1], 2 * sz[2]);
-          break;
-        case FIRAS_PRIM_CYLINDER:
-          g = dCreateCylinder(p->obj_space, sz[0], 2 * sz[1]);
-          break;
-        case FIRAS_PRIM_SPHERE:
-          g = dCreateSphere(p->obj_space, sz[0]);
-          break;
-        default: {
-          firas_mesh_t m = {0};
-          st = firas_primitive_mesh(&p->obj[j].primitives[k], PLANT_MESH_RES,
-                                    &m);
-          if (st == FIRAS_OK)
-            st = add_trimesh(p, &m, j, "primitive surface", err, err_len);
-          else
-            set_err(err, err_len, "plant: object %s: primitive %d: no mesh "
-                    "of its surface: %s", os->name, k, firas_strerror(st));
-          if (st != FIRAS_OK)
-            return st;
-          continue; /* a mesh is in world coordinates already */
-        }
-        }
-        int n = p->num_obj_geoms++;
-        p->obj_geom[n] = g;
-        double R[9];
-        dMatrix3 m;
-        firas_rpy_to_matrix(ps->pose.rpy, R);
-        to_ode_rot(R, m);
-        dGeomSetRotation(g, m);
-        dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);
-      }
+      for (int k = 0; k < os->num_primitives && st == FIRAS_OK; k++)
+        st = add_primitive(p, j, k, err, err_len);
+      if (st != FIRAS_OK)
+        return st;
     }
     for (int k = first; k < p->num_obj_geoms; k++) {
       p->obj_tag[k] = (geom_tag_t){-1, j};
@@ -666,9 +679,38 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
     return st;
   }
   world_setup(p);
+  st = build_bodies(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_joints(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_links(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_objects(p, err, err_len);
+  if (st != FIRAS_OK) {
+    firas_plant_destroy(p);
+    return st;
+  }
+  warm_colliders(p);
+  reserve_memory(p); /* steps once: before placing the arm at q0 */
+  st = place_bodies(p, sc->q0);
+  if (st != FIRAS_OK) {
+    set_err(err, err_len, "plant: forward kinematics failed: %s",
+            firas_strerror(st));
+    firas_plant_destroy(p);
+    return st;
+  }
+  memcpy(p->q, sc->q0, sizeof(double) * (size_t)p->n);
+  read_state(p);
+  measure(p, 0);
+  *out = p;
+  return FIRAS_OK;
+}
 
+/* One ODE body per link, with the link's mass and inertia. */
+static firas_status_t build_bodies(firas_plant_t *p, char *err, size_t err_len)
+{
   for (int i = 0; i < p->n; i++) {
-    const firas_joint_spec_t *js = &sc->joints[i];
+    const firas_joint_spec_t *js = &p->sc.joints[i];
     p->body[i] = dBodyCreate(p->world);
     dMass m;
     dMassSetParameters(&m, js->mass, 0, 0, 0, js->inertia[0], js->inertia[1],
@@ -680,12 +722,40 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
               "(inertia must be positive definite and satisfy the triangle "
               "inequality)",
               js->name);
-      firas_plant_destroy(p);
       return FIRAS_ERR_INVALID_ARG;
     }
     dBodySetMass(p->body[i], &m);
   }
+  return FIRAS_OK;
+}
 
+/* End stops. ODE's hinge angle wraps at +-pi, so stops only work inside
+ * (-pi, pi); a revolute joint with a wider range gets none (the execution
+ * level's barrier must keep it in range). */
+static void set_stops(firas_plant_t *p, int i)
+{
+  const firas_joint_spec_t *js = &p->sc.joints[i];
+  double lo = js->lower, hi = js->upper;
+  if (js->type == FIRAS_JOINT_REVOLUTE && (lo <= -M_PI || hi >= M_PI)) {
+    fprintf(stderr,
+            "firas-plant: joint %s: range [%g, %g] rad reaches past "
+            "+-pi: no mechanical end stops for it\n",
+            js->name, lo, hi);
+    lo = -dInfinity;
+    hi = dInfinity;
+  }
+  /* Setting HiStop first avoids ODE rejecting lo > current hi. */
+  set_param(p, i, dParamHiStop, hi);
+  set_param(p, i, dParamLoStop, lo);
+  set_param(p, i, dParamBounce, 0.0);
+  set_param(p, i, dParamVel, 0.0);
+  set_param(p, i, dParamFMax, 0.0);
+}
+
+/* One hinge or slider per joint, with its end stops. */
+static firas_status_t build_joints(firas_plant_t *p, char *err, size_t err_len)
+{
+  const firas_scenario_t *sc = &p->sc;
   /* Zero reference: ODE measures a hinge angle / slider position from the
    * pose the bodies have when the axis is set. Build at q = 0, attach, set
    * the axes, then move to q0: ODE's joint coordinate is then the model's q.
@@ -694,11 +764,10 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
    * on body 1 and -t on body 2, so both signs match the model's (checked in
    * tests/test_plant_unit.c). */
   double zero[FIRAS_MAX_JOINTS] = {0};
-  st = place_bodies(p, zero);
+  firas_status_t st = place_bodies(p, zero);
   if (st != FIRAS_OK) {
     set_err(err, err_len, "plant: forward kinematics failed: %s",
             firas_strerror(st));
-    firas_plant_destroy(p);
     return st;
   }
   double Rprev[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, cprev[3] = {0, 0, 0};
@@ -723,24 +792,7 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
     mat_t_vec(Rprev, ax, p->axis_parent[i]);
     memcpy(p->axis_child[i], js->axis, sizeof p->axis_child[i]);
 
-    /* End stops. ODE's hinge angle wraps at +-pi, so stops only work inside
-     * (-pi, pi); a revolute joint with a wider range gets none (the
-     * execution level's barrier must keep it in range). */
-    double lo = js->lower, hi = js->upper;
-    if (js->type == FIRAS_JOINT_REVOLUTE && (lo <= -M_PI || hi >= M_PI)) {
-      fprintf(stderr,
-              "firas-plant: joint %s: range [%g, %g] rad reaches past "
-              "+-pi: no mechanical end stops for it\n",
-              js->name, lo, hi);
-      lo = -dInfinity;
-      hi = dInfinity;
-    }
-    /* Setting HiStop first avoids ODE rejecting lo > current hi. */
-    set_param(p, i, dParamHiStop, hi);
-    set_param(p, i, dParamLoStop, lo);
-    set_param(p, i, dParamBounce, 0.0);
-    set_param(p, i, dParamVel, 0.0);
-    set_param(p, i, dParamFMax, 0.0);
+    set_stops(p, i);
 
     double c[3];
     mat_vec(R, js->com, c);
@@ -748,27 +800,6 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
       cprev[k] = o[k] + c[k];
     memcpy(Rprev, R, sizeof Rprev);
   }
-
-  st = build_links(p, err, err_len);
-  if (st == FIRAS_OK)
-    st = build_objects(p, err, err_len);
-  if (st != FIRAS_OK) {
-    firas_plant_destroy(p);
-    return st;
-  }
-  warm_colliders(p);
-  reserve_memory(p); /* steps once: before placing the arm at q0 */
-  st = place_bodies(p, sc->q0);
-  if (st != FIRAS_OK) {
-    set_err(err, err_len, "plant: forward kinematics failed: %s",
-            firas_strerror(st));
-    firas_plant_destroy(p);
-    return st;
-  }
-  memcpy(p->q, sc->q0, sizeof(double) * (size_t)p->n);
-  read_state(p);
-  measure(p, 0);
-  *out = p;
   return FIRAS_OK;
 }
 
@@ -846,12 +877,12 @@ firas_status_t firas_plant_body_pose(const firas_plant_t *p, int link,
   return FIRAS_OK;
 }
 
-static int all_finite(const double *v, int n)
+static bool all_finite(const double *v, int n)
 {
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i]))
-      return 0;
-  return 1;
+      return false;
+  return true;
 }
 
 firas_status_t firas_plant_debug_displace(firas_plant_t *p, int link,
