@@ -211,15 +211,10 @@ firas_status_t scn_parse_arm(const ctx_t *c, const cJSON *root,
   TRY(scn_get_array(c, arm, ap, "joints", what, 1, FIRAS_MAX_JOINTS, 1,
                     &joints, jp, &n));
   s->num_joints = n;
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, joints) {
-    char p[PATH_LEN];
-    scn_path_index(p, jp, i);
-    TRY(parse_joint(c, e, p, &s->joints[i], &pend->rho_q[i]));
-    TRY(scn_check_unique_name(c, s->joints[0].name, sizeof s->joints[0], i,
-                              "joint", p, jp));
-    i++;
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, joints, jp);) {
+    TRY(parse_joint(c, it.e, it.path, &s->joints[it.i], &pend->rho_q[it.i]));
+    TRY(scn_check_unique_name(c, s->joints[0].name, sizeof s->joints[0], it.i,
+                              "joint", it.path, jp));
   }
   return scn_get_vector(c, arm, ap, "tool", 3, ANY, s->tool);
 }
@@ -236,17 +231,13 @@ firas_status_t scn_parse_initial(const ctx_t *c, const cJSON *root,
            s->num_joints, s->num_joints == 1 ? "" : "s");
   TRY(scn_get_array(c, o, p, "q", what, s->num_joints, s->num_joints, 1, &q,
                     qp, &n));
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, q) {
-    const firas_joint_spec_t *j = &s->joints[i];
-    char ep[PATH_LEN], note[128];
-    scn_path_index(ep, qp, i);
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, q, qp);) {
+    const firas_joint_spec_t *j = &s->joints[it.i];
+    char note[128];
     snprintf(note, sizeof note, "(strictly inside the limits of joint \"%s\")",
              j->name);
-    TRY(scn_to_number(c, e, ep, (range_t){j->lower, j->upper, 1, 1}, note,
-                      &s->q0[i]));
-    i++;
+    TRY(scn_to_number(c, it.e, it.path, (range_t){j->lower, j->upper, 1, 1},
+                      note, &s->q0[it.i]));
   }
   return FIRAS_OK;
 }

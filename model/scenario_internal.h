@@ -18,6 +18,7 @@
 #define FIRAS_SCENARIO_INTERNAL_H
 
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 
 #include <cJSON.h>
@@ -94,6 +95,16 @@ void scn_mark_truncated(char out[PATH_LEN], int len);
 void scn_path_key(char out[PATH_LEN], const char *parent, const char *key);
 /* out = parent[i] */
 void scn_path_index(char out[PATH_LEN], const char *parent, int i);
+
+/* The elements of an array, in order, each with its index and path:
+ *   for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, arr_path);) ... */
+typedef struct {
+  const cJSON *e;      /* the element */
+  int i;               /* its index */
+  char path[PATH_LEN]; /* arr_path[i] */
+} scn_elem_t;
+#define SCN_ELEMS {NULL, -1, ""}
+bool scn_next(scn_elem_t *it, const cJSON *arr, const char *arr_path);
 
 /* ---- members and values --------------------------------------------------- */
 

@@ -168,6 +168,15 @@ void scn_path_index(char out[PATH_LEN], const char *parent, int i)
   scn_mark_truncated(out, snprintf(out, PATH_LEN, "%s[%d]", parent, i));
 }
 
+bool scn_next(scn_elem_t *it, const cJSON *arr, const char *arr_path)
+{
+  it->e = it->i < 0 ? (arr != NULL ? arr->child : NULL) : it->e->next;
+  it->i++;
+  if (it->e == NULL) return false;
+  scn_path_index(it->path, arr_path, it->i);
+  return true;
+}
+
 /*
  * Rejects keys not in `allowed` (NULL-terminated) and repeated keys: a typo
  * must not silently fall back to a default. Keys starting with '_' are
@@ -289,14 +298,8 @@ firas_status_t scn_to_vector(const ctx_t *c, const cJSON *it,
   if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != n)
     return scn_fail(c, path, "expected %s, got %s",
                     scn_array_text(n, r, want, sizeof want), GOT(it));
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, it) {
-    char p[PATH_LEN];
-    scn_path_index(p, path, i);
-    TRY(scn_to_number(c, e, p, r, NULL, &out[i]));
-    i++;
-  }
+  for (scn_elem_t el = SCN_ELEMS; scn_next(&el, it, path);)
+    TRY(scn_to_number(c, el.e, el.path, r, NULL, &out[el.i]));
   return FIRAS_OK;
 }
 

@@ -78,14 +78,8 @@ static firas_status_t parse_prim_list(const ctx_t *c, const cJSON *obj,
   TRY(scn_get_array(c, obj, path, key, what, lo, FIRAS_MAX_OBJECT_PRIMS, lo > 0,
                     &arr, p, &n));
   if (arr == NULL) return FIRAS_OK;
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, arr) {
-    char ep[PATH_LEN];
-    scn_path_index(ep, p, i);
-    TRY(parse_primitive(c, e, ep, &out[i]));
-    i++;
-  }
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, p);)
+    TRY(parse_primitive(c, it.e, it.path, &out[it.i]));
   *num = n;
   return FIRAS_OK;
 }
@@ -130,17 +124,11 @@ firas_status_t scn_parse_objects(const ctx_t *c, const cJSON *root,
   TRY(scn_get_array(c, root, "", "objects", what, 0, FIRAS_MAX_OBJECTS, 0, &arr,
                     p, &n));
   if (arr == NULL) return FIRAS_OK;
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, arr) {
-    char ep[PATH_LEN];
-    scn_path_index(ep, p, i);
-    firas_object_spec_t *ob = &s->objects[i];
-    TRY(parse_object(c, e, ep, ob, &pend->eta_given[i],
-                     &pend->influence_given[i]));
-    TRY(scn_check_unique_name(c, s->objects[0].name, sizeof s->objects[0], i,
-                              "object", ep, p));
-    i++;
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, p);) {
+    TRY(parse_object(c, it.e, it.path, &s->objects[it.i],
+                     &pend->eta_given[it.i], &pend->influence_given[it.i]));
+    TRY(scn_check_unique_name(c, s->objects[0].name, sizeof s->objects[0],
+                              it.i, "object", it.path, p));
   }
   s->num_objects = n;
   return FIRAS_OK;
@@ -214,14 +202,8 @@ firas_status_t scn_parse_psps(const ctx_t *c, const cJSON *root,
     s->num_psps = needed;
     return FIRAS_OK;
   }
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, arr) {
-    char ep[PATH_LEN];
-    scn_path_index(ep, p, i);
-    TRY(parse_psp(c, e, ep, s, &s->psps[i]));
-    i++;
-  }
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, p);)
+    TRY(parse_psp(c, it.e, it.path, s, &s->psps[it.i]));
   s->psps_given = 1;
   s->num_psps = n;
   return FIRAS_OK;

@@ -130,14 +130,8 @@ firas_status_t scn_parse_plan(const ctx_t *c, const cJSON *root,
   TRY(scn_get_array(c, root, "", "plan", what, 1, FIRAS_MAX_PLAN, 1, &plan, p,
                     &n));
   s->num_ops = n;
-  int i = 0;
-  const cJSON *e;
-  cJSON_ArrayForEach(e, plan) {
-    char ep[PATH_LEN];
-    scn_path_index(ep, p, i);
-    TRY(parse_op(c, e, ep, &s->plan[i]));
-    i++;
-  }
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, plan, p);)
+    TRY(parse_op(c, it.e, it.path, &s->plan[it.i]));
   return FIRAS_OK;
 }
 

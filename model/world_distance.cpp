@@ -164,10 +164,8 @@ extern "C" {
 
 double firas_primitive_distance(const firas_primitive_t *prim, const double x[3], double grad[3])
 {
-  if (!prim || !x || !finite3(x)) {
-    if (grad) grad[0] = grad[1] = grad[2] = 0;
-    return prim && x ? kFar : 0.0;
-  }
+  double none;
+  if (no_point(prim, x, grad, kFar, &none)) return none;
   Vec3 gl;
   double d = sd_local(prim, to_local(prim, x), &gl);
   if (grad) to_world_dir(prim, gl, grad);

@@ -59,6 +59,18 @@ inline void to_world_dir(const firas_primitive_t *p, const Vec3 &gl, double g[3]
   g[2] = w[2];
 }
 
+// The answer of a point function (f, distance) to a NULL or non-finite
+// argument: true when x is no point, with grad zeroed (if given) and *out =
+// `far` (0 for a NULL pointer).
+inline bool no_point(const firas_primitive_t *p, const double x[3], double grad[3],
+                     double far, double *out)
+{
+  if (p && x && finite3(x)) return false;
+  if (grad) grad[0] = grad[1] = grad[2] = 0;
+  *out = p && x ? far : 0.0;
+  return true;
+}
+
 // |u|^e and d/du, both clamped finite.
 inline void pow_term(double u, double e, double *t, double *dt)
 {
