@@ -40,7 +40,9 @@ typedef struct firas_plant firas_plant_t;
 /** Joint axis misalignment (rad) above which the constraints have failed. */
 #define FIRAS_PLANT_MAX_AXIS_ERR 0.05
 
-/** Largest spacing (m) of the distance samples along a link's axis. */
+/** Resolution (m) along a link's axis of min_distance: the spacing given to
+ *  firas_capsules_clearance (world.h), which finds the minimum to within
+ *  half of it. */
 #define FIRAS_PLANT_DISTANCE_SPACING 0.005
 /** min_distance when the scenario has no objects, m. */
 #define FIRAS_PLANT_NO_DISTANCE 1e9
@@ -50,7 +52,9 @@ typedef struct {
   int num_contacts;       /**< link-object contact points ODE found */
   double max_penetration; /**< deepest of them, m (0: none) */
   double min_distance;    /**< smallest distance between a link surface and
-                               an object, m (< 0: penetrating);
+                               an object, m (< 0: penetrating), by
+                               firas_capsules_clearance over every link
+                               capsule and object;
                                FIRAS_PLANT_NO_DISTANCE without objects */
   int closest_link;       /**< link of min_distance, -1 without objects */
   int closest_object;     /**< object of min_distance, -1 without objects */
@@ -71,14 +75,19 @@ typedef struct {
 /**
  * Builds the ODE world for sc's arm at sc->q0, at rest, brakes off, and
  * sc's objects as collision geometry.
+ * Allocates everything the plant needs (ODE world, geometry, meshes, step
+ * memory); *out is owned by the caller (firas_plant_destroy).
  * @param err receives one line on failure (may be NULL)
- * @return FIRAS_OK, FIRAS_ERR_INVALID_ARG, FIRAS_ERR_NOMEM
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (bad scenario: joint count, dt,
+ *         inertia ODE refuses, an object the world model refuses);
+ *         FIRAS_ERR_NOMEM; or the status of the model's create
  */
 firas_status_t firas_plant_create(const firas_scenario_t *sc,
                                   firas_plant_t **out, char *err,
                                   size_t err_len);
 void firas_plant_destroy(firas_plant_t *plant); /**< NULL is a no-op */
 
+/** Number of joints (0 for NULL). */
 int firas_plant_num_joints(const firas_plant_t *plant);
 
 /**
@@ -105,7 +114,7 @@ void firas_plant_ground_truth(const firas_plant_t *plant,
 /** Cost figures of the ground truth; out receives zeros for NULL plant. */
 void firas_plant_costs(const firas_plant_t *plant, firas_plant_costs_t *out);
 
-/** Steps taken since creation. */
+/** Steps taken since creation (0 for NULL). */
 int64_t firas_plant_tick(const firas_plant_t *plant);
 
 /** Current joint positions, velocities, and the torques applied during the
@@ -114,13 +123,15 @@ void firas_plant_state(const firas_plant_t *plant, double *q, double *qd,
                        double *tau);
 
 /** World pose of link `link`'s ODE body: R (3x3 row-major), centre of mass
- *  position p (m). For tests and, later, rendering. */
+ *  position p (m). For tests and, later, rendering.
+ *  @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, link out of range). */
 firas_status_t firas_plant_body_pose(const firas_plant_t *plant, int link,
                                      double R[9], double p[3]);
 
 /** For tests only: moves link `link`'s body by (dx, dy, dz) m in the world,
  *  tearing its joints, so the constraint check can be exercised. The
- *  ground truth is recomputed for the displaced body. */
+ *  ground truth is recomputed for the displaced body.
+ *  @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL plant, link out of range). */
 firas_status_t firas_plant_debug_displace(firas_plant_t *plant, int link,
                                           double dx, double dy, double dz);
 
@@ -128,7 +139,8 @@ firas_status_t firas_plant_debug_displace(firas_plant_t *plant, int link,
  * Health check of a state: non-finite q/qd, |qd_i| > FIRAS_PLANT_VEL_FACTOR *
  * velocity_i, or a joint whose anchors or axes have separated. Called by
  * firas_plant_step after every step; public so tests can probe it.
- * @return FIRAS_OK or FIRAS_ERR_UNSTABLE with one line in err.
+ * @return FIRAS_OK; FIRAS_ERR_UNSTABLE with one line in err;
+ *         FIRAS_ERR_INVALID_ARG (NULL plant).
  */
 firas_status_t firas_plant_check(const firas_plant_t *plant, char *err,
                                  size_t err_len);

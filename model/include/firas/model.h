@@ -4,7 +4,9 @@
  *
  * A firas_model_t is built once from a scenario and never changes; a
  * firas_data_t is the workspace for one thread. Functions that take a data
- * read the configuration last given to firas_fk(); none allocates.
+ * read the configuration last given to firas_fk(); only the create
+ * functions allocate. Units: SI (m, rad, kg, s); a joint's coordinate is
+ * rad (revolute) or m (prismatic).
  *
  * Frames: link i (0-based) is moved by joint i. Its frame is
  *   T_i = T_{i-1} * origin_i * motion_i(q_i),   T_{-1} = base,
@@ -34,64 +36,98 @@ firas_status_t firas_rpy_to_matrix(const double rpy[3], double R[9]);
 typedef struct firas_model firas_model_t;
 typedef struct firas_data firas_data_t;
 
-/** Builds the model of sc's arm. *out is owned by the caller. */
+/**
+ * Builds the model of sc's arm (base, joints, links, tool, gravity); sc is
+ * read only during the call. Allocates the model; *out is owned by the
+ * caller (firas_model_destroy); it is NULL after FIRAS_ERR_SIZE or
+ * FIRAS_ERR_NOMEM.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer); FIRAS_ERR_SIZE
+ *         (num_joints not in 1..FIRAS_MAX_JOINTS); FIRAS_ERR_NOMEM.
+ */
 firas_status_t firas_model_create(const firas_scenario_t *sc,
                                   firas_model_t **out);
-void firas_model_destroy(firas_model_t *model); /**< NULL is a no-op */
+/** Frees a model (NULL is a no-op); every data made from it must be gone. */
+void firas_model_destroy(firas_model_t *model);
+/** Number of joints n (0 for NULL). Does not allocate. */
 int firas_model_num_joints(const firas_model_t *model);
 
+/**
+ * Allocates a workspace for `model` (which must outlive it), at q = 0.
+ * *out is owned by the caller (firas_data_destroy); one per thread.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer); FIRAS_ERR_NOMEM
+ *         (*out is then NULL).
+ */
 firas_status_t firas_data_create(const firas_model_t *model,
                                  firas_data_t **out);
-void firas_data_destroy(firas_data_t *data); /**< NULL is a no-op */
+/** Frees a workspace (NULL is a no-op). */
+void firas_data_destroy(firas_data_t *data);
 
-/** Forward kinematics of every link frame at q (n values). */
+/*
+ * The functions below do not allocate. Each returns FIRAS_OK, or
+ * FIRAS_ERR_INVALID_ARG for a NULL pointer (where one is required) or a
+ * link index outside 0..n-1, leaving its outputs untouched. Array
+ * arguments hold n (or 3 x n, n x n) values, n = firas_model_num_joints.
+ */
+
+/**
+ * Forward kinematics of every link frame at q (n values, rad or m), kept
+ * in data for the functions that follow.
+ * @return also FIRAS_ERR_SIZE if data was made for another model.
+ */
 firas_status_t firas_fk(const firas_model_t *model, firas_data_t *data,
                         const double *q);
 
-/** Link frame `link` in the world: R (3x3 row-major), p (m). */
+/** Link frame `link` in the world at the last firas_fk: R (3x3
+ *  row-major), origin p (m); either may be NULL. */
 firas_status_t firas_link_pose(const firas_model_t *model,
                                const firas_data_t *data, int link,
                                double R[9], double p[3]);
 
-/** World position (m) of a point given in the frame of `link`. */
+/** World position (m) of a point given in the frame of `link` (m). */
 firas_status_t firas_point_position(const firas_model_t *model,
                                     const firas_data_t *data, int link,
                                     const double p_link[3], double p_world[3]);
 
 /**
- * Linear Jacobian (3 x n, row-major, m/rad or m/m) of a point fixed on
- * `link`, given in that link's frame. Columns of joints after `link` are 0.
+ * Linear Jacobian J (3 x n, row-major, m/rad or m/m) of a point fixed on
+ * `link`, given in that link's frame (m). Columns of joints after `link`
+ * are 0.
  */
 firas_status_t firas_point_jacobian(const firas_model_t *model,
                                     const firas_data_t *data, int link,
                                     const double p_link[3], double *J);
 
-/** Angular Jacobian (3 x n, row-major) of `link`. */
+/** Angular Jacobian Jw (3 x n, row-major, rad/s per rad/s; prismatic
+ *  columns 0) of `link`. */
 firas_status_t firas_link_angular_jacobian(const firas_model_t *model,
                                            const firas_data_t *data, int link,
                                            double *Jw);
 
-/** Tool point position (m) and its Jacobian (3 x n). J may be NULL. */
+/** Tool point position x (m, world) and its Jacobian J (3 x n, row-major;
+ *  may be NULL). */
 firas_status_t firas_tool(const firas_model_t *model, const firas_data_t *data,
                           double x[3], double *J);
 
 /**
  * Gravity compensation F_g (n values, N.m or N): the joint torques that
- * cancel gravity, F_g = -sum_i m_i J_ci' g.
+ * cancel gravity, F_g = -sum_i m_i J_ci' g. Uses data's scratch space.
  */
 firas_status_t firas_gravity_torque(const firas_model_t *model,
                                     firas_data_t *data, double *tau_g);
 
-/** Joint-space mass matrix M(q) (n x n row-major, symmetric positive definite). */
+/** Joint-space mass matrix M(q) (n x n row-major, kg.m^2 / kg, symmetric
+ *  positive definite). Uses data's scratch space. */
 firas_status_t firas_mass_matrix(const firas_model_t *model,
                                  firas_data_t *data, double *M);
 
-/** Kinetic energy 1/2 qd' M qd at the current configuration, J. */
+/** Kinetic energy *T = 1/2 qd' M qd (J) at the current configuration, qd
+ *  in rad/s or m/s. Uses data's scratch space. */
 firas_status_t firas_kinetic_energy(const firas_model_t *model,
                                     firas_data_t *data, const double *qd,
                                     double *T);
 
-/** Gravity potential U_g = -sum_i m_i g . c_i, J (zero at the world origin). */
+/** Gravity potential *U = -sum_i m_i g . c_i (J, zero at the world
+ *  origin). */
 firas_status_t firas_potential_energy(const firas_model_t *model,
                                       const firas_data_t *data, double *U);
 

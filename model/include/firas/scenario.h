@@ -165,16 +165,29 @@ typedef struct {
 } firas_scenario_t;
 
 /**
- * Loads and validates a scenario file.
- * @param path  file to read
- * @param out   filled on success (zeroed first)
- * @param err   receives one line on failure (may be NULL)
- * @return FIRAS_OK, FIRAS_ERR_IO (cannot read), FIRAS_ERR_SCENARIO (invalid)
+ * Loads and validates a scenario file (units and defaults: docs/scenarios.md;
+ * PSPs are placed by firas_psps_auto when the file gives none). Allocates
+ * only while loading (the file's text and its JSON tree, freed before it
+ * returns); *out is plain data owned by the caller.
+ * @param path     file to read
+ * @param out      filled on success; zeroed on failure
+ * @param err      receives one line on failure, "FILE: JSON.PATH: expected
+ *                 ..., got ..." (or "FILE:LINE:COL: ..." for a syntax
+ *                 error); may be NULL
+ * @param err_len  size of err in bytes (FIRAS_ERR_LEN is enough)
+ * @return FIRAS_OK; FIRAS_ERR_IO (cannot open or read); FIRAS_ERR_NOMEM;
+ *         FIRAS_ERR_SCENARIO (invalid); FIRAS_ERR_INVALID_ARG (NULL path
+ *         or out).
  */
 firas_status_t firas_scenario_load(const char *path, firas_scenario_t *out,
                                    char *err, size_t err_len);
 
-/** Same as firas_scenario_load, from JSON text; `source` names it in errors. */
+/**
+ * Same as firas_scenario_load, from '\0'-terminated JSON text; `source`
+ * names it in errors ("<string>" if NULL).
+ * @return FIRAS_OK; FIRAS_ERR_SCENARIO; FIRAS_ERR_INVALID_ARG (NULL json
+ *         or out).
+ */
 firas_status_t firas_scenario_parse(const char *json, const char *source,
                                     firas_scenario_t *out, char *err,
                                     size_t err_len);

@@ -1,6 +1,10 @@
 /**
  * @file status.h
  * @brief Status codes returned by every firas function.
+ *
+ * The one return convention of the libraries: a function that can fail
+ * returns a firas_status_t (FIRAS_OK = 0) and its results through pointers;
+ * each function's documentation lists the codes it returns.
  */
 #ifndef FIRAS_STATUS_H
 #define FIRAS_STATUS_H
@@ -22,7 +26,8 @@ typedef enum {
   FIRAS_ERR_STALE        /**< message older than one already seen */
 } firas_status_t;
 
-/** Human-readable text for a status; never NULL. */
+/** Human-readable text for a status (a static string, never NULL; unknown
+ *  values give "unknown status"). Does not allocate. */
 const char *firas_strerror(firas_status_t status);
 
 #ifdef __cplusplus

@@ -11,6 +11,10 @@
  * the true shape). Distances are to the TRUE shape, signed (< 0 inside).
  *
  * All functions are pure and allocation-free except the mesh builders.
+ * Lengths are m, angles rad, points and gradients in the world frame. A
+ * function returning a value (f, a distance) answers NULL pointers with 0
+ * and a non-finite point with a large finite value (documented per
+ * function), its gradient then zero: never NaN.
  */
 #ifndef FIRAS_WORLD_H
 #define FIRAS_WORLD_H
@@ -35,21 +39,31 @@ typedef struct {
   double offset[3];    /**< envelope centre in the primitive frame, m (cone: not at the origin) */
 } firas_primitive_t;
 
-/** Builds a primitive from its spec. FIRAS_ERR_INVALID_ARG on a bad spec. */
+/**
+ * Builds a primitive from its spec (frame from pose.xyz/rpy, envelope
+ * parameters per type). Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, unknown type, a
+ *         non-finite pose, a size not > 0, a superquadric exponent not >= 2);
+ *         *out is zeroed first.
+ */
 firas_status_t firas_primitive_init(const firas_prim_spec_t *spec,
                                     firas_primitive_t *out);
 
 /**
- * Envelope value f at world point x, and its world gradient (grad may be
- * NULL). Finite for every finite x.
+ * Envelope value f (dimensionless) at world point x (m), and its world
+ * gradient (1/m; grad may be NULL). Finite for every finite x; 1e200 and a
+ * zero gradient for a non-finite x; 0 for a NULL pointer.
  */
 double firas_primitive_f(const firas_primitive_t *prim, const double x[3],
                          double grad[3]);
 
 /**
- * Signed distance (m) from world point x to the true shape's surface,
+ * Signed distance (m) from world point x (m) to the true shape's surface,
  * negative inside; grad (may be NULL) receives its gradient (unit where
- * defined).
+ * defined). 1e100 and a zero gradient for a non-finite x; 0 for NULL.
+ * Closed form for box, cylinder, cone and sphere; a descent over the
+ * surface for ellipsoid and superquadric (never below the true distance,
+ * converged onto it: docs/world.md).
  */
 double firas_primitive_distance(const firas_primitive_t *prim,
                                 const double x[3], double grad[3]);
@@ -58,7 +72,9 @@ double firas_primitive_distance(const firas_primitive_t *prim,
  * The envelope level f0 > 0 that the potential's influence reaches when
  * its distance from the surface is `influence_m`: chosen so that every
  * point within influence_m of the true surface has f <= f0 (documented in
- * docs/world.md).
+ * docs/world.md). A maximisation over the unit sphere: costly (~10^4
+ * envelope evaluations), meant for initialisation. 0 for NULL or an
+ * influence_m that is not finite and > 0.
  */
 double firas_primitive_f0(const firas_primitive_t *prim, double influence_m);
 
@@ -74,13 +90,23 @@ typedef struct {
   firas_contact_mode_t contact;
 } firas_object_t;
 
+/**
+ * Builds an object from its spec: its primitives, its voids (inner
+ * envelopes), and their f0 for spec's influence (one firas_primitive_f0's
+ * cost per primitive and void). Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, counts out of
+ *         range, eta or influence not finite and > 0, an unknown contact
+ *         mode, or a primitive firas_primitive_init refuses).
+ */
 firas_status_t firas_object_init(const firas_object_spec_t *spec,
                                  firas_object_t *out);
 
 /**
  * Signed distance (m) from world point x to the object's solid
  * (primitives minus voids): > 0 in free space (outside every primitive, or
- * inside a void), < 0 inside the material. grad may be NULL.
+ * inside a void), < 0 inside the material. grad may be NULL (else zeroed
+ * first). 1e100 for a NULL pointer. Costs one firas_primitive_distance per
+ * primitive and void.
  */
 double firas_object_distance(const firas_object_t *obj, const double x[3],
                              double grad[3]);
@@ -145,12 +171,17 @@ typedef struct {
 
 /**
  * Mesh of the primitive's true surface (resolution: segments around a
- * circle, >= 8). Allocates; free with firas_mesh_free.
+ * circle, 8..512). Allocates out's arrays, owned by the caller: free with
+ * firas_mesh_free.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, resolution out of
+ *         range); FIRAS_ERR_NOMEM. *out is zeroed (nothing to free) on
+ *         failure.
  */
 firas_status_t firas_primitive_mesh(const firas_primitive_t *prim,
                                     int resolution, firas_mesh_t *out);
 
-/** Mesh of the envelope's level set f = level (level > -1). */
+/** Mesh of the envelope's level set f = level (level finite and > -1);
+ *  allocation and return codes as firas_primitive_mesh. */
 firas_status_t firas_envelope_mesh(const firas_primitive_t *prim, double level,
                                    int resolution, firas_mesh_t *out);
 
@@ -158,17 +189,23 @@ firas_status_t firas_envelope_mesh(const firas_primitive_t *prim, double level,
  * Mesh of an object's material surface: the primitives' surfaces outside
  * every void and the voids' surfaces inside the primitives, turned inward,
  * so that a void is a cavity one can collide with from inside.
+ * Allocation and return codes as firas_primitive_mesh.
  */
 firas_status_t firas_object_mesh(const firas_object_t *obj, int resolution,
                                  firas_mesh_t *out);
 
-void firas_mesh_free(firas_mesh_t *mesh); /**< NULL or empty is a no-op */
+/** Frees a mesh's arrays and zeroes it; NULL or empty is a no-op. */
+void firas_mesh_free(firas_mesh_t *mesh);
 
 /**
  * Places PSPs along every link capsule of sc (from the link origin to its
  * tip, with its radius) so that no gap between neighbouring PSP spheres is
- * wider than the link radius, plus one at the tool point.
- * @return FIRAS_OK, FIRAS_ERR_SIZE if more than max are needed.
+ * wider than the link radius, plus one at the tool point (model/psps.c
+ * gives the rules). Writes at most max entries of out; *num receives the
+ * number needed, also when it is more than max. Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_SIZE (more than max needed);
+ *         FIRAS_ERR_INVALID_ARG (NULL pointer, max < 0, a joint count out
+ *         of range, a link radius not > 0 or a non-finite link).
  */
 firas_status_t firas_psps_auto(const firas_scenario_t *sc,
                                firas_psp_spec_t *out, int max, int *num);
