@@ -127,7 +127,8 @@ static void search_pair(search_t *s, int i, int j)
     double tm = 0.5 * (v.lo + v.hi);
     double dm = surf_dist(s, i, j, tm);
     consider(s, i, j, tm, dm);
-    if (top + 2 > STACK) /* cannot happen: depth <= log2(COARSE_M/spacing) + n */
+    /* cannot happen: the depth is at most log2(COARSE_M / spacing) + n */
+    if (top + 2 > STACK)
       continue;
     stack[top++] = (interval_t){v.lo, tm, v.dlo, dm};
     stack[top++] = (interval_t){tm, v.hi, dm, v.dhi};

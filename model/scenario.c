@@ -82,8 +82,8 @@ static firas_status_t parse_text(const char *text, size_t len,
     if (off >= len || text[off] == '\0')
       return scn_fail_at(&c, where, "expected valid JSON, got a syntax error "
                          "(unexpected end of input)");
-    return scn_fail_at(&c, where, "expected valid JSON, got a syntax error near "
-                       "'%s'", near);
+    return scn_fail_at(&c, where, "expected valid JSON, got a syntax error "
+                       "near '%s'", near);
   }
   firas_status_t st = parse_root(&c, root, out);
   cJSON_Delete(root);
@@ -166,8 +166,8 @@ firas_status_t firas_scenario_load(const char *path, firas_scenario_t *out,
   const char *nul = memchr(text, '\0', len);
   if (nul != NULL) {
     ctx_t c = {path, err, err_len};
-    st = scn_fail_at(&c, "", ": expected a text file, got a NUL byte at offset %zu",
-                     (size_t)(nul - text));
+    st = scn_fail_at(&c, "", ": expected a text file, got a NUL byte at offset "
+                     "%zu", (size_t)(nul - text));
   } else {
     st = parse_text(text, len, path, out, err, err_len);
   }

@@ -26,7 +26,8 @@ static double det3(double A[3][3])
          A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
 }
 
-/* Sylvester: a symmetric 3x3 is positive definite iff its leading minors are. */
+/* Sylvester: a symmetric 3x3 is positive definite iff its leading minors
+ * are. */
 static bool positive_definite(double A[3][3])
 {
   return A[0][0] > 0 && A[0][0] * A[1][1] - A[0][1] * A[1][0] > 0 &&
@@ -122,9 +123,8 @@ static firas_status_t parse_limits(const ctx_t *c, const cJSON *obj,
   /* the two barriers of a joint must not overlap */
   const double nan = NAN;
   range_t reach = {0, (j->upper - j->lower) / 2, 1, 0};
-  return scn_get_number(c, o, p, "rho_q", reach,
-                        "(the joint-limit barrier's reach, at most half the range)",
-                        &nan, rho_q);
+  return scn_get_number(c, o, p, "rho_q", reach, "(the joint-limit barrier's "
+                        "reach, at most half the range)", &nan, rho_q);
 }
 
 static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
@@ -152,13 +152,15 @@ static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
   const double *v = j->inertia;
   inertia_matrix(v, I);
   if (!positive_definite(I))
-    return scn_fail(c, ip, "expected a positive-definite inertia [ixx, iyy, izz, "
-                    "ixy, ixz, iyz] (leading minors > 0), got [%.6g, %.6g, %.6g, "
-                    "%.6g, %.6g, %.6g]", v[0], v[1], v[2], v[3], v[4], v[5]);
+    return scn_fail(c, ip, "expected a positive-definite inertia [ixx, iyy, "
+                    "izz, ixy, ixz, iyz] (leading minors > 0), got [%.6g, "
+                    "%.6g, %.6g, %.6g, %.6g, %.6g]", v[0], v[1], v[2], v[3],
+                    v[4], v[5]);
   if (!physically_valid(I))
-    return scn_fail(c, ip, "expected a physically possible inertia (each principal "
-                    "moment at most the sum of the other two), got [%.6g, %.6g, "
-                    "%.6g, %.6g, %.6g, %.6g]", v[0], v[1], v[2], v[3], v[4], v[5]);
+    return scn_fail(c, ip, "expected a physically possible inertia (each "
+                    "principal moment at most the sum of the other two), got "
+                    "[%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", v[0], v[1], v[2],
+                    v[3], v[4], v[5]);
   return FIRAS_OK;
 }
 

@@ -13,11 +13,12 @@
 #include "firas/model.h"
 #include "firas/world.h"
 
-#define VOID_MESH_RESOLUTION 32    /* segments around, for the void check */
+#define VOID_MESH_RESOLUTION 32 /* segments around, for the void check */
 /* m: the resolution for a PSP of radius 0 (a point: any value serves, its
  * axis has length 0) */
 #define POINT_SPACING_M 1e-3
-#define VOID_TOLERANCE 1e-7        /* m: a void may touch its primitives' surface */
+/* m: a void may touch its primitives' surface */
+#define VOID_TOLERANCE 1e-7
 
 /* ---- geometry: voids inside their objects, the start pose clear --------- */
 
@@ -45,8 +46,8 @@ static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
       firas_status_t st =
           firas_primitive_mesh(&ob->voids[v], VOID_MESH_RESOLUTION, &mesh);
       if (st != FIRAS_OK)
-        return scn_fail(c, p, "expected a void whose surface can be meshed, got "
-                        "status %d from firas_primitive_mesh", (int)st);
+        return scn_fail(c, p, "expected a void whose surface can be meshed, "
+                        "got status %d from firas_primitive_mesh", (int)st);
       double worst = -INFINITY, at[3] = {0, 0, 0};
       for (int k = 0; k < mesh.num_vertices; k++) {
         const double *x = &mesh.vertices[3 * k];
@@ -60,10 +61,10 @@ static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
       }
       firas_mesh_free(&mesh);
       if (!(worst <= VOID_TOLERANCE))
-        return scn_fail(c, p, "expected a void inside the union of object \"%s\"'s "
-                        "primitives, got a surface point [%.4g, %.4g, %.4g] %.4g m "
-                        "outside them", s->objects[i].name, at[0], at[1], at[2],
-                        worst);
+        return scn_fail(c, p, "expected a void inside the union of object "
+                        "\"%s\"'s primitives, got a surface point [%.4g, %.4g, "
+                        "%.4g] %.4g m outside them", s->objects[i].name, at[0],
+                        at[1], at[2], worst);
     }
   }
   return FIRAS_OK;
@@ -122,10 +123,10 @@ static firas_status_t check_start_clear(const ctx_t *c,
     double d = clearance(s, objs, pw, pw, psp->radius, &which, at);
     if (!(d > 0))
       return scn_fail(c, "initial.q", "expected a start configuration clear of "
-                      "every object, got PSP %d on link %d (joint \"%s\") %.4g m "
-                      "into object \"%s\" at [%.4g, %.4g, %.4g]", k, psp->link,
-                      s->joints[psp->link].name, -d, s->objects[which].name, pw[0],
-                      pw[1], pw[2]);
+                      "every object, got PSP %d on link %d (joint \"%s\") %.4g "
+                      "m into object \"%s\" at [%.4g, %.4g, %.4g]", k,
+                      psp->link, s->joints[psp->link].name, -d,
+                      s->objects[which].name, pw[0], pw[1], pw[2]);
   }
   return FIRAS_OK;
 }
@@ -169,8 +170,8 @@ firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s)
   if (st != FIRAS_OK) goto done;
   if (firas_model_create(s, &model) != FIRAS_OK ||
       firas_data_create(model, &data) != FIRAS_OK) {
-    st = scn_fail(c, "arm", "expected an arm the kinematics accept, got a failure "
-                  "of firas_model_create");
+    st = scn_fail(c, "arm", "expected an arm the kinematics accept, got a "
+                  "failure of firas_model_create");
     goto done;
   }
   st = check_start_clear(c, s, objs, model, data);

@@ -44,7 +44,7 @@ typedef struct {
 /* What the file says that has no field of its own in firas_scenario_t until
  * a later section resolves it (per-joint overrides, per-object overrides). */
 typedef struct {
-  double rho_q[FIRAS_MAX_JOINTS]; /* arm.joints[i].limits.rho_q, NAN if absent */
+  double rho_q[FIRAS_MAX_JOINTS]; /* arm.joints[i].limits.rho_q, or NAN */
   int eta_given[FIRAS_MAX_OBJECTS], influence_given[FIRAS_MAX_OBJECTS];
 } pending_t;
 
@@ -60,7 +60,7 @@ static const range_t NONNEGATIVE = {0.0, INFINITY, 0, 0};
 
 #define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
 
-/* ---- messages (scenario_json.c) ----------------------------------------- */
+/* ---- messages (scenario_json.c) ------------------------------------------ */
 
 /* Copies at most `max` characters of s, replacing control characters, so
  * text from the file can never break the one-line message. */
@@ -87,7 +87,7 @@ const char *scn_range_text(range_t r, char *buf, size_t n);
 /* "an array of 3 finite numbers", "an array of 3 numbers, each >= 0" */
 const char *scn_array_text(int count, range_t r, char *buf, size_t n);
 
-/* ---- paths ---------------------------------------------------------------- */
+/* ---- paths --------------------------------------------------------------- */
 
 /* Marks a path cut at PATH_LEN (len: what snprintf returned) with "...". */
 void scn_mark_truncated(char out[PATH_LEN], int len);
@@ -106,7 +106,7 @@ typedef struct {
 #define SCN_ELEMS {NULL, -1, ""}
 bool scn_next(scn_elem_t *it, const cJSON *arr, const char *arr_path);
 
-/* ---- members and values --------------------------------------------------- */
+/* ---- members and values -------------------------------------------------- */
 
 /* Rejects keys not in `allowed` (NULL-terminated) and repeated keys; keys
  * starting with '_' are comments and skipped. */
@@ -176,7 +176,7 @@ firas_status_t scn_get_choice(const ctx_t *c, const cJSON *obj,
                               const char *path, const char *key,
                               const char *const *choices, int def, int *out);
 
-/* ---- sections ------------------------------------------------------------- */
+/* ---- sections ------------------------------------------------------------ */
 
 /* scenario_arm.c */
 firas_status_t scn_parse_arm(const ctx_t *c, const cJSON *root,

@@ -200,8 +200,8 @@ firas_status_t scn_check_keys(const ctx_t *c, const cJSON *obj,
         if (a != allowed) strncat(list, ", ", sizeof list - strlen(list) - 1);
         strncat(list, *a, sizeof list - strlen(list) - 1);
       }
-      return scn_fail(c, p, "expected one of the keys %s (or a \"_comment\"), got "
-                      "an unknown key", list);
+      return scn_fail(c, p, "expected one of the keys %s (or a \"_comment\"), "
+                      "got an unknown key", list);
     }
     for (const cJSON *prev = obj->child; prev != it; prev = prev->next)
       if (strcmp(prev->string, key) == 0)
@@ -279,8 +279,8 @@ firas_status_t scn_get_number(const ctx_t *c, const cJSON *obj,
 {
   char want[96], p[PATH_LEN];
   const cJSON *it;
-  TRY(scn_member(c, obj, path, key, scn_range_text(r, want, sizeof want), def == NULL,
-                 &it, p));
+  TRY(scn_member(c, obj, path, key, scn_range_text(r, want, sizeof want),
+                 def == NULL, &it, p));
   if (it == NULL) {
     *out = *def;
     return FIRAS_OK;
@@ -309,8 +309,8 @@ firas_status_t scn_get_vector(const ctx_t *c, const cJSON *obj,
 {
   char want[128], p[PATH_LEN];
   const cJSON *it;
-  TRY(scn_member(c, obj, path, key, scn_array_text(n, r, want, sizeof want), 1, &it,
-                 p));
+  TRY(scn_member(c, obj, path, key, scn_array_text(n, r, want, sizeof want), 1,
+                 &it, p));
   return scn_to_vector(c, it, p, n, r, out);
 }
 

@@ -32,7 +32,8 @@ static firas_status_t parse_primitive(const ctx_t *c, const cJSON *obj,
   const range_t exp_range = {2.0, MAX_EXPONENT, 0, 0};
   GOT_BUF;
   if (!cJSON_IsObject(obj))
-    return scn_fail(c, path, "expected an object (a primitive), got %s", GOT(obj));
+    return scn_fail(c, path, "expected an object (a primitive), got %s",
+                    GOT(obj));
   TRY(scn_check_keys(c, obj, path, keys));
   int type;
   TRY(scn_get_choice(c, obj, path, "type", prim_types, -1, &type));
@@ -45,8 +46,9 @@ static firas_status_t parse_primitive(const ctx_t *c, const cJSON *obj,
 
   char want[160], arr_what[96];
   int n = prim_size_len[type];
+  scn_array_text(n, POSITIVE, arr_what, sizeof arr_what);
   snprintf(want, sizeof want, "%s for a %s: %s", prim_size_what[type],
-           prim_types[type], scn_array_text(n, POSITIVE, arr_what, sizeof arr_what));
+           prim_types[type], arr_what);
   int given;
   TRY(scn_get_array(c, obj, path, "size", want, n, n, 1, &it, p, &given));
   TRY(scn_to_vector(c, it, p, n, POSITIVE, pr->size));
@@ -94,7 +96,8 @@ static firas_status_t parse_object(const ctx_t *c, const cJSON *obj,
   const double zero = 0.0;
   GOT_BUF;
   if (!cJSON_IsObject(obj))
-    return scn_fail(c, path, "expected an object (an obstacle), got %s", GOT(obj));
+    return scn_fail(c, path, "expected an object (an obstacle), got %s",
+                    GOT(obj));
   TRY(scn_check_keys(c, obj, path, keys));
   TRY(scn_get_name(c, obj, path, "name", ob->name));
   TRY(parse_prim_list(c, obj, path, "primitives", 1, ob->primitives,
@@ -192,10 +195,10 @@ firas_status_t scn_parse_psps(const ctx_t *c, const cJSON *root,
     firas_status_t st =
         firas_psps_auto(s, s->psps, FIRAS_MAX_PSPS, &needed);
     if (st == FIRAS_ERR_SIZE)
-      return scn_fail(c, "arm.joints", "expected links that need at most %d PSPs "
-                      "in all (automatic placement, no \"psps\" key), got %d "
-                      "needed; give \"psps\" or thicker links", FIRAS_MAX_PSPS,
-                      needed);
+      return scn_fail(c, "arm.joints", "expected links that need at most %d "
+                      "PSPs in all (automatic placement, no \"psps\" key), got "
+                      "%d needed; give \"psps\" or thicker links",
+                      FIRAS_MAX_PSPS, needed);
     if (st != FIRAS_OK)
       return scn_fail(c, "arm.joints", "expected links on which PSPs can be "
                       "placed, got status %d from firas_psps_auto", (int)st);

@@ -13,7 +13,7 @@
 #define DEFAULT_REST_SPEED 0.002
 #define DEFAULT_WATCHDOG_S 0.02
 #define MAX_DT_S 0.01
-#define DEFAULT_RHO_Q 0.2          /* rad or m, capped at a quarter of the range */
+#define DEFAULT_RHO_Q 0.2 /* rad or m, capped at a quarter of the range */
 #define DEFAULT_APPROACH_SPEED 0.25 /* m/s */
 
 firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
@@ -81,11 +81,11 @@ firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
       ctl->rho_q[i] = pend->rho_q[i];
     } else if (!isnan(rho)) {
       if (!(rho <= range / 2))
-        return scn_fail(c, rp, "expected a number > 0 and at most half of every "
-                        "joint's range (the two barriers of a joint must not "
-                        "overlap), got %.10g, more than half the range %.10g of "
-                        "joint \"%s\" (give that joint its own limits.rho_q)",
-                        rho, range, j->name);
+        return scn_fail(c, rp, "expected a number > 0 and at most half of "
+                        "every joint's range (the two barriers of a joint must "
+                        "not overlap), got %.10g, more than half the range "
+                        "%.10g of joint \"%s\" (give that joint its own "
+                        "limits.rho_q)", rho, range, j->name);
       ctl->rho_q[i] = rho;
     } else {
       ctl->rho_q[i] = fmin(DEFAULT_RHO_Q, range / 4);
@@ -105,7 +105,8 @@ static firas_status_t parse_op(const ctx_t *c, const cJSON *obj,
   char p[PATH_LEN];
   GOT_BUF;
   if (!cJSON_IsObject(obj))
-    return scn_fail(c, path, "expected an object (an operation), got %s", GOT(obj));
+    return scn_fail(c, path, "expected an object (an operation), got %s",
+                    GOT(obj));
   TRY(scn_get_string(c, obj, path, "op", op_what, &it, p));
   if (strcmp(it->valuestring, "move") != 0)
     return scn_fail(c, p, "expected %s, got %s", op_what, GOT(it));
@@ -169,7 +170,8 @@ firas_status_t scn_parse_camera(const ctx_t *c, const cJSON *root,
   if (d2 < 1e-12) {
     char tp[PATH_LEN];
     scn_path_key(tp, p, "target");
-    return scn_fail(c, tp, "expected a point other than camera.eye, got the same point");
+    return scn_fail(c, tp, "expected a point other than camera.eye, got the "
+                    "same point");
   }
   cam->given = 1;
   return FIRAS_OK;
