@@ -2,6 +2,7 @@
 #include "plant.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -111,6 +112,11 @@ struct firas_plant {
 };
 
 static int ode_initialised;
+
+static firas_status_t build_bodies(firas_plant_t *p, char *err,
+                                   size_t err_len);
+static firas_status_t build_joints(firas_plant_t *p, char *err,
+                                   size_t err_len);
 
 static void set_err(char *err, size_t len, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -330,144 +336,28 @@ static void link_segment(const firas_plant_t *p, int i, double a[3],
   }
 }
 
-/* Distance of link surface to object at axis parameter t (m from a). */
-static double surf_dist(firas_plant_t *p, int obj, const double a[3],
-                        const double u[3], double t, double r)
-{
-  double x[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
-  p->costs.distance_evals++;
-  return firas_object_distance(&p->obj[obj], x, NULL) - r;
-}
-
-/*
- * min_distance: the smallest over links and objects of the object's signed
- * distance along the link's axis, minus the link radius (the capsule's
- * surface distance is its axis distance minus its radius). A true distance
- * is 1-Lipschitz, so on an axis interval [a, b] with end values da, db the
- * minimum is at least (da + db - (b - a)) / 2. Branch and bound on that:
- * each (link, object) pair gets a lower bound from its midpoint (d_mid -
- * L / 2) and the pairs are visited from the most promising one; a pair's
- * axis is sampled coarsely (PLANT_DIST_COARSE apart) and every interval
- * whose bound is below the best so far is halved until it is at most
- * FIRAS_PLANT_DISTANCE_SPACING long. The result is never more than half
- * that spacing above the true minimum over the whole axis (the guarantee
- * of sampling every 5 mm, at a fraction of the evaluations); a golden-
- * section search around the best point then refines it (exact where the
- * distance is unimodal there, as it is near a convex primitive).
- */
-#define PLANT_DIST_COARSE 0.04
-#define PLANT_DIST_STACK 128
-#define PLANT_DIST_GOLDEN 16
-
-typedef struct {
-  double a[3], u[3], len, r;
-} axis_t;
-
-typedef struct {
-  double lo, hi, dlo, dhi;
-} interval_t;
-
-typedef struct {
-  double bound;
-  int link, obj;
-} pair_t;
-
+/* min_distance: the clearance of every link capsule (from its ODE body)
+ * from every object, by the model's one capsule-object clearance, resolved
+ * to FIRAS_PLANT_DISTANCE_SPACING along the axes. */
 static void min_distance(firas_plant_t *p)
 {
   firas_plant_truth_t *t = &p->truth;
   t->min_distance = FIRAS_PLANT_NO_DISTANCE;
   t->closest_link = t->closest_object = -1;
-  const int no = p->sc.num_objects;
-  if (no == 0)
+  if (p->sc.num_objects == 0)
     return;
-  const double h = FIRAS_PLANT_DISTANCE_SPACING;
-  axis_t ax[FIRAS_MAX_JOINTS];
-  pair_t pairs[FIRAS_MAX_JOINTS * FIRAS_MAX_OBJECTS];
-  int np = 0;
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
   for (int i = 0; i < p->n; i++) {
-    double b[3];
-    axis_t *x = &ax[i];
-    link_segment(p, i, x->a, b);
-    x->len = sqrt((b[0] - x->a[0]) * (b[0] - x->a[0]) +
-                  (b[1] - x->a[1]) * (b[1] - x->a[1]) +
-                  (b[2] - x->a[2]) * (b[2] - x->a[2]));
-    for (int k = 0; k < 3; k++)
-      x->u[k] = x->len > 0 ? (b[k] - x->a[k]) / x->len : 0.0;
-    x->r = p->sc.joints[i].radius;
-    for (int j = 0; j < no; j++) {
-      double dm = surf_dist(p, j, x->a, x->u, 0.5 * x->len, x->r);
-      pair_t pr = {isfinite(dm) ? dm - 0.5 * x->len : -INFINITY, i, j};
-      int k = np++; /* insertion sort by bound */
-      while (k > 0 && pairs[k - 1].bound > pr.bound) {
-        pairs[k] = pairs[k - 1];
-        k--;
-      }
-      pairs[k] = pr;
-    }
+    link_segment(p, i, caps[i].a, caps[i].b);
+    caps[i].radius = p->sc.joints[i].radius;
   }
-  double best = INFINITY, best_t = 0;
-  interval_t stack[PLANT_DIST_STACK];
-  for (int q = 0; q < np; q++) {
-    if (pairs[q].bound >= best)
-      break; /* sorted: no other pair can do better */
-    const int i = pairs[q].link, j = pairs[q].obj;
-    const axis_t *x = &ax[i];
-    int n = (int)ceil(x->len / PLANT_DIST_COARSE);
-    if (n > PLANT_DIST_STACK / 2)
-      n = PLANT_DIST_STACK / 2;
-    int top = 0;
-    double tprev = 0, dprev = surf_dist(p, j, x->a, x->u, 0, x->r);
-    for (int k = 0; k <= n; k++) {
-      double tk = n > 0 ? x->len * k / n : 0.0;
-      double dk = k == 0 ? dprev : surf_dist(p, j, x->a, x->u, tk, x->r);
-      if (!(dk >= best)) { /* NaN counts as the worst */
-        best = dk, best_t = tk;
-        t->closest_link = i, t->closest_object = j;
-      }
-      if (k > 0)
-        stack[top++] = (interval_t){tprev, tk, dprev, dk};
-      tprev = tk, dprev = dk;
-    }
-    while (top > 0) {
-      interval_t v = stack[--top];
-      double w = v.hi - v.lo;
-      if (w <= h || 0.5 * (v.dlo + v.dhi - w) >= best)
-        continue;
-      double tm = 0.5 * (v.lo + v.hi);
-      double dm = surf_dist(p, j, x->a, x->u, tm, x->r);
-      if (!(dm >= best)) {
-        best = dm, best_t = tm;
-        t->closest_link = i, t->closest_object = j;
-      }
-      if (top + 2 > PLANT_DIST_STACK) /* cannot happen: depth <= 8 + n */
-        continue;
-      stack[top++] = (interval_t){v.lo, tm, v.dlo, dm};
-      stack[top++] = (interval_t){tm, v.hi, dm, v.dhi};
-    }
-  }
-  /* Refine around the best point. */
-  if (t->closest_link >= 0 && ax[t->closest_link].len > 0 && isfinite(best)) {
-    const double g = 0.5 * (sqrt(5.0) - 1.0);
-    const axis_t *x = &ax[t->closest_link];
-    int j = t->closest_object;
-    double lo = fmax(0.0, best_t - h), hi = fmin(x->len, best_t + h);
-    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    double f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
-    double f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
-    for (int it = 0; it < PLANT_DIST_GOLDEN; it++) {
-      if (f1 < f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - g * (hi - lo);
-        f1 = surf_dist(p, j, x->a, x->u, x1, x->r);
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + g * (hi - lo);
-        f2 = surf_dist(p, j, x->a, x->u, x2, x->r);
-      }
-    }
-    best = fmin(best, fmin(f1, f2));
-  }
-  t->min_distance = best;
+  firas_clearance_t c;
+  firas_capsules_clearance(caps, p->n, p->obj, p->sc.num_objects,
+                           FIRAS_PLANT_DISTANCE_SPACING, &c);
+  p->costs.distance_evals += c.evals;
+  t->min_distance = c.distance;
+  t->closest_link = c.capsule;
+  t->closest_object = c.object;
 }
 
 /* Contacts and distances of the current state, timed (the costs count
@@ -617,17 +507,6 @@ static firas_status_t build_links(firas_plant_t *p, char *err, size_t err_len)
   return FIRAS_OK;
 }
 
-/* Rotation R = Rz(y) Ry(p) Rx(r), row-major. */
-static void rpy_matrix(const double rpy[3], double R[9])
-{
-  double cr = cos(rpy[0]), sr = sin(rpy[0]), cp = cos(rpy[1]),
-         sp = sin(rpy[1]), cy = cos(rpy[2]), sy = sin(rpy[2]);
-  double M[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                 -sp,     cp * sr,                cp * cr};
-  memcpy(R, M, sizeof M);
-}
-
 /* A static trimesh in the object space from a world-frame mesh (owned by
  * the plant from here on, even on failure). */
 static firas_status_t add_trimesh(firas_plant_t *p, firas_mesh_t *mesh,
@@ -667,6 +546,46 @@ static firas_status_t add_trimesh(firas_plant_t *p, firas_mesh_t *mesh,
    * a meshed cone (no contact until then), without it contacts start at
    * the surface with the right depth (measured). */
   p->obj_geom[k] = dCreateTriMesh(p->obj_space, p->tri_data[k], 0, 0, 0);
+  return FIRAS_OK;
+}
+
+/* Primitive k of object j: box, cylinder and sphere as ODE's own geoms at
+ * the primitive's pose, the other shapes as a trimesh of the true surface. */
+static firas_status_t add_primitive(firas_plant_t *p, int j, int k, char *err,
+                                    size_t err_len)
+{
+  const firas_prim_spec_t *ps = &p->sc.objects[j].primitives[k];
+  const double *sz = ps->size;
+  dGeomID g = 0;
+  switch (ps->type) {
+  case FIRAS_PRIM_BOX:
+    g = dCreateBox(p->obj_space, 2 * sz[0], 2 * sz[1], 2 * sz[2]);
+    break;
+  case FIRAS_PRIM_CYLINDER:
+    g = dCreateCylinder(p->obj_space, sz[0], 2 * sz[1]);
+    break;
+  case FIRAS_PRIM_SPHERE:
+    g = dCreateSphere(p->obj_space, sz[0]);
+    break;
+  default: {
+    firas_mesh_t m = {0};
+    firas_status_t st =
+        firas_primitive_mesh(&p->obj[j].primitives[k], PLANT_MESH_RES, &m);
+    if (st == FIRAS_OK)
+      return add_trimesh(p, &m, j, "primitive surface", err, err_len);
+    set_err(err, err_len, "plant: object %s: primitive %d: no mesh of its "
+            "surface: %s", p->sc.objects[j].name, k, firas_strerror(st));
+    return st; /* a mesh is in world coordinates already */
+  }
+  }
+  int n = p->num_obj_geoms++;
+  p->obj_geom[n] = g;
+  double R[9];
+  dMatrix3 m;
+  firas_rpy_to_matrix(ps->pose.rpy, R);
+  to_ode_rot(R, m);
+  dGeomSetRotation(g, m);
+  dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);
   return FIRAS_OK;
 }
 
@@ -713,43 +632,10 @@ static firas_status_t build_objects(firas_plant_t *p, char *err,
       if (st != FIRAS_OK)
         return st;
     } else {
-      for (int k = 0; k < os->num_primitives; k++) {
-        const firas_prim_spec_t *ps = &os->primitives[k];
-        const double *sz = ps->size;
-        dGeomID g = 0;
-        switch (ps->type) {
-        case FIRAS_PRIM_BOX:
-          g = dCreateBox(p->obj_space, 2 * sz[0], 2 * sz[1], 2 * sz[2]);
-          break;
-        case FIRAS_PRIM_CYLINDER:
-          g = dCreateCylinder(p->obj_space, sz[0], 2 * sz[1]);
-          break;
-        case FIRAS_PRIM_SPHERE:
-          g = dCreateSphere(p->obj_space, sz[0]);
-          break;
-        default: {
-          firas_mesh_t m = {0};
-          st = firas_primitive_mesh(&p->obj[j].primitives[k], PLANT_MESH_RES,
-                                    &m);
-          if (st == FIRAS_OK)
-            st = add_trimesh(p, &m, j, "primitive surface", err, err_len);
-          else
-            set_err(err, err_len, "plant: object %s: primitive %d: no mesh "
-                    "of its surface: %s", os->name, k, firas_strerror(st));
-          if (st != FIRAS_OK)
-            return st;
-          continue; /* a mesh is in world coordinates already */
-        }
-        }
-        int n = p->num_obj_geoms++;
-        p->obj_geom[n] = g;
-        double R[9];
-        dMatrix3 m;
-        rpy_matrix(ps->pose.rpy, R);
-        to_ode_rot(R, m);
-        dGeomSetRotation(g, m);
-        dGeomSetPosition(g, ps->pose.xyz[0], ps->pose.xyz[1], ps->pose.xyz[2]);
-      }
+      for (int k = 0; k < os->num_primitives && st == FIRAS_OK; k++)
+        st = add_primitive(p, j, k, err, err_len);
+      if (st != FIRAS_OK)
+        return st;
     }
     for (int k = first; k < p->num_obj_geoms; k++) {
       p->obj_tag[k] = (geom_tag_t){-1, j};
@@ -793,9 +679,38 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
     return st;
   }
   world_setup(p);
+  st = build_bodies(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_joints(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_links(p, err, err_len);
+  if (st == FIRAS_OK)
+    st = build_objects(p, err, err_len);
+  if (st != FIRAS_OK) {
+    firas_plant_destroy(p);
+    return st;
+  }
+  warm_colliders(p);
+  reserve_memory(p); /* steps once: before placing the arm at q0 */
+  st = place_bodies(p, sc->q0);
+  if (st != FIRAS_OK) {
+    set_err(err, err_len, "plant: forward kinematics failed: %s",
+            firas_strerror(st));
+    firas_plant_destroy(p);
+    return st;
+  }
+  memcpy(p->q, sc->q0, sizeof(double) * (size_t)p->n);
+  read_state(p);
+  measure(p, 0);
+  *out = p;
+  return FIRAS_OK;
+}
 
+/* One ODE body per link, with the link's mass and inertia. */
+static firas_status_t build_bodies(firas_plant_t *p, char *err, size_t err_len)
+{
   for (int i = 0; i < p->n; i++) {
-    const firas_joint_spec_t *js = &sc->joints[i];
+    const firas_joint_spec_t *js = &p->sc.joints[i];
     p->body[i] = dBodyCreate(p->world);
     dMass m;
     dMassSetParameters(&m, js->mass, 0, 0, 0, js->inertia[0], js->inertia[1],
@@ -807,12 +722,40 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
               "(inertia must be positive definite and satisfy the triangle "
               "inequality)",
               js->name);
-      firas_plant_destroy(p);
       return FIRAS_ERR_INVALID_ARG;
     }
     dBodySetMass(p->body[i], &m);
   }
+  return FIRAS_OK;
+}
 
+/* End stops. ODE's hinge angle wraps at +-pi, so stops only work inside
+ * (-pi, pi); a revolute joint with a wider range gets none (the execution
+ * level's barrier must keep it in range). */
+static void set_stops(firas_plant_t *p, int i)
+{
+  const firas_joint_spec_t *js = &p->sc.joints[i];
+  double lo = js->lower, hi = js->upper;
+  if (js->type == FIRAS_JOINT_REVOLUTE && (lo <= -M_PI || hi >= M_PI)) {
+    fprintf(stderr,
+            "firas-plant: joint %s: range [%g, %g] rad reaches past "
+            "+-pi: no mechanical end stops for it\n",
+            js->name, lo, hi);
+    lo = -dInfinity;
+    hi = dInfinity;
+  }
+  /* Setting HiStop first avoids ODE rejecting lo > current hi. */
+  set_param(p, i, dParamHiStop, hi);
+  set_param(p, i, dParamLoStop, lo);
+  set_param(p, i, dParamBounce, 0.0);
+  set_param(p, i, dParamVel, 0.0);
+  set_param(p, i, dParamFMax, 0.0);
+}
+
+/* One hinge or slider per joint, with its end stops. */
+static firas_status_t build_joints(firas_plant_t *p, char *err, size_t err_len)
+{
+  const firas_scenario_t *sc = &p->sc;
   /* Zero reference: ODE measures a hinge angle / slider position from the
    * pose the bodies have when the axis is set. Build at q = 0, attach, set
    * the axes, then move to q0: ODE's joint coordinate is then the model's q.
@@ -821,11 +764,10 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
    * on body 1 and -t on body 2, so both signs match the model's (checked in
    * tests/test_plant_unit.c). */
   double zero[FIRAS_MAX_JOINTS] = {0};
-  st = place_bodies(p, zero);
+  firas_status_t st = place_bodies(p, zero);
   if (st != FIRAS_OK) {
     set_err(err, err_len, "plant: forward kinematics failed: %s",
             firas_strerror(st));
-    firas_plant_destroy(p);
     return st;
   }
   double Rprev[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, cprev[3] = {0, 0, 0};
@@ -850,24 +792,7 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
     mat_t_vec(Rprev, ax, p->axis_parent[i]);
     memcpy(p->axis_child[i], js->axis, sizeof p->axis_child[i]);
 
-    /* End stops. ODE's hinge angle wraps at +-pi, so stops only work inside
-     * (-pi, pi); a revolute joint with a wider range gets none (the
-     * execution level's barrier must keep it in range). */
-    double lo = js->lower, hi = js->upper;
-    if (js->type == FIRAS_JOINT_REVOLUTE && (lo <= -M_PI || hi >= M_PI)) {
-      fprintf(stderr,
-              "firas-plant: joint %s: range [%g, %g] rad reaches past "
-              "+-pi: no mechanical end stops for it\n",
-              js->name, lo, hi);
-      lo = -dInfinity;
-      hi = dInfinity;
-    }
-    /* Setting HiStop first avoids ODE rejecting lo > current hi. */
-    set_param(p, i, dParamHiStop, hi);
-    set_param(p, i, dParamLoStop, lo);
-    set_param(p, i, dParamBounce, 0.0);
-    set_param(p, i, dParamVel, 0.0);
-    set_param(p, i, dParamFMax, 0.0);
+    set_stops(p, i);
 
     double c[3];
     mat_vec(R, js->com, c);
@@ -875,27 +800,6 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
       cprev[k] = o[k] + c[k];
     memcpy(Rprev, R, sizeof Rprev);
   }
-
-  st = build_links(p, err, err_len);
-  if (st == FIRAS_OK)
-    st = build_objects(p, err, err_len);
-  if (st != FIRAS_OK) {
-    firas_plant_destroy(p);
-    return st;
-  }
-  warm_colliders(p);
-  reserve_memory(p); /* steps once: before placing the arm at q0 */
-  st = place_bodies(p, sc->q0);
-  if (st != FIRAS_OK) {
-    set_err(err, err_len, "plant: forward kinematics failed: %s",
-            firas_strerror(st));
-    firas_plant_destroy(p);
-    return st;
-  }
-  memcpy(p->q, sc->q0, sizeof(double) * (size_t)p->n);
-  read_state(p);
-  measure(p, 0);
-  *out = p;
   return FIRAS_OK;
 }
 
@@ -973,12 +877,12 @@ firas_status_t firas_plant_body_pose(const firas_plant_t *p, int link,
   return FIRAS_OK;
 }
 
-static int all_finite(const double *v, int n)
+static bool all_finite(const double *v, int n)
 {
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i]))
-      return 0;
-  return 1;
+      return false;
+  return true;
 }
 
 firas_status_t firas_plant_debug_displace(firas_plant_t *p, int link,

@@ -1,0 +1,183 @@
+/*
+ * The scenario's geometry, checked once everything is parsed: every void
+ * lies inside its object's primitives, and the start pose is clear of every
+ * object (link capsules and PSP spheres).
+ */
+#include "scenario_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firas/model.h"
+#include "firas/world.h"
+
+#define VOID_MESH_RESOLUTION 32 /* segments around, for the void check */
+/* m: the resolution for a PSP of radius 0 (a point: any value serves, its
+ * axis has length 0) */
+#define POINT_SPACING_M 1e-3
+/* m: a void may touch its primitives' surface */
+#define VOID_TOLERANCE 1e-7
+
+/* ---- geometry: voids inside their objects, the start pose clear --------- */
+
+static void prim_path(char out[PATH_LEN], int object, int is_void, int k)
+{
+  scn_mark_truncated(out, snprintf(out, PATH_LEN, "objects[%d].%s[%d]", object,
+                                   is_void ? "voids" : "primitives", k));
+}
+
+/*
+ * Every vertex of each void's true-surface mesh must lie inside (or on) the
+ * union of its object's primitives. The mesh is inscribed in a curved
+ * surface, so a void may bulge out between vertices by at most its size
+ * times 1 - cos(pi / VOID_MESH_RESOLUTION) (0.5 %).
+ */
+static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
+                                  const firas_object_t *objs)
+{
+  for (int i = 0; i < s->num_objects; i++) {
+    const firas_object_t *ob = &objs[i];
+    for (int v = 0; v < ob->num_voids; v++) {
+      char p[PATH_LEN];
+      prim_path(p, i, 1, v);
+      firas_mesh_t mesh = {0, NULL, 0, NULL};
+      firas_status_t st =
+          firas_primitive_mesh(&ob->voids[v], VOID_MESH_RESOLUTION, &mesh);
+      if (st != FIRAS_OK)
+        return scn_fail(c, p, "expected a void whose surface can be meshed, "
+                        "got status %d from firas_primitive_mesh", (int)st);
+      double worst = -INFINITY, at[3] = {0, 0, 0};
+      for (int k = 0; k < mesh.num_vertices; k++) {
+        const double *x = &mesh.vertices[3 * k];
+        double d = INFINITY; /* outside the union: > 0 */
+        for (int m = 0; m < ob->num_primitives; m++)
+          d = fmin(d, firas_primitive_distance(&ob->primitives[m], x, NULL));
+        if (!(d <= worst)) {
+          worst = d;
+          memcpy(at, x, sizeof at);
+        }
+      }
+      firas_mesh_free(&mesh);
+      if (!(worst <= VOID_TOLERANCE))
+        return scn_fail(c, p, "expected a void inside the union of object "
+                        "\"%s\"'s primitives, got a surface point [%.4g, %.4g, "
+                        "%.4g] %.4g m outside them", s->objects[i].name, at[0],
+                        at[1], at[2], worst);
+    }
+  }
+  return FIRAS_OK;
+}
+
+/* Clearance (m) of one capsule (or sphere: a == b) from every object, by
+ * the model's one capsule-object clearance, resolved to a radius / 8 along
+ * the axis; *which and at[] receive the object and the point. */
+static double clearance(const firas_scenario_t *s, const firas_object_t *objs,
+                        const double a[3], const double b[3], double r,
+                        int *which, double at[3])
+{
+  firas_capsule_t cap = {{a[0], a[1], a[2]}, {b[0], b[1], b[2]}, r};
+  firas_clearance_t res;
+  double spacing = r > 0 ? r / 8 : POINT_SPACING_M;
+  firas_capsules_clearance(&cap, 1, objs, s->num_objects, spacing, &res);
+  *which = res.object >= 0 ? res.object : 0;
+  memcpy(at, res.point, 3 * sizeof *at);
+  return res.distance;
+}
+
+/*
+ * At q0, every link capsule (the link's axis swept by its radius) and every
+ * PSP sphere must keep a positive clearance from every object.
+ */
+static firas_status_t check_start_clear(const ctx_t *c,
+                                        const firas_scenario_t *s,
+                                        const firas_object_t *objs,
+                                        firas_model_t *model,
+                                        firas_data_t *data)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  if (firas_fk(model, data, s->q0) != FIRAS_OK)
+    return scn_fail(c, "initial.q", "expected a configuration the kinematics "
+                    "accept, got a failure of firas_fk");
+  for (int i = 0; i < s->num_joints; i++) {
+    const firas_joint_spec_t *j = &s->joints[i];
+    const double origin[3] = {0, 0, 0};
+    double a[3], b[3], at[3];
+    int which;
+    firas_point_position(model, data, i, origin, a);
+    firas_point_position(model, data, i, j->tip, b);
+    /* the deepest point of the link, so the message says how far in */
+    double worst = clearance(s, objs, a, b, j->radius, &which, at);
+    if (!(worst > 0))
+      return scn_fail(c, "initial.q", "expected a start configuration clear of "
+                      "every object, got link %d (joint \"%s\") %.4g m into "
+                      "object \"%s\" at [%.4g, %.4g, %.4g]", i, j->name, -worst,
+                      s->objects[which].name, at[0], at[1], at[2]);
+  }
+  for (int k = 0; k < s->num_psps; k++) {
+    const firas_psp_spec_t *psp = &s->psps[k];
+    double pw[3], at[3];
+    int which;
+    firas_point_position(model, data, psp->link, psp->point, pw);
+    double d = clearance(s, objs, pw, pw, psp->radius, &which, at);
+    if (!(d > 0))
+      return scn_fail(c, "initial.q", "expected a start configuration clear of "
+                      "every object, got PSP %d on link %d (joint \"%s\") %.4g "
+                      "m into object \"%s\" at [%.4g, %.4g, %.4g]", k,
+                      psp->link, s->joints[psp->link].name, -d,
+                      s->objects[which].name, pw[0], pw[1], pw[2]);
+  }
+  return FIRAS_OK;
+}
+
+firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s)
+{
+  if (s->num_objects == 0) return FIRAS_OK;
+  firas_object_t *objs = calloc((size_t)s->num_objects, sizeof *objs);
+  firas_model_t *model = NULL;
+  firas_data_t *data = NULL;
+  firas_status_t st = FIRAS_OK;
+  if (objs == NULL) {
+    st = scn_fail(c, "objects", "expected objects that fit in memory, got an "
+                  "allocation failure");
+    goto done;
+  }
+  for (int i = 0; i < s->num_objects && st == FIRAS_OK; i++) {
+    const firas_object_spec_t *spec = &s->objects[i];
+    char p[PATH_LEN];
+    firas_primitive_t tmp;
+    /* name the primitive a world function refuses, if it is one */
+    for (int k = 0; k < spec->num_primitives && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->primitives[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 0, k);
+        st = scn_fail(c, p, "expected a primitive the world model accepts, got "
+                      "one firas_primitive_init refuses");
+      }
+    for (int k = 0; k < spec->num_voids && st == FIRAS_OK; k++)
+      if (firas_primitive_init(&spec->voids[k], &tmp) != FIRAS_OK) {
+        prim_path(p, i, 1, k);
+        st = scn_fail(c, p, "expected a void the world model accepts, got one "
+                      "firas_primitive_init refuses");
+      }
+    if (st == FIRAS_OK && firas_object_init(spec, &objs[i]) != FIRAS_OK) {
+      scn_mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
+      st = scn_fail(c, p, "expected an object the world model accepts, got one "
+                    "firas_object_init refuses");
+    }
+  }
+  if (st == FIRAS_OK) st = check_voids(c, s, objs);
+  if (st != FIRAS_OK) goto done;
+  if (firas_model_create(s, &model) != FIRAS_OK ||
+      firas_data_create(model, &data) != FIRAS_OK) {
+    st = scn_fail(c, "arm", "expected an arm the kinematics accept, got a "
+                  "failure of firas_model_create");
+    goto done;
+  }
+  st = check_start_clear(c, s, objs, model, data);
+done:
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  free(objs);
+  return st;
+}
