@@ -3,6 +3,11 @@ set(FIRAS_NETNS ${CMAKE_SOURCE_DIR}/tools/netns.sh)
 # Link a test with these to count the allocations of the code under test.
 set(FIRAS_WRAP_ALLOC ${CMAKE_CURRENT_SOURCE_DIR}/alloc_counter.c)
 set(FIRAS_WRAP_ALLOC_FLAGS -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+# The one Check main (check_main.h): a test file defines its cases.
+add_library(firas_check_main STATIC check_main.c)
+target_include_directories(firas_check_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(firas_check_main PUBLIC PkgConfig::CHECK)
+
 file(GLOB part_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 list(SORT part_tests)
 foreach(f ${part_tests})

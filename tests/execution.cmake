@@ -2,7 +2,7 @@
 # bus (test_exec), and the process on a private bus (netns.sh).
 add_executable(test_control ${CMAKE_CURRENT_LIST_DIR}/test_control.c
   ${CMAKE_CURRENT_LIST_DIR}/joint_sim.c ${FIRAS_WRAP_ALLOC})
-target_link_libraries(test_control PRIVATE firas_control PkgConfig::CHECK m
+target_link_libraries(test_control PRIVATE firas_control firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 target_compile_definitions(test_control PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
@@ -12,7 +12,7 @@ add_test(NAME execution.control_law COMMAND test_control)
 # barriers, clamp, approach-speed bound, energy, allocation, tick time.
 add_executable(test_control_field ${CMAKE_CURRENT_LIST_DIR}/test_control_field.c
   ${CMAKE_CURRENT_LIST_DIR}/joint_sim.c ${FIRAS_WRAP_ALLOC})
-target_link_libraries(test_control_field PRIVATE firas_control PkgConfig::CHECK m
+target_link_libraries(test_control_field PRIVATE firas_control firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 target_compile_definitions(test_control_field PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
@@ -20,7 +20,7 @@ add_test(NAME execution.control_field COMMAND test_control_field)
 set_tests_properties(execution.control_field PROPERTIES TIMEOUT 300)
 
 add_executable(test_exec ${CMAKE_CURRENT_LIST_DIR}/test_exec.c ${FIRAS_WRAP_ALLOC})
-target_link_libraries(test_exec PRIVATE firas_exec PkgConfig::CHECK m
+target_link_libraries(test_exec PRIVATE firas_exec firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 target_compile_definitions(test_exec PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")

@@ -7,12 +7,12 @@ target_compile_definitions(firas_test_fixtures PRIVATE
 target_include_directories(firas_test_fixtures PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(test_model ${CMAKE_CURRENT_LIST_DIR}/test_model.c ${FIRAS_WRAP_ALLOC})
-target_link_libraries(test_model PRIVATE firas_test_fixtures PkgConfig::CHECK m
+target_link_libraries(test_model PRIVATE firas_test_fixtures firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME model.kinematics_dynamics COMMAND test_model)
 
 pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 add_executable(test_model_kdl ${CMAKE_CURRENT_LIST_DIR}/test_model_kdl.cpp)
 target_link_libraries(test_model_kdl PRIVATE firas_test_fixtures PkgConfig::KDL
-  PkgConfig::CHECK Eigen3::Eigen)
+  firas_check_main Eigen3::Eigen)
 add_test(NAME model.against_kdl COMMAND test_model_kdl)

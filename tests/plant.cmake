@@ -5,7 +5,7 @@
 # for the no-allocation-in-a-step test.
 add_executable(test_plant_unit ${CMAKE_CURRENT_LIST_DIR}/test_plant_unit.c
   ${CMAKE_CURRENT_LIST_DIR}/test_plant_alloc.c)
-target_link_libraries(test_plant_unit PRIVATE firas_plant_core PkgConfig::CHECK)
+target_link_libraries(test_plant_unit PRIVATE firas_plant_core firas_check_main)
 target_compile_definitions(test_plant_unit PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
   FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
@@ -13,7 +13,7 @@ add_test(NAME plant.unit COMMAND test_plant_unit)
 
 add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c)
 target_link_libraries(test_plant_bus PRIVATE firas_model firas_lcmtypes
-  PkgConfig::CHECK PkgConfig::CJSON)
+  firas_check_main PkgConfig::CJSON)
 target_compile_definitions(test_plant_bus PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
   FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data"

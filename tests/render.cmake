@@ -4,7 +4,7 @@ add_executable(render_make_log ${CMAKE_CURRENT_LIST_DIR}/render_make_log.c)
 target_link_libraries(render_make_log PRIVATE firas_render)
 
 add_executable(test_render ${CMAKE_CURRENT_LIST_DIR}/test_render.c)
-target_link_libraries(test_render PRIVATE firas_render firas_log PkgConfig::CHECK m)
+target_link_libraries(test_render PRIVATE firas_render firas_log firas_check_main m)
 target_compile_definitions(test_render PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME render.unit COMMAND test_render unit)

@@ -2,7 +2,7 @@
 # judged from the log.
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c
   ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_run PRIVATE firas_log PkgConfig::CHECK m)
+target_link_libraries(test_run PRIVATE firas_log firas_check_main m)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
@@ -13,7 +13,7 @@ endforeach()
 # Faults: the execution process killed mid-run and restarted.
 add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c
   ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_fault PRIVATE firas_log PkgConfig::CHECK m)
+target_link_libraries(test_fault PRIVATE firas_log firas_check_main m)
 add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)

@@ -1,7 +1,7 @@
 # Scenario files: the loader's unit tests (one ctest per Check case) and the
 # firas-scenario-check command line.
 add_executable(test_scenario ${CMAKE_CURRENT_LIST_DIR}/test_scenario.c)
-target_link_libraries(test_scenario PRIVATE firas_model PkgConfig::CHECK m)
+target_link_libraries(test_scenario PRIVATE firas_model firas_check_main m)
 target_compile_definitions(test_scenario PRIVATE
   FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
@@ -46,7 +46,7 @@ firas_scenario_cli_test(cli_usage
 
 # Automatic PSP placement: coverage of every link capsule, tool point, limits.
 add_executable(test_psps ${CMAKE_CURRENT_LIST_DIR}/test_psps.c)
-target_link_libraries(test_psps PRIVATE firas_model PkgConfig::CHECK m)
+target_link_libraries(test_psps PRIVATE firas_model firas_check_main m)
 target_compile_definitions(test_psps PRIVATE
   FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 foreach(case coverage rules)

@@ -5,7 +5,7 @@
  *
  * Linked with --wrap=malloc/calloc/realloc (tests/alloc_counter.c): the
  * no-allocation checks count every allocation between two points. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -663,25 +663,13 @@ START_TEST(no_allocation_per_tick)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("control");
-  TCase *tc = tcase_create("law");
-  tcase_set_timeout(tc, 120);
-  tcase_add_test(tc, gravity_term_alone);
-  tcase_add_test(tc, law_matches_hand_computation);
-  tcase_add_test(tc, attraction_pulls_tool_toward_goal);
-  tcase_add_test(tc, output_clamped_and_counted);
-  tcase_add_test(tc, bad_input_rejected);
-  tcase_add_test(tc, damping_bound_keeps_light_wrist_stable);
-  tcase_add_loop_test(tc, damping_bound_any_chain, 1, 13);
-  tcase_add_test(tc, stiffness_guard_only_for_absurd_gains);
-  tcase_add_test(tc, lyapunov_along_a_run);
-  tcase_add_test(tc, no_allocation_per_tick);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"control", "law", 120, NULL, NULL,
+     {FIRAS_TEST(gravity_term_alone), FIRAS_TEST(law_matches_hand_computation),
+      FIRAS_TEST(attraction_pulls_tool_toward_goal),
+      FIRAS_TEST(output_clamped_and_counted), FIRAS_TEST(bad_input_rejected),
+      FIRAS_TEST(damping_bound_keeps_light_wrist_stable),
+      FIRAS_TEST_LOOP(damping_bound_any_chain, 1, 13),
+      FIRAS_TEST(stiffness_guard_only_for_absurd_gains),
+      FIRAS_TEST(lyapunov_along_a_run), FIRAS_TEST(no_allocation_per_tick)}},
+    {NULL}};

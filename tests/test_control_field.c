@@ -11,7 +11,7 @@
  *
  * Linked with --wrap=malloc/calloc/realloc (tests/alloc_counter.c): the
  * no-allocation checks count every allocation between two points. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -917,25 +917,14 @@ START_TEST(set_field_rejects_bad_fields)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("control_field");
-  TCase *tc = tcase_create("field");
-  tcase_set_timeout(tc, 300);
-  tcase_add_loop_test(tc, forces_are_minus_gradient_of_total_potential, 0, 2);
-  tcase_add_loop_test(tc, barrier_continuous_unbounded_then_clamped, 0, 2);
-  tcase_add_test(tc, potential_shape_along_level);
-  tcase_add_test(tc, void_pushes_psp_inward);
-  tcase_add_test(tc, limit_barriers_point_away);
-  tcase_add_test(tc, clamp_through_surface);
-  tcase_add_test(tc, approach_speed_bound);
-  tcase_add_loop_test(tc, energy_never_increases_with_obstacles, 0, 2);
-  tcase_add_test(tc, no_allocation_per_tick_with_field);
-  tcase_add_test(tc, set_field_rejects_bad_fields);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"control_field", "field", 300, NULL, NULL,
+     {FIRAS_TEST_LOOP(forces_are_minus_gradient_of_total_potential, 0, 2),
+      FIRAS_TEST_LOOP(barrier_continuous_unbounded_then_clamped, 0, 2),
+      FIRAS_TEST(potential_shape_along_level), FIRAS_TEST(void_pushes_psp_inward),
+      FIRAS_TEST(limit_barriers_point_away), FIRAS_TEST(clamp_through_surface),
+      FIRAS_TEST(approach_speed_bound),
+      FIRAS_TEST_LOOP(energy_never_increases_with_obstacles, 0, 2),
+      FIRAS_TEST(no_allocation_per_tick_with_field),
+      FIRAS_TEST(set_field_rejects_bad_fields)}},
+    {NULL}};

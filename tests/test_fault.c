@@ -1,7 +1,7 @@
 /* Judges a run in which the execution process was killed and restarted,
  * from its lcm-logger file (receive times are the logger's wall clock).
  * usage: test_fault SCENARIO RUN.lcmlog WATCHDOG_MS */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -117,8 +117,9 @@ START_TEST(restarted_execution_resumes_to_the_goal)
 }
 END_TEST
 
-int main(int argc, char **argv)
+int firas_test_args(int argc, char **argv, const char **only_case)
 {
+  (void)only_case;
   if (argc != 4) {
     fprintf(stderr, "usage: test_fault SCENARIO RUN.lcmlog WATCHDOG_MS\n");
     return 2;
@@ -126,16 +127,12 @@ int main(int argc, char **argv)
   scenario_path = argv[1];
   log_path = argv[2];
   watchdog_ms = atof(argv[3]);
-  Suite *s = suite_create("fault");
-  TCase *tc = tcase_create("kill_execution");
-  tcase_add_checked_fixture(tc, setup, teardown);
-  tcase_add_test(tc, plant_brakes_within_watchdog_time);
-  tcase_add_test(tc, plant_keeps_publishing_and_holds_the_arm);
-  tcase_add_test(tc, restarted_execution_resumes_to_the_goal);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+  return -1;
 }
+
+const firas_tcase_t firas_tcases[] = {
+    {"fault", "kill_execution", 0, setup, teardown,
+     {FIRAS_TEST(plant_brakes_within_watchdog_time),
+      FIRAS_TEST(plant_keeps_publishing_and_holds_the_arm),
+      FIRAS_TEST(restarted_execution_resumes_to_the_goal)}},
+    {NULL}};

@@ -9,7 +9,7 @@
  *        contact_cylinder, contact_cone, contact_sensed, enclosure,
  *        scenario_msg)
  */
-#include <check.h>
+#include "check_main.h"
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -965,31 +965,17 @@ START_TEST(scenario_msg)
 }
 END_TEST
 
-int main(int argc, char **argv)
-{
-  Suite *s = suite_create("plant_bus");
-  struct { const char *name; const TTest *t; } cases[] = {
-      {"gravity", gravity_holds_anywhere},
-      {"watchdog_lockstep", watchdog_lockstep},
-      {"watchdog_realtime", watchdog_realtime},
-      {"bad_commands", bad_commands_dropped},
-      {"determinism", lockstep_is_deterministic},
-      {"explode", explosion_stops_with_status_3},
-      {"contact_box", contact_box},
-      {"contact_cylinder", contact_cylinder},
-      {"contact_cone", contact_cone},
-      {"contact_sensed", contact_sensed},
-      {"enclosure", enclosure_inner_walls},
-      {"scenario_msg", scenario_msg}};
-  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-    TCase *tc = tcase_create(cases[i].name);
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, cases[i].t);
-    suite_add_tcase(s, tc);
-  }
-  SRunner *sr = srunner_create(s);
-  srunner_run(sr, NULL, argc > 1 ? argv[1] : NULL, CK_VERBOSE);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"plant_bus", "gravity", 120, NULL, NULL, {FIRAS_TEST(gravity_holds_anywhere)}},
+    {"plant_bus", "watchdog_lockstep", 120, NULL, NULL, {FIRAS_TEST(watchdog_lockstep)}},
+    {"plant_bus", "watchdog_realtime", 120, NULL, NULL, {FIRAS_TEST(watchdog_realtime)}},
+    {"plant_bus", "bad_commands", 120, NULL, NULL, {FIRAS_TEST(bad_commands_dropped)}},
+    {"plant_bus", "determinism", 120, NULL, NULL, {FIRAS_TEST(lockstep_is_deterministic)}},
+    {"plant_bus", "explode", 120, NULL, NULL, {FIRAS_TEST(explosion_stops_with_status_3)}},
+    {"plant_bus", "contact_box", 120, NULL, NULL, {FIRAS_TEST(contact_box)}},
+    {"plant_bus", "contact_cylinder", 120, NULL, NULL, {FIRAS_TEST(contact_cylinder)}},
+    {"plant_bus", "contact_cone", 120, NULL, NULL, {FIRAS_TEST(contact_cone)}},
+    {"plant_bus", "contact_sensed", 120, NULL, NULL, {FIRAS_TEST(contact_sensed)}},
+    {"plant_bus", "enclosure", 120, NULL, NULL, {FIRAS_TEST(enclosure_inner_walls)}},
+    {"plant_bus", "scenario_msg", 120, NULL, NULL, {FIRAS_TEST(scenario_msg)}},
+    {NULL}};

@@ -2,7 +2,7 @@
  * evaluated with the model. Usage: test_run SCENARIO RUN.lcmlog
  * [--energy-tol J] [--expect-limit JOINT] (see energy_never_increases and
  * joints_strictly_inside_limits). */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -132,8 +132,9 @@ START_TEST(energy_never_increases)
 }
 END_TEST
 
-int main(int argc, char **argv)
+int firas_test_args(int argc, char **argv, const char **only_case)
 {
+  (void)only_case;
   if (argc < 3) {
     fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n");
     return 2;
@@ -149,21 +150,13 @@ int main(int argc, char **argv)
       fprintf(stderr, "test_run: unknown option %s\n", argv[i]);
       return 2;
     }
-  Suite *s = suite_create("run");
-  TCase *tc = tcase_create("from_log");
-  tcase_add_checked_fixture(tc, setup, teardown);
-  tcase_set_timeout(tc, 60);
-  tcase_add_test(tc, log_is_complete);
-  tcase_add_test(tc, every_goal_reached_and_at_rest);
-  tcase_add_test(tc, plant_saw_no_fault);
-  tcase_add_test(tc, commands_finite_and_within_effort);
-  tcase_add_test(tc, joints_strictly_inside_limits);
-  tcase_add_test(tc, no_contact_ever);
-  tcase_add_test(tc, energy_never_increases);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+  return -1;
 }
+
+const firas_tcase_t firas_tcases[] = {
+    {"run", "from_log", 60, setup, teardown,
+     {FIRAS_TEST(log_is_complete), FIRAS_TEST(every_goal_reached_and_at_rest),
+      FIRAS_TEST(plant_saw_no_fault), FIRAS_TEST(commands_finite_and_within_effort),
+      FIRAS_TEST(joints_strictly_inside_limits), FIRAS_TEST(no_contact_ever),
+      FIRAS_TEST(energy_never_increases)}},
+    {NULL}};

@@ -5,7 +5,7 @@
  *   done         the plan ran to its end: every op's task ends REACHED
  *   interrupted  stopped mid-run: the last status is not REACHED for the
  *                last op (it really was mid-run), the log still complete */
-#include <check.h>
+#include "check_main.h"
 #include <lcm/eventlog.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -88,8 +88,9 @@ START_TEST(execution_reported_the_task)
 }
 END_TEST
 
-int main(int argc, char **argv)
+int firas_test_args(int argc, char **argv, const char **only_case)
 {
+  (void)only_case;
   if (argc != 4 || (strcmp(argv[3], "done") && strcmp(argv[3], "interrupted"))) {
     fprintf(stderr, "usage: test_ux_log SCENARIO RUN.lcmlog done|interrupted\n");
     return 2;
@@ -97,17 +98,11 @@ int main(int argc, char **argv)
   scenario_path = argv[1];
   log_path = argv[2];
   interrupted = !strcmp(argv[3], "interrupted");
-  Suite *s = suite_create("ux_log");
-  TCase *tc = tcase_create("from_log");
-  tcase_add_checked_fixture(tc, setup, teardown);
-  tcase_set_timeout(tc, 60);
-  tcase_add_test(tc, file_reads_to_its_end);
-  tcase_add_test(tc, every_tick_and_its_command);
-  tcase_add_test(tc, execution_reported_the_task);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+  return -1;
 }
+
+const firas_tcase_t firas_tcases[] = {
+    {"ux_log", "from_log", 60, setup, teardown,
+     {FIRAS_TEST(file_reads_to_its_end), FIRAS_TEST(every_tick_and_its_command),
+      FIRAS_TEST(execution_reported_the_task)}},
+    {NULL}};

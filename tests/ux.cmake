@@ -5,7 +5,7 @@
 
 add_executable(test_ux_log ${CMAKE_CURRENT_LIST_DIR}/test_ux_log.c
   ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_ux_log PRIVATE firas_log PkgConfig::CHECK m)
+target_link_libraries(test_ux_log PRIVATE firas_log firas_check_main m)
 
 set(ux_scenario ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 add_test(NAME ux.run
