@@ -2,6 +2,6 @@
 # random messages, truncated and garbled buffers; the process skeleton's
 # flag table, channels, state names, exit codes and drop-log rule.
 add_executable(test_bus ${CMAKE_CURRENT_LIST_DIR}/test_bus.c ${FIRAS_WRAP_ALLOC})
-target_link_libraries(test_bus PRIVATE firas_proc PkgConfig::CHECK m
+target_link_libraries(test_bus PRIVATE firas_proc firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME bus.decoders_and_skeleton COMMAND test_bus)

@@ -71,7 +71,11 @@ int main(int argc, char **argv)
     return 2;
   }
   srunner_run(sr, NULL, only_case, CK_ENV);
-  int failed = srunner_ntests_failed(sr);
+  int failed = srunner_ntests_failed(sr), ran = srunner_ntests_run(sr);
   srunner_free(sr);
+  if (ran == 0) { /* a misspelt CK_RUN_SUITE or case must not pass */
+    fprintf(stderr, "%s: no test ran\n", argv[0]);
+    return 1;
+  }
   return failed ? 1 : 0;
 }

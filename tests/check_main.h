@@ -2,7 +2,8 @@
  * The one Check main of every test binary (tests/check_main.c). A test
  * file defines its table of test cases and, if it takes arguments, a
  * parser; check_main.c builds the suites, runs them and maps the result to
- * the exit status (0 all passed, 1 a test failed, 2 bad arguments).
+ * the exit status (0 all passed, 1 a test failed or no test ran, 2 bad
+ * arguments).
  *
  * Selecting what runs: CK_RUN_SUITE / CK_RUN_CASE (Check's own), or a
  * first argument naming a test case (the default argument parser).
@@ -14,9 +15,6 @@
 
 #ifdef __cplusplus
 extern "C" {
-#ifdef __cplusplus
-}
-#endif
 #endif
 
 /* One test: run once (loop_hi == loop_lo == 0) or for i in [loop_lo, loop_hi). */

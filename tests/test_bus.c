@@ -3,7 +3,7 @@
  * garbled buffers are refused, nothing allocates. Also the skeleton's
  * pieces that need no process: channels, state names, exit codes, flag
  * table, drop-log rule. Linked with --wrap=malloc/calloc/realloc. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -399,24 +399,7 @@ START_TEST(drop_log_one_line_a_second)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("bus");
-  TCase *tc = tcase_create("bus");
-  tcase_set_timeout(tc, 60);
-  tcase_add_test(tc, arm_state_matches_lcm_gen);
-  tcase_add_test(tc, arm_state_example);
-  tcase_add_test(tc, arm_command_matches_lcm_gen);
-  tcase_add_test(tc, garbled_refused);
-  tcase_add_test(tc, num_joints_out_of_range);
-  tcase_add_test(tc, channels_and_names);
-  tcase_add_test(tc, exit_codes);
-  tcase_add_test(tc, flag_table);
-  tcase_add_test(tc, drop_log_one_line_a_second);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"bus", "bus", 60, NULL, NULL,
+     {FIRAS_TEST(arm_state_matches_lcm_gen), FIRAS_TEST(arm_state_example), FIRAS_TEST(arm_command_matches_lcm_gen), FIRAS_TEST(garbled_refused), FIRAS_TEST(num_joints_out_of_range), FIRAS_TEST(channels_and_names), FIRAS_TEST(exit_codes), FIRAS_TEST(flag_table), FIRAS_TEST(drop_log_one_line_a_second)}},
+    {NULL}};

@@ -3,7 +3,7 @@
  * machine, no allocation per state (the allocation-free ARM_STATE decoder
  * is the bus library's: tests/test_bus.c).
  * Linked with --wrap=malloc/calloc/realloc to count allocations. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -512,23 +512,7 @@ START_TEST(field_status_over_interval)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("exec");
-  TCase *tc = tcase_create("node");
-  tcase_add_test(tc, silent_before_a_task_then_answers_every_state);
-  tcase_add_test(tc, bad_states_dropped_and_counted);
-  tcase_add_test(tc, reached_with_hysteresis);
-  tcase_add_test(tc, stalled_after_grace_and_stall_time);
-  tcase_add_test(tc, fault_while_plant_flags_it);
-  tcase_add_test(tc, status_every_n_states);
-  tcase_add_test(tc, no_allocation_per_state);
-  tcase_add_test(tc, bad_field_tasks_dropped);
-  tcase_add_test(tc, field_status_over_interval);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"exec", "node", 0, NULL, NULL,
+     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval)}},
+    {NULL}};

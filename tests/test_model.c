@@ -1,7 +1,7 @@
 /* model/: Jacobians, gravity, mass matrix and energy checked against finite
  * differences and independent formulas, on every shipped arm and on a
  * generated 12-joint chain mixing revolute and prismatic joints. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -355,24 +355,8 @@ START_TEST(rpy_is_urdf_fixed_axis_rotation)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("model");
-  TCase *tc = tcase_create("kinematics_dynamics");
-  const int nf = FIXTURE_COUNT;
-  tcase_add_loop_test(tc, jacobian_matches_finite_differences, 0, nf);
-  tcase_add_loop_test(tc, angular_jacobian_matches_finite_differences, 0, nf);
-  tcase_add_loop_test(tc, tool_is_the_last_links_tool_point, 0, nf);
-  tcase_add_loop_test(tc, gravity_torque_is_gradient_of_potential, 0, nf);
-  tcase_add_loop_test(tc, mass_matrix_symmetric_positive_definite, 0, nf);
-  tcase_add_loop_test(tc, kinetic_energy_matches_link_motion, 0, nf);
-  tcase_add_loop_test(tc, per_tick_functions_do_not_allocate, 0, nf);
-  tcase_add_test(tc, api_boundary_checks);
-  tcase_add_test(tc, rpy_is_urdf_fixed_axis_rotation);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"model", "kinematics_dynamics", 0, NULL, NULL,
+     {FIRAS_TEST_LOOP(jacobian_matches_finite_differences, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(angular_jacobian_matches_finite_differences, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(tool_is_the_last_links_tool_point, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(gravity_torque_is_gradient_of_potential, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(mass_matrix_symmetric_positive_definite, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(kinetic_energy_matches_link_motion, 0, FIXTURE_COUNT), FIRAS_TEST_LOOP(per_tick_functions_do_not_allocate, 0, FIXTURE_COUNT),
+      FIRAS_TEST(api_boundary_checks), FIRAS_TEST(rpy_is_urdf_fixed_axis_rotation)}},
+    {NULL}};

@@ -9,7 +9,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 // After the C++ headers: check.h defines macros (fail) that clash with them.
-#include <check.h>
+#include "check_main.h"
 
 extern "C" {
 #include "firas/model.h"
@@ -114,15 +114,6 @@ START_TEST(same_as_kdl)
 }
 END_TEST
 
-int main()
-{
-  Suite *s = suite_create("model_kdl");
-  TCase *tc = tcase_create("kdl");
-  tcase_add_loop_test(tc, same_as_kdl, 0, FIXTURE_COUNT);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"model_kdl", "kdl", 0, NULL, NULL, {FIRAS_TEST_LOOP(same_as_kdl, 0, FIXTURE_COUNT)}},
+    {NULL, NULL, 0, NULL, NULL, {}}};

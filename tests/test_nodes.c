@@ -2,7 +2,7 @@
  * plant node through a fake plant_io_t (lockstep steps, commands checked and
  * counted, --duration), the plan node through its calls (publication
  * cadence, outcomes and their lines). */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -187,18 +187,7 @@ START_TEST(plan_node_failures)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("nodes");
-  TCase *tc = tcase_create("nodes");
-  tcase_set_timeout(tc, 60);
-  tcase_add_test(tc, plant_node_lockstep);
-  tcase_add_test(tc, plan_node_reached);
-  tcase_add_test(tc, plan_node_failures);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"nodes", "nodes", 60, NULL, NULL,
+     {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plan_node_reached), FIRAS_TEST(plan_node_failures)}},
+    {NULL}};

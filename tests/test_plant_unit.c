@@ -2,7 +2,7 @@
  * dynamics, end stops, brake, instability detection; collision geometry,
  * contacts and min_distance against analytic values; no allocation in a
  * step. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -729,28 +729,7 @@ START_TEST(ground_truth_cost)
 }
 END_TEST
 
-int main(int argc, char **argv)
-{
-  Suite *s = suite_create("plant_unit");
-  TCase *tc = tcase_create("unit");
-  tcase_set_timeout(tc, 60);
-  tcase_add_test(tc, initial_pose_matches_model);
-  tcase_add_test(tc, one_step_matches_model_dynamics);
-  tcase_add_test(tc, angle_readback_matches_fk_after_motion);
-  tcase_add_test(tc, end_stops_hold_the_limits);
-  tcase_add_test(tc, brake_holds_a_moving_arm);
-  tcase_add_test(tc, nonfinite_command_refused);
-  tcase_add_test(tc, clamps_to_effort);
-  tcase_add_test(tc, explosion_detected);
-  tcase_add_test(tc, broken_constraint_detected);
-  tcase_add_test(tc, capsules_match_the_model);
-  tcase_add_test(tc, min_distance_is_analytic);
-  tcase_add_test(tc, no_allocation_in_steps_with_contacts);
-  tcase_add_test(tc, ground_truth_cost);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run(sr, NULL, argc > 1 ? argv[1] : NULL, CK_VERBOSE);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"plant_unit", "unit", 60, NULL, NULL,
+     {FIRAS_TEST(initial_pose_matches_model), FIRAS_TEST(one_step_matches_model_dynamics), FIRAS_TEST(angle_readback_matches_fk_after_motion), FIRAS_TEST(end_stops_hold_the_limits), FIRAS_TEST(brake_holds_a_moving_arm), FIRAS_TEST(nonfinite_command_refused), FIRAS_TEST(clamps_to_effort), FIRAS_TEST(explosion_detected), FIRAS_TEST(broken_constraint_detected), FIRAS_TEST(capsules_match_the_model), FIRAS_TEST(min_distance_is_analytic), FIRAS_TEST(no_allocation_in_steps_with_contacts), FIRAS_TEST(ground_truth_cost)}},
+    {NULL}};

@@ -6,7 +6,7 @@
  *
  * usage: test_psps [coverage|rules]   (no argument: all)
  */
-#include <check.h>
+#include "check_main.h"
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -377,34 +377,9 @@ END_TEST
 
 /* ---- runner -------------------------------------------------------------- */
 
-int main(int argc, char **argv)
-{
-  const char *only = argc > 1 ? argv[1] : NULL;
-  if (argc > 2 || (only != NULL && strcmp(only, "coverage") != 0 &&
-                   strcmp(only, "rules") != 0)) {
-    fprintf(stderr, "usage: test_psps [coverage|rules]\n");
-    return 2;
-  }
-  Suite *s = suite_create("psps");
-  TCase *tc;
-  if (only == NULL || strcmp(only, "coverage") == 0) {
-    tc = tcase_create("coverage");
-    tcase_add_test(tc, test_coverage_shipped);
-    tcase_add_test(tc, test_coverage_chain12);
-    tcase_set_timeout(tc, 120);
-    suite_add_tcase(s, tc);
-  }
-  if (only == NULL || strcmp(only, "rules") == 0) {
-    tc = tcase_create("rules");
-    tcase_add_test(tc, test_spacing_and_ends);
-    tcase_add_test(tc, test_zero_length_link);
-    tcase_add_test(tc, test_tool_point);
-    tcase_add_test(tc, test_size_limit);
-    suite_add_tcase(s, tc);
-  }
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed == 0 ? 0 : 1;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"psps", "coverage", 120, NULL, NULL,
+     {FIRAS_TEST(test_coverage_shipped), FIRAS_TEST(test_coverage_chain12)}},
+    {"psps", "rules", 0, NULL, NULL,
+     {FIRAS_TEST(test_spacing_and_ends), FIRAS_TEST(test_zero_length_link), FIRAS_TEST(test_tool_point), FIRAS_TEST(test_size_limit)}},
+    {NULL}};

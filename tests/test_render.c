@@ -13,7 +13,7 @@
  *         instant has the goal's colour, and a pixel away from both has
  *         neither.
  */
-#include <check.h>
+#include "check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -223,28 +223,23 @@ START_TEST(tool_and_goal_pixels)
 }
 END_TEST
 
-int main(int argc, char **argv)
+int firas_test_args(int argc, char **argv, const char **only_case)
 {
-  Suite *s = suite_create("render");
-  TCase *tc = tcase_create("render");
-  tcase_set_timeout(tc, 60);
   if (argc == 2 && !strcmp(argv[1], "unit")) {
-    tcase_add_test(tc, schedule);
-    tcase_add_test(tc, planar_detection);
-    tcase_add_test(tc, default_camera);
-    tcase_add_test(tc, camera_key);
-    tcase_add_test(tc, text);
-  } else if (argc == 6 && !strcmp(argv[1], "pixels")) {
-    g_scenario = argv[2], g_log = argv[3], g_dir = argv[4], g_fps = atoi(argv[5]);
-    tcase_add_test(tc, tool_and_goal_pixels);
-  } else {
-    fprintf(stderr, "usage: test_render unit | pixels SCENARIO LOG DIR FPS\n");
-    return 2;
+    *only_case = "unit";
+    return -1;
   }
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
+  if (argc == 6 && !strcmp(argv[1], "pixels")) {
+    g_scenario = argv[2], g_log = argv[3], g_dir = argv[4], g_fps = atoi(argv[5]);
+    *only_case = "pixels";
+    return -1;
+  }
+  fprintf(stderr, "usage: test_render unit | pixels SCENARIO LOG DIR FPS\n");
+  return 2;
 }
+
+const firas_tcase_t firas_tcases[] = {
+    {"render", "unit", 60, NULL, NULL,
+     {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text)}},
+    {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
+    {NULL}};

@@ -4,7 +4,7 @@
  *
  * usage: test_scenario [shipped|values|inertia|errors]   (no argument: all)
  */
-#include <check.h>
+#include "check_main.h"
 #include <dirent.h>
 #include <errno.h>
 #include <math.h>
@@ -905,70 +905,15 @@ END_TEST
 
 /* ---- runner -------------------------------------------------------------- */
 
-static Suite *scenario_suite(const char *only)
-{
-  Suite *s = suite_create("scenario");
-  TCase *tc;
-  if (only == NULL || strcmp(only, "shipped") == 0) {
-    tc = tcase_create("shipped");
-    tcase_add_test(tc, test_shipped_all_load);
-    tcase_add_test(tc, test_shipped_arms);
-    tcase_add_test(tc, test_theta4_values);
-    suite_add_tcase(s, tc);
-  }
-  if (only == NULL || strcmp(only, "values") == 0) {
-    tc = tcase_create("values");
-    tcase_add_test(tc, test_kp_scalar);
-    tcase_add_test(tc, test_axis_normalised);
-    tcase_add_test(tc, test_optional_keys);
-    tcase_add_test(tc, test_comments_and_description);
-    tcase_add_test(tc, test_limits_range);
-    tcase_add_test(tc, test_max_joints);
-    tcase_add_test(tc, test_given_inertia);
-    tcase_add_test(tc, test_failure_leaves_zeroes);
-    tcase_add_test(tc, test_objects_values);
-    tcase_add_test(tc, test_barrier_defaults);
-    tcase_add_test(tc, test_start_clearance);
-    tcase_set_timeout(tc, 60); /* world distances are slow in a Debug build */
-    suite_add_tcase(s, tc);
-  }
-  if (only == NULL || strcmp(only, "inertia") == 0) {
-    tc = tcase_create("inertia");
-    tcase_add_test(tc, test_capsule_along_z);
-    tcase_add_test(tc, test_capsule_along_x_offset_com);
-    tcase_add_test(tc, test_capsule_sphere);
-    tcase_add_test(tc, test_capsule_numerical);
-    tcase_set_timeout(tc, 60);
-    suite_add_tcase(s, tc);
-  }
-  if (only == NULL || strcmp(only, "errors") == 0) {
-    tc = tcase_create("errors");
-    tcase_add_test(tc, test_minimal_is_valid);
-    tcase_add_loop_test(tc, test_bad_file, 0, NUM_BAD);
-    tcase_add_test(tc, test_bad_dir_matches_table);
-    tcase_add_test(tc, test_io_errors);
-    tcase_add_test(tc, test_nul_byte);
-    tcase_add_test(tc, test_api_arguments);
-    tcase_add_test(tc, test_message_stays_one_line);
-    tcase_set_timeout(tc, 60);
-    suite_add_tcase(s, tc);
-  }
-  return s;
-}
-
-int main(int argc, char **argv)
-{
-  const char *only = argc > 1 ? argv[1] : NULL;
-  if (argc > 2 || (only != NULL && strcmp(only, "shipped") != 0 &&
-                   strcmp(only, "values") != 0 &&
-                   strcmp(only, "inertia") != 0 &&
-                   strcmp(only, "errors") != 0)) {
-    fprintf(stderr, "usage: test_scenario [shipped|values|inertia|errors]\n");
-    return 2;
-  }
-  SRunner *sr = srunner_create(scenario_suite(only));
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed == 0 ? 0 : 1;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"scenario", "shipped", 0, NULL, NULL,
+     {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
+    /* world distances are slow in a Debug build */
+    {"scenario", "values", 60, NULL, NULL,
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance)}},
+    {"scenario", "inertia", 60, NULL, NULL,
+     {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
+    {"scenario", "errors", 60, NULL, NULL,
+     {FIRAS_TEST(test_minimal_is_valid), FIRAS_TEST_LOOP(test_bad_file, 0, NUM_BAD),
+      FIRAS_TEST(test_bad_dir_matches_table), FIRAS_TEST(test_io_errors), FIRAS_TEST(test_nul_byte), FIRAS_TEST(test_api_arguments), FIRAS_TEST(test_message_stays_one_line)}},
+    {NULL}};

@@ -3,7 +3,7 @@
  * LCM bytes -> message -> field bit for bit; every kind of bad message is
  * rejected with its reason; nothing allocates. Linked with --wrap=malloc/
  * calloc/realloc to count allocations. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -363,21 +363,7 @@ START_TEST(codec_never_allocates)
 }
 END_TEST
 
-int main(void)
-{
-  Suite *s = suite_create("task");
-  TCase *tc = tcase_create("codec");
-  tcase_add_test(tc, round_trip_is_identical);
-  tcase_add_test(tc, round_trip_sees_one_ulp);
-  tcase_add_test(tc, every_bad_message_rejected_with_its_reason);
-  tcase_add_test(tc, field_check_codes_and_reasons);
-  tcase_add_test(tc, psps_alone);
-  tcase_add_test(tc, from_field_rejects_what_does_not_fit);
-  tcase_add_test(tc, codec_never_allocates);
-  suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"task", "codec", 0, NULL, NULL,
+     {FIRAS_TEST(round_trip_is_identical), FIRAS_TEST(round_trip_sees_one_ulp), FIRAS_TEST(every_bad_message_rejected_with_its_reason), FIRAS_TEST(field_check_codes_and_reasons), FIRAS_TEST(psps_alone), FIRAS_TEST(from_field_rejects_what_does_not_fit), FIRAS_TEST(codec_never_allocates)}},
+    {NULL}};

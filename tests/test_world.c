@@ -3,7 +3,7 @@
  * type, against finite differences, closed-form values and geometric
  * properties (containment, closedness, orientation). Prints the measured
  * envelope gaps and influence reaches quoted in docs/world.md. */
-#include <check.h>
+#include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -895,45 +895,22 @@ START_TEST(evaluation_does_not_allocate)
 }
 END_TEST
 
-int main(void)
-{
-  SRunner *sr = srunner_create(NULL);
-  struct {
-    const char *name;
-    const TTest *tests[6];
-    int loop;
-  } suites[] = {
-      {"envelope", {f_gradient_matches_finite_differences, f_sign_inside_on_outside, envelope_contains_true_shape}, 1},
-      {"distance", {distance_gradient_matches_finite_differences, capsule_clearance_matches_brute_force}, 1},
-      {"distance_exact", {distance_known_points, iterative_distance_on_spheres}, 0},
-      {"influence", {f0_covers_the_influence_distance, void_envelope_and_f0}, 1},
-      {"mesh", {primitive_mesh_on_surface_closed_outward}, 1},
-      {"object", {hollow_box_distance_and_mesh, open_enclosure_mesh_has_an_opening, object_union_and_influence}, 0},
-      {"robust", {no_nan_anywhere}, 1},
-      {"robust_args", {bad_arguments, evaluation_does_not_allocate}, 0},
-  };
-  for (size_t s = 0; s < sizeof suites / sizeof suites[0]; s++) {
-    Suite *su = suite_create(suites[s].name);
-    TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 600);
-    for (int k = 0; k < 6 && suites[s].tests[k]; k++) {
-      if (suites[s].loop)
-        tcase_add_loop_test(tc, suites[s].tests[k], 0, NSHAPES);
-      else
-        tcase_add_test(tc, suites[s].tests[k]);
-    }
-    suite_add_tcase(su, tc);
-    srunner_add_suite(sr, su);
-  }
-  /* iterative distances: ellipsoid and superquadric only */
-  Suite *su = suite_create("distance_iterative");
-  TCase *tc = tcase_create("core");
-  tcase_set_timeout(tc, 600);
-  tcase_add_loop_test(tc, iterative_distance_is_nearest_point, 4, 6);
-  suite_add_tcase(su, tc);
-  srunner_add_suite(sr, su);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+const firas_tcase_t firas_tcases[] = {
+    {"envelope", "core", 600, NULL, NULL,
+     {FIRAS_TEST_LOOP(f_gradient_matches_finite_differences, 0, NSHAPES), FIRAS_TEST_LOOP(f_sign_inside_on_outside, 0, NSHAPES), FIRAS_TEST_LOOP(envelope_contains_true_shape, 0, NSHAPES)}},
+    {"distance", "core", 600, NULL, NULL,
+     {FIRAS_TEST_LOOP(distance_gradient_matches_finite_differences, 0, NSHAPES), FIRAS_TEST_LOOP(capsule_clearance_matches_brute_force, 0, NSHAPES)}},
+    {"distance_exact", "core", 600, NULL, NULL,
+     {FIRAS_TEST(distance_known_points), FIRAS_TEST(iterative_distance_on_spheres)}},
+    {"influence", "core", 600, NULL, NULL,
+     {FIRAS_TEST_LOOP(f0_covers_the_influence_distance, 0, NSHAPES), FIRAS_TEST_LOOP(void_envelope_and_f0, 0, NSHAPES)}},
+    {"mesh", "core", 600, NULL, NULL, {FIRAS_TEST_LOOP(primitive_mesh_on_surface_closed_outward, 0, NSHAPES)}},
+    {"object", "core", 600, NULL, NULL,
+     {FIRAS_TEST(hollow_box_distance_and_mesh), FIRAS_TEST(open_enclosure_mesh_has_an_opening), FIRAS_TEST(object_union_and_influence)}},
+    {"robust", "core", 600, NULL, NULL, {FIRAS_TEST_LOOP(no_nan_anywhere, 0, NSHAPES)}},
+    {"robust_args", "core", 600, NULL, NULL,
+     {FIRAS_TEST(bad_arguments), FIRAS_TEST(evaluation_does_not_allocate)}},
+    /* iterative distances: ellipsoid and superquadric only */
+    {"distance_iterative", "core", 600, NULL, NULL,
+     {FIRAS_TEST_LOOP(iterative_distance_is_nearest_point, 4, 6)}},
+    {NULL}};
