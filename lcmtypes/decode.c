@@ -2,7 +2,7 @@
  * (big-endian integers, IEEE doubles as their 64-bit pattern), in the
  * field order of arm_state_t.lcm and arm_command_t.lcm. The fingerprints
  * come from lcm-gen's code, so a change of a .lcm file that is not made
- * here too fails the fingerprint check, and tests/test_bus.c. */
+ * here too fails the fingerprint check, and tests/lcmtypes/test_bus.c. */
 #include "firas/bus.h"
 
 #include <string.h>

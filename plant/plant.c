@@ -762,7 +762,7 @@ static firas_status_t build_joints(firas_plant_t *p, char *err, size_t err_len)
    * dJointAttach(j, child, parent): ODE's angle is body 1 (the child)
    * relative to body 2 about the axis, and dJointAddHingeTorque(t) puts +t
    * on body 1 and -t on body 2, so both signs match the model's (checked in
-   * tests/test_plant_unit.c). */
+   * tests/plant/test_plant_unit.c). */
   double zero[FIRAS_MAX_JOINTS] = {0};
   firas_status_t st = place_bodies(p, zero);
   if (st != FIRAS_OK) {

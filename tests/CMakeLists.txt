@@ -1,4 +1,7 @@
-# Every part adds its tests in a tests/<part>.cmake of its own.
+# The tests mirror the layout: tests/<library or level>/ (tools/ for the
+# tools, run/ for whole runs judged from their logs), each folder with a
+# .cmake of its own. Scenario files of the tests are in tests/data/.
+set(FIRAS_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(FIRAS_NETNS ${CMAKE_SOURCE_DIR}/tools/netns.sh)
 # Link a test with these to count the allocations of the code under test.
 set(FIRAS_WRAP_ALLOC ${CMAKE_CURRENT_SOURCE_DIR}/alloc_counter.c)
@@ -8,7 +11,7 @@ add_library(firas_check_main STATIC check_main.c)
 target_include_directories(firas_check_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firas_check_main PUBLIC PkgConfig::CHECK)
 
-file(GLOB part_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+file(GLOB_RECURSE part_tests ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 list(SORT part_tests)
 foreach(f ${part_tests})
   include(${f})

@@ -1,6 +1,6 @@
 /* Counts every allocation made by the code linked into a test binary that
  * is linked with -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc (see
- * FIRAS_WRAP_ALLOC in tests/model.cmake): the "no allocation per tick"
+ * FIRAS_WRAP_ALLOC in tests/model/model.cmake): the "no allocation per tick"
  * tests compare the count before and after. */
 #include <stddef.h>
 

@@ -1,6 +1,6 @@
 # The processes of a run, and the order they start and stop in: the one
 # table that ./firas run, tools/bench.sh and the tests that run processes
-# by hand (tests/kill_execution.sh, tests/execution_closed_loop.sh) use.
+# by hand (tests/run/kill_execution.sh, tests/execution/execution_closed_loop.sh) use.
 # Sourced by bash (needs 4.3+: associative arrays).
 #
 # The caller sets, before run_start_all / run_start:

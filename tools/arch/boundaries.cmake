@@ -89,7 +89,7 @@ function(firas_check_boundaries)
 endfunction()
 
 # A deliberate violation, for the test that shows the check failing
-# (tests/arch.cmake): -DFIRAS_BOUNDARY_VIOLATION=link|include.
+# (tests/arch/arch.cmake): -DFIRAS_BOUNDARY_VIOLATION=link|include.
 set(FIRAS_BOUNDARY_VIOLATION "" CACHE STRING "for the boundary check's own test")
 if(FIRAS_BOUNDARY_VIOLATION STREQUAL "link")
   add_executable(firas-boundary-violation arch/violation.c)

@@ -72,7 +72,7 @@ const char *firas_exec_state_name(int state);
  * the same bytes (LCM's big-endian layout, fingerprint first) into fixed
  * storage of FIRAS_MAX_JOINTS. They do not judge values (a NaN decodes as
  * NaN): the receiver does. Bytes after the message are ignored, as lcm-gen
- * does. tests/test_bus.c checks them against lcm-gen's own decoder.
+ * does. tests/lcmtypes/test_bus.c checks them against lcm-gen's own decoder.
  */
 
 /** Sentinels of fields a failed decode did not reach. */

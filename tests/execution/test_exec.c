@@ -1,7 +1,7 @@
 /* The execution process's logic without a bus (execution/exec.h): the
  * message checks, task handling, the IDLE/MOVING/REACHED/STALLED/FAULT
  * machine, no allocation per state (the allocation-free ARM_STATE decoder
- * is the bus library's: tests/test_bus.c).
+ * is the bus library's: tests/lcmtypes/test_bus.c).
  * Linked with --wrap=malloc/calloc/realloc to count allocations. */
 #include "check_main.h"
 #include <math.h>

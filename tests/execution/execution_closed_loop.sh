@@ -6,7 +6,7 @@
 set -uo pipefail
 build=$1 scenario=$2
 # A run's processes, their arguments and stop order.
-source "$(dirname "$0")/../tools/run_processes.sh"
+source "$(dirname "$0")/../../tools/run_processes.sh"
 dir=$(mktemp -d "${TMPDIR:-/tmp}/firas-exec-loop.XXXXXX")
 trap 'run_kill_all; wait 2>/dev/null; rm -rf "$dir"' EXIT
 RUN_BIN=$build/bin RUN_SCENARIO=$scenario RUN_ERR_DIR=$dir RUN_PLANT_MODE=--lockstep

@@ -4,7 +4,7 @@
 set -euo pipefail
 build=$1 scenario=$2
 # A run's processes, their arguments and stop order.
-source "$(dirname "$0")/../tools/run_processes.sh"
+source "$(dirname "$0")/../../tools/run_processes.sh"
 # Not the 20 ms default: on a 2-core machine running the suite in parallel a
 # real-time controller can be late by 20 ms without being dead.
 watchdog_ms=100

@@ -117,7 +117,7 @@ START_TEST(energy_never_increases)
 {
   /* T + V_a is the Lyapunov function of the closed loop of paper section I;
    * obstacles and barriers add their potentials to it (checked on the
-   * control law itself in tests/test_control_field.c). */
+   * control law itself in tests/execution/test_control_field.c). */
   if (sc.num_objects > 0 || sc.control.eta_q > 0) {
     printf("energy: T + V_a alone is not the Lyapunov function with obstacles or barriers\n");
     return;

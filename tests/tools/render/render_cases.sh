@@ -13,7 +13,7 @@
 set -euo pipefail
 build=$1 case=$2
 bin=$build/bin
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 work=$build/render_test
 theta4=$root/scenarios/theta4.json
 obstacles=$root/tests/data/render/theta4_obstacles.json

@@ -421,7 +421,7 @@ START_TEST(bad_input_rejected)
 }
 END_TEST
 
-/* The joint-space plant of these tests (tests/joint_sim.c). */
+/* The joint-space plant of these tests (tests/execution/joint_sim.c). */
 static void sim_step(const double *tau, double *q, double *qd, double dt)
 {
   ck_assert_int_eq(test_joint_sim_step(model, data, tau, q, qd, dt), 0);

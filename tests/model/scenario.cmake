@@ -4,7 +4,7 @@ add_executable(test_scenario ${CMAKE_CURRENT_LIST_DIR}/test_scenario.c)
 target_link_libraries(test_scenario PRIVATE firas_model firas_check_main m)
 target_compile_definitions(test_scenario PRIVATE
   FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
+  FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}")
 foreach(case shipped values inertia errors)
   add_test(NAME scenario.${case} COMMAND test_scenario ${case})
 endforeach()
@@ -16,7 +16,7 @@ function(firas_scenario_cli_test name script)
 endfunction()
 
 set(scn ${PROJECT_SOURCE_DIR}/scenarios)
-set(bad ${CMAKE_CURRENT_LIST_DIR}/data/bad)
+set(bad ${FIRAS_TEST_DATA}/bad)
 firas_scenario_cli_test(cli_good
   "out=$(\"$1\" \"$2\" \"$3\" \"$4\") || exit 1
    printf '%s\\n' \"$out\"

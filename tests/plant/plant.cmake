@@ -8,7 +8,7 @@ add_executable(test_plant_unit ${CMAKE_CURRENT_LIST_DIR}/test_plant_unit.c
 target_link_libraries(test_plant_unit PRIVATE firas_plant_core firas_check_main)
 target_compile_definitions(test_plant_unit PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
-  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data")
+  FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}")
 add_test(NAME plant.unit COMMAND test_plant_unit)
 
 add_executable(test_plant_bus ${CMAKE_CURRENT_LIST_DIR}/test_plant_bus.c)
@@ -16,7 +16,7 @@ target_link_libraries(test_plant_bus PRIVATE firas_model firas_lcmtypes
   firas_check_main PkgConfig::CJSON)
 target_compile_definitions(test_plant_bus PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios"
-  FIRAS_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/data"
+  FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}"
   FIRAS_PLANT_EXE="$<TARGET_FILE:firas-plant>")
 add_dependencies(test_plant_bus firas-plant)
 foreach(tc gravity watchdog_lockstep watchdog_realtime bad_commands
@@ -33,3 +33,10 @@ set_tests_properties(plant.scenario_msg PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME plant.flags COMMAND ${FIRAS_NETNS} sh
   ${CMAKE_CURRENT_LIST_DIR}/plant_flags.sh $<TARGET_FILE:firas-plant>
   ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+
+# The process's logic without a bus (plant/node.c), through a fake plant_io_t.
+add_executable(test_plant_node ${CMAKE_CURRENT_LIST_DIR}/test_plant_node.c)
+target_link_libraries(test_plant_node PRIVATE firas_plant_node firas_check_main m)
+target_compile_definitions(test_plant_node PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME plant.node COMMAND test_plant_node)

@@ -1,8 +1,12 @@
 # Each shipped scenario end to end (plant, execution, plan, lcm-logger),
 # judged from the log.
-add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c
-  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_run PRIVATE firas_log firas_check_main m)
+# Scenario, log, model and figures of a logged run (also for tools/ux).
+add_library(firas_run_fixture STATIC ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
+target_include_directories(firas_run_fixture PUBLIC ${CMAKE_CURRENT_LIST_DIR})
+target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
+
+add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
+target_link_libraries(test_run PRIVATE firas_run_fixture)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
@@ -11,9 +15,8 @@ foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
 endforeach()
 
 # Faults: the execution process killed mid-run and restarted.
-add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c
-  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_fault PRIVATE firas_log firas_check_main m)
+add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c)
+target_link_libraries(test_fault PRIVATE firas_run_fixture)
 add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)

@@ -1,7 +1,7 @@
-# Shared by tests/test_ux_*.sh (sourced): where things are, and what is left
+# Shared by tests/tools/test_ux_*.sh (sourced): where things are, and what is left
 # running in this network namespace.
 set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 export FIRAS_BUILD_DIR=$build
 
 # Processes of a run (firas-*, lcm-*) still alive in this network namespace

@@ -1,11 +1,10 @@
 # The run as a user sees it: ./firas run (progress, log, frames, summary),
 # Ctrl-C mid-run, replay, plots, --help of every level, the lcm-spy jar.
 # Multi-process tests run inside ${FIRAS_NETNS}; logs are judged by
-# tests/test_ux_log.c with the log reader.
+# tests/tools/test_ux_log.c with the log reader.
 
-add_executable(test_ux_log ${CMAKE_CURRENT_LIST_DIR}/test_ux_log.c
-  ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
-target_link_libraries(test_ux_log PRIVATE firas_log firas_check_main m)
+add_executable(test_ux_log ${CMAKE_CURRENT_LIST_DIR}/test_ux_log.c)
+target_link_libraries(test_ux_log PRIVATE firas_run_fixture)
 
 set(ux_scenario ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 add_test(NAME ux.run

@@ -15,7 +15,7 @@
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
 #define PLANT_DATA FIRAS_TEST_DATA_DIR "/plant"
 
-extern long plant_alloc_count; /* tests/test_plant_alloc.c */
+extern long plant_alloc_count; /* tests/plant/test_plant_alloc.c */
 
 static firas_scenario_t load(const char *path)
 {

@@ -6,7 +6,7 @@
 # usage: test_tools_series.sh BUILD SCENARIO
 set -euo pipefail
 build=$1 scenario=$2
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-series.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }

@@ -115,7 +115,7 @@ START_TEST(arm_state_matches_lcm_gen)
 }
 END_TEST
 
-/* Moved from tests/test_exec.c (exec_decode_arm_state is now the bus
+/* Moved from tests/execution/test_exec.c (exec_decode_arm_state is now the bus
  * library's decoder): one hand-made state, NaN and extremes included. */
 START_TEST(arm_state_example)
 {

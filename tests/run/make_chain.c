@@ -1,4 +1,4 @@
-/* Writes the generated n-joint chain scenario (tests/model_fixtures.c) to a
+/* Writes the generated n-joint chain scenario (tests/model/model_fixtures.c) to a
  * file, so that the end-to-end tests run a 12-joint arm as well.
  * usage: make_chain N FILE */
 #include <stdio.h>

@@ -2,9 +2,9 @@
 # firas-summary --series).
 add_test(NAME tools.scenario_json
   COMMAND ${CMAKE_CURRENT_LIST_DIR}/test_tools_scenario_json.sh
-          $<TARGET_FILE:firas-scenario-check> ${CMAKE_CURRENT_LIST_DIR}/data/objects.json
+          $<TARGET_FILE:firas-scenario-check> ${FIRAS_TEST_DATA}/objects.json
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
-          ${CMAKE_CURRENT_LIST_DIR}/data/bad/mass_negative.json)
+          ${FIRAS_TEST_DATA}/bad/mass_negative.json)
 add_test(NAME tools.series
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_tools_series.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)

@@ -738,7 +738,7 @@ START_TEST(approach_speed_bound)
 }
 END_TEST
 
-/* ---- joint-space dynamics (tests/joint_sim.c) */
+/* ---- joint-space dynamics (tests/execution/joint_sim.c) */
 static void sim_step(const double *tau, double *q, double *qd, double dt)
 {
   ck_assert_int_eq(test_joint_sim_step(model, data, tau, q, qd, dt), 0);

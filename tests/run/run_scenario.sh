@@ -7,7 +7,7 @@ build=$1 scenario=$2
 shift 2
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-run.XXXXXX")
 trap 'rm -rf "$out"' EXIT
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 # A generous watchdog: these runs judge the motion, and on a loaded 2-core
 # machine a process can be late by 20 ms without being dead (the watchdog
 # itself is tested by plant.watchdog_* and run.kill_execution).

@@ -1,0 +1,95 @@
+/* The plant's process logic without a bus, driven directly through a fake
+ * plant_io_t: lockstep steps, commands checked and counted, --duration. */
+#include "check_main.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "firas/bus.h"
+#include "firas_arm_command_t.h"
+#include "node.h"
+
+static firas_scenario_t sc;
+
+static void load(void)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(firas_scenario_load(FIRAS_SCENARIO_DIR "/theta4.json", &sc,
+                                       err, sizeof err), FIRAS_OK);
+}
+
+/* ---- plant node --------------------------------------------------------- */
+
+typedef struct {
+  plant_node_t *node;
+  int states, scenarios, bad_sent;
+  firas_arm_state_fixed_t last;
+  int64_t answer_tick; /* tick to answer at the next wait (-1: none) */
+} fake_t;
+
+static int fake_publish(void *ctx, const char *ch, const void *buf, int len)
+{
+  fake_t *f = ctx;
+  if (strcmp(ch, "T/ARM_STATE") == 0) {
+    ck_assert_int_eq(firas_arm_state_decode_fixed(buf, len, &f->last), FIRAS_OK);
+    f->states++;
+    f->answer_tick = f->last.tick;
+  } else {
+    ck_assert_str_eq(ch, "T/SCENARIO");
+    f->scenarios++;
+  }
+  return 0;
+}
+
+/* The controller: answers each state at once; before the first good answer
+ * it sends one command of the wrong size (dropped, counted). */
+static int fake_wait(void *ctx, int64_t timeout_ns)
+{
+  (void)timeout_ns;
+  fake_t *f = ctx;
+  if (f->answer_tick < 0)
+    return 0;
+  double tau[FIRAS_MAX_JOINTS] = {0};
+  firas_arm_command_t c = {.tick = f->answer_tick, .num_joints = sc.num_joints,
+                           .tau = tau};
+  uint8_t buf[512];
+  if (!f->bad_sent) {
+    c.num_joints = sc.num_joints - 1;
+    f->bad_sent = 1;
+  } else
+    f->answer_tick = -1;
+  int len = firas_arm_command_t_encode(buf, 0, sizeof buf, &c);
+  plant_node_on_command(f->node, buf, len);
+  return 1;
+}
+
+static int never(void) { return 0; }
+
+START_TEST(plant_node_lockstep)
+{
+  load();
+  static fake_t f;
+  f.answer_tick = -1;
+  firas_channels_t ch;
+  ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
+  const plant_io_t io = {.ctx = &f, .wait = fake_wait,
+                         .publish = fake_publish, .stopping = never};
+  plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
+                              .lockstep = 1, .duration_s = 0.010};
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f.node),
+                   FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(f.node), FIRAS_OK);
+  /* State 0, then one per step up to the 10th (10 ms at dt 1 ms). */
+  ck_assert_int_eq(f.states, 11);
+  ck_assert_int_eq(f.last.tick, 10);
+  ck_assert_int_eq(f.last.commands_applied, 10);
+  ck_assert_int_eq(f.last.commands_dropped, 1);
+  ck_assert_int_eq(f.last.faults, 0);
+  ck_assert_int_eq(f.scenarios, 1);
+  plant_node_destroy(f.node);
+}
+END_TEST
+
+const firas_tcase_t firas_tcases[] = {
+    {"plant_node", "plant_node", 60, NULL, NULL, {FIRAS_TEST(plant_node_lockstep)}},
+    {NULL}};
