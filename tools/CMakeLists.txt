@@ -7,11 +7,11 @@ target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 
 add_executable(firas-summary firas_summary.c)
-target_link_libraries(firas-summary PRIVATE firas_log PkgConfig::CJSON)
+target_link_libraries(firas-summary PRIVATE firas_log firas_proc PkgConfig::CJSON)
 
 # Validates scenario files, or dumps one as loaded (docs/scenarios.md).
 add_executable(firas-scenario-check firas_scenario_check.c)
-target_link_libraries(firas-scenario-check PRIVATE firas_model PkgConfig::CJSON)
+target_link_libraries(firas-scenario-check PRIVATE firas_model firas_proc PkgConfig::CJSON)
 
 # The run's progress line, from EXEC_STATUS and ARM_STATE (./firas run
 # starts it).

@@ -6,10 +6,12 @@
  * tools read instead of the raw file (docs/scenarios.md).
  */
 #include <cJSON.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "firas/proc.h"
 #include "firas/scenario.h"
 
 /* ---- the dump: firas_scenario_t as JSON, field by field ---------------- */
@@ -153,18 +155,15 @@ static cJSON *scenario_json(const firas_scenario_t *sc)
   return sim_and_camera(sc, root);
 }
 
-static void usage(FILE *f)
-{
-  fprintf(f,
-          "usage: firas-scenario-check FILE...\n"
-          "       firas-scenario-check --json [FILE|-]\n"
-          "Loads and validates each scenario file (docs/scenarios.md).\n"
-          "Prints \"FILE: ok (N joints, M ops)\" on stdout for a valid file and\n"
-          "one error line \"FILE: JSON.PATH: expected ...\" on stderr otherwise.\n"
-          "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
-          "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
-          "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n");
-}
+static const char usage[] =
+    "usage: firas-scenario-check FILE...\n"
+    "       firas-scenario-check --json [FILE|-]\n"
+    "Loads and validates each scenario file (docs/scenarios.md).\n"
+    "Prints \"FILE: ok (N joints, M ops)\" on stdout for a valid file and\n"
+    "one error line \"FILE: JSON.PATH: expected ...\" on stderr otherwise.\n"
+    "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
+    "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
+    "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
 
 /* Loads `path` ("-": stdin, which the loader reads as /dev/stdin and names
  * so in its errors), printing the loader's line on failure. */
@@ -195,13 +194,13 @@ static int dump(const char *path)
   return 0;
 }
 
-static int check(int argc, char **argv, int first)
+static int check(char **files, int n)
 {
   static firas_scenario_t sc;
   int bad = 0;
-  for (int i = first; i < argc; i++) {
-    if (load(argv[i], &sc) == FIRAS_OK)
-      printf("%s: ok (%d joint%s, %d op%s)\n", argv[i], sc.num_joints,
+  for (int i = 0; i < n; i++) {
+    if (load(files[i], &sc) == FIRAS_OK)
+      printf("%s: ok (%d joint%s, %d op%s)\n", files[i], sc.num_joints,
              sc.num_joints == 1 ? "" : "s", sc.num_ops, sc.num_ops == 1 ? "" : "s");
     else
       bad = 1;
@@ -211,27 +210,27 @@ static int check(int argc, char **argv, int first)
 
 int main(int argc, char **argv)
 {
-  if (argc > 1 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-    usage(stdout);
-    return 0;
-  }
-  if (argc > 1 && strcmp(argv[1], "--json") == 0) {
-    if (argc > 3) {
-      usage(stderr);
-      return 2;
-    }
-    return dump(argc == 3 ? argv[2] : "-");
-  }
-  int first = 1;
-  if (argc > 1 && strcmp(argv[1], "--") == 0) {
-    first = 2;
-  } else if (argc > 1 && argv[1][0] == '-' && argv[1][1] != '\0') {
-    fprintf(stderr, "firas-scenario-check: unknown option '%s' (try --help)\n", argv[1]);
+  int json = 0;
+  const firas_flag_t flags[] = {
+      {.name = "json", .kind = FIRAS_FLAG_SWITCH, .out = &json, .value = 1},
+      {0}};
+  const firas_proc_spec_t spec = {.program = "firas-scenario-check",
+                                  .usage = usage, .flags = flags,
+                                  .max_args = INT_MAX, .args_name = "FILE"};
+  firas_proc_t p;
+  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  if (st != FIRAS_OK || p.exit_now)
+    return firas_proc_exit_code(st);
+  if (json && p.num_args > 1) {
+    fprintf(stderr, "firas-scenario-check: --json takes one FILE (or -), got %d\n",
+            p.num_args);
     return 2;
   }
-  if (first >= argc) {
-    usage(stderr);
+  if (json)
+    return dump(p.num_args == 1 ? p.args[0] : "-");
+  if (p.num_args == 0) {
+    fprintf(stderr, "firas-scenario-check: FILE... is required (see --help)\n");
     return 2;
   }
-  return check(argc, argv, first);
+  return check(p.args, p.num_args);
 }

@@ -2,7 +2,6 @@
  * per-state series the plots draw, computed from the run's log with the
  * model (tools/metrics.c). */
 #include <cJSON.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,20 +9,20 @@
 
 #include "firas/log.h"
 #include "firas/metrics.h"
+#include "firas/proc.h"
 
-static void usage(FILE *f)
-{
-  fprintf(f, "usage: firas-summary [--scenario FILE] --log RUN.lcmlog [--prefix P] [--json OUT]\n"
-             "                     [--series OUT]\n"
-             "Prints the outcome and figures of a run, computed from its log;\n"
-             "--json also writes them to OUT, --series writes them with every\n"
-             "state's figures (what ./firas plot draws). The scenario is FILE,\n"
-             "else the one the log carries (SCENARIO). Exit 0 if every task of\n"
-             "the plan was reached and the arm is at rest, 1 if not, 2 on bad input.\n");
-}
+static const char usage[] =
+    "usage: firas-summary [--scenario FILE] --log RUN.lcmlog [--prefix P] [--json OUT]\n"
+    "                     [--series OUT]\n"
+    "Prints the outcome and figures of a run, computed from its log;\n"
+    "--json also writes them to OUT, --series writes them with every\n"
+    "state's figures (what ./firas plot draws). The scenario is FILE,\n"
+    "else the one the log carries (SCENARIO). Exit 0 if every task of\n"
+    "the plan was reached and the arm is at rest, 1 if not, 2 on bad input.\n";
 
 typedef struct {
   const char *scenario, *log, *prefix, *json, *series;
+  int exit_now; /* --help or --version was printed */
 } options_t;
 
 /* The run: its scenario, log, model and figures. */
@@ -35,30 +34,28 @@ typedef struct {
   firas_run_metrics_t m;
 } run_t;
 
-/* 0: parsed, 1: --help given, 2: bad usage. */
-static int parse(int argc, char **argv, options_t *o)
+/* FIRAS_OK: parsed (o->exit_now after --help/--version); else one line said. */
+static firas_status_t parse(int argc, char **argv, options_t *o)
 {
-  static const struct option opts[] = {{"scenario", required_argument, 0, 's'},
-                                       {"log", required_argument, 0, 'l'},
-                                       {"prefix", required_argument, 0, 'p'},
-                                       {"json", required_argument, 0, 'j'},
-                                       {"series", required_argument, 0, 'S'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  *o = (options_t){.prefix = ""};
-  int c;
-  while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    switch (c) {
-    case 's': o->scenario = optarg; break;
-    case 'l': o->log = optarg; break;
-    case 'p': o->prefix = optarg; break;
-    case 'j': o->json = optarg; break;
-    case 'S': o->series = optarg; break;
-    case 'h': return 1;
-    default: return 2;
-    }
+  *o = (options_t){0};
+  const firas_flag_t flags[] = {
+      {.name = "log", .kind = FIRAS_FLAG_STRING, .out = &o->log},
+      {.name = "json", .kind = FIRAS_FLAG_STRING, .out = &o->json},
+      {.name = "series", .kind = FIRAS_FLAG_STRING, .out = &o->series},
+      {0}};
+  const firas_proc_spec_t spec = {
+      .program = "firas-summary", .usage = usage, .flags = flags,
+      .common = FIRAS_PROC_SCENARIO | FIRAS_PROC_PREFIX};
+  firas_proc_t p;
+  firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
+  if (st != FIRAS_OK)
+    return st;
+  o->scenario = p.scenario, o->prefix = p.prefix, o->exit_now = p.exit_now;
+  if (!o->log && !o->exit_now) {
+    fprintf(stderr, "firas-summary: --log RUN.lcmlog is required (see --help)\n");
+    return FIRAS_ERR_INVALID_ARG;
   }
-  return o->log && optind == argc ? 0 : 2;
+  return FIRAS_OK;
 }
 
 /* The scenario: the file given, else the log's. One line on failure. */
@@ -435,11 +432,9 @@ static firas_status_t write_series(const char *path, const run_t *r, const cJSON
 int main(int argc, char **argv)
 {
   options_t o;
-  int p = parse(argc, argv, &o);
-  if (p != 0) {
-    usage(p == 1 ? stdout : stderr);
-    return p == 1 ? 0 : 2;
-  }
+  firas_status_t st = parse(argc, argv, &o);
+  if (st != FIRAS_OK || o.exit_now)
+    return firas_proc_exit_code(st);
   static run_t r;
   int rc = 2, all_reached = 0;
   if (load(&o, &r) == FIRAS_OK) {
