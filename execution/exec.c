@@ -121,15 +121,15 @@ void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
   drop(nd, "%s: %s", channel, why);
 }
 
-int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
+exec_task_result_t exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
 {
   if (t->task_id > 0 && t->task_id < nd->latest_task_id) {
     drop(nd, "EXEC_TASK: task_id %lld older than %lld", (long long)t->task_id,
          (long long)nd->latest_task_id);
-    return -1;
+    return EXEC_TASK_DROPPED;
   }
   if (t->task_id > 0 && t->task_id == nd->latest_task_id)
-    return 1;
+    return EXEC_TASK_REPEAT;
   char why[200];
   if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK ||
       firas_task_to_field(t, nd->n, &nd->field, why, sizeof why) != FIRAS_OK) {
@@ -137,7 +137,7 @@ int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
       drop(nd, "EXEC_TASK %lld: %s", (long long)t->task_id, why);
     else
       drop(nd, "EXEC_TASK: %s", why);
-    return -1;
+    return EXEC_TASK_DROPPED;
   }
   firas_status_t st = firas_control_set_field(nd->ctl, &nd->field);
   if (st != FIRAS_OK) { /* the field passed its checks: the shapes */
@@ -145,7 +145,7 @@ int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
          "EXEC_TASK %lld: field rejected by the control law (%s: an object "
          "firas_object_init refuses)",
          (long long)t->task_id, firas_strerror(st));
-    return -1;
+    return EXEC_TASK_DROPPED;
   }
   nd->pending = *t;
   /* the arrays are the caller's: the field holds our copy */
@@ -154,7 +154,7 @@ int exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
   nd->pending.rho_q = NULL;
   nd->have_pending = 1;
   nd->latest_task_id = t->task_id;
-  return 0;
+  return EXEC_TASK_ACCEPTED;
 }
 
 static int check_state(exec_node_t *nd, firas_status_t rc,

@@ -67,9 +67,14 @@ enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
  * by firas_object_init, PSPs, barriers) is handed to the control law at
  * once; the task itself becomes current at the next state (no tick runs in
  * between, so both change together).
- * Returns 0 accepted, 1 repeat (no-op), -1 dropped (counted, logged).
+ * Returns what became of it.
  */
-int exec_on_task(exec_node_t *node, const firas_exec_task_t *task);
+typedef enum {
+  EXEC_TASK_ACCEPTED = 0, /* the new current task (from the next state on) */
+  EXEC_TASK_REPEAT,       /* the current task_id again: a no-op */
+  EXEC_TASK_DROPPED       /* invalid or older than the current: counted, logged */
+} exec_task_result_t;
+exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task);
 
 /* An EXEC_TASK that could not be decoded. Counted and logged. */
 void exec_on_bad_message(exec_node_t *node, const char *channel,

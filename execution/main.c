@@ -67,7 +67,7 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
     exec_on_bad_message(a->node, channel, "cannot decode an exec_task_t");
     return;
   }
-  if (exec_on_task(a->node, &t) == 0)
+  if (exec_on_task(a->node, &t) == EXEC_TASK_ACCEPTED)
     fprintf(stderr,
             PROG ": task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
             "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g\n",

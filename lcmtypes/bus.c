@@ -8,17 +8,17 @@
 #include <string.h>
 #include <time.h>
 
-int firas_channel_name(char *out, size_t out_len, const char *prefix,
-                       const char *base)
+firas_status_t firas_channel_name(char *out, size_t out_len,
+                                  const char *prefix, const char *base)
 {
   if (!out || out_len == 0)
-    return -1;
+    return FIRAS_ERR_INVALID_ARG;
   int n = snprintf(out, out_len, "%s%s", prefix ? prefix : "", base);
   if (n < 0 || (size_t)n >= out_len) {
     out[0] = '\0';
-    return -1;
+    return FIRAS_ERR_INVALID_ARG;
   }
-  return 0;
+  return FIRAS_OK;
 }
 
 int firas_all_finite(const double *v, int n)

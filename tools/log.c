@@ -64,13 +64,8 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   if (!path || !out)
     return FIRAS_ERR_INVALID_ARG;
   *out = NULL;
-  char ch_state[FIRAS_CHANNEL_MAX], ch_cmd[FIRAS_CHANNEL_MAX],
-      ch_task[FIRAS_CHANNEL_MAX], ch_status[FIRAS_CHANNEL_MAX], ch_scn[FIRAS_CHANNEL_MAX];
-  if (firas_channel_name(ch_state, sizeof ch_state, prefix, FIRAS_CH_ARM_STATE) ||
-      firas_channel_name(ch_cmd, sizeof ch_cmd, prefix, FIRAS_CH_ARM_COMMAND) ||
-      firas_channel_name(ch_task, sizeof ch_task, prefix, FIRAS_CH_EXEC_TASK) ||
-      firas_channel_name(ch_status, sizeof ch_status, prefix, FIRAS_CH_EXEC_STATUS) ||
-      firas_channel_name(ch_scn, sizeof ch_scn, prefix, FIRAS_CH_SCENARIO))
+  firas_channels_t ch;
+  if (firas_channels_make(&ch, prefix) != FIRAS_OK)
     return FIRAS_ERR_INVALID_ARG;
   lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
   if (!el)
@@ -84,15 +79,15 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   lcm_eventlog_event_t *ev;
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
-    if (!strcmp(ev->channel, ch_state))
+    if (!strcmp(ev->channel, ch.arm_state))
       APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t, ev);
-    else if (!strcmp(ev->channel, ch_cmd))
+    else if (!strcmp(ev->channel, ch.arm_command))
       APPEND(log, commands, &log->command_wall_us, log->num_commands, cap_c, firas_arm_command_t, ev);
-    else if (!strcmp(ev->channel, ch_task))
+    else if (!strcmp(ev->channel, ch.exec_task))
       APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t, ev);
-    else if (!strcmp(ev->channel, ch_status))
+    else if (!strcmp(ev->channel, ch.exec_status))
       APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t, ev);
-    else if (!strcmp(ev->channel, ch_scn) && keep_scenario(log, ev) < 0)
+    else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
     lcm_eventlog_free_event(ev);
   }

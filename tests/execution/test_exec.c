@@ -89,8 +89,8 @@ START_TEST(silent_before_a_task_then_answers_every_state)
       ck_assert_int_eq(exec_node_status(node)->state, FIRAS_EXEC_STATUS_T_IDLE);
   }
   firas_exec_task_t t = task(1);
-  ck_assert_int_eq(exec_on_task(node, &t), 0);
-  ck_assert_int_eq(exec_on_task(node, &t), 1); /* repeat: no-op */
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_REPEAT);
   for (int k = 0; k < 30; k++) {
     exec_arm_state_t s = state_at(k);
     if (k == 0)
@@ -133,7 +133,7 @@ START_TEST(bad_states_dropped_and_counted)
   } while (0)
 #define EXPECT_TASK_DROP(expr)                                               \
   do {                                                                       \
-    ck_assert_int_eq((expr), -1);                                            \
+    ck_assert_int_eq((expr), EXEC_TASK_DROPPED);                             \
     ck_assert_int_eq(dropped(), ++d);                                        \
   } while (0)
   s = state_at(11);
@@ -195,7 +195,7 @@ START_TEST(bad_states_dropped_and_counted)
   b = task(0);
   EXPECT_TASK_DROP(exec_on_task(node, &b));
   b = task(3);
-  ck_assert_int_eq(exec_on_task(node, &b), 0);
+  ck_assert_int_eq(exec_on_task(node, &b), EXEC_TASK_ACCEPTED);
   b = task(2); /* backwards */
   EXPECT_TASK_DROP(exec_on_task(node, &b));
   /* task 3 replaced task 1 at the next state */
@@ -413,7 +413,7 @@ START_TEST(bad_field_tasks_dropped)
   static firas_primitive_msg_t prim2;
   static firas_psp_t psp2[3];
   static double rho2[FIRAS_MAX_JOINTS];
-#define BAD_TASK(mod)                                                          do {                                                                           firas_exec_task_t b = field_task(++id, c);                                   memcpy(objs2, g_objs, sizeof objs2);                                         prim2 = g_prims[0];                                                          objs2[0].primitives = &prim2;                                                memcpy(psp2, g_psps, sizeof psp2);                                           memcpy(rho2, g_rho_q, sizeof rho2);                                          b.objects = objs2;                                                           b.psps = psp2;                                                               b.rho_q = rho2;                                                              mod;                                                                         ck_assert_msg(exec_on_task(node, &b) == -1, "accepted: %s", #mod);           ck_assert_int_eq(dropped(), ++d);                                          } while (0)
+#define BAD_TASK(mod)                                                          do {                                                                           firas_exec_task_t b = field_task(++id, c);                                   memcpy(objs2, g_objs, sizeof objs2);                                         prim2 = g_prims[0];                                                          objs2[0].primitives = &prim2;                                                memcpy(psp2, g_psps, sizeof psp2);                                           memcpy(rho2, g_rho_q, sizeof rho2);                                          b.objects = objs2;                                                           b.psps = psp2;                                                               b.rho_q = rho2;                                                              mod;                                                                         ck_assert_msg(exec_on_task(node, &b) == EXEC_TASK_DROPPED, "accepted: %s", #mod);           ck_assert_int_eq(dropped(), ++d);                                          } while (0)
   BAD_TASK(b.potential = 2);
   BAD_TASK(b.potential = -1);
   BAD_TASK(b.num_objects = FIRAS_MAX_OBJECTS + 1);
@@ -449,7 +449,7 @@ START_TEST(bad_field_tasks_dropped)
 #undef BAD_TASK
   /* the good one (a later id) is accepted and acts */
   good.task_id = ++id;
-  ck_assert_int_eq(exec_on_task(node, &good), 0);
+  ck_assert_int_eq(exec_on_task(node, &good), EXEC_TASK_ACCEPTED);
   exec_arm_state_t s = state_at(0);
   ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
   ck_assert_int_eq(exec_node_command(node)->task_id, id);
@@ -472,7 +472,7 @@ START_TEST(field_status_over_interval)
   const double rr = hypot(tool[0], tool[2]);
   double c[3] = {tool[0] + 0.35 * tool[2] / rr, tool[1], tool[2] - 0.35 * tool[0] / rr};
   firas_exec_task_t t = field_task(1, c);
-  ck_assert_int_eq(exec_on_task(node, &t), 0);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
   /* ticks 0..9: the arm (as the plant says) moves the tool toward the sphere
    * and back; the smallest clearance is at tick 4 */
   double expect = 1e9;

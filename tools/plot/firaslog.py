@@ -21,7 +21,10 @@ except ImportError as e:  # pragma: no cover - said once, clearly
     raise SystemExit(f"firas plot: {e}: run it through ./firas plot (it sets up "
                      "build/venv and lcm-gen's Python types)")
 
-STATE_NAMES = {0: "IDLE", 1: "MOVING", 2: "REACHED", 3: "STALLED", 4: "FAULT"}
+# The execution level's states, named by the message's own constants
+# (lcmtypes/exec_status_t.lcm), as firas_exec_state_name() names them in C.
+STATE_NAMES = {v: k for k, v in vars(exec_status_t).items()
+               if k.isupper() and isinstance(v, int)}
 
 
 class LogError(Exception):

@@ -32,11 +32,12 @@ extern "C" {
 #define FIRAS_CHANNEL_MAX 128
 
 /**
- * Writes prefix + base into out. Returns 0, or -1 if it does not fit in
- * out_len bytes (out is then an empty string).
+ * Writes prefix + base into out (prefix NULL: none). Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG if out is NULL, out_len is 0 or
+ *         the name does not fit in out_len bytes (out is then empty).
  */
-int firas_channel_name(char *out, size_t out_len, const char *prefix,
-                       const char *base);
+firas_status_t firas_channel_name(char *out, size_t out_len,
+                                  const char *prefix, const char *base);
 
 /** 1 if all n values are finite (n == 0 gives 1), else 0. */
 int firas_all_finite(const double *v, int n);
