@@ -18,8 +18,16 @@ target_link_libraries(firas-scenario-check PRIVATE firas_model firas_proc PkgCon
 add_executable(firas-progress progress.c)
 target_link_libraries(firas-progress PRIVATE firas_proc m)
 
+# A scenario's arm as an Orocos KDL chain and KDL's solvers on it: the
+# reference model/ is checked against (tests/model) and timed against.
+pkg_check_modules(KDL REQUIRED IMPORTED_TARGET GLOBAL orocos-kdl)
+add_library(firas_kdl STATIC kdl_chain.cpp kdl_kernels.cpp)
+target_include_directories(firas_kdl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(firas_kdl PUBLIC firas_model PkgConfig::KDL)
+
+# The benchmark's measuring parts (tools/bench.sh runs them).
 add_executable(firas-bench firas_bench.c)
-target_link_libraries(firas-bench PRIVATE firas_control firas_proc)
+target_link_libraries(firas-bench PRIVATE firas_control firas_kdl firas_proc m)
 
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)

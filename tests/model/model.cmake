@@ -11,8 +11,8 @@ target_link_libraries(test_model PRIVATE firas_test_fixtures firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME model.kinematics_dynamics COMMAND test_model)
 
-pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
+# The KDL chain is tools/'s firas_kdl (firas-bench times against the same).
 add_executable(test_model_kdl ${CMAKE_CURRENT_LIST_DIR}/test_model_kdl.cpp)
-target_link_libraries(test_model_kdl PRIVATE firas_test_fixtures PkgConfig::KDL
+target_link_libraries(test_model_kdl PRIVATE firas_test_fixtures firas_kdl
   firas_check_main Eigen3::Eigen)
 add_test(NAME model.against_kdl COMMAND test_model_kdl)

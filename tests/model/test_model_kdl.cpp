@@ -1,12 +1,14 @@
 // model/ against Orocos KDL, an independent implementation: the same arm
 // built as a KDL chain must give the same link frames, tool Jacobian,
-// gravity torques and mass matrix.
+// gravity torques and mass matrix. The chain: tools/kdl_chain.cpp (the one
+// firas-bench times model/ against).
 #include <cstdlib>
 
-#include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
+
+#include "firas/kdl_chain.hpp"
 
 // After the C++ headers: check.h defines macros (fail) that clash with them.
 #include "check_main.h"
@@ -15,40 +17,6 @@ extern "C" {
 #include "firas/model.h"
 #include "model_fixtures.h"
 }
-
-namespace {
-
-KDL::Frame pose_frame(const firas_pose_t &p)
-{
-  return KDL::Frame(KDL::Rotation::RPY(p.rpy[0], p.rpy[1], p.rpy[2]),
-                    KDL::Vector(p.xyz[0], p.xyz[1], p.xyz[2]));
-}
-
-// Segment 0: the base; then per joint a fixed segment (its origin) and a
-// moving one (the joint and its link); last the tool point.
-KDL::Chain kdl_chain(const firas_scenario_t &sc)
-{
-  KDL::Chain chain;
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), pose_frame(sc.base)));
-  for (int i = 0; i < sc.num_joints; i++) {
-    const firas_joint_spec_t &j = sc.joints[i];
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), pose_frame(j.origin)));
-    KDL::Joint::JointType type =
-        j.type == FIRAS_JOINT_PRISMATIC ? KDL::Joint::TransAxis : KDL::Joint::RotAxis;
-    KDL::Joint joint(KDL::Vector::Zero(), KDL::Vector(j.axis[0], j.axis[1], j.axis[2]),
-                     type);
-    const double *I = j.inertia;
-    KDL::RigidBodyInertia inertia(
-        j.mass, KDL::Vector(j.com[0], j.com[1], j.com[2]),
-        KDL::RotationalInertia(I[0], I[1], I[2], I[3], I[4], I[5]));
-    chain.addSegment(KDL::Segment(joint, KDL::Frame::Identity(), inertia));
-  }
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
-                                KDL::Frame(KDL::Vector(sc.tool[0], sc.tool[1], sc.tool[2]))));
-  return chain;
-}
-
-} // namespace
 
 START_TEST(same_as_kdl)
 {
@@ -60,7 +28,7 @@ START_TEST(same_as_kdl)
   ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
   ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
   const int n = sc.num_joints;
-  KDL::Chain chain = kdl_chain(sc);
+  KDL::Chain chain = firas::kdl_chain(sc);
   ck_assert_int_eq((int)chain.getNrOfJoints(), n);
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
@@ -76,7 +44,7 @@ START_TEST(same_as_kdl)
     firas_fk(model, data, qa);
     for (int i = 0; i < n; i++) {
       KDL::Frame f;
-      ck_assert_int_ge(fk.JntToCart(q, f, 2 * i + 3), 0);
+      ck_assert_int_ge(fk.JntToCart(q, f, firas::kdl_link_segment(i)), 0);
       double R[9], p[3];
       firas_link_pose(model, data, i, R, p);
       for (int r = 0; r < 3; r++) {
