@@ -1,8 +1,12 @@
 /* firas-bench: the measuring parts of the benchmark (tools/bench.sh runs
- * them and prints the table).
+ * them and prints the table; its --help says what every line means).
  *   firas-bench control SCENARIO [TICKS]   execution tick compute time
- *   firas-bench field SCENARIO [TICKS]     the same among 10 primitives, 30 PSPs
- *   firas-bench pong                       answers every PING with a PONG
+ *   firas-bench field SCENARIO [TICKS]     the same among 10 primitives x 30
+ *                                          PSPs, interleaved with the bare
+ *                                          tick, and the ratio; the field's
+ *                                          set-up time
+ *   firas-bench kernels SCENARIO [CALLS]   model/ against Orocos KDL
+ *   firas-bench pong [SECONDS]             answers every PING with a PONG
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
@@ -16,6 +20,8 @@
 
 #include "firas/bus.h"
 #include "firas/control.h"
+#include "firas/kdl_kernels.h"
+#include "firas/model.h"
 #include "firas/proc.h"
 #include "firas_arm_state_t.h"
 
@@ -23,6 +29,110 @@ static int cmp_i64(const void *a, const void *b)
 {
   int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
   return (x > y) - (x < y);
+}
+
+/* Sorts ns[0..n) and gives its median and 99th percentile. */
+static void stats(int64_t *ns, int n, int64_t *med, int64_t *p99)
+{
+  qsort(ns, (size_t)n, sizeof *ns, cmp_i64);
+  *med = ns[n / 2];
+  *p99 = ns[(int)(0.99 * n)];
+}
+
+static firas_status_t load(const char *path, firas_scenario_t *sc)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_load(path, sc, err, sizeof err);
+  if (st != FIRAS_OK)
+    fprintf(stderr, "firas-bench: %s\n", err);
+  return st;
+}
+
+/* A positive count from an optional argument. */
+static int count_arg(char **a, int n, int i, int dflt)
+{
+  int v = n > i ? atoi(a[i]) : dflt;
+  return v > 0 ? v : dflt;
+}
+
+/* A random state within the joint limits, as a run has: no cache is warm
+ * for free. */
+static void random_state(const firas_scenario_t *sc, double *q, double *qd)
+{
+  for (int i = 0; i < sc->num_joints; i++) {
+    const firas_joint_spec_t *j = &sc->joints[i];
+    q[i] = j->lower + (j->upper - j->lower) * drand48();
+    if (qd)
+      qd[i] = j->velocity * (drand48() - 0.5);
+  }
+}
+
+/* ------------------------------------------------------------ ticks */
+
+typedef struct {
+  firas_model_t *model;
+  firas_control_t *ctl;
+  firas_control_task_t task;
+} arm_t;
+
+static void arm_destroy(arm_t *a)
+{
+  firas_control_destroy(a->ctl);
+  firas_model_destroy(a->model);
+}
+
+/* The controller of sc's arm with the task of its plan's first goal. */
+static firas_status_t arm_create(const firas_scenario_t *sc, arm_t *a)
+{
+  memset(a, 0, sizeof *a);
+  firas_control_options_t opt = firas_control_options_from_scenario(sc);
+  opt.log = NULL;
+  if (firas_model_create(sc, &a->model) != FIRAS_OK ||
+      firas_control_create(a->model, &opt, &a->ctl) != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: cannot build the controller for %s\n", sc->name);
+    arm_destroy(a);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  a->task.xi1 = sc->control.xi1;
+  a->task.xi2 = sc->control.xi2;
+  memcpy(a->task.goal, sc->plan[0].goal, sizeof a->task.goal);
+  memcpy(a->task.kp, sc->control.kp, sizeof a->task.kp);
+  return FIRAS_OK;
+}
+
+/* Times `ticks` ticks at random states from seed into ns. */
+static void time_ticks(const firas_scenario_t *sc, arm_t *a, long seed,
+                       int64_t *ns, int ticks)
+{
+  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
+  srand48(seed);
+  for (int k = 0; k < ticks; k++) {
+    random_state(sc, q, qd);
+    int64_t t0 = firas_wall_ns();
+    firas_control_step(a->ctl, &a->task, q, qd, tau, NULL);
+    ns[k] = firas_wall_ns() - t0;
+  }
+}
+
+static firas_status_t cmd_control(const firas_proc_t *p, char **a, int n)
+{
+  (void)p;
+  static firas_scenario_t sc;
+  arm_t arm;
+  firas_status_t st = load(a[1], &sc);
+  if (st != FIRAS_OK || (st = arm_create(&sc, &arm)) != FIRAS_OK)
+    return st;
+  int ticks = count_arg(a, n, 2, 20000);
+  int64_t *ns = malloc((size_t)ticks * sizeof *ns), med, p99;
+  if (!ns)
+    return FIRAS_ERR_NOMEM;
+  time_ticks(&sc, &arm, 7, ns, ticks);
+  stats(ns, ticks, &med, &p99);
+  printf("tick %s: %d joints, median %lld ns, p99 %lld ns\n", sc.name,
+         sc.num_joints, (long long)med, (long long)p99);
+  free(ns);
+  arm_destroy(&arm);
+  return FIRAS_OK;
 }
 
 /* The field of the "field" benchmark: ten primitives of every kind around
@@ -54,60 +164,214 @@ static void bench_field(const firas_scenario_t *sc, firas_field_t *f)
     f->num_psps = 30;
 }
 
-static firas_status_t bench_control(const char *path, int ticks, int with_field)
+/* Times firas_control_set_field(field) (the set-up a task with objects
+ * costs the thread that applies it): the median of `reps` calls, ns. */
+static int64_t time_setup(arm_t *a, const firas_field_t *field, int reps)
 {
-  static firas_scenario_t sc;
-  char err[FIRAS_ERR_LEN];
-  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
-  if (st != FIRAS_OK) {
-    fprintf(stderr, "%s\n", err);
-    return st;
+  int64_t ns[16];
+  reps = reps > 16 ? 16 : reps;
+  for (int k = 0; k < reps; k++) {
+    int64_t t0 = firas_wall_ns();
+    if (firas_control_set_field(a->ctl, field) != FIRAS_OK)
+      return -1;
+    ns[k] = firas_wall_ns() - t0;
   }
-  firas_model_t *model = NULL;
-  firas_control_t *ctl = NULL;
-  firas_control_options_t opt = firas_control_options_from_scenario(&sc);
-  opt.log = NULL;
-  if (firas_model_create(&sc, &model) != FIRAS_OK ||
-      firas_control_create(model, &opt, &ctl) != FIRAS_OK) {
-    fprintf(stderr, "firas-bench: cannot build the controller for %s\n", path);
+  int64_t med, p99;
+  stats(ns, reps, &med, &p99);
+  return med;
+}
+
+/* The bare tick and the tick among the field's obstacles, in alternating
+ * batches over the same states (both see the same machine), and their
+ * ratio; the field's set-up time. */
+static firas_status_t cmd_field(const firas_proc_t *p, char **a, int n)
+{
+  (void)p;
+  static firas_scenario_t sc;
+  static firas_field_t field;
+  arm_t bare, obst;
+  firas_status_t st = load(a[1], &sc);
+  if (st != FIRAS_OK || (st = arm_create(&sc, &bare)) != FIRAS_OK ||
+      (st = arm_create(&sc, &obst)) != FIRAS_OK)
+    return st;
+  bench_field(&sc, &field);
+  int64_t setup = time_setup(&obst, &field, 9);
+  if (setup < 0) {
+    fprintf(stderr, "firas-bench: the benchmark field was refused\n");
     return FIRAS_ERR_INVALID_ARG;
   }
-  static firas_field_t field;
-  if (with_field) {
-    bench_field(&sc, &field);
-    if (firas_control_set_field(ctl, &field) != FIRAS_OK) {
-      fprintf(stderr, "firas-bench: the benchmark field was refused\n");
+  const int batch = 100, want = count_arg(a, n, 2, 5000);
+  const int ticks = want < batch ? batch : want / batch * batch;
+  int64_t *ns0 = malloc(2 * (size_t)ticks * sizeof *ns0), *ns1 = ns0 + ticks;
+  if (!ns0)
+    return FIRAS_ERR_NOMEM;
+  for (int b = 0; b < ticks; b += batch) {
+    time_ticks(&sc, &bare, b, ns0 + b, batch);
+    time_ticks(&sc, &obst, b, ns1 + b, batch);
+  }
+  int64_t med0, p990, med1, p991;
+  stats(ns0, ticks, &med0, &p990);
+  stats(ns1, ticks, &med1, &p991);
+  printf("field %s: %d primitives x %d PSPs, median %lld ns, p99 %lld ns, "
+         "p99/median %.2f; bare median %lld ns, p99 %lld ns; field/bare median %.2f\n",
+         sc.name, field.num_objects, field.num_psps, (long long)med1,
+         (long long)p991, (double)p991 / (double)med1, (long long)med0,
+         (long long)p990, (double)med1 / (double)med0);
+  printf("setup %s: set_field of %d primitives x %d PSPs on the calling thread "
+         "%lld ns, %lld ns per primitive\n", sc.name, field.num_objects,
+         field.num_psps, (long long)setup, (long long)(setup / field.num_objects));
+  free(ns0);
+  arm_destroy(&bare);
+  arm_destroy(&obst);
+  return FIRAS_OK;
+}
+
+/* ------------------------------------------------------- model vs KDL */
+
+typedef struct {
+  const firas_model_t *model;
+  firas_data_t *data;
+  firas_kdl_t *kdl;
+  int n;
+  double out[6 * FIRAS_MAX_JOINTS * FIRAS_MAX_JOINTS];
+} kctx_t;
+
+/* Every kernel starts from q and does all it needs (firas: firas_fk
+ * first, as KDL's solvers run their own recursion). */
+typedef firas_status_t (*kernel_fn)(kctx_t *c, const double *q);
+
+static firas_status_t m_fk(kctx_t *c, const double *q)
+{
+  return firas_fk(c->model, c->data, q);
+}
+
+static firas_status_t m_tool_jacobian(kctx_t *c, const double *q)
+{
+  double x[3];
+  firas_status_t st = firas_fk(c->model, c->data, q);
+  if (st == FIRAS_OK)
+    st = firas_tool(c->model, c->data, x, c->out);
+  if (st == FIRAS_OK)
+    st = firas_link_angular_jacobian(c->model, c->data, c->n - 1, c->out + 3 * c->n);
+  return st;
+}
+
+static firas_status_t m_link_jacobians(kctx_t *c, const double *q)
+{
+  static const double origin[3] = {0, 0, 0};
+  firas_status_t st = firas_fk(c->model, c->data, q);
+  for (int i = 0; i < c->n && st == FIRAS_OK; i++) {
+    st = firas_point_jacobian(c->model, c->data, i, origin, c->out);
+    if (st == FIRAS_OK)
+      st = firas_link_angular_jacobian(c->model, c->data, i, c->out + 3 * c->n);
+  }
+  return st;
+}
+
+static firas_status_t m_gravity(kctx_t *c, const double *q)
+{
+  firas_status_t st = firas_fk(c->model, c->data, q);
+  return st == FIRAS_OK ? firas_gravity_torque(c->model, c->data, c->out) : st;
+}
+
+static firas_status_t m_mass(kctx_t *c, const double *q)
+{
+  firas_status_t st = firas_fk(c->model, c->data, q);
+  return st == FIRAS_OK ? firas_mass_matrix(c->model, c->data, c->out) : st;
+}
+
+static firas_status_t k_fk(kctx_t *c, const double *q) { return firas_kdl_fk(c->kdl, q); }
+static firas_status_t k_tool_jacobian(kctx_t *c, const double *q)
+{
+  return firas_kdl_tool_jacobian(c->kdl, q);
+}
+static firas_status_t k_link_jacobians(kctx_t *c, const double *q)
+{
+  return firas_kdl_link_jacobians(c->kdl, q);
+}
+static firas_status_t k_gravity(kctx_t *c, const double *q)
+{
+  return firas_kdl_gravity(c->kdl, q, c->out);
+}
+static firas_status_t k_mass(kctx_t *c, const double *q)
+{
+  return firas_kdl_mass(c->kdl, q, c->out);
+}
+
+static const struct {
+  const char *name;
+  kernel_fn firas, kdl;
+} kernels[] = {
+    {"fk (every link frame)", m_fk, k_fk},
+    {"tool Jacobian (6 x n)", m_tool_jacobian, k_tool_jacobian},
+    {"every link Jacobian (6 x n each)", m_link_jacobians, k_link_jacobians},
+    {"gravity torques", m_gravity, k_gravity},
+    {"mass matrix", m_mass, k_mass},
+};
+
+enum { KERNEL_QS = 64, KERNEL_ROUNDS = 11 };
+
+/* ns per call of f over `calls` calls cycling through qs; -1 if it fails. */
+static double time_kernel(kernel_fn f, kctx_t *c, const double *qs, int calls)
+{
+  int64_t t0 = firas_wall_ns();
+  for (int k = 0; k < calls; k++)
+    if (f(c, qs + (k % KERNEL_QS) * FIRAS_MAX_JOINTS) != FIRAS_OK)
+      return -1;
+  return (double)(firas_wall_ns() - t0) / calls;
+}
+
+/* One kernel: firas and KDL in alternating rounds, the median of each. */
+static firas_status_t kernel_line(const firas_scenario_t *sc, int i, kctx_t *c,
+                                  const double *qs, int calls)
+{
+  int64_t f[KERNEL_ROUNDS], k[KERNEL_ROUNDS], mf, mk, unused;
+  const int per_round = calls / KERNEL_ROUNDS + 1;
+  for (int r = 0; r < KERNEL_ROUNDS; r++) {
+    f[r] = (int64_t)(1000 * time_kernel(kernels[i].firas, c, qs, per_round));
+    k[r] = (int64_t)(1000 * time_kernel(kernels[i].kdl, c, qs, per_round));
+    if (f[r] < 0 || k[r] < 0) {
+      fprintf(stderr, "firas-bench: kernel %s failed\n", kernels[i].name);
       return FIRAS_ERR_INVALID_ARG;
     }
   }
-  firas_control_task_t task = {.xi1 = sc.control.xi1, .xi2 = sc.control.xi2};
-  memcpy(task.goal, sc.plan[0].goal, sizeof task.goal);
-  memcpy(task.kp, sc.control.kp, sizeof task.kp);
-  int64_t *ns = malloc((size_t)ticks * sizeof *ns);
-  double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
-  srand48(7);
-  for (int k = 0; k < ticks; k++) {
-    /* A fresh state every tick, as a run has: no cache is warm for free. */
-    for (int i = 0; i < sc.num_joints; i++) {
-      const firas_joint_spec_t *j = &sc.joints[i];
-      q[i] = j->lower + (j->upper - j->lower) * drand48();
-      qd[i] = j->velocity * (drand48() - 0.5);
-    }
-    int64_t t0 = firas_wall_ns();
-    firas_control_step(ctl, &task, q, qd, tau, NULL);
-    ns[k] = firas_wall_ns() - t0;
-  }
-  qsort(ns, (size_t)ticks, sizeof *ns, cmp_i64);
-  printf("%s %d %lld %lld", sc.name, sc.num_joints, (long long)ns[ticks / 2],
-         (long long)ns[(int)(0.99 * ticks)]);
-  if (with_field)
-    printf(" %d %d", field.num_objects, field.num_psps);
-  printf("\n");
-  free(ns);
-  firas_control_destroy(ctl);
-  firas_model_destroy(model);
+  stats(f, KERNEL_ROUNDS, &mf, &unused);
+  stats(k, KERNEL_ROUNDS, &mk, &unused);
+  printf("kdl %s %s: firas %.0f ns, KDL %.0f ns, firas/KDL %.2f\n", sc->name,
+         kernels[i].name, mf / 1000.0, mk / 1000.0, mk > 0 ? (double)mf / mk : 0.0);
   return FIRAS_OK;
 }
+
+static firas_status_t cmd_kernels(const firas_proc_t *p, char **a, int n)
+{
+  (void)p;
+  static firas_scenario_t sc;
+  static kctx_t c;
+  static double qs[KERNEL_QS * FIRAS_MAX_JOINTS];
+  firas_model_t *model = NULL;
+  firas_status_t st = load(a[1], &sc);
+  if (st != FIRAS_OK)
+    return st;
+  if ((st = firas_model_create(&sc, &model)) != FIRAS_OK ||
+      (st = firas_data_create(model, &c.data)) != FIRAS_OK ||
+      (st = firas_kdl_create(&sc, &c.kdl)) != FIRAS_OK)
+    fprintf(stderr, "firas-bench: cannot build the models of %s\n", sc.name);
+  c.model = model;
+  c.n = sc.num_joints;
+  srand48(11);
+  for (int k = 0; k < KERNEL_QS; k++)
+    random_state(&sc, qs + k * FIRAS_MAX_JOINTS, NULL);
+  const int calls = count_arg(a, n, 2, 200000);
+  const int num = (int)(sizeof kernels / sizeof kernels[0]);
+  for (int i = 0; i < num && st == FIRAS_OK; i++)
+    st = kernel_line(&sc, i, &c, qs, calls);
+  firas_kdl_destroy(c.kdl);
+  firas_data_destroy(c.data);
+  firas_model_destroy(model);
+  return st;
+}
+
+/* -------------------------------------------------------- the bus */
 
 /* Ping-pong carries an ARM_STATE-sized message (6 joints) each way. */
 typedef struct {
@@ -135,22 +399,28 @@ static void on_pong(const lcm_recv_buf_t *rbuf, const char *ch,
   pp->count++;
 }
 
-static firas_status_t bench_pingpong(const firas_proc_t *p, int ping,
-                                     double seconds)
+static firas_status_t cmd_pong(const firas_proc_t *p, char **a, int n)
 {
   pp_t pp = {0};
   if (firas_proc_lcm(p, &pp.lcm) != FIRAS_OK)
     return FIRAS_ERR_LCM;
+  const double seconds = n > 1 ? atof(a[1]) : 30;
+  firas_arm_state_t_subscribe(pp.lcm, "PING", on_ping, &pp);
+  int64_t end = firas_wall_ns() + (int64_t)(seconds * 1e9);
+  while (firas_wall_ns() < end)
+    lcm_handle_timeout(pp.lcm, 100);
+  lcm_destroy(pp.lcm);
+  return FIRAS_OK;
+}
+
+static firas_status_t cmd_ping(const firas_proc_t *p, char **a, int n)
+{
+  pp_t pp = {0};
+  if (firas_proc_lcm(p, &pp.lcm) != FIRAS_OK)
+    return FIRAS_ERR_LCM;
+  const double seconds = n > 1 ? atof(a[1]) : 3;
   double v[6] = {0};
   firas_arm_state_t msg = {.num_joints = 6, .q = v, .qd = v, .tau = v};
-  if (!ping) {
-    firas_arm_state_t_subscribe(pp.lcm, "PING", on_ping, &pp);
-    int64_t end = firas_wall_ns() + (int64_t)(seconds * 1e9);
-    while (firas_wall_ns() < end)
-      lcm_handle_timeout(pp.lcm, 100);
-    lcm_destroy(pp.lcm);
-    return FIRAS_OK;
-  }
   firas_arm_state_t_subscribe(pp.lcm, "PONG", on_pong, &pp);
   /* Wait for the pong process to answer before timing. */
   int64_t give_up = firas_wall_ns() + 5000000000LL;
@@ -200,12 +470,12 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   w->misses = msg->deadline_misses;
 }
 
-static firas_status_t bench_watch(const firas_proc_t *p, double seconds,
-                                  const char *prefix)
+static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
 {
+  const double seconds = n > 1 ? atof(a[1]) : 3;
   lcm_t *lcm = NULL;
   firas_channels_t chs;
-  if (firas_channels_make(&chs, prefix) != FIRAS_OK) {
+  if (firas_channels_make(&chs, n > 2 ? a[2] : "") != FIRAS_OK) {
     fprintf(stderr, "firas-bench: PREFIX: too long\n");
     return FIRAS_ERR_INVALID_ARG;
   }
@@ -231,30 +501,65 @@ static firas_status_t bench_watch(const firas_proc_t *p, double seconds,
   return FIRAS_OK;
 }
 
-static const char usage[] =
-    "usage: firas-bench [--lcm-url URL] control|field SCENARIO [TICKS] | pong [S] |\n"
-    "                   ping [S] | watch [S] [PREFIX]\n"
-    "  control SCENARIO [TICKS]  execution tick compute time (default 20000)\n"
-    "  field SCENARIO [TICKS]    the same among 10 primitives, 30 PSPs (5000)\n"
-    "  pong [S]                  answers every PING with a PONG for S s (30)\n"
-    "  ping [S]                  round trips per second to pong over S s (3)\n"
-    "  watch [S] [PREFIX]        ARM_STATE rate and deadline misses over S s (3)\n";
+/* ------------------------------------------------------ the commands */
 
-/* The measurement args names, with its arguments after it. */
+static const char usage[] =
+    "usage: firas-bench [--lcm-url URL] MEASUREMENT [ARGS]\n"
+    "The measuring parts of ./firas bench (tools/bench.sh --help says what its\n"
+    "table's lines mean). Times are wall-clock ns on this machine, as loaded.\n"
+    "  control SCENARIO [TICKS]  execution tick (firas_control_step at random\n"
+    "                            states, no obstacles), default 20000 ticks:\n"
+    "                            'tick NAME: N joints, median NS ns, p99 NS ns'\n"
+    "  field SCENARIO [TICKS]    the tick among 10 primitives x 30 PSPs and the\n"
+    "                            bare tick in alternating batches over the same\n"
+    "                            states (5000 each): 'field NAME: ... median, p99,\n"
+    "                            p99/median; bare median, p99; field/bare median';\n"
+    "                            and 'setup NAME: ...' the median time of\n"
+    "                            firas_control_set_field for that field\n"
+    "  kernels SCENARIO [CALLS]  model/ against Orocos KDL on the same arm (the\n"
+    "                            chain of tests/model), firas and KDL in\n"
+    "                            alternating rounds (200000 calls each), each\n"
+    "                            from joint values: 'kdl NAME KERNEL: firas NS ns,\n"
+    "                            KDL NS ns, firas/KDL RATIO' for every link frame,\n"
+    "                            the tool Jacobian, every link Jacobian (KDL: one\n"
+    "                            solver call per link), gravity, mass matrix\n"
+    "  pong [S]                  answers every PING with a PONG for S s (30)\n"
+    "  ping [S]                  round trips per second to pong over S s (3):\n"
+    "                            prints the rate\n"
+    "  watch [S] [PREFIX]        ARM_STATE over S s (3): prints 'RATE MISSES\n"
+    "                            TICKS' (ticks/s, the plant's deadline misses)\n"
+    "  --lcm-url URL             the bus (default LCM_DEFAULT_URL)\n"
+    "  --help                    this text\n";
+
+typedef firas_status_t (*cmd_fn)(const firas_proc_t *p, char **a, int n);
+
+/* The measurements: name, how many arguments it needs after its name. */
+static const struct {
+  const char *name;
+  int min_args;
+  cmd_fn fn;
+} cmds[] = {
+    {"control", 1, cmd_control},
+    {"field", 1, cmd_field},
+    {"kernels", 1, cmd_kernels},
+    {"pong", 0, cmd_pong},
+    {"ping", 0, cmd_ping},
+    {"watch", 0, cmd_watch},
+};
+
+/* The measurement a[0] names, with its arguments after it. */
 static firas_status_t run(const firas_proc_t *p, char **a, int n)
 {
-  const char *cmd = a[0];
-  if (n >= 2 && !strcmp(cmd, "control"))
-    return bench_control(a[1], n > 2 ? atoi(a[2]) : 20000, 0);
-  if (n >= 2 && !strcmp(cmd, "field"))
-    return bench_control(a[1], n > 2 ? atoi(a[2]) : 5000, 1);
-  if (!strcmp(cmd, "pong"))
-    return bench_pingpong(p, 0, n > 1 ? atof(a[1]) : 30);
-  if (!strcmp(cmd, "ping"))
-    return bench_pingpong(p, 1, n > 1 ? atof(a[1]) : 3);
-  if (!strcmp(cmd, "watch"))
-    return bench_watch(p, n > 1 ? atof(a[1]) : 3, n > 2 ? a[2] : "");
-  fprintf(stderr, "firas-bench: unknown measurement '%s' (see --help)\n", cmd);
+  for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+    if (strcmp(a[0], cmds[i].name))
+      continue;
+    if (n - 1 < cmds[i].min_args) {
+      fprintf(stderr, "firas-bench: %s needs a SCENARIO (see --help)\n", a[0]);
+      return FIRAS_ERR_INVALID_ARG;
+    }
+    return cmds[i].fn(p, a, n);
+  }
+  fprintf(stderr, "firas-bench: unknown measurement '%s' (see --help)\n", a[0]);
   return FIRAS_ERR_INVALID_ARG;
 }
 
