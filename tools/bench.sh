@@ -1,39 +1,175 @@
 #!/usr/bin/env bash
-# The benchmark table, on a private bus (run through tools/netns.sh):
-# execution tick compute time, lockstep loop rate against a bare LCM
-# ping-pong between two processes, real-time deadline misses over 10 s.
+# The benchmark (./firas bench): every figure of issue 11 and its reference
+# from the same run, on a private bus (run through tools/netns.sh; --help
+# and --markdown's table need no bus). See usage below.
 set -euo pipefail
-build=$1
-bin=$build/bin
 root=$(cd "$(dirname "$0")/.." && pwd)
-scenarios=("$root"/scenarios/theta4.json "$root"/scenarios/rotheta2.json "$root"/scenarios/ram.json)
+
+usage() {
+  cat <<'USAGE'
+usage: tools/bench.sh [--quick] [--realtime-seconds S] [--load-other-core]
+                      [--markdown FILE [--runs N]] BUILD
+       (./firas bench [the same options]: builds, then runs this on a private bus)
+
+Measures on this machine, as loaded now, and prints one line per figure; a
+ratio is always of two figures measured in the same run, back to back:
+
+  machine: CORES, CPU model, kernel, load average (1, 5, 15 min) at the start
+  options: what this run measured with
+Per scenario (theta4, rotheta2, ram):
+  tick NAME: the execution tick (firas_control_step, no obstacles) at random
+      states: median and 99th percentile, ns
+  kdl NAME KERNEL: model/ against Orocos KDL on the same arm (the chain
+      tests/model checks model/ against), ns per call from joint values,
+      and firas/KDL (< 1: firas is faster): every link frame (fk), the tool
+      Jacobian, every link Jacobian (KDL: one solver call per link), the
+      gravity torques, the mass matrix
+  lockstep NAME: plant + execution + plan in lockstep (the plant steps when
+      the command for its last state arrives): ARM_STATE ticks/s; a bare LCM
+      ping-pong between two processes (an ARM_STATE-sized message each way)
+      measured right before and right after it; lockstep / the mean of the
+      two (1 would be a loop as fast as the bus's round trip; goal >= 0.8)
+  realtime NAME: the plant on the wall clock: its deadline misses over the
+      window, of how many ticks, with the other core idle or loaded
+Among obstacles (ram):
+  field ram: the tick among 10 primitives x 30 PSPs and the bare tick, in
+      alternating batches over the same states: median, p99, p99/median;
+      the bare median and p99; field/bare median (goal <= 2, p99/median <= 3)
+  setup ram: firas_control_set_field for that field (what a task with
+      objects costs the thread that applies it), ns, and per primitive
+  render WxH: firas-render --bench: frames/s and the PNG share
+  load after: the load average at the end
+
+Options:
+  --quick               a short run (fewer ticks and calls, 0.3 s windows,
+                        1 s of real time, 5 frames): checks the lines, not
+                        the figures (tests/tools/test_bench_format.sh)
+  --realtime-seconds S  the real-time window per scenario (default 10)
+  --load-other-core     during the real-time windows, a busy loop pinned to
+                        the last CPU (taskset), always killed after
+  --markdown FILE       run the bench N times (default 3), print each run,
+                        and write FILE: the machine, the table of issue 11
+                        (figure | now | goal) with each figure's range over
+                        the runs, KDL's table, every run's lines
+  --runs N              the number of runs for --markdown
+  --help                this text (runs nothing)
+USAGE
+}
+
+quick=0 rt_seconds="" load_core=0 markdown="" runs=3 build=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    -h|--help) usage; exit 0 ;;
+    --quick) quick=1 ;;
+    --realtime-seconds) rt_seconds=${2:?--realtime-seconds needs S}; shift ;;
+    --load-other-core) load_core=1 ;;
+    --markdown) markdown=${2:?--markdown needs FILE}; shift ;;
+    --runs) runs=${2:?--runs needs N}; shift ;;
+    -*) echo "bench.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+    *) [ -z "$build" ] || { echo "bench.sh: unexpected argument '$1'" >&2; exit 2; }
+       build=$1 ;;
+  esac
+  shift
+done
+[ -n "$build" ] || { echo "bench.sh: BUILD folder missing (see --help)" >&2; exit 2; }
+[ -n "$rt_seconds" ] || { rt_seconds=10; [ "$quick" = 0 ] || rt_seconds=1; }
+[[ $rt_seconds =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "bench.sh: --realtime-seconds: expected seconds" >&2; exit 2; }
+[[ $runs =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --runs: expected a positive count" >&2; exit 2; }
+bin=$build/bin
+scenarios=(theta4 rotheta2 ram)
+
+# The sizes of a run.
+if [ "$quick" = 1 ]; then
+  ticks=2000 field_ticks=500 calls=5000 ping_s=0.3 lock_s=0.3 frames=5
+else
+  ticks=20000 field_ticks=5000 calls=100000 ping_s=2 lock_s=2 frames=90
+fi
+
 # A run's processes (plant, execution, plan), their arguments and stop order.
 source "$root/tools/run_processes.sh"
-RUN_BIN=$bin RUN_WALL_TIMEOUT=20
-trap run_kill_all EXIT
+RUN_BIN=$bin RUN_WALL_TIMEOUT=$(awk -v s="$rt_seconds" 'BEGIN { print int(s) + 20 }')
+PONG="" BUSY=""
+cleanup() {
+  run_kill_all
+  local pid
+  for pid in $PONG $BUSY; do kill -KILL "$pid" 2>/dev/null || true; done
+  PONG="" BUSY=""
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
 
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-"$bin/firas-bench" pong 6 & pong=$!
-sleep 0.3
-echo "bare LCM ping-pong (ARM_STATE-sized, 2 processes): $("$bin/firas-bench" ping 3) round trips/s"
-wait $pong 2>/dev/null || true
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", (b > 0 ? a / b : 0) }'; }
 
-printf '%-10s %3s %12s %12s %16s %22s\n' scenario n "tick_med_ns" "tick_p99_ns" "lockstep_ticks/s" "realtime_misses/10s"
-for s in "${scenarios[@]}"; do
-  read -r name n med p99 < <("$bin/firas-bench" control "$s" 20000)
-  # Lockstep: plant, execution and the plan's task; rate read off ARM_STATE.
-  RUN_SCENARIO=$s RUN_PLANT_MODE=--lockstep
+loadavg() { cut -d' ' -f1-3 /proc/loadavg; }
+
+machine_line() {
+  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')," \
+    "$(uname -sr), load $(loadavg)"
+}
+
+# Lockstep ticks/s with a bare ping-pong right before and right after.
+lockstep_line() {
+  local name=$1 before after rate
+  before=$("$bin/firas-bench" ping "$ping_s")
+  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep
   run_start_all plant execution plan
-  read -r rate _ _ < <("$bin/firas-bench" watch 2)
+  read -r rate _ _ < <("$bin/firas-bench" watch "$lock_s")
   run_stop_all
-  # Real time: 10 s on the wall clock.
-  RUN_PLANT_MODE=""
+  after=$("$bin/firas-bench" ping "$ping_s")
+  echo "lockstep $name: $rate ticks/s; bare ping-pong $before before, $after after;" \
+    "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))")"
+}
+
+# The plant on the wall clock; with --load-other-core a busy loop on the
+# last CPU meanwhile.
+realtime_line() {
+  local name=$1 misses ticks other=idle
+  if [ "$load_core" = 1 ]; then
+    other="loaded (busy loop on CPU $(($(nproc) - 1)))"
+    taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
+  fi
+  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=""
   run_start_all plant execution plan
-  read -r _ misses ticks < <("$bin/firas-bench" watch 10)
+  read -r _ misses ticks < <("$bin/firas-bench" watch "$rt_seconds")
   run_stop_all
-  printf '%-10s %3s %12s %12s %16s %15s of %s\n' "$name" "$n" "$med" "$p99" "$rate" "$misses" "$ticks"
+  [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }
+  echo "realtime $name: $misses deadline misses of $ticks ticks in $rt_seconds s, other core $other"
+}
+
+# One whole run of the bench, its lines on stdout.
+bench_run() {
+  machine_line
+  echo "options: quick $([ $quick = 1 ] && echo yes || echo no), real time $rt_seconds s per scenario," \
+    "other core $([ $load_core = 1 ] && echo loaded || echo idle)"
+  "$bin/firas-bench" pong 100000 & PONG=$!
+  local name
+  for name in "${scenarios[@]}"; do
+    "$bin/firas-bench" control "$root/scenarios/$name.json" "$ticks"
+    "$bin/firas-bench" kernels "$root/scenarios/$name.json" "$calls"
+    lockstep_line "$name"
+    realtime_line "$name"
+  done
+  kill -KILL "$PONG" 2>/dev/null || true
+  wait "$PONG" 2>/dev/null || true
+  PONG=""
+  "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"
+  "$bin/firas-render" --bench --frames "$frames"
+  echo "load after: $(loadavg)"
+}
+
+if [ -z "$markdown" ]; then
+  bench_run
+  exit 0
+fi
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/firas-bench.XXXXXX")
+trap 'cleanup; rm -rf "$tmp"' EXIT
+for ((i = 1; i <= runs; i++)); do
+  echo "== run $i of $runs"
+  bench_run | tee "$tmp/run$i.txt"
 done
-
-read -r name n med p99 nobj npsp < <("$bin/firas-bench" field "$root/scenarios/ram.json" 5000)
-echo "execution tick among obstacles ($name, $nobj primitives x $npsp PSPs): median $med ns, p99 $p99 ns"
-"$bin/firas-render" --bench
+python3 "$root/tools/bench_markdown.py" --command "./firas bench --markdown $markdown$(
+  [ "$runs" = 3 ] || echo " --runs $runs")$([ "$quick" = 0 ] || echo " --quick")$(
+  [ "$rt_seconds" = 10 ] || [ "$quick" = 1 ] || echo " --realtime-seconds $rt_seconds")$(
+  [ "$load_core" = 0 ] || echo " --load-other-core")" "$tmp"/run*.txt >"$tmp/page.md"
+mv "$tmp/page.md" "$markdown"
+echo "wrote $markdown"

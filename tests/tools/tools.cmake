@@ -9,3 +9,7 @@ add_test(NAME tools.series
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_tools_series.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
 set_tests_properties(tools.series PROPERTIES TIMEOUT 120)
+# ./firas bench's lines and table (the format, not the figures).
+add_test(NAME tools.bench_format
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_bench_format.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(tools.bench_format PROPERTIES TIMEOUT 300)

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# ./firas bench's output format, not its figures (never timed): --help
+# says what every line means and runs nothing; a --quick run (with the busy
+# loop of --load-other-core) prints every line with its numbers, leaves no
+# process behind, and --markdown writes the table of issue 11 from it.
+# usage: test_bench_format.sh BUILD   (inside tools/netns.sh)
+build=$1
+source "$(dirname "$0")/test_ux_lib.sh"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/firas-bench-format.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# --help: the meaning of every line, from all three entry points; nothing
+# runs (no BUILD needed, nothing built).
+for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
+    "$root/firas bench --quick --help"; do
+  FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
+  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" \
+      "field ram:" "setup ram:" "render WxH:" "--quick" "--realtime-seconds" \
+      "--load-other-core" "--markdown"; do
+    grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
+  done
+  [ ! -e "$tmp/nobuild" ] || fail "$help built something"
+done
+"$build/bin/firas-bench" --help | grep -q 'kernels SCENARIO' || fail "firas-bench --help"
+
+# A quick run: every line, with numbers.
+st=0
+"$root/tools/bench.sh" --quick --load-other-core --runs 1 --markdown "$tmp/b.md" "$build" \
+  >"$tmp/out.txt" 2>"$tmp/err.txt" || st=$?
+[ "$st" = 0 ] || { cat "$tmp/err.txt" >&2; fail "bench.sh exited $st"; }
+N='[0-9]+' R='[0-9]+\.[0-9]+'
+expect() { # REGEX: exactly one line matches
+  local n
+  n=$(grep -cE "^$1\$" "$tmp/out.txt" || true)
+  [ "$n" = 1 ] || { cat "$tmp/out.txt" >&2; fail "$n lines match '$1'"; }
+}
+expect "machine: $N cores, .+, Linux .+, load $R $R $R"
+expect "options: quick yes, real time 1 s per scenario, other core loaded"
+for s in theta4 rotheta2 ram; do
+  expect "tick $s: $N joints, median $N ns, p99 $N ns"
+  for k in 'fk \(every link frame\)' 'tool Jacobian \(6 x n\)' \
+      'every link Jacobian \(6 x n each\)' 'gravity torques' 'mass matrix'; do
+    expect "kdl $s $k: firas $N ns, KDL $N ns, firas/KDL $R"
+  done
+  expect "lockstep $s: $N ticks/s; bare ping-pong $N before, $N after; lockstep/ping-pong $R"
+  expect "realtime $s: $N deadline misses of $N ticks in 1 s, other core loaded \(busy loop on CPU $N\)"
+done
+expect "field ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
+expect "setup ram: set_field of 10 primitives x 30 PSPs on the calling thread $N ns, $N ns per primitive"
+expect "render ${N}x$N: $R frames/s .*"
+expect "load after: $R $R $R"
+
+# Nothing left running: no process of the run, no busy loop.
+left=$(leftovers)
+[ -z "$left" ] || fail "left running: $left"
+ours=$(readlink /proc/self/ns/net)
+for p in /proc/[0-9]*; do
+  [ "$(readlink "$p/ns/net" 2>/dev/null)" = "$ours" ] || continue
+  # (don[e]: the pattern does not match grep's own command line)
+  if grep -qa 'while :; do :; don[e]' "$p/cmdline" 2>/dev/null; then
+    fail "the busy loop ${p#/proc/} is still running"
+  fi
+done
+
+# The page: every row of issue 11's table with numbers, KDL's table, the run.
+for row in "execution tick, ram, no obstacles \| $R µs" \
+    "execution tick, ram among 10 primitives × 30 PSPs \| $R µs median" \
+    "setting a new task with objects \| firas_control_set_field of 10 primitives: $R ms" \
+    "real-time, 1 s per scenario, other core loaded" \
+    "lockstep loop rate over the bare LCM ping-pong" \
+    "ram \| mass matrix \| $N \| $N \| $R"; do
+  grep -qE -- "$row" "$tmp/b.md" || { cat "$tmp/b.md" >&2; fail "the page has no row '$row'"; }
+done
+grep -q -- '--markdown' "$tmp/b.md" || fail "the page does not name its command"
+echo ok

@@ -1,0 +1,165 @@
+#!/usr/bin/env python3
+"""docs/benchmarks.md from the lines of runs of tools/bench.sh (its --help
+says what each line means): the machine, issue 11's table (figure | now |
+goal) with every figure's range over the runs, the model kernels against
+KDL, and every run's lines. Standard library only.
+
+usage: bench_markdown.py --command CMD RUN.txt...   (the page on stdout)
+"""
+import argparse
+import re
+import sys
+
+NUM = r"([0-9.]+)"
+PATTERNS = {
+    "machine": re.compile(r"^machine: (.*), load ([0-9. ]+)$"),
+    "options": re.compile(r"^options: (.*)$"),
+    "tick": re.compile(rf"^tick (\S+): (\d+) joints, median {NUM} ns, p99 {NUM} ns$"),
+    "kdl": re.compile(rf"^kdl (\S+) (.+): firas {NUM} ns, KDL {NUM} ns, firas/KDL {NUM}$"),
+    "lockstep": re.compile(rf"^lockstep (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
+                           rf"{NUM} after; lockstep/ping-pong {NUM}$"),
+    "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
+                           rf"{NUM} s, other core (.*)$"),
+    "field": re.compile(rf"^field (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
+                        rf"p99 {NUM} ns, p99/median {NUM}; bare median {NUM} ns, p99 {NUM} ns; "
+                        rf"field/bare median {NUM}$"),
+    "setup": re.compile(rf"^setup (\S+): .* thread {NUM} ns, {NUM} ns per primitive$"),
+    "render": re.compile(rf"^render (\S+): {NUM} frames/s .*PNG encoding {NUM}% "),
+    "load_after": re.compile(r"^load after: ([0-9. ]+)$"),
+}
+SCENARIOS = ("theta4", "rotheta2", "ram")
+
+
+def parse(path):
+    """{kind: [match groups, ...]} of one run; every kind must be there."""
+    run = {k: [] for k in PATTERNS}
+    with open(path) as f:
+        for line in f:
+            for kind, pat in PATTERNS.items():
+                m = pat.match(line.rstrip("\n"))
+                if m:
+                    run[kind].append(m.groups())
+    missing = [k for k, v in run.items() if not v]
+    if missing:
+        sys.exit(f"bench_markdown.py: {path}: no line of kind {', '.join(missing)}")
+    return run
+
+
+def num(v):
+    """Three significant digits or so, never an exponent."""
+    return f"{v:.0f}" if abs(v) >= 100 else f"{v:.1f}" if abs(v) >= 10 else f"{v:.2f}"
+
+
+def rng(values, scale=1.0, fmt=None):
+    """'a–b' over the runs (one value when they agree)."""
+    show = (lambda v: fmt.format(v)) if fmt else num
+    lo, hi = (show(float(v) * scale) for v in (min(values, key=float),
+                                                max(values, key=float)))
+    return lo if lo == hi else f"{lo}–{hi}"
+
+
+def by_name(runs, kind, name, index):
+    return [g[index] for r in runs for g in r[kind] if g[0] == name]
+
+
+def issue_table(runs):
+    us = 1e-3
+    tick_med = by_name(runs, "tick", "ram", 2)
+    tick_p99 = by_name(runs, "tick", "ram", 3)
+    f = [g for r in runs for g in r["field"]]
+    nobj, npsp = f[0][1], f[0][2]
+    setup = [g for r in runs for g in r["setup"]]
+    rt = [g for r in runs for g in r["realtime"]]
+    lock = {s: by_name(runs, "lockstep", s, 4) for s in SCENARIOS}
+    rows = [
+        ("execution tick, ram, no obstacles",
+         f"{rng(tick_med, us)} µs median, p99 {rng(tick_p99, us)} µs", "keep"),
+        (f"execution tick, ram among {nobj} primitives × {npsp} PSPs",
+         f"{rng([g[3] for g in f], us)} µs median, p99 {rng([g[4] for g in f], us)} µs "
+         f"({rng([g[8] for g in f], fmt='{:.2f}')}× the bare tick of the same run, "
+         f"{rng([g[6] for g in f], us)} µs; p99/median {rng([g[5] for g in f], fmt='{:.2f}')})",
+         "≤ 2× the bare tick, median; p99 ≤ 3× its median"),
+        ("setting a new task with objects",
+         f"firas_control_set_field of {nobj} primitives: {rng([g[1] for g in setup], 1e-6, '{:.2f}')} ms "
+         f"({rng([g[2] for g in setup], 1e-6, '{:.2f}')} ms per primitive), on the thread that applies it",
+         "never delays a tick: 0 deadline misses while tasks with 10 objects arrive "
+         "every 100 ms in real time"),
+        (f"real-time, {rt[0][3]} s per scenario, other core {rt[0][4]}",
+         "; ".join(f"{s} {rng(by_name(runs, 'realtime', s, 1), fmt='{:.0f}')} misses of "
+                   f"~{rng(by_name(runs, 'realtime', s, 2), fmt='{:.0f}')} ticks" for s in SCENARIOS),
+         "0 misses in 60 s with the other core fully loaded"),
+        ("lockstep loop rate over the bare LCM ping-pong (same run, before and after)",
+         "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "
+                   f"ticks/s)" for s in SCENARIOS) +
+         f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
+         "round trips/s",
+         "≥ 0.8"),
+    ]
+    out = ["| figure | now | goal |", "|---|---|---|"]
+    out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return out
+
+
+def kdl_table(runs):
+    out = ["| arm | kernel | firas, ns | KDL, ns | firas/KDL |", "|---|---|---|---|---|"]
+    kernels = []
+    for g in runs[0]["kdl"]:
+        if g[1] not in kernels:
+            kernels.append(g[1])
+    for s in SCENARIOS:
+        for k in kernels:
+            rows = [g for r in runs for g in r["kdl"] if g[0] == s and g[1] == k]
+            out.append(f"| {s} | {k} | {rng([g[2] for g in rows], fmt='{:.0f}')} | "
+                       f"{rng([g[3] for g in rows], fmt='{:.0f}')} | "
+                       f"{rng([g[4] for g in rows], fmt='{:.2f}')} |")
+    return out
+
+
+def page(runs, texts, command):
+    m = runs[0]["machine"][0][0]
+    loads = [r["machine"][0][1] for r in runs] + [r["load_after"][0][0] for r in runs]
+    render = [g[1] for r in runs for g in r["render"]]
+    out = [
+        "# Benchmarks",
+        "",
+        f"Generated by `{command}` (tools/bench.sh; `./firas bench --help` says what",
+        "each line means). Do not edit: run the command again.",
+        "",
+        f"Machine: {m}. Load average (1, 5, 15 min) at the start and end of the",
+        f"runs: {', '.join(loads)}. {len(runs)} runs; each figure is the range over",
+        "them (a–b). Every ratio divides two figures of the same run, measured",
+        "back to back (see --help).",
+        "",
+        "## Issue 11",
+        "",
+        *issue_table(runs),
+        "",
+        "## Model kernels against Orocos KDL",
+        "",
+        "ns per call from joint values (firas: firas_fk then the kernel; KDL: its",
+        "solver), the same arm as tests/model/test_model_kdl.cpp checks;",
+        "firas/KDL < 1 means firas is faster.",
+        "",
+        *kdl_table(runs),
+        "",
+        f"Renderer (firas-render --bench): {rng(render)} frames/s.",
+        "",
+        "## The runs",
+    ]
+    for i, t in enumerate(texts, 1):
+        out += ["", f"Run {i}:", "", "```", t.rstrip("\n"), "```"]
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--command", required=True, help="the command that regenerates the page")
+    ap.add_argument("runs", nargs="+")
+    a = ap.parse_args()
+    runs = [parse(p) for p in a.runs]
+    texts = [open(p).read() for p in a.runs]
+    sys.stdout.write(page(runs, texts, a.command))
+
+
+if __name__ == "__main__":
+    main()
