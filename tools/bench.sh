@@ -136,13 +136,15 @@ realtime_line() {
   echo "realtime $name: $misses deadline misses of $ticks ticks in $rt_seconds s, other core $other"
 }
 
-# One whole run of the bench, its lines on stdout.
-bench_run() {
+# One whole run of the bench, its lines on stdout; a subshell with its own
+# clean-up, so that no process of it outlives it, even in a pipeline.
+bench_run() (
+  trap cleanup EXIT
+  trap 'exit 130' INT TERM
   machine_line
   echo "options: quick $([ $quick = 1 ] && echo yes || echo no), real time $rt_seconds s per scenario," \
     "other core $([ $load_core = 1 ] && echo loaded || echo idle)"
   "$bin/firas-bench" pong 100000 & PONG=$!
-  local name
   for name in "${scenarios[@]}"; do
     "$bin/firas-bench" control "$root/scenarios/$name.json" "$ticks"
     "$bin/firas-bench" kernels "$root/scenarios/$name.json" "$calls"
@@ -155,7 +157,7 @@ bench_run() {
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"
   "$bin/firas-render" --bench --frames "$frames"
   echo "load after: $(loadavg)"
-}
+)
 
 if [ -z "$markdown" ]; then
   bench_run
