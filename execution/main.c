@@ -14,12 +14,14 @@
 
 static const char usage[] =
     "usage: firas-execution --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                       [--status-every N] [--help]\n"
+    "                       [--status-every N] [--rt-priority N] [--cpu N]\n"
+    "                       [--help]\n"
     "  --scenario FILE    scenario JSON (the arm model, dt, efforts)\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --status-every N   EXEC_STATUS every N states (default 10), and\n"
     "                     on every change of state\n"
+    FIRAS_PROC_REALTIME_USAGE
     "  --version          the firas version\n";
 
 typedef struct {
@@ -105,12 +107,15 @@ int main(int argc, char **argv)
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
-      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
+      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS |
+                FIRAS_PROC_REALTIME};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
+  (void)firas_proc_realtime(&p); /* answers the plant: always; before the
+                                    node copies stderr; refused: a warning */
   firas_model_t *model = NULL;
   if ((st = firas_model_create(&sc, &model)) != FIRAS_OK) {
     fprintf(stderr, PROG ": %s: cannot build the model: %s\n", p.scenario,

@@ -30,6 +30,8 @@ static const char usage[] =
     "command (default: scenario sim.watchdog)\n"
     "  --duration S       exit 0 after S seconds of sim time (default: until "
     "SIGINT/SIGTERM)\n"
+    FIRAS_PROC_REALTIME_USAGE
+    "                     (real time only: not with --lockstep)\n"
     "  --help             this text\n"
     "  --version          the firas version\n"
     "Exit status: 0 done, 2 bad flag or scenario, 3 simulation became "
@@ -95,7 +97,8 @@ int main(int argc, char **argv)
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
-      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
+      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS |
+                FIRAS_PROC_REALTIME};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
@@ -104,6 +107,8 @@ int main(int argc, char **argv)
   if (watchdog_ms > 0)
     opt.watchdog_s = watchdog_ms * 1e-3;
   opt.scenario_path = p.scenario;
+  if (!opt.lockstep) /* before the node copies stderr: its lines off the tick */
+    (void)firas_proc_realtime(&p); /* refused: one warning line, go on */
   static edge_t e;
   e.proc = &p;
   const plant_io_t io = {.ctx = &e, .wait = edge_wait,

@@ -66,7 +66,13 @@ void plant_node_destroy(plant_node_t *node); /* NULL is a no-op */
  * finite, tick), then pending for the next step; else counted, logged. */
 void plant_node_on_command(plant_node_t *node, const void *buf, int len);
 
-/* Runs until stopped or --duration. Logs the start line and, on success,
+/* Runs until stopped or --duration. Real time: one step per dt on an
+ * absolute deadline (traffic handled until it, then clock_nanosleep
+ * TIMER_ABSTIME on CLOCK_MONOTONIC); a wake-up more than dt late is a
+ * deadline miss (counted, published in ARM_STATE) and re-anchors the
+ * deadline at now: no burst of steps to catch up. Nothing allocates and
+ * nothing writes a file in the loop but the log (give it a stream that
+ * does not block: firas_proc_realtime's stderr). Logs the start line and, on success,
  * the stop line and the ground-truth costs. Returns FIRAS_OK;
  * FIRAS_ERR_UNSTABLE (the state exploded: nothing was published for it);
  * FIRAS_ERR_LCM (waiting or publishing failed); the plant's other step

@@ -11,6 +11,8 @@
 #   RUN_LCM_URL       the logger's --lcm-url (empty: LCM_DEFAULT_URL or LCM's default)
 #   RUN_PLANT_MODE    "--lockstep", or "" for real time
 #   RUN_WATCHDOG_MS   the plant's --watchdog-ms (empty: the scenario's)
+#   RUN_RT_ARGS       plant's and execution's --rt-priority / --cpu (empty:
+#                     their defaults; the plant uses them in real time only)
 #   RUN_WALL_TIMEOUT  the plan's --wall-timeout, s
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
 #                     (empty: /dev/null)
@@ -30,8 +32,8 @@
 RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   5    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     4    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
-  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"}'
-  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}"'
+  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_RT_ARGS-}'
+  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-}'
   'plan      firas-plan      5     0     3    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT"'
 )
 

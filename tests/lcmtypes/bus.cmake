@@ -5,3 +5,10 @@ add_executable(test_bus ${CMAKE_CURRENT_LIST_DIR}/test_bus.c ${FIRAS_WRAP_ALLOC}
 target_link_libraries(test_bus PRIVATE firas_proc firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME bus.decoders_and_skeleton COMMAND test_bus)
+
+# The skeleton's real-time hygiene (firas_proc_realtime): applied, refused
+# (one warning line), stderr through the off-tick ring without allocating.
+add_executable(test_realtime_prog ${CMAKE_CURRENT_LIST_DIR}/realtime_prog.c)
+target_link_libraries(test_realtime_prog PRIVATE firas_proc)
+add_test(NAME bus.realtime COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/realtime.sh
+  $<TARGET_FILE:test_realtime_prog>)

@@ -16,9 +16,12 @@
  *   - (the rate-limited log of dropped messages is the bus library's,
  *     firas_drop() in firas/bus.h, so that a level's node uses it without
  *     linking this skeleton);
- *   - exit codes from firas_status_t: 0 ok, 1 failed, 2 bad input, 3 fault.
+ *   - exit codes from firas_status_t: 0 ok, 1 failed, 2 bad input, 3 fault;
+ *   - real-time hygiene (firas_proc_realtime): --rt-priority N, --cpu N,
+ *     mlockall, SCHED_FIFO, the affinity, and the process's stderr lines
+ *     written off the tick by a thread of normal priority.
  *
- * Nothing here allocates. The stop flag is process-global (one per
+ * Nothing here allocates, but firas_proc_realtime (once, at start). The stop flag is process-global (one per
  * process, set from a signal handler): that is why this is a library of
  * its own (firas_proc), not part of the message library firas_lcmtypes that
  * tests and tools link without being processes of the bus.
@@ -66,8 +69,20 @@ enum {
   FIRAS_PROC_SCENARIO_REQUIRED = 3u, /**< --scenario FILE, required */
   FIRAS_PROC_PREFIX = 4u,            /**< --prefix P */
   FIRAS_PROC_LCM_URL = 8u,           /**< --lcm-url URL */
-  FIRAS_PROC_BUS = 12u               /**< --prefix and --lcm-url */
+  FIRAS_PROC_BUS = 12u,              /**< --prefix and --lcm-url */
+  FIRAS_PROC_REALTIME = 16u          /**< --rt-priority N, --cpu N */
 };
+
+/** --rt-priority when not given: SCHED_FIFO 40, below the kernel's
+ *  threaded interrupt handlers (50) that carry the bus's traffic. */
+#define FIRAS_PROC_RT_PRIORITY_DEFAULT 40
+
+/** The --help lines of FIRAS_PROC_REALTIME's flags, for a usage text. */
+#define FIRAS_PROC_REALTIME_USAGE                                            \
+  "  --rt-priority N    real time: mlockall, SCHED_FIFO priority N (1..99,\n" \
+  "                     default 40), stderr written off the tick; 0: none\n" \
+  "                     of it; what is not permitted: one warning line\n"    \
+  "  --cpu N            real time: run on CPU N only (default: any)\n"
 
 /** What a program is: its name, --help text, flags, arguments. */
 typedef struct {
@@ -89,6 +104,9 @@ typedef struct {
   char **args;          /**< the positional arguments */
   int num_args;
   int exit_now;         /**< 1: --help or --version was printed: exit 0 */
+  long rt_priority;     /**< --rt-priority (0..99; 0: off), else
+                             FIRAS_PROC_RT_PRIORITY_DEFAULT */
+  long cpu;             /**< --cpu, -1 if not given */
 } firas_proc_t;
 
 /**
@@ -129,6 +147,41 @@ enum { FIRAS_PROC_IGNORE_SIGPIPE = 1 };
  * closed pipe on stdout is then a write error, not death).
  */
 void firas_proc_signals(unsigned flags);
+/**
+ * Real-time hygiene for the calling thread, from p's --rt-priority and
+ * --cpu (FIRAS_PROC_REALTIME), in this order:
+ *   - rt_priority > 0: glibc's malloc keeps what is freed (no trim, no
+ *     mmap: memory once touched stays mapped), mlockall(MCL_CURRENT |
+ *     MCL_FUTURE), 256 KiB of stack touched; the timer slack set to 1 ns;
+ *     stderr replaced by a stream into a 64 KiB ring (preallocated) that a
+ *     thread of normal priority (SCHED_OTHER, started here) writes to file
+ *     descriptor 2 every 10 ms and at exit (atexit): an fprintf(stderr) on
+ *     a tick formats into memory and never waits on the file. Whole writes
+ *     that do not fit are dropped and counted ("PROGRAM: log: N bytes
+ *     lost"). Lines still in the ring when the process is killed (SIGKILL)
+ *     are lost. FILE pointers taken before the call still write directly:
+ *     call it before a node copies stderr;
+ *   - cpu >= 0: sched_setaffinity to that CPU;
+ *   - rt_priority > 0: SCHED_FIFO at that priority.
+ * Affinity and policy are the calling thread's (and those of the threads it
+ * creates afterwards, which inherit them: a thread that must not run at
+ * that priority, e.g. one that prepares tasks, calls
+ * firas_proc_thread_normal() first). What is refused (not root, no
+ * CAP_IPC_LOCK / CAP_SYS_NICE, RLIMIT_MEMLOCK, no such CPU) is named in ONE
+ * line "PROGRAM: warning: real time: ...; going on without it" on stderr;
+ * the process goes on. rt_priority 0 and cpu -1: does nothing. Allocates
+ * (the stream, the thread) once; call it once per process, at start.
+ * @return FIRAS_OK (all asked applied, or nothing asked); FIRAS_ERR_IO
+ *         after the warning line (the caller goes on: never a failure);
+ *         FIRAS_ERR_INVALID_ARG if p is NULL.
+ */
+firas_status_t firas_proc_realtime(const firas_proc_t *p);
+
+/** The calling thread back to SCHED_OTHER (priority 0); its CPU affinity
+ *  is kept. Does not allocate. @return FIRAS_OK or FIRAS_ERR_INVALID_ARG
+ *  (refused by the system). */
+firas_status_t firas_proc_thread_normal(void);
+
 /** 1 once a signal (or firas_proc_stop) asked the process to stop. */
 int firas_proc_stopping(void);
 /** Sets the stop flag, as a signal does (async-signal-safe). */
