@@ -135,7 +135,10 @@ typedef struct {
 } firas_drop_log_t;
 
 /** Counts one dropped message and logs WHY (printf format) if a line is
- *  due. Never allocates. */
+ *  due. Never allocates. The line is an fprintf to log: on a real-time
+ *  tick, give a log that does not wait on a file (the stderr of a process
+ *  after firas_proc_realtime, firas/proc.h: a preallocated ring written
+ *  out by a thread of normal priority). */
 void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
