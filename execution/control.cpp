@@ -136,6 +136,11 @@ extern "C" firas_status_t firas_control_set_field(firas_control_t *ctl,
       ctl->bs_r[next][i][j] = bound_radius(pr);
     }
   }
+  set_field_balls(ctl, field, next);
+  for (int k = 0; k < field->num_psps; k++)
+    for (int i = 0; i < field->num_objects; i++)
+      for (auto &h : ctl->hint[k][i])
+        h.valid = 0;
   std::memcpy(&ctl->field, field, sizeof *field);
   ctl->cur = next;
   ctl->objects = ctl->objbuf[next];

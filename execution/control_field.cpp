@@ -188,6 +188,56 @@ double bound_radius(const firas_primitive_t *p)
   }
 }
 
+// The envelope level set {f <= F} (f = sum |(x_i - o_i)/s_i|^e_i - 1) is
+// the superquadric of axes h_i = s_i (1 + F)^(1/e_i) about the envelope's
+// centre o: into b its centre in the world, frame, axes, exponents, and
+// the radius of its ball (INFINITY, never skipped, where f's clamps could
+// matter).
+static void level_set(const firas_primitive_t *p, double F, firas_control::ActBall *b)
+{
+  for (int r = 0; r < 3; r++)
+    b->c[r] = p->p[r] + p->R[3 * r] * p->offset[0] + p->R[3 * r + 1] * p->offset[1] +
+              p->R[3 * r + 2] * p->offset[2];
+  std::memcpy(b->R, p->R, sizeof b->R);
+  double s2 = 0.0;
+  for (int i = 0; i < 3; i++) {
+    b->e[i] = p->exponents[i];
+    b->h[i] = p->axes[i] * std::pow(1.0 + F, 1.0 / p->exponents[i]);
+    s2 += b->h[i] * b->h[i];
+  }
+  const double R = std::sqrt(s2);
+  b->box = 1;
+  b->r = F < 1e150 && std::isfinite(R) && R < 1e90 ? R : INFINITY;
+}
+
+void set_field_balls(firas_control_t *c, const firas_field_t *f, int slot)
+{
+  const bool paper = f->potential == FIRAS_POTENTIAL_PAPER;
+  for (int i = 0; i < f->num_objects; i++) {
+    const firas_object_t *o = &c->objbuf[slot][i];
+    for (int j = 0; j < o->num_primitives + o->num_voids; j++) {
+      const bool prim = j < o->num_primitives;
+      const firas_primitive_t *pr = prim ? &o->primitives[j] : &o->voids[j - o->num_primitives];
+      firas_control::ActBall *b = &c->act[slot][i][j];
+      if (paper) { // primitive: f(s) < f0; void: f(p) < 0 (void_levels)
+        level_set(pr, prim ? o->f0[j] : 0.0, b);
+      } else { // primitive: within the influence of its ball; void: in its ball
+        std::memcpy(b->c, c->bs_c[slot][i][j], 3 * sizeof(double));
+        b->r = c->bs_r[slot][i][j] + (prim ? o->influence : 0.0);
+        b->box = 0;
+      }
+      // slack far above the rounding of the tests on either side
+      b->r = b->r * (1.0 + 1e-9) + 1e-12;
+    }
+  }
+}
+
+extern "C" void firas_control_internal_modes(firas_control_t *c, int full, int cold)
+{
+  c->full_eval = full;
+  c->cold_distance = cold;
+}
+
 namespace {
 
 // Lower bound of object i's distance at x: min over its primitives' balls.
@@ -244,6 +294,24 @@ firas_status_t psp_positions(firas_control_t *c, const firas_field_t *f)
   return FIRAS_OK;
 }
 
+// Exact distance of PSP k's centre x from object i (gradient into g), warm
+// started from the PSP's last closest points unless the test asked cold.
+double obj_distance(firas_control_t *c, int k, int i, const double *x, double g[3])
+{
+  if (c->cold_distance)
+    return firas_object_distance(&c->objects[i], x, g);
+  return firas_object_distance_warm(&c->objects[i], x, g, c->hint[k][i]);
+}
+
+// The same for element e of object i (primitives, then voids).
+double elem_distance(firas_control_t *c, int k, int i, int e, const firas_primitive_t *pr,
+                     const double *x, double g[3])
+{
+  if (c->cold_distance)
+    return firas_primitive_distance(pr, x, g);
+  return firas_primitive_distance_warm(pr, x, g, &c->hint[k][i][e]);
+}
+
 // Per object, the exact distance of the most promising PSP first, so the
 // bound prunes the others.
 void closest_first(firas_control_t *c, const firas_field_t *f, FieldInfo *fi)
@@ -259,7 +327,7 @@ void closest_first(firas_control_t *c, const firas_field_t *f, FieldInfo *fi)
       }
     }
     c->first_k[i] = best;
-    c->first_d[i] = firas_object_distance(&c->objects[i], c->pk[best], c->first_g[i]);
+    c->first_d[i] = obj_distance(c, best, i, c->pk[best], c->first_g[i]);
     fi->clearance[i] = c->first_d[i] - f->psps[best].radius;
     fi->closest_psp[i] = best;
   }
@@ -275,7 +343,61 @@ struct Psp {
   Vec3 Fk = Vec3::Zero();
   Vec3 pdot = Vec3::Zero();
   bool have_pdot = false;
+  bool have_J = false; // c->Jk holds this PSP's Jacobian
 };
+
+// PSP ps's point Jacobian into c->Jk, once.
+firas_status_t psp_jacobian(firas_control_t *c, const firas_field_t *f, Psp &ps)
+{
+  if (ps.have_J)
+    return FIRAS_OK;
+  const firas_psp_spec_t *spec = &f->psps[ps.k];
+  firas_status_t st =
+      firas_point_jacobian(c->model, c->data, spec->link, spec->point, c->Jk_raw);
+  if (st != FIRAS_OK)
+    return st;
+  const int n = c->n;
+  for (int r = 0; r < 3; r++)
+    for (int j = 0; j < n; j++)
+      c->Jk(r, j) = c->Jk_raw[r * n + j];
+  ps.have_J = true;
+  return FIRAS_OK;
+}
+
+// Lower bound over the ball of radius r about the point at d (world, from
+// the level set's centre) of sum |u_i / h_i|^e_i, u in the level set's
+// frame: > 1 proves the whole ball outside the level set.
+inline double level_lower(const firas_control::ActBall &b, const double d[3], double r)
+{
+  double S = 0.0;
+  for (int i = 0; i < 3; i++) {
+    const double u = b.R[i] * d[0] + b.R[3 + i] * d[1] + b.R[6 + i] * d[2];
+    const double a = std::max(std::fabs(u) - r, 0.0) / b.h[i];
+    const double a2 = a * a;
+    S += b.e[i] == 2.0 ? a2 : b.e[i] == 8.0 ? (a2 * a2) * (a2 * a2) : std::pow(a, b.e[i]);
+  }
+  return S;
+}
+
+// Whether PSP ps can feel object i at all: its sphere reaches one of the
+// broad phase's balls (set_field_balls). Where it cannot, every pair of the
+// two gives V = 0 and a zero force, so skipping them changes no bit.
+bool can_act(const firas_control_t *c, int i, const Psp &ps)
+{
+  if (c->full_eval)
+    return true;
+  const firas_object_t *ob = &c->objects[i];
+  const int cur = c->cur;
+  for (int j = 0; j < ob->num_primitives + ob->num_voids; j++) {
+    const firas_control::ActBall &b = c->act[cur][i][j];
+    const double d[3] = {ps.pw[0] - b.c[0], ps.pw[1] - b.c[1], ps.pw[2] - b.c[2]};
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double R = b.r + ps.rad;
+    if (d2 <= R * R && (!b.box || level_lower(b, d, ps.rad) <= 1.0 + 1e-6))
+      return true;
+  }
+  return false;
+}
 
 // True clearance of the PSP's sphere from object i (report, speed bound),
 // exact wherever it can be the minimum or inside the influence, INFINITY
@@ -289,7 +411,7 @@ double psp_clearance(firas_control_t *c, int i, const Psp &ps, FieldInfo *fi,
     clear = c->first_d[i] - ps.rad;
     std::memcpy(gd, c->first_g[i], 3 * sizeof(double));
   } else if (object_lb(c, i, ps.pw) - ps.rad < std::max(fi->clearance[i], ob->influence)) {
-    clear = firas_object_distance(ob, ps.pw, gd) - ps.rad;
+    clear = obj_distance(c, ps.k, i, ps.pw, gd) - ps.rad;
     if (clear < fi->clearance[i]) {
       fi->clearance[i] = clear;
       fi->closest_psp[i] = ps.k;
@@ -323,7 +445,7 @@ bool void_levels(firas_control_t *c, int i, const Psp &ps, bool paper)
       c->void_grad[v].setZero();
     } else {
       double g[3];
-      c->void_g[v] = -firas_primitive_distance(pr, ps.pw, g);
+      c->void_g[v] = -elem_distance(c, ps.k, i, ob->num_primitives + v, pr, ps.pw, g);
       c->void_grad[v] = -Vec3(g[0], g[1], g[2]);
     }
     if (c->void_g[v] > 0.0)
@@ -372,7 +494,7 @@ void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
           ob->influence)
         continue; // beyond the influence: V = 0
       double g[3];
-      g0 = firas_primitive_distance(pr, ps.pw, g);
+      g0 = elem_distance(c, ps.k, i, j, pr, ps.pw, g);
       gp = Vec3(g[0], g[1], g[2]);
     }
     if (in_void && g0 < 0.0)
@@ -387,14 +509,18 @@ void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
 
 // Approach-speed bound of the PSP toward object i, inside its influence:
 // the damping term into c->Dv and c->tau_v (nv counts them).
-void speed_term(firas_control_t *c, const firas_field_t *f, int i, double clear,
-                const double gd[3], Psp &ps, FieldInfo *fi, int *nv)
+firas_status_t speed_term(firas_control_t *c, const firas_field_t *f, int i,
+                          double clear, const double gd[3], Psp &ps, FieldInfo *fi,
+                          int *nv)
 {
   const firas_object_t *ob = &c->objects[i];
   const Vec3 u(gd[0], gd[1], gd[2]);
   const double nu = u.norm();
   if (!(clear < ob->influence && nu > 1e-9))
-    return;
+    return FIRAS_OK;
+  firas_status_t st = psp_jacobian(c, f, ps);
+  if (st != FIRAS_OK)
+    return st;
   if (!ps.have_pdot) {
     ps.pdot = c->Jk * c->qd;
     ps.have_pdot = true;
@@ -412,43 +538,54 @@ void speed_term(firas_control_t *c, const firas_field_t *f, int i, double clear,
       (*nv)++;
     }
   }
+  return FIRAS_OK;
 }
 
 // Object i on the PSP: its voids, its primitives, the speed bound.
-void object_on_psp(firas_control_t *c, const firas_field_t *f, int i, Psp &ps,
-                   FieldInfo *fi, int *nv)
+firas_status_t object_on_psp(firas_control_t *c, const firas_field_t *f, int i, Psp &ps,
+                             FieldInfo *fi, int *nv)
 {
   const firas_object_t *ob = &c->objects[i];
   double gd[3] = {0, 0, 0};
   const double clear = psp_clearance(c, i, ps, fi, gd);
   const bool paper = f->potential == FIRAS_POTENTIAL_PAPER;
   const double kpot = paper ? ob->eta : 0.5 * ob->eta;
-  const bool in_void = void_levels(c, i, ps, paper);
-  voids_on_psp(c, i, ps, paper, kpot, fi);
-  prims_on_psp(c, i, ps, paper, kpot, in_void, fi);
-  speed_term(c, f, i, clear, gd, ps, fi, nv);
+  if (can_act(c, i, ps)) {
+    const bool in_void = void_levels(c, i, ps, paper);
+    voids_on_psp(c, i, ps, paper, kpot, fi);
+    prims_on_psp(c, i, ps, paper, kpot, in_void, fi);
+  }
+  return speed_term(c, f, i, clear, gd, ps, fi, nv);
+}
+
+// Whether adding J_k' F_k can change c->tau: F_k = 0 adds +-0 to each
+// entry, which changes none but a -0 (J finite, the configuration being).
+bool force_matters(const firas_control_t *c, const Psp &ps)
+{
+  if (c->full_eval || ps.Fk[0] != 0.0 || ps.Fk[1] != 0.0 || ps.Fk[2] != 0.0)
+    return true;
+  for (int j = 0; j < c->n; j++)
+    if (c->tau(j) == 0.0 && std::signbit(c->tau(j)))
+      return true;
+  return false;
 }
 
 // Every object on PSP k; its force J_k' F_k into c->tau.
 firas_status_t psp_forces(firas_control_t *c, const firas_field_t *f, int k,
                           FieldInfo *fi, int *nv)
 {
-  const firas_psp_spec_t *spec = &f->psps[k];
-  firas_status_t st =
-      firas_point_jacobian(c->model, c->data, spec->link, spec->point, c->Jk_raw);
-  if (st != FIRAS_OK)
-    return st;
-  const int n = c->n;
-  for (int r = 0; r < 3; r++)
-    for (int j = 0; j < n; j++)
-      c->Jk(r, j) = c->Jk_raw[r * n + j];
   Psp ps;
   ps.k = k;
   ps.pw = c->pk[k];
   ps.p = Vec3(ps.pw[0], ps.pw[1], ps.pw[2]);
-  ps.rad = spec->radius;
-  for (int i = 0; i < f->num_objects; i++)
-    object_on_psp(c, f, i, ps, fi, nv);
+  ps.rad = f->psps[k].radius;
+  firas_status_t st = c->full_eval ? psp_jacobian(c, f, ps) : FIRAS_OK;
+  for (int i = 0; i < f->num_objects && st == FIRAS_OK; i++)
+    st = object_on_psp(c, f, i, ps, fi, nv);
+  if (st != FIRAS_OK || !force_matters(c, ps))
+    return st;
+  if ((st = psp_jacobian(c, f, ps)) != FIRAS_OK)
+    return st;
   c->tau.noalias() += c->Jk.transpose() * ps.Fk;
   return FIRAS_OK;
 }

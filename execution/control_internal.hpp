@@ -57,6 +57,25 @@ struct firas_control {
   // exact distances, some of which are costly (ellipsoid, superquadric).
   double bs_c[2][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS][3];
   double bs_r[2][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS];
+  // The broad phase: per primitive and void of the current field, a ball
+  // (centre, radius, m) outside which no PSP centre can feel it in the
+  // field's potential form, the PSP's radius aside (set_field_balls).
+  // In the paper form also the box, in the envelope's frame (centre c,
+  // rotation R row-major, half-sides h, exponents e), holding the level set
+  // {f <= f0} (voids: {f <= 0}) exactly as a superquadric of axes h.
+  struct ActBall {
+    double c[3], r;
+    int box;
+    double R[9], h[3], e[3];
+  };
+  ActBall act[2][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS];
+  // Warm starts of the exact distances: per PSP and object, one per
+  // primitive then void (reset by set_field).
+  firas_distance_hint_t hint[FIRAS_MAX_PSPS][FIRAS_MAX_OBJECTS][2 * FIRAS_MAX_OBJECT_PRIMS];
+  // Test switches (firas_control_internal_modes): the full evaluation of
+  // every pair, and the cold distances, of the law before the broad phase.
+  int full_eval = 0;
+  int cold_distance = 0;
   // PSP world positions this tick; per object, the PSP whose exact distance
   // was taken first (and that distance, gradient).
   double pk[FIRAS_MAX_PSPS][3];
@@ -95,6 +114,15 @@ struct FieldInfo {
 // Radius of a ball about the primitive's frame origin holding its true shape
 // (control_field.cpp; set_field keeps one per primitive to prune distances).
 double bound_radius(const firas_primitive_t *p);
+
+// The broad phase's balls of the field's objects into c->act_*[slot]
+// (control_field.cpp; set_field calls it on the buffer it fills).
+void set_field_balls(firas_control_t *c, const firas_field_t *f, int slot);
+
+// For the tests only: full = 1 evaluates every (PSP, object) pair and every
+// Jacobian as before the broad phase; cold = 1 takes every exact distance
+// without warm start. Both 0 after create.
+extern "C" void firas_control_internal_modes(firas_control_t *c, int full, int cold);
 
 // F_o, F_lim and F_v at the current configuration (fk done, M factored into
 // c->Linv, c->qd set). Adds them to c->tau (control_field.cpp).

@@ -69,6 +69,34 @@ double firas_primitive_distance(const firas_primitive_t *prim,
                                 const double x[3], double grad[3]);
 
 /**
+ * Where the last exact distance of a point to one primitive found its
+ * closest point: the warm start of firas_primitive_distance_warm. Owned by
+ * the caller (one per point and primitive); set `valid` to 0 before the first
+ * call (or after the primitive changed); the functions below keep it up to
+ * date. `y` is in the primitive's own frame (m).
+ */
+typedef struct {
+  double y[3];
+  int valid;
+} firas_distance_hint_t;
+
+/**
+ * firas_primitive_distance from a warm start: for an ellipsoid or a
+ * superquadric and x outside it, Newton on the closest-point conditions
+ * from hint->y (the closest point of the last call), accepted only when
+ * certified (its foot lies on the surface and the supporting plane there
+ * bounds the distance from below, to 1e-10 m); otherwise, and for every
+ * other case (x inside, the other types, an invalid hint), exactly
+ * firas_primitive_distance. Same units, gradient and answers to NULL or
+ * non-finite input. hint (may be NULL: then exactly the cold call) is
+ * updated to this call's closest point. Allocation-free; a converged warm
+ * start costs a few Newton steps (no descent).
+ */
+double firas_primitive_distance_warm(const firas_primitive_t *prim,
+                                     const double x[3], double grad[3],
+                                     firas_distance_hint_t *hint);
+
+/**
  * The envelope level f0 > 0 that the potential's influence reaches when
  * its distance from the surface is `influence_m`: chosen so that every
  * point within influence_m of the true surface has f <= f0 (documented in
@@ -110,6 +138,16 @@ firas_status_t firas_object_init(const firas_object_spec_t *spec,
  */
 double firas_object_distance(const firas_object_t *obj, const double x[3],
                              double grad[3]);
+
+/**
+ * firas_object_distance with one warm-start hint per primitive then per
+ * void (hints[0..num_primitives-1], then hints[num_primitives..]; NULL:
+ * exactly firas_object_distance). Each primitive's distance is
+ * firas_primitive_distance_warm's; combined as firas_object_distance does.
+ */
+double firas_object_distance_warm(const firas_object_t *obj, const double x[3],
+                                  double grad[3],
+                                  firas_distance_hint_t hints[2 * FIRAS_MAX_OBJECT_PRIMS]);
 
 /** At most this many capsules in one firas_capsules_clearance() call. */
 #define FIRAS_MAX_CLEARANCE_CAPSULES FIRAS_MAX_JOINTS
