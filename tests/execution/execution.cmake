@@ -41,3 +41,14 @@ if(TARGET firas-plant)
             ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
   set_tests_properties(execution.closed_loop_theta4 PROPERTIES TIMEOUT 90)
 endif()
+
+# The broad phase of the field changes no bit of a tick (against the full
+# evaluation); the warm-started distances stay within 1e-9 of the cold ones.
+add_executable(test_control_broadphase ${CMAKE_CURRENT_LIST_DIR}/test_control_broadphase.c
+  ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_control_broadphase PRIVATE firas_control firas_check_main m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_control_broadphase PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.control_broadphase COMMAND test_control_broadphase)
+set_tests_properties(execution.control_broadphase PROPERTIES TIMEOUT 300)
