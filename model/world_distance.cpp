@@ -281,11 +281,13 @@ double firas_primitive_distance_warm(const firas_primitive_t *prim, const double
   const Vec3 xl = to_local(prim, x);
   Vec3 y = Eigen::Map<const Vec3>(hint->y), gl;
   double d;
+  int how = 2;
   if (!hint->valid || !sq_warm(true_sq(prim), xl, y, &d, &gl)) {
     d = sd_local(prim, xl, &gl);
     y = xl - d * gl; // the cold foot point
+    how = 1;
   }
-  hint->valid = y.allFinite();
+  hint->valid = y.allFinite() ? how : 0;
   Eigen::Map<Vec3>(hint->y) = y;
   if (grad) to_world_dir(prim, gl, grad);
   return d;

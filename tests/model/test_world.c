@@ -328,6 +328,89 @@ START_TEST(iterative_distance_is_nearest_point)
 }
 END_TEST
 
+/* The warm start (firas_primitive_distance_warm): equal bit for bit to the
+ * cold call where it does not apply (box, cylinder, cone, sphere, points
+ * inside); for ellipsoid and superquadric within 1e-9 m of the cold
+ * distance, from a stale hint (random points) and along a walk (a point
+ * moved a little per step, where the warm start must be taken), its
+ * gradient the normal at its foot point (1 - cos < 1e-10). */
+static void warm_vs_cold(const double x[3], firas_distance_hint_t *h, double *worst_d,
+                         double *worst_par, int *warm)
+{
+  double gc[3], gw[3], gf[3], y[3];
+  const double dc = firas_primitive_distance(&P, x, gc);
+  const double dw = firas_primitive_distance_warm(&P, x, gw, h);
+  const int smooth = P.type == FIRAS_PRIM_ELLIPSOID || P.type == FIRAS_PRIM_SUPERQUADRIC;
+  if (!smooth || dc < 0) {
+    ck_assert_msg(dc == dw && !memcmp(gc, gw, sizeof gc), "%s: warm %.17g != cold %.17g",
+                  P.type == FIRAS_PRIM_BOX ? "box" : "shape", dw, dc);
+    return;
+  }
+  *warm += h->valid == 2;
+  *worst_d = fmax(*worst_d, fabs(dw - dc));
+  ck_assert_msg(fabs(dw - dc) <= 1e-9, "warm %.17g vs cold %.17g", dw, dc);
+  for (int i = 0; i < 3; i++) y[i] = x[i] - dw * gw[i];
+  firas_primitive_f(&P, y, gf);
+  const double par = 1 - (gw[0] * gf[0] + gw[1] * gf[1] + gw[2] * gf[2]) / norm3(gf);
+  *worst_par = fmax(*worst_par, par);
+  ck_assert_msg(par < 1e-10, "warm gradient not normal: 1 - cos = %g", par);
+}
+
+START_TEST(warm_distance_matches_cold)
+{
+  make(_i);
+  firas_distance_hint_t h = {{0, 0, 0}, 0};
+  double worst_d = 0, worst_par = 0, x[3];
+  int warm = 0, walk_warm = 0;
+  for (int n = 0; n < 400; n++) { /* stale hints: the previous random point's */
+    rand_point(n % 2 ? 1.2 : 3.0, x);
+    warm_vs_cold(x, &h, &worst_d, &worst_par, &warm);
+  }
+  for (int n = 0; n < 2000; n++) { /* a walk, 1e-3 of the size per step */
+    if (n % 200 == 0) rand_point(2.0, x);
+    for (int i = 0; i < 3; i++) x[i] += 1e-3 * scale * (2 * drand48() - 1);
+    warm_vs_cold(x, &h, &worst_d, &worst_par, &walk_warm);
+  }
+  if (P.type == FIRAS_PRIM_ELLIPSOID || P.type == FIRAS_PRIM_SUPERQUADRIC) {
+    ck_assert_msg(walk_warm > 1000, "%s: the warm start was taken %d times of 2000",
+                  shape_name[_i], walk_warm);
+    printf("world: %-12s warm distance: |warm - cold| <= %.1e m, 1 - cos(normal) <= %.1e; "
+           "warm start taken %d/400 (random), %d/2000 (walk)\n",
+           shape_name[_i], worst_d, worst_par, warm, walk_warm);
+  }
+}
+END_TEST
+
+/* NULL hint: the cold call exactly; NULL or non-finite input as the cold. */
+START_TEST(warm_distance_arguments)
+{
+  make(4);
+  double x[3] = {1, 2, 3}, g1[3], g2[3];
+  firas_distance_hint_t h = {{NAN, 0, 0}, 1}; /* a garbage hint still answers */
+  const double d = firas_primitive_distance(&P, x, g1);
+  ck_assert(firas_primitive_distance_warm(&P, x, g2, NULL) == d && !memcmp(g1, g2, sizeof g1));
+  ck_assert_double_eq_tol(firas_primitive_distance_warm(&P, x, g2, &h), d, 1e-9);
+  ck_assert(firas_primitive_distance_warm(NULL, x, g2, &h) == 0);
+  const double bad[3] = {NAN, 0, 0};
+  ck_assert(firas_primitive_distance_warm(&P, bad, g2, &h) == 1e100);
+  ck_assert(g2[0] == 0 && g2[1] == 0 && g2[2] == 0);
+  firas_object_t obj;
+  firas_object_spec_t os;
+  memset(&os, 0, sizeof os);
+  os.num_primitives = 1;
+  os.primitives[0] = shape_spec(5);
+  os.eta = 1;
+  os.influence = 0.1;
+  ck_assert_int_eq(firas_object_init(&os, &obj), FIRAS_OK);
+  firas_distance_hint_t hs[2 * FIRAS_MAX_OBJECT_PRIMS] = {{{0, 0, 0}, 0}};
+  ck_assert(firas_object_distance_warm(&obj, x, g2, NULL) == firas_object_distance(&obj, x, g1));
+  for (int k = 0; k < 3; k++)
+    ck_assert_double_eq_tol(firas_object_distance_warm(&obj, x, g2, hs),
+                            firas_object_distance(&obj, x, g1), 1e-9);
+  ck_assert_int_eq(hs[0].valid, 2);
+}
+END_TEST
+
 START_TEST(distance_gradient_matches_finite_differences)
 {
   make(_i);
@@ -912,5 +995,6 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(bad_arguments), FIRAS_TEST(evaluation_does_not_allocate)}},
     /* iterative distances: ellipsoid and superquadric only */
     {"distance_iterative", "core", 600, NULL, NULL,
-     {FIRAS_TEST_LOOP(iterative_distance_is_nearest_point, 4, 6)}},
+     {FIRAS_TEST_LOOP(iterative_distance_is_nearest_point, 4, 6),
+      FIRAS_TEST_LOOP(warm_distance_matches_cold, 0, NSHAPES), FIRAS_TEST(warm_distance_arguments)}},
     {NULL}};

@@ -77,7 +77,8 @@ double firas_primitive_distance(const firas_primitive_t *prim,
  */
 typedef struct {
   double y[3];
-  int valid;
+  int valid; /**< 0: none (start cold); set by the calls: 1 after the cold
+                  algorithm, 2 after a certified warm start */
 } firas_distance_hint_t;
 
 /**
