@@ -109,6 +109,51 @@ static firas_status_t bench_control(const char *path, int ticks, int with_field)
   return FIRAS_OK;
 }
 
+#include "firas/world.h"
+
+/* Exact distance cost per call, cold (firas_primitive_distance) and warm
+ * (firas_primitive_distance_warm, the hint of the previous call), for an
+ * ellipsoid and a superquadric, on a point walking 1 mm per call outside
+ * them (as a PSP moves between ticks). Prints per shape: name, median and
+ * p99 ns cold, median and p99 ns warm, the share of calls warm started. */
+static firas_status_t bench_distance(int calls)
+{
+  static const firas_prim_spec_t shapes[] = {
+      {FIRAS_PRIM_ELLIPSOID, {{0.4, -0.2, 0.3}, {0.3, -0.5, 1.1}}, {0.3, 0.15, 0.1}, {0}},
+      {FIRAS_PRIM_SUPERQUADRIC, {{0.4, -0.2, 0.3}, {0.3, -0.5, 1.1}}, {0.25, 0.2, 0.15},
+       {2.5, 4, 8}}};
+  int64_t *ns[2] = {malloc((size_t)calls * sizeof(int64_t)),
+                    malloc((size_t)calls * sizeof(int64_t))};
+  for (int s = 0; s < 2 && ns[0] && ns[1]; s++) {
+    firas_primitive_t P;
+    firas_primitive_init(&shapes[s], &P);
+    firas_distance_hint_t h = {{0, 0, 0}, 0};
+    double x[3] = {0.9, 0.3, 0.5}, g[3], sink = 0;
+    int warm = 0;
+    srand48(11);
+    for (int k = 0; k < calls; k++) {
+      for (int i = 0; i < 3; i++)
+        x[i] += 1e-3 * (2 * drand48() - 1);
+      int64_t t0 = firas_wall_ns();
+      sink += firas_primitive_distance(&P, x, g);
+      int64_t t1 = firas_wall_ns();
+      sink -= firas_primitive_distance_warm(&P, x, g, &h);
+      ns[1][k] = firas_wall_ns() - t1;
+      ns[0][k] = t1 - t0;
+      warm += h.valid == 2;
+    }
+    for (int m = 0; m < 2; m++)
+      qsort(ns[m], (size_t)calls, sizeof(int64_t), cmp_i64);
+    printf("%s %lld %lld %lld %lld %.3f%s\n", s ? "superquadric" : "ellipsoid",
+           (long long)ns[0][calls / 2], (long long)ns[0][(int)(0.99 * calls)],
+           (long long)ns[1][calls / 2], (long long)ns[1][(int)(0.99 * calls)],
+           (double)warm / calls, fabs(sink) < 1e-6 * calls ? "" : " MISMATCH");
+  }
+  free(ns[0]);
+  free(ns[1]);
+  return FIRAS_OK;
+}
+
 /* Ping-pong carries an ARM_STATE-sized message (6 joints) each way. */
 typedef struct {
   lcm_t *lcm;
@@ -248,6 +293,8 @@ static firas_status_t run(const firas_proc_t *p, char **a, int n)
     return bench_control(a[1], n > 2 ? atoi(a[2]) : 20000, 0);
   if (n >= 2 && !strcmp(cmd, "field"))
     return bench_control(a[1], n > 2 ? atoi(a[2]) : 5000, 1);
+  if (!strcmp(cmd, "distance"))
+    return bench_distance(n > 1 && atoi(a[1]) > 0 ? atoi(a[1]) : 20000);
   if (!strcmp(cmd, "pong"))
     return bench_pingpong(p, 0, n > 1 ? atof(a[1]) : 30);
   if (!strcmp(cmd, "ping"))
