@@ -9,6 +9,105 @@
 
 namespace firas_world {
 
+// ---- warm start (firas_primitive_distance_warm) -----------------------
+
+namespace {
+
+// Diagonal of the Hessian of g = sum |y_i/a_i|^e_i - 1 at y, and g's gradient.
+double sq_g_hess(const SQ &q, const Vec3 &y, Vec3 *G, Vec3 *H)
+{
+  double g = -1;
+  for (int i = 0; i < 3; i++) {
+    const double u = y[i] / q.a[i];
+    double t, dt;
+    pow_term(u, q.e[i], &t, &dt);
+    g += t;
+    (*G)[i] = dt / q.a[i];
+    const double h = u != 0 ? (q.e[i] - 1) * dt / u : (q.e[i] == 2 ? 2.0 : 0.0);
+    (*H)[i] = h / (q.a[i] * q.a[i]);
+  }
+  return g;
+}
+
+// Closest point of the (convex) superquadric to x outside it, by Newton on
+// y - x + lam grad g(y) = 0, g(y) = 0 from the hint y. True, with *d, the
+// unit normal *n and the foot *y, only when converged and certified: the
+// foot within 1e-15 m of the surface and the supporting plane there within
+// kWarmTol of |x - y| (convexity: the distance lies between the two).
+constexpr double kWarmTol = 1e-10;
+
+bool sq_warm(const SQ &q, const Vec3 &x, Vec3 &y, double *d, Vec3 *n)
+{
+  const double scale = std::max(q.a[0], std::max(q.a[1], q.a[2]));
+  if (!(sq_g(q, x, nullptr) > 0) || !y.allFinite()) return false;
+  Vec3 G, H;
+  sq_g_hess(q, y, &G, &H);
+  const double GG = G.squaredNorm();
+  double lam = GG > 0 ? (x - y).dot(G) / GG : -1.0;
+  bool converged = false;
+  for (int it = 0; it < 16 && lam > 0 && !converged; it++) {
+    const double g = sq_g_hess(q, y, &G, &H);
+    const Vec3 F = y - x + lam * G;
+    double gdg = 0, gdf = 0;
+    Vec3 Di;
+    for (int i = 0; i < 3; i++) {
+      Di[i] = 1.0 / (1.0 + lam * H[i]);
+      gdg += G[i] * G[i] * Di[i];
+      gdf += G[i] * Di[i] * F[i];
+    }
+    const double dlam = (g - gdf) / gdg;
+    const Vec3 dy = -Di.cwiseProduct(F + G * dlam);
+    y += dy;
+    lam += dlam;
+    converged = dy.norm() <= 1e-13 * scale;
+  }
+  if (!converged || !(lam > 0) || !y.allFinite()) return false;
+  const double g = sq_g(q, y, &G);
+  const double gn = G.norm();
+  if (!(gn > 0) || !std::isfinite(gn)) return false;
+  const Vec3 nn = G / gn, r = x - y;
+  const double D = r.norm(), off = std::fabs(g) / gn;
+  if (!(off <= 1e-15 + 1e-15 * scale) || !(D - nn.dot(r) + 2 * off <= kWarmTol)) return false;
+  *d = D;
+  *n = nn;
+  return true;
+}
+
+// (union of primitives) minus (union of voids): max(min_i d_i, -min_j v_j),
+// the distance of element e (primitives, then voids) given by dist(pr, e, g).
+template <class Dist>
+double object_distance(const firas_object_t *obj, const double x[3], double grad[3],
+                       Dist &&dist)
+{
+  if (grad) grad[0] = grad[1] = grad[2] = 0;
+  if (!obj || !x || obj->num_primitives < 1) return kFar;
+  double dp = kInf, gp[3] = {0, 0, 1}, g[3];
+  for (int i = 0; i < obj->num_primitives && i < FIRAS_MAX_OBJECT_PRIMS; i++) {
+    double d = dist(&obj->primitives[i], i, g);
+    if (d < dp) {
+      dp = d;
+      std::memcpy(gp, g, sizeof g);
+    }
+  }
+  double dv = kInf, gv[3] = {0, 0, 1};
+  for (int j = 0; j < obj->num_voids && j < FIRAS_MAX_OBJECT_PRIMS; j++) {
+    double d = dist(&obj->voids[j], obj->num_primitives + j, g);
+    if (d < dv) {
+      dv = d;
+      std::memcpy(gv, g, sizeof g);
+    }
+  }
+  if (-dv > dp) {
+    if (grad)
+      for (int i = 0; i < 3; i++) grad[i] = -gv[i];
+    return -dv;
+  }
+  if (grad) std::memcpy(grad, gp, sizeof gp);
+  return dp;
+}
+
+} // namespace
+
 // ---- per-type geometry (primitive frame) -------------------------------
 
 SQ true_sq(const firas_primitive_t *p)
@@ -155,105 +254,6 @@ Vec3 support_local(const firas_primitive_t *p, const Vec3 &n)
     return sq_support(true_sq(p), n);
   }
 }
-
-// ---- warm start (firas_primitive_distance_warm) -----------------------
-
-namespace {
-
-// Diagonal of the Hessian of g = sum |y_i/a_i|^e_i - 1 at y, and g's gradient.
-double sq_g_hess(const SQ &q, const Vec3 &y, Vec3 *G, Vec3 *H)
-{
-  double g = -1;
-  for (int i = 0; i < 3; i++) {
-    const double u = y[i] / q.a[i];
-    double t, dt;
-    pow_term(u, q.e[i], &t, &dt);
-    g += t;
-    (*G)[i] = dt / q.a[i];
-    const double h = u != 0 ? (q.e[i] - 1) * dt / u : (q.e[i] == 2 ? 2.0 : 0.0);
-    (*H)[i] = h / (q.a[i] * q.a[i]);
-  }
-  return g;
-}
-
-// Closest point of the (convex) superquadric to x outside it, by Newton on
-// y - x + lam grad g(y) = 0, g(y) = 0 from the hint y. True, with *d, the
-// unit normal *n and the foot *y, only when converged and certified: the
-// foot within 1e-15 m of the surface and the supporting plane there within
-// kWarmTol of |x - y| (convexity: the distance lies between the two).
-constexpr double kWarmTol = 1e-10;
-
-bool sq_warm(const SQ &q, const Vec3 &x, Vec3 &y, double *d, Vec3 *n)
-{
-  const double scale = std::max(q.a[0], std::max(q.a[1], q.a[2]));
-  if (!(sq_g(q, x, nullptr) > 0) || !y.allFinite()) return false;
-  Vec3 G, H;
-  sq_g_hess(q, y, &G, &H);
-  const double GG = G.squaredNorm();
-  double lam = GG > 0 ? (x - y).dot(G) / GG : -1.0;
-  bool converged = false;
-  for (int it = 0; it < 16 && lam > 0 && !converged; it++) {
-    const double g = sq_g_hess(q, y, &G, &H);
-    const Vec3 F = y - x + lam * G;
-    double gdg = 0, gdf = 0;
-    Vec3 Di;
-    for (int i = 0; i < 3; i++) {
-      Di[i] = 1.0 / (1.0 + lam * H[i]);
-      gdg += G[i] * G[i] * Di[i];
-      gdf += G[i] * Di[i] * F[i];
-    }
-    const double dlam = (g - gdf) / gdg;
-    const Vec3 dy = -Di.cwiseProduct(F + G * dlam);
-    y += dy;
-    lam += dlam;
-    converged = dy.norm() <= 1e-13 * scale;
-  }
-  if (!converged || !(lam > 0) || !y.allFinite()) return false;
-  const double g = sq_g(q, y, &G);
-  const double gn = G.norm();
-  if (!(gn > 0) || !std::isfinite(gn)) return false;
-  const Vec3 nn = G / gn, r = x - y;
-  const double D = r.norm(), off = std::fabs(g) / gn;
-  if (!(off <= 1e-15 + 1e-15 * scale) || !(D - nn.dot(r) + 2 * off <= kWarmTol)) return false;
-  *d = D;
-  *n = nn;
-  return true;
-}
-
-// (union of primitives) minus (union of voids): max(min_i d_i, -min_j v_j),
-// the distance of element e (primitives, then voids) given by dist(pr, e, g).
-template <class Dist>
-double object_distance(const firas_object_t *obj, const double x[3], double grad[3],
-                       Dist &&dist)
-{
-  if (grad) grad[0] = grad[1] = grad[2] = 0;
-  if (!obj || !x || obj->num_primitives < 1) return kFar;
-  double dp = kInf, gp[3] = {0, 0, 1}, g[3];
-  for (int i = 0; i < obj->num_primitives && i < FIRAS_MAX_OBJECT_PRIMS; i++) {
-    double d = dist(&obj->primitives[i], i, g);
-    if (d < dp) {
-      dp = d;
-      std::memcpy(gp, g, sizeof g);
-    }
-  }
-  double dv = kInf, gv[3] = {0, 0, 1};
-  for (int j = 0; j < obj->num_voids && j < FIRAS_MAX_OBJECT_PRIMS; j++) {
-    double d = dist(&obj->voids[j], obj->num_primitives + j, g);
-    if (d < dv) {
-      dv = d;
-      std::memcpy(gv, g, sizeof g);
-    }
-  }
-  if (-dv > dp) {
-    if (grad)
-      for (int i = 0; i < 3; i++) grad[i] = -gv[i];
-    return -dv;
-  }
-  if (grad) std::memcpy(grad, gp, sizeof gp);
-  return dp;
-}
-
-} // namespace
 
 } // namespace firas_world
 
