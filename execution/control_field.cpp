@@ -62,11 +62,14 @@ inline bool uses_distance(const firas_primitive_t *pr)
 }
 
 inline int worst_direction(const firas_primitive_t *pr, double sign, const Vec3 &p,
-                           const Vec3 &gradp, Vec3 &n)
+                           const Vec3 &gradp, Vec3 &n, const double *dgrad = nullptr)
 {
   if (uses_distance(pr)) {
     double g[3];
-    firas_primitive_distance(pr, p.data(), g);
+    if (dgrad) // the caller has firas_primitive_distance's gradient at p
+      std::memcpy(g, dgrad, sizeof g);
+    else
+      firas_primitive_distance(pr, p.data(), g);
     n = sign * Vec3(g[0], g[1], g[2]);
   } else {
     n = gradp;
@@ -80,10 +83,11 @@ inline int worst_direction(const firas_primitive_t *pr, double sign, const Vec3 
 
 // Paper form at the sphere's worst point s(p) = p - r n(p) (see
 // worst_direction): exact gradient of V(g(s(p))) (see control.h). g(p) and
-// its gradient are given (the caller needed them for the void test).
+// its gradient are given (the caller needed them for the void test), and
+// the true distance's gradient at p if the caller has it (dgrad, or NULL).
 void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
                 double gp, const Vec3 &gradp, double r, double f0, double k,
-                double floor, PairOut *o)
+                double floor, PairOut *o, const double *dgrad = nullptr)
 {
   o->active = o->clamped = o->penetrates = 0;
   o->V = 0.0;
@@ -95,7 +99,7 @@ void pair_paper(const firas_primitive_t *pr, double sign, const Vec3 &p,
   // gives the outward direction; V is then only continuous up to the
   // penetration, which is flagged (see control.h).
   Vec3 n = Vec3::Zero();
-  bool shift = r > 0.0 && gp > 0.0 && worst_direction(pr, sign, p, gradp, n);
+  bool shift = r > 0.0 && gp > 0.0 && worst_direction(pr, sign, p, gradp, n, dgrad);
   if (shift) {
     s = p - r * n;
     fs = level(pr, sign, s, gs);
@@ -475,9 +479,10 @@ void voids_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
 }
 
 // The primitives of object i push the PSP out, except where a void the
-// centre is in carves them away.
+// centre is in carves them away. dgrad: the gradient of the true distance
+// at the PSP's centre of the object's one primitive, if known (or NULL).
 void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
-                  bool in_void, FieldInfo *fi)
+                  bool in_void, const double *dgrad, FieldInfo *fi)
 {
   const firas_object_t *ob = &c->objects[i];
   const double floor = c->opt.barrier_floor;
@@ -500,7 +505,7 @@ void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
     if (in_void && g0 < 0.0)
       continue; // carved out by the void the centre is in
     if (paper)
-      pair_paper(pr, 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor, &po);
+      pair_paper(pr, 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor, &po, dgrad);
     else
       pair_distance(g0, gp, ps.rad, ob->influence, kpot, floor, &po);
     add_pair(po, ps, fi);
@@ -553,7 +558,10 @@ firas_status_t object_on_psp(firas_control_t *c, const firas_field_t *f, int i, 
   if (can_act(c, i, ps)) {
     const bool in_void = void_levels(c, i, ps, paper);
     voids_on_psp(c, i, ps, paper, kpot, fi);
-    prims_on_psp(c, i, ps, paper, kpot, in_void, fi);
+    // an object of one primitive: its distance (the clearance's, when
+    // taken) is that primitive's, gradient included, bit for bit
+    const bool one = ob->num_primitives == 1 && ob->num_voids == 0 && std::isfinite(clear);
+    prims_on_psp(c, i, ps, paper, kpot, in_void, one && !c->full_eval ? gd : nullptr, fi);
   }
   return speed_term(c, f, i, clear, gd, ps, fi, nv);
 }
