@@ -6,6 +6,7 @@
  *                                          tick, and the ratio; the field's
  *                                          set-up time
  *   firas-bench kernels SCENARIO [CALLS]   model/ against Orocos KDL
+ *   firas-bench distance [CALLS]           exact distance, cold and warm
  *   firas-bench pong [SECONDS]             answers every PING with a PONG
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
@@ -23,6 +24,7 @@
 #include "firas/kdl_kernels.h"
 #include "firas/model.h"
 #include "firas/proc.h"
+#include "firas/world.h"
 #include "firas_arm_state_t.h"
 
 static int cmp_i64(const void *a, const void *b)
@@ -342,6 +344,51 @@ static firas_status_t kernel_line(const firas_scenario_t *sc, int i, kctx_t *c,
   return FIRAS_OK;
 }
 
+/* Exact distance cost per call, cold (firas_primitive_distance) and warm
+ * (firas_primitive_distance_warm, the hint of the previous call), for an
+ * ellipsoid and a superquadric, on a point walking 1 mm per call outside
+ * them (as a PSP moves between ticks). Prints per shape: name, median and
+ * p99 ns cold, median and p99 ns warm, the share of calls warm started. */
+static firas_status_t cmd_distance(const firas_proc_t *p, char **a, int n)
+{
+  (void)p;
+  const int calls = count_arg(a, n, 1, 20000);
+  static const firas_prim_spec_t shapes[] = {
+      {FIRAS_PRIM_ELLIPSOID, {{0.4, -0.2, 0.3}, {0.3, -0.5, 1.1}}, {0.3, 0.15, 0.1}, {0}},
+      {FIRAS_PRIM_SUPERQUADRIC, {{0.4, -0.2, 0.3}, {0.3, -0.5, 1.1}}, {0.25, 0.2, 0.15},
+       {2.5, 4, 8}}};
+  int64_t *ns[2] = {malloc((size_t)calls * sizeof(int64_t)),
+                    malloc((size_t)calls * sizeof(int64_t))};
+  for (int s = 0; s < 2 && ns[0] && ns[1]; s++) {
+    firas_primitive_t P;
+    firas_primitive_init(&shapes[s], &P);
+    firas_distance_hint_t h = {{0, 0, 0}, 0};
+    double x[3] = {0.9, 0.3, 0.5}, g[3], sink = 0;
+    int warm = 0;
+    srand48(11);
+    for (int k = 0; k < calls; k++) {
+      for (int i = 0; i < 3; i++)
+        x[i] += 1e-3 * (2 * drand48() - 1);
+      int64_t t0 = firas_wall_ns();
+      sink += firas_primitive_distance(&P, x, g);
+      int64_t t1 = firas_wall_ns();
+      sink -= firas_primitive_distance_warm(&P, x, g, &h);
+      ns[1][k] = firas_wall_ns() - t1;
+      ns[0][k] = t1 - t0;
+      warm += h.valid == 2;
+    }
+    for (int m = 0; m < 2; m++)
+      qsort(ns[m], (size_t)calls, sizeof(int64_t), cmp_i64);
+    printf("%s %lld %lld %lld %lld %.3f%s\n", s ? "superquadric" : "ellipsoid",
+           (long long)ns[0][calls / 2], (long long)ns[0][(int)(0.99 * calls)],
+           (long long)ns[1][calls / 2], (long long)ns[1][(int)(0.99 * calls)],
+           (double)warm / calls, fabs(sink) < 1e-6 * calls ? "" : " MISMATCH");
+  }
+  free(ns[0]);
+  free(ns[1]);
+  return FIRAS_OK;
+}
+
 static firas_status_t cmd_kernels(const firas_proc_t *p, char **a, int n)
 {
   (void)p;
@@ -523,6 +570,11 @@ static const char usage[] =
     "                            KDL NS ns, firas/KDL RATIO' for every link frame,\n"
     "                            the tool Jacobian, every link Jacobian (KDL: one\n"
     "                            solver call per link), gravity, mass matrix\n"
+    "  distance [CALLS]          exact distance per call to an ellipsoid and a\n"
+    "                            superquadric, cold and warm started (the last\n"
+    "                            call's closest point), on a point walking 1 mm\n"
+    "                            per call (20000 calls): 'SHAPE COLD_MED COLD_P99\n"
+    "                            WARM_MED WARM_P99 WARM_SHARE' (ns)\n"
     "  pong [S]                  answers every PING with a PONG for S s (30)\n"
     "  ping [S]                  round trips per second to pong over S s (3):\n"
     "                            prints the rate\n"
@@ -540,6 +592,7 @@ static const struct {
   cmd_fn fn;
 } cmds[] = {
     {"control", 1, cmd_control},
+    {"distance", 0, cmd_distance},
     {"field", 1, cmd_field},
     {"kernels", 1, cmd_kernels},
     {"pong", 0, cmd_pong},
