@@ -37,6 +37,11 @@ Among obstacles (ram):
       the bare median and p99; field/bare median (goal <= 2, p99/median <= 3)
   setup ram: firas_control_set_field for that field (what a task with
       objects costs the thread that applies it), ns, and per primitive
+  distance SHAPE: the exact distance from a point walking 1 mm per call to
+      an ellipsoid or a superquadric: cold (firas_primitive_distance) and
+      warm started from the last call's closest point
+      (firas_primitive_distance_warm), median and p99 ns per call, and the
+      share of calls the warm start certified (goal: warm <= 1 us)
   render WxH: firas-render --bench: frames/s and the PNG share
   load after: the load average at the end
 
@@ -155,6 +160,10 @@ bench_run() (
   wait "$PONG" 2>/dev/null || true
   PONG=""
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"
+  "$bin/firas-bench" distance "$calls" | while read -r shape cm cp wm wp share rest; do
+    echo "distance $shape: cold median $cm ns, p99 $cp ns; warm median $wm ns, p99 $wp ns;" \
+      "warm started $share${rest:+ $rest}"
+  done
   "$bin/firas-render" --bench --frames "$frames"
   echo "load after: $(loadavg)"
 )

@@ -24,6 +24,8 @@ PATTERNS = {
                         rf"p99 {NUM} ns, p99/median {NUM}; bare median {NUM} ns, p99 {NUM} ns; "
                         rf"field/bare median {NUM}$"),
     "setup": re.compile(rf"^setup (\S+): .* thread {NUM} ns, {NUM} ns per primitive$"),
+    "distance": re.compile(rf"^distance (\S+): cold median {NUM} ns, p99 {NUM} ns; "
+                           rf"warm median {NUM} ns, p99 {NUM} ns; warm started {NUM}$"),
     "render": re.compile(rf"^render (\S+): {NUM} frames/s .*PNG encoding {NUM}% "),
     "load_after": re.compile(r"^load after: ([0-9. ]+)$"),
 }
@@ -84,6 +86,14 @@ def issue_table(runs):
          f"({rng([g[2] for g in setup], 1e-6, '{:.2f}')} ms per primitive), on the thread that applies it",
          "never delays a tick: 0 deadline misses while tasks with 10 objects arrive "
          "every 100 ms in real time"),
+        ("exact distance, ellipsoid / superquadric",
+         "; ".join(f"{s}: cold {rng(by_name(runs, 'distance', s, 1), us)} µs median "
+                   f"(p99 {rng(by_name(runs, 'distance', s, 2), us)}), warm "
+                   f"{rng(by_name(runs, 'distance', s, 3), us)} µs median "
+                   f"(p99 {rng(by_name(runs, 'distance', s, 4), us)})"
+                   for s in ("ellipsoid", "superquadric")),
+         "≤ 1 µs per call at the next tick (warm start from the last closest point), "
+         "exact to 1e-9 m"),
         (f"real-time, {rt[0][3]} s per scenario, other core {rt[0][4]}",
          "; ".join(f"{s} {rng(by_name(runs, 'realtime', s, 1), fmt='{:.0f}')} misses of "
                    f"~{rng(by_name(runs, 'realtime', s, 2), fmt='{:.0f}')} ticks" for s in SCENARIOS),

@@ -16,7 +16,7 @@ for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
   for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" \
-      "field ram:" "setup ram:" "render WxH:" "--quick" "--realtime-seconds" \
+      "field ram:" "setup ram:" "distance SHAPE:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
   done
@@ -48,6 +48,9 @@ for s in theta4 rotheta2 ram; do
 done
 expect "field ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
 expect "setup ram: set_field of 10 primitives x 30 PSPs on the calling thread $N ns, $N ns per primitive"
+for shape in ellipsoid superquadric; do
+  expect "distance $shape: cold median $N ns, p99 $N ns; warm median $N ns, p99 $N ns; warm started $R"
+done
 expect "render ${N}x$N: $R frames/s .*"
 expect "load after: $R $R $R"
 
@@ -67,6 +70,7 @@ done
 for row in "execution tick, ram, no obstacles \| $R µs" \
     "execution tick, ram among 10 primitives × 30 PSPs \| $R µs median" \
     "setting a new task with objects \| firas_control_set_field of 10 primitives: $R ms" \
+    "exact distance, ellipsoid / superquadric \| ellipsoid: cold $R µs median" \
     "real-time, 1 s per scenario, other core loaded" \
     "lockstep loop rate over the bare LCM ping-pong" \
     "ram \| mass matrix \| $N \| $N \| $R"; do
