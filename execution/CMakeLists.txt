@@ -12,5 +12,12 @@ target_include_directories(firas_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_exec PROPERTIES FIRAS_PRIVATE_TO execution)
 target_link_libraries(firas_exec PUBLIC firas_control firas_lcmtypes)
 
+# The thread that sets tasks up off the tick (shared with the tests).
+find_package(Threads REQUIRED)
+add_library(firas_task_worker STATIC task_worker.c)
+target_include_directories(firas_task_worker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(firas_task_worker PROPERTIES FIRAS_PRIVATE_TO execution)
+target_link_libraries(firas_task_worker PUBLIC firas_exec Threads::Threads)
+
 add_executable(firas-execution main.c)
-target_link_libraries(firas-execution PRIVATE firas_exec firas_proc)
+target_link_libraries(firas-execution PRIVATE firas_task_worker firas_exec firas_proc)

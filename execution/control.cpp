@@ -112,35 +112,109 @@ static firas_status_t build_objects(const firas_field_t *f, firas_object_t *buil
   return FIRAS_OK;
 }
 
-extern "C" firas_status_t firas_control_set_field(firas_control_t *ctl,
-                                                  const firas_field_t *field)
+namespace {
+
+// Owners of buffer 1 - cur and next_field (firas_control.prep_state).
+enum { kPrepFree = 0, kPrepBusy, kPrepReady, kPrepTaking };
+
+// Takes buffer 1 - cur for the preparer: from free, or from a prepared
+// field not yet swapped (replaced); waits out a swap in progress (O(1)).
+void prep_acquire(firas_control_t *c)
 {
-  if (!ctl)
-    return FIRAS_ERR_INVALID_ARG;
-  if (!field) {
-    ctl->have_field = 0;
-    return FIRAS_OK;
+  for (;;) {
+    int s = kPrepFree;
+    if (c->prep_state.compare_exchange_weak(s, kPrepBusy, std::memory_order_acquire))
+      return;
+    s = kPrepReady;
+    if (c->prep_state.compare_exchange_weak(s, kPrepBusy, std::memory_order_acquire))
+      return;
   }
-  const int next = 1 - ctl->cur;
-  firas_status_t st = firas_field_check(field, ctl->n, nullptr, 0);
+}
+
+// The objects of `field` and their bounding spheres into buffer `next`.
+firas_status_t build_into(firas_control_t *c, const firas_field_t *field, int next)
+{
+  firas_status_t st = firas_field_check(field, c->n, nullptr, 0);
   if (st == FIRAS_OK)
-    st = build_objects(field, ctl->objbuf[next]);
+    st = build_objects(field, c->objbuf[next]);
   if (st != FIRAS_OK)
     return st;
   for (int i = 0; i < field->num_objects; i++) {
-    const firas_object_t *o = &ctl->objbuf[next][i];
+    const firas_object_t *o = &c->objbuf[next][i];
     for (int j = 0; j < o->num_primitives + o->num_voids; j++) {
       const firas_primitive_t *pr =
           j < o->num_primitives ? &o->primitives[j] : &o->voids[j - o->num_primitives];
-      std::memcpy(ctl->bs_c[next][i][j], pr->p, sizeof pr->p);
-      ctl->bs_r[next][i][j] = bound_radius(pr);
+      std::memcpy(c->bs_c[next][i][j], pr->p, sizeof pr->p);
+      c->bs_r[next][i][j] = bound_radius(pr);
     }
   }
-  std::memcpy(&ctl->field, field, sizeof *field);
+  return FIRAS_OK;
+}
+
+// The used part of a field (counts, the objects and PSPs in use, scalars):
+// what the tick reads, so a swap costs the field's size, not its capacity.
+void copy_used(firas_field_t *dst, const firas_field_t *src)
+{
+  dst->potential = src->potential;
+  dst->num_objects = src->num_objects;
+  std::memcpy(dst->objects, src->objects,
+              (size_t)src->num_objects * sizeof src->objects[0]);
+  dst->num_psps = src->num_psps;
+  std::memcpy(dst->psps, src->psps, (size_t)src->num_psps * sizeof src->psps[0]);
+  dst->approach_speed = src->approach_speed;
+  dst->eta_q = src->eta_q;
+  std::memcpy(dst->rho_q, src->rho_q, sizeof dst->rho_q);
+}
+
+} // namespace
+
+extern "C" firas_status_t firas_control_prepare_field(firas_control_t *ctl,
+                                                      const firas_field_t *field)
+{
+  if (!ctl)
+    return FIRAS_ERR_INVALID_ARG;
+  prep_acquire(ctl);
+  // cur changes only in a swap, which needs kPrepReady: stable while busy
+  const int next = 1 - ctl->cur;
+  firas_status_t st = field ? build_into(ctl, field, next) : FIRAS_OK;
+  if (st == FIRAS_OK && field)
+    copy_used(&ctl->next_field, field);
+  ctl->next_have_field = field != nullptr;
+  ctl->prep_state.store(st == FIRAS_OK ? kPrepReady : kPrepFree,
+                        std::memory_order_release);
+  return st;
+}
+
+extern "C" int firas_control_swap_field(firas_control_t *ctl)
+{
+  if (!ctl)
+    return 0;
+  int s = kPrepReady;
+  if (!ctl->prep_state.compare_exchange_strong(s, kPrepTaking,
+                                               std::memory_order_acquire))
+    return 0;
+  const int next = 1 - ctl->cur;
+  if (ctl->next_have_field)
+    copy_used(&ctl->field, &ctl->next_field);
   ctl->cur = next;
   ctl->objects = ctl->objbuf[next];
-  ctl->have_field = 1;
-  return FIRAS_OK;
+  ctl->have_field = ctl->next_have_field;
+  ctl->prep_state.store(kPrepFree, std::memory_order_release);
+  return 1;
+}
+
+extern "C" int firas_control_field_waiting(const firas_control_t *ctl)
+{
+  return ctl && ctl->prep_state.load(std::memory_order_acquire) == kPrepReady;
+}
+
+extern "C" firas_status_t firas_control_set_field(firas_control_t *ctl,
+                                                  const firas_field_t *field)
+{
+  firas_status_t st = firas_control_prepare_field(ctl, field);
+  if (st == FIRAS_OK)
+    firas_control_swap_field(ctl);
+  return st;
 }
 
 extern "C" firas_status_t firas_control_step(firas_control_t *ctl,

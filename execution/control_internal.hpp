@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include <atomic>
 #include <cmath>
 
 constexpr int kMax = FIRAS_MAX_JOINTS;
@@ -65,6 +66,16 @@ struct firas_control {
   // Per void of the object being evaluated: level and gradient at p.
   double void_g[FIRAS_MAX_OBJECT_PRIMS];
   Vec3 void_grad[FIRAS_MAX_OBJECT_PRIMS];
+  // --- Task set-up off the tick (firas_control_prepare_field, control.cpp):
+  // the preparer builds into buffer 1 - cur (objbuf, bs_c, bs_r) and
+  // next_field, then publishes kPrepReady; the tick's
+  // firas_control_swap_field flips cur and copies next_field into field.
+  // prep_state (kPrepFree, kPrepBusy, kPrepReady, kPrepTaking) says who owns
+  // buffer 1 - cur and next_field.
+  firas_field_t next_field{};
+  int next_have_field = 0;
+  std::atomic<int> prep_state{0};
+  // --- end of the set-up block
   Eigen::LLT<MatN> llt;
   Eigen::SelfAdjointEigenSolver<MatN> eig;
   Eigen::SelfAdjointEigenSolver<Mat3> eig3;

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,6 +46,15 @@ struct exec_node {
 
   /* the field built from a task (handed to the control law) */
   firas_field_t field;
+  /* set-up off the tick (exec.h): the highest task_id admitted (>=
+   * latest_task_id; the bus's thread); the preparer's result (header, why,
+   * status), owned by the preparer while prep_state is PREP_FREE and by
+   * the collector once it is PREP_DONE */
+  int64_t admitted_task_id;
+  firas_exec_task_t prep_task;
+  firas_status_t prep_status;
+  char prep_why[200];
+  atomic_int prep_state;
   /* field figures since the previous status (see exec.h) */
   double acc_clearance[FIRAS_MAX_OBJECTS];
   int32_t acc_psp[FIRAS_MAX_OBJECTS];
@@ -121,40 +131,90 @@ void exec_on_bad_message(exec_node_t *nd, const char *channel, const char *why)
   drop(nd, "%s: %s", channel, why);
 }
 
-exec_task_result_t exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
+enum { PREP_FREE = 0, PREP_DONE = 1 };
+
+static void drop_task(exec_node_t *nd, int64_t id, const char *why)
 {
-  if (t->task_id > 0 && t->task_id < nd->latest_task_id) {
+  if (id > 0)
+    drop(nd, "EXEC_TASK %lld: %s", (long long)id, why);
+  else
+    drop(nd, "EXEC_TASK: %s", why);
+}
+
+exec_task_result_t exec_task_admit(exec_node_t *nd, const firas_exec_task_t *t)
+{
+  if (t->task_id > 0 && t->task_id < nd->admitted_task_id) {
     drop(nd, "EXEC_TASK: task_id %lld older than %lld", (long long)t->task_id,
-         (long long)nd->latest_task_id);
+         (long long)nd->admitted_task_id);
     return EXEC_TASK_DROPPED;
   }
-  if (t->task_id > 0 && t->task_id == nd->latest_task_id)
+  if (t->task_id > 0 && t->task_id == nd->admitted_task_id)
     return EXEC_TASK_REPEAT;
   char why[200];
-  if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK ||
-      firas_task_to_field(t, nd->n, &nd->field, why, sizeof why) != FIRAS_OK) {
-    if (t->task_id > 0)
-      drop(nd, "EXEC_TASK %lld: %s", (long long)t->task_id, why);
-    else
-      drop(nd, "EXEC_TASK: %s", why);
+  if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK) {
+    drop_task(nd, t->task_id, why);
     return EXEC_TASK_DROPPED;
   }
-  firas_status_t st = firas_control_set_field(nd->ctl, &nd->field);
-  if (st != FIRAS_OK) { /* the field passed its checks: the shapes */
-    drop(nd,
-         "EXEC_TASK %lld: field rejected by the control law (%s: an object "
-         "firas_object_init refuses)",
-         (long long)t->task_id, firas_strerror(st));
-    return EXEC_TASK_DROPPED;
+  nd->admitted_task_id = t->task_id;
+  return EXEC_TASK_PREPARE;
+}
+
+int exec_task_prepare(exec_node_t *nd, const firas_exec_task_t *t)
+{
+  if (atomic_load_explicit(&nd->prep_state, memory_order_acquire) != PREP_FREE)
+    return 0;
+  nd->prep_why[0] = '\0';
+  nd->prep_status =
+      firas_task_to_field(t, nd->n, &nd->field, nd->prep_why, sizeof nd->prep_why);
+  if (nd->prep_status == FIRAS_OK) {
+    nd->prep_status = firas_control_prepare_field(nd->ctl, &nd->field);
+    if (nd->prep_status != FIRAS_OK) /* the field passed its checks: the shapes */
+      snprintf(nd->prep_why, sizeof nd->prep_why,
+               "field rejected by the control law (%s: an object "
+               "firas_object_init refuses)",
+               firas_strerror(nd->prep_status));
   }
-  nd->pending = *t;
+  nd->prep_task = *t;
   /* the arrays are the caller's: the field holds our copy */
-  nd->pending.objects = NULL;
-  nd->pending.psps = NULL;
-  nd->pending.rho_q = NULL;
-  nd->have_pending = 1;
-  nd->latest_task_id = t->task_id;
-  return EXEC_TASK_ACCEPTED;
+  nd->prep_task.objects = NULL;
+  nd->prep_task.psps = NULL;
+  nd->prep_task.rho_q = NULL;
+  atomic_store_explicit(&nd->prep_state, PREP_DONE, memory_order_release);
+  return 1;
+}
+
+exec_task_result_t exec_task_collect(exec_node_t *nd)
+{
+  if (atomic_load_explicit(&nd->prep_state, memory_order_acquire) != PREP_DONE)
+    return EXEC_TASK_NONE;
+  const int64_t id = nd->prep_task.task_id;
+  exec_task_result_t r = EXEC_TASK_ACCEPTED;
+  if (nd->prep_status == FIRAS_OK && firas_control_swap_field(nd->ctl)) {
+    nd->pending = nd->prep_task;
+    nd->have_pending = 1;
+    nd->latest_task_id = id;
+  } else {
+    drop_task(nd, id, nd->prep_why);
+    if (nd->admitted_task_id == id) /* a resend is judged again */
+      nd->admitted_task_id = nd->latest_task_id;
+    r = EXEC_TASK_DROPPED;
+  }
+  atomic_store_explicit(&nd->prep_state, PREP_FREE, memory_order_release);
+  return r;
+}
+
+exec_task_result_t exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
+{
+  exec_task_result_t r = exec_task_admit(nd, t);
+  if (r != EXEC_TASK_PREPARE)
+    return r;
+  exec_task_prepare(nd, t);
+  return exec_task_collect(nd);
+}
+
+const firas_exec_task_t *exec_node_task(const exec_node_t *nd)
+{
+  return nd->have_pending ? &nd->pending : nd->have_task ? &nd->task : NULL;
 }
 
 static int check_state(exec_node_t *nd, firas_status_t rc,

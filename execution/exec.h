@@ -67,14 +67,45 @@ enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
  * by firas_object_init, PSPs, barriers) is handed to the control law at
  * once; the task itself becomes current at the next state (no tick runs in
  * between, so both change together).
+ * The three steps below on the caller's thread, in one call (slow: f0 per
+ * primitive); never with a preparation of exec_task_prepare() in flight.
  * Returns what became of it.
  */
 typedef enum {
   EXEC_TASK_ACCEPTED = 0, /* the new current task (from the next state on) */
   EXEC_TASK_REPEAT,       /* the current task_id again: a no-op */
-  EXEC_TASK_DROPPED       /* invalid or older than the current: counted, logged */
+  EXEC_TASK_DROPPED,      /* invalid or older than the current: counted, logged */
+  EXEC_TASK_PREPARE,      /* exec_task_admit: to be prepared (exec_task_prepare) */
+  EXEC_TASK_NONE          /* exec_task_collect: no preparation has finished */
 } exec_task_result_t;
 exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task);
+
+/*
+ * The same set-up off the tick, in three steps (execution/task_worker.c
+ * runs step 2 on a thread of its own):
+ * 1. exec_task_admit (the bus's thread, cheap): the task_id against the
+ *    highest admitted (REPEAT, or DROPPED when older) and the header
+ *    (firas_task_check_header; DROPPED). EXEC_TASK_PREPARE: hand `task`
+ *    to step 2. Drops are counted and logged here.
+ * 2. exec_task_prepare (one preparer thread, slow): converts the field
+ *    (firas_task_to_field) and has the control law build it
+ *    (firas_control_prepare_field), while exec_on_state runs on the other
+ *    thread. Returns 1 when done (the result, good or bad, waits for step
+ *    3), 0 when the previous result has not been collected yet (nothing
+ *    done: call again later). `task` is borrowed for the call.
+ * 3. exec_task_collect (the thread of exec_on_state, before it): never
+ *    blocks, never allocates. A finished preparation becomes the pending
+ *    task, its field current in the control law at the same moment
+ *    (firas_control_swap_field), so the task and its field start together
+ *    at the next exec_on_state: EXEC_TASK_ACCEPTED; a failed one is counted
+ *    and logged: EXEC_TASK_DROPPED; EXEC_TASK_NONE: nothing finished.
+ */
+exec_task_result_t exec_task_admit(exec_node_t *node, const firas_exec_task_t *task);
+int exec_task_prepare(exec_node_t *node, const firas_exec_task_t *task);
+exec_task_result_t exec_task_collect(exec_node_t *node);
+/* The task that becomes current at the next state (after an ACCEPTED), or
+ * the current one; its arrays are NULL. NULL before the first. */
+const firas_exec_task_t *exec_node_task(const exec_node_t *node);
 
 /* An EXEC_TASK that could not be decoded. Counted and logged. */
 void exec_on_bad_message(exec_node_t *node, const char *channel,

@@ -2,29 +2,41 @@
  * firas-execution: the paper's execution level as a process. Answers every
  * ARM_STATE with one ARM_COMMAND from the current EXEC_TASK (none before the
  * first task) and publishes EXEC_STATUS. The logic is in exec.c; this file
- * parses flags and moves bytes.
+ * parses flags and moves bytes. A task's field is set up off the tick, on
+ * the thread of task_worker.c: the ARM_STATE path only collects a finished
+ * set-up, never waits for one (except with --lockstep).
  */
 #include <lcm/lcm.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "exec.h"
 #include "firas/proc.h"
+#include "task_worker.h"
 
 #define PROG "firas-execution"
 
 static const char usage[] =
     "usage: firas-execution --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                       [--status-every N] [--help]\n"
+    "                       [--status-every N] [--lockstep] [--help]\n"
     "  --scenario FILE    scenario JSON (the arm model, dt, efforts)\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --status-every N   EXEC_STATUS every N states (default 10), and\n"
     "                     on every change of state\n"
+    "  --lockstep         the plant runs --lockstep (./firas run passes it):\n"
+    "                     a state waits for the set-up of a task that\n"
+    "                     arrived before it, so a task starts at the first\n"
+    "                     state after it arrived and the run is reproducible;\n"
+    "                     without it, a task starts at the first state after\n"
+    "                     its set-up finished and no state ever waits\n"
     "  --version          the firas version\n";
 
 typedef struct {
   lcm_t *lcm;
   exec_node_t *node;
+  task_worker_t *worker; /* sets tasks up off the tick */
+  int lockstep;          /* --lockstep: a state waits for a set-up */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */
 } app_t;
@@ -45,6 +57,19 @@ static void publish(app_t *a, int mask)
   }
 }
 
+/* One line per task that starts (its header: the arrays are not kept). */
+static void say_task(const firas_exec_task_t *t)
+{
+  fprintf(stderr,
+          PROG ": task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
+          "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g\n",
+          (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2], t->kp[0],
+          t->kp[1], t->kp[2], t->xi1, t->xi2,
+          t->potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance"
+                                                               : "paper",
+          (int)t->num_objects, (int)t->num_psps, t->approach_speed, t->eta_q);
+}
+
 static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
                      void *user)
 {
@@ -53,6 +78,8 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   exec_arm_state_t st;
   firas_status_t rc =
       firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
+  if (task_worker_collect(a->worker, a->lockstep) == EXEC_TASK_ACCEPTED)
+    say_task(exec_node_task(a->node));
   publish(a, exec_on_state(a->node, rc, &st));
 }
 
@@ -60,23 +87,20 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
                     void *user)
 {
   app_t *a = user;
-  /* Tasks are rare: lcm-gen's decoder may allocate their arrays here (never
-   * on the per-tick ARM_STATE path); exec_on_task copies what it keeps. */
-  firas_exec_task_t t;
-  if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, &t) < 0) {
+  /* Tasks are rare: lcm-gen's decoder allocates their arrays here (never
+   * on the per-tick ARM_STATE path); the worker frees them when done. */
+  firas_exec_task_t *t = calloc(1, sizeof *t);
+  if (!t)
+    return; /* out of memory: as if lost on the bus (it is sent again) */
+  if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, t) < 0) {
     exec_on_bad_message(a->node, channel, "cannot decode an exec_task_t");
+    free(t);
     return;
   }
-  if (exec_on_task(a->node, &t) == EXEC_TASK_ACCEPTED)
-    fprintf(stderr,
-            PROG ": task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
-            "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g\n",
-            (long long)t.task_id, t.goal[0], t.goal[1], t.goal[2], t.kp[0],
-            t.kp[1], t.kp[2], t.xi1, t.xi2,
-            t.potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance"
-                                                                : "paper",
-            (int)t.num_objects, (int)t.num_psps, t.approach_speed, t.eta_q);
-  firas_exec_task_t_decode_cleanup(&t);
+  if (exec_task_admit(a->node, t) == EXEC_TASK_PREPARE)
+    task_worker_submit(a->worker, t); /* the worker owns t now */
+  else
+    firas_exec_task_t_destroy(t);
 }
 
 /* The node on the bus until a signal. */
@@ -88,10 +112,15 @@ static firas_status_t run(const firas_proc_t *p, const firas_scenario_t *sc,
     return st;
   lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
   lcm_subscribe(a->lcm, p->ch.exec_task, on_task, a);
+  if ((st = task_worker_start(a->node, &a->worker)) != FIRAS_OK) {
+    lcm_destroy(a->lcm);
+    return st;
+  }
   firas_proc_signals(0);
   fprintf(stderr, PROG ": %s, %d joints, dt %g s, channels %s*\n", sc->name,
           sc->num_joints, sc->sim.dt_s, p->prefix);
   st = firas_proc_spin(p, a->lcm);
+  task_worker_stop(a->worker);
   lcm_destroy(a->lcm);
   return st;
 }
@@ -99,9 +128,12 @@ static firas_status_t run(const firas_proc_t *p, const firas_scenario_t *sc,
 int main(int argc, char **argv)
 {
   long status_every = 10;
+  static app_t a;
   const firas_flag_t flags[] = {
       {.name = "status-every", .kind = FIRAS_FLAG_INT, .out = &status_every,
        .min = 1, .max = 1000000, .expected = "an integer >= 1"},
+      {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &a.lockstep,
+       .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
@@ -117,7 +149,6 @@ int main(int argc, char **argv)
             firas_strerror(st));
     return 1;
   }
-  static app_t a;
   a.ch = &p.ch;
   firas_control_options_t copt = firas_control_options_from_scenario(&sc);
   st = exec_node_create(model, &copt, (int)status_every, stderr, &a.node);

@@ -9,7 +9,8 @@
 #   RUN_PREFIX        channel prefix ("" for none)
 #   RUN_LOG           the log file the logger writes
 #   RUN_LCM_URL       the logger's --lcm-url (empty: LCM_DEFAULT_URL or LCM's default)
-#   RUN_PLANT_MODE    "--lockstep", or "" for real time
+#   RUN_PLANT_MODE    "--lockstep", or "" for real time (execution gets it
+#                     too: in lockstep a state waits for a task's set-up)
 #   RUN_WATCHDOG_MS   the plant's --watchdog-ms (empty: the scenario's)
 #   RUN_WALL_TIMEOUT  the plan's --wall-timeout, s
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
@@ -31,7 +32,7 @@ RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   5    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     4    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
   'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"}'
-  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}"'
+  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}"'
   'plan      firas-plan      5     0     3    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT"'
 )
 

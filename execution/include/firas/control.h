@@ -80,8 +80,11 @@
  * (which must outlive it) and owns every workspace it needs, allocated by
  * firas_control_create(). firas_control_step() and firas_control_set_field()
  * never allocate, except for the one log line step may write (see
- * firas_control_options_t.log).
- * One firas_control_t per thread.
+ * firas_control_options_t.log); nor do firas_control_prepare_field() and
+ * firas_control_swap_field().
+ * Threads: one firas_control_t is driven by one thread (the tick's: step,
+ * swap, set_field), except that firas_control_prepare_field() may run on
+ * one other thread at the same time (a task's field set up off the tick).
  */
 #ifndef FIRAS_CONTROL_H
 #define FIRAS_CONTROL_H
@@ -218,7 +221,9 @@ void firas_control_destroy(firas_control_t *ctl);
  * Sets the field of forces used by every following tick (copied: `field`
  * may go away): checks it with firas_field_check() (field.h) and builds its
  * objects (firas_object_init) into storage allocated at create. Never
- * allocates. NULL: no field (the law of §I alone).
+ * allocates. NULL: no field (the law of §I alone). The same as
+ * firas_control_prepare_field() then firas_control_swap_field(), on the
+ * tick's thread (slow: not between two ticks of a real-time loop).
  * @return FIRAS_OK; firas_field_check()'s FIRAS_ERR_INVALID_ARG or
  *         FIRAS_ERR_NONFINITE; FIRAS_ERR_INVALID_ARG (NULL ctl, an object
  *         firas_object_init rejects or whose f0 is not > 0). On error the
@@ -226,6 +231,42 @@ void firas_control_destroy(firas_control_t *ctl);
  */
 firas_status_t firas_control_set_field(firas_control_t *ctl,
                                        const firas_field_t *field);
+
+/**
+ * Task set-up off the tick, step 1: builds `field` (checked with
+ * firas_field_check(), its objects by firas_object_init: f0 per primitive,
+ * 0.4-4 ms each) into a second buffer allocated at create, where it waits
+ * for firas_control_swap_field(). Copied: `field` may go away. NULL
+ * prepares "no field". Slow; never allocates.
+ * Threads: may run on another thread than the tick's while
+ * firas_control_step() runs (it writes only the second buffer, which no
+ * tick reads); one preparer at a time. A prepared field not yet swapped in
+ * is replaced; a swap in progress (O(1), microseconds) is waited out by
+ * spinning, so the tick's thread never waits for the preparer.
+ * @return FIRAS_OK (the field waits for the swap); firas_field_check()'s
+ *         FIRAS_ERR_INVALID_ARG or FIRAS_ERR_NONFINITE; FIRAS_ERR_INVALID_ARG
+ *         (NULL ctl, an object firas_object_init rejects or whose f0 is not
+ *         > 0). On error nothing waits (a field prepared before and not yet
+ *         swapped is gone too) and the current field is untouched.
+ */
+firas_status_t firas_control_prepare_field(firas_control_t *ctl,
+                                           const firas_field_t *field);
+
+/**
+ * Task set-up off the tick, step 2, on the tick's thread between two
+ * firas_control_step() calls: makes the prepared field current, whole (a
+ * tick sees the old field or the new one, never a mix). Never blocks (one
+ * compare-and-swap; while the preparer is still building, nothing is
+ * swapped), never allocates; costs one copy of the field's specs in use
+ * (its objects and PSPs, not its capacity: ~20 kB for 10 objects).
+ * @return 1 when a prepared field became current; 0 when none was ready
+ *         (or ctl is NULL): the current field stays.
+ */
+int firas_control_swap_field(firas_control_t *ctl);
+
+/** 1 when a field prepared by firas_control_prepare_field() waits for
+ *  firas_control_swap_field(), else 0 (also for NULL). Any thread. */
+int firas_control_field_waiting(const firas_control_t *ctl);
 
 /**
  * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_o + F_lim +
