@@ -129,17 +129,19 @@ long task_worker_in_flight(const task_worker_t *w)
 exec_task_result_t task_worker_collect(task_worker_t *w, int wait)
 {
   exec_task_result_t r = exec_task_collect(w->node);
-  while (wait && (task_worker_in_flight(w) > 0 || r == EXEC_TASK_NONE)) {
+  while (wait) {
     /* read before collecting: a set-up counted finished has stored its
      * result, so this collect sees it */
     const long flying = task_worker_in_flight(w);
-    exec_task_result_t c = exec_task_collect(w->node);
-    if (c == EXEC_TASK_NONE && flying == 0)
+    const exec_task_result_t c = exec_task_collect(w->node);
+    if (c != EXEC_TASK_NONE) {
+      if (r != EXEC_TASK_ACCEPTED) /* any start is the one to report */
+        r = c;
+    } else if (flying == 0) {
       break; /* everything handed over is collected */
-    if (c == EXEC_TASK_NONE)
+    } else {
       nap();
-    else if (r != EXEC_TASK_ACCEPTED) /* any start is the one to report */
-      r = c;
+    }
   }
   return r;
 }

@@ -41,3 +41,15 @@ if(TARGET firas-plant)
             ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
   set_tests_properties(execution.closed_loop_theta4 PROPERTIES TIMEOUT 90)
 endif()
+
+# Task set-up off the tick: the atomic field swap under a concurrent
+# preparation, the task and its field starting together, the lockstep wait,
+# no allocation on the tick path.
+add_executable(test_task_setup ${CMAKE_CURRENT_LIST_DIR}/test_task_setup.c
+  ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_task_setup PRIVATE firas_task_worker firas_exec
+  firas_check_main m ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_task_setup PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.task_setup COMMAND test_task_setup)
+set_tests_properties(execution.task_setup PROPERTIES TIMEOUT 120)
