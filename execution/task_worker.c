@@ -1,4 +1,5 @@
-#define _POSIX_C_SOURCE 200809L
+/* Linux (_GNU_SOURCE, defined for the whole build): a thread's own nice
+ * by setpriority on its tid. */
 #include "task_worker.h"
 
 #include <errno.h>
@@ -7,11 +8,17 @@
 #include <semaphore.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
 /* How long the worker sleeps while its previous result waits to be
  * collected, and the waiting collector between two looks, ns. */
 #define POLL_NS 50000L
+/* The worker's nice value: on a loaded machine the set-up (f0, ms of CPU
+ * per primitive) yields the cores to the ticks, the plant's and ours. */
+#define WORKER_NICE 10
 
 struct task_worker {
   exec_node_t *node;
@@ -54,6 +61,8 @@ static void set_up(task_worker_t *w, firas_exec_task_t *t)
 static void *worker_main(void *arg)
 {
   task_worker_t *w = arg;
+  /* Linux: a thread's nice is its own (best effort: never a failure) */
+  (void)setpriority(PRIO_PROCESS, (id_t)syscall(SYS_gettid), WORKER_NICE);
   while (!atomic_load(&w->stop)) {
     if (sem_wait(&w->wake) != 0 && errno == EINTR)
       continue;

@@ -7,7 +7,9 @@
  *
  * The handoff is a mailbox of one message (a newer one replaces one not
  * yet started: the older could only have been current until the newer) and
- * a semaphore; neither side ever waits on a lock held by the other.
+ * a semaphore; neither side ever waits on a lock held by the other. The
+ * thread is SCHED_OTHER at nice +10 whatever the process's policy, so a
+ * set-up takes the CPU the ticks leave.
  */
 #ifndef FIRAS_EXECUTION_TASK_WORKER_H
 #define FIRAS_EXECUTION_TASK_WORKER_H
