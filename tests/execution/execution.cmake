@@ -52,3 +52,21 @@ target_compile_definitions(test_control_broadphase PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME execution.control_broadphase COMMAND test_control_broadphase)
 set_tests_properties(execution.control_broadphase PROPERTIES TIMEOUT 300)
+
+# Task set-up off the tick: the atomic field swap under a concurrent
+# preparation, the task and its field starting together, the lockstep wait,
+# no allocation on the tick path.
+add_executable(test_task_setup ${CMAKE_CURRENT_LIST_DIR}/test_task_setup.c
+  ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_task_setup PRIVATE firas_task_worker firas_exec
+  firas_check_main m ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_task_setup PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.task_setup COMMAND test_task_setup)
+set_tests_properties(execution.task_setup PROPERTIES TIMEOUT 120)
+
+# A sender of 10-object EXEC_TASKs every 100 ms: the real-time measurement
+# of the set-up off the tick (not a test: run it beside ./firas run
+# --realtime on one private bus, see its header).
+add_executable(exec_task_flood ${CMAKE_CURRENT_LIST_DIR}/exec_task_flood.c)
+target_link_libraries(exec_task_flood PRIVATE firas_model firas_lcmtypes)
