@@ -60,7 +60,18 @@
  * in the distance form) are only computed where they can matter: a PSP is
  * skipped for an object when the lower bound |p - c| - R (c, R: a ball
  * around each primitive's true shape) shows it can be neither the object's
- * closest PSP nor inside its influence. The results are exact.
+ * closest PSP nor inside its influence. The results are exact. For the
+ * ellipsoid and the superquadric the exact distance is warm started from
+ * the closest point of the last tick (firas_object_distance_warm, one hint
+ * per PSP and primitive in the workspace), the cold algorithm its fallback.
+ *
+ * Broad phase: at set-up each primitive and void gets a region outside of
+ * which it cannot act (paper form: a ball, then a box in its own frame,
+ * holding the level set {f <= f0}, or {f <= 0} for a void; distance form:
+ * its bounding ball grown by the influence). A PSP whose sphere lies
+ * outside it skips the pair: such a pair gives V = 0 and a zero force, so
+ * the torques are bit for bit those of the full evaluation. The PSP's
+ * Jacobian is only formed when a force or speed term needs it.
  *
  * Approach-speed bound (Khatib limits the velocity: with effort limits the
  * barrier alone cannot stop an arm that arrives fast). For each PSP k and
