@@ -7,6 +7,7 @@
 # because it holds process-global state (the stop flag its signal handler
 # sets) that nodes, tests and tools reading logs must not carry.
 set(FIRAS_LCM_TYPES arm_state_t arm_command_t exec_task_t exec_status_t
+  action_t action_status_t unlock_attempt_t
   primitive_msg_t object_msg_t psp_t scenario_msg_t)
 set(gen_dir ${CMAKE_BINARY_DIR}/lcmgen)
 set(gen_srcs)

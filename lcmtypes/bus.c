@@ -1,5 +1,6 @@
 #include "firas/bus.h"
 
+#include "firas_action_status_t.h"
 #include "firas_exec_status_t.h"
 
 #include <math.h>
@@ -49,7 +50,11 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
       firas_channel_name(out->exec_status, sizeof out->exec_status, prefix,
                          FIRAS_CH_EXEC_STATUS) ||
       firas_channel_name(out->scenario, sizeof out->scenario, prefix,
-                         FIRAS_CH_SCENARIO)) {
+                         FIRAS_CH_SCENARIO) ||
+      firas_channel_name(out->action, sizeof out->action, prefix,
+                         FIRAS_CH_ACTION) ||
+      firas_channel_name(out->action_status, sizeof out->action_status,
+                         prefix, FIRAS_CH_ACTION_STATUS)) {
     memset(out, 0, sizeof *out);
     return FIRAS_ERR_INVALID_ARG;
   }
@@ -64,6 +69,37 @@ const char *firas_exec_state_name(int state)
   case FIRAS_EXEC_STATUS_T_REACHED: return "REACHED";
   case FIRAS_EXEC_STATUS_T_STALLED: return "STALLED";
   case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
+  default: return "?";
+  }
+}
+
+const char *firas_action_state_name(int state)
+{
+  switch (state) {
+  case FIRAS_ACTION_STATUS_T_STATE_IDLE: return "IDLE";
+  case FIRAS_ACTION_STATUS_T_STATE_RUNNING: return "RUNNING";
+  case FIRAS_ACTION_STATUS_T_STATE_UNLOCKING: return "UNLOCKING";
+  case FIRAS_ACTION_STATUS_T_STATE_DONE: return "DONE";
+  case FIRAS_ACTION_STATUS_T_STATE_LOCKED: return "LOCKED";
+  case FIRAS_ACTION_STATUS_T_STATE_FAILED: return "FAILED";
+  default: return "?";
+  }
+}
+
+const char *firas_action_reason_name(int reason)
+{
+  switch (reason) {
+  case FIRAS_ACTION_STATUS_T_REASON_NONE: return "NONE";
+  case FIRAS_ACTION_STATUS_T_REASON_GOAL_REACHED: return "GOAL_REACHED";
+  case FIRAS_ACTION_STATUS_T_REASON_HELD: return "HELD";
+  case FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED: return "STALLED_UNRESOLVED";
+  case FIRAS_ACTION_STATUS_T_REASON_TIMEOUT: return "TIMEOUT";
+  case FIRAS_ACTION_STATUS_T_REASON_EXECUTION_SILENT: return "EXECUTION_SILENT";
+  case FIRAS_ACTION_STATUS_T_REASON_PLANT_FAULT: return "PLANT_FAULT";
+  case FIRAS_ACTION_STATUS_T_REASON_BAD_ACTION: return "BAD_ACTION";
+  case FIRAS_ACTION_STATUS_T_REASON_ATTITUDE_LOST: return "ATTITUDE_LOST";
+  case FIRAS_ACTION_STATUS_T_REASON_INTERRUPTED: return "INTERRUPTED";
+  case FIRAS_ACTION_STATUS_T_REASON_SUPERSEDED: return "SUPERSEDED";
   default: return "?";
   }
 }

@@ -14,6 +14,7 @@
 #include "firas/proc.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
+#include "firas_action_status_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
 
@@ -276,6 +277,8 @@ START_TEST(channels_and_names)
   ck_assert_str_eq(ch.exec_task, "run1/EXEC_TASK");
   ck_assert_str_eq(ch.exec_status, "run1/EXEC_STATUS");
   ck_assert_str_eq(ch.scenario, "run1/SCENARIO");
+  ck_assert_str_eq(ch.action, "run1/ACTION");
+  ck_assert_str_eq(ch.action_status, "run1/ACTION_STATUS");
   ck_assert_int_eq(firas_channels_make(&ch, NULL), FIRAS_OK);
   ck_assert_str_eq(ch.arm_state, "ARM_STATE");
   char longp[200];
@@ -288,6 +291,13 @@ START_TEST(channels_and_names)
   ck_assert_str_eq(firas_exec_state_name(FIRAS_EXEC_STATUS_T_REACHED), "REACHED");
   ck_assert_str_eq(firas_exec_state_name(FIRAS_EXEC_STATUS_T_STALLED), "STALLED");
   ck_assert_str_eq(firas_exec_state_name(FIRAS_EXEC_STATUS_T_FAULT), "FAULT");
+  ck_assert_str_eq(firas_action_state_name(FIRAS_ACTION_STATUS_T_STATE_LOCKED), "LOCKED");
+  ck_assert_str_eq(firas_action_state_name(99), "?");
+  ck_assert_str_eq(firas_action_reason_name(FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED),
+                   "STALLED_UNRESOLVED");
+  ck_assert_str_eq(firas_action_reason_name(FIRAS_ACTION_STATUS_T_REASON_SUPERSEDED),
+                   "SUPERSEDED");
+  ck_assert_str_eq(firas_action_reason_name(-1), "?");
   ck_assert_str_eq(firas_exec_state_name(5), "?");
   ck_assert_str_eq(firas_exec_state_name(-1), "?");
 }

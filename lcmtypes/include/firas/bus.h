@@ -27,6 +27,8 @@ extern "C" {
 #define FIRAS_CH_EXEC_TASK   "EXEC_TASK"
 #define FIRAS_CH_EXEC_STATUS "EXEC_STATUS"
 #define FIRAS_CH_SCENARIO    "SCENARIO"
+#define FIRAS_CH_ACTION      "ACTION"
+#define FIRAS_CH_ACTION_STATUS "ACTION_STATUS"
 
 /** Longest channel name (prefix included) the processes accept. */
 #define FIRAS_CHANNEL_MAX 128
@@ -49,6 +51,8 @@ typedef struct {
   char exec_task[FIRAS_CHANNEL_MAX];
   char exec_status[FIRAS_CHANNEL_MAX];
   char scenario[FIRAS_CHANNEL_MAX];
+  char action[FIRAS_CHANNEL_MAX];
+  char action_status[FIRAS_CHANNEL_MAX];
 } firas_channels_t;
 
 /**
@@ -65,6 +69,13 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix);
  * value. A static string, never NULL.
  */
 const char *firas_exec_state_name(int state);
+
+/** Names of an action_status_t state ("IDLE", "RUNNING", "UNLOCKING",
+ *  "DONE", "LOCKED", "FAILED") and reason ("NONE", "GOAL_REACHED", ...,
+ *  as the constants without REASON_); "?" for any other value. Static
+ *  strings, never NULL. */
+const char *firas_action_state_name(int state);
+const char *firas_action_reason_name(int reason);
 
 /*
  * No-allocation decoders of the fixed-layout messages. lcm-gen's
