@@ -210,7 +210,7 @@ START_TEST(every_bad_message_rejected_with_its_reason)
   BAD(t.stall_time_s = INFINITY, F,
       "tolerance 0.01 rest_speed 0.02 stall_time_s inf, expected finite > 0");
   /* the message's structure and its own rules */
-  BAD(t.objects = NULL, I, "num_objects 2, expected 0..16");
+  BAD(t.objects = NULL, I, "num_objects 2, expected 0..32");
   BAD(t.psps = NULL, I, "num_psps 3, expected 0..256");
   BAD(t.approach_speed = INFINITY, I, "approach_speed inf, expected finite > 0 (m/s)");
   BAD(t.approach_speed = NAN, F, "approach_speed nan, expected finite > 0 (m/s)");
@@ -224,8 +224,8 @@ START_TEST(every_bad_message_rejected_with_its_reason)
   /* the field (firas_field_check) */
   BAD(t.potential = 2, I, "potential 2, expected 0 (paper) or 1 (distance)");
   BAD(t.potential = -1, I, "potential -1, expected 0 (paper) or 1 (distance)");
-  BAD(t.num_objects = FIRAS_MAX_OBJECTS + 1, I, "num_objects 17, expected 0..16");
-  BAD(t.num_objects = -1, I, "num_objects -1, expected 0..16");
+  BAD(t.num_objects = FIRAS_MAX_OBJECTS + 1, I, "num_objects 33, expected 0..32");
+  BAD(t.num_objects = -1, I, "num_objects -1, expected 0..32");
   BAD(t.num_psps = FIRAS_MAX_PSPS + 1, I, "num_psps 257, expected 0..256");
   BAD(t.num_psps = -1, I, "num_psps -1, expected 0..256");
   BAD(t.eta_q = -0.1, I, "eta_q -0.1, expected finite >= 0");

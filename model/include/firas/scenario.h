@@ -53,7 +53,7 @@ typedef struct {
 
 /* ---- Environment (obstacles issue) ------------------------------------ */
 
-#define FIRAS_MAX_OBJECTS 16
+#define FIRAS_MAX_OBJECTS 32
 #define FIRAS_MAX_OBJECT_PRIMS 8 /**< primitives per object; voids likewise */
 #define FIRAS_MAX_PSPS 256
 
@@ -104,15 +104,58 @@ typedef struct {
   double radius;    /**< m, >= 0: clearance is measured from this sphere's surface */
 } firas_psp_spec_t;
 
-typedef enum { FIRAS_OP_MOVE = 0 } firas_op_type_t;
+/** Operations of a plan (docs/scenarios.md, "plan[k]"). */
+typedef enum {
+  FIRAS_OP_MOVE = 0, /**< the tool to goal */
+  FIRAS_OP_PATH,     /**< the tool through path[] in order, ending at goal */
+  FIRAS_OP_HOLD      /**< the tool held at goal for hold_s */
+} firas_op_type_t;
+
+#define FIRAS_MAX_PATH 32 /**< points of a path op */
+#define FIRAS_MAX_VIA 16  /**< via-points of an op */
+
+/** An attitude constraint on the tool frame (the last link's). */
+typedef enum {
+  FIRAS_ATTITUDE_NONE = 0,
+  FIRAS_ATTITUDE_AXIS,  /**< tool_axis (tool frame) toward direction (world) */
+  FIRAS_ATTITUDE_FRAME  /**< the tool frame's orientation at rpy (world) */
+} firas_attitude_kind_t;
+
+typedef struct {
+  firas_attitude_kind_t kind;
+  double tool_axis[3]; /**< AXIS: unit, tool frame */
+  double direction[3]; /**< AXIS: unit, world frame */
+  double rpy[3];       /**< FRAME: URDF roll-pitch-yaw in the world, rad */
+  double angle;        /**< largest deviation allowed, rad, > 0 */
+  double gain;         /**< k_o of the orientation potential, N.m/rad, > 0 */
+} firas_attitude_spec_t;
+
+/** A via-point: a tool point passed before the goal, optionally with a
+ *  joint posture to take there. */
+typedef struct {
+  double point[3];             /**< tool point, world frame, m */
+  int has_q;                   /**< 1: q is the posture to take there */
+  double q[FIRAS_MAX_JOINTS];  /**< rad or m, strictly inside the limits */
+} firas_via_spec_t;
 
 /** One operation of the plan. */
 typedef struct {
   firas_op_type_t op;
-  double goal[3];      /**< tool goal, world frame, m */
+  double goal[3];      /**< tool goal, world frame, m (PATH: its last point) */
   double tolerance;    /**< m, > 0 */
   double rest_speed;   /**< m/s, > 0; "at rest" below it */
   double timeout_s;    /**< s of sim time, > 0 */
+  int num_path;        /**< PATH: 1..FIRAS_MAX_PATH, else 0 */
+  double path[FIRAS_MAX_PATH][3];       /**< world frame, m */
+  double path_tolerance[FIRAS_MAX_PATH];/**< a point is passed within it, m, > 0 */
+  double hold_s;       /**< HOLD: s of sim time, > 0; else 0 */
+  firas_attitude_spec_t attitude; /**< kind NONE: no constraint */
+  int num_via;         /**< 0..FIRAS_MAX_VIA */
+  firas_via_spec_t via[FIRAS_MAX_VIA];
+  double posture_gain; /**< K_q per joint toward a via's q, N.m/rad or N/m
+                            (> 0 when a via has q, else 0) */
+  int unlock_attempts; /**< unlocking budget: attempts, >= 0 */
+  double unlock_time_s;/**< ... and sim time over all of them, s, >= 0 */
 } firas_plan_op_t;
 
 typedef struct {
