@@ -8,5 +8,17 @@ target_include_directories(firas_plan_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_plan_node PROPERTIES FIRAS_PRIVATE_TO strategic)
 target_link_libraries(firas_plan_node PUBLIC firas_model firas_lcmtypes)
 
-add_executable(firas-plan main.c)
+add_executable(firas-plan plan_main.c)
 target_link_libraries(firas-plan PRIVATE firas_plan_node firas_proc)
+
+# The strategic level (paper II.3, III): its logic without the bus
+# (node.c, action.c and the geometry it reasons on: the active set,
+# staging, unlocking; private to strategic/ and its tests) and the process.
+add_library(firas_strategic_node STATIC node.c action.c geometry.c
+  active_set.c unlock.c)
+target_include_directories(firas_strategic_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(firas_strategic_node PROPERTIES FIRAS_PRIVATE_TO strategic)
+target_link_libraries(firas_strategic_node PUBLIC firas_model firas_lcmtypes m)
+
+add_executable(firas-strategic main.c)
+target_link_libraries(firas-strategic PRIVATE firas_strategic_node firas_proc)

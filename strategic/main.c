@@ -1,84 +1,119 @@
 /*
- * firas-plan: feeds a scenario's plan to the execution level, one EXEC_TASK
- * per op, until strategic/decision take over. The logic (when to publish,
- * each op's outcome) is in plan_node.c; this file parses flags and moves
- * bytes. Each task carries the scenario's field of forces (objects, PSPs,
- * barriers). One line per op outcome on stdout.
- * Exit: 0 every op reached, 1 the plan failed, 2 usage error.
+ * firas-strategic: the strategic level (paper II.3, III). Turns each ACTION
+ * of the decision level into EXEC_TASKs for the execution level and
+ * reports ACTION_STATUS; the logic (route, stages, active set, locks and
+ * unlocking) is node.c / action.c; this file parses flags and moves bytes.
+ * Runs until a signal. Exit: 0 stopped, 1 the bus failed, 2 usage error.
  */
 #include <lcm/lcm.h>
-#include <math.h>
 #include <stdio.h>
 
 #include "firas/proc.h"
-#include "plan_node.h"
+#include "node.h"
+
+#define PROG "firas-strategic"
 
 static const char usage[] =
-    "usage: firas-plan --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                  [--wall-timeout S] [--help]\n"
-    "  --scenario FILE    scenario JSON: its plan and control gains\n"
-    "  --prefix P         channel prefix (default none)\n"
-    "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
-    "  --wall-timeout S   give up after S s of wall time (default 300)\n"
-    "  --version          the firas version\n"
-    "exit status: 0 every op reached, 1 the plan failed, 2 usage error\n";
+    "usage: firas-strategic --scenario FILE [--prefix P] [--lcm-url URL]\n"
+    "                       [--no-unlock] [--full-field] [--help]\n"
+    "  --scenario FILE  scenario JSON: the arm, its gains, the objects\n"
+    "  --prefix P       channel prefix (default none)\n"
+    "  --lcm-url URL    LCM provider (default $LCM_DEFAULT_URL)\n"
+    "  --no-unlock      no unlocking: a lock goes up as LOCKED at once\n"
+    "                   (the execution level alone, for comparison)\n"
+    "  --full-field     every object and PSP of the scenario in every task\n"
+    "                   (no active set, no staging), for comparison\n"
+    "  --version        the firas version\n"
+    "Listens to ACTION, ARM_STATE, EXEC_STATUS; sends EXEC_TASK and\n"
+    "ACTION_STATUS. What it decides goes to stderr, one line each.\n"
+    "exit status: 0 stopped by a signal, 1 the bus failed, 2 usage error\n";
+
+typedef struct {
+  strategic_node_t *node;
+  const firas_channels_t *ch;
+  lcm_t *lcm;
+} app_t;
+
+static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
+                      const firas_action_t *msg, void *user)
+{
+  (void)rbuf;
+  (void)channel;
+  strategic_on_action(((app_t *)user)->node, msg);
+}
+
+static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
+                     void *user)
+{
+  (void)channel;
+  firas_arm_state_fixed_t st;
+  if (firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st) ==
+      FIRAS_OK)
+    strategic_on_state(((app_t *)user)->node, &st);
+}
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
                       const firas_exec_status_t *msg, void *user)
 {
   (void)rbuf;
   (void)channel;
-  plan_node_on_status(user, msg);
+  strategic_on_exec_status(((app_t *)user)->node, msg);
 }
 
-/* The plan on the bus until it is over. */
-static void run(const firas_proc_t *p, lcm_t *lcm, plan_node_t *node)
+static firas_status_t run(const firas_proc_t *p, app_t *a)
 {
+  firas_action_t_subscribe(a->lcm, p->ch.action, on_action, a);
+  lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
+  firas_exec_status_t_subscribe(a->lcm, p->ch.exec_status, on_status, a);
+  firas_proc_signals(0);
   for (;;) {
-    int a = plan_node_poll(node, firas_wall_ns(), firas_proc_stopping());
-    if (a & PLAN_DONE)
-      return;
-    if (a & PLAN_PUBLISH)
-      firas_exec_task_t_publish(lcm, p->ch.exec_task, plan_node_task(node));
-    firas_status_t st = firas_proc_handle(p, lcm, 10, NULL);
-    plan_node_waited(node, st != FIRAS_OK);
+    int stopping = firas_proc_stopping();
+    int send = strategic_poll(a->node, firas_wall_ns(), stopping);
+    if (send & STRATEGIC_SEND_TASK)
+      firas_exec_task_t_publish(a->lcm, p->ch.exec_task,
+                                strategic_task(a->node));
+    if (send & STRATEGIC_SEND_STATUS)
+      firas_action_status_t_publish(a->lcm, p->ch.action_status,
+                                    strategic_status(a->node));
+    if (stopping)
+      return FIRAS_OK;
+    firas_status_t st = firas_proc_handle(p, a->lcm, 10, NULL);
+    if (st != FIRAS_OK)
+      return st;
   }
 }
 
 int main(int argc, char **argv)
 {
-  double wall_timeout = 300;
+  strategic_options_t opt = strategic_options_default();
+  int no_unlock = 0;
   const firas_flag_t flags[] = {
-      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &wall_timeout,
-       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
-       .expected = "seconds > 0"},
+      {.name = "no-unlock", .kind = FIRAS_FLAG_SWITCH, .out = &no_unlock,
+       .value = 1},
+      {.name = "full-field", .kind = FIRAS_FLAG_SWITCH, .out = &opt.full_field,
+       .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
-      .program = "firas-plan", .usage = usage, .flags = flags,
+      .program = PROG, .usage = usage, .flags = flags,
       .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
-  lcm_t *lcm = NULL;
-  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
-    return firas_proc_exit_code(st);
-  /* The plan's wall clock starts now, as the bus opens. */
-  plan_node_t *node = NULL;
-  st = plan_node_create(&sc, wall_timeout, firas_wall_ns(), stdout, stderr,
-                        &node);
-  if (st != FIRAS_OK) {
-    lcm_destroy(lcm);
-    return firas_proc_exit_code(st);
+  opt.unlock = !no_unlock;
+  app_t a = {.ch = &p.ch};
+  if ((st = strategic_node_create(&sc, &opt, stderr, &a.node)) != FIRAS_OK) {
+    fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
+    return 1;
   }
-  firas_exec_status_t_subscription_t *sub =
-      firas_exec_status_t_subscribe(lcm, p.ch.exec_status, on_status, node);
-  firas_proc_signals(0);
-  run(&p, lcm, node);
-  int failed = plan_node_failed(node);
-  firas_exec_status_t_unsubscribe(lcm, sub);
-  lcm_destroy(lcm);
-  plan_node_destroy(node);
-  return failed ? 1 : 0;
+  if ((st = firas_proc_lcm(&p, &a.lcm)) == FIRAS_OK) {
+    fprintf(stderr, PROG ": %s, %d objects, channels %s*%s%s\n", sc.name,
+            sc.num_objects, p.prefix, opt.unlock ? "" : ", no unlocking",
+            opt.full_field ? ", full field" : "");
+    st = run(&p, &a);
+    lcm_destroy(a.lcm);
+  }
+  strategic_node_destroy(a.node);
+  return st == FIRAS_OK ? 0 : firas_proc_exit_code(st);
 }

@@ -1,0 +1,248 @@
+/* The strategic level's view of the scene's geometry (geometry.h). */
+#include "geometry.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MESH_RESOLUTION 32
+#define CLEARANCE_SPACING_M 0.01
+/* A void-surface vertex this far outside every primitive is in the opening. */
+#define OPENING_GAP_M 1e-4
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Grows [lo, hi] by the vertices of the primitive's true surface mesh. */
+static firas_status_t grow_box(const firas_primitive_t *p, double lo[3],
+                               double hi[3])
+{
+  firas_mesh_t mesh;
+  firas_status_t st = firas_primitive_mesh(p, MESH_RESOLUTION, &mesh);
+  if (st != FIRAS_OK)
+    return st;
+  for (int v = 0; v < mesh.num_vertices; v++)
+    for (int k = 0; k < 3; k++) {
+      double x = mesh.vertices[3 * v + k];
+      lo[k] = fmin(lo[k], x);
+      hi[k] = fmax(hi[k], x);
+    }
+  firas_mesh_free(&mesh);
+  return FIRAS_OK;
+}
+
+/* The opening of void j of object i: the void's surface points that lie
+ * outside every primitive (not walled in by material). */
+static firas_status_t find_opening(const firas_object_t *obj, int j,
+                                   strat_opening_t *o)
+{
+  memset(o, 0, sizeof *o);
+  const firas_primitive_t *vd = &obj->voids[j];
+  firas_mesh_t mesh;
+  firas_status_t st = firas_primitive_mesh(vd, MESH_RESOLUTION, &mesh);
+  if (st != FIRAS_OK)
+    return st;
+  double sum[3] = {0, 0, 0}, vc[3] = {0, 0, 0};
+  int n = 0;
+  for (int v = 0; v < mesh.num_vertices; v++) {
+    const double *x = &mesh.vertices[3 * v];
+    for (int k = 0; k < 3; k++)
+      vc[k] += x[k] / mesh.num_vertices;
+    int outside = 1;
+    for (int p = 0; p < obj->num_primitives && outside; p++)
+      outside = firas_primitive_distance(&obj->primitives[p], x, NULL) >
+                OPENING_GAP_M;
+    if (outside) {
+      for (int k = 0; k < 3; k++)
+        sum[k] += x[k];
+      n++;
+    }
+  }
+  firas_mesh_free(&mesh);
+  if (n == 0)
+    return FIRAS_OK;
+  double len = 0;
+  for (int k = 0; k < 3; k++) {
+    o->centre[k] = sum[k] / n;
+    o->normal[k] = o->centre[k] - vc[k];
+    len += o->normal[k] * o->normal[k];
+  }
+  len = sqrt(len);
+  if (!(len > 1e-9))
+    return FIRAS_OK; /* an opening all around: no one direction */
+  for (int k = 0; k < 3; k++)
+    o->normal[k] /= len;
+  o->depth = len;
+  o->found = 1;
+  return FIRAS_OK;
+}
+
+static firas_status_t build_object(const firas_object_spec_t *spec, int i,
+                                   strat_world_t *w)
+{
+  firas_object_spec_t solid = *spec;
+  solid.num_voids = 0;
+  firas_status_t st = firas_object_init(spec, &w->with_voids[i]);
+  if (st == FIRAS_OK)
+    st = firas_object_init(&solid, &w->solid[i]);
+  if (st != FIRAS_OK)
+    return st;
+  for (int k = 0; k < 3; k++) {
+    w->lo[i][k] = INFINITY;
+    w->hi[i][k] = -INFINITY;
+  }
+  for (int p = 0; p < w->solid[i].num_primitives && st == FIRAS_OK; p++)
+    st = grow_box(&w->solid[i].primitives[p], w->lo[i], w->hi[i]);
+  for (int j = 0; j < w->with_voids[i].num_voids && st == FIRAS_OK; j++)
+    st = find_opening(&w->with_voids[i], j, &w->opening[i][j]);
+  double r2 = 0;
+  for (int k = 0; k < 3; k++) {
+    w->centre[i][k] = 0.5 * (w->lo[i][k] + w->hi[i][k]);
+    double h = 0.5 * (w->hi[i][k] - w->lo[i][k]);
+    r2 += h * h;
+  }
+  w->radius[i] = sqrt(r2);
+  return st;
+}
+
+firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w)
+{
+  if (!sc || !w || sc->num_objects < 0 || sc->num_objects > FIRAS_MAX_OBJECTS)
+    return FIRAS_ERR_INVALID_ARG;
+  memset(w, 0, sizeof *w);
+  w->num_objects = sc->num_objects;
+  for (int i = 0; i < sc->num_objects; i++) {
+    firas_status_t st = build_object(&sc->objects[i], i, w);
+    if (st != FIRAS_OK)
+      return st;
+  }
+  return FIRAS_OK;
+}
+
+int strat_void_containing(const strat_world_t *w, const firas_scenario_t *sc,
+                          int i, const double x[3])
+{
+  (void)sc;
+  const firas_object_t *o = &w->with_voids[i];
+  for (int j = 0; j < o->num_voids; j++)
+    if (firas_primitive_distance(&o->voids[j], x, NULL) < 0)
+      return j;
+  return -1;
+}
+
+void strat_arm_capsules(const firas_model_t *m, const firas_data_t *d,
+                        const firas_scenario_t *sc,
+                        firas_capsule_t caps[FIRAS_MAX_JOINTS])
+{
+  static const double origin[3] = {0, 0, 0};
+  for (int l = 0; l < sc->num_joints; l++) {
+    firas_point_position(m, d, l, origin, caps[l].a);
+    firas_point_position(m, d, l, sc->joints[l].tip, caps[l].b);
+    caps[l].radius = sc->joints[l].radius;
+  }
+}
+
+double strat_point_segment(const double x[3], const double a[3],
+                           const double b[3])
+{
+  double ab[3], ax[3];
+  for (int k = 0; k < 3; k++) {
+    ab[k] = b[k] - a[k];
+    ax[k] = x[k] - a[k];
+  }
+  double L2 = dot3(ab, ab);
+  double t = L2 > 0 ? fmax(0, fmin(1, dot3(ax, ab) / L2)) : 0;
+  double d2 = 0;
+  for (int k = 0; k < 3; k++) {
+    double e = ax[k] - t * ab[k];
+    d2 += e * e;
+  }
+  return sqrt(d2);
+}
+
+double strat_capsule_ball_gap(const strat_world_t *w, int i,
+                              const firas_capsule_t *cap)
+{
+  return strat_point_segment(w->centre[i], cap->a, cap->b) - w->radius[i] -
+         cap->radius;
+}
+
+double strat_capsule_clearance(const firas_capsule_t *cap,
+                               const firas_object_t *obj)
+{
+  firas_clearance_t c;
+  if (firas_capsules_clearance(cap, 1, obj, 1, CLEARANCE_SPACING_M, &c) !=
+      FIRAS_OK)
+    return -INFINITY;
+  return c.distance;
+}
+
+/* Smallest eigenvalue of a symmetric 3x3 matrix and its unit eigenvector,
+ * by cyclic Jacobi rotations. */
+static double min_eigen3(double A[3][3], double v_out[3])
+{
+  double V[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int sweep = 0; sweep < 50; sweep++) {
+    double off = fabs(A[0][1]) + fabs(A[0][2]) + fabs(A[1][2]);
+    if (off < 1e-300)
+      break;
+    for (int p = 0; p < 2; p++)
+      for (int q = p + 1; q < 3; q++) {
+        if (fabs(A[p][q]) < 1e-300)
+          continue;
+        double th = 0.5 * atan2(2 * A[p][q], A[q][q] - A[p][p]);
+        double c = cos(th), s = sin(th);
+        for (int k = 0; k < 3; k++) { /* A = A G */
+          double akp = A[k][p], akq = A[k][q];
+          A[k][p] = c * akp - s * akq;
+          A[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; k++) { /* A = G' A */
+          double apk = A[p][k], aqk = A[q][k];
+          A[p][k] = c * apk - s * aqk;
+          A[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; k++) {
+          double vkp = V[k][p], vkq = V[k][q];
+          V[k][p] = c * vkp - s * vkq;
+          V[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  int m = 0;
+  for (int k = 1; k < 3; k++)
+    if (A[k][k] < A[m][m])
+      m = k;
+  for (int k = 0; k < 3; k++)
+    v_out[k] = V[k][m];
+  return A[m][m];
+}
+
+int strat_tool_plane(const firas_model_t *m, const firas_data_t *d,
+                     const firas_scenario_t *sc, double normal[3])
+{
+  double J[3 * FIRAS_MAX_JOINTS];
+  int n = sc->num_joints;
+  if (firas_point_jacobian(m, d, n - 1, sc->tool, J) != FIRAS_OK)
+    return 0;
+  double A[3][3] = {{0}};
+  double trace = 0;
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) {
+      for (int j = 0; j < n; j++)
+        A[r][c] += J[r * n + j] * J[c * n + j];
+      if (r == c)
+        trace += A[r][c];
+    }
+  double lmin = min_eigen3(A, normal);
+  return lmin <= 1e-9 * trace;
+}
+
+double strat_box_support(const strat_world_t *w, int i, const double u[3])
+{
+  double s = 0;
+  for (int k = 0; k < 3; k++)
+    s += 0.5 * (w->hi[i][k] - w->lo[i][k]) * fabs(u[k]);
+  return s;
+}
