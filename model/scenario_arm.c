@@ -226,20 +226,9 @@ firas_status_t scn_parse_initial(const ctx_t *c, const cJSON *root,
 {
   static const char *const keys[] = {"q", NULL};
   const cJSON *o, *q;
-  char p[PATH_LEN], qp[PATH_LEN], what[64];
-  int n;
+  char p[PATH_LEN], qp[PATH_LEN];
   TRY(scn_get_object(c, root, "", "initial", keys, &o, p));
-  snprintf(what, sizeof what, "an array of %d number%s (one per joint)",
-           s->num_joints, s->num_joints == 1 ? "" : "s");
-  TRY(scn_get_array(c, o, p, "q", what, s->num_joints, s->num_joints, 1, &q,
-                    qp, &n));
-  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, q, qp);) {
-    const firas_joint_spec_t *j = &s->joints[it.i];
-    char note[128];
-    snprintf(note, sizeof note, "(strictly inside the limits of joint \"%s\")",
-             j->name);
-    TRY(scn_to_number(c, it.e, it.path, (range_t){j->lower, j->upper, 1, 1},
-                      note, &s->q0[it.i]));
-  }
-  return FIRAS_OK;
+  TRY(scn_member(c, o, p, "q", "an array of numbers (one per joint)", 1, &q,
+                 qp));
+  return scn_to_q(c, q, qp, s, s->q0);
 }

@@ -104,17 +104,55 @@ static cJSON *psps(const firas_scenario_t *sc)
   return a;
 }
 
+static const char *const OP_NAMES[] = {"move", "path", "hold"};
+static const char *const ATTITUDE_NAMES[] = {"none", "axis", "frame"};
+
+static cJSON *attitude(const firas_attitude_spec_t *a)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "kind", ATTITUDE_NAMES[a->kind]);
+  cJSON_AddItemToObject(o, "tool_axis", vec(a->tool_axis, 3));
+  cJSON_AddItemToObject(o, "direction", vec(a->direction, 3));
+  cJSON_AddItemToObject(o, "rpy", vec(a->rpy, 3));
+  cJSON_AddNumberToObject(o, "angle", a->angle);
+  cJSON_AddNumberToObject(o, "gain", a->gain);
+  return o;
+}
+
+/* path (num_path points), path_tolerance, via (each with its posture). */
+static void op_arrays(const firas_plan_op_t *p, int n, cJSON *o)
+{
+  cJSON *path = cJSON_AddArrayToObject(o, "path");
+  for (int k = 0; k < p->num_path; k++)
+    cJSON_AddItemToArray(path, vec(p->path[k], 3));
+  cJSON_AddItemToObject(o, "path_tolerance", vec(p->path_tolerance, p->num_path));
+  cJSON *via = cJSON_AddArrayToObject(o, "via");
+  for (int k = 0; k < p->num_via; k++) {
+    cJSON *v = cJSON_CreateObject();
+    cJSON_AddItemToObject(v, "point", vec(p->via[k].point, 3));
+    cJSON_AddBoolToObject(v, "has_q", p->via[k].has_q);
+    cJSON_AddItemToObject(v, "q", vec(p->via[k].q, p->via[k].has_q ? n : 0));
+    cJSON_AddItemToArray(via, v);
+  }
+}
+
 static cJSON *plan(const firas_scenario_t *sc)
 {
   cJSON *a = cJSON_CreateArray();
   for (int i = 0; i < sc->num_ops; i++) {
     const firas_plan_op_t *p = &sc->plan[i];
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "op", "move");
+    cJSON_AddStringToObject(o, "op", OP_NAMES[p->op]);
     cJSON_AddItemToObject(o, "goal", vec(p->goal, 3));
     cJSON_AddNumberToObject(o, "tolerance", p->tolerance);
     cJSON_AddNumberToObject(o, "rest_speed", p->rest_speed);
     cJSON_AddNumberToObject(o, "timeout_s", p->timeout_s);
+    cJSON_AddNumberToObject(o, "hold_s", p->hold_s);
+    op_arrays(p, sc->num_joints, o);
+    cJSON_AddItemToObject(o, "attitude", attitude(&p->attitude));
+    cJSON_AddNumberToObject(o, "posture_gain", p->posture_gain);
+    cJSON_AddNumberToObject(o, "unlock_attempts", p->unlock_attempts);
+    cJSON_AddNumberToObject(o, "unlock_time_s", p->unlock_time_s);
     cJSON_AddItemToArray(a, o);
   }
   return a;

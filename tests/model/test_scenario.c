@@ -235,6 +235,75 @@ START_TEST(test_optional_keys)
 }
 END_TEST
 
+/* The plan's ops: move (an old file's, unchanged), path, hold, with an
+ * attitude (normalised), via-points with postures and the unlocking budget. */
+#define MOVE_OP "{\"op\": \"move\", \"goal\": [0.2, 0, 0.2], \"tolerance\": 0.005, \"timeout\": 8}"
+START_TEST(test_plan_ops)
+{
+  firas_scenario_t *s = &sc;
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30", s); /* the file as it is */
+  const firas_plan_op_t *op = &s->plan[0];
+  ck_assert_int_eq(op->op, FIRAS_OP_MOVE);
+  ck_assert_int_eq(op->num_path, 0);
+  ck_assert_int_eq(op->num_via, 0);
+  ck_assert_int_eq(op->attitude.kind, FIRAS_ATTITUDE_NONE);
+  ck_assert_close(op->hold_s, 0, 0);
+  ck_assert_close(op->posture_gain, 0, 0);
+  ck_assert_int_eq(op->unlock_attempts, 6); /* documented defaults */
+  ck_assert_close(op->unlock_time_s, 30, 0);
+
+  parse_edit_ok(MOVE_OP,
+                "{\"op\": \"path\", \"points\": [{\"point\": [0.3, 0, 0.1], "
+                "\"tolerance\": 0.02}, {\"point\": [0.25, 0, 0.15]}, "
+                "{\"point\": [0.2, 0, 0.2]}], \"tolerance\": 0.004, "
+                "\"timeout\": 9, \"rest_speed\": 0.003, "
+                "\"unlock\": {\"attempts\": 0}}", s);
+  ck_assert_int_eq(op->op, FIRAS_OP_PATH);
+  ck_assert_int_eq(op->num_path, 3);
+  ck_assert_close(op->path[0][0], 0.3, 0);
+  ck_assert_close(op->path[1][2], 0.15, 0);
+  ck_assert_close(op->path_tolerance[0], 0.02, 0);
+  ck_assert_close(op->path_tolerance[1], 0.004, 0); /* the op's */
+  ck_assert_close(op->path_tolerance[2], 0.004, 0);
+  for (int k = 0; k < 3; k++) ck_assert_close(op->goal[k], op->path[2][k], 0);
+  ck_assert_close(op->rest_speed, 0.003, 0);
+  ck_assert_int_eq(op->unlock_attempts, 0);
+  ck_assert_close(op->unlock_time_s, 30, 0);
+
+  parse_edit_ok(MOVE_OP,
+                "{\"op\": \"hold\", \"goal\": [0.2, 0, 0.2], \"duration\": 2.5, "
+                "\"tolerance\": 0.01, \"timeout\": 4, "
+                "\"attitude\": {\"axis\": [0, 0, 2], \"direction\": [1, 0, 1], "
+                "\"angle\": 0.1, \"gain\": 3}, "
+                "\"unlock\": {\"attempts\": 3, \"time\": 0}}", s);
+  ck_assert_int_eq(op->op, FIRAS_OP_HOLD);
+  ck_assert_close(op->hold_s, 2.5, 0);
+  ck_assert_close(op->timeout_s, 4, 0);
+  ck_assert_int_eq(op->attitude.kind, FIRAS_ATTITUDE_AXIS);
+  ck_assert_close(op->attitude.tool_axis[2], 1, 1e-15);
+  ck_assert_close(op->attitude.direction[0], sqrt(0.5), 1e-15);
+  ck_assert_close(op->attitude.direction[2], sqrt(0.5), 1e-15);
+  ck_assert_close(op->attitude.angle, 0.1, 0);
+  ck_assert_close(op->attitude.gain, 3, 0);
+  ck_assert_int_eq(op->unlock_attempts, 3);
+  ck_assert_close(op->unlock_time_s, 0, 0);
+
+  parse_edit_ok(MOVE_OP,
+                "{\"op\": \"move\", \"goal\": [0.2, 0, 0.2], \"tolerance\": 0.005, "
+                "\"timeout\": 8, \"attitude\": {\"rpy\": [0.1, 0.2, 0.3], "
+                "\"angle\": 0.2, \"gain\": 1}, \"via\": [{\"point\": [0.3, 0, 0.1]}, "
+                "{\"point\": [0.25, 0, 0.2], \"q\": [-1.5]}], \"posture_gain\": 4}", s);
+  ck_assert_int_eq(op->attitude.kind, FIRAS_ATTITUDE_FRAME);
+  ck_assert_close(op->attitude.rpy[1], 0.2, 0);
+  ck_assert_int_eq(op->num_via, 2);
+  ck_assert_int_eq(op->via[0].has_q, 0);
+  ck_assert_close(op->via[0].point[0], 0.3, 0);
+  ck_assert_int_eq(op->via[1].has_q, 1);
+  ck_assert_close(op->via[1].q[0], -1.5, 0);
+  ck_assert_close(op->posture_gain, 4, 0);
+}
+END_TEST
+
 START_TEST(test_comments_and_description)
 {
   parse_edit_ok("\"gravity\"",
@@ -751,6 +820,43 @@ static const struct {
     {"radius_zero.json", "arm.joints[0].link.shape.radius", "> 0"},
     {"repeated_key.json", "arm.joints[0].link.mass", "once"},
     {"rest_speed_negative.json", "plan[0].rest_speed", "> 0"},
+    {"op_path_no_points.json", "plan[0].points", "missing"},
+    {"op_path_empty.json", "plan[0].points", "1 to 32 points, got an array of 0"},
+    {"op_path_too_many.json", "plan[0].points", "33 elements"},
+    {"op_path_point_not_object.json", "plan[0].points[0]", "a point of the path"},
+    {"op_path_tolerance_zero.json", "plan[0].points[0].tolerance", "> 0 (m), got 0"},
+    {"op_path_last_tolerance.json", "plan[0].points[1].tolerance", "no tolerance on the last point"},
+    {"op_path_goal_key.json", "plan[0].goal", "unknown key"},
+    {"op_path_point_short.json", "plan[0].points[0].point", "array of 3"},
+    {"op_hold_no_duration.json", "plan[1].duration", "missing"},
+    {"op_hold_duration_zero.json", "plan[1].duration", "> 0 (s of sim time), got 0"},
+    {"op_hold_timeout_short.json", "plan[1].timeout", "> duration (8 s), got 8"},
+    {"op_move_duration.json", "plan[0].duration", "unknown key"},
+    {"op_not_string.json", "plan[0].op", "\"move\", \"path\" or \"hold\", got 1"},
+    {"att_both_forms.json", "plan[0].attitude", "got both"},
+    {"att_neither.json", "plan[0].attitude", "got neither"},
+    {"att_axis_zero.json", "plan[0].attitude.axis", "non-zero vector (tool frame)"},
+    {"att_direction_missing.json", "plan[0].attitude.direction", "missing"},
+    {"att_direction_zero.json", "plan[0].attitude.direction", "non-zero vector (world frame)"},
+    {"att_angle_zero.json", "plan[0].attitude.angle", "in (0, 3.14159"},
+    {"att_angle_beyond_pi.json", "plan[0].attitude.angle", "got 4"},
+    {"att_gain_missing.json", "plan[0].attitude.gain", "missing"},
+    {"att_gain_negative.json", "plan[0].attitude.gain", "> 0 (N.m/rad), got -2"},
+    {"att_unknown_key.json", "plan[0].attitude.gains", "unknown key"},
+    {"att_not_object.json", "plan[0].attitude", "an object"},
+    {"via_not_array.json", "plan[1].via", "0 to 16 via-points, got an object"},
+    {"via_too_many.json", "plan[1].via", "17 elements"},
+    {"via_point_missing.json", "plan[1].via[1].point", "missing"},
+    {"via_q_outside.json", "plan[1].via[1].q[0]", "strictly inside the limits of joint \"j1\""},
+    {"via_q_wrong_length.json", "plan[1].via[0].q", "one per joint"},
+    {"via_posture_gain_missing.json", "plan[1].posture_gain", "required when a via gives q"},
+    {"via_posture_gain_without_q.json", "plan[1].posture_gain", "no via gives one"},
+    {"via_posture_gain_zero.json", "plan[1].posture_gain", "> 0"},
+    {"via_unknown_key.json", "plan[1].via[0].posture", "unknown key"},
+    {"unlock_attempts_fraction.json", "plan[0].unlock.attempts", "an integer in [0, 1000], got 2.5"},
+    {"unlock_attempts_negative.json", "plan[0].unlock.attempts", "got -1"},
+    {"unlock_time_negative.json", "plan[0].unlock.time", ">= 0"},
+    {"unlock_unknown_key.json", "plan[0].unlock.attempt", "unknown key"},
     {"camera_eye_short.json", "camera.eye", "array of 3"},
     {"camera_fov_180.json", "camera.fov", "degrees"},
     {"camera_same_points.json", "camera.target", "other than camera.eye"},
@@ -772,7 +878,7 @@ static const struct {
     {"unknown_key_link.json", "arm.joints[0].link.masss", "unknown key"},
     {"unknown_key_plan.json", "plan[0].timout", "unknown key"},
     {"unknown_key_top.json", "obstacles", "unknown key"},
-    {"unknown_op.json", "plan[0].op", "\"move\""},
+    {"unknown_op.json", "plan[0].op", "\"move\", \"path\" or \"hold\", got the string \"grasp\""},
     {"watchdog_negative.json", "sim.watchdog", "> 0"},
     {"xi1_negative.json", "control.xi1", ">= 0"},
     {"zero_axis.json", "arm.joints[0].axis", "non-zero"},
@@ -910,7 +1016,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
     /* world distances are slow in a Debug build */
     {"scenario", "values", 60, NULL, NULL,
-     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance)}},
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance)}},
     {"scenario", "inertia", 60, NULL, NULL,
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,

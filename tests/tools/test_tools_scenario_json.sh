@@ -81,6 +81,10 @@ for k, (dp, fp) in enumerate(zip(d["plan"], f["plan"])):
     ok &= eq(f"plan[{k}].tolerance", dp["tolerance"], fp["tolerance"])
     ok &= eq(f"plan[{k}].timeout_s", dp["timeout_s"], fp["timeout"])
     ok &= eq(f"plan[{k}].rest_speed (default)", dp["rest_speed"], 0.002)
+    for key, want in (("hold_s", 0), ("path", []), ("path_tolerance", []), ("via", []),
+                      ("posture_gain", 0), ("unlock_attempts", 6), ("unlock_time_s", 30)):
+        ok &= eq(f"plan[{k}].{key} (default)", dp[key], want)
+    ok &= eq(f"plan[{k}].attitude.kind (default)", dp["attitude"]["kind"], "none")
 ok &= eq("sim.dt_s", d["sim"]["dt_s"], f["sim"]["dt"])
 ok &= eq("sim.watchdog_s (default)", d["sim"]["watchdog_s"], 0.02)
 ok &= eq("camera.given", d["camera"]["given"], False)

@@ -126,7 +126,7 @@ typedef struct {
   double tool_axis[3]; /**< AXIS: unit, tool frame */
   double direction[3]; /**< AXIS: unit, world frame */
   double rpy[3];       /**< FRAME: URDF roll-pitch-yaw in the world, rad */
-  double angle;        /**< largest deviation allowed, rad, > 0 */
+  double angle;        /**< largest deviation allowed, rad, in (0, pi] */
   double gain;         /**< k_o of the orientation potential, N.m/rad, > 0 */
 } firas_attitude_spec_t;
 
@@ -147,15 +147,16 @@ typedef struct {
   double timeout_s;    /**< s of sim time, > 0 */
   int num_path;        /**< PATH: 1..FIRAS_MAX_PATH, else 0 */
   double path[FIRAS_MAX_PATH][3];       /**< world frame, m */
-  double path_tolerance[FIRAS_MAX_PATH];/**< a point is passed within it, m, > 0 */
-  double hold_s;       /**< HOLD: s of sim time, > 0; else 0 */
+  double path_tolerance[FIRAS_MAX_PATH];/**< a point is passed within it, m, > 0
+                                            (the last: tolerance) */
+  double hold_s;       /**< HOLD: s of sim time, > 0 (< timeout_s); else 0 */
   firas_attitude_spec_t attitude; /**< kind NONE: no constraint */
   int num_via;         /**< 0..FIRAS_MAX_VIA */
   firas_via_spec_t via[FIRAS_MAX_VIA];
   double posture_gain; /**< K_q per joint toward a via's q, N.m/rad or N/m
                             (> 0 when a via has q, else 0) */
-  int unlock_attempts; /**< unlocking budget: attempts, >= 0 */
-  double unlock_time_s;/**< ... and sim time over all of them, s, >= 0 */
+  int unlock_attempts; /**< unlocking budget: attempts, 0..1000 (file default 6) */
+  double unlock_time_s;/**< ... and sim time over all of them, s, >= 0 (default 30) */
 } firas_plan_op_t;
 
 typedef struct {
