@@ -26,7 +26,7 @@ add_custom_command(
   COMMENT "lcm-gen -c firas types")
 set(FIRAS_LCM_FILES ${lcm_files} PARENT_SCOPE)
 
-add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c task.c)
+add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c task.c action.c)
 target_include_directories(firas_lcmtypes PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # firas_model for firas_status_t, FIRAS_MAX_JOINTS (the decoders' storage)
 # and the field of forces (the task codec).

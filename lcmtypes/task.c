@@ -2,34 +2,11 @@
 #include "firas/task.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "codec_reason.h"
 #include "firas/bus.h"
-
-/* The reason (if wanted); returns st. */
-static firas_status_t reason(firas_status_t st, char *why, size_t len,
-                             const char *fmt, ...)
-{
-  if (!why || len == 0)
-    return st;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(why, len, fmt, ap);
-  va_end(ap);
-  return st;
-}
-
-/* INVALID_ARG, or NONFINITE when the value is not finite. */
-static firas_status_t code_of(double v)
-{
-  return isfinite(v) ? FIRAS_ERR_INVALID_ARG : FIRAS_ERR_NONFINITE;
-}
-
-static int pos_finite(double v) { return isfinite(v) && v > 0; }
-static int nonneg_finite(double v) { return isfinite(v) && v >= 0; }
-static int in_range(int v, int lo, int hi) { return v >= lo && v <= hi; }
 
 /* ---- field -> message */
 
