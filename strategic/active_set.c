@@ -1,19 +1,28 @@
 /* The evolutive procedure: the active objects and PSPs (active_set.h). */
 #include "active_set.h"
 
+#include <math.h>
 #include <string.h>
 
-/* Smallest clearance of object i's bounding ball from the route, m. */
+/* Clearance of object i from the route swept by the tool's link radius
+ * (tool to route[0] to ...), m: exact where its bounding ball says it can
+ * be within `reach`. */
 static double route_gap(const strat_world_t *w, int i, const double tool[3],
-                        const double (*route)[3], int num_route)
+                        const double (*route)[3], int num_route,
+                        const firas_object_t *obj, double tool_r, double reach)
 {
-  double best = strat_point_segment(w->centre[i], tool, tool) - w->radius[i];
-  const double *from = tool;
-  for (int k = 0; k < num_route; k++) {
-    double d = strat_point_segment(w->centre[i], from, route[k]) - w->radius[i];
+  double best = INFINITY;
+  int nseg = num_route > 0 ? num_route : 1; /* no route: the tool's ball */
+  for (int k = 0; k < nseg; k++) {
+    const double *from = k == 0 ? tool : route[k - 1];
+    const double *to = num_route > 0 ? route[k] : tool;
+    firas_capsule_t seg = {{from[0], from[1], from[2]}, {to[0], to[1], to[2]},
+                           tool_r};
+    double d = strat_capsule_ball_gap(w, i, &seg);
+    if (d <= reach)
+      d = strat_capsule_clearance(&seg, obj);
     if (d < best)
       best = d;
-    from = route[k];
   }
   return best;
 }
@@ -44,9 +53,10 @@ int strat_active_update(const strat_world_t *w, const firas_scenario_t *sc,
     double infl = sc->objects[i].influence;
     double enter = infl + margin, stay = infl + 1.5 * margin;
     double reach = a->object[i] ? stay : enter;
-    double tool_r = sc->joints[n - 1].radius;
+    const firas_object_t *obj = use_voids[i] ? &w->with_voids[i] : &w->solid[i];
     int on = full;
-    if (!on && route_gap(w, i, tool, route, num_route) - tool_r <= reach) {
+    if (!on && route_gap(w, i, tool, route, num_route, obj,
+                         sc->joints[n - 1].radius, reach) <= reach) {
       on = 1;
       by_route = 1;
     }

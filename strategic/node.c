@@ -218,9 +218,8 @@ static void build_task(strategic_node_t *nd)
     t->posture_q = nd->task_q;
     t->posture_kq = nd->task_kq;
   }
-  nd->task_sent = 1;
+  nd->task_sent = nd->task_new = 1;
   nd->task_seen = 0;
-  nd->task_pub_ns = 0;
   nd->exec_fresh = 0;
   nd->task_dirty = 0;
 }
@@ -323,8 +322,11 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
   }
   if (nd->task_sent &&
       publish_due(now_ns, &nd->task_pub_ns,
-                  nd->task_seen ? REPUBLISH_NS : FIRST_REPUBLISH_NS, 0))
+                  nd->task_seen ? REPUBLISH_NS : FIRST_REPUBLISH_NS,
+                  nd->task_new)) {
+    nd->task_new = 0;
     send |= STRATEGIC_SEND_TASK;
+  }
   if (nd->action_id > 0 &&
       publish_due(now_ns, &nd->status_pub_ns,
                   (int64_t)(nd->opt.status_wall_s * 1e9), nd->status_dirty)) {

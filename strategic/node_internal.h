@@ -90,7 +90,7 @@ struct strategic_node {
   int task_psp[FIRAS_MAX_PSPS];       /* task PSP -> scenario PSP */
   double task_q[FIRAS_MAX_JOINTS], task_kq[FIRAS_MAX_JOINTS]; /* posture */
   int64_t next_task_id;
-  int task_dirty, task_sent, task_seen;
+  int task_dirty, task_sent, task_seen, task_new;
   int64_t task_pub_ns;
 
   /* the status */

@@ -1,0 +1,381 @@
+/* The strategic level without a bus: its geometry (openings of voids), the
+ * active set, the unlocking candidates, and the node driven through its
+ * calls (tasks, locks, attempts, LOCKED, DONE, a restart's task_ids). */
+#include "check_main.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "active_set.h"
+#include "firas/bus.h"
+#include "node_internal.h"
+#include "unlock.h"
+
+static firas_scenario_t sc;
+static strat_world_t world;
+
+/* Theta 4 with its PSPs (placed for theta4_enclosure's objects), its
+ * objects replaced by the test's. */
+static void load(void)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(firas_scenario_load(FIRAS_SCENARIO_DIR "/theta4_enclosure.json",
+                                       &sc, err, sizeof err), FIRAS_OK);
+  sc.num_objects = 0;
+}
+
+static firas_object_spec_t *add_box(const double c[3], const double h[3])
+{
+  firas_object_spec_t *o = &sc.objects[sc.num_objects++];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "box%d", sc.num_objects - 1);
+  o->num_primitives = 1;
+  o->primitives[0].type = FIRAS_PRIM_BOX;
+  memcpy(o->primitives[0].pose.xyz, c, 3 * sizeof *c);
+  memcpy(o->primitives[0].size, h, 3 * sizeof *h);
+  o->eta = 0.002;
+  o->influence = 0.12;
+  return o;
+}
+
+static void add_void(firas_object_spec_t *o, const double c[3], const double h[3])
+{
+  firas_prim_spec_t *v = &o->voids[o->num_voids++];
+  memset(v, 0, sizeof *v);
+  v->type = FIRAS_PRIM_BOX;
+  memcpy(v->pose.xyz, c, 3 * sizeof *c);
+  memcpy(v->size, h, 3 * sizeof *h);
+}
+
+START_TEST(opening_of_a_void)
+{
+  load();
+  /* an open box: the void pokes out through the top face */
+  firas_object_spec_t *o = add_box((double[]){0.9, 0, 0.3}, (double[]){0.2, 0.3, 0.15});
+  add_void(o, (double[]){0.9, 0, 0.4}, (double[]){0.16, 0.26, 0.15});
+  /* a closed one: the void inside */
+  o = add_box((double[]){-0.9, 0, 0.3}, (double[]){0.2, 0.3, 0.15});
+  add_void(o, (double[]){-0.9, 0, 0.3}, (double[]){0.16, 0.26, 0.1});
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  const strat_opening_t *op = &world.opening[0][0];
+  ck_assert_int_eq(op->found, 1);
+  ck_assert_double_gt(op->normal[2], 0.99);
+  ck_assert_double_eq_tol(op->centre[0], 0.9, 1e-3);
+  ck_assert(op->centre[2] > 0.44 && op->centre[2] < 0.56);
+  ck_assert_int_eq(world.opening[1][0].found, 0);
+  /* the box around the true shape, and a point in the void */
+  ck_assert_double_eq_tol(world.lo[0][0], 0.7, 1e-9);
+  ck_assert_double_eq_tol(world.hi[0][2], 0.45, 1e-9);
+  ck_assert_int_eq(strat_void_containing(&world, &sc, 0, (double[]){0.9, 0, 0.35}), 0);
+  ck_assert_int_eq(strat_void_containing(&world, &sc, 0, (double[]){0.9, 0, 0.7}), -1);
+}
+END_TEST
+
+static firas_model_t *model;
+static firas_data_t *data;
+
+static void arm_at(const double *q, firas_capsule_t caps[FIRAS_MAX_JOINTS],
+                   double tool[3])
+{
+  if (!model) {
+    ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+    ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  }
+  ck_assert_int_eq(firas_fk(model, data, q), FIRAS_OK);
+  strat_arm_capsules(model, data, &sc, caps);
+  firas_tool(model, data, tool, NULL);
+}
+
+START_TEST(active_set_selects_and_keeps)
+{
+  load();
+  add_box((double[]){-1.5, 0, -1.5}, (double[]){0.05, 0.05, 0.05}); /* far */
+  add_box((double[]){0.9, 0, 0.3}, (double[]){0.05, 0.05, 0.05});   /* on the route */
+  add_box((double[]){0.45, 0, 0.3}, (double[]){0.05, 0.2, 0.05});   /* beside link 0 */
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
+  double tool[3], route[1][3] = {{0.9, 0, 0.1}};
+  arm_at(sc.q0, caps, tool);
+  int use_voids[FIRAS_MAX_OBJECTS] = {0};
+  strat_active_t a;
+  memset(&a, 0, sizeof a);
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool,
+                                       (const double(*)[3])route, 1, use_voids,
+                                       0.15, 0, &a), 1);
+  ck_assert_int_eq(a.object[0], 0);
+  ck_assert_int_eq(a.object[1], 1);
+  ck_assert_int_eq(a.link[sc.num_joints - 1], 1); /* by the route */
+  /* the third: in when some link is within influence + margin of it */
+  double c2 = INFINITY;
+  for (int l = 0; l < sc.num_joints; l++)
+    c2 = fmin(c2, strat_capsule_clearance(&caps[l], &world.solid[2]));
+  ck_assert_int_eq(a.object[2], c2 <= 0.12 + 0.15);
+  /* unchanged inputs: no change */
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool,
+                                       (const double(*)[3])route, 1, use_voids,
+                                       0.15, 0, &a), 0);
+  /* without a route nothing is near the tool's object: it leaves */
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool, NULL, 0,
+                                       use_voids, 0.15, 0, &a), 1);
+  ck_assert_int_eq(a.object[1], 0);
+  /* full: every object and every link */
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 1, &a);
+  ck_assert_int_eq(a.num_objects, 3);
+  ck_assert_int_eq(a.num_links, sc.num_joints);
+}
+END_TEST
+
+START_TEST(active_set_hysteresis)
+{
+  load();
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
+  double tool[3];
+  arm_at(sc.q0, caps, tool);
+  /* a small box straight above the tool, 0.3 m away: within 0.12 + 0.2 */
+  add_box((double[]){tool[0], 0, tool[2] + 0.3 + 0.05}, (double[]){0.05, 0.2, 0.05});
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  int use_voids[FIRAS_MAX_OBJECTS] = {0};
+  strat_active_t a;
+  memset(&a, 0, sizeof a);
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.2, 0, &a);
+  ck_assert_int_eq(a.object[0], 1);
+  /* a margin of 0.12 would not let it in (0.3 > 0.24), but keeps it (0.3 <= 0.3) */
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool, NULL, 0,
+                                       use_voids, 0.12, 0, &a), 0);
+  ck_assert_int_eq(a.object[0], 1);
+  memset(&a, 0, sizeof a);
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.12, 0, &a);
+  ck_assert_int_eq(a.object[0], 0);
+}
+END_TEST
+
+START_TEST(unlock_plans_for_a_wall)
+{
+  load();
+  add_box((double[]){0.9, 0, 0.5}, (double[]){0.2, 0.3, 0.02}); /* a plate */
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
+  double tool[3];
+  arm_at(sc.q0, caps, tool);
+  strat_lock_t lk = {.tool = {0.9, 0, 0.66}, .goal = {0.9, 0, 0.25},
+                     .object = 0, .normal = {0, 0, 1}, .clearance = 0.165,
+                     .reach = 1.2, .tool_radius = 0.025};
+  lk.planar = strat_tool_plane(model, data, &sc, lk.plane_normal);
+  ck_assert_int_eq(lk.planar, 1);
+  ck_assert_double_gt(fabs(lk.plane_normal[1]), 0.999);
+  strat_plan_t p[STRAT_MAX_PLANS];
+  const double kp[3] = {60, 60, 60};
+  int n = strat_unlock_plans(&world, &lk, kp, p, STRAT_MAX_PLANS);
+  ck_assert_int_ge(n, 2);
+  /* the paper's order: gain weighting first (z, the push, weakened) */
+  ck_assert_int_eq(p[0].kind, FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING);
+  ck_assert(p[0].kp[2] < kp[2] && p[0].kp[0] > kp[0]);
+  int ip = 0;
+  for (int i = 0; i < n; i++) {
+    if (p[i].kind != FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT)
+      continue;
+    ip++;
+    ck_assert_int_eq(p[i].object, 0);
+    for (int k = 0; k < p[i].num_points; k++) {
+      const double *x = p[i].points[k];
+      ck_assert_double_eq_tol(x[1], 0, 1e-12); /* in the arm's plane */
+      ck_assert_double_gt(firas_object_distance(&world.solid[0], x, NULL), 0.1);
+      ck_assert_double_le(hypot(x[0], x[2]), lk.reach);
+    }
+    /* around the near end of the plate (x < 0.7), not the far one */
+    ck_assert_double_lt(p[i].points[p[i].num_points - 1][0], 0.7);
+  }
+  ck_assert_int_eq(ip, 1); /* the far side is out of reach */
+}
+END_TEST
+
+/* ---- the node ------------------------------------------------------------ */
+
+static strategic_node_t *nd;
+static int64_t wall;
+
+static void state(int64_t utime)
+{
+  firas_arm_state_fixed_t s;
+  memset(&s, 0, sizeof s);
+  s.utime = utime;
+  s.tick = utime / 1000;
+  s.num_joints = sc.num_joints;
+  memcpy(s.q, sc.q0, sc.num_joints * sizeof *s.q);
+  strategic_on_state(nd, &s);
+}
+
+static int poll_at(int64_t utime)
+{
+  state(utime);
+  wall += 10000000;
+  return strategic_poll(nd, wall, 0);
+}
+
+static void exec_status(int64_t utime, int8_t st, double clearance)
+{
+  const firas_exec_task_t *t = strategic_task(nd);
+  double cl[FIRAS_MAX_OBJECTS];
+  int32_t psp[FIRAS_MAX_OBJECTS];
+  for (int i = 0; i < t->num_objects; i++) {
+    cl[i] = clearance;
+    psp[i] = 0;
+  }
+  firas_exec_status_t m = {.utime = utime, .task_id = t->task_id, .state = st,
+                           .distance = 0.3, .num_objects = t->num_objects,
+                           .clearance = cl, .closest_psp = psp};
+  strategic_on_exec_status(nd, &m);
+}
+
+static void node(const strategic_options_t *opt)
+{
+  strategic_node_destroy(nd);
+  nd = NULL;
+  ck_assert_int_eq(strategic_node_create(&sc, opt, NULL, &nd), FIRAS_OK);
+  wall = 0;
+}
+
+static firas_plan_op_t move_op(const double goal[3])
+{
+  firas_plan_op_t op;
+  memset(&op, 0, sizeof op);
+  op.op = FIRAS_OP_MOVE;
+  memcpy(op.goal, goal, sizeof op.goal);
+  op.tolerance = 0.005;
+  op.rest_speed = 0.01;
+  op.timeout_s = 60;
+  op.unlock_attempts = 3;
+  op.unlock_time_s = 30;
+  return op;
+}
+
+START_TEST(node_locks_after_its_attempts)
+{
+  load();
+  add_box((double[]){0.9, 0, 0.5}, (double[]){0.2, 0.3, 0.02});
+  node(NULL);
+  nd->action_id = 1;
+  firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
+  strat_action_start(nd, &op);
+  int send = poll_at(1000);
+  ck_assert(send & STRATEGIC_SEND_TASK);
+  ck_assert(send & STRATEGIC_SEND_STATUS);
+  const firas_exec_task_t *t = strategic_task(nd);
+  ck_assert_int_eq(t->task_id, 1);
+  ck_assert_double_eq(t->goal[2], 0.25);
+  ck_assert_int_eq(t->num_objects, 1); /* the plate is on the route */
+  ck_assert_int_gt(t->num_psps, 0);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+  int64_t u = 1000;
+  int seen_gain = 0, seen_point = 0;
+  for (int k = 0; k < 10 && nd->running; k++) {
+    u += 500000;
+    exec_status(u, FIRAS_EXEC_STATUS_T_STALLED, 0.05);
+    poll_at(u);
+    if (nd->running) {
+      ck_assert_int_eq(strategic_status(nd)->state,
+                       FIRAS_ACTION_STATUS_T_STATE_UNLOCKING);
+      const firas_unlock_attempt_t *a = &nd->attempts[nd->num_attempts - 1];
+      seen_gain |= a->kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING;
+      seen_point |= a->kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT;
+      /* the task carries what the attempt tries */
+      ck_assert(memcmp(strategic_task(nd)->kp, a->kp, sizeof a->kp) == 0);
+    }
+  }
+  ck_assert(seen_gain && seen_point);
+  const firas_action_status_t *s = strategic_status(nd);
+  ck_assert_int_eq(s->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
+  ck_assert_int_eq(s->reason, FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED);
+  ck_assert_int_eq(s->num_attempts, 3); /* the budget */
+  for (int i = 0; i < s->num_attempts; i++)
+    ck_assert_int_ne(s->attempts[i].outcome, FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_RUNNING);
+  ck_assert_int_eq(s->num_holding, 1);
+  ck_assert_int_eq(s->holding[0], 0);
+  ck_assert_int_eq(s->num_joints, sc.num_joints);
+  ck_assert_ptr_nonnull(strstr(s->detail, "after 3 unlocking attempt"));
+}
+END_TEST
+
+START_TEST(node_done_no_unlock_and_resync)
+{
+  load();
+  add_box((double[]){0.9, 0, 0.5}, (double[]){0.2, 0.3, 0.02});
+  strategic_options_t opt = strategic_options_default();
+  opt.unlock = 0;
+  node(&opt);
+  /* a previous strategic level's task 41 is in force in execution */
+  firas_exec_status_t old = {.utime = 500, .task_id = 41,
+                             .state = FIRAS_EXEC_STATUS_T_MOVING};
+  strategic_on_exec_status(nd, &old);
+  nd->action_id = 3;
+  firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  ck_assert_int_eq(strategic_task(nd)->task_id, 42);
+  exec_status(2000, FIRAS_EXEC_STATUS_T_STALLED, 0.05);
+  poll_at(2000);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
+  ck_assert_int_eq(strategic_status(nd)->num_attempts, 0);
+  ck_assert_ptr_nonnull(strstr(strategic_status(nd)->detail, "unlocking is off"));
+
+  node(NULL);
+  nd->action_id = 1;
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  exec_status(3000, FIRAS_EXEC_STATUS_T_REACHED, 1.0);
+  poll_at(3000);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_DONE);
+  ck_assert_int_eq(strategic_status(nd)->reason, FIRAS_ACTION_STATUS_T_REASON_GOAL_REACHED);
+  /* the status is republished every status_wall_s, not before */
+  ck_assert_int_eq(strategic_poll(nd, wall + 1, 0) & STRATEGIC_SEND_STATUS, 0);
+  ck_assert(strategic_poll(nd, wall + 300000000, 0) & STRATEGIC_SEND_STATUS);
+}
+END_TEST
+
+START_TEST(node_timeout_silent_fault)
+{
+  load();
+  node(NULL);
+  nd->action_id = 1;
+  firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
+  op.timeout_s = 1;
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  exec_status(1000, FIRAS_EXEC_STATUS_T_MOVING, 1.0);
+  poll_at(1100000);
+  ck_assert_int_eq(strategic_status(nd)->reason, FIRAS_ACTION_STATUS_T_REASON_TIMEOUT);
+
+  node(NULL);
+  nd->action_id = 1;
+  op.timeout_s = 60;
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  wall += 3000000000LL; /* 3 s of wall time without a status */
+  poll_at(2000);
+  ck_assert_int_eq(strategic_status(nd)->reason,
+                   FIRAS_ACTION_STATUS_T_REASON_EXECUTION_SILENT);
+
+  node(NULL);
+  nd->action_id = 1;
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  exec_status(1000, FIRAS_EXEC_STATUS_T_FAULT, 1.0);
+  poll_at(1000);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+  exec_status(600000, FIRAS_EXEC_STATUS_T_FAULT, 1.0);
+  poll_at(600000);
+  ck_assert_int_eq(strategic_status(nd)->reason, FIRAS_ACTION_STATUS_T_REASON_PLANT_FAULT);
+  strategic_node_destroy(nd);
+  nd = NULL;
+}
+END_TEST
+
+const firas_tcase_t firas_tcases[] = {
+    {"geometry", "geometry", 60, NULL, NULL,
+     {FIRAS_TEST(opening_of_a_void), FIRAS_TEST(active_set_selects_and_keeps),
+      FIRAS_TEST(active_set_hysteresis), FIRAS_TEST(unlock_plans_for_a_wall)}},
+    {"node", "node", 60, NULL, NULL,
+     {FIRAS_TEST(node_locks_after_its_attempts),
+      FIRAS_TEST(node_done_no_unlock_and_resync),
+      FIRAS_TEST(node_timeout_silent_fault)}},
+    {NULL}};
