@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "firas/bus.h"
 #include "firas/log.h"
 #include "firas/metrics.h"
 #include "firas/proc.h"
@@ -17,8 +18,12 @@ static const char usage[] =
     "Prints the outcome and figures of a run, computed from its log;\n"
     "--json also writes them to OUT, --series writes them with every\n"
     "state's figures (what ./firas plot draws). The scenario is FILE,\n"
-    "else the one the log carries (SCENARIO). Exit 0 if every task of\n"
-    "the plan was reached and the arm is at rest, 1 if not, 2 on bad input.\n";
+    "else the one the log carries (SCENARIO). With strategic (the log has\n"
+    "ACTION_STATUS), the figures and the verdict are per operation of the\n"
+    "plan: exit 0 if every op has its segment, ends within its tolerance\n"
+    "(the tool from ARM_STATE) and strategic said DONE. Without, per task:\n"
+    "exit 0 if there is one task per op, each reached with the arm at rest.\n"
+    "1 if not, 2 on bad input.\n";
 
 typedef struct {
   const char *scenario, *log, *prefix, *json, *series;
@@ -94,7 +99,8 @@ static firas_status_t load(const options_t *o, run_t *r)
   if ((st = firas_model_create(&r->sc, &r->model)) != FIRAS_OK ||
       (st = firas_data_create(r->model, &r->data)) != FIRAS_OK ||
       (st = firas_run_metrics(&r->sc, r->model, r->data, r->log, &r->m)) != FIRAS_OK)
-    fprintf(stderr, "firas-summary: %s: %s\n", o->log, firas_strerror(st));
+    fprintf(stderr, "firas-summary: %s: %s%s%s\n", o->log, firas_strerror(st),
+            r->m.error ? ": " : "", r->m.error ? r->m.error : "");
   return st;
 }
 
@@ -196,20 +202,185 @@ static void run_json(const run_t *r, int all_reached, cJSON *root)
   cJSON_AddNumberToObject(root, "min_limit_joint", m->min_limit_joint);
 }
 
-/* Prints the summary and builds summary.json; *all_reached: the verdict. */
-static cJSON *summarise(const run_t *r, int *all_reached)
+/* ---- per operation (strategic ran: ACTION_STATUS in the log) ---------- */
+
+static const char *op_name(int op)
+{
+  return op == FIRAS_ACTION_T_OP_MOVE ? "MOVE" : op == FIRAS_ACTION_T_OP_PATH ? "PATH"
+       : op == FIRAS_ACTION_T_OP_HOLD ? "HOLD" : "?";
+}
+
+/* unlock_attempt_t's constants without KIND_ / OUTCOME_. */
+static const char *attempt_kind_name(int kind)
+{
+  return kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING ? "GAIN_WEIGHTING"
+       : kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT ? "INTERMEDIATE_POINT" : "?";
+}
+
+static const char *attempt_outcome_name(int outcome)
+{
+  static const char *const names[] = {"RUNNING", "FREED", "STALLED", "TIMEOUT", "ABORTED"};
+  return outcome >= 0 && outcome < 5 ? names[outcome] : "?";
+}
+
+static cJSON *attempt_json(const firas_unlock_attempt_t *a)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "kind", attempt_kind_name(a->kind));
+  cJSON_AddStringToObject(o, "outcome", attempt_outcome_name(a->outcome));
+  cJSON_AddNumberToObject(o, "task_id", (double)a->task_id);
+  cJSON_AddNumberToObject(o, "object", a->object);
+  cJSON_AddNumberToObject(o, "start_s", (double)a->start_utime * 1e-6);
+  cJSON_AddNumberToObject(o, "end_s", (double)a->end_utime * 1e-6);
+  cJSON_AddItemToObject(o, "kp", vec3(a->kp));
+  cJSON_AddItemToObject(o, "point", vec3(a->point));
+  cJSON_AddNumberToObject(o, "distance_before_m", a->distance_before);
+  cJSON_AddNumberToObject(o, "distance_after_m", a->distance_after);
+  return o;
+}
+
+/* What strategic said at the end of the op (its last ACTION_STATUS). */
+static void strategic_json(const run_t *r, const firas_action_status_t *st, cJSON *o)
+{
+  cJSON_AddStringToObject(o, "strategic_state", firas_action_state_name(st->state));
+  cJSON_AddStringToObject(o, "strategic_reason", firas_action_reason_name(st->reason));
+  cJSON_AddStringToObject(o, "strategic_detail", st->detail ? st->detail : "");
+  cJSON_AddNumberToObject(o, "strategic_distance_m", st->distance);
+  cJSON_AddNumberToObject(o, "num_attempts", st->num_attempts);
+  cJSON *att = cJSON_AddArrayToObject(o, "attempts");
+  for (int i = 0; i < st->num_attempts; i++)
+    cJSON_AddItemToArray(att, attempt_json(&st->attempts[i]));
+  cJSON_AddNumberToObject(o, "num_active", st->num_active);
+  cJSON *act = cJSON_AddArrayToObject(o, "active");
+  for (int i = 0; i < st->num_active; i++) {
+    int k = st->active[i];
+    cJSON_AddItemToArray(act, k >= 0 && k < r->sc.num_objects
+                                  ? cJSON_CreateString(r->sc.objects[k].name)
+                                  : cJSON_CreateNumber(k));
+  }
+  cJSON_AddNumberToObject(o, "num_active_psps", st->num_active_psps);
+}
+
+static cJSON *op_json(const run_t *r, const firas_op_metrics_t *om)
+{
+  const firas_task_metrics_t *f = &om->fig;
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "action_id", (double)om->action_id);
+  cJSON_AddNumberToObject(o, "plan_op", om->plan_op);
+  cJSON_AddStringToObject(o, "op", om->action ? op_name(om->action->op) : "?");
+  cJSON_AddBoolToObject(o, "reached", om->reached);
+  cJSON_AddItemToObject(o, "goal", vec3(f->goal));
+  cJSON_AddNumberToObject(o, "tolerance_m", om->tolerance);
+  cJSON_AddNumberToObject(o, "start_s", (double)om->start_utime * 1e-6);
+  cJSON_AddNumberToObject(o, "states", om->num_states);
+  cJSON_AddItemToObject(o, "start", vec3(f->start));
+  cJSON_AddItemToObject(o, "end", vec3(f->end));
+  cJSON_AddNumberToObject(o, "final_distance_m", f->final_distance);
+  cJSON_AddNumberToObject(o, "final_speed_mps", f->final_speed);
+  cJSON_AddNumberToObject(o, "time_to_tolerance_s", f->time_to_tolerance_s);
+  cJSON_AddNumberToObject(o, "settling_time_s", f->settling_time_s);
+  cJSON_AddNumberToObject(o, "path_length_m", f->path_length);
+  cJSON_AddNumberToObject(o, "straight_m", f->straight);
+  cJSON_AddNumberToObject(o, "overshoot_m", f->overshoot);
+  cJSON_AddNumberToObject(o, "max_deviation_m", f->max_deviation);
+  cJSON_AddNumberToObject(o, "max_energy_rise_J", f->max_energy_rise);
+  cJSON_AddNumberToObject(o, "saturated_ticks", f->saturated_ticks);
+  cJSON_AddNumberToObject(o, "tasks", om->num_tasks);
+  cJSON_AddNumberToObject(o, "first_task_id", (double)om->first_task_id);
+  cJSON_AddNumberToObject(o, "last_task_id", (double)om->last_task_id);
+  strategic_json(r, om->last_status, o);
+  return o;
+}
+
+static void print_op(const run_t *r, const firas_op_metrics_t *om)
+{
+  const firas_task_metrics_t *f = &om->fig;
+  const firas_action_status_t *st = om->last_status;
+  printf("  action %lld (%s, plan op %d) -> [%.3f %.3f %.3f] within %.1f mm: %s, final error "
+         "%.2f mm, speed %.4f m/s,\n    time to tolerance %.3f s, settled %.3f s, path %.3f m / "
+         "straight %.3f m, overshoot %.1f mm, deviation %.1f mm, %d saturated ticks, %d tasks\n",
+         (long long)om->action_id, om->action ? op_name(om->action->op) : "no ACTION logged",
+         om->plan_op + 1, f->goal[0], f->goal[1], f->goal[2], 1e3 * om->tolerance,
+         om->num_states == 0 ? "NO STATE" : om->reached ? "REACHED" : "NOT REACHED",
+         1e3 * f->final_distance, f->final_speed, f->time_to_tolerance_s, f->settling_time_s,
+         f->path_length, f->straight, 1e3 * f->overshoot, 1e3 * f->max_deviation,
+         f->saturated_ticks, om->num_tasks);
+  printf("    strategic: %s (%s) \"%s\"; active set %d objects", firas_action_state_name(st->state),
+         firas_action_reason_name(st->reason), st->detail ? st->detail : "", st->num_active);
+  for (int i = 0; i < st->num_active; i++) {
+    int k = st->active[i];
+    printf("%s%s", i ? ", " : " (", k >= 0 && k < r->sc.num_objects ? r->sc.objects[k].name : "?");
+  }
+  printf("%s, %d PSPs; %d unlocking attempts", st->num_active ? ")" : "", st->num_active_psps,
+         st->num_attempts);
+  for (int i = 0; i < st->num_attempts; i++)
+    printf("%s %s -> %s", i ? "," : ":", attempt_kind_name(st->attempts[i].kind),
+           attempt_outcome_name(st->attempts[i].outcome));
+  printf("\n");
+}
+
+/* Per op: every op of the plan has a segment (its last action's), reached
+ * (ground truth) and DONE by strategic; no action outside the plan. */
+static int summarise_ops(const run_t *r, cJSON *ops)
 {
   const firas_run_metrics_t *m = &r->m;
-  cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
-  *all_reached = m->num_tasks == r->sc.num_ops;
+  printf("run %s: %d states (%.3f s sim), %d actions for %d planned ops, %d tasks\n",
+         r->sc.name, m->num_states, m->sim_time_s, m->num_ops, r->sc.num_ops, m->num_tasks);
+  int done = 1;
+  for (int i = 0; i < m->num_ops; i++) {
+    print_op(r, &m->ops[i]);
+    cJSON_AddItemToArray(ops, op_json(r, &m->ops[i]));
+    if (m->ops[i].plan_op < 0) {
+      printf("    action %lld carries none of the plan's ops\n", (long long)m->ops[i].action_id);
+      done = 0;
+    }
+  }
+  for (int j = 0; j < r->sc.num_ops; j++) {
+    const firas_op_metrics_t *last = NULL;
+    for (int i = 0; i < m->num_ops; i++)
+      if (m->ops[i].plan_op == j)
+        last = &m->ops[i];
+    int ok = last && last->num_states > 0 && last->reached &&
+             last->last_status->state == FIRAS_ACTION_STATUS_T_STATE_DONE;
+    if (!last)
+      printf("  plan op %d: no action carried it\n", j + 1);
+    done &= ok;
+  }
+  return done;
+}
+
+/* Per task (no strategic in the log): one task per op, each reached. */
+static int summarise_tasks(const run_t *r, cJSON *tasks)
+{
+  const firas_run_metrics_t *m = &r->m;
+  int all_reached = m->num_tasks == r->sc.num_ops;
   printf("run %s: %d states (%.3f s sim), %d tasks of %d planned\n", r->sc.name,
          m->num_states, m->sim_time_s, m->num_tasks, r->sc.num_ops);
   for (int i = 0; i < m->num_tasks; i++) {
     const firas_task_metrics_t *t = &m->tasks[i];
     int ok = task_reached(t, firas_log_task(r->log, t->task_id));
-    *all_reached &= ok;
+    all_reached &= ok;
     print_task(t, ok);
     cJSON_AddItemToArray(tasks, task_json(t, ok));
+  }
+  return all_reached;
+}
+
+/* Prints the summary and builds summary.json; *all_reached: the verdict. */
+static cJSON *summarise(const run_t *r, int *all_reached)
+{
+  cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
+  cJSON *ops = cJSON_AddArrayToObject(root, "ops");
+  int by_ops = r->log->num_action_statuses > 0;
+  cJSON_AddStringToObject(root, "judged_by", by_ops ? "ops" : "tasks");
+  if (by_ops) {
+    *all_reached = summarise_ops(r, ops);
+    for (int i = 0; i < r->m.num_tasks; i++) {
+      const firas_task_metrics_t *t = &r->m.tasks[i];
+      cJSON_AddItemToArray(tasks, task_json(t, task_reached(t, firas_log_task(r->log, t->task_id))));
+    }
+  } else {
+    *all_reached = summarise_tasks(r, tasks);
   }
   print_run(r);
   printf("outcome: %s\n", *all_reached ? "plan done" : "plan NOT done");

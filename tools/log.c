@@ -75,7 +75,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     lcm_eventlog_destroy(el);
     return FIRAS_ERR_NOMEM;
   }
-  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0;
+  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0;
   lcm_eventlog_event_t *ev;
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
@@ -87,6 +87,11 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
       APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t, ev);
     else if (!strcmp(ev->channel, ch.exec_status))
       APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t, ev);
+    else if (!strcmp(ev->channel, ch.action))
+      APPEND(log, actions, (int64_t **)NULL, log->num_actions, cap_a, firas_action_t, ev);
+    else if (!strcmp(ev->channel, ch.action_status))
+      APPEND(log, action_statuses, (int64_t **)NULL, log->num_action_statuses, cap_as,
+             firas_action_status_t, ev);
     else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
     lcm_eventlog_free_event(ev);
@@ -113,12 +118,18 @@ void firas_log_destroy(firas_log_t *log)
     firas_exec_task_t_decode_cleanup(&log->tasks[i]);
   for (int i = 0; i < log->num_statuses; i++)
     firas_exec_status_t_decode_cleanup(&log->statuses[i]);
+  for (int i = 0; i < log->num_actions; i++)
+    firas_action_t_decode_cleanup(&log->actions[i]);
+  for (int i = 0; i < log->num_action_statuses; i++)
+    firas_action_status_t_decode_cleanup(&log->action_statuses[i]);
   free(log->states);
   free(log->state_wall_us);
   free(log->command_wall_us);
   free(log->commands);
   free(log->tasks);
   free(log->statuses);
+  free(log->actions);
+  free(log->action_statuses);
   free(log->scenario_json);
   free(log->scenario_path);
   free(log);
@@ -129,6 +140,14 @@ const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id)
   for (int i = log->num_tasks - 1; i >= 0; i--)
     if (log->tasks[i].task_id == task_id)
       return &log->tasks[i];
+  return NULL;
+}
+
+const firas_action_t *firas_log_action(const firas_log_t *log, int64_t action_id)
+{
+  for (int i = log->num_actions - 1; i >= 0; i--)
+    if (log->actions[i].action_id == action_id)
+      return &log->actions[i];
   return NULL;
 }
 

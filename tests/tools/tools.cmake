@@ -13,3 +13,9 @@ set_tests_properties(tools.series PROPERTIES TIMEOUT 120)
 add_test(NAME tools.bench_format
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_bench_format.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(tools.bench_format PROPERTIES TIMEOUT 300)
+# Figures and verdict per operation of the plan (strategic's logs), and per
+# task without strategic, from synthetic logs (firas_run_metrics, firas-summary).
+add_executable(test_tools_ops ${CMAKE_CURRENT_LIST_DIR}/test_tools_ops.c)
+target_link_libraries(test_tools_ops PRIVATE firas_log firas_check_main PkgConfig::CJSON m)
+add_test(NAME tools.ops
+  COMMAND test_tools_ops $<TARGET_FILE:firas-summary> ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)

@@ -3,9 +3,10 @@
  * @brief Reads an lcm-logger file of a firas run into decoded messages.
  *
  * Used by the summary tool and by the tests that judge a run from what
- * crossed the bus. Messages are kept in log order, per channel. A loaded
- * log is plain data owned by the caller; the functions that read it
- * allocate nothing and return pointers into it, valid until
+ * crossed the bus. Messages are kept in log order, per channel, decoded by
+ * lcm-gen's decoders (which allocate each message's arrays while the log
+ * loads). A loaded log is plain data owned by the caller; the functions
+ * that read it allocate nothing and return pointers into it, valid until
  * firas_log_destroy().
  */
 #ifndef FIRAS_LOG_H
@@ -14,6 +15,8 @@
 #include <stdint.h>
 
 #include "firas/status.h"
+#include "firas_action_status_t.h"
+#include "firas_action_t.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
@@ -30,6 +33,8 @@ typedef struct {
   int64_t *command_wall_us;      /**< receive time of each command, us */
   firas_exec_task_t *tasks;      int num_tasks;
   firas_exec_status_t *statuses; int num_statuses;
+  firas_action_t *actions;       int num_actions;          /**< ACTION (decision) */
+  firas_action_status_t *action_statuses; int num_action_statuses; /**< ACTION_STATUS (strategic) */
   char *scenario_json;  /**< the scenario's text of the last SCENARIO message
                              (NUL-terminated), NULL if there is none */
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
@@ -39,8 +44,8 @@ typedef struct {
 
 /**
  * Loads every firas message on the channels named with `prefix` (NULL or
- * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS and
- * SCENARIO. Allocates the whole log.
+ * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION,
+ * ACTION_STATUS and SCENARIO. Allocates the whole log.
  * @param path  an lcm-logger file
  * @param out   receives the log, owned by the caller (firas_log_destroy);
  *              NULL on error
@@ -57,6 +62,10 @@ void firas_log_destroy(firas_log_t *log);
 
 /** The task with this id (the last one logged), or NULL. log must not be NULL. */
 const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id);
+
+/** The action with this id (the last one logged: ACTION is republished), or
+ *  NULL. log must not be NULL. */
+const firas_action_t *firas_log_action(const firas_log_t *log, int64_t action_id);
 
 /**
  * The command answering state tick `tick` (the last one logged), or NULL.

@@ -5,8 +5,15 @@
  *        the plots draw) and the tests that judge a run.
  *
  * Everything here is derived from what crossed the bus (ARM_STATE,
- * ARM_COMMAND, EXEC_TASK, EXEC_STATUS), never from what a process says
- * about itself, except where a field says it reads EXEC_STATUS.
+ * ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION, ACTION_STATUS), never from
+ * what a process says about itself, except where a field says it reads
+ * EXEC_STATUS or ACTION_STATUS.
+ *
+ * Two cuts of one run: per task (the states whose command carried one
+ * EXEC_TASK) and, when strategic ran (the log has ACTION_STATUS), per
+ * operation of the plan (firas_op_metrics_t: the states from the first
+ * ACTION_STATUS of an action to the first of the next, over however many
+ * tasks strategic sent for it).
  *
  * States: a log's ARM_STATE messages in order, the repeats of one tick
  * (the waiting state 0, republished until control starts) counted once
@@ -26,7 +33,14 @@
 extern "C" {
 #endif
 
-#define FIRAS_METRICS_MAX_TASKS 64
+/** Task segments of one run (strategic sends a task every 2 cm of a path,
+ *  on every change of the active set and per unlocking attempt). More is
+ *  an error (FIRAS_ERR_SIZE, firas_run_metrics_t.error names it), never a
+ *  silent truncation. */
+#define FIRAS_METRICS_MAX_TASKS 8192
+/** Action segments of one run (the plan has at most FIRAS_MAX_PLAN ops;
+ *  the rest is room for retries). More is an error, as above. */
+#define FIRAS_METRICS_MAX_OPS 256
 
 /** One task's segment of the run: the states whose command carried it. */
 typedef struct {
@@ -48,6 +62,46 @@ typedef struct {
   double energy_start;           /**< H at the first state, J */
   int saturated_ticks;           /**< commands with some |tau_i| at effort */
 } firas_task_metrics_t;
+
+/**
+ * One operation of the plan as it ran: an action (ACTION, sent by
+ * decision) and its segment of the run, from the sim time (utime) of the
+ * first ACTION_STATUS carrying its action_id to the state before the first
+ * ACTION_STATUS of the next action_id (or the log's end), every state
+ * counted, with or without a command.
+ */
+typedef struct {
+  int64_t action_id;
+  int plan_op;            /**< the scenario's plan op the action carries (same op
+                               kind, goal and tolerance): the first such op after
+                               the previous action's, else that one again (a
+                               retry); -1: none of the plan's */
+  const firas_action_t *action;             /**< its ACTION (the last logged);
+                                                 NULL: none in the log */
+  const firas_action_status_t *last_status; /**< its last ACTION_STATUS in the
+                                                 log, what strategic said at the
+                                                 end (never NULL) */
+  int64_t start_utime;    /**< utime of its first ACTION_STATUS, us */
+  double tolerance;       /**< the action's, m (NAN: no ACTION) */
+  int num_states;         /**< states of the segment (0: none; fig is then unset) */
+  /** The segment's figures, as a task's (above) but against the action's
+   *  goal and tolerance, the tool from ARM_STATE with the model (ground
+   *  truth): start, end, straight, path_length (every step of the segment,
+   *  across task changes), final_distance, time to tolerance, settling,
+   *  overshoot and deviation (against the straight start-goal line, also
+   *  for a PATH or via-points), saturated_ticks. max_energy_rise: H = T +
+   *  V_a with the CURRENT task's gains and attractive point, over pairs of
+   *  consecutive unsaturated states driven by one task (a new task moves
+   *  the attractive point: H jumps, and that step is not counted); -INFINITY
+   *  if no pair. energy_start: H at the first state (NAN: no task then).
+   *  fig.task_id is 0 (see first_task_id). */
+  firas_task_metrics_t fig;
+  int num_tasks;          /**< EXEC_TASKs that drove the arm in the segment
+                               (changes of the commands' task_id, + 1) */
+  int64_t first_task_id, last_task_id; /**< of those (0: none) */
+  int reached;            /**< ground truth: fig.final_distance <= tolerance at
+                               the segment's last state */
+} firas_op_metrics_t;
 
 typedef struct {
   int num_states;
@@ -77,17 +131,25 @@ typedef struct {
   double final_distance;    /**< its distance to the goal, m (NAN: no status) */
   int num_tasks;
   firas_task_metrics_t tasks[FIRAS_METRICS_MAX_TASKS];
+  /* Per operation (ACTION_STATUS, strategic): empty when the log has none. */
+  int num_ops;            /**< actions seen in ACTION_STATUS (action_id > 0),
+                               in order of their first status */
+  firas_op_metrics_t ops[FIRAS_METRICS_MAX_OPS];
+  const char *error;      /**< on an error, what it was (a static string naming
+                               the cap or the field), else NULL */
 } firas_run_metrics_t;
 
 /**
  * Computes the run's figures over every state of `log`.
  * @param sc, model, data  the run's scenario, its model and a workspace
- * @param out  filled (zeroed first); owned by the caller (large: keep it
- *             off the stack)
+ * @param out  filled (zeroed first); owned by the caller (large, ~2 MB: keep
+ *             it off the stack). Its ops[] point into `log`: valid until
+ *             firas_log_destroy().
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL argument);
  *         FIRAS_ERR_SIZE (a state whose joint count is not the scenario's,
- *         or more than FIRAS_METRICS_MAX_TASKS tasks); any status of the
- *         model's functions.
+ *         more than FIRAS_METRICS_MAX_TASKS task segments or more than
+ *         FIRAS_METRICS_MAX_OPS actions: out->error says which); any
+ *         status of the model's functions.
  */
 firas_status_t firas_run_metrics(const firas_scenario_t *sc,
                                  const firas_model_t *model, firas_data_t *data,
