@@ -1,0 +1,86 @@
+/*
+ * firas-decision: the mission, one level above strategic: sends the
+ * scenario's plan as one ACTION per op and follows each through its
+ * ACTION_STATUS until DONE (next op), LOCKED or FAILED (the mission fails).
+ * The logic (when to publish, each op's outcome) is in mission_node.c;
+ * this file parses flags and moves bytes. One line per op outcome and one
+ * for the mission on stdout.
+ * Exit: 0 every op done, 1 the mission failed, 2 usage error.
+ */
+#include <lcm/lcm.h>
+#include <math.h>
+#include <stdio.h>
+
+#include "firas/proc.h"
+#include "mission_node.h"
+
+static const char usage[] =
+    "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
+    "                      [--wall-timeout S] [--help]\n"
+    "  --scenario FILE    scenario JSON: its plan is the mission\n"
+    "  --prefix P         channel prefix (default none)\n"
+    "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
+    "  --wall-timeout S   give up after S s of wall time (default 300)\n"
+    "  --version          the firas version\n"
+    "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
+
+static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
+                      const firas_action_status_t *msg, void *user)
+{
+  (void)rbuf;
+  (void)channel;
+  mission_node_on_status(user, msg);
+}
+
+/* The mission on the bus until it is over. */
+static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node)
+{
+  for (;;) {
+    int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
+    if (a & MISSION_DONE)
+      return;
+    if (a & MISSION_PUBLISH)
+      firas_action_t_publish(lcm, p->ch.action, mission_node_action(node));
+    firas_status_t st = firas_proc_handle(p, lcm, 10, NULL);
+    mission_node_waited(node, st != FIRAS_OK);
+  }
+}
+
+int main(int argc, char **argv)
+{
+  double wall_timeout = 300;
+  const firas_flag_t flags[] = {
+      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &wall_timeout,
+       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
+       .expected = "seconds > 0"},
+      {0}};
+  const firas_proc_spec_t spec = {
+      .program = "firas-decision", .usage = usage, .flags = flags,
+      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
+  firas_proc_t p;
+  static firas_scenario_t sc; /* large: keep it off the stack */
+  firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
+  if (st != FIRAS_OK || p.exit_now)
+    return firas_proc_exit_code(st);
+  lcm_t *lcm = NULL;
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
+    return firas_proc_exit_code(st);
+  /* The mission's wall clock starts now, as the bus opens. */
+  mission_node_t *node = NULL;
+  st = mission_node_create(&sc, wall_timeout, firas_wall_ns(), stdout, stderr,
+                           &node);
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-decision: the plan does not fit ACTION messages\n");
+    lcm_destroy(lcm);
+    return firas_proc_exit_code(st);
+  }
+  firas_action_status_t_subscription_t *sub = firas_action_status_t_subscribe(
+      lcm, p.ch.action_status, on_status, node);
+  firas_proc_signals(0);
+  run(&p, lcm, node);
+  int failed = mission_node_failed(node);
+  firas_action_status_t_unsubscribe(lcm, sub);
+  lcm_destroy(lcm);
+  mission_node_destroy(node);
+  return failed ? 1 : 0;
+}

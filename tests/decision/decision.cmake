@@ -1,0 +1,8 @@
+# ---- firas-decision: the mission sequencer ---------------------------------
+# Its logic without a bus (decision/mission_node.c), driven with synthetic
+# ACTION_STATUS messages.
+add_executable(test_mission_node ${CMAKE_CURRENT_LIST_DIR}/test_mission_node.c)
+target_link_libraries(test_mission_node PRIVATE firas_mission_node firas_check_main m)
+target_compile_definitions(test_mission_node PRIVATE FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}")
+add_test(NAME decision.mission_node COMMAND test_mission_node)
+# ---- end of firas-decision -------------------------------------------------
