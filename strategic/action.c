@@ -217,6 +217,7 @@ void strat_action_start(strategic_node_t *nd, const firas_plan_op_t *op)
   nd->reason = FIRAS_ACTION_STATUS_T_REASON_NONE;
   snprintf(nd->detail, sizeof nd->detail, "started");
   nd->start_utime = -1;
+  nd->exec_seen_ns = nd->now_ns; /* execution's silence counts from now */
   nd->fault_since = nd->hold_since = -1;
   nd->attitude_settled = 0;
   memcpy(nd->kp, nd->sc->control.kp, sizeof nd->kp);

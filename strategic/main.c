@@ -77,9 +77,15 @@ static firas_status_t run(const firas_proc_t *p, app_t *a)
                                     strategic_status(a->node));
     if (stopping)
       return FIRAS_OK;
-    firas_status_t st = firas_proc_handle(p, a->lcm, 10, NULL);
-    if (st != FIRAS_OK)
-      return st;
+    /* everything waiting, then one poll: the arm's state comes every tick,
+     * the level needs only the latest */
+    int handled = 0, timeout_ms = 10, n = 0;
+    do {
+      firas_status_t st = firas_proc_handle(p, a->lcm, timeout_ms, &handled);
+      if (st != FIRAS_OK)
+        return st;
+      timeout_ms = 0;
+    } while (handled && ++n < 1000);
   }
 }
 

@@ -122,8 +122,7 @@ void strategic_on_state(strategic_node_t *nd,
   nd->utime = s->utime;
   nd->tick = s->tick;
   nd->have_state = 1;
-  if (firas_fk(nd->model, nd->data, nd->q) == FIRAS_OK)
-    firas_tool(nd->model, nd->data, nd->tool, NULL);
+  nd->state_fresh = 1; /* the kinematics wait for the poll */
 }
 
 void strategic_on_exec_status(strategic_node_t *nd,
@@ -305,6 +304,9 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
 {
   nd->now_ns = now_ns;
   int send = 0;
+  if (nd->state_fresh && firas_fk(nd->model, nd->data, nd->q) == FIRAS_OK)
+    firas_tool(nd->model, nd->data, nd->tool, NULL);
+  nd->state_fresh = 0;
   resync_task_id(nd);
   if (nd->running && stopping)
     strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,

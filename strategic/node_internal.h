@@ -34,7 +34,7 @@ struct strategic_node {
   firas_field_t full;  /* the scenario's field */
 
   /* the bus as heard */
-  int have_state;
+  int have_state, state_fresh;
   int64_t utime, tick; /* of the latest ARM_STATE */
   double q[FIRAS_MAX_JOINTS];
   double tool[3];

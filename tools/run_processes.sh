@@ -5,7 +5,7 @@
 #
 # The caller sets, before run_start_all / run_start:
 #   RUN_BIN           folder of the binaries (required)
-#   RUN_SCENARIO      scenario file (plant, execution, plan)
+#   RUN_SCENARIO      scenario file (every level reads it)
 #   RUN_PREFIX        channel prefix ("" for none)
 #   RUN_LOG           the log file the logger writes
 #   RUN_LCM_URL       the logger's --lcm-url (empty: LCM_DEFAULT_URL or LCM's default)
@@ -14,7 +14,8 @@
 #   RUN_WATCHDOG_MS   the plant's --watchdog-ms (empty: the scenario's)
 #   RUN_RT_ARGS       plant's and execution's --rt-priority / --cpu (empty:
 #                     their defaults; the plant uses them in real time only)
-#   RUN_WALL_TIMEOUT  the plan's --wall-timeout, s
+#   RUN_WALL_TIMEOUT  the mission's --wall-timeout (firas-decision), s
+#   RUN_STRATEGIC_ARGS  firas-strategic's own flags (--no-unlock, --full-field)
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
 #                     (empty: /dev/null)
 #   RUN_SETSID        1: each process in a session of its own (setsid), so
@@ -27,15 +28,16 @@
 # quiet: the plant first (no state after it), then who answers it, then the
 # watchers; the recorder last, once the bus is quiet, with time to write out
 # its queue. stdout "err": the process's stdout goes with its stderr (the
-# plan's lines, shown at the end of a run), "-": the caller's.
+# mission's lines, shown at the end of a run), "-": the caller's.
 #
 # name      binary          start pause stop signal grace settle stdout arguments
 RUN_PROCESSES=(
-  'logger    firas-logger    1     0.3   5    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
-  'progress  firas-progress  2     0     4    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
+  'logger    firas-logger    1     0.3   6    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
+  'progress  firas-progress  2     0     5    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
   'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_RT_ARGS-}'
   'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-}'
-  'plan      firas-plan      5     0     3    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT"'
+  'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-}'
+  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT"'
 )
 
 declare -gA RUN_PID=()    # name -> pid of the running process ("" once stopped)
