@@ -24,7 +24,7 @@ Per scenario (theta4, rotheta2, ram):
       and firas/KDL (< 1: firas is faster): every link frame (fk), the tool
       Jacobian, every link Jacobian (KDL: one solver call per link), the
       gravity torques, the mass matrix
-  lockstep NAME: plant + execution + plan in lockstep (the plant steps when
+  lockstep NAME: plant + execution + strategic + decision in lockstep (the plant steps when
       the command for its last state arrives): ARM_STATE ticks/s; a bare LCM
       ping-pong between two processes (an ARM_STATE-sized message each way)
       measured right before and right after it; lockstep / the mean of the
@@ -90,7 +90,7 @@ else
   ticks=20000 field_ticks=5000 calls=100000 ping_s=2 lock_s=2 frames=90
 fi
 
-# A run's processes (plant, execution, plan), their arguments and stop order.
+# A run's processes (plant, execution, strategic, decision), their arguments and stop order.
 source "$root/tools/run_processes.sh"
 RUN_BIN=$bin RUN_WALL_TIMEOUT=$(awk -v s="$rt_seconds" 'BEGIN { print int(s) + 20 }')
 PONG="" BUSY=""
@@ -117,7 +117,7 @@ lockstep_line() {
   local name=$1 before after rate
   before=$("$bin/firas-bench" ping "$ping_s")
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep
-  run_start_all plant execution plan
+  run_start_all plant execution strategic decision
   read -r rate _ _ < <("$bin/firas-bench" watch "$lock_s")
   run_stop_all
   after=$("$bin/firas-bench" ping "$ping_s")
@@ -134,7 +134,7 @@ realtime_line() {
     taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
   fi
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=""
-  run_start_all plant execution plan
+  run_start_all plant execution strategic decision
   read -r _ misses ticks < <("$bin/firas-bench" watch "$rt_seconds")
   run_stop_all
   [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }

@@ -9,7 +9,7 @@
  * 10 objects by shapes whose f0 is costly (ellipsoids, superquadrics,
  * boxes, cylinders, cones) placed 3 m away, beyond every influence: the
  * motion is the plan's, the set-up costs what 10 objects cost. task_id
- * counts up from 1000000, so each one is new and wins over firas-plan's.
+ * counts up from 1000000, so each one is new and wins over the strategic level's.
  * Exit 0 when every task was published. */
 #define _POSIX_C_SOURCE 200809L
 #include <lcm/lcm.h>

@@ -34,7 +34,7 @@ add_test(NAME execution.fake_plant
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 set_tests_properties(execution.fake_plant PROPERTIES TIMEOUT 60)
 
-# The closed loop: plant --lockstep, execution, plan; firas-plan must exit 0.
+# The closed loop: plant --lockstep, execution, strategic, decision; firas-decision must exit 0.
 if(TARGET firas-plant)
   add_test(NAME execution.closed_loop_theta4
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/execution_closed_loop.sh

@@ -13,7 +13,7 @@ cleanup() { run_kill_all; wait 2>/dev/null || true; rm -rf "$out"; }
 trap cleanup EXIT
 RUN_BIN=$build/bin RUN_SCENARIO=$scenario RUN_LOG=$out/run.lcmlog RUN_ERR_DIR=$out
 RUN_WATCHDOG_MS=$watchdog_ms RUN_WALL_TIMEOUT=30
-run_start_all logger plant execution plan
+run_start_all logger plant execution strategic decision
 sleep 0.6
 exec1=$(run_pid execution)
 kill -KILL "$exec1"
@@ -21,9 +21,9 @@ wait "$exec1" 2>/dev/null || true
 sleep 0.7
 run_start execution "$out/exec2.txt"
 status=0
-run_wait plan || status=$?
+run_wait decision || status=$?
 run_stop_all
 if [ "$status" != 0 ]; then
-  echo "plan failed ($status)"; cat "$out"/*.txt; exit 1
+  echo "mission failed ($status)"; cat "$out"/*.txt; exit 1
 fi
 "$build/bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"

@@ -1,10 +1,3 @@
-# firas-plan's logic without a bus (strategic/plan_node.c), driven directly.
-add_executable(test_plan_node ${CMAKE_CURRENT_LIST_DIR}/test_plan_node.c)
-target_link_libraries(test_plan_node PRIVATE firas_plan_node firas_check_main m)
-target_compile_definitions(test_plan_node PRIVATE
-  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
-add_test(NAME strategic.plan_node COMMAND test_plan_node)
-
 # The strategic level without a bus: geometry, active set, unlocking
 # candidates, the node driven through its calls.
 add_executable(test_strategic ${CMAKE_CURRENT_LIST_DIR}/test_strategic.c)

@@ -6,7 +6,7 @@ build=$1
 source "$(dirname "$0")/test_ux_lib.sh"
 tmp=$(mktemp "${TMPDIR:-/tmp}/firas-ux-help.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
-for tool in firas-plant firas-execution firas-plan firas-progress firas-render firas-summary \
+for tool in firas-plant firas-execution firas-strategic firas-decision firas-progress firas-render firas-summary \
     firas-scenario-check firas-logger firas-bench; do
   bin=$build/bin/$tool
   if [ ! -x "$bin" ]; then
