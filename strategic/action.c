@@ -478,9 +478,13 @@ static void advance_route(strategic_node_t *nd)
     if (nd->attempting && nd->detour_left > 0 && --nd->detour_left == 0)
       end_attempt(nd, FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_FREED);
   }
+  /* the attractive point moves on by steps, and ends exactly on the point */
   double x[3];
   strat_attractive_point(nd, x);
-  if (nd->task_sent && dist3(x, nd->task.goal) > CARROT_STEP_M)
+  tg = strat_target(nd);
+  double moved = dist3(x, nd->task.goal);
+  if (nd->task_sent && (moved > CARROT_STEP_M ||
+                        (moved > 0 && tg && dist3(x, tg->x) == 0)))
     nd->task_dirty = 1;
 }
 
@@ -519,7 +523,8 @@ static int judge_status(strategic_node_t *nd)
 static int judge_goal(strategic_node_t *nd)
 {
   const firas_exec_status_t *s = &nd->exec;
-  int reached = at_last(nd) && s->state == FIRAS_EXEC_STATUS_T_REACHED;
+  int reached = at_last(nd) && s->state == FIRAS_EXEC_STATUS_T_REACHED &&
+                dist3(nd->task.goal, nd->op.goal) == 0;
   if (!reached) {
     nd->hold_since = -1;
     return 0;
