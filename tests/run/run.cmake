@@ -1,4 +1,5 @@
-# Each shipped scenario end to end (plant, execution, plan, lcm-logger),
+# Each shipped scenario end to end (plant, execution, strategic, decision,
+# the recorder),
 # judged from the log.
 # Scenario, log, model and figures of a logged run (also for tools/ux).
 add_library(firas_run_fixture STATIC ${CMAKE_CURRENT_LIST_DIR}/run_fixture.c)
@@ -21,6 +22,14 @@ add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)
+
+# Faults: the strategic level killed mid-action and restarted.
+add_executable(test_strategic_fault ${CMAKE_CURRENT_LIST_DIR}/test_strategic_fault.c)
+target_link_libraries(test_strategic_fault PRIVATE firas_run_fixture)
+add_test(NAME run.kill_strategic
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_strategic.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
+set_tests_properties(run.kill_strategic PROPERTIES TIMEOUT 60)
 
 # Any serial chain: a generated 12-joint spatial arm, end to end.
 add_executable(make_chain ${CMAKE_CURRENT_LIST_DIR}/make_chain.c)
