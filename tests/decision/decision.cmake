@@ -6,3 +6,12 @@ target_link_libraries(test_mission_node PRIVATE firas_mission_node firas_check_m
 target_compile_definitions(test_mission_node PRIVATE FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}")
 add_test(NAME decision.mission_node COMMAND test_mission_node)
 # ---- end of firas-decision -------------------------------------------------
+# ---- firas-decision on a private bus, against a stand-in for strategic ----
+add_executable(fake_strategic ${CMAKE_CURRENT_LIST_DIR}/fake_strategic.c)
+target_link_libraries(fake_strategic PRIVATE firas_lcmtypes firas_model)
+add_test(NAME decision.bus
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/decision_bus.sh
+    $<TARGET_FILE:firas-decision> $<TARGET_FILE:fake_strategic>
+    ${FIRAS_TEST_DATA}/plan_ops.json)
+set_tests_properties(decision.bus PROPERTIES TIMEOUT 60)
+# ---- end of firas-decision on a bus ---------------------------------------
