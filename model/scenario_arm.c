@@ -226,9 +226,10 @@ firas_status_t scn_parse_initial(const ctx_t *c, const cJSON *root,
 {
   static const char *const keys[] = {"q", NULL};
   const cJSON *o, *q;
-  char p[PATH_LEN], qp[PATH_LEN];
+  char p[PATH_LEN], qp[PATH_LEN], what[64];
   TRY(scn_get_object(c, root, "", "initial", keys, &o, p));
-  TRY(scn_member(c, o, p, "q", "an array of numbers (one per joint)", 1, &q,
-                 qp));
+  snprintf(what, sizeof what, "an array of %d number%s (one per joint)",
+           s->num_joints, s->num_joints == 1 ? "" : "s");
+  TRY(scn_member(c, o, p, "q", what, 1, &q, qp));
   return scn_to_q(c, q, qp, s, s->q0);
 }
