@@ -69,19 +69,29 @@ def row(name, label, ctl, t):
             f"{1e3 * t['max_deviation_m']:.1f} | {1e3 * t['final_distance_m']:.2f} |")
 
 
+def first_op(summary):
+    """The run's first operation's figures: summary.json's ops[0] when
+    strategic ran (per op of the plan), else tasks[0] (same keys)."""
+    return (summary.get("ops") or summary["tasks"])[0]
+
+
 def mm(x):
     return "none" if x is None else f"{1e3 * x:.1f} mm"
 
 
 def outcome_lines(summary, log_figures):
     """The measured numbers of one run, as Markdown list items."""
-    tasks = summary.get("tasks", [])
+    ops = summary.get("ops") or []
+    what = "op" if ops else "task"
     lines = []
-    for i, t in enumerate(tasks):
+    for i, t in enumerate(ops or summary.get("tasks", [])):
         ttt = t.get("time_to_tolerance_s", -1)
-        lines.append(f"- task {i + 1}: final error {1e3 * t['final_distance_m']:.2f} mm, "
+        extra = (f" ({t['tasks']} tasks, strategic {t['strategic_state']} "
+                 f"{t['strategic_reason']}, {t['num_attempts']} unlocking attempts)"
+                 if ops else "")
+        lines.append(f"- {what} {i + 1}: final error {1e3 * t['final_distance_m']:.2f} mm, "
                      + (f"within tolerance after {ttt:.3f} s" if ttt >= 0
-                        else "never within tolerance"))
+                        else "never within tolerance") + extra)
     f = log_figures
     lines.append(f"- last status: {f['final_state']} at {f['final_distance_m'] * 1e3:.2f} mm "
                  f"from the goal, {f['sim_time_s']:.3f} s of sim time")
@@ -119,14 +129,14 @@ def figs_damping(tmp, lines, draw):
             print(f"results: Fig. {fig_no}: {path} does not exist; skipped")
             continue
         cart, cart_log, cart_sc = run(base, tmp, "cartesian")
-        cart_t = cart["tasks"][0]
+        cart_t = first_op(cart)
         best = None
         for xi1 in XI1_CANDIDATES:
             sc = json.loads(json.dumps(base))
             sc["control"]["xi1"] = xi1
             sc["control"]["xi2"] = 0
             s, log, loaded = run(sc, tmp, f"joint-{xi1:g}")
-            t = s["tasks"][0]
+            t = first_op(s)
             if t["settling_time_s"] < 0:
                 continue
             gap = abs(t["settling_time_s"] - cart_t["settling_time_s"])

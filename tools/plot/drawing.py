@@ -24,8 +24,8 @@ def workspace_bounds(runs, view, margin=0.1):
         tu, tv = view.project(tool_path(run))
         us += list(tu)
         vs += list(tv)
-        for t in run.tasks:
-            u, v = view.project(t.goal)
+        for goal, _ in run.goals:
+            u, v = view.project(goal)
             us.append(u)
             vs.append(v)
         for o in run.objects:
@@ -92,8 +92,8 @@ def setup_axes(ax, view, bounds):
 
 
 def draw_goals(ax, run, view):
-    for k, t in enumerate(run.tasks):
-        u, v = view.project(t.goal)
+    for k, (goal, _) in enumerate(run.goals):
+        u, v = view.project(goal)
         ax.plot([u], [v], marker="*", color="#c0392b", ms=12, ls="none",
                 label="goal" if k == 0 else None, zorder=5)
 

@@ -52,7 +52,7 @@ def fig_damping(title, runs, labels, styles, path):
     for ax, view in zip(axes, views):
         bounds = workspace_bounds(runs, view)
         start = draw_arm(ax, runs[0], 0, view, colour="#9aa7bd", label="arm at start")
-        goal = runs[0].tasks[0].goal if runs[0].tasks else start
+        goal = runs[0].goals[0][0] if runs[0].goals else start
         su, sv = view.project(start)
         gu, gv = view.project(goal)
         ax.plot([su, gu], [sv, gv], color="#7f8c8d", lw=0.8, ls=":", label="straight line")

@@ -52,8 +52,8 @@ def plot_distance_speed(run, path):
         ax2 = ax.twinx()
         ax2.plot(run.st_t, run.speed, color="#e67e22", lw=1, label="tool speed")
         ax2.set_ylabel("tool speed (m/s)", color="#e67e22")
-        for t in run.tasks:
-            ax.axhline(t.tolerance, color="#2c3e50", ls=":", lw=0.8)
+        for tol in sorted({tol for _, tol in run.goals}):
+            ax.axhline(tol, color="#2c3e50", ls=":", lw=0.8)
         # Task changes and their outcome.
         for k in range(1, len(run.st_t)):
             if run.state[k] != run.state[k - 1] and run.state[k] in (2, 3, 4):

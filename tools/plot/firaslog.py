@@ -42,6 +42,11 @@ class Run:
               clearance (min over objects, nan without), clearance_by_object
               (list per status), min_limit_margin, penetration
     tasks: the EXEC_TASK messages, first of each task_id, in order
+    ops: summary.json's "ops" (per operation of the plan; empty when the
+         log has no ACTION_STATUS, i.e. no strategic level ran)
+    goals: (goal, tolerance) the plots draw: each op's (its ACTION's) when
+           there are ops, else each task's (with strategic, a task's goal is
+           an attractive point of the moment, not a goal of the plan)
     summary, figures: the run's figures (summary.json's, and more)
     scenario: the loaded scenario (firasc.scenario), scenario_source where
               it came from
@@ -143,6 +148,12 @@ def load(path, prefix="", scenario=None):
         if t.task_id not in seen:
             seen.add(t.task_id)
             run.tasks.append(t)
+    run.ops = run.summary.get("ops", [])
+    if run.ops:
+        run.goals = [(np.array(o["goal"], float), o["tolerance_m"]) for o in run.ops
+                     if o.get("goal") and None not in o["goal"]]
+    else:
+        run.goals = [(np.array(t.goal, float), t.tolerance) for t in run.tasks]
     run.objects = objects_of(run)
     return run
 
@@ -309,8 +320,9 @@ def _prim_from_scenario(p):
 
 def objects_of(run):
     """The objects of the run: from the tasks' messages (what the execution
-    level avoided), else from the loaded scenario."""
-    for t in run.tasks:
+    level avoided), else from the loaded scenario. With strategic (ops), the
+    scenario's: a task carries only the active set, voids staged."""
+    for t in ([] if run.ops else run.tasks):
         if t.num_objects > 0:
             return [Obj(f"object {i}", [_prim_from_msg(p) for p in o.primitives],
                         [_prim_from_msg(v) for v in o.voids])
