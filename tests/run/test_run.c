@@ -39,10 +39,17 @@ END_TEST
 
 START_TEST(every_goal_reached_and_at_rest)
 {
-  ck_assert_int_eq(m.num_tasks, sc.num_ops);
-  for (int i = 0; i < m.num_tasks; i++) {
-    const firas_task_metrics_t *t = &m.tasks[i];
+  /* With strategic (ACTION_STATUS in the log): per op, over its tasks;
+   * else one task per op. The figures are the same, from ARM_STATE. */
+  int n = m.num_ops > 0 ? m.num_ops : m.num_tasks;
+  ck_assert_int_eq(n, sc.num_ops);
+  for (int i = 0; i < n; i++) {
+    const firas_task_metrics_t *t = m.num_ops > 0 ? &m.ops[i].fig : &m.tasks[i];
     const firas_plan_op_t *op = &sc.plan[i];
+    if (m.num_ops > 0) {
+      ck_assert_int_eq(m.ops[i].plan_op, i);
+      ck_assert_int_eq(m.ops[i].last_status->state, FIRAS_ACTION_STATUS_T_STATE_DONE);
+    }
     for (int k = 0; k < 3; k++)
       ck_assert_double_eq(t->goal[k], op->goal[k]);
     ck_assert_msg(t->final_distance <= op->tolerance,
