@@ -4,7 +4,8 @@
  * ACTION_STATUS strategic and decision would send, several EXEC_TASKs per
  * op (an intermediate point, an unlocking attempt with other gains, the
  * goal), and the commands carrying them. Op 1 ends on its goal; op 2 ends
- * 5 cm short of it (or on it, or short of it while strategic says DONE).
+ * 5 cm short of it (or on it, or short of it while strategic says DONE;
+ * or action 2 retries op 1 and op 2 never runs).
  * The same log without ACTION/ACTION_STATUS is judged per task, as before.
  *
  * usage: test_tools_ops FIRAS_SUMMARY THETA4.json */
@@ -32,7 +33,7 @@ static const char *summary_bin, *theta4_path;
 #define TASK4_US 1550000       /* strategic's first task of op 2 */
 static const int sat_from = 2000, sat_n = 10; /* ticks of op 2 whose command saturates */
 
-typedef enum { V_MIXED, V_LIE, V_DONE, V_TASKS } variant_t;
+typedef enum { V_MIXED, V_LIE, V_DONE, V_TASKS, V_RETRY } variant_t;
 
 /* q(t): q0 -> qa (reached at 1.2 s) -> qb (reached at 2.7 s), cosine blends. */
 static const double dqa[4] = {0.3, -0.2, 0.2, 0.1}, dqb[4] = {-0.4, 0.3, -0.1, 0.2};
@@ -95,11 +96,12 @@ static void put_task(const firas_scenario_t *sc, const task_plan_t *tp)
   WRITE(firas_exec_task_t, FIRAS_CH_EXEC_TASK, tp->from_us, &t);
 }
 
-static void put_action(const firas_scenario_t *sc, int op, int64_t utime)
+/* Action `id` carrying plan op `op`. */
+static void put_action(const firas_scenario_t *sc, int op, int64_t id, int64_t utime)
 {
   static firas_action_storage_t storage;
   firas_action_t a = {.utime = utime};
-  ck_assert_int_eq(firas_action_from_op(&sc->plan[op], op + 1, sc->num_joints, &storage, &a),
+  ck_assert_int_eq(firas_action_from_op(&sc->plan[op], id, sc->num_joints, &storage, &a),
                    FIRAS_OK);
   WRITE(firas_action_t, FIRAS_CH_ACTION, utime, &a);
 }
@@ -266,7 +268,7 @@ static const char *make_log(variant_t v)
       put_task(&sc, &tasks[k]);
     last_task = k;
     if (v != V_TASKS && (u == 0 || u == OP2_US))
-      put_action(&sc, u == 0 ? 0 : 1, u);
+      put_action(&sc, u == 0 || v == V_RETRY ? 0 : 1, u == 0 ? 1 : 2, u);
     if (v != V_TASKS && u % 100000 == 0)
       put_action_status(u, u < OP2_US ? 1 : 2, end2, q);
     firas_arm_state_t s = {.utime = u, .tick = tick, .num_joints = 4, .q = q, .qd = qd,
@@ -479,6 +481,16 @@ START_TEST(summary_verdict)
   ck_assert_int_eq(summary_of(V_DONE, &j), 0);
   ck_assert_str_eq(str(j, "outcome"), "done");
   cJSON_Delete(j);
+  /* Action 2 carries op 1 again (a retry): op 2 never ran. */
+  ck_assert_int_eq(summary_of(V_RETRY, &j), 1);
+  ck_assert_str_eq(str(j, "outcome"), "failed");
+  ck_assert_int_eq((int)num(cJSON_GetArrayItem(cJSON_GetObjectItem(j, "ops"), 1), "plan_op"), 0);
+  cJSON_Delete(j);
+  char path[64];
+  snprintf(path, sizeof path, "%s/stdout.txt", tmpdir);
+  char *said = slurp(path);
+  ck_assert_msg(strstr(said, "plan op 2: no action carried it"), "%s", said);
+  free(said);
 }
 END_TEST
 
