@@ -349,38 +349,39 @@ static int summarise_ops(const run_t *r, cJSON *ops)
   return done;
 }
 
-/* Per task (no strategic in the log): one task per op, each reached. */
-static int summarise_tasks(const run_t *r, cJSON *tasks)
+/* Every task's figures into `tasks` (printed if `print`); 1 if each was
+ * reached at rest. */
+static int tasks_json(const run_t *r, cJSON *tasks, int print)
 {
-  const firas_run_metrics_t *m = &r->m;
-  int all_reached = m->num_tasks == r->sc.num_ops;
-  printf("run %s: %d states (%.3f s sim), %d tasks of %d planned\n", r->sc.name,
-         m->num_states, m->sim_time_s, m->num_tasks, r->sc.num_ops);
-  for (int i = 0; i < m->num_tasks; i++) {
-    const firas_task_metrics_t *t = &m->tasks[i];
+  int all_reached = 1;
+  for (int i = 0; i < r->m.num_tasks; i++) {
+    const firas_task_metrics_t *t = &r->m.tasks[i];
     int ok = task_reached(t, firas_log_task(r->log, t->task_id));
     all_reached &= ok;
-    print_task(t, ok);
+    if (print)
+      print_task(t, ok);
     cJSON_AddItemToArray(tasks, task_json(t, ok));
   }
   return all_reached;
 }
 
-/* Prints the summary and builds summary.json; *all_reached: the verdict. */
+/* Prints the summary and builds summary.json; *all_reached: the verdict,
+ * per op with strategic (ACTION_STATUS in the log), else one task per op,
+ * each reached. */
 static cJSON *summarise(const run_t *r, int *all_reached)
 {
+  const firas_run_metrics_t *m = &r->m;
   cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
   cJSON *ops = cJSON_AddArrayToObject(root, "ops");
   int by_ops = r->log->num_action_statuses > 0;
   cJSON_AddStringToObject(root, "judged_by", by_ops ? "ops" : "tasks");
   if (by_ops) {
     *all_reached = summarise_ops(r, ops);
-    for (int i = 0; i < r->m.num_tasks; i++) {
-      const firas_task_metrics_t *t = &r->m.tasks[i];
-      cJSON_AddItemToArray(tasks, task_json(t, task_reached(t, firas_log_task(r->log, t->task_id))));
-    }
+    tasks_json(r, tasks, 0);
   } else {
-    *all_reached = summarise_tasks(r, tasks);
+    printf("run %s: %d states (%.3f s sim), %d tasks of %d planned\n", r->sc.name,
+           m->num_states, m->sim_time_s, m->num_tasks, r->sc.num_ops);
+    *all_reached = tasks_json(r, tasks, 1) && m->num_tasks == r->sc.num_ops;
   }
   print_run(r);
   printf("outcome: %s\n", *all_reached ? "plan done" : "plan NOT done");

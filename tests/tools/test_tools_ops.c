@@ -255,7 +255,8 @@ static const char *make_log(variant_t v)
   remove(path);
   g_log = lcm_eventlog_create(path, "w");
   ck_assert_ptr_nonnull(g_log);
-  firas_scenario_msg_t sm = {.utime = 0, .name = sc.name, .path = (char *)"scenario.json", .json = json};
+  firas_scenario_msg_t sm = {.utime = 0, .name = sc.name, .path = (char *)"scenario.json",
+                             .json = json};
   WRITE(firas_scenario_msg_t, FIRAS_CH_SCENARIO, 0, &sm);
   int end2 = v == V_MIXED ? FIRAS_ACTION_STATUS_T_STATE_LOCKED : FIRAS_ACTION_STATUS_T_STATE_DONE;
   int64_t last_task = -1;
