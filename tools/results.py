@@ -86,7 +86,8 @@ def outcome_lines(summary, log_figures):
     lines = []
     for i, t in enumerate(ops or summary.get("tasks", [])):
         ttt = t.get("time_to_tolerance_s", -1)
-        extra = (f" ({t['tasks']} tasks, strategic {t['strategic_state']} "
+        extra = (f" ({t['tasks']} task{'s' if t['tasks'] != 1 else ''}, strategic "
+                 f"{t['strategic_state']} "
                  f"{t['strategic_reason']}, {t['num_attempts']} unlocking attempts)"
                  if ops else "")
         lines.append(f"- {what} {i + 1}: final error {1e3 * t['final_distance_m']:.2f} mm, "
