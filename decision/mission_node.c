@@ -83,14 +83,6 @@ static int start_op(mission_node_t *nd)
   return 0;
 }
 
-static const char *kind_name(int kind)
-{
-  switch (kind) {
-  case FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING: return "gain weighting";
-  case FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT: return "intermediate point";
-  default: return "unknown kind";
-  }
-}
 
 /* ", 2 unlocking attempts (gain weighting, intermediate point)" and, when
  * the status names them, ", held by \"wall\"" into buf. */
@@ -104,7 +96,7 @@ static void attempts_text(const mission_node_t *nd, char *buf, size_t n)
     k += (size_t)snprintf(buf, n, ", %d unlocking attempt%s (", (int)s->num_attempts,
                           s->num_attempts == 1 ? "" : "s");
   for (int i = 0; i < s->num_attempts && i < KINDS_KEPT && k < n; i++)
-    k += (size_t)snprintf(buf + k, n - k, "%s%s", i ? ", " : "", kind_name(s->kinds[i]));
+    k += (size_t)snprintf(buf + k, n - k, "%s%s", i ? ", " : "", firas_unlock_kind_name(s->kinds[i]));
   if (s->num_attempts > KINDS_KEPT && k < n)
     k += (size_t)snprintf(buf + k, n - k, ", ...");
   if (s->num_attempts > 0 && k < n)

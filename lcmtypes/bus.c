@@ -1,6 +1,8 @@
 #include "firas/bus.h"
 
 #include "firas_action_status_t.h"
+#include "firas_action_t.h"
+#include "firas_unlock_attempt_t.h"
 #include "firas_exec_status_t.h"
 
 #include <math.h>
@@ -100,6 +102,37 @@ const char *firas_action_reason_name(int reason)
   case FIRAS_ACTION_STATUS_T_REASON_ATTITUDE_LOST: return "ATTITUDE_LOST";
   case FIRAS_ACTION_STATUS_T_REASON_INTERRUPTED: return "INTERRUPTED";
   case FIRAS_ACTION_STATUS_T_REASON_SUPERSEDED: return "SUPERSEDED";
+  default: return "?";
+  }
+}
+
+const char *firas_action_op_name(int op)
+{
+  switch (op) {
+  case FIRAS_ACTION_T_OP_MOVE: return "MOVE";
+  case FIRAS_ACTION_T_OP_PATH: return "PATH";
+  case FIRAS_ACTION_T_OP_HOLD: return "HOLD";
+  default: return "?";
+  }
+}
+
+const char *firas_unlock_kind_name(int kind)
+{
+  switch (kind) {
+  case FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING: return "GAIN_WEIGHTING";
+  case FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT: return "INTERMEDIATE_POINT";
+  default: return "?";
+  }
+}
+
+const char *firas_unlock_outcome_name(int outcome)
+{
+  switch (outcome) {
+  case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_RUNNING: return "RUNNING";
+  case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_FREED: return "FREED";
+  case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_STALLED: return "STALLED";
+  case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_TIMEOUT: return "TIMEOUT";
+  case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_ABORTED: return "ABORTED";
   default: return "?";
   }
 }

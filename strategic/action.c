@@ -348,10 +348,9 @@ static void end_attempt(strategic_node_t *nd, int outcome)
     nd->route_i = nd->saved_route_i;
     memcpy(nd->seg_from, nd->tool, sizeof nd->seg_from);
   }
-  static const char *names[] = {"running", "freed", "stalled", "timeout",
-                                "aborted"};
   strat_log(nd, "unlocking attempt %d %s: %.4g -> %.4g m from the goal",
-            nd->num_attempts, names[outcome], a->distance_before, d);
+            nd->num_attempts, firas_unlock_outcome_name(outcome),
+            a->distance_before, d);
   if (nd->running)
     nd->state = FIRAS_ACTION_STATUS_T_STATE_RUNNING;
   reset_progress(nd);
@@ -402,10 +401,7 @@ static void start_attempt(strategic_node_t *nd, const strat_plan_t *p)
   }
   nd->state = FIRAS_ACTION_STATUS_T_STATE_UNLOCKING;
   snprintf(nd->detail, sizeof nd->detail, "unlocking attempt %d: %s",
-           nd->num_attempts,
-           p->kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING
-               ? "gain weighting"
-               : "intermediate points");
+           nd->num_attempts, firas_unlock_kind_name(p->kind));
   strat_log(nd, "%s (kp [%g %g %g], %d points, object %d, %.1f s)",
             nd->detail, p->kp[0], p->kp[1], p->kp[2], p->num_points,
             p->object, plan_time(nd, p));

@@ -204,30 +204,12 @@ static void run_json(const run_t *r, int all_reached, cJSON *root)
 
 /* ---- per operation (strategic ran: ACTION_STATUS in the log) ---------- */
 
-static const char *op_name(int op)
-{
-  return op == FIRAS_ACTION_T_OP_MOVE ? "MOVE" : op == FIRAS_ACTION_T_OP_PATH ? "PATH"
-       : op == FIRAS_ACTION_T_OP_HOLD ? "HOLD" : "?";
-}
-
-/* unlock_attempt_t's constants without KIND_ / OUTCOME_. */
-static const char *attempt_kind_name(int kind)
-{
-  return kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING ? "GAIN_WEIGHTING"
-       : kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT ? "INTERMEDIATE_POINT" : "?";
-}
-
-static const char *attempt_outcome_name(int outcome)
-{
-  static const char *const names[] = {"RUNNING", "FREED", "STALLED", "TIMEOUT", "ABORTED"};
-  return outcome >= 0 && outcome < 5 ? names[outcome] : "?";
-}
 
 static cJSON *attempt_json(const firas_unlock_attempt_t *a)
 {
   cJSON *o = cJSON_CreateObject();
-  cJSON_AddStringToObject(o, "kind", attempt_kind_name(a->kind));
-  cJSON_AddStringToObject(o, "outcome", attempt_outcome_name(a->outcome));
+  cJSON_AddStringToObject(o, "kind", firas_unlock_kind_name(a->kind));
+  cJSON_AddStringToObject(o, "outcome", firas_unlock_outcome_name(a->outcome));
   cJSON_AddNumberToObject(o, "task_id", (double)a->task_id);
   cJSON_AddNumberToObject(o, "object", a->object);
   cJSON_AddNumberToObject(o, "start_s", (double)a->start_utime * 1e-6);
@@ -267,7 +249,7 @@ static cJSON *op_json(const run_t *r, const firas_op_metrics_t *om)
   cJSON *o = cJSON_CreateObject();
   cJSON_AddNumberToObject(o, "action_id", (double)om->action_id);
   cJSON_AddNumberToObject(o, "plan_op", om->plan_op);
-  cJSON_AddStringToObject(o, "op", om->action ? op_name(om->action->op) : "?");
+  cJSON_AddStringToObject(o, "op", om->action ? firas_action_op_name(om->action->op) : "?");
   cJSON_AddBoolToObject(o, "reached", om->reached);
   cJSON_AddItemToObject(o, "goal", vec3(f->goal));
   cJSON_AddNumberToObject(o, "tolerance_m", om->tolerance);
@@ -299,7 +281,7 @@ static void print_op(const run_t *r, const firas_op_metrics_t *om)
   printf("  action %lld (%s, plan op %d) -> [%.3f %.3f %.3f] within %.1f mm: %s, final error "
          "%.2f mm, speed %.4f m/s,\n    time to tolerance %.3f s, settled %.3f s, path %.3f m / "
          "straight %.3f m, overshoot %.1f mm, deviation %.1f mm, %d saturated ticks, %d tasks\n",
-         (long long)om->action_id, om->action ? op_name(om->action->op) : "no ACTION logged",
+         (long long)om->action_id, om->action ? firas_action_op_name(om->action->op) : "no ACTION logged",
          om->plan_op + 1, f->goal[0], f->goal[1], f->goal[2], 1e3 * om->tolerance,
          om->num_states == 0 ? "NO STATE" : om->reached ? "REACHED" : "NOT REACHED",
          1e3 * f->final_distance, f->final_speed, f->time_to_tolerance_s, f->settling_time_s,
@@ -314,8 +296,8 @@ static void print_op(const run_t *r, const firas_op_metrics_t *om)
   printf("%s, %d PSPs; %d unlocking attempts", st->num_active ? ")" : "", st->num_active_psps,
          st->num_attempts);
   for (int i = 0; i < st->num_attempts; i++)
-    printf("%s %s -> %s", i ? "," : ":", attempt_kind_name(st->attempts[i].kind),
-           attempt_outcome_name(st->attempts[i].outcome));
+    printf("%s %s -> %s", i ? "," : ":", firas_unlock_kind_name(st->attempts[i].kind),
+           firas_unlock_outcome_name(st->attempts[i].outcome));
   printf("\n");
 }
 

@@ -54,7 +54,7 @@ PY
 # 2. LOCKED ends the mission: no third action on the bus
 run locked 2
 [ "$rc" = 1 ] || fail "locked: exit $rc, expected 1"
-grep -q '^op 2/3 path goal \[0.3 0.3 0.5\] (2 points): LOCKED STALLED_UNRESOLVED "held by the wall" at sim 2.000 s, distance 1.1 mm, 2 unlocking attempts (gain weighting, intermediate point), held by object 0$' "$tmp/locked.out" ||
+grep -q '^op 2/3 path goal \[0.3 0.3 0.5\] (2 points): LOCKED STALLED_UNRESOLVED "held by the wall" at sim 2.000 s, distance 1.1 mm, 2 unlocking attempts (GAIN_WEIGHTING, INTERMEDIATE_POINT), held by object 0$' "$tmp/locked.out" ||
   fail "locked: no LOCKED line"
 grep -qx 'mission FAILED at op 2/3: LOCKED STALLED_UNRESOLVED' "$tmp/locked.out" || fail "locked: no mission line"
 ! grep -q '^action 3 ' "$tmp/locked.bus" || fail "locked: action 3 was sent"

@@ -131,8 +131,8 @@ START_TEST(every_op_done_in_order)
   close_streams();
   ck_assert_str_eq(g_out,
       "op 1/3 move goal [0.5 0 0.4]: DONE GOAL_REACHED \"as the strategic level says\" "
-      "at sim 3.200 s, distance 1.1 mm, 2 unlocking attempts (gain weighting, "
-      "intermediate point)\n"
+      "at sim 3.200 s, distance 1.1 mm, 2 unlocking attempts (GAIN_WEIGHTING, "
+      "INTERMEDIATE_POINT)\n"
       "op 2/3 path goal [0.3 0.3 0.5] (2 points): DONE GOAL_REACHED \"as the strategic "
       "level says\" at sim 5.000 s, distance 1.1 mm, no unlocking attempt\n"
       "op 3/3 hold goal [0.3 0.3 0.5] for 2 s: DONE HELD \"as the strategic level says\" "
@@ -160,7 +160,7 @@ START_TEST(locked_ends_the_mission)
   ck_assert_str_eq(second,
       "op 2/3 path goal [0.3 0.3 0.5] (2 points): LOCKED STALLED_UNRESOLVED \"as the "
       "strategic level says\" at sim 4.000 s, distance 234 mm, 3 unlocking attempts "
-      "(gain weighting, intermediate point, unknown kind), held by object 17\n"
+      "(GAIN_WEIGHTING, INTERMEDIATE_POINT, ?), held by object 17\n"
       "mission FAILED at op 2/3: LOCKED STALLED_UNRESOLVED\n");
   mission_node_destroy(nd);
 }

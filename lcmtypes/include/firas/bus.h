@@ -77,6 +77,14 @@ const char *firas_exec_state_name(int state);
 const char *firas_action_state_name(int state);
 const char *firas_action_reason_name(int reason);
 
+/** Names of an action_t op ("MOVE", "PATH", "HOLD"), an unlock_attempt_t
+ *  kind ("GAIN_WEIGHTING", "INTERMEDIATE_POINT") and outcome ("RUNNING",
+ *  "FREED", "STALLED", "TIMEOUT", "ABORTED"): the constants without their
+ *  prefix; "?" for any other value. Static strings, never NULL. */
+const char *firas_action_op_name(int op);
+const char *firas_unlock_kind_name(int kind);
+const char *firas_unlock_outcome_name(int outcome);
+
 /*
  * No-allocation decoders of the fixed-layout messages. lcm-gen's
  * firas_<type>_decode mallocs every array, sized by the sender's count; a
