@@ -11,6 +11,10 @@
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
+ *   firas-bench activeset RUN.lcmlog       a run's ticks replayed with the
+ *                                          strategic level's active set and
+ *                                          with the whole field, and the
+ *                                          ratio
  * LCM URL from --lcm-url or LCM_DEFAULT_URL: run inside tools/netns.sh.
  * Exit: 0 measured, 2 bad arguments or scenario, 1 the bus failed. */
 #include <lcm/lcm.h>
@@ -22,8 +26,10 @@
 #include "firas/bus.h"
 #include "firas/control.h"
 #include "firas/kdl_kernels.h"
+#include "firas/log.h"
 #include "firas/model.h"
 #include "firas/proc.h"
+#include "firas/task.h"
 #include "firas/world.h"
 #include "firas_arm_state_t.h"
 
@@ -226,6 +232,227 @@ static firas_status_t cmd_field(const firas_proc_t *p, char **a, int n)
   arm_destroy(&bare);
   arm_destroy(&obst);
   return FIRAS_OK;
+}
+
+/* ------------------------------------------ the active set, replayed */
+
+/* The largest torque difference (N.m or N) between the replay with the
+ * logged tasks and the logged ARM_COMMAND still taken as the same law: the
+ * law's only state is the exact distance's warm start (exact to ~1e-9 m),
+ * so the two agree to rounding. */
+#define ACTIVESET_TAU_TOL 1e-6
+
+/* A run's ticks replayed through the control law twice: (a) with the
+ * field of the EXEC_TASK each ARM_COMMAND names (the active set as the
+ * strategic level chose it), (b) with the scenario's whole field. */
+typedef struct {
+  const firas_log_t *log;
+  const firas_scenario_t *sc;
+  firas_control_t *active, *full;
+  firas_control_task_t task;  /* the current task's goal and gains */
+  int64_t task_id;            /* whose field `active` holds (0: none) */
+  int active_objects, active_psps, full_objects, full_psps;
+  int pass, passes;           /* this pass over the log, of how many */
+  int ticks, tasks, skipped;  /* per pass: ticks replayed, tasks used, ticks
+                                 without their task in the log */
+  double sum_objects, sum_psps, max_dtau;
+  int64_t *ns_active, *ns_full; /* per tick, the least over the passes */
+} replay_t;
+
+/* The scenario: --scenario FILE, else the log's SCENARIO message. */
+static firas_status_t replay_scenario(const firas_proc_t *p, const char *path,
+                                      const firas_log_t *log, firas_scenario_t *sc)
+{
+  if (p->scenario)
+    return load(p->scenario, sc);
+  char err[FIRAS_ERR_LEN], source[FIRAS_ERR_LEN];
+  firas_status_t st = FIRAS_ERR_SCENARIO;
+  snprintf(source, sizeof source, "%s (%sSCENARIO)", path, p->prefix);
+  if (!log->scenario_json)
+    snprintf(err, sizeof err, "%s: no %sSCENARIO message in the log (give "
+             "--scenario FILE)", path, p->prefix);
+  else
+    st = firas_scenario_parse(log->scenario_json, source, sc, err, sizeof err);
+  if (st != FIRAS_OK)
+    fprintf(stderr, "firas-bench: %s\n", err);
+  return st;
+}
+
+/* Makes task `id`'s field current in r->active, its header r->task (not
+ * timed: execution prepares a field off the tick). 0 when the log lacks
+ * that task; -1 when its field is refused. */
+static int replay_use_task(replay_t *r, int64_t id)
+{
+  static firas_field_t field;
+  const firas_exec_task_t *t = firas_log_task(r->log, id);
+  if (!t)
+    return 0;
+  char why[200] = "";
+  if (firas_task_to_field(t, r->sc->num_joints, &field, why, sizeof why) != FIRAS_OK ||
+      firas_control_set_field(r->active, &field) != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: EXEC_TASK %lld: field refused%s%s\n",
+            (long long)id, why[0] ? ": " : "", why);
+    return -1;
+  }
+  memcpy(r->task.goal, t->goal, sizeof r->task.goal);
+  memcpy(r->task.kp, t->kp, sizeof r->task.kp);
+  r->task.xi1 = t->xi1;
+  r->task.xi2 = t->xi2;
+  r->task_id = id;
+  r->active_objects = field.num_objects;
+  r->active_psps = field.num_psps;
+  r->tasks++;
+  return 1;
+}
+
+/* One logged tick through both fields, each step timed; the active
+ * replay's torques against the command's. */
+static firas_status_t replay_tick(replay_t *r, const firas_arm_state_t *s,
+                                  const firas_arm_command_t *c)
+{
+  double tau_a[FIRAS_MAX_JOINTS], tau_f[FIRAS_MAX_JOINTS];
+  const int n = r->sc->num_joints;
+  int64_t t0 = firas_wall_ns();
+  firas_status_t st = firas_control_step(r->active, &r->task, s->q, s->qd, tau_a, NULL);
+  int64_t t1 = firas_wall_ns();
+  if (st == FIRAS_OK)
+    st = firas_control_step(r->full, &r->task, s->q, s->qd, tau_f, NULL);
+  int64_t t2 = firas_wall_ns();
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: tick %lld: the control law failed (%s)\n",
+            (long long)s->tick, firas_strerror(st));
+    return st;
+  }
+  int64_t *a = &r->ns_active[r->ticks], *f = &r->ns_full[r->ticks];
+  *a = r->pass == 0 || t1 - t0 < *a ? t1 - t0 : *a;
+  *f = r->pass == 0 || t2 - t1 < *f ? t2 - t1 : *f;
+  r->ticks++;
+  r->sum_objects += r->active_objects;
+  r->sum_psps += r->active_psps;
+  for (int j = 0; j < n && j < c->num_joints; j++)
+    r->max_dtau = fmax(r->max_dtau, fabs(tau_a[j] - c->tau[j]));
+  return FIRAS_OK;
+}
+
+/* Every state of the log that a command with a task answered, in order:
+ * one pass. */
+static firas_status_t replay_pass(replay_t *r)
+{
+  int hint = 0;
+  r->ticks = r->tasks = r->skipped = 0;
+  r->sum_objects = r->sum_psps = 0;
+  r->task_id = 0; /* each pass applies its tasks again */
+  for (int k = 0; k < r->log->num_states; k++) {
+    const firas_arm_state_t *s = &r->log->states[k];
+    if (firas_log_state_repeats(r->log, k) || s->num_joints != r->sc->num_joints)
+      continue;
+    const firas_arm_command_t *c = firas_log_command_for(r->log, s->tick, &hint);
+    if (!c || c->task_id <= 0)
+      continue;
+    int used = c->task_id == r->task_id ? 1 : replay_use_task(r, c->task_id);
+    if (used < 0)
+      return FIRAS_ERR_INVALID_ARG;
+    if (used == 0) {
+      r->skipped++;
+      continue;
+    }
+    firas_status_t st = replay_tick(r, s, c);
+    if (st != FIRAS_OK)
+      return st;
+  }
+  return FIRAS_OK;
+}
+
+/* r->passes passes: the time of each tick is the least of its passes (a
+ * tick the scheduler preempted in one pass has its cost in another; the
+ * run's execution level runs at real-time priority). */
+static firas_status_t replay_all(replay_t *r)
+{
+  firas_status_t st = FIRAS_OK;
+  for (r->pass = 0; r->pass < r->passes && st == FIRAS_OK; r->pass++)
+    st = replay_pass(r);
+  return st;
+}
+
+static void replay_destroy(replay_t *r)
+{
+  firas_control_destroy(r->active);
+  firas_control_destroy(r->full);
+  free(r->ns_active);
+}
+
+/* Two controllers of sc's arm, options as firas-execution's: `active`
+ * without a field yet, `full` with the scenario's whole field. */
+static firas_status_t replay_create(replay_t *r, const firas_model_t *model,
+                                    const firas_scenario_t *sc,
+                                    const firas_log_t *log, int passes)
+{
+  static firas_field_t whole;
+  memset(r, 0, sizeof *r);
+  r->log = log;
+  r->sc = sc;
+  r->passes = passes;
+  firas_control_options_t opt = firas_control_options_from_scenario(sc);
+  opt.log = NULL;
+  firas_status_t st = firas_control_create(model, &opt, &r->active);
+  if (st == FIRAS_OK)
+    st = firas_control_create(model, &opt, &r->full);
+  if (st == FIRAS_OK && (st = firas_field_from_scenario(sc, &whole)) == FIRAS_OK)
+    st = firas_control_set_field(r->full, &whole);
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: %s: cannot build the controllers (%s)\n", sc->name,
+            firas_strerror(st));
+    return st;
+  }
+  r->full_objects = whole.num_objects;
+  r->full_psps = whole.num_psps;
+  r->ns_active = malloc(2 * (size_t)(log->num_states + 1) * sizeof *r->ns_active);
+  r->ns_full = r->ns_active + log->num_states + 1;
+  return r->ns_active ? FIRAS_OK : FIRAS_ERR_NOMEM;
+}
+
+/* The replay's line (tools/bench.sh --help says what it means). */
+static void replay_print(replay_t *r)
+{
+  int64_t ma, pa, mf, pf;
+  stats(r->ns_active, r->ticks, &ma, &pa);
+  stats(r->ns_full, r->ticks, &mf, &pf);
+  printf("activeset %s: %d ticks (least of %d passes), %d tasks, %d skipped; active %.1f objects x %.1f "
+         "PSPs: median %.2f us, p99 %.2f us; full %d objects x %d PSPs: median %.2f us, "
+         "p99 %.2f us; full/active median %.2f, p99 %.2f; torques against ARM_COMMAND: "
+         "largest difference %.2g N.m%s\n",
+         r->sc->name, r->ticks, r->passes, r->tasks, r->skipped, r->sum_objects / r->ticks,
+         r->sum_psps / r->ticks, ma * 1e-3, pa * 1e-3, r->full_objects, r->full_psps,
+         mf * 1e-3, pf * 1e-3, (double)mf / (double)ma, (double)pf / (double)pa,
+         r->max_dtau, r->max_dtau > ACTIVESET_TAU_TOL ? " MISMATCH" : "");
+}
+
+/* firas-bench activeset RUN.lcmlog [PASSES] [--scenario FILE] [--prefix P]. */
+static firas_status_t cmd_activeset(const firas_proc_t *p, char **a, int n)
+{
+  static firas_scenario_t sc;
+  firas_log_t *log = NULL;
+  firas_model_t *model = NULL;
+  replay_t r = {0};
+  firas_status_t st = firas_log_load(a[1], p->prefix, &log);
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: %s: %s\n", a[1], firas_strerror(st));
+    return st;
+  }
+  if ((st = replay_scenario(p, a[1], log, &sc)) == FIRAS_OK &&
+      (st = firas_model_create(&sc, &model)) == FIRAS_OK &&
+      (st = replay_create(&r, model, &sc, log, count_arg(a, n, 2, 3))) == FIRAS_OK &&
+      (st = replay_all(&r)) == FIRAS_OK && r.ticks == 0) {
+    fprintf(stderr, "firas-bench: %s: no %sARM_STATE answered by an ARM_COMMAND of "
+            "a logged task\n", a[1], p->prefix);
+    st = FIRAS_ERR_INVALID_ARG;
+  }
+  if (st == FIRAS_OK)
+    replay_print(&r);
+  replay_destroy(&r);
+  firas_model_destroy(model);
+  firas_log_destroy(log);
+  return st;
 }
 
 /* ------------------------------------------------------- model vs KDL */
@@ -522,7 +749,7 @@ static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
   const double seconds = n > 1 ? atof(a[1]) : 3;
   lcm_t *lcm = NULL;
   firas_channels_t chs;
-  if (firas_channels_make(&chs, n > 2 ? a[2] : "") != FIRAS_OK) {
+  if (firas_channels_make(&chs, n > 2 ? a[2] : p->prefix) != FIRAS_OK) {
     fprintf(stderr, "firas-bench: PREFIX: too long\n");
     return FIRAS_ERR_INVALID_ARG;
   }
@@ -551,7 +778,7 @@ static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
 /* ------------------------------------------------------ the commands */
 
 static const char usage[] =
-    "usage: firas-bench [--lcm-url URL] MEASUREMENT [ARGS]\n"
+    "usage: firas-bench [--lcm-url URL] [--scenario FILE] [--prefix P] MEASUREMENT [ARGS]\n"
     "The measuring parts of ./firas bench (tools/bench.sh --help says what its\n"
     "table's lines mean). Times are wall-clock ns on this machine, as loaded.\n"
     "  control SCENARIO [TICKS]  execution tick (firas_control_step at random\n"
@@ -580,24 +807,45 @@ static const char usage[] =
     "                            prints the rate\n"
     "  watch [S] [PREFIX]        ARM_STATE over S s (3): prints 'RATE MISSES\n"
     "                            TICKS' (ticks/s, the plant's deadline misses)\n"
+    "  activeset RUN.lcmlog [PASSES]  a run's logged ARM_STATEs (those an\n"
+    "                            ARM_COMMAND of a logged task answered) through\n"
+    "                            firas_control_step twice, each step timed: with\n"
+    "                            the field of the EXEC_TASK the command names (the\n"
+    "                            active set strategic chose) and with the\n"
+    "                            scenario's whole field, same goal and gains; a\n"
+    "                            tick's time is the least of PASSES passes over\n"
+    "                            the log (3: the scheduler's preemptions out):\n"
+    "                            'activeset NAME: T ticks (least of N passes), K\n"
+    "                            tasks, S skipped (task not in the log); active O objects x P PSPs\n"
+    "                            (means over the ticks): median, p99 us; full O\n"
+    "                            objects x P PSPs: median, p99 us; full/active\n"
+    "                            median, p99; torques against ARM_COMMAND: largest\n"
+    "                            difference D N.m' (MISMATCH after it above 1e-6:\n"
+    "                            the replay is not the run's law)\n"
+    "  --scenario FILE           activeset: the run's scenario (default: the log's\n"
+    "                            SCENARIO message)\n"
+    "  --prefix P                activeset: the run's channel prefix\n"
     "  --lcm-url URL             the bus (default LCM_DEFAULT_URL)\n"
     "  --help                    this text\n";
 
 typedef firas_status_t (*cmd_fn)(const firas_proc_t *p, char **a, int n);
 
-/* The measurements: name, how many arguments it needs after its name. */
+/* The measurements: name, how many arguments it needs after its name and
+ * what they are. */
 static const struct {
   const char *name;
   int min_args;
+  const char *needs;
   cmd_fn fn;
 } cmds[] = {
-    {"control", 1, cmd_control},
-    {"distance", 0, cmd_distance},
-    {"field", 1, cmd_field},
-    {"kernels", 1, cmd_kernels},
-    {"pong", 0, cmd_pong},
-    {"ping", 0, cmd_ping},
-    {"watch", 0, cmd_watch},
+    {"activeset", 1, "a RUN.lcmlog", cmd_activeset},
+    {"control", 1, "a SCENARIO", cmd_control},
+    {"distance", 0, "", cmd_distance},
+    {"field", 1, "a SCENARIO", cmd_field},
+    {"kernels", 1, "a SCENARIO", cmd_kernels},
+    {"pong", 0, "", cmd_pong},
+    {"ping", 0, "", cmd_ping},
+    {"watch", 0, "", cmd_watch},
 };
 
 /* The measurement a[0] names, with its arguments after it. */
@@ -607,7 +855,7 @@ static firas_status_t run(const firas_proc_t *p, char **a, int n)
     if (strcmp(a[0], cmds[i].name))
       continue;
     if (n - 1 < cmds[i].min_args) {
-      fprintf(stderr, "firas-bench: %s needs a SCENARIO (see --help)\n", a[0]);
+      fprintf(stderr, "firas-bench: %s needs %s (see --help)\n", a[0], cmds[i].needs);
       return FIRAS_ERR_INVALID_ARG;
     }
     return cmds[i].fn(p, a, n);
@@ -619,7 +867,7 @@ static firas_status_t run(const firas_proc_t *p, char **a, int n)
 int main(int argc, char **argv)
 {
   const firas_proc_spec_t spec = {
-      .program = "firas-bench", .usage = usage, .common = FIRAS_PROC_LCM_URL,
+      .program = "firas-bench", .usage = usage, .common = FIRAS_PROC_BUS | FIRAS_PROC_SCENARIO,
       .min_args = 1, .max_args = 3, .args_name = "a measurement"};
   firas_proc_t p;
   firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
