@@ -42,6 +42,20 @@ Among obstacles (ram):
       warm started from the last call's closest point
       (firas_primitive_distance_warm), median and p99 ns per call, and the
       share of calls the warm start certified (goal: warm <= 1 us)
+The active set against the whole field (obstacle, ram_obstacles,
+theta4_enclosure, clutter, trap, wall; --quick: obstacle, clutter):
+  activeset NAME: the scenario run end to end (./firas run --no-render, its
+      own prefix on this bus), then its logged ticks replayed through
+      firas_control_step twice (firas-bench activeset): with the field of
+      the EXEC_TASK each ARM_COMMAND names (the objects and PSPs the
+      strategic level chose) and with the scenario's whole field, same
+      goal and gains; each tick's time the least of 3 passes. Ticks, tasks,
+      ticks skipped (task not in the log); per field the objects x PSPs
+      (mean over the ticks), median and p99 us; full/active of the median
+      and of the p99; the largest torque difference between the active
+      replay and the logged ARM_COMMAND (0: the replay is the run's law;
+      MISMATCH above 1e-6 N.m), and the same for the whole field's (small:
+      what the active set leaves out exerts no force)
   render WxH: firas-render --bench: frames/s and the PNG share
   load after: the load average at the end
 
@@ -82,6 +96,8 @@ done
 [[ $runs =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --runs: expected a positive count" >&2; exit 2; }
 bin=$build/bin
 scenarios=(theta4 rotheta2 ram)
+active_scenarios=(obstacle ram_obstacles theta4_enclosure clutter trap wall)
+[ "$quick" = 0 ] || active_scenarios=(obstacle clutter)
 
 # The sizes of a run.
 if [ "$quick" = 1 ]; then
@@ -141,6 +157,25 @@ realtime_line() {
   echo "realtime $name: $misses deadline misses of $ticks ticks in $rt_seconds s, other core $other"
 }
 
+# A scenario run end to end, then its ticks replayed with the active set
+# and with the whole field. The run's folder goes away after.
+activeset_line() {
+  local name=$1 dir st=0
+  dir=$(mktemp -d "${TMPDIR:-/tmp}/firas-bench-activeset.XXXXXX")
+  FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --timeout 120 --prefix ACTIVESET_ \
+    --out "$dir/run" "$root/scenarios/$name.json" >"$dir/run.txt" 2>&1 || st=$?
+  if [ "$st" -gt 1 ]; then # 1: the mission failed, its ticks still count
+    echo "bench.sh: ./firas run scenarios/$name.json exited $st:" >&2
+    tail -5 "$dir/run.txt" >&2
+    rm -rf "$dir"
+    return 1
+  fi
+  st=0
+  "$bin/firas-bench" activeset --prefix ACTIVESET_ "$dir/run/run.lcmlog" || st=$?
+  rm -rf "$dir"
+  return "$st"
+}
+
 # One whole run of the bench, its lines on stdout; a subshell with its own
 # clean-up, so that no process of it outlives it, even in a pipeline.
 bench_run() (
@@ -163,6 +198,9 @@ bench_run() (
   "$bin/firas-bench" distance "$calls" | while read -r shape cm cp wm wp share rest; do
     echo "distance $shape: cold median $cm ns, p99 $cp ns; warm median $wm ns, p99 $wp ns;" \
       "warm started $share${rest:+ $rest}"
+  done
+  for name in "${active_scenarios[@]}"; do
+    activeset_line "$name"
   done
   "$bin/firas-render" --bench --frames "$frames"
   echo "load after: $(loadavg)"

@@ -26,6 +26,12 @@ PATTERNS = {
     "setup": re.compile(rf"^setup (\S+): .* thread {NUM} ns, {NUM} ns per primitive$"),
     "distance": re.compile(rf"^distance (\S+): cold median {NUM} ns, p99 {NUM} ns; "
                            rf"warm median {NUM} ns, p99 {NUM} ns; warm started {NUM}$"),
+    "activeset": re.compile(rf"^activeset (\S+): (\d+) ticks \(least of (\d+) passes\), (\d+) tasks, "
+                            rf"(\d+) skipped; active {NUM} objects x {NUM} PSPs: median {NUM} us, "
+                            rf"p99 {NUM} us; full (\d+) objects x (\d+) PSPs: median {NUM} us, "
+                            rf"p99 {NUM} us; full/active median {NUM}, p99 {NUM}; torques against "
+                            rf"ARM_COMMAND: largest difference ([0-9.e+-]+) N\.m( MISMATCH)? "
+                            rf"\(full field: ([0-9.e+-]+) N\.m\)$"),
     "render": re.compile(rf"^render (\S+): {NUM} frames/s .*PNG encoding {NUM}% "),
     "load_after": re.compile(r"^load after: ([0-9. ]+)$"),
 }
@@ -125,6 +131,30 @@ def kdl_table(runs):
     return out
 
 
+def activeset_table(runs):
+    """Per scenario, in the order of the first run: the tick with the
+    strategic level's active set against the tick with the whole field."""
+    names = []
+    for g in runs[0]["activeset"]:
+        if g[0] not in names:
+            names.append(g[0])
+    out = ["| scenario | ticks (tasks) | active set: objects × PSPs | active set, µs median / p99 "
+           "| whole field: objects × PSPs | whole field, µs median / p99 | whole/active, median / p99 "
+           "| torques vs ARM_COMMAND, largest difference: active set / whole field |",
+           "|---|---|---|---|---|---|---|---|"]
+    for s in names:
+        rows = [g for r in runs for g in r["activeset"] if g[0] == s]
+        col = lambda i, fmt=None: rng([g[i] for g in rows], fmt=fmt)
+        worst = max(float(g[15]) for g in rows)
+        worst_full = max(float(g[17]) for g in rows)
+        out.append(f"| {s} | {col(1, '{:.0f}')} ({col(3, '{:.0f}')}) | "
+                   f"{col(5, '{:.1f}')} × {col(6, '{:.1f}')} | {col(7)} / {col(8)} | "
+                   f"{rows[0][9]} × {rows[0][10]} | {col(11)} / {col(12)} | "
+                   f"{col(13, '{:.2f}')} / {col(14, '{:.2f}')} | {worst:.2g}"
+                   f"{' MISMATCH' if any(g[16] for g in rows) else ''} / {worst_full:.2g} N·m |")
+    return out
+
+
 def page(runs, texts, command):
     m = runs[0]["machine"][0][0]
     loads = "; ".join(f"run {i}: {r['machine'][0][1]} at the start, {r['load_after'][0][0]} at the end"
@@ -158,6 +188,22 @@ def page(runs, texts, command):
         *kdl_table(runs),
         "",
         f"Renderer (firas-render --bench): {rng(render)} frames/s.",
+        "",
+        "## Tick cost: active set against the whole field",
+        "",
+        "Each scenario run end to end (`./firas run --no-render`: strategic sends",
+        "execution the active set, the objects and the PSPs of the links that can",
+        "meet them, re-selected as the arm moves), then its logged ticks replayed",
+        "through `firas_control_step` (`firas-bench activeset`): with the field",
+        "of the EXEC_TASK each ARM_COMMAND names, and with the scenario's whole",
+        "field (what `--full-field` sends), same goal and gains. A tick's time is",
+        f"the least of {runs[0]['activeset'][0][2]} passes over the log (preemptions out); objects × PSPs are",
+        "means over the ticks. The last column: the largest difference between",
+        "the torques of each replay and the logged ARM_COMMANDs' (active set 0:",
+        "the replay is the run's own law, tick for tick; whole field small: what",
+        "the active set leaves out exerts no force on the arm).",
+        "",
+        *activeset_table(runs),
         "",
         "## The runs",
     ]

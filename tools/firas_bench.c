@@ -255,7 +255,8 @@ typedef struct {
   int pass, passes;           /* this pass over the log, of how many */
   int ticks, tasks, skipped;  /* per pass: ticks replayed, tasks used, ticks
                                  without their task in the log */
-  double sum_objects, sum_psps, max_dtau;
+  double sum_objects, sum_psps;
+  double max_dtau, max_dtau_full; /* largest |tau - ARM_COMMAND's|, each field */
   int64_t *ns_active, *ns_full; /* per tick, the least over the passes */
 } replay_t;
 
@@ -329,8 +330,10 @@ static firas_status_t replay_tick(replay_t *r, const firas_arm_state_t *s,
   r->ticks++;
   r->sum_objects += r->active_objects;
   r->sum_psps += r->active_psps;
-  for (int j = 0; j < n && j < c->num_joints; j++)
+  for (int j = 0; j < n && j < c->num_joints; j++) {
     r->max_dtau = fmax(r->max_dtau, fabs(tau_a[j] - c->tau[j]));
+    r->max_dtau_full = fmax(r->max_dtau_full, fabs(tau_f[j] - c->tau[j]));
+  }
   return FIRAS_OK;
 }
 
@@ -420,11 +423,12 @@ static void replay_print(replay_t *r)
   printf("activeset %s: %d ticks (least of %d passes), %d tasks, %d skipped; active %.1f objects x %.1f "
          "PSPs: median %.2f us, p99 %.2f us; full %d objects x %d PSPs: median %.2f us, "
          "p99 %.2f us; full/active median %.2f, p99 %.2f; torques against ARM_COMMAND: "
-         "largest difference %.2g N.m%s\n",
+         "largest difference %.2g N.m%s (full field: %.2g N.m)\n",
          r->sc->name, r->ticks, r->passes, r->tasks, r->skipped, r->sum_objects / r->ticks,
          r->sum_psps / r->ticks, ma * 1e-3, pa * 1e-3, r->full_objects, r->full_psps,
          mf * 1e-3, pf * 1e-3, (double)mf / (double)ma, (double)pf / (double)pa,
-         r->max_dtau, r->max_dtau > ACTIVESET_TAU_TOL ? " MISMATCH" : "");
+         r->max_dtau, r->max_dtau > ACTIVESET_TAU_TOL ? " MISMATCH" : "",
+         r->max_dtau_full);
 }
 
 /* firas-bench activeset RUN.lcmlog [PASSES] [--scenario FILE] [--prefix P]. */
@@ -821,7 +825,9 @@ static const char usage[] =
     "                            objects x P PSPs: median, p99 us; full/active\n"
     "                            median, p99; torques against ARM_COMMAND: largest\n"
     "                            difference D N.m' (MISMATCH after it above 1e-6:\n"
-    "                            the replay is not the run's law)\n"
+    "                            the replay is not the run's law) '(full field: D\n"
+    "                            N.m)' (the same for the whole field: small when\n"
+    "                            what the active set leaves out exerts no force)\n"
     "  --scenario FILE           activeset: the run's scenario (default: the log's\n"
     "                            SCENARIO message)\n"
     "  --prefix P                activeset: the run's channel prefix\n"

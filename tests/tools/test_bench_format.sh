@@ -2,7 +2,9 @@
 # ./firas bench's output format, not its figures (never timed): --help
 # says what every line means and runs nothing; a --quick run (with the busy
 # loop of --load-other-core) prints every line with its numbers, leaves no
-# process behind, and --markdown writes the table of issue 11 from it.
+# process behind, and --markdown writes the table of issue 11 and the
+# active set's from it; the active set's replay reproduces the logged
+# torques (no MISMATCH).
 # usage: test_bench_format.sh BUILD   (inside tools/netns.sh)
 build=$1
 source "$(dirname "$0")/test_ux_lib.sh"
@@ -16,13 +18,14 @@ for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
   for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" \
-      "field ram:" "setup ram:" "distance SHAPE:" "render WxH:" "--quick" "--realtime-seconds" \
+      "field ram:" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
   done
   [ ! -e "$tmp/nobuild" ] || fail "$help built something"
 done
 "$build/bin/firas-bench" --help | grep -q 'kernels SCENARIO' || fail "firas-bench --help"
+"$build/bin/firas-bench" --help | grep -q 'activeset RUN.lcmlog' || fail "firas-bench --help: activeset"
 
 # A quick run: every line, with numbers.
 st=0
@@ -51,6 +54,12 @@ expect "setup ram: set_field of 10 primitives x 30 PSPs on the calling thread $N
 for shape in ellipsoid superquadric; do
   expect "distance $shape: cold median $N ns, p99 $N ns; warm median $N ns, p99 $N ns; warm started $R"
 done
+# --quick: obstacle and clutter; the replay's torques are the run's (a
+# MISMATCH after N.m fails the match).
+for s in obstacle clutter; do
+  expect "activeset $s: $N ticks \(least of 3 passes\), $N tasks, $N skipped; active $R objects x $R PSPs: median $R us, p99 $R us; full $N objects x $N PSPs: median $R us, p99 $R us; full/active median $R, p99 $R; torques against ARM_COMMAND: largest difference [0-9.e+-]+ N\.m \(full field: [0-9.e+-]+ N\.m\)"
+done
+grep -qE '^activeset clutter: .* full 24 objects' "$tmp/out.txt" || fail "clutter's whole field is not its 24 objects"
 expect "render ${N}x$N: $R frames/s .*"
 expect "load after: $R $R $R"
 
@@ -66,14 +75,18 @@ for p in /proc/[0-9]*; do
   fi
 done
 
-# The page: every row of issue 11's table with numbers, KDL's table, the run.
+# The page: every row of issue 11's table with numbers, KDL's table, the
+# active set's table (F: a time, 3 significant digits: 123 or 4.56), the run.
+F='[0-9]+(\.[0-9]+)?'
 for row in "execution tick, ram, no obstacles \| $R µs" \
     "execution tick, ram among 10 primitives × 30 PSPs \| $R µs median" \
     "setting a new task with objects \| firas_control_set_field of 10 primitives: $R ms" \
     "exact distance, ellipsoid / superquadric \| ellipsoid: cold $R µs median" \
     "real-time, 1 s per scenario, other core loaded" \
     "lockstep loop rate over the bare LCM ping-pong" \
-    "ram \| mass matrix \| $N \| $N \| $R"; do
+    "ram \| mass matrix \| $N \| $N \| $R" \
+    "## Tick cost: active set against the whole field" \
+    "clutter \| $N \($N\) \| $R × $R \| $F / $F \| 24 × $N \| $F / $F \| $R / $R \| [0-9.e+-]+ / [0-9.e+-]+ N·m \|"; do
   grep -qE -- "$row" "$tmp/b.md" || { cat "$tmp/b.md" >&2; fail "the page has no row '$row'"; }
 done
 grep -q -- '--markdown' "$tmp/b.md" || fail "the page does not name its command"
