@@ -11,12 +11,12 @@
  *   firas-bench ping [SECONDS]             round trips per second to pong
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
- *   firas-bench activeset RUN.lcmlog       a run's ticks replayed with the
- *                                          strategic level's active set and
- *                                          with the whole field, and the
- *                                          ratio
+ *   firas-bench activeset RUN.lcmlog [PASSES]  a run's ticks replayed
+ *                                          with the strategic level's active
+ *                                          set and with the whole field, and
+ *                                          the ratio
  * LCM URL from --lcm-url or LCM_DEFAULT_URL: run inside tools/netns.sh.
- * Exit: 0 measured, 2 bad arguments or scenario, 1 the bus failed. */
+ * Exit: 0 measured, 2 bad arguments, scenario or log, 1 the bus failed. */
 #include <lcm/lcm.h>
 #include <math.h>
 #include <stdio.h>
@@ -280,8 +280,10 @@ static firas_status_t replay_scenario(const firas_proc_t *p, const char *path,
 }
 
 /* Makes task `id`'s field current in r->active, its header r->task (not
- * timed: execution prepares a field off the tick). 0 when the log lacks
- * that task; -1 when its field is refused. */
+ * timed: execution prepares a field off the tick). Its attitude and
+ * posture, which firas_control_task_t does not carry yet, are not
+ * replayed (a task with them would show as a MISMATCH). 0 when the log
+ * lacks that task; -1 when its field is refused. */
 static int replay_use_task(replay_t *r, int64_t id)
 {
   static firas_field_t field;
@@ -811,8 +813,9 @@ static const char usage[] =
     "                            prints the rate\n"
     "  watch [S] [PREFIX]        ARM_STATE over S s (3): prints 'RATE MISSES\n"
     "                            TICKS' (ticks/s, the plant's deadline misses)\n"
-    "  activeset RUN.lcmlog [PASSES]  a run's logged ARM_STATEs (those an\n"
-    "                            ARM_COMMAND of a logged task answered) through\n"
+    "  activeset RUN.lcmlog [PASSES]\n"
+    "                            a run's logged ARM_STATEs (those an ARM_COMMAND\n"
+    "                            of a logged task answered) through\n"
     "                            firas_control_step twice, each step timed: with\n"
     "                            the field of the EXEC_TASK the command names (the\n"
     "                            active set strategic chose) and with the\n"
@@ -820,14 +823,16 @@ static const char usage[] =
     "                            tick's time is the least of PASSES passes over\n"
     "                            the log (3: the scheduler's preemptions out):\n"
     "                            'activeset NAME: T ticks (least of N passes), K\n"
-    "                            tasks, S skipped (task not in the log); active O objects x P PSPs\n"
-    "                            (means over the ticks): median, p99 us; full O\n"
-    "                            objects x P PSPs: median, p99 us; full/active\n"
-    "                            median, p99; torques against ARM_COMMAND: largest\n"
-    "                            difference D N.m' (MISMATCH after it above 1e-6:\n"
-    "                            the replay is not the run's law) '(full field: D\n"
-    "                            N.m)' (the same for the whole field: small when\n"
-    "                            what the active set leaves out exerts no force)\n"
+    "                            tasks, S skipped (task not in the log); active O\n"
+    "                            objects x P PSPs (means over the ticks): median,\n"
+    "                            p99 us; full O objects x P PSPs: median, p99 us;\n"
+    "                            full/active median, p99; torques against\n"
+    "                            ARM_COMMAND: largest difference D N.m (full\n"
+    "                            field: D N.m)', the largest torque difference of\n"
+    "                            each replay from the logged commands: MISMATCH\n"
+    "                            after the first above 1e-6 (the replay is not the\n"
+    "                            run's law); the second is small when what the\n"
+    "                            active set leaves out exerts no force\n"
     "  --scenario FILE           activeset: the run's scenario (default: the log's\n"
     "                            SCENARIO message)\n"
     "  --prefix P                activeset: the run's channel prefix\n"
