@@ -1,6 +1,7 @@
 /*
  * The scenario's geometry, checked once everything is parsed: every void
- * lies inside its object's primitives, and the start pose is clear of every
+ * cuts into its object's primitives (it may open through their surface)
+ * without swallowing one whole, and the start pose is clear of every
  * object (link capsules and PSP spheres).
  */
 #include "scenario_internal.h"
@@ -17,10 +18,11 @@
 /* m: the resolution for a PSP of radius 0 (a point: any value serves, its
  * axis has length 0) */
 #define POINT_SPACING_M 1e-3
-/* m: a void may touch its primitives' surface */
+/* m: a void must cut deeper than this into its primitives, and a primitive
+ * reach farther than this out of a void */
 #define VOID_TOLERANCE 1e-7
 
-/* ---- geometry: voids inside their objects, the start pose clear --------- */
+/* ---- geometry: voids cut into their objects, the start pose clear ------- */
 
 static void prim_path(char out[PATH_LEN], int object, int is_void, int k)
 {
@@ -28,46 +30,90 @@ static void prim_path(char out[PATH_LEN], int object, int is_void, int k)
                                    is_void ? "voids" : "primitives", k));
 }
 
+/* Signed distance (m) of x from the union of the object's primitives. */
+static double prims_distance(const firas_object_t *ob, const double x[3])
+{
+  double d = INFINITY;
+  for (int m = 0; m < ob->num_primitives; m++)
+    d = fmin(d, firas_primitive_distance(&ob->primitives[m], x, NULL));
+  return d;
+}
+
+/* The deepest of the primitive's mesh vertices and centre in the void
+ * (the smallest void distance, m; < 0: inside it). */
+static double deepest_in(const firas_primitive_t *vd, const firas_primitive_t *pr,
+                         const firas_mesh_t *mesh)
+{
+  double worst = firas_primitive_distance(vd, pr->p, NULL);
+  for (int k = 0; k < mesh->num_vertices; k++)
+    worst = fmin(worst, firas_primitive_distance(vd, &mesh->vertices[3 * k], NULL));
+  return worst;
+}
+
+/* The farthest of the primitive's mesh vertices from the void (the largest
+ * void distance, m; <= 0: the primitive lies inside it). */
+static double farthest_from(const firas_primitive_t *vd, const firas_mesh_t *mesh)
+{
+  double far = -INFINITY;
+  for (int k = 0; k < mesh->num_vertices; k++)
+    far = fmax(far, firas_primitive_distance(vd, &mesh->vertices[3 * k], NULL));
+  return far;
+}
+
 /*
- * Every vertex of each void's true-surface mesh must lie inside (or on) the
- * union of its object's primitives. The mesh is inscribed in a curved
- * surface, so a void may bulge out between vertices by at most its size
- * times 1 - cos(pi / VOID_MESH_RESOLUTION) (0.5 %).
+ * Void v of object i against the primitives: it must cut into them (some
+ * point of its surface mesh or its centre strictly inside a primitive, or
+ * a primitive's mesh vertex or centre strictly inside the void): a void
+ * apart from the material carves nothing and would only hold a PSP that
+ * strays into it; and it must not swallow a whole primitive (every vertex
+ * of that primitive's mesh inside or on the void: a convex void then holds
+ * the primitive's hull), which would leave material that does not exist.
+ * A void may open through the primitives' surface: its part outside them
+ * is the object's opening (an open box).
  */
+static firas_status_t check_void(const ctx_t *c, const firas_scenario_t *s,
+                                 const firas_object_t *ob, int i, int v)
+{
+  char p[PATH_LEN];
+  prim_path(p, i, 1, v);
+  const firas_primitive_t *vd = &ob->voids[v];
+  firas_mesh_t mesh = {0, NULL, 0, NULL};
+  firas_status_t st = firas_primitive_mesh(vd, VOID_MESH_RESOLUTION, &mesh);
+  if (st != FIRAS_OK)
+    return scn_fail(c, p, "expected a void whose surface can be meshed, got "
+                    "status %d from firas_primitive_mesh", (int)st);
+  double deep = prims_distance(ob, vd->p);
+  for (int k = 0; k < mesh.num_vertices; k++)
+    deep = fmin(deep, prims_distance(ob, &mesh.vertices[3 * k]));
+  firas_mesh_free(&mesh);
+  for (int m = 0; m < ob->num_primitives; m++) {
+    const firas_primitive_t *pr = &ob->primitives[m];
+    if ((st = firas_primitive_mesh(pr, VOID_MESH_RESOLUTION, &mesh)) != FIRAS_OK)
+      return scn_fail(c, p, "expected primitives whose surface can be meshed, "
+                      "got status %d from firas_primitive_mesh", (int)st);
+    deep = fmin(deep, deepest_in(vd, pr, &mesh));
+    double far = farthest_from(vd, &mesh);
+    firas_mesh_free(&mesh);
+    if (!(far > VOID_TOLERANCE))
+      return scn_fail(c, p, "expected a void that leaves material of object "
+                      "\"%s\", got one holding its whole primitive %d",
+                      s->objects[i].name, m);
+  }
+  if (!(deep < -VOID_TOLERANCE))
+    return scn_fail(c, p, "expected a void that cuts into object \"%s\"'s "
+                    "primitives, got one %.4g m clear of them",
+                    s->objects[i].name, deep);
+  return FIRAS_OK;
+}
+
 static firas_status_t check_voids(const ctx_t *c, const firas_scenario_t *s,
                                   const firas_object_t *objs)
 {
-  for (int i = 0; i < s->num_objects; i++) {
-    const firas_object_t *ob = &objs[i];
-    for (int v = 0; v < ob->num_voids; v++) {
-      char p[PATH_LEN];
-      prim_path(p, i, 1, v);
-      firas_mesh_t mesh = {0, NULL, 0, NULL};
-      firas_status_t st =
-          firas_primitive_mesh(&ob->voids[v], VOID_MESH_RESOLUTION, &mesh);
-      if (st != FIRAS_OK)
-        return scn_fail(c, p, "expected a void whose surface can be meshed, "
-                        "got status %d from firas_primitive_mesh", (int)st);
-      double worst = -INFINITY, at[3] = {0, 0, 0};
-      for (int k = 0; k < mesh.num_vertices; k++) {
-        const double *x = &mesh.vertices[3 * k];
-        double d = INFINITY; /* outside the union: > 0 */
-        for (int m = 0; m < ob->num_primitives; m++)
-          d = fmin(d, firas_primitive_distance(&ob->primitives[m], x, NULL));
-        if (!(d <= worst)) {
-          worst = d;
-          memcpy(at, x, sizeof at);
-        }
-      }
-      firas_mesh_free(&mesh);
-      if (!(worst <= VOID_TOLERANCE))
-        return scn_fail(c, p, "expected a void inside the union of object "
-                        "\"%s\"'s primitives, got a surface point [%.4g, %.4g, "
-                        "%.4g] %.4g m outside them", s->objects[i].name, at[0],
-                        at[1], at[2], worst);
-    }
-  }
-  return FIRAS_OK;
+  firas_status_t st = FIRAS_OK;
+  for (int i = 0; i < s->num_objects && st == FIRAS_OK; i++)
+    for (int v = 0; v < objs[i].num_voids && st == FIRAS_OK; v++)
+      st = check_void(c, s, &objs[i], i, v);
+  return st;
 }
 
 /* Clearance (m) of one capsule (or sphere: a == b) from every object, by

@@ -578,6 +578,40 @@ static firas_status_t sphere_beyond_tip(double gap, double psp_r, char *err)
   return st;
 }
 
+/* A void may open through its object's primitives (tests/data/open_box.json:
+ * a box minus an inner box poking 0.1 m out of its top face), and a void
+ * touching them from inside still loads; one barely apart does not. */
+START_TEST(test_open_void)
+{
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_load(FIRAS_TEST_DATA_DIR "/open_box.json",
+                                          &sc, err, sizeof err);
+  ck_assert_msg(st == FIRAS_OK, "%s", err);
+  ck_assert_int_eq(sc.objects[1].num_voids, 1);
+  ck_assert_int_eq(sc.objects[1].voids[0].type, FIRAS_PRIM_BOX);
+  assert_vec(sc.objects[1].voids[0].pose.xyz, -0.6, 0, 0.3);
+  /* a void through the floor too: a tube, open at both ends */
+  objects_edit_ok("\"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, 0.2], "
+                  "\"size\": [0.15]}]",
+                  "\"voids\": [{\"type\": \"box\", \"xyz\": [-0.6, 0, 0.2], "
+                  "\"size\": [0.15, 0.15, 0.3]}]");
+  /* a sphere just off the top face: apart (1 mm) */
+  ck_assert_int_eq(
+      parse_objects_edit("\"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, "
+                         "0.2], \"size\": [0.15]}]",
+                         "\"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, "
+                         "0.551], \"size\": [0.15]}]", &sc, err),
+      FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "objects[1].voids[0]: expected a void that cuts "
+                       "into") != NULL, "%s", err);
+  /* ... and 1 mm into it: an opening */
+  objects_edit_ok("\"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, 0.2], "
+                  "\"size\": [0.15]}]",
+                  "\"voids\": [{\"type\": \"sphere\", \"xyz\": [-0.6, 0, "
+                  "0.549], \"size\": [0.15]}]");
+}
+END_TEST
+
 START_TEST(test_start_clearance)
 {
   char err[FIRAS_ERR_LEN];
@@ -804,7 +838,8 @@ static const struct {
     {"obj_unknown_contact.json", "objects[1].contact", "\"physical\" or \"sensed\""},
     {"obj_unknown_key_primitive.json", "objects[0].primitives[1].sizes", "unknown key"},
     {"obj_unknown_type.json", "objects[2].primitives[0].type", "\"superquadric\", got the string \"pyramid\""},
-    {"obj_void_outside.json", "objects[1].voids[0]", "inside the union"},
+    {"obj_void_apart.json", "objects[1].voids[0]", "a void that cuts into object \"shell\"'s primitives, got one 0.3 m clear of them"},
+    {"obj_void_swallows.json", "objects[1].voids[0]", "a void that leaves material of object \"shell\", got one holding its whole primitive 0"},
     {"psp_link_fraction.json", "psps[0].link", "got 0.5"},
     {"psp_link_negative.json", "psps[0].link", "0 to 0"},
     {"psp_link_out_of_range.json", "psps[0].link", "0 to 0"},
@@ -1016,7 +1051,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
     /* world distances are slow in a Debug build */
     {"scenario", "values", 60, NULL, NULL,
-     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance)}},
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
     {"scenario", "inertia", 60, NULL, NULL,
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,
