@@ -478,12 +478,16 @@ void voids_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
   }
 }
 
-// The primitives of object i push the PSP out, except where a void the
-// centre is in carves them away. dgrad: the gradient of the true distance
+// The primitives of object i push the PSP out, unless its centre is inside
+// one of the object's voids: that point is free space (theta = theta_p -
+// sum theta_v), held by the void's barrier alone, even where the void opens
+// through the primitives' surface. dgrad: the gradient of the true distance
 // at the PSP's centre of the object's one primitive, if known (or NULL).
 void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
                   bool in_void, const double *dgrad, FieldInfo *fi)
 {
+  if (in_void)
+    return;
   const firas_object_t *ob = &c->objects[i];
   const double floor = c->opt.barrier_floor;
   const int cur = c->cur;
@@ -502,8 +506,6 @@ void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
       g0 = elem_distance(c, ps.k, i, j, pr, ps.pw, g);
       gp = Vec3(g[0], g[1], g[2]);
     }
-    if (in_void && g0 < 0.0)
-      continue; // carved out by the void the centre is in
     if (paper)
       pair_paper(pr, 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor, &po, dgrad);
     else

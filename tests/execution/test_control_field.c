@@ -217,12 +217,9 @@ static double ref_V(const double *q)
           V += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
                         paper ? o->f0_void[v] : o->influence, o->eta);
         }
-      for (int j = 0; j < o->num_primitives; j++) {
-        if (in_void && ref_level(&o->primitives[j], 1, paper, p, g) < 0)
-          continue;
+      for (int j = 0; j < o->num_primitives && !in_void; j++)
         V += ref_pair(&o->primitives[j], 1, paper, p, ps->radius,
                       paper ? o->f0[j] : o->influence, o->eta);
-      }
     }
   }
   if (field.eta_q > 0)
@@ -564,6 +561,127 @@ START_TEST(void_pushes_psp_inward)
     /* the clearance the law reports is the true one */
     ck_assert_double_eq_tol(info.clearance[0], d - 0.02, 1e-9);
     ck_assert_int_eq(info.closest_psp[0], 0);
+    unload();
+  }
+}
+END_TEST
+
+/* An open box around x = cx: a box 0.4 m wide and deep whose top face is at
+ * z = top, minus a void 0.3 m wide (walls 0.05 m thick) that pokes 0.12 m
+ * out through that face: the opening. Influence 0.15 m. */
+static void open_box(double cx, double top, int form)
+{
+  firas_prim_spec_t v = prim(FIRAS_PRIM_BOX, cx, 0, top - 0.08, 0, 0, 0, 0.15, 0.15, 0.2);
+  add_object(prim(FIRAS_PRIM_BOX, cx, 0, top - 0.2, 0, 0, 0, 0.2, 0.2, 0.2), &v,
+             form ? 0.002 : 0.02, 0.15);
+  add_psp(3, sc.tool[0], sc.tool[1], sc.tool[2], 0.02);
+  set_field();
+}
+
+/* The tool PSP's potential from one element (primitive: sign 1, void: -1)
+ * of object 0, as the reference defines it. */
+static double ref_elem_V(const double *q, int paper, double sign, int e)
+{
+  const firas_object_t *o = &objs[0];
+  const firas_psp_spec_t *ps = &field.psps[0];
+  double p[3];
+  firas_fk(model, data, q);
+  firas_point_position(model, data, ps->link, ps->point, p);
+  const firas_primitive_t *pr = sign > 0 ? &o->primitives[e] : &o->voids[e];
+  double u0 = !paper ? o->influence : sign > 0 ? o->f0[e] : o->f0_void[e];
+  return ref_pair(pr, sign, paper, p, ps->radius, u0, o->eta);
+}
+
+/* tau = -dV/dq (central differences) for V = that one element's potential;
+ * the controller's obstacle energy is V (> 0). */
+static void check_only_elem(const double *q, int paper, double sign,
+                            const char *what)
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0}, tf[N];
+  firas_control_info_t info;
+  field_torque(q, zero, tf, &info);
+  const double V = ref_elem_V(q, paper, sign, 0);
+  ck_assert_msg(V > 0, "%s: the element does not act (V %g)", what, V);
+  ck_assert_int_eq(info.penetration, 0);
+  ck_assert_msg(fabs(info.obstacle_energy - V) <= 1e-10 * (1 + V),
+                "%s: energy %.9g, the element's alone %.9g", what,
+                info.obstacle_energy, V);
+  double scale = 0;
+  for (int j = 0; j < n; j++)
+    scale = fmax(scale, fabs(tf[j]));
+  ck_assert_msg(scale > 1e-6, "%s: no torque", what);
+  for (int j = 0; j < n; j++) {
+    const double h = 1e-6;
+    double qp[N], qm[N];
+    memcpy(qp, q, sizeof qp);
+    memcpy(qm, q, sizeof qm);
+    qp[j] += h;
+    qm[j] -= h;
+    double dV = (ref_elem_V(qp, paper, sign, 0) - ref_elem_V(qm, paper, sign, 0)) / (2 * h);
+    ck_assert_msg(fabs(tf[j] + dV) <= 1e-5 * (1 + scale),
+                  "%s: joint %d: tau %.9g, -dV/dq of the element alone %.9g",
+                  what, j, tf[j], -dV);
+  }
+}
+
+/* cos of the angle between tau and J'(dir): tau = J' F with F along dir. */
+static double cos_tau_dir(const double *q, const double dir[3])
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0}, tf[N], J[3 * N], p[3];
+  firas_control_info_t info;
+  field_torque(q, zero, tf, &info);
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  double dot = 0, na = 0, nb = 0;
+  for (int j = 0; j < n; j++) {
+    double a = dir[0] * J[j] + dir[1] * J[n + j] + dir[2] * J[2 * n + j];
+    dot += a * tf[j];
+    na += a * a;
+    nb += tf[j] * tf[j];
+  }
+  return dot / sqrt(na * nb);
+}
+
+/* An open box (a void through the top face): a PSP in the opening, above
+ * the box's top face but inside the void, is held by the void's barrier
+ * alone (the top face, within the influence, does not push it back out);
+ * a PSP above the wall beside the opening, outside the void, is repelled by
+ * the box alone. */
+START_TEST(open_void_lets_psp_through_opening)
+{
+  const double q[N] = {0.3, 0.4, 0.3, 0};
+  for (int form = 0; form < 2; form++) {
+    const int paper = form == FIRAS_POTENTIAL_PAPER;
+    /* in the opening: 0.08 m above the top face, 0.04 m under the void's top */
+    load_file("theta4.json");
+    make_ctl(0);
+    field.potential = form;
+    double p[3], J[3 * N];
+    firas_fk(model, data, q);
+    firas_tool(model, data, p, J);
+    open_box(p[0], p[2] - 0.08, form);
+    ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) < -0.039);
+    /* the face would act on it: the test fails under a rule that lets it */
+    ck_assert_msg(ref_elem_V(q, paper, 1, 0) > 0, "the top face is out of reach");
+    check_only_elem(q, paper, -1, "in the opening");
+    const double down[3] = {0, 0, -1}, up[3] = {0, 0, 1};
+    double cin = cos_tau_dir(q, down);
+    ck_assert_msg(cin > 0.95, "in the opening: not pushed in, cos %g", cin);
+    unload();
+    /* beside the opening, above the wall: 0.06 m over the top face, 0.03 m
+     * outside the void's -x wall */
+    load_file("theta4.json");
+    make_ctl(0);
+    field.potential = form;
+    open_box(p[0] + 0.18, p[2] - 0.06, form);
+    ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) > 0.029);
+    check_only_elem(q, paper, 1, "above the rim");
+    double cup = cos_tau_dir(q, up);
+    printf("open void, %s form: in the opening cos(tau, J'(-z)) %.4f; above "
+           "the rim cos(tau, J'(+z)) %.4f\n", form ? "distance" : "paper", cin, cup);
+    ck_assert_msg(cup > 0.7, "above the rim: not repelled upward, cos %g", cup);
     unload();
   }
 }
@@ -922,6 +1040,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST_LOOP(forces_are_minus_gradient_of_total_potential, 0, 2),
       FIRAS_TEST_LOOP(barrier_continuous_unbounded_then_clamped, 0, 2),
       FIRAS_TEST(potential_shape_along_level), FIRAS_TEST(void_pushes_psp_inward),
+      FIRAS_TEST(open_void_lets_psp_through_opening),
       FIRAS_TEST(limit_barriers_point_away), FIRAS_TEST(clamp_through_surface),
       FIRAS_TEST(approach_speed_bound),
       FIRAS_TEST_LOOP(energy_never_increases_with_obstacles, 0, 2),

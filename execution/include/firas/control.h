@@ -37,9 +37,12 @@
  *    clearance of the PSP sphere), rho0 = the object's influence.
  *  - voids use the same with -f (or -distance): their PSPs are kept inside.
  *    While a PSP's centre is inside a void of an object (f_void(p) < 0, or
- *    distance < 0 in the distance form), that object's primitives whose
- *    envelope (or shape) contains the centre do not act on it: the void is
- *    free space carved out of them (theta = theta_p - sum theta_v).
+ *    distance < 0 in the distance form), that void's barrier acts on it and
+ *    none of that object's primitives does: the void is free space carved
+ *    out of them (theta = theta_p - sum theta_v), also where it opens
+ *    through their surface (an open box: a PSP in the opening, above the
+ *    box's top face, is not pushed back out by that face). Outside every
+ *    void the primitives act as for a solid, and no void does.
  *  - joint limits: V = eta_q (1/rho - 1/rho_q)^2 for 0 < rho <= rho_q with
  *    rho = q - q_min and q_max - q, on that joint alone.
  * Every barrier u -> k (1/u - 1/u0)^2 is continued below u_min = floor *
