@@ -478,36 +478,62 @@ void voids_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
   }
 }
 
-// The primitives of object i push the PSP out, unless its centre is inside
-// one of the object's voids: that point is free space (theta = theta_p -
-// sum theta_v), held by the void's barrier alone, even where the void opens
-// through the primitives' surface. dgrad: the gradient of the true distance
-// at the PSP's centre of the object's one primitive, if known (or NULL).
-void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
-                  bool in_void, const double *dgrad, FieldInfo *fi)
+// Level of primitive j of object i at the PSP's centre: the envelope's f
+// (paper form) or the true distance (distance form), its gradient into gp;
+// false when the distance form's bound shows the PSP's sphere beyond the
+// influence (V = 0, and the centre outside the primitive).
+bool prim_level(firas_control_t *c, int i, int j, const Psp &ps, bool paper, double *g0,
+                Vec3 &gp)
 {
-  if (in_void)
-    return;
   const firas_object_t *ob = &c->objects[i];
-  const double floor = c->opt.barrier_floor;
+  const firas_primitive_t *pr = &ob->primitives[j];
+  if (paper) {
+    *g0 = level(pr, 1.0, ps.p, gp);
+    return true;
+  }
   const int cur = c->cur;
-  PairOut po;
+  if (lower_bound(c->bs_c[cur][i][j], c->bs_r[cur][i][j], ps.pw) - ps.rad >= ob->influence)
+    return false;
+  double g[3];
+  *g0 = elem_distance(c, ps.k, i, j, pr, ps.pw, g);
+  gp = Vec3(g[0], g[1], g[2]);
+  return true;
+}
+
+// Whether the PSP's centre, inside a void of object i, is also inside one of
+// the object's primitives (envelope in the paper form, shape in the
+// distance form): in the cavity, where the void's surface is a wall; else
+// it is in the opening, the void's part outside the material.
+bool in_cavity(firas_control_t *c, int i, const Psp &ps, bool paper)
+{
+  const firas_object_t *ob = &c->objects[i];
+  bool inside = false;
   for (int j = 0; j < ob->num_primitives; j++) {
-    const firas_primitive_t *pr = &ob->primitives[j];
     Vec3 gp;
     double g0;
-    if (paper) {
-      g0 = level(pr, 1.0, ps.p, gp);
-    } else {
-      if (lower_bound(c->bs_c[cur][i][j], c->bs_r[cur][i][j], ps.pw) - ps.rad >=
-          ob->influence)
-        continue; // beyond the influence: V = 0
-      double g[3];
-      g0 = elem_distance(c, ps.k, i, j, pr, ps.pw, g);
-      gp = Vec3(g[0], g[1], g[2]);
-    }
+    if (prim_level(c, i, j, ps, paper, &g0, gp) && g0 < 0.0)
+      inside = true; // no early exit: each distance's warm start stays as it was
+  }
+  return inside;
+}
+
+// The primitives of object i push the PSP out (its centre is outside every
+// void of the object). dgrad: the gradient of the true distance at the
+// PSP's centre of the object's one primitive, if known (or NULL).
+void prims_on_psp(firas_control_t *c, int i, Psp &ps, bool paper, double kpot,
+                  const double *dgrad, FieldInfo *fi)
+{
+  const firas_object_t *ob = &c->objects[i];
+  const double floor = c->opt.barrier_floor;
+  PairOut po;
+  for (int j = 0; j < ob->num_primitives; j++) {
+    Vec3 gp;
+    double g0;
+    if (!prim_level(c, i, j, ps, paper, &g0, gp))
+      continue; // beyond the influence: V = 0
     if (paper)
-      pair_paper(pr, 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor, &po, dgrad);
+      pair_paper(&ob->primitives[j], 1.0, ps.p, g0, gp, ps.rad, ob->f0[j], kpot, floor,
+                 &po, dgrad);
     else
       pair_distance(g0, gp, ps.rad, ob->influence, kpot, floor, &po);
     add_pair(po, ps, fi);
@@ -548,7 +574,7 @@ firas_status_t speed_term(firas_control_t *c, const firas_field_t *f, int i,
   return FIRAS_OK;
 }
 
-// Object i on the PSP: its voids, its primitives, the speed bound.
+// Object i on the PSP: its voids or its primitives, the speed bound.
 firas_status_t object_on_psp(firas_control_t *c, const firas_field_t *f, int i, Psp &ps,
                              FieldInfo *fi, int *nv)
 {
@@ -558,12 +584,18 @@ firas_status_t object_on_psp(firas_control_t *c, const firas_field_t *f, int i, 
   const bool paper = f->potential == FIRAS_POTENTIAL_PAPER;
   const double kpot = paper ? ob->eta : 0.5 * ob->eta;
   if (can_act(c, i, ps)) {
-    const bool in_void = void_levels(c, i, ps, paper);
-    voids_on_psp(c, i, ps, paper, kpot, fi);
-    // an object of one primitive: its distance (the clearance's, when
-    // taken) is that primitive's, gradient included, bit for bit
-    const bool one = ob->num_primitives == 1 && ob->num_voids == 0 && std::isfinite(clear);
-    prims_on_psp(c, i, ps, paper, kpot, in_void, one && !c->full_eval ? gd : nullptr, fi);
+    // theta = theta_p - sum theta_v: outside the voids the primitives act;
+    // inside one, in the cavity its barrier does (it is held inside), in
+    // the opening nothing does (neither the material nor an open face)
+    if (void_levels(c, i, ps, paper)) {
+      if (in_cavity(c, i, ps, paper))
+        voids_on_psp(c, i, ps, paper, kpot, fi);
+    } else {
+      // an object of one primitive: its distance (the clearance's, when
+      // taken) is that primitive's, gradient included, bit for bit
+      const bool one = ob->num_primitives == 1 && ob->num_voids == 0 && std::isfinite(clear);
+      prims_on_psp(c, i, ps, paper, kpot, one && !c->full_eval ? gd : nullptr, fi);
+    }
   }
   return speed_term(c, f, i, clear, gd, ps, fi, nv);
 }

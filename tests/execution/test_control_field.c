@@ -210,13 +210,20 @@ static double ref_V(const double *q)
     firas_point_position(model, data, ps->link, ps->point, p);
     for (int i = 0; i < field.num_objects; i++) {
       const firas_object_t *o = &objs[i];
-      int in_void = 0;
+      /* outside the voids: the primitives; in a void's cavity (inside a
+       * primitive too): the voids holding p; in an opening: nothing */
+      int in_void = 0, in_prim = 0;
+      double Vv = 0;
       for (int v = 0; v < o->num_voids; v++)
         if (ref_level(&o->voids[v], -1, paper, p, g) > 0) {
           in_void = 1;
-          V += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
-                        paper ? o->f0_void[v] : o->influence, o->eta);
+          Vv += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
+                         paper ? o->f0_void[v] : o->influence, o->eta);
         }
+      for (int j = 0; j < o->num_primitives; j++)
+        in_prim |= ref_level(&o->primitives[j], 1, paper, p, g) < 0;
+      if (in_void && in_prim)
+        V += Vv;
       for (int j = 0; j < o->num_primitives && !in_void; j++)
         V += ref_pair(&o->primitives[j], 1, paper, p, ps->radius,
                       paper ? o->f0[j] : o->influence, o->eta);
@@ -579,21 +586,21 @@ static void open_box(double cx, double top, int form)
 }
 
 /* The tool PSP's potential from one element (primitive: sign 1, void: -1)
- * of object 0, as the reference defines it. */
-static double ref_elem_V(const double *q, int paper, double sign, int e)
+ * of object 0, as the reference defines a pair. */
+static double ref_elem_V(const double *q, int paper, double sign)
 {
   const firas_object_t *o = &objs[0];
   const firas_psp_spec_t *ps = &field.psps[0];
   double p[3];
   firas_fk(model, data, q);
   firas_point_position(model, data, ps->link, ps->point, p);
-  const firas_primitive_t *pr = sign > 0 ? &o->primitives[e] : &o->voids[e];
-  double u0 = !paper ? o->influence : sign > 0 ? o->f0[e] : o->f0_void[e];
+  const firas_primitive_t *pr = sign > 0 ? &o->primitives[0] : &o->voids[0];
+  double u0 = !paper ? o->influence : sign > 0 ? o->f0[0] : o->f0_void[0];
   return ref_pair(pr, sign, paper, p, ps->radius, u0, o->eta);
 }
 
-/* tau = -dV/dq (central differences) for V = that one element's potential;
- * the controller's obstacle energy is V (> 0). */
+/* tau = -dV/dq (central differences) for V = that one element's potential
+ * (> 0), which is also the controller's obstacle energy. */
 static void check_only_elem(const double *q, int paper, double sign,
                             const char *what)
 {
@@ -601,7 +608,7 @@ static void check_only_elem(const double *q, int paper, double sign,
   double zero[N] = {0}, tf[N];
   firas_control_info_t info;
   field_torque(q, zero, tf, &info);
-  const double V = ref_elem_V(q, paper, sign, 0);
+  const double V = ref_elem_V(q, paper, sign);
   ck_assert_msg(V > 0, "%s: the element does not act (V %g)", what, V);
   ck_assert_int_eq(info.penetration, 0);
   ck_assert_msg(fabs(info.obstacle_energy - V) <= 1e-10 * (1 + V),
@@ -618,7 +625,7 @@ static void check_only_elem(const double *q, int paper, double sign,
     memcpy(qm, q, sizeof qm);
     qp[j] += h;
     qm[j] -= h;
-    double dV = (ref_elem_V(qp, paper, sign, 0) - ref_elem_V(qm, paper, sign, 0)) / (2 * h);
+    double dV = (ref_elem_V(qp, paper, sign) - ref_elem_V(qm, paper, sign)) / (2 * h);
     ck_assert_msg(fabs(tf[j] + dV) <= 1e-5 * (1 + scale),
                   "%s: joint %d: tau %.9g, -dV/dq of the element alone %.9g",
                   what, j, tf[j], -dV);
@@ -644,43 +651,61 @@ static double cos_tau_dir(const double *q, const double dir[3])
   return dot / sqrt(na * nb);
 }
 
-/* An open box (a void through the top face): a PSP in the opening, above
- * the box's top face but inside the void, is held by the void's barrier
- * alone (the top face, within the influence, does not push it back out);
- * a PSP above the wall beside the opening, outside the void, is repelled by
- * the box alone. */
+/* Field of forces for a fresh open box, the tool PSP at q: tool at p. */
+static void open_box_case(const double *q, int form, double dx, double dz, double p[3])
+{
+  double J[3 * N];
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  open_box(p[0] + dx, p[2] + dz, form);
+}
+
+/* An open box (a void through its top face). In the opening (inside the
+ * void, above the box): nothing of the object acts, though both the top
+ * face and the void's open top face are within the influence. In the
+ * cavity (inside the void and the box): the void alone, pushing inward. Above the
+ * wall beside the opening, outside the void: the box alone, repelling. */
 START_TEST(open_void_lets_psp_through_opening)
 {
-  const double q[N] = {0.3, 0.4, 0.3, 0};
+  const double q[N] = {0.3, 0.4, 0.3, 0}, zero[N] = {0};
+  const double up[3] = {0, 0, 1}, in_x[3] = {1, 0, 0};
   for (int form = 0; form < 2; form++) {
     const int paper = form == FIRAS_POTENTIAL_PAPER;
-    /* in the opening: 0.08 m above the top face, 0.04 m under the void's top */
-    load_file("theta4.json");
-    make_ctl(0);
-    field.potential = form;
-    double p[3], J[3 * N];
-    firas_fk(model, data, q);
-    firas_tool(model, data, p, J);
-    open_box(p[0], p[2] - 0.08, form);
+    double p[3], tf[N];
+    firas_control_info_t info;
+    /* opening: 0.08 m above the top face (beyond the box's envelope), 0.04 m
+     * under the void's top */
+    open_box_case(q, form, 0, -0.08, p);
     ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) < -0.039);
-    /* the face would act on it: the test fails under a rule that lets it */
-    ck_assert_msg(ref_elem_V(q, paper, 1, 0) > 0, "the top face is out of reach");
-    check_only_elem(q, paper, -1, "in the opening");
-    const double down[3] = {0, 0, -1}, up[3] = {0, 0, 1};
-    double cin = cos_tau_dir(q, down);
-    ck_assert_msg(cin > 0.95, "in the opening: not pushed in, cos %g", cin);
+    ck_assert(firas_primitive_f(&objs[0].primitives[0], p, NULL) > 0);
+    /* both would act: the test fails under a rule that lets either */
+    ck_assert_msg(ref_elem_V(q, paper, 1) > 0, "the top face is out of reach");
+    ck_assert_msg(ref_elem_V(q, paper, -1) > 0, "the void's top is out of reach");
+    field_torque(q, zero, tf, &info);
+    ck_assert_double_eq(info.obstacle_energy, 0);
+    for (int j = 0; j < sc.num_joints; j++)
+      ck_assert_double_eq(tf[j], 0);
+    unload();
+    /* cavity: 0.06 m under the top face, 0.03 m from the void's -x wall */
+    open_box_case(q, form, 0.12, 0.06, p);
+    ck_assert(firas_primitive_distance(&objs[0].primitives[0], p, NULL) < -0.059);
+    ck_assert_msg(ref_elem_V(q, paper, 1) > 0 || paper,
+                  "the box's top face is out of reach");
+    check_only_elem(q, paper, -1, "in the cavity");
+    double cin = cos_tau_dir(q, in_x);
+    ck_assert_msg(cin > 0.95, "in the cavity: not pushed inward, cos %g", cin);
     unload();
     /* beside the opening, above the wall: 0.06 m over the top face, 0.03 m
      * outside the void's -x wall */
-    load_file("theta4.json");
-    make_ctl(0);
-    field.potential = form;
-    open_box(p[0] + 0.18, p[2] - 0.06, form);
+    open_box_case(q, form, 0.18, -0.06, p);
     ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) > 0.029);
     check_only_elem(q, paper, 1, "above the rim");
     double cup = cos_tau_dir(q, up);
-    printf("open void, %s form: in the opening cos(tau, J'(-z)) %.4f; above "
-           "the rim cos(tau, J'(+z)) %.4f\n", form ? "distance" : "paper", cin, cup);
+    printf("open void, %s form: in the cavity cos(tau, J'(+x)) %.4f; above the "
+           "rim cos(tau, J'(+z)) %.4f\n", form ? "distance" : "paper", cin, cup);
     ck_assert_msg(cup > 0.7, "above the rim: not repelled upward, cos %g", cup);
     unload();
   }

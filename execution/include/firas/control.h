@@ -36,13 +36,21 @@
  *    for 0 < rho <= rho0, rho = firas_primitive_distance(p) - r (the true
  *    clearance of the PSP sphere), rho0 = the object's influence.
  *  - voids use the same with -f (or -distance): their PSPs are kept inside.
- *    While a PSP's centre is inside a void of an object (f_void(p) < 0, or
- *    distance < 0 in the distance form), that void's barrier acts on it and
- *    none of that object's primitives does: the void is free space carved
- *    out of them (theta = theta_p - sum theta_v), also where it opens
- *    through their surface (an open box: a PSP in the opening, above the
- *    box's top face, is not pushed back out by that face). Outside every
- *    void the primitives act as for a solid, and no void does.
+ *    theta = theta_p - sum theta_v, at a PSP's centre p: outside every void
+ *    of an object, its primitives act (as for a solid) and no void does.
+ *    Inside a void (f_void(p) < 0, or distance < 0 in the distance form),
+ *    none of the object's primitives acts: the void is free space carved
+ *    out of them. There, if p is also inside one of the primitives
+ *    (envelope f(p) < 0, or true distance < 0), it is in the cavity, and
+ *    the voids holding p act (they keep it off the cavity's walls);
+ *    otherwise p is in the void's part outside the material, the opening
+ *    of an open void (e.g. an open box's void poking out through its top
+ *    face), and nothing of the object acts: the void's surface there is
+ *    no wall, so an arm enters and leaves through the opening freely (a
+ *    barrier on that surface would kick a PSP crossing it in, and never
+ *    let it out). Entering and leaving stay continuous where the void
+ *    pokes out of the primitives by more than the influence plus the PSP's
+ *    radius; a void inside its primitives is always in the cavity.
  *  - joint limits: V = eta_q (1/rho - 1/rho_q)^2 for 0 < rho <= rho_q with
  *    rho = q - q_min and q_max - q, on that joint alone.
  * Every barrier u -> k (1/u - 1/u0)^2 is continued below u_min = floor *
