@@ -58,6 +58,12 @@
 #define PLANT_MAX_CONTACTS 64
 /* Segments around a circle for the meshed primitives and objects. */
 #define PLANT_MESH_RES 32
+/* The same for an object with an open void (one poking out through its
+ * primitives' surface): its material mesh is cut along triangle boundaries
+ * (firas_object_mesh), so the rim of the opening is jagged by up to one
+ * lattice cell; at the finest resolution (a box: 128 x 128 quads a face)
+ * that is 1/128 of the box's width, not 1/8. */
+#define PLANT_OPEN_VOID_MESH_RES 512
 #define PLANT_MAX_OBJ_GEOMS (FIRAS_MAX_OBJECTS * FIRAS_MAX_OBJECT_PRIMS)
 /* dWorldStep's working memory, reserved at creation (see reserve_memory). */
 #define PLANT_STEP_MEMORY (4u << 20)
@@ -589,12 +595,36 @@ static firas_status_t add_primitive(firas_plant_t *p, int j, int k, char *err,
   return FIRAS_OK;
 }
 
+/* PLANT_OPEN_VOID_MESH_RES when a void of the object has a vertex of its
+ * surface mesh outside every primitive (an opening), else PLANT_MESH_RES
+ * (a closed void's walls are the void's own surface: no cut). */
+static int object_mesh_res(const firas_object_t *o)
+{
+  for (int v = 0; v < o->num_voids; v++) {
+    firas_mesh_t m = {0};
+    if (firas_primitive_mesh(&o->voids[v], PLANT_MESH_RES, &m) != FIRAS_OK)
+      return PLANT_OPEN_VOID_MESH_RES;
+    int open = 0;
+    for (int k = 0; k < m.num_vertices && !open; k++) {
+      open = 1;
+      for (int i = 0; i < o->num_primitives && open; i++)
+        open = firas_primitive_distance(&o->primitives[i], &m.vertices[3 * k],
+                                        NULL) > 1e-9;
+    }
+    firas_mesh_free(&m);
+    if (open)
+      return PLANT_OPEN_VOID_MESH_RES;
+  }
+  return PLANT_MESH_RES;
+}
+
 /*
  * Every object: box, cylinder and sphere as ODE's own geoms; cone,
  * ellipsoid and superquadric as a trimesh of the true surface; an object
  * with voids as one trimesh of its material surface (voids are cavities
  * turned inward, and ODE's trimesh collides one-sided, from the side the
- * triangles face, so a link inside a void meets its inner walls).
+ * triangles face, so a link inside a void meets its inner walls), finer
+ * for an open void (object_mesh_res).
  */
 static firas_status_t build_objects(firas_plant_t *p, char *err,
                                     size_t err_len)
@@ -623,7 +653,7 @@ static firas_status_t build_objects(firas_plant_t *p, char *err,
     int first = p->num_obj_geoms;
     if (os->num_voids > 0) {
       firas_mesh_t m = {0};
-      st = firas_object_mesh(&p->obj[j], PLANT_MESH_RES, &m);
+      st = firas_object_mesh(&p->obj[j], object_mesh_res(&p->obj[j]), &m);
       if (st == FIRAS_OK)
         st = add_trimesh(p, &m, j, "material surface", err, err_len);
       else

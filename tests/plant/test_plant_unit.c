@@ -588,6 +588,72 @@ START_TEST(min_distance_is_analytic)
 }
 END_TEST
 
+/*
+ * An open box (scenarios/inside.json: a box minus a void poking out through
+ * its top face, walls 5.5 cm thick, its inner -x wall at x = 0.535 m):
+ * Theta 4's last link hangs straight down at x, the tool at z. Through the
+ * opening and 1 cm from the inner wall it touches nothing (that clearance
+ * is min_distance, analytic); pushed into the wall it has contacts and a
+ * negative min_distance. The same with a void whose rim is not on the box's
+ * 32-segment mesh lattice (0.18 m: walls 4 cm), where a mesh cut along
+ * its triangles overhangs the opening by up to a lattice cell (1.5 cm).
+ */
+typedef struct {
+  const char *what;
+  double q[4];
+  double half;   /* the void's half-width, m */
+  int touches;   /* contacts expected */
+  double clear;  /* > 0: link 3's clearance from the inner -x wall, m */
+} open_box_case_t;
+
+START_TEST(open_box_contacts)
+{
+  const open_box_case_t cases[] = {
+      {"through the opening", {0.3, 0.81570383, 0.92550230, 1.10038652}, 0.165, 0, 0},
+      {"1 cm from the inner wall", {0.3, 0.40546273, 1.58878944, 0.84734048}, 0.165, 0, 0.01},
+      {"into the wall", {0.3, 0.28281565, 1.83279972, 0.72597728}, 0.165, 1, 0},
+      {"1 cm from an off-lattice wall", {0.3, 0.37375564, 1.65234911, 0.81548790}, 0.18, 0, 0.01},
+      {"into an off-lattice wall", {0.3, 0.28281565, 1.83279972, 0.72597728}, 0.18, 1, 0},
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    firas_scenario_t sc = load(FIRAS_SCENARIO_DIR "/inside.json");
+    ck_assert_int_eq(sc.num_objects, 1);
+    ck_assert_int_eq(sc.objects[0].num_voids, 1);
+    sc.objects[0].voids[0].size[0] = sc.objects[0].voids[0].size[1] = cases[c].half;
+    sc.objects[0].contact = FIRAS_CONTACT_SENSED; /* where it is, not pushed out */
+    memcpy(sc.q0, cases[c].q, sizeof cases[c].q);
+    rig_t rg = rig(&sc);
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(rg.p, &t);
+    double a[3], b[3];
+    model_segment(&rg, &sc, 3, a, b);
+    const double wall = sc.objects[0].voids[0].pose.xyz[0] - cases[c].half;
+    printf("open box, %s: link 3 at x %.4f m (inner wall %.4f), %d contacts, "
+           "min_distance %.4f m (link %d)\n", cases[c].what, a[0], wall,
+           t.num_contacts, t.min_distance, t.closest_link);
+    ck_assert_msg(fabs(a[0] - b[0]) < 1e-6, "%s: link 3 not vertical", cases[c].what);
+    if (cases[c].touches) {
+      ck_assert_msg(t.num_contacts > 0, "%s: no contact", cases[c].what);
+      ck_assert_msg(t.min_distance < 0, "%s: min_distance %g", cases[c].what,
+                    t.min_distance);
+    } else {
+      ck_assert_msg(t.num_contacts == 0, "%s: %d contacts", cases[c].what,
+                    t.num_contacts);
+      ck_assert_msg(t.min_distance > 0, "%s: min_distance %g", cases[c].what,
+                    t.min_distance);
+    }
+    if (cases[c].clear > 0) {
+      const double want = a[0] - wall - sc.joints[3].radius;
+      ck_assert_msg(fabs(want - cases[c].clear) < 1e-3, "%s: set-up %g", cases[c].what, want);
+      ck_assert_int_eq(t.closest_link, 3);
+      ck_assert_msg(fabs(t.min_distance - want) < 1e-6, "%s: min_distance %.9g, "
+                    "analytic %.9g", cases[c].what, t.min_distance, want);
+    }
+    unrig(&rg);
+  }
+}
+END_TEST
+
 /* In-process controller stand-in: model gravity + PD toward a target that
  * ramps from q0 at `rate` rad/s up to q_end. */
 typedef struct {
@@ -731,5 +797,5 @@ END_TEST
 
 const firas_tcase_t firas_tcases[] = {
     {"plant_unit", "unit", 60, NULL, NULL,
-     {FIRAS_TEST(initial_pose_matches_model), FIRAS_TEST(one_step_matches_model_dynamics), FIRAS_TEST(angle_readback_matches_fk_after_motion), FIRAS_TEST(end_stops_hold_the_limits), FIRAS_TEST(brake_holds_a_moving_arm), FIRAS_TEST(nonfinite_command_refused), FIRAS_TEST(clamps_to_effort), FIRAS_TEST(explosion_detected), FIRAS_TEST(broken_constraint_detected), FIRAS_TEST(capsules_match_the_model), FIRAS_TEST(min_distance_is_analytic), FIRAS_TEST(no_allocation_in_steps_with_contacts), FIRAS_TEST(ground_truth_cost)}},
+     {FIRAS_TEST(initial_pose_matches_model), FIRAS_TEST(one_step_matches_model_dynamics), FIRAS_TEST(angle_readback_matches_fk_after_motion), FIRAS_TEST(end_stops_hold_the_limits), FIRAS_TEST(brake_holds_a_moving_arm), FIRAS_TEST(nonfinite_command_refused), FIRAS_TEST(clamps_to_effort), FIRAS_TEST(explosion_detected), FIRAS_TEST(broken_constraint_detected), FIRAS_TEST(capsules_match_the_model), FIRAS_TEST(min_distance_is_analytic), FIRAS_TEST(open_box_contacts), FIRAS_TEST(no_allocation_in_steps_with_contacts), FIRAS_TEST(ground_truth_cost)}},
     {NULL}};
