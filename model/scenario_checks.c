@@ -64,8 +64,9 @@ static double farthest_from(const firas_primitive_t *vd, const firas_mesh_t *mes
  * Void v of object i against the primitives: it must cut into them (some
  * point of its surface mesh or its centre strictly inside a primitive, or
  * a primitive's mesh vertex or centre strictly inside the void): a void
- * apart from the material carves nothing and would only hold a PSP that
- * strays into it; and it must not swallow a whole primitive (every vertex
+ * apart from the material carves nothing (a misplaced void, in which the
+ * strategic level would still stage a goal); and it must not swallow a
+ * whole primitive (every vertex
  * of that primitive's mesh inside or on the void: a convex void then holds
  * the primitive's hull), which would leave material that does not exist.
  * A void may open through the primitives' surface: its part outside them
