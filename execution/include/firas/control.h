@@ -50,7 +50,9 @@
  *    barrier on that surface would kick a PSP crossing it in, and never
  *    let it out). Entering and leaving stay continuous where the void
  *    pokes out of the primitives by more than the influence plus the PSP's
- *    radius; a void inside its primitives is always in the cavity.
+ *    radius (paper form: beyond the primitive's envelope, which stands up
+ *    to 14.7 % of a box's half-extent off its face); a void inside its
+ *    primitives is always in the cavity.
  *  - joint limits: V = eta_q (1/rho - 1/rho_q)^2 for 0 < rho <= rho_q with
  *    rho = q - q_min and q_max - q, on that joint alone.
  * Every barrier u -> k (1/u - 1/u0)^2 is continued below u_min = floor *
