@@ -210,19 +210,23 @@ static double ref_V(const double *q)
     firas_point_position(model, data, ps->link, ps->point, p);
     for (int i = 0; i < field.num_objects; i++) {
       const firas_object_t *o = &objs[i];
-      int in_void = 0;
+      /* outside the voids: the primitives; in a void's cavity (inside a
+       * primitive too): the voids holding p; in an opening: nothing */
+      int in_void = 0, in_prim = 0;
+      double Vv = 0;
       for (int v = 0; v < o->num_voids; v++)
         if (ref_level(&o->voids[v], -1, paper, p, g) > 0) {
           in_void = 1;
-          V += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
-                        paper ? o->f0_void[v] : o->influence, o->eta);
+          Vv += ref_pair(&o->voids[v], -1, paper, p, ps->radius,
+                         paper ? o->f0_void[v] : o->influence, o->eta);
         }
-      for (int j = 0; j < o->num_primitives; j++) {
-        if (in_void && ref_level(&o->primitives[j], 1, paper, p, g) < 0)
-          continue;
+      for (int j = 0; j < o->num_primitives; j++)
+        in_prim |= ref_level(&o->primitives[j], 1, paper, p, g) < 0;
+      if (in_void && in_prim)
+        V += Vv;
+      for (int j = 0; j < o->num_primitives && !in_void; j++)
         V += ref_pair(&o->primitives[j], 1, paper, p, ps->radius,
                       paper ? o->f0[j] : o->influence, o->eta);
-      }
     }
   }
   if (field.eta_q > 0)
@@ -564,6 +568,145 @@ START_TEST(void_pushes_psp_inward)
     /* the clearance the law reports is the true one */
     ck_assert_double_eq_tol(info.clearance[0], d - 0.02, 1e-9);
     ck_assert_int_eq(info.closest_psp[0], 0);
+    unload();
+  }
+}
+END_TEST
+
+/* An open box around x = cx: a box 0.4 m wide and deep whose top face is at
+ * z = top, minus a void 0.3 m wide (walls 0.05 m thick) that pokes 0.12 m
+ * out through that face: the opening. Influence 0.15 m. */
+static void open_box(double cx, double top, int form)
+{
+  firas_prim_spec_t v = prim(FIRAS_PRIM_BOX, cx, 0, top - 0.08, 0, 0, 0, 0.15, 0.15, 0.2);
+  add_object(prim(FIRAS_PRIM_BOX, cx, 0, top - 0.2, 0, 0, 0, 0.2, 0.2, 0.2), &v,
+             form ? 0.002 : 0.02, 0.15);
+  add_psp(3, sc.tool[0], sc.tool[1], sc.tool[2], 0.02);
+  set_field();
+}
+
+/* The tool PSP's potential from one element (primitive: sign 1, void: -1)
+ * of object 0, as the reference defines a pair. */
+static double ref_elem_V(const double *q, int paper, double sign)
+{
+  const firas_object_t *o = &objs[0];
+  const firas_psp_spec_t *ps = &field.psps[0];
+  double p[3];
+  firas_fk(model, data, q);
+  firas_point_position(model, data, ps->link, ps->point, p);
+  const firas_primitive_t *pr = sign > 0 ? &o->primitives[0] : &o->voids[0];
+  double u0 = !paper ? o->influence : sign > 0 ? o->f0[0] : o->f0_void[0];
+  return ref_pair(pr, sign, paper, p, ps->radius, u0, o->eta);
+}
+
+/* tau = -dV/dq (central differences) for V = that one element's potential
+ * (> 0), which is also the controller's obstacle energy. */
+static void check_only_elem(const double *q, int paper, double sign,
+                            const char *what)
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0}, tf[N];
+  firas_control_info_t info;
+  field_torque(q, zero, tf, &info);
+  const double V = ref_elem_V(q, paper, sign);
+  ck_assert_msg(V > 0, "%s: the element does not act (V %g)", what, V);
+  ck_assert_int_eq(info.penetration, 0);
+  ck_assert_msg(fabs(info.obstacle_energy - V) <= 1e-10 * (1 + V),
+                "%s: energy %.9g, the element's alone %.9g", what,
+                info.obstacle_energy, V);
+  double scale = 0;
+  for (int j = 0; j < n; j++)
+    scale = fmax(scale, fabs(tf[j]));
+  ck_assert_msg(scale > 1e-6, "%s: no torque", what);
+  for (int j = 0; j < n; j++) {
+    const double h = 1e-6;
+    double qp[N], qm[N];
+    memcpy(qp, q, sizeof qp);
+    memcpy(qm, q, sizeof qm);
+    qp[j] += h;
+    qm[j] -= h;
+    double dV = (ref_elem_V(qp, paper, sign) - ref_elem_V(qm, paper, sign)) / (2 * h);
+    ck_assert_msg(fabs(tf[j] + dV) <= 1e-5 * (1 + scale),
+                  "%s: joint %d: tau %.9g, -dV/dq of the element alone %.9g",
+                  what, j, tf[j], -dV);
+  }
+}
+
+/* cos of the angle between tau and J'(dir): tau = J' F with F along dir. */
+static double cos_tau_dir(const double *q, const double dir[3])
+{
+  const int n = sc.num_joints;
+  double zero[N] = {0}, tf[N], J[3 * N], p[3];
+  firas_control_info_t info;
+  field_torque(q, zero, tf, &info);
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  double dot = 0, na = 0, nb = 0;
+  for (int j = 0; j < n; j++) {
+    double a = dir[0] * J[j] + dir[1] * J[n + j] + dir[2] * J[2 * n + j];
+    dot += a * tf[j];
+    na += a * a;
+    nb += tf[j] * tf[j];
+  }
+  return dot / sqrt(na * nb);
+}
+
+/* Field of forces for a fresh open box, the tool PSP at q: tool at p. */
+static void open_box_case(const double *q, int form, double dx, double dz, double p[3])
+{
+  double J[3 * N];
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  firas_fk(model, data, q);
+  firas_tool(model, data, p, J);
+  open_box(p[0] + dx, p[2] + dz, form);
+}
+
+/* An open box (a void through its top face). In the opening (inside the
+ * void, above the box): nothing of the object acts, though both the top
+ * face and the void's open top face are within the influence. In the
+ * cavity (inside the void and the box): the void alone, pushing inward. Above the
+ * wall beside the opening, outside the void: the box alone, repelling. */
+START_TEST(open_void_lets_psp_through_opening)
+{
+  const double q[N] = {0.3, 0.4, 0.3, 0}, zero[N] = {0};
+  const double up[3] = {0, 0, 1}, in_x[3] = {1, 0, 0};
+  for (int form = 0; form < 2; form++) {
+    const int paper = form == FIRAS_POTENTIAL_PAPER;
+    double p[3], tf[N];
+    firas_control_info_t info;
+    /* opening: 0.08 m above the top face (beyond the box's envelope), 0.04 m
+     * under the void's top */
+    open_box_case(q, form, 0, -0.08, p);
+    ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) < -0.039);
+    ck_assert(firas_primitive_f(&objs[0].primitives[0], p, NULL) > 0);
+    /* both would act: the test fails under a rule that lets either */
+    ck_assert_msg(ref_elem_V(q, paper, 1) > 0, "the top face is out of reach");
+    ck_assert_msg(ref_elem_V(q, paper, -1) > 0, "the void's top is out of reach");
+    field_torque(q, zero, tf, &info);
+    ck_assert_double_eq(info.obstacle_energy, 0);
+    for (int j = 0; j < sc.num_joints; j++)
+      ck_assert_double_eq(tf[j], 0);
+    unload();
+    /* cavity: 0.06 m under the top face, 0.03 m from the void's -x wall */
+    open_box_case(q, form, 0.12, 0.06, p);
+    ck_assert(firas_primitive_distance(&objs[0].primitives[0], p, NULL) < -0.059);
+    ck_assert_msg(ref_elem_V(q, paper, 1) > 0 || paper,
+                  "the box's top face is out of reach");
+    check_only_elem(q, paper, -1, "in the cavity");
+    double cin = cos_tau_dir(q, in_x);
+    ck_assert_msg(cin > 0.95, "in the cavity: not pushed inward, cos %g", cin);
+    unload();
+    /* beside the opening, above the wall: 0.06 m over the top face, 0.03 m
+     * outside the void's -x wall */
+    open_box_case(q, form, 0.18, -0.06, p);
+    ck_assert(firas_primitive_distance(&objs[0].voids[0], p, NULL) > 0.029);
+    check_only_elem(q, paper, 1, "above the rim");
+    double cup = cos_tau_dir(q, up);
+    printf("open void, %s form: in the cavity cos(tau, J'(+x)) %.4f; above the "
+           "rim cos(tau, J'(+z)) %.4f\n", form ? "distance" : "paper", cin, cup);
+    ck_assert_msg(cup > 0.7, "above the rim: not repelled upward, cos %g", cup);
     unload();
   }
 }
@@ -922,6 +1065,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST_LOOP(forces_are_minus_gradient_of_total_potential, 0, 2),
       FIRAS_TEST_LOOP(barrier_continuous_unbounded_then_clamped, 0, 2),
       FIRAS_TEST(potential_shape_along_level), FIRAS_TEST(void_pushes_psp_inward),
+      FIRAS_TEST(open_void_lets_psp_through_opening),
       FIRAS_TEST(limit_barriers_point_away), FIRAS_TEST(clamp_through_surface),
       FIRAS_TEST(approach_speed_bound),
       FIRAS_TEST_LOOP(energy_never_increases_with_obstacles, 0, 2),
