@@ -15,6 +15,8 @@
 static const char *scenario_path, *log_path;
 static double energy_tol = -1;
 static const char *expect_limit;
+static const char *expect_locked; /* --expect-locked OBJECT: the run of the
+                                     execution level alone, held by OBJECT */
 static firas_scenario_t sc;
 static firas_log_t *lg;
 static firas_model_t *model;
@@ -37,8 +39,71 @@ START_TEST(log_is_complete)
 }
 END_TEST
 
+static int object_index(const char *name)
+{
+  for (int i = 0; i < sc.num_objects; i++)
+    if (!strcmp(sc.objects[i].name, name))
+      return i;
+  ck_abort_msg("no object \"%s\" in the scenario", name);
+  return -1;
+}
+
+/* The tool at state k, world frame. */
+static void tool_at(int k, double x[3])
+{
+  firas_fk(model, data, lg->states[k].q);
+  firas_tool(model, data, x, NULL);
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+              (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* --expect-locked OBJECT: the first op ends LOCKED, held by OBJECT, the tool
+ * at rest short of the goal and within OBJECT's box (its primitives, boxes
+ * without rotation: e.g. inside a U). */
+static void locked_by(const char *name)
+{
+  int i = object_index(name);
+  ck_assert_int_ge(m.num_ops, 1);
+  const firas_op_metrics_t *o = &m.ops[0];
+  const firas_action_status_t *st = o->last_status;
+  ck_assert_int_eq(st->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
+  ck_assert_int_eq(st->reason, FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED);
+  int held = 0;
+  for (int k = 0; k < st->num_holding; k++)
+    held |= st->holding[k] == i;
+  ck_assert_msg(held, "the lock is not reported as held by \"%s\"", name);
+  ck_assert_msg(!o->reached && o->fig.final_distance > 0.05,
+                "the execution level alone got %.1f mm from the goal",
+                1e3 * o->fig.final_distance);
+  ck_assert_double_lt(o->fig.final_speed, sc.plan[0].rest_speed);
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int p = 0; p < sc.objects[i].num_primitives; p++) {
+    const firas_prim_spec_t *pr = &sc.objects[i].primitives[p];
+    ck_assert(pr->type == FIRAS_PRIM_BOX && pr->pose.rpy[0] == 0 &&
+              pr->pose.rpy[1] == 0 && pr->pose.rpy[2] == 0);
+    for (int k = 0; k < 3; k++) {
+      lo[k] = fmin(lo[k], pr->pose.xyz[k] - pr->size[k]);
+      hi[k] = fmax(hi[k], pr->pose.xyz[k] + pr->size[k]);
+    }
+  }
+  for (int k = 0; k < 3; k++)
+    ck_assert_msg(o->fig.end[k] > lo[k] && o->fig.end[k] < hi[k],
+                  "the tool stalled at [%.3f %.3f %.3f], outside \"%s\"'s box",
+                  o->fig.end[0], o->fig.end[1], o->fig.end[2], name);
+  printf("locked by %s at [%.3f %.3f %.3f], %.1f mm from the goal\n", name,
+         o->fig.end[0], o->fig.end[1], o->fig.end[2], 1e3 * o->fig.final_distance);
+}
+
 START_TEST(every_goal_reached_and_at_rest)
 {
+  if (expect_locked) {
+    locked_by(expect_locked);
+    return;
+  }
   /* With strategic (ACTION_STATUS in the log): per op, over its tasks;
    * else one task per op. The figures are the same, from ARM_STATE. */
   int n = m.num_ops > 0 ? m.num_ops : m.num_tasks;
@@ -82,6 +147,88 @@ START_TEST(commands_finite_and_within_effort)
     }
   }
   ck_assert_double_le(m.max_effort_ratio, 1.0);
+}
+END_TEST
+
+/* States [*first, *last) of op i's segment (with strategic). */
+static void op_states(int i, int *first, int *last)
+{
+  int64_t from = m.ops[i].start_utime;
+  int64_t to = i + 1 < m.num_ops ? m.ops[i + 1].start_utime : INT64_MAX;
+  *first = *last = 0;
+  while (*first < lg->num_states && lg->states[*first].utime < from)
+    (*first)++;
+  *last = *first;
+  while (*last < lg->num_states && lg->states[*last].utime < to)
+    (*last)++;
+}
+
+/* A PATH op's points are passed in order, each within its tolerance (the
+ * tool from ARM_STATE). */
+START_TEST(path_points_passed_in_order)
+{
+  for (int i = 0; i < m.num_ops; i++) {
+    const firas_plan_op_t *op = &sc.plan[m.ops[i].plan_op];
+    if (op->op != FIRAS_OP_PATH || expect_locked)
+      continue;
+    int first, last, next = 0;
+    op_states(i, &first, &last);
+    for (int k = first; k < last && next < op->num_path; k++) {
+      double x[3];
+      tool_at(k, x);
+      double tol = next == op->num_path - 1 ? op->tolerance : op->path_tolerance[next];
+      if (dist3(x, op->path[next]) <= tol)
+        next++;
+    }
+    ck_assert_msg(next == op->num_path, "op %d: path point %d [%.3f %.3f %.3f] never "
+                  "passed (after the %d before it)", i, next, op->path[next][0],
+                  op->path[next][1], op->path[next][2], next);
+    printf("op %d: the %d path points passed in order\n", i, op->num_path);
+  }
+}
+END_TEST
+
+/* An op's attitude, once within its angle, stays within it (the tool
+ * frame from ARM_STATE). */
+START_TEST(attitude_kept)
+{
+  for (int i = 0; i < m.num_ops; i++) {
+    const firas_attitude_spec_t *a = &sc.plan[m.ops[i].plan_op].attitude;
+    if (a->kind == FIRAS_ATTITUDE_NONE)
+      continue;
+    int first, last, settled = 0;
+    double worst = 0;
+    op_states(i, &first, &last);
+    for (int k = first; k < last; k++) {
+      double R[9], err;
+      firas_fk(model, data, lg->states[k].q);
+      firas_link_pose(model, data, sc.num_joints - 1, R, NULL);
+      if (a->kind == FIRAS_ATTITUDE_AXIS) {
+        double c = 0;
+        for (int r = 0; r < 3; r++)
+          c += (R[3 * r] * a->tool_axis[0] + R[3 * r + 1] * a->tool_axis[1] +
+                R[3 * r + 2] * a->tool_axis[2]) * a->direction[r];
+        err = acos(fmax(-1, fmin(1, c)));
+      } else {
+        double Rd[9], tr = 0;
+        firas_rpy_to_matrix(a->rpy, Rd);
+        for (int k2 = 0; k2 < 9; k2++)
+          tr += Rd[k2] * R[k2]; /* trace(Rd' R) */
+        err = acos(fmax(-1, fmin(1, 0.5 * (tr - 1))));
+      }
+      if (err <= a->angle)
+        settled = 1;
+      else
+        ck_assert_msg(!settled, "op %d: attitude %.2f deg off at tick %lld (allowed "
+                      "%.2f deg)", i, err * 180 / M_PI, (long long)lg->states[k].tick,
+                      a->angle * 180 / M_PI);
+      if (settled)
+        worst = fmax(worst, err);
+    }
+    ck_assert_msg(settled, "op %d: the attitude never came within its angle", i);
+    printf("op %d: attitude within %.2f deg (allowed %.2f deg)\n", i,
+           worst * 180 / M_PI, a->angle * 180 / M_PI);
+  }
 }
 END_TEST
 
@@ -143,7 +290,8 @@ int firas_test_args(int argc, char **argv, const char **only_case)
 {
   (void)only_case;
   if (argc < 3) {
-    fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n");
+    fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n"
+                    "                [--expect-locked OBJECT]\n");
     return 2;
   }
   scenario_path = argv[1];
@@ -153,6 +301,8 @@ int firas_test_args(int argc, char **argv, const char **only_case)
       energy_tol = atof(argv[i + 1]);
     else if (!strcmp(argv[i], "--expect-limit"))
       expect_limit = argv[i + 1];
+    else if (!strcmp(argv[i], "--expect-locked"))
+      expect_locked = argv[i + 1];
     else {
       fprintf(stderr, "test_run: unknown option %s\n", argv[i]);
       return 2;
@@ -165,5 +315,6 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(log_is_complete), FIRAS_TEST(every_goal_reached_and_at_rest),
       FIRAS_TEST(plant_saw_no_fault), FIRAS_TEST(commands_finite_and_within_effort),
       FIRAS_TEST(joints_strictly_inside_limits), FIRAS_TEST(no_contact_ever),
-      FIRAS_TEST(energy_never_increases)}},
+      FIRAS_TEST(energy_never_increases), FIRAS_TEST(path_points_passed_in_order),
+      FIRAS_TEST(attitude_kept)}},
     {NULL}};
