@@ -31,6 +31,7 @@ add_subdirectory(model)
 add_subdirectory(plant)
 add_subdirectory(execution)
 add_subdirectory(strategic)
+add_subdirectory(decision)
 add_subdirectory(tools)
 add_subdirectory(tests)
 
