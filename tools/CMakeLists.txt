@@ -33,3 +33,8 @@ add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)
 
 add_subdirectory(render)
+
+# Whether a scenario's plan has a collision-free solution at all, op by op
+# (decision/planner.h): the randomized suites' certificate.
+add_executable(firas-certify firas_certify.c)
+target_link_libraries(firas-certify PRIVATE firas_planner firas_proc PkgConfig::CJSON)
