@@ -83,8 +83,9 @@ firas_planner_options_t firas_planner_options_default(void);
 /** How a plan ended. */
 typedef enum {
   FIRAS_PLAN_FOUND = 0,     /**< a path; out->q[0] is q_start, the last its goal */
-  FIRAS_PLAN_START_INVALID, /**< q_start is not valid (within margin of an
-                                 object or joint_margin of a limit) */
+  FIRAS_PLAN_START_INVALID, /**< q_start is not valid (within margin_m +
+                                 sweep_m of an object, or joint_margin of a
+                                 limit) */
   FIRAS_PLAN_NO_GOAL,       /**< no valid goal configuration was found within
                                  the time limit (goal out of reach, or walled in) */
   FIRAS_PLAN_NO_PATH        /**< valid goal configurations, no path to any of
