@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "firas/model.h"
 #include "firas/planner.h"
 #include "firas/proc.h"
 #include "firas/scenario.h"
@@ -27,14 +28,50 @@ static const char usage[] =
     "  --time S    planning time limit per op, s (default 2)\n"
     "  --seed N    the planner's seed, 1..4294967295 (default 1)\n"
     "  --margin M  clearance, m (default 0.01)\n"
-    "  --json OUT  also write the result (paths included) to OUT\n"
+    "  --json OUT  also write the result to OUT: per op, the path's\n"
+    "              waypoints and its sweep (the link origins and the tool\n"
+    "              point at 16 states evenly along the path, world, m)\n"
     "Exit status: 0 every op certified, 1 some op not, 2 bad input.\n";
 
 static cJSON *vec(const double *v, int n) { return cJSON_CreateDoubleArray(v, n); }
 
+#define SWEEP_STATES 16
+
+/* The arm's axis points (link origins, then the tool) at SWEEP_STATES
+ * states evenly along the path's joint-space length: where the arm goes. */
+static cJSON *sweep_json(const firas_model_t *m, firas_data_t *d, const firas_plan_result_t *r)
+{
+  cJSON *a = cJSON_CreateArray();
+  double seg[FIRAS_PLANNER_MAX_WAYPOINTS] = {0}, total = 0;
+  int n = r->num_joints, w = 0;
+  for (int i = 0; i + 1 < r->num_waypoints; i++) {
+    for (int j = 0; j < n; j++)
+      seg[i] += (r->q[i + 1][j] - r->q[i][j]) * (r->q[i + 1][j] - r->q[i][j]);
+    total += seg[i] = sqrt(seg[i]);
+  }
+  for (int s = 0; s < SWEEP_STATES && r->num_waypoints >= 2; s++) {
+    double at = total * s / (SWEEP_STATES - 1), q[FIRAS_MAX_JOINTS], x[3];
+    while (w + 2 < r->num_waypoints && at > seg[w])
+      at -= seg[w++];
+    double t = seg[w] > 0 ? fmin(1.0, at / seg[w]) : 0.0;
+    for (int j = 0; j < n; j++)
+      q[j] = r->q[w][j] + t * (r->q[w + 1][j] - r->q[w][j]);
+    firas_fk(m, d, q);
+    cJSON *pts = cJSON_CreateArray();
+    for (int i = 0; i < n; i++) {
+      firas_link_pose(m, d, i, NULL, x);
+      cJSON_AddItemToArray(pts, vec(x, 3));
+    }
+    firas_tool(m, d, x, NULL);
+    cJSON_AddItemToArray(pts, vec(x, 3));
+    cJSON_AddItemToArray(a, pts);
+  }
+  return a;
+}
+
 /* One op's line and JSON entry. */
 static cJSON *report(int k, const firas_plan_op_t *op, const firas_plan_result_t *r,
-                     const firas_planner_options_t *o)
+                     const firas_planner_options_t *o, const firas_model_t *m, firas_data_t *d)
 {
   const char *what[] = {"", "the start is not clear by the margin",
                         "no valid goal configuration", "no path to any goal configuration"};
@@ -57,8 +94,10 @@ static cJSON *report(int k, const firas_plan_op_t *op, const firas_plan_result_t
   cJSON *w = cJSON_AddArrayToObject(j, "waypoints");
   for (int i = 0; i < r->num_waypoints; i++)
     cJSON_AddItemToArray(w, vec(r->q[i], r->num_joints));
-  if (r->outcome == FIRAS_PLAN_FOUND)
+  if (r->outcome == FIRAS_PLAN_FOUND) {
     cJSON_AddItemToObject(j, "q_goal", vec(r->q_goal, r->num_joints));
+    cJSON_AddItemToObject(j, "sweep", sweep_json(m, d, r));
+  }
   return j;
 }
 
@@ -68,7 +107,11 @@ static firas_status_t certify(const firas_scenario_t *sc, const firas_planner_op
                               cJSON *ops, int *all)
 {
   firas_planner_t *pl = NULL;
+  firas_model_t *m = NULL;
+  firas_data_t *d = NULL;
   firas_status_t st = firas_planner_create(sc, &pl);
+  if (st == FIRAS_OK && (st = firas_model_create(sc, &m)) == FIRAS_OK)
+    st = firas_data_create(m, &d);
   static firas_plan_result_t r;
   double q[FIRAS_MAX_JOINTS];
   memcpy(q, sc->q0, sizeof q);
@@ -79,13 +122,15 @@ static firas_status_t certify(const firas_scenario_t *sc, const firas_planner_op
     st = firas_planner_plan(pl, q, sc->plan[k].goal, o, &r);
     if (st != FIRAS_OK)
       break;
-    cJSON_AddItemToArray(ops, report(k, &sc->plan[k], &r, o));
+    cJSON_AddItemToArray(ops, report(k, &sc->plan[k], &r, o, m, d));
     *all = r.outcome == FIRAS_PLAN_FOUND;
     memcpy(q, r.q_goal, sizeof(double) * sc->num_joints);
   }
   if (st != FIRAS_OK)
     fprintf(stderr, "firas-certify: %s: %s\n", sc->name, firas_strerror(st));
   firas_planner_destroy(pl);
+  firas_data_destroy(d);
+  firas_model_destroy(m);
   return st;
 }
 

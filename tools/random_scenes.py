@@ -1,76 +1,181 @@
 #!/usr/bin/env python3
-"""Randomized obstacle scenes for a planar arm, run end to end.
+"""The randomized suite: seeded obstacle scenes for Theta 4, RAM and the
+seven-joint arm, each certified solvable by the global planner, then run
+end to end with the strategic level and with execution alone.
 
-Generates N seeded scenes: Theta 4 (scenarios/theta4.json) with boxes and
-cylinders placed between its tool and the goal, runs each through
-`./firas run` (lockstep, private bus) and classifies the outcome from the
-run's summary.json, which firas-summary computes from the log alone (the
-scenes are written as files; the base is read once the C loader accepts it):
+For each arm, --count scenes are generated from --seed: a goal in the arm's
+workspace, reachable (the planner's IK finds a configuration for it), and
+one to four boxes, cylinders and spheres placed where they matter: near
+the straight line from the tool to the goal, or on the arm's sweep (the
+links along the obstacle-free joint-space path, from firas-certify). Each
+scene is then certified by firas-certify (a collision-free joint-space
+path with 1 cm of clearance, decision/planner.h). A scene that is not
+certified has, as far as the planner can tell, no solution: it is counted
+apart and not run (no failure of the controller). A scene whose start the
+loader refuses or the planner finds within its margin is drawn again.
 
-  reached  goal reached, no contact, every joint strictly inside its limits
-  stall    plan failed without contact or limit hit (a local minimum: the
-           strategic level's business, expected here)
+Each certified scene runs twice on the same file (`./firas run`, lockstep,
+private bus): --mode strategic is the default run, --mode execution is
+execution alone (`./firas run --no-unlock`; when `./firas run --help` does
+not list that flag yet, both modes are the plain run and the output says
+so). The outcome comes from the run's summary.json, which firas-summary
+computes from the log alone (contacts and limit margins from the plant's
+ARM_STATE, never from what a controller says of itself):
+
+  reached  every op reached, no contact, every joint strictly inside its limits
+  stalled  not reached, without contact or limit hit (with the strategic
+           level: what its unlocking could not resolve, handed up)
   contact  the plant's collision detection saw a link touch an object
   limit    a joint reached its limit
 
-Prints one line per scene and the totals; with --check, exits 1 if any
-scene ended in contact or at a limit. usage:
-  random_scenes.py [--seed S] [--count N] [--out DIR] [--check]
+Prints one line per scene and a table of totals per arm and mode with the
+seed; --markdown FILE writes that table as the randomized-suite section of
+FILE (docs/results.md), replacing the section if it is there. --check
+exits 1 if any run ended in contact or at a limit. usage:
+  random_scenes.py [--arm theta4|ram|arm7|all] [--seed S] [--count N]
+                   [--mode strategic|execution|both] [--certify-time S]
+                   [--out DIR] [--check] [--markdown FILE]
 """
 import argparse
 import json
 import math
 import os
 import random
+import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
-import firasc  # noqa: E402  (the scenario through the C loader)
+import firasc  # noqa: E402  (the scenario through the C loader, the binaries)
 
 FIRAS = os.path.join(ROOT, "firas")
-# Theta 4 at its initial configuration: tool and base in the OXZ plane.
-START = (0.895, 0.777)
-# The field of forces the scenes run with (docs/scenarios.md).
+# The field of forces the scenes run with (docs/scenarios.md); the rho_q
+# fits every arm's ranges.
 CONTROL = {"eta": 0.002, "influence": 0.12, "eta_q": 0.05, "rho_q": 0.3,
            "approach_speed": 0.3}
+# Per arm: its file, whether it moves in the OXZ plane, the centre and the
+# radii of the workspace shell goals are drawn in, objects per scene.
+ARMS = {
+    "theta4": {"file": "theta4.json", "planar": True, "centre": (0, 0, 0),
+               "radii": (0.55, 1.15), "objects": (1, 3)},
+    "ram": {"file": "ram.json", "planar": False, "centre": (0, 0, 0.2),
+            "radii": (0.3, 0.7), "objects": (1, 4)},
+    "arm7": {"file": "arm7.json", "planar": False, "centre": (0, 0, 0.34),
+             "radii": (0.35, 0.85), "objects": (1, 4)},
+}
+OUTCOMES = ("reached", "stalled", "contact", "limit")
+MODES = ("strategic", "execution")
+CLEAR_GOAL = 0.06  # an object's bounding sphere stays this far from the goal and the start tool, m
+MARKER_BEGIN = "<!-- random_scenes.py: begin (./firas suite regenerates this section) -->"
+MARKER_END = "<!-- random_scenes.py: end -->"
 
 
-def make_scene(rng, base):
-    sc = json.loads(json.dumps(base))
-    # A goal in the arm's reachable annulus, away from the start.
-    while True:
-        r = rng.uniform(0.55, 1.15)
+def certify(path, seed, time_s, json_out):
+    """firas-certify's verdict on a scene file: (exit status, its JSON or None)."""
+    proc = subprocess.run([firasc._bin("firas-certify"), "--seed", str(seed), "--time", str(time_s),
+                           "--json", json_out, path], capture_output=True, text=True)
+    if proc.returncode == 2 or not os.path.exists(json_out):
+        return 2, proc.stderr.strip()
+    with open(json_out) as f:
+        return proc.returncode, json.load(f)
+
+
+def draw_goal(rng, arm):
+    c, (r0, r1) = arm["centre"], arm["radii"]
+    r = rng.uniform(r0, r1)
+    if arm["planar"]:
         a = rng.uniform(-0.3, 1.2)
-        goal = (r * math.cos(a), r * math.sin(a))
-        if math.dist(goal, START) > 0.4:
-            break
+        return [c[0] + r * math.cos(a), 0.0, c[2] + r * math.sin(a)]
+    while True:
+        yaw, z = rng.uniform(-math.pi, math.pi), rng.uniform(-0.3, 0.9)
+        g = [c[0] + r * math.sqrt(1 - z * z) * math.cos(yaw),
+             c[1] + r * math.sqrt(1 - z * z) * math.sin(yaw), c[2] + r * z]
+        if g[2] > 0.05:
+            return g
+
+
+def anchor(rng, start, goal, sweep):
+    """A point where an object matters: on the straight tool line, or on
+    the arm's axis at a state of its obstacle-free sweep."""
+    if rng.random() < 0.5 or not sweep:
+        t = rng.uniform(0.25, 0.75)
+        return [s + t * (g - s) for s, g in zip(start, goal)]
+    pts = sweep[rng.randint(3, len(sweep) - 4)]
+    segs = [(a, b) for a, b in zip(pts, pts[1:]) if math.dist(a, b) > 0.02]
+    a, b = rng.choices(segs, weights=[math.dist(a, b) for a, b in segs])[0]
+    t = rng.random()
+    return [p + t * (q - p) for p, q in zip(a, b)]
+
+
+def primitive(rng, centre, planar):
+    """(a primitive in the file's keys, its bounding radius)."""
+    kind = rng.choice(("box", "cylinder", "sphere"))
+    if planar:  # across the arm's plane
+        x, z = centre[0], centre[2]
+        if kind == "box":
+            a, c = rng.uniform(0.03, 0.07), rng.uniform(0.03, 0.07)
+            return {"type": "box", "xyz": [x, 0, z], "rpy": [0, rng.uniform(-0.8, 0.8), 0],
+                    "size": [a, 0.2, c]}, math.hypot(a, c)
+        if kind == "cylinder":
+            r = rng.uniform(0.03, 0.06)
+            return {"type": "cylinder", "xyz": [x, 0, z], "rpy": [math.pi / 2, 0, 0],
+                    "size": [r, 0.2]}, r
+        r = rng.uniform(0.04, 0.08)
+        return {"type": "sphere", "xyz": [x, 0, z], "size": [r]}, r
+    rpy = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+    if kind == "box":
+        s = [rng.uniform(0.03, 0.08) for _ in range(3)]
+        return {"type": "box", "xyz": centre, "rpy": rpy, "size": s}, math.hypot(*s)
+    if kind == "cylinder":
+        r, h = rng.uniform(0.03, 0.06), rng.uniform(0.05, 0.15)
+        return {"type": "cylinder", "xyz": centre, "rpy": rpy, "size": [r, h]}, math.hypot(r, h)
+    r = rng.uniform(0.04, 0.09)
+    return {"type": "sphere", "xyz": centre, "size": [r]}, r
+
+
+def place_objects(rng, arm, start, goal, sweep):
     objects = []
-    for k in range(rng.randint(1, 3)):
-        t = rng.uniform(0.3, 0.7)
-        cx = START[0] + t * (goal[0] - START[0])
-        cz = START[1] + t * (goal[1] - START[1])
-        # Off the straight line by up to 15 cm either side.
-        nx, nz = -(goal[1] - START[1]), goal[0] - START[0]
-        n = math.hypot(nx, nz)
-        off = rng.uniform(-0.15, 0.15)
-        cx += off * nx / n
-        cz += off * nz / n
-        if rng.random() < 0.5:
-            prim = {"type": "box", "xyz": [cx, 0, cz], "rpy": [0, rng.uniform(-0.8, 0.8), 0],
-                    "size": [rng.uniform(0.03, 0.07), 0.2, rng.uniform(0.03, 0.07)]}
-        else:
-            # Axis along y, across the arm's plane.
-            prim = {"type": "cylinder", "xyz": [cx, 0, cz], "rpy": [math.pi / 2, 0, 0],
-                    "size": [rng.uniform(0.03, 0.06), 0.2]}
-        objects.append({"name": f"o{k}", "primitives": [prim]})
-    sc["name"] = "random"
-    sc["objects"] = objects
-    sc["plan"] = [{"op": "move", "goal": [goal[0], 0, goal[1]], "tolerance": 0.01,
-                   "timeout": 10}]
-    return sc
+    for k in range(rng.randint(*arm["objects"])):
+        for _ in range(50):
+            c = anchor(rng, start, goal, sweep)
+            off = [rng.gauss(0, 1) for _ in range(3)]
+            if arm["planar"]:
+                off[1] = 0.0
+            n, u = math.sqrt(sum(v * v for v in off)) or 1.0, rng.uniform(0, 0.1)
+            c = [p + u * v / n for p, v in zip(c, off)]
+            prim, bound = primitive(rng, c, arm["planar"])
+            if min(math.dist(prim["xyz"], goal), math.dist(prim["xyz"], start)) > bound + CLEAR_GOAL:
+                objects.append({"name": f"o{k}", "primitives": [prim]})
+                break
+    return objects
+
+
+def write(sc, path):
+    with open(path, "w") as f:
+        json.dump(sc, f, indent=1)
+
+
+def make_scene(rng, arm, base, tmp, tag, seed):
+    """A scene with a reachable goal and its objects: (scene, path), or
+    None when the goal is out of reach (drawn again)."""
+    sc = json.loads(json.dumps(base))
+    sc["name"] = tag
+    sc["plan"] = [{"op": "move", "goal": draw_goal(rng, arm), "tolerance": 0.01, "timeout": 10}]
+    path = os.path.join(tmp, tag + ".json")
+    write(sc, path)
+    rc, free = certify(path, seed, 0.5, path + ".free.json")
+    if rc != 0:
+        return None  # no goal configuration even without objects
+    sweep = free["ops"][0]["sweep"]
+    start, goal = sweep[0][-1], sc["plan"][0]["goal"]
+    if math.dist(start, goal) < 0.3:
+        return None
+    sc["objects"] = place_objects(rng, arm, start, goal, sweep)
+    write(sc, path)
+    return sc, path
 
 
 def classify(summary):
@@ -80,61 +185,170 @@ def classify(summary):
         return "limit"
     if summary.get("outcome") == "done":
         return "reached"
-    return "stall"
+    return "stalled"
 
 
-def run_scene(sc, tmp, i):
-    path = os.path.join(tmp, f"scene{i}.json")
-    with open(path, "w") as f:
-        json.dump(sc, f, indent=1)
-    out = os.path.join(tmp, f"out{i}")
+def no_unlock_flag():
+    """['--no-unlock'] once ./firas run knows it (the strategic level), else []."""
+    proc = subprocess.run([FIRAS, "run", "--help"], capture_output=True, text=True)
+    return ["--no-unlock"] if "--no-unlock" in proc.stdout else []
+
+
+def run_scene(path, out, extra):
     # No frames (not looked at here); a watchdog that a loaded machine's
     # scheduling cannot trip (these runs judge avoidance, not the watchdog).
-    proc = subprocess.run([FIRAS, "run", "--no-render", "--watchdog-ms", "500",
-                           "--out", out, path], stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True)
-    if proc.returncode == 2:
-        return None, proc.stdout  # the loader refused it (e.g. start inside an object)
+    proc = subprocess.run([FIRAS, "run", "--no-render", "--watchdog-ms", "500", "--out", out]
+                          + extra + [path], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True)
     summary_path = os.path.join(out, "summary.json")
-    if not os.path.exists(summary_path):
-        sys.exit(f"random_scenes: scene {i} left no summary:\n{proc.stdout}")
+    if proc.returncode == 2 or not os.path.exists(summary_path):
+        sys.exit(f"random_scenes: {path} left no summary (status {proc.returncode}):\n{proc.stdout}")
     with open(summary_path) as f:
-        return json.load(f), proc.stdout
+        return json.load(f)
+
+
+def describe(summary):
+    t = summary["tasks"][-1] if summary["tasks"] else {}
+    return (f"{classify(summary)} (error {1e3 * t.get('final_distance_m', math.nan):.1f} mm, "
+            f"closest {1e3 * summary.get('min_distance_m', math.nan):.1f} mm, "
+            f"limit margin {summary['min_limit_margin']:.3f})")
+
+
+def certified_scene(rng, name, arm, base, tmp, i, args, stats):
+    """Draws scene i until the loader and the planner take its start:
+    (path, certify JSON, certified?)."""
+    while True:
+        tag = f"{name}_{i}" + (f"_{stats['redrawn']}" if stats["redrawn"] else "")
+        made = make_scene(rng, arm, base, tmp, tag, args.seed)
+        if made is None:
+            stats["redrawn"] += 1
+            continue
+        rc, cert = certify(made[1], args.seed, args.certify_time, made[1] + ".cert.json")
+        if rc == 2 or cert["ops"][0]["outcome"] == "start_invalid":
+            stats["redrawn"] += 1  # the start touches an object, or is within the margin
+            continue
+        return made[1], cert, rc == 0
+
+
+def run_arm(name, args, extra, results):
+    arm = ARMS[name]
+    base = firasc.scenario_file(os.path.join(ROOT, "scenarios", arm["file"]))
+    base["control"].update(CONTROL)
+    rng = random.Random(f"{args.seed}:{name}")
+    tmp = os.path.join(args.out, name)
+    os.makedirs(tmp, exist_ok=True)
+    stats = {"redrawn": 0, "uncertified": 0, "plan_times": [], "run_s": [],
+             "counts": {m: dict.fromkeys(OUTCOMES, 0) for m in args.modes}}
+    for i in range(args.count):
+        path, cert, ok = certified_scene(rng, name, arm, base, tmp, i, args, stats)
+        op = cert["ops"][0]
+        stats["plan_times"].append(op["planning_time_s"])
+        head = f"{name} scene {i}: "
+        if not ok:
+            stats["uncertified"] += 1
+            print(head + f"NOT certified ({op['outcome']}, {op['planning_time_s']:.2f} s): not run",
+                  flush=True)
+            continue
+        parts = []
+        for mode in args.modes:
+            t0 = time.monotonic()
+            s = run_scene(path, os.path.join(tmp, f"run{i}_{mode}"), extra[mode])
+            stats["run_s"].append(time.monotonic() - t0)
+            stats["counts"][mode][classify(s)] += 1
+            parts.append(f"{mode}: {describe(s)}")
+        print(head + f"certified in {op['planning_time_s']:.3f} s ({len(op['waypoints'])} waypoints); "
+              + "; ".join(parts), flush=True)
+    results[name] = stats
+
+
+def pct(v, n):
+    return f"{v} ({100 * v / n:.0f}%)" if n else "0"
+
+
+def table(results, args, same):
+    """The totals as markdown lines."""
+    lines = [f"Seed {args.seed}, {args.count} scenes generated per arm, certified by "
+             f"firas-certify (margin 1 cm, {args.certify_time:g} s per scene)."
+             + (" The strategic level is not in the runs yet (`./firas run` has no "
+                "`--no-unlock`): both modes are the same run of firas-plan." if same else ""),
+             "",
+             "| arm | mode | seed | generated | not certified (not run) | run | reached | "
+             "stalled (handed up) | contact | limit hit |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, st in results.items():
+        for mode in args.modes:
+            c = st["counts"][mode]
+            n = sum(c.values())
+            lines.append(f"| {name} | {mode} | {args.seed} | {args.count} | {st['uncertified']} | {n} | "
+                         + " | ".join(pct(c[k], n) for k in OUTCOMES) + " |")
+    lines += ["", "| arm | planner time per scene: median (s) | p95 (s) | max (s) | "
+              "scenes drawn again (start refused or within the margin, goal out of reach) |",
+              "|---|---|---|---|---|"]
+    for name, st in results.items():
+        t = sorted(st["plan_times"]) or [math.nan]
+        p95 = t[min(len(t) - 1, int(math.ceil(0.95 * len(t))) - 1)]
+        lines.append(f"| {name} | {statistics.median(t):.3f} | {p95:.3f} | {t[-1]:.3f} | "
+                     f"{st['redrawn']} |")
+    return lines
+
+
+def write_markdown(path, lines, args):
+    arms = ",".join(ARMS) if args.arm == "all" else args.arm
+    section = [MARKER_BEGIN, "## The randomized suite", "",
+               f"`./firas suite --seed {args.seed} --count {args.count} --arm {arms}` "
+               "(tools/random_scenes.py): obstacle scenes with boxes, cylinders and spheres "
+               "placed on the tool's straight path or the arm's sweep, each certified "
+               "solvable by the global planner (OMPL's RRTConnect in joint space, "
+               "decision/planner.h) before it runs; a scene not certified is counted apart "
+               "and not run. Outcomes from each run's log (the plant's contacts and joint "
+               "margins).", ""] + lines + [MARKER_END]
+    text = open(path).read() if os.path.exists(path) else ""
+    if MARKER_BEGIN in text and MARKER_END in text:
+        head, rest = text.split(MARKER_BEGIN, 1)
+        text = head + "\n".join(section) + rest.split(MARKER_END, 1)[1]
+    else:
+        text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
+    with open(path, "w") as f:
+        f.write(text)
+    print(f"wrote the randomized-suite section of {path}")
+
+
+def parse():
+    ap = argparse.ArgumentParser(description="the randomized suite (see the file's docstring)")
+    ap.add_argument("--arm", choices=list(ARMS) + ["all"], default="theta4")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--count", type=int, default=36, help="scenes generated per arm")
+    ap.add_argument("--mode", choices=list(MODES) + ["both"], default="both")
+    ap.add_argument("--certify-time", type=float, default=2.0, help="planner time per scene, s")
+    ap.add_argument("--out", help="keep the scenes and runs here")
+    ap.add_argument("--check", action="store_true")
+    ap.add_argument("--markdown", metavar="FILE")
+    args = ap.parse_args()
+    if args.count < 1 or args.seed < 1 or not args.certify_time > 0:
+        ap.error("--count and --seed must be >= 1, --certify-time > 0")
+    args.modes = MODES if args.mode == "both" else (args.mode,)
+    args.out = args.out or tempfile.mkdtemp(prefix="firas-random.")
+    return args
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--count", type=int, default=36)
-    ap.add_argument("--out", help="keep the scenes and runs here")
-    ap.add_argument("--check", action="store_true")
-    args = ap.parse_args()
-    base = firasc.scenario_file(os.path.join(ROOT, "scenarios", "theta4.json"))
-    base["control"].update(CONTROL)
-    rng = random.Random(args.seed)
-    tmp = args.out or tempfile.mkdtemp(prefix="firas-random.")
-    os.makedirs(tmp, exist_ok=True)
-    counts = {"reached": 0, "stall": 0, "contact": 0, "limit": 0}
-    i = refused = 0
-    while sum(counts.values()) < args.count:
-        sc = make_scene(rng, base)
-        summary, text = run_scene(sc, tmp, i)
-        i += 1
-        if summary is None:
-            refused += 1
-            if refused > 10 * args.count:
-                sys.exit("random_scenes: the loader refused too many scenes:\n" + text)
-            continue
-        c = classify(summary)
-        counts[c] += 1
-        t = summary["tasks"][0] if summary["tasks"] else {}
-        print(f"scene {i - 1}: {c:8s} final error {1e3 * t.get('final_distance_m', float('nan')):7.1f} mm, "
-              f"closest approach {1e3 * summary.get('min_distance_m', float('nan')):6.1f} mm, "
-              f"limit margin {summary['min_limit_margin']:.3f}", flush=True)
-    n = sum(counts.values())
-    print(f"{n} scenes (seed {args.seed}, {refused} refused by the loader): "
-          + ", ".join(f"{k} {v} ({100 * v / n:.0f}%)" for k, v in counts.items()))
-    if args.check and (counts["contact"] or counts["limit"]):
+    args = parse()
+    flag = no_unlock_flag()
+    extra = {"strategic": [], "execution": flag}
+    same = not flag
+    if same and len(args.modes) > 1:
+        print("random_scenes: ./firas run has no --no-unlock yet: both modes are the same run")
+    results = {}
+    for name in (ARMS if args.arm == "all" else [args.arm]):
+        run_arm(name, args, extra, results)
+    lines = table(results, args, same)
+    print("\n".join(lines))
+    print(f"scenes and runs in {args.out}")
+    if args.markdown:
+        write_markdown(args.markdown, lines, args)
+    bad = sum(st["counts"][m]["contact"] + st["counts"][m]["limit"]
+              for st in results.values() for m in args.modes)
+    if args.check and bad:
         sys.exit(1)
 
 

@@ -39,9 +39,11 @@ add_test(NAME run.saturation_without_barrier
           ${CMAKE_SOURCE_DIR}/scenarios/saturation.json j3)
 set_tests_properties(run.saturation_without_barrier PROPERTIES TIMEOUT 120)
 
-# A few dozen seeded scenes with boxes and cylinders between Theta 4 and its
-# goal: stalls are the strategic level's business, contacts and limit hits
-# fail the test (each run judged from its log by firas-summary).
+# A few dozen seeded Theta 4 scenes with boxes, cylinders and spheres on its
+# way, each certified solvable by firas-certify (the others are counted
+# apart, not run), each run in both modes: stalls are the strategic level's
+# business, contacts and limit hits fail the test (each run judged from its
+# log by firas-summary).
 add_test(NAME run.random_scenes
   COMMAND ${FIRAS_NETNS} env FIRAS_BUILD_DIR=${CMAKE_BINARY_DIR}
           python3 ${CMAKE_SOURCE_DIR}/tools/random_scenes.py --seed 1 --count 36 --check)
