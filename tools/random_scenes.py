@@ -34,7 +34,7 @@ FILE (docs/results.md), replacing the section if it is there. --check
 exits 1 if any run ended in contact or at a limit. usage:
   random_scenes.py [--arm theta4|ram|arm7|all] [--seed S] [--count N]
                    [--mode strategic|execution|both] [--certify-time S]
-                   [--out DIR] [--check] [--markdown FILE]
+                   [--certify-only] [--out DIR] [--check] [--markdown FILE]
 """
 import argparse
 import json
@@ -160,7 +160,8 @@ def write(sc, path):
 
 def make_scene(rng, arm, base, tmp, tag, seed):
     """A scene with a reachable goal and its objects: (scene, path), or
-    None when the goal is out of reach (drawn again)."""
+    the reason to draw it again ("unreachable", "near": within 0.3 m of
+    the start tool)."""
     sc = json.loads(json.dumps(base))
     sc["name"] = tag
     sc["plan"] = [{"op": "move", "goal": draw_goal(rng, arm), "tolerance": 0.01, "timeout": 10}]
@@ -168,11 +169,11 @@ def make_scene(rng, arm, base, tmp, tag, seed):
     write(sc, path)
     rc, free = certify(path, seed, 0.5, path + ".free.json")
     if rc != 0:
-        return None  # no goal configuration even without objects
+        return "unreachable"  # no goal configuration even without objects
     sweep = free["ops"][0]["sweep"]
     start, goal = sweep[0][-1], sc["plan"][0]["goal"]
     if math.dist(start, goal) < 0.3:
-        return None
+        return "near"
     sc["objects"] = place_objects(rng, arm, start, goal, sweep)
     write(sc, path)
     return sc, path
@@ -217,17 +218,17 @@ def describe(summary):
 def certified_scene(rng, name, arm, base, tmp, i, args, stats):
     """Draws scene i until the loader and the planner take its start:
     (path, certify JSON, certified?)."""
-    while True:
-        tag = f"{name}_{i}" + (f"_{stats['redrawn']}" if stats["redrawn"] else "")
-        made = make_scene(rng, arm, base, tmp, tag, args.seed)
-        if made is None:
-            stats["redrawn"] += 1
+    for k in range(1000):
+        made = make_scene(rng, arm, base, tmp, f"{name}_{i}_{k}", args.seed)
+        if isinstance(made, str):
+            stats["redrawn"][made] += 1
             continue
         rc, cert = certify(made[1], args.seed, args.certify_time, made[1] + ".cert.json")
         if rc == 2 or cert["ops"][0]["outcome"] == "start_invalid":
-            stats["redrawn"] += 1  # the start touches an object, or is within the margin
+            stats["redrawn"]["start"] += 1  # the start touches an object, or is within the margin
             continue
         return made[1], cert, rc == 0
+    sys.exit(f"random_scenes: {name} scene {i}: 1000 draws, none usable")
 
 
 def run_arm(name, args, extra, results):
@@ -237,17 +238,22 @@ def run_arm(name, args, extra, results):
     rng = random.Random(f"{args.seed}:{name}")
     tmp = os.path.join(args.out, name)
     os.makedirs(tmp, exist_ok=True)
-    stats = {"redrawn": 0, "uncertified": 0, "plan_times": [], "run_s": [],
+    stats = {"redrawn": dict.fromkeys(("unreachable", "near", "start"), 0), "uncertified": 0,
+             "detour": 0, "plan_times": [], "run_s": [],
              "counts": {m: dict.fromkeys(OUTCOMES, 0) for m in args.modes}}
     for i in range(args.count):
         path, cert, ok = certified_scene(rng, name, arm, base, tmp, i, args, stats)
         op = cert["ops"][0]
         stats["plan_times"].append(op["planning_time_s"])
+        stats["detour"] += len(op["waypoints"]) > 2
         head = f"{name} scene {i}: "
         if not ok:
             stats["uncertified"] += 1
             print(head + f"NOT certified ({op['outcome']}, {op['planning_time_s']:.2f} s): not run",
                   flush=True)
+            continue
+        if args.certify_only:
+            print(head + f"certified in {op['planning_time_s']:.3f} s", flush=True)
             continue
         parts = []
         for mode in args.modes:
@@ -281,21 +287,26 @@ def table(results, args, same):
             n = sum(c.values())
             lines.append(f"| {name} | {mode} | {args.seed} | {args.count} | {st['uncertified']} | {n} | "
                          + " | ".join(pct(c[k], n) for k in OUTCOMES) + " |")
-    lines += ["", "| arm | planner time per scene: median (s) | p95 (s) | max (s) | "
-              "scenes drawn again (start refused or within the margin, goal out of reach) |",
-              "|---|---|---|---|---|"]
+    lines += ["", "Drawn again before certification (not counted among the scenes): a goal "
+              "the planner's IK cannot reach even without objects, a goal within 0.3 m of the "
+              "start, a start that touches an object or is within the margin of one.", "",
+              "| arm | planner time per scene: median (s) | p95 (s) | max (s) | "
+              "certified path with a detour (> 2 waypoints: the objects are in the way) | "
+              "drawn again: goal out of reach | goal near the start | start not clear |",
+              "|---|---|---|---|---|---|---|---|"]
     for name, st in results.items():
         t = sorted(st["plan_times"]) or [math.nan]
         p95 = t[min(len(t) - 1, int(math.ceil(0.95 * len(t))) - 1)]
+        r = st["redrawn"]
+        ok = args.count - st["uncertified"]
         lines.append(f"| {name} | {statistics.median(t):.3f} | {p95:.3f} | {t[-1]:.3f} | "
-                     f"{st['redrawn']} |")
+                     f"{pct(st['detour'], ok)} | {r['unreachable']} | {r['near']} | {r['start']} |")
     return lines
 
 
 def write_markdown(path, lines, args):
-    arms = ",".join(ARMS) if args.arm == "all" else args.arm
     section = [MARKER_BEGIN, "## The randomized suite", "",
-               f"`./firas suite --seed {args.seed} --count {args.count} --arm {arms}` "
+               f"`./firas suite --seed {args.seed} --count {args.count} --arm {args.arm} --markdown` "
                "(tools/random_scenes.py): obstacle scenes with boxes, cylinders and spheres "
                "placed on the tool's straight path or the arm's sweep, each certified "
                "solvable by the global planner (OMPL's RRTConnect in joint space, "
@@ -322,6 +333,8 @@ def parse():
     ap.add_argument("--certify-time", type=float, default=2.0, help="planner time per scene, s")
     ap.add_argument("--out", help="keep the scenes and runs here")
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--certify-only", action="store_true",
+                    help="generate and certify the scenes, run none")
     ap.add_argument("--markdown", metavar="FILE")
     args = ap.parse_args()
     if args.count < 1 or args.seed < 1 or not args.certify_time > 0:
@@ -335,7 +348,7 @@ def main():
     args = parse()
     flag = no_unlock_flag()
     extra = {"strategic": [], "execution": flag}
-    same = not flag
+    same = not flag and "execution" in args.modes
     if same and len(args.modes) > 1:
         print("random_scenes: ./firas run has no --no-unlock yet: both modes are the same run")
     results = {}
