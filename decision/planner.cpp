@@ -74,6 +74,14 @@ double clearance_at(firas_planner *p, const double *q, double spacing)
   return c.distance - 0.5 * spacing;
 }
 
+bool all_finite(const double *v, int n)
+{
+  for (int j = 0; j < n; j++)
+    if (!std::isfinite(v[j]))
+      return false;
+  return true;
+}
+
 bool inside_limits(const firas_planner *p, const double *q, double margin)
 {
   for (int j = 0; j < p->n; j++)
@@ -374,9 +382,8 @@ firas_status_t firas_planner_state_valid(firas_planner_t *planner, const double 
   firas_planner_options_t o = opt ? *opt : firas_planner_options_default();
   if (!planner || !q || !valid || !options_ok(planner, o))
     return FIRAS_ERR_INVALID_ARG;
-  for (int j = 0; j < planner->n; j++)
-    if (!std::isfinite(q[j]))
-      return FIRAS_ERR_NONFINITE;
+  if (!all_finite(q, planner->n))
+    return FIRAS_ERR_NONFINITE;
   double c = clearance_at(planner, q, o.clearance_spacing_m);
   *valid = inside_limits(planner, q, o.joint_margin) && c >= o.margin_m;
   if (clearance_m)
@@ -394,10 +401,7 @@ firas_status_t firas_planner_plan(firas_planner_t *planner, const double *q_star
   firas_planner_options_t o = opt ? *opt : firas_planner_options_default();
   if (!planner || !q_start || !goal || !options_ok(planner, o))
     return FIRAS_ERR_INVALID_ARG;
-  for (int j = 0; j < planner->n; j++)
-    if (!std::isfinite(q_start[j]))
-      return FIRAS_ERR_NONFINITE;
-  if (!std::isfinite(goal[0]) || !std::isfinite(goal[1]) || !std::isfinite(goal[2]))
+  if (!all_finite(q_start, planner->n) || !all_finite(goal, 3))
     return FIRAS_ERR_NONFINITE;
   double t0 = now_s();
   out->num_joints = planner->n;
