@@ -16,3 +16,9 @@ add_executable(test_model_kdl ${CMAKE_CURRENT_LIST_DIR}/test_model_kdl.cpp)
 target_link_libraries(test_model_kdl PRIVATE firas_test_fixtures firas_kdl
   firas_check_main Eigen3::Eigen)
 add_test(NAME model.against_kdl COMMAND test_model_kdl)
+
+# firas_attitude_check: which arms can hold an attitude of the tool frame.
+add_executable(test_attitude ${CMAKE_CURRENT_LIST_DIR}/test_attitude.c ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_attitude PRIVATE firas_test_fixtures firas_check_main m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+add_test(NAME model.attitude_rank COMMAND test_attitude)

@@ -16,6 +16,8 @@
 #ifndef FIRAS_MODEL_H
 #define FIRAS_MODEL_H
 
+#include <stddef.h>
+
 #include "firas/scenario.h"
 #include "firas/status.h"
 
@@ -130,6 +132,68 @@ firas_status_t firas_kinetic_energy(const firas_model_t *model,
  *  origin). */
 firas_status_t firas_potential_energy(const firas_model_t *model,
                                       const firas_data_t *data, double *U);
+
+/** firas_attitude_check()'s verdict and the ranks it came from. */
+typedef struct {
+  int holds;     /**< 1: the arm can hold the attitude at this q */
+  int needed;    /**< rotations needed beyond the tool point: 2 AXIS, 3 FRAME */
+  int extra;     /**< rank [J; P J_w] - rank J at this q */
+  int tool_rank; /**< rank J */
+  int on_cone;   /**< AXIS with extra 1 and one rotation axis: direction on its cone */
+} firas_attitude_rank_t;
+
+/**
+ * Whether the arm can hold an attitude of its tool frame (the last link's)
+ * while its tool point goes where it is sent, judged at the configuration
+ * of the last firas_fk() (local: a rank at that q, not a reachability
+ * proof). The same function for every level: execution drops an EXEC_TASK
+ * it says no to, strategic refuses the ACTION.
+ *
+ * With J the tool point's Jacobian (3 x n) and J_w the tool frame's
+ * angular Jacobian, the attitude needs rotations of the tool frame that
+ * leave the tool point alone: P J_w restricted to the null space of J,
+ * P = the two unit directions orthogonal to a = R tool_axis (AXIS: turning
+ * about a itself does not move the axis) or the identity (FRAME). Their
+ * number is
+ *     extra = rank [J / |J|_F; P J_w] - rank J
+ * (singular values above 1e-6 of the largest; J scaled to unit Frobenius
+ * norm so that metres and radians weigh alike), and the arm holds
+ *  - FRAME when extra = 3;
+ *  - AXIS when extra = 2, or when extra = 1 and the rotations available
+ *    with the tool point fixed, W = J_w N (N: null space of J), are the one
+ *    axis w (rank W = 1) and `direction` lies on the cone the tool axis
+ *    sweeps about w: |d.w - a.w| <= 1e-6. This is the planar case: Theta
+ *    4 (every joint about y) turns its axis about y only, so the plain
+ *    rank refuses every axis (extra 1 < 2), while an axis in the arm's
+ *    plane toward a direction in that plane is held; a direction with a y
+ *    component the axis does not have is refused.
+ * A FRAME on a planar arm is always refused; so is anything at a q where
+ * the rank drops (a singularity), which the caller sees in `out`.
+ * Does not allocate (fixed-size Eigen SVDs; ~10 us for 6 joints).
+ *
+ * @param kind       FIRAS_ATTITUDE_AXIS or FIRAS_ATTITUDE_FRAME
+ *                   (FIRAS_ATTITUDE_NONE: always held, out->needed 0)
+ * @param tool_axis  AXIS: the axis in the tool frame (non-zero, normalised
+ *                   here); unused (may be NULL) otherwise
+ * @param direction  AXIS: the world direction it is drawn to (non-zero,
+ *                   normalised here); unused (may be NULL) otherwise
+ * @param out        receives the verdict and the ranks
+ * @param why        when not held, one line such as "attitude AXIS needs 2
+ *                   rotations of the tool frame beyond the tool point, the
+ *                   arm has 1 at this q (rank 3, tool point 2), and
+ *                   direction [0 1 0] is off the cone its axis sweeps about
+ *                   [0 1 0]"; may be NULL (len 0)
+ * @return FIRAS_OK (the verdict is in out->holds); FIRAS_ERR_INVALID_ARG
+ *         (NULL model, data or out; an unknown kind; a NULL or zero vector
+ *         for AXIS); FIRAS_ERR_NONFINITE (a non-finite vector).
+ */
+firas_status_t firas_attitude_check(const firas_model_t *model,
+                                    const firas_data_t *data,
+                                    firas_attitude_kind_t kind,
+                                    const double tool_axis[3],
+                                    const double direction[3],
+                                    firas_attitude_rank_t *out, char *why,
+                                    size_t len);
 
 #ifdef __cplusplus
 }
