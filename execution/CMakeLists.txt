@@ -1,6 +1,7 @@
 # The execution level: the control law (C++17/Eigen behind
 # execution/include/firas/control.h), the process logic (C11) and the process.
-add_library(firas_control STATIC control.cpp control_field.cpp control_step.cpp)
+add_library(firas_control STATIC control.cpp control_field.cpp control_step.cpp
+  control_attitude.cpp)
 target_include_directories(firas_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_control PUBLIC firas_model PRIVATE Eigen3::Eigen)
 set_target_properties(firas_control PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -40,9 +40,10 @@ struct firas_control {
   double M_raw[kMax * kMax];
   double tau_g[kMax];
   double Jk_raw[3 * kMax];
+  double Jw_raw[3 * kMax]; // the tool frame's angular Jacobian (attitude)
 
-  MatN M, Linv, D, A, Dv;
-  Mat3N J, Jk;
+  MatN M, Linv, D, A, Dv, K;
+  Mat3N J, Jk, Jw;
   VecN qd, s, tau, tau_v, b;
 
   // The field of forces (copied in by firas_control_set_field), its objects
@@ -106,7 +107,7 @@ struct firas_control {
 
   explicit firas_control(int nj)
       : n(nj), M(nj, nj), Linv(nj, nj), D(nj, nj), A(nj, nj), Dv(nj, nj),
-        J(3, nj), Jk(3, nj), qd(nj), s(nj), tau(nj), tau_v(nj), b(nj),
+        K(nj, nj), J(3, nj), Jk(3, nj), Jw(3, nj), qd(nj), s(nj), tau(nj), tau_v(nj), b(nj),
         llt(nj), eig(nj)
   {
   }
@@ -121,6 +122,27 @@ struct FieldInfo {
   double margin = FIRAS_CONTROL_FAR;
   int margin_joint = -1;
 };
+
+// The attitude and posture terms of a task at the current configuration
+// (control_attitude.cpp), before the stiffness scale: the torque on the
+// tool frame m (N.m, world; F_att = J_w' (scale m) - the xi_o part of D),
+// the joint torque fq = -K_q (q - q_d), their potentials and the error.
+struct AttPost {
+  bool att = false, post = false; // which terms the task has
+  Vec3 m = Vec3::Zero();
+  double Vatt = 0.0, err = 0.0;   // J (gain k_o, unscaled), rad
+  VecN fq;
+  double Vq = 0.0;                // J (unscaled)
+};
+
+// Fills ap (and c->Jw with an attitude) from c->data's fk at q.
+firas_status_t attitude_posture(firas_control_t *c, const firas_control_task_t *task,
+                                const double *q, AttPost *ap);
+
+// The task's attitude and posture values, judged (control_attitude.cpp):
+// FIRAS_OK, FIRAS_ERR_NONFINITE or FIRAS_ERR_INVALID_ARG.
+firas_status_t check_attitude_posture(const firas_control_t *c,
+                                      const firas_control_task_t *task);
 
 // Radius of a ball about the primitive's frame origin holding its true shape
 // (control_field.cpp; set_field keeps one per primitive to prune distances).

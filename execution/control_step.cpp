@@ -21,6 +21,7 @@ struct Tick {
   int nsat = 0;             // joints beyond their effort
   unsigned satmask = 0;
   FieldInfo fi;
+  AttPost ap;               // attitude and posture (unscaled)
 };
 
 firas_status_t check_inputs(const firas_control_t *c, const firas_control_task_t *task,
@@ -35,7 +36,7 @@ firas_status_t check_inputs(const firas_control_t *c, const firas_control_task_t
   for (int j = 0; j < c->n; j++)
     if (!std::isfinite(q[j]) || !std::isfinite(qd_in[j]))
       return FIRAS_ERR_NONFINITE;
-  return FIRAS_OK;
+  return check_attitude_posture(c, task);
 }
 
 // The model at (q, qd): tool x, J, gravity torque, M and its factor.
@@ -71,8 +72,7 @@ firas_status_t model_at(firas_control_t *c, const double *q, const double *qd_in
   return FIRAS_OK;
 }
 
-// F_a's Cartesian force on the tool, -Kp (x - x_F), with its stiffness guard.
-// F_a is a spring of joint stiffness K = J' Kp J; integrated explicitly it
+// The stiffness guard, a factor on the springs. F_a is a spring of joint stiffness K = J' Kp J; integrated explicitly it
 // is stable for dt omega < 2 (omega^2 = lambda_max(M^-1 K); with the
 // damping bound below the combined condition of semi-implicit Euler, a + 2b
 // < 4 with a = (dt omega)^2, b = dt d/m <= alpha, still leaves margin at
@@ -81,23 +81,49 @@ firas_status_t model_at(firas_control_t *c, const double *q, const double *qd_in
 // practice; it is here so that no gain can make the loop diverge. The
 // nonzero eigenvalues of M^-1 J'KpJ are those of the 3x3
 // Kp^1/2 (J M^-1 J') Kp^1/2, so the check is cheap.
-Vec3 attraction(firas_control_t *c, const firas_control_task_t *task, Tick *t)
+// With an attitude or a posture the springs are K = J'KpJ + k_o Jw'Jw +
+// K_q (k_o I bounds the Hessian of V_att in the tool frame's rotation, for
+// both kinds), checked whole on the n x n L^-1 K L^-T; one factor scales
+// all three stiffnesses (the potentials stay potentials, scaled alike).
+double stiffness_scale(firas_control_t *c, const firas_control_task_t *task,
+                       const AttPost &ap, const Vec3 &kp)
 {
   const double dt = c->opt.dt_s;
+  if (!ap.att && !ap.post) {
+    const Mat3N JLt = c->J * c->Linv.transpose(); // J L^-T
+    const Vec3 kps = kp.cwiseSqrt();
+    const Mat3 K3 = kps.asDiagonal() * (JLt * JLt.transpose()) * kps.asDiagonal();
+    const double trK = K3.trace(); // >= lambda_max: skips the solve when small
+    if (dt * dt * trK > c->opt.stiffness_margin) {
+      c->eig3.computeDirect(K3, Eigen::EigenvaluesOnly);
+      const double lam = c->eig3.eigenvalues().maxCoeff();
+      if (dt * dt * lam > c->opt.stiffness_margin)
+        return c->opt.stiffness_margin / (dt * dt * lam);
+    }
+    return 1.0;
+  }
+  c->K.noalias() = c->J.transpose() * kp.asDiagonal() * c->J;
+  if (ap.att)
+    c->K.noalias() += task->attitude_gain * (c->Jw.transpose() * c->Jw);
+  for (int j = 0; ap.post && j < c->n; j++)
+    c->K(j, j) += task->posture_kq[j];
+  c->A.noalias() = c->Linv * c->K * c->Linv.transpose();
+  if (dt * dt * c->A.trace() > c->opt.stiffness_margin) {
+    c->eig.compute(c->A, Eigen::EigenvaluesOnly);
+    const double lam = c->eig.eigenvalues().maxCoeff();
+    if (dt * dt * lam > c->opt.stiffness_margin)
+      return c->opt.stiffness_margin / (dt * dt * lam);
+  }
+  return 1.0;
+}
+
+// F_a's Cartesian force on the tool, -Kp (x - x_F), scaled by the guard.
+Vec3 attraction(firas_control_t *c, const firas_control_task_t *task, Tick *t)
+{
   const Vec3 xv(t->x[0], t->x[1], t->x[2]);
   t->e = xv - Vec3(task->goal[0], task->goal[1], task->goal[2]);
   const Vec3 kp(task->kp[0], task->kp[1], task->kp[2]);
-  const Mat3N JLt = c->J * c->Linv.transpose(); // J L^-T
-  const Vec3 kps = kp.cwiseSqrt();
-  const Mat3 K3 = kps.asDiagonal() * (JLt * JLt.transpose()) * kps.asDiagonal();
-  double stiff_scale = 1.0;
-  const double trK = K3.trace(); // >= lambda_max: skips the solve when small
-  if (dt * dt * trK > c->opt.stiffness_margin) {
-    c->eig3.computeDirect(K3, Eigen::EigenvaluesOnly);
-    const double lam = c->eig3.eigenvalues().maxCoeff();
-    if (dt * dt * lam > c->opt.stiffness_margin)
-      stiff_scale = c->opt.stiffness_margin / (dt * dt * lam);
-  }
+  const double stiff_scale = stiffness_scale(c, task, t->ap, kp);
   const Vec3 &e = t->e;
   const Vec3 fx = -stiff_scale * kp.cwiseProduct(e); // Cartesian force on the tool
   t->Va = 0.5 * stiff_scale * e.dot(kp.cwiseProduct(e));
@@ -105,7 +131,8 @@ Vec3 attraction(firas_control_t *c, const firas_control_task_t *task, Tick *t)
   return fx;
 }
 
-// Damping D = xi1 I + xi2 J'J into c->D, bounded (see control.h).
+// Damping D = xi1 I + xi2 J'J (+ xi_o Jw'Jw with an attitude) into c->D,
+// bounded (see control.h).
 // Per joint first, so one light wrist does not take the damping away from
 // the heavy joints; then a common factor for what the coupling adds,
 // because the diagonal bound alone allows lambda_max(M^-1 D') up to
@@ -120,6 +147,8 @@ void damping(firas_control_t *c, const firas_control_task_t *task, Tick *t)
   const double dt = c->opt.dt_s;
   c->D.noalias() = task->xi2 * (c->J.transpose() * c->J);
   c->D.diagonal().array() += task->xi1;
+  if (t->ap.att) // the attitude's damping: -xi_o Jw' omega, bounded with the rest
+    c->D.noalias() += task->attitude_damping * (c->Jw.transpose() * c->Jw);
   const double alpha = c->opt.damping_margin;
   for (int j = 0; j < n; j++) {
     const double djj = c->D(j, j);
@@ -236,6 +265,9 @@ void report(const firas_control_t *c, const Tick &t, firas_control_info_t *info)
   info->limit_energy = fi.Vlim;
   info->min_limit_margin = fi.margin;
   info->limit_joint = fi.margin_joint;
+  info->attitude_error = t.ap.err;
+  info->attitude_energy = t.stiff_scale * t.ap.Vatt;
+  info->posture_energy = t.stiff_scale * t.ap.Vq;
 }
 
 } // namespace
@@ -248,13 +280,20 @@ firas_status_t control_tick(firas_control_t *c, const firas_control_task_t *task
   firas_status_t st = check_inputs(c, task, q, qd_in);
   if (st == FIRAS_OK)
     st = model_at(c, q, qd_in, &t);
+  if (st == FIRAS_OK)
+    st = attitude_posture(c, task, q, &t.ap);
   if (st != FIRAS_OK)
     return st;
   const Vec3 fx = attraction(c, task, &t);
   damping(c, task, &t);
-  // tau = F_a + F_g + F_d, + F_o + F_lim + F_v, then the outgoing check
+  // tau = F_a + F_g + F_d, + F_att + F_q, + F_o + F_lim + F_v, then the
+  // outgoing check (F_att's damping is in D)
   c->tau.noalias() = c->J.transpose() * fx;
   c->tau.noalias() -= c->D * c->qd;
+  if (t.ap.att)
+    c->tau.noalias() += c->Jw.transpose() * (t.stiff_scale * t.ap.m);
+  if (t.ap.post)
+    c->tau += t.stiff_scale * t.ap.fq;
   for (int j = 0; j < c->n; j++)
     c->tau(j) += c->tau_g[j];
   if ((st = field_forces(c, q, &t.fi)) != FIRAS_OK)

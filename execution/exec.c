@@ -15,19 +15,26 @@
 
 struct exec_node {
   const firas_model_t *model;
+  firas_data_t *data; /* the attitude check's kinematics (the tick's thread) */
   firas_control_t *ctl;
   int n;
   int status_every;
   FILE *log;
 
-  /* ARM_STATE freshness */
+  /* ARM_STATE freshness, and the last state's q (the attitude check's) */
   int have_state;
   int64_t last_tick, last_utime;
+  double last_q[FIRAS_MAX_JOINTS];
 
-  /* task: current, and the one that replaces it at the next state */
+  /* task: current, and the one that replaces it at the next state; each
+   * with what the control law is given (its attitude and posture) */
   int have_task, have_pending;
   firas_exec_task_t task, pending;
+  firas_control_task_t ctask, pending_ctask;
   int64_t latest_task_id; /* highest id accepted (current or pending) */
+  /* highest id admitted before any state: its attitude is judged at the
+   * first state instead (exec.h) */
+  int64_t unchecked_upto;
 
   /* status state machine (sim time, us) */
   int8_t state;
@@ -52,6 +59,7 @@ struct exec_node {
    * the collector once it is PREP_DONE */
   int64_t admitted_task_id;
   firas_exec_task_t prep_task;
+  firas_control_task_t prep_ctask;
   firas_status_t prep_status;
   char prep_why[200];
   atomic_int prep_state;
@@ -89,7 +97,10 @@ firas_status_t exec_node_create(const firas_model_t *model,
   firas_control_options_t o = copt ? *copt : firas_control_options_default();
   o.log = log;
   firas_status_t st = firas_control_create(model, &o, &nd->ctl);
+  if (st == FIRAS_OK)
+    st = firas_data_create(model, &nd->data);
   if (st != FIRAS_OK) {
+    firas_control_destroy(nd->ctl);
     free(nd);
     return st;
   }
@@ -117,6 +128,7 @@ void exec_node_destroy(exec_node_t *node)
   if (!node)
     return;
   firas_control_destroy(node->ctl);
+  firas_data_destroy(node->data);
   free(node);
 }
 
@@ -141,6 +153,23 @@ static void drop_task(exec_node_t *nd, int64_t id, const char *why)
     drop(nd, "EXEC_TASK: %s", why);
 }
 
+/* 1 when the arm can hold t's attitude at q (or t has none), else 0 with
+ * the reason in why (firas_attitude_check, model.h). */
+static int attitude_holds(exec_node_t *nd, const firas_exec_task_t *t,
+                          const double *q, char *why, size_t len)
+{
+  if (t->attitude == FIRAS_EXEC_TASK_T_ATTITUDE_NONE)
+    return 1;
+  firas_attitude_rank_t r = {0};
+  firas_status_t st = firas_fk(nd->model, nd->data, q);
+  if (st == FIRAS_OK)
+    st = firas_attitude_check(nd->model, nd->data, (firas_attitude_kind_t)t->attitude,
+                              t->tool_axis, t->attitude_direction, &r, why, len);
+  if (st != FIRAS_OK)
+    snprintf(why, len, "attitude not judged at the arm's q (%s)", firas_strerror(st));
+  return st == FIRAS_OK && r.holds;
+}
+
 exec_task_result_t exec_task_admit(exec_node_t *nd, const firas_exec_task_t *t)
 {
   if (t->task_id > 0 && t->task_id < nd->admitted_task_id) {
@@ -150,13 +179,41 @@ exec_task_result_t exec_task_admit(exec_node_t *nd, const firas_exec_task_t *t)
   }
   if (t->task_id > 0 && t->task_id == nd->admitted_task_id)
     return EXEC_TASK_REPEAT;
-  char why[200];
-  if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK) {
+  char why[300];
+  if (firas_task_check_header(t, why, sizeof why) != FIRAS_OK ||
+      (nd->have_state && !attitude_holds(nd, t, nd->last_q, why, sizeof why))) {
     drop_task(nd, t->task_id, why);
     return EXEC_TASK_DROPPED;
   }
+  if (!nd->have_state)
+    nd->unchecked_upto = t->task_id;
   nd->admitted_task_id = t->task_id;
   return EXEC_TASK_PREPARE;
+}
+
+/* What the control law is given for t (the posture copied: t's arrays are
+ * the caller's). t has passed firas_task_check_header and
+ * firas_task_to_field (which judged the posture). */
+static void control_task_of(const firas_exec_task_t *t, firas_control_task_t *ct)
+{
+  memset(ct, 0, sizeof *ct);
+  memcpy(ct->goal, t->goal, sizeof ct->goal);
+  memcpy(ct->kp, t->kp, sizeof ct->kp);
+  ct->xi1 = t->xi1;
+  ct->xi2 = t->xi2;
+  ct->attitude = (firas_attitude_kind_t)t->attitude;
+  if (ct->attitude != FIRAS_ATTITUDE_NONE) {
+    memcpy(ct->tool_axis, t->tool_axis, sizeof ct->tool_axis);
+    memcpy(ct->attitude_direction, t->attitude_direction, sizeof ct->attitude_direction);
+    memcpy(ct->attitude_rpy, t->attitude_rpy, sizeof ct->attitude_rpy);
+    ct->attitude_gain = t->attitude_gain;
+    ct->attitude_damping = t->attitude_damping;
+  }
+  ct->num_posture = t->num_posture;
+  for (int j = 0; j < t->num_posture && j < FIRAS_MAX_JOINTS; j++) {
+    ct->posture_q[j] = t->posture_q[j];
+    ct->posture_kq[j] = t->posture_kq[j];
+  }
 }
 
 int exec_task_prepare(exec_node_t *nd, const firas_exec_task_t *t)
@@ -175,10 +232,14 @@ int exec_task_prepare(exec_node_t *nd, const firas_exec_task_t *t)
                firas_strerror(nd->prep_status));
   }
   nd->prep_task = *t;
-  /* the arrays are the caller's: the field holds our copy */
+  if (nd->prep_status == FIRAS_OK)
+    control_task_of(t, &nd->prep_ctask);
+  /* the arrays are the caller's: the field and prep_ctask hold our copy */
   nd->prep_task.objects = NULL;
   nd->prep_task.psps = NULL;
   nd->prep_task.rho_q = NULL;
+  nd->prep_task.posture_q = NULL;
+  nd->prep_task.posture_kq = NULL;
   atomic_store_explicit(&nd->prep_state, PREP_DONE, memory_order_release);
   return 1;
 }
@@ -191,6 +252,7 @@ exec_task_result_t exec_task_collect(exec_node_t *nd)
   exec_task_result_t r = EXEC_TASK_ACCEPTED;
   if (nd->prep_status == FIRAS_OK && firas_control_swap_field(nd->ctl)) {
     nd->pending = nd->prep_task;
+    nd->pending_ctask = nd->prep_ctask;
     nd->have_pending = 1;
     nd->latest_task_id = id;
   } else {
@@ -210,6 +272,22 @@ exec_task_result_t exec_on_task(exec_node_t *nd, const firas_exec_task_t *t)
     return r;
   exec_task_prepare(nd, t);
   return exec_task_collect(nd);
+}
+
+void exec_describe_task(const firas_exec_task_t *t, char *buf, size_t len)
+{
+  static const char *const kinds[] = {"none", "axis", "frame"};
+  const int k = t->attitude >= 0 && t->attitude <= 2 ? t->attitude : 0;
+  snprintf(buf, len,
+           "task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
+           "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g; "
+           "attitude %s (gain %g, damping %g), posture %s",
+           (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2], t->kp[0],
+           t->kp[1], t->kp[2], t->xi1, t->xi2,
+           t->potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance" : "paper",
+           (int)t->num_objects, (int)t->num_psps, t->approach_speed, t->eta_q, kinds[k],
+           k ? t->attitude_gain : 0.0, k ? t->attitude_damping : 0.0,
+           t->num_posture > 0 ? "on" : "off");
 }
 
 const firas_exec_task_t *exec_node_task(const exec_node_t *nd)
@@ -310,6 +388,7 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
     o->damping_bounded = (int8_t)in->damping_bounded;
     o->damping_scale_min = in->damping_scale_min;
     o->num_saturated = in->num_saturated;
+    o->attitude_error = in->attitude_error;
   }
   o->messages_dropped = nd->drops.dropped;
   /* field figures since the previous status, then a fresh interval */
@@ -340,6 +419,23 @@ static void accumulate(exec_node_t *nd)
     nd->acc_margin = in->min_limit_margin;
 }
 
+/* A pending task admitted before any state has its attitude judged at
+ * the first state that would start it (exec.h); refused: dropped. No
+ * task can have run before it (none runs without a state), so nothing
+ * else changes; a resend of its id is judged again. */
+static int pending_attitude_holds(exec_node_t *nd, const exec_arm_state_t *s)
+{
+  const firas_exec_task_t *t = &nd->pending;
+  char why[300];
+  if (t->task_id > nd->unchecked_upto || attitude_holds(nd, t, s->q, why, sizeof why))
+    return 1;
+  drop_task(nd, t->task_id, why);
+  if (nd->admitted_task_id == t->task_id)
+    nd->admitted_task_id = nd->have_task ? nd->task.task_id : 0;
+  nd->latest_task_id = nd->have_task ? nd->task.task_id : 0;
+  return 0;
+}
+
 int exec_on_state(exec_node_t *nd, firas_status_t rc,
                   const exec_arm_state_t *s)
 {
@@ -348,13 +444,17 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
   nd->have_state = 1;
   nd->last_tick = s->tick;
   nd->last_utime = s->utime;
+  memcpy(nd->last_q, s->q, sizeof(double) * nd->n);
   nd->states_seen++;
   int out = 0;
   int periodic = nd->states_seen % nd->status_every == 0;
 
   int task_changed = 0;
+  if (nd->have_pending && !pending_attitude_holds(nd, s))
+    nd->have_pending = 0; /* dropped: the current task (if any) goes on */
   if (nd->have_pending) {
     nd->task = nd->pending;
+    nd->ctask = nd->pending_ctask;
     nd->have_pending = 0;
     nd->have_task = 1;
     nd->task_start_utime = s->utime;
@@ -372,13 +472,8 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
     return out;
   }
 
-  firas_control_task_t ct;
-  memcpy(ct.goal, nd->task.goal, sizeof ct.goal);
-  memcpy(ct.kp, nd->task.kp, sizeof ct.kp);
-  ct.xi1 = nd->task.xi1;
-  ct.xi2 = nd->task.xi2;
   firas_status_t st =
-      firas_control_step(nd->ctl, &ct, s->q, s->qd, nd->tau, &nd->info);
+      firas_control_step(nd->ctl, &nd->ctask, s->q, s->qd, nd->tau, &nd->info);
   if (st != FIRAS_OK) {
     /* no command: the plant's watchdog brakes rather than apply garbage */
     nd->control_failures++;

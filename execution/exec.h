@@ -63,7 +63,13 @@ enum { EXEC_SEND_COMMAND = 1, EXEC_SEND_STATUS = 2 };
  * arrays are copied). Validates every field: the header with
  * firas_task_check_header(), the field of forces with firas_task_to_field()
  * (lcmtypes/include/firas/task.h: the message's structure, num_joints == n
- * and every rho_q > 0, then firas_field_check()). The field (objects built
+ * and every rho_q > 0, the joint posture, then firas_field_check()), and
+ * an attitude against the arm (firas_attitude_check(), model.h: a task
+ * whose attitude this arm cannot hold is dropped with its reason). The
+ * attitude is judged at the q of the last ARM_STATE when the task is
+ * admitted (the configuration it will start from, a set-up earlier); a
+ * task admitted before any state is judged at the first state that would
+ * start it and dropped there if refused. The field (objects built
  * by firas_object_init, PSPs, barriers) is handed to the control law at
  * once; the task itself becomes current at the next state (no tick runs in
  * between, so both change together).
@@ -84,11 +90,13 @@ exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task
  * The same set-up off the tick, in three steps (execution/task_worker.c
  * runs step 2 on a thread of its own):
  * 1. exec_task_admit (the bus's thread, cheap): the task_id against the
- *    highest admitted (REPEAT, or DROPPED when older) and the header
- *    (firas_task_check_header; DROPPED). EXEC_TASK_PREPARE: hand `task`
+ *    highest admitted (REPEAT, or DROPPED when older), the header
+ *    (firas_task_check_header; DROPPED) and the attitude at the last
+ *    state's q (firas_attitude_check, ~10 us; DROPPED). EXEC_TASK_PREPARE: hand `task`
  *    to step 2. Drops are counted and logged here.
  * 2. exec_task_prepare (one preparer thread, slow): converts the field
- *    (firas_task_to_field) and has the control law build it
+ *    (firas_task_to_field, which judges the posture too), copies the
+ *    attitude and posture into the control law's task, and has it build it
  *    (firas_control_prepare_field), while exec_on_state runs on the other
  *    thread. Returns 1 when done (the result, good or bad, waits for step
  *    3), 0 when the previous result has not been collected yet (nothing
@@ -106,6 +114,10 @@ exec_task_result_t exec_task_collect(exec_node_t *node);
 /* The task that becomes current at the next state (after an ACCEPTED), or
  * the current one; its arrays are NULL. NULL before the first. */
 const firas_exec_task_t *exec_node_task(const exec_node_t *node);
+
+/* One line describing a task (header, field counts, attitude, posture),
+ * what firas-execution logs when a task starts. */
+void exec_describe_task(const firas_exec_task_t *task, char *buf, size_t len);
 
 /* An EXEC_TASK that could not be decoded. Counted and logged. */
 void exec_on_bad_message(exec_node_t *node, const char *channel,

@@ -59,19 +59,6 @@ static void publish(app_t *a, int mask)
   }
 }
 
-/* One line per task that starts (its header: the arrays are not kept). */
-static void say_task(const firas_exec_task_t *t)
-{
-  fprintf(stderr,
-          PROG ": task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
-          "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g\n",
-          (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2], t->kp[0],
-          t->kp[1], t->kp[2], t->xi1, t->xi2,
-          t->potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance"
-                                                               : "paper",
-          (int)t->num_objects, (int)t->num_psps, t->approach_speed, t->eta_q);
-}
-
 static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
                      void *user)
 {
@@ -80,8 +67,11 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   exec_arm_state_t st;
   firas_status_t rc =
       firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
-  if (task_worker_collect(a->worker, a->lockstep) == EXEC_TASK_ACCEPTED)
-    say_task(exec_node_task(a->node));
+  if (task_worker_collect(a->worker, a->lockstep) == EXEC_TASK_ACCEPTED) {
+    char line[400]; /* one line per task that starts */
+    exec_describe_task(exec_node_task(a->node), line, sizeof line);
+    fprintf(stderr, PROG ": %s\n", line);
+  }
   publish(a, exec_on_state(a->node, rc, &st));
 }
 

@@ -166,7 +166,33 @@ static firas_status_t message_rules(const firas_exec_task_t *t, int n, char *why
   if (t->num_joints != n || !t->rho_q)
     return reason(FIRAS_ERR_INVALID_ARG, why, len,
                   "num_joints %d (rho_q), the model has %d", (int)t->num_joints, n);
-  return firas_field_check_rho_q(t->rho_q, n, why, len);
+  firas_status_t st = firas_field_check_rho_q(t->rho_q, n, why, len);
+  return st == FIRAS_OK ? firas_task_check_posture(t, n, why, len) : st;
+}
+
+firas_status_t firas_task_check_posture(const firas_exec_task_t *t, int n, char *why,
+                                        size_t len)
+{
+  if (!t)
+    return reason(FIRAS_ERR_INVALID_ARG, why, len, "no message");
+  if (t->num_posture == 0)
+    return FIRAS_OK;
+  if (t->num_posture != n)
+    return reason(FIRAS_ERR_INVALID_ARG, why, len,
+                  "num_posture %d, expected 0 or %d (the model's joints)",
+                  (int)t->num_posture, n);
+  if (!t->posture_q || !t->posture_kq)
+    return reason(FIRAS_ERR_INVALID_ARG, why, len,
+                  "num_posture %d without its posture_q or posture_kq", n);
+  for (int j = 0; j < n; j++)
+    if (!isfinite(t->posture_q[j]))
+      return reason(FIRAS_ERR_NONFINITE, why, len, "posture_q[%d] = %g, expected finite",
+                    j, t->posture_q[j]);
+  for (int j = 0; j < n; j++)
+    if (!nonneg_finite(t->posture_kq[j]))
+      return reason(code_of(t->posture_kq[j]), why, len,
+                    "posture_kq[%d] = %g, expected finite >= 0", j, t->posture_kq[j]);
+  return FIRAS_OK;
 }
 
 firas_status_t firas_task_to_field(const firas_exec_task_t *t, int n,
@@ -193,6 +219,49 @@ firas_status_t firas_task_to_field(const firas_exec_task_t *t, int n,
   return firas_field_check(f, n, why, len);
 }
 
+/* A unit vector within FIRAS_TASK_UNIT_TOL; else its reason. */
+static firas_status_t unit_vector(const double v[3], const char *name, char *why,
+                                  size_t len)
+{
+  const double nrm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (firas_all_finite(v, 3) && fabs(nrm - 1.0) <= FIRAS_TASK_UNIT_TOL)
+    return FIRAS_OK;
+  return reason(firas_all_finite(v, 3) ? FIRAS_ERR_INVALID_ARG : FIRAS_ERR_NONFINITE,
+                why, len, "%s [%g %g %g], expected a unit vector (length within %g of 1)",
+                name, v[0], v[1], v[2], FIRAS_TASK_UNIT_TOL);
+}
+
+/* The attitude part of the header (task.h). */
+static firas_status_t check_attitude(const firas_exec_task_t *t, char *why, size_t len)
+{
+  if (t->attitude == FIRAS_EXEC_TASK_T_ATTITUDE_NONE)
+    return FIRAS_OK;
+  firas_status_t st = FIRAS_OK;
+  if (t->attitude == FIRAS_EXEC_TASK_T_ATTITUDE_AXIS) {
+    if ((st = unit_vector(t->tool_axis, "tool_axis", why, len)) != FIRAS_OK ||
+        (st = unit_vector(t->attitude_direction, "attitude_direction", why, len)) !=
+            FIRAS_OK)
+      return st;
+  } else if (t->attitude == FIRAS_EXEC_TASK_T_ATTITUDE_FRAME) {
+    if (!firas_all_finite(t->attitude_rpy, 3))
+      return reason(FIRAS_ERR_NONFINITE, why, len,
+                    "attitude_rpy [%g %g %g], expected finite (rad)", t->attitude_rpy[0],
+                    t->attitude_rpy[1], t->attitude_rpy[2]);
+  } else {
+    return reason(FIRAS_ERR_INVALID_ARG, why, len,
+                  "attitude %d, expected 0 (none), 1 (axis) or 2 (frame)",
+                  (int)t->attitude);
+  }
+  if (!pos_finite(t->attitude_gain))
+    return reason(code_of(t->attitude_gain), why, len,
+                  "attitude_gain %g, expected finite > 0 (N.m/rad)", t->attitude_gain);
+  if (!nonneg_finite(t->attitude_damping))
+    return reason(code_of(t->attitude_damping), why, len,
+                  "attitude_damping %g, expected finite >= 0 (N.m.s/rad)",
+                  t->attitude_damping);
+  return FIRAS_OK;
+}
+
 firas_status_t firas_task_check_header(const firas_exec_task_t *t, char *why,
                                        size_t len)
 {
@@ -215,5 +284,5 @@ firas_status_t firas_task_check_header(const firas_exec_task_t *t, char *why,
     return reason(code_of(t->tolerance + t->rest_speed + t->stall_time_s), why, len,
                   "tolerance %g rest_speed %g stall_time_s %g, expected finite > 0",
                   t->tolerance, t->rest_speed, t->stall_time_s);
-  return FIRAS_OK;
+  return check_attitude(t, why, len);
 }

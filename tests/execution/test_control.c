@@ -119,7 +119,8 @@ static void sample_q(double *q, double *qd, unsigned seed)
 
 static firas_control_task_t task_of(double kp, double xi1, double xi2)
 {
-  firas_control_task_t t = {{0.5, 0.1, 0.4}, {kp, kp, kp}, xi1, xi2};
+  firas_control_task_t t = {.goal = {0.5, 0.1, 0.4}, .kp = {kp, kp, kp}, .xi1 = xi1,
+                            .xi2 = xi2};
   return t;
 }
 
@@ -611,6 +612,7 @@ START_TEST(lyapunov_along_a_run)
   make_ctl(1);
   const int n = sc.num_joints;
   firas_control_task_t t;
+  memset(&t, 0, sizeof t);
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
   t.xi1 = sc.control.xi1;

@@ -63,6 +63,7 @@ static void make_field(int s, firas_field_t *f)
 static firas_control_task_t ctask(void)
 {
   firas_control_task_t t;
+  memset(&t, 0, sizeof t);
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
   t.xi1 = sc.control.xi1;

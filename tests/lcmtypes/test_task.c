@@ -174,6 +174,33 @@ static firas_exec_task_t good_task(void)
   return t;
 }
 
+/* A valid attitude (AXIS or FRAME) and posture on t. */
+static double m_pq[FIRAS_MAX_JOINTS], m_pk[FIRAS_MAX_JOINTS];
+
+static void with_axis(firas_exec_task_t *t)
+{
+  t->attitude = FIRAS_EXEC_TASK_T_ATTITUDE_AXIS;
+  t->tool_axis[2] = 1;
+  t->attitude_direction[0] = 0.6, t->attitude_direction[2] = -0.8;
+  t->attitude_gain = 5, t->attitude_damping = 0.5;
+}
+
+static void with_frame(firas_exec_task_t *t)
+{
+  t->attitude = FIRAS_EXEC_TASK_T_ATTITUDE_FRAME;
+  t->attitude_rpy[0] = 3.1, t->attitude_rpy[2] = -0.5;
+  t->attitude_gain = 5;
+}
+
+static void with_posture(firas_exec_task_t *t)
+{
+  for (int j = 0; j < FIRAS_MAX_JOINTS; j++)
+    m_pq[j] = 0.1 * j - 3, m_pk[j] = j % 2 ? 2.0 : 0.0;
+  t->num_posture = N;
+  t->posture_q = m_pq;
+  t->posture_kq = m_pk;
+}
+
 static void expect_bad(const char *what, firas_exec_task_t t, firas_status_t code,
                        const char *reason)
 {
@@ -209,6 +236,36 @@ START_TEST(every_bad_message_rejected_with_its_reason)
       "tolerance 0 rest_speed 0.02 stall_time_s 1, expected finite > 0");
   BAD(t.stall_time_s = INFINITY, F,
       "tolerance 0.01 rest_speed 0.02 stall_time_s inf, expected finite > 0");
+  /* the attitude */
+  BAD(t.attitude = 3, I, "attitude 3, expected 0 (none), 1 (axis) or 2 (frame)");
+  BAD(t.attitude = -1, I, "attitude -1, expected 0 (none), 1 (axis) or 2 (frame)");
+  BAD(with_axis(&t); t.tool_axis[2] = 1.00001, I,
+      "tool_axis [0 0 1.00001], expected a unit vector (length within 1e-06 of 1)");
+  BAD(with_axis(&t); t.tool_axis[2] = 0, I,
+      "tool_axis [0 0 0], expected a unit vector (length within 1e-06 of 1)");
+  BAD(with_axis(&t); t.attitude_direction[1] = NAN, F,
+      "attitude_direction [0.6 nan -0.8], expected a unit vector (length within 1e-06 of 1)");
+  BAD(with_axis(&t); t.attitude_direction[0] = 0.5, I,
+      "attitude_direction [0.5 0 -0.8], expected a unit vector (length within 1e-06 of 1)");
+  BAD(with_frame(&t); t.attitude_rpy[1] = INFINITY, F,
+      "attitude_rpy [3.1 inf -0.5], expected finite (rad)");
+  BAD(with_axis(&t); t.attitude_gain = 0, I, "attitude_gain 0, expected finite > 0 (N.m/rad)");
+  BAD(with_frame(&t); t.attitude_gain = NAN, F,
+      "attitude_gain nan, expected finite > 0 (N.m/rad)");
+  BAD(with_axis(&t); t.attitude_damping = -1, I,
+      "attitude_damping -1, expected finite >= 0 (N.m.s/rad)");
+  BAD(with_frame(&t); t.attitude_damping = INFINITY, F,
+      "attitude_damping inf, expected finite >= 0 (N.m.s/rad)");
+  /* the joint posture (needs the model's joints: firas_task_to_field) */
+  BAD(with_posture(&t); t.num_posture = N - 1, I,
+      "num_posture 3, expected 0 or 4 (the model's joints)");
+  BAD(with_posture(&t); t.num_posture = -1, I,
+      "num_posture -1, expected 0 or 4 (the model's joints)");
+  BAD(with_posture(&t); t.posture_q = NULL, I, "num_posture 4 without its posture_q or posture_kq");
+  BAD(with_posture(&t); t.posture_kq = NULL, I, "num_posture 4 without its posture_q or posture_kq");
+  BAD(with_posture(&t); m_pq[2] = NAN, F, "posture_q[2] = nan, expected finite");
+  BAD(with_posture(&t); m_pk[3] = -0.5, I, "posture_kq[3] = -0.5, expected finite >= 0");
+  BAD(with_posture(&t); m_pk[0] = INFINITY, F, "posture_kq[0] = inf, expected finite >= 0");
   /* the message's structure and its own rules */
   BAD(t.objects = NULL, I, "num_objects 2, expected 0..32");
   BAD(t.psps = NULL, I, "num_psps 3, expected 0..256");
@@ -262,6 +319,22 @@ START_TEST(every_bad_message_rejected_with_its_reason)
       m_prims[1].exponents[0] = m_prims[1].exponents[1] = m_prims[1].exponents[2] = 1.5,
       I, "objects[1].primitives[0].exponents[0] = 1.5, expected finite >= 2 (superquadric)");
 #undef BAD
+  /* good attitudes and postures pass, also beyond the joint limits; fields
+   * without an attitude are not read */
+  void (*const goods[])(firas_exec_task_t *) = {with_axis, with_frame, with_posture};
+  for (int i = 0; i < 3; i++) {
+    t = good_task();
+    goods[i](&t);
+    ck_assert_msg(firas_task_check_header(&t, why, sizeof why) == FIRAS_OK, "%d: %s", i, why);
+    ck_assert_msg(firas_task_to_field(&t, N, &g_out, why, sizeof why) == FIRAS_OK, "%d: %s",
+                  i, why);
+  }
+  t = good_task();
+  t.tool_axis[0] = NAN, t.attitude_gain = -1, t.attitude_rpy[0] = INFINITY;
+  t.posture_q = NULL, t.posture_kq = NULL;
+  ck_assert_int_eq(firas_task_check_header(&t, NULL, 0), FIRAS_OK);
+  ck_assert_int_eq(firas_task_check_posture(&t, N, NULL, 0), FIRAS_OK);
+  ck_assert_int_eq(firas_task_check_posture(NULL, N, NULL, 0), I);
   /* no reason wanted: the same verdict */
   t = good_task();
   m_psps[0].link = N;

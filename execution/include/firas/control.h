@@ -165,12 +165,27 @@ firas_control_options_t firas_control_options_from_scenario(
 /** Clearance / margin reported when there is nothing to measure (m). */
 #define FIRAS_CONTROL_FAR 1e9
 
-/** What the control law is asked to do (see firas_exec_task_t). */
+/**
+ * What the control law is asked to do (see firas_exec_task_t). Zero the
+ * struct first: attitude FIRAS_ATTITUDE_NONE (0) and num_posture 0 are the
+ * law of §II alone, bit for bit what it was without these terms.
+ */
 typedef struct {
   double goal[3]; /**< tool goal x_F, world frame, m (finite) */
   double kp[3];   /**< attraction stiffness per world axis, N/m (>= 0) */
   double xi1;     /**< joint damping, N.m.s/rad or N.s/m (>= 0) */
   double xi2;     /**< Cartesian damping of the tool, N.s/m (>= 0) */
+  /* Attitude of the tool frame (the last link's), see F_att above. */
+  firas_attitude_kind_t attitude; /**< NONE, AXIS or FRAME */
+  double tool_axis[3];     /**< AXIS: t, tool frame (non-zero; normalised) */
+  double attitude_direction[3]; /**< AXIS: d, world frame (non-zero; normalised) */
+  double attitude_rpy[3];  /**< FRAME: R_d as URDF roll-pitch-yaw, world, rad */
+  double attitude_gain;    /**< k_o, N.m/rad (finite >= 0) */
+  double attitude_damping; /**< xi_o on the tool frame's omega, N.m.s/rad (>= 0) */
+  /* Joint posture attraction, see F_q above. */
+  int num_posture;                     /**< 0: none; else n */
+  double posture_q[FIRAS_MAX_JOINTS];  /**< q_d, rad or m (finite) */
+  double posture_kq[FIRAS_MAX_JOINTS]; /**< K_q diagonal, N.m/rad or N/m (>= 0) */
 } firas_control_task_t;
 
 /** What one tick computed, besides the torques. */
@@ -184,7 +199,8 @@ typedef struct {
                                  = stiffness_scale * Kp, the one applied) */
   double damping_scale_min; /**< min_j s_j this tick (1: not bounded) */
   int damping_joint;        /**< joint of damping_scale_min, -1 if 1.0 */
-  double stiffness_scale;   /**< factor applied to F_a this tick (1: none) */
+  double stiffness_scale;   /**< factor applied to F_a, and to F_att's and
+                                 F_q's stiffness, this tick (1: none) */
   int damping_bounded;      /**< sticky: 1 once the damping was bounded */
   int stiffness_bounded;    /**< sticky: 1 once the stiffness was bounded */
   int num_saturated;        /**< joints whose torque exceeded its effort this tick */
@@ -209,6 +225,12 @@ typedef struct {
   double min_limit_margin;  /**< min_j min(q_j - lower_j, upper_j - q_j), rad
                                  or m (FIRAS_CONTROL_FAR without limits) */
   int limit_joint;          /**< joint of min_limit_margin (-1: none) */
+
+  /* Attitude and posture (0 without them). */
+  double attitude_error;    /**< AXIS: angle between a and d; FRAME: the
+                                 rotation angle of R_d' R; rad, in [0, pi] */
+  double attitude_energy;   /**< V_att with the applied gain, J */
+  double posture_energy;    /**< V_q with the applied gains, J */
 } firas_control_info_t;
 
 /**

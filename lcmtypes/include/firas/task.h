@@ -61,9 +61,11 @@ firas_status_t firas_task_from_field(const firas_field_t *f, int num_joints,
 /**
  * Reads the field part of a message for a model of `num_joints` joints.
  * Judges the message first: every array non-NULL when its count is > 0,
- * num_joints == the model's, every rho_q finite > 0 (even when eta_q is 0)
- * and approach_speed finite; then the field it converts to, with
- * firas_field_check(). Objects are named "task object <i>", with contact
+ * num_joints == the model's, every rho_q finite > 0 (even when eta_q is 0),
+ * approach_speed finite and the joint posture (firas_task_check_posture(),
+ * here because it needs the model's joints); then the field it converts
+ * to, with firas_field_check(). The posture itself is not part of the
+ * field: the receiver copies posture_q and posture_kq from the message. Objects are named "task object <i>", with contact
  * FIRAS_CONTACT_PHYSICAL (the plant's business).
  * @param msg         the message (borrowed; out keeps nothing of it)
  * @param num_joints  the model's joint count, 1..FIRAS_MAX_JOINTS
@@ -91,10 +93,20 @@ firas_status_t firas_task_psps_to_field(const firas_exec_task_t *msg,
                                         int num_joints, firas_psp_spec_t *out,
                                         char *why, size_t len);
 
+/** How far from 1 the length of a unit vector of a task may be. */
+#define FIRAS_TASK_UNIT_TOL 1e-6
+
 /**
  * Judges the task header: task_id > 0; goal finite (m); kp (N/m), xi1,
  * xi2 finite >= 0; tolerance (m), rest_speed (m/s), stall_time_s (s)
- * finite > 0.
+ * finite > 0; attitude NONE, AXIS or FRAME, and with one: for AXIS
+ * tool_axis and attitude_direction unit vectors (length within
+ * FIRAS_TASK_UNIT_TOL of 1), for FRAME attitude_rpy finite, and
+ * attitude_gain (N.m/rad) finite > 0, attitude_damping (N.m.s/rad) finite
+ * >= 0 (without an attitude these fields are not read). Whether the arm
+ * can hold the attitude is a question for the model at a configuration
+ * (firas_attitude_check(), model.h); the posture needs the model's joints
+ * (firas_task_check_posture()).
  * @param why  one line on error, e.g. "kp[1] = -1, expected finite >= 0";
  *             may be NULL (len 0)
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL msg, task_id <= 0, a value
@@ -102,6 +114,21 @@ firas_status_t firas_task_psps_to_field(const firas_exec_task_t *msg,
  */
 firas_status_t firas_task_check_header(const firas_exec_task_t *msg, char *why,
                                        size_t len);
+
+/**
+ * Judges the joint posture for a model of `num_joints` joints: num_posture
+ * 0 (none: the arrays are not read) or num_joints, then posture_q and
+ * posture_kq non-NULL, every posture_q finite (rad or m; inside the joint
+ * limits is not required) and every posture_kq (N.m/rad or N/m) finite >=
+ * 0. firas_task_to_field() calls it.
+ * @param why  one line on error, e.g. "num_posture 3, expected 0 or 4 (the
+ *             model's joints)"; may be NULL (len 0)
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL msg, a wrong count, a
+ *         missing array, a negative gain); FIRAS_ERR_NONFINITE (a
+ *         non-finite value).
+ */
+firas_status_t firas_task_check_posture(const firas_exec_task_t *msg, int num_joints,
+                                        char *why, size_t len);
 
 #ifdef __cplusplus
 }
