@@ -70,3 +70,15 @@ set_tests_properties(execution.task_setup PROPERTIES TIMEOUT 120)
 # --realtime on one private bus, see its header).
 add_executable(exec_task_flood ${CMAKE_CURRENT_LIST_DIR}/exec_task_flood.c)
 target_link_libraries(exec_task_flood PRIVATE firas_model firas_lcmtypes)
+
+# The attitude potential and the joint posture attraction: exact gradients,
+# damping and stiffness bounds, energy, RAM holding an axis or a frame,
+# posture on a redundant arm, off means off, no allocation.
+add_executable(test_control_attitude ${CMAKE_CURRENT_LIST_DIR}/test_control_attitude.c
+  ${CMAKE_CURRENT_LIST_DIR}/joint_sim.c ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_control_attitude PRIVATE firas_control firas_check_main m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_control_attitude PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME execution.control_attitude COMMAND test_control_attitude)
+set_tests_properties(execution.control_attitude PROPERTIES TIMEOUT 300)

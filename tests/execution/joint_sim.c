@@ -80,3 +80,39 @@ int test_joint_sim_step(const firas_model_t *model, firas_data_t *data,
   }
   return 0;
 }
+
+/* Largest eigenvalue of a symmetric matrix, cyclic Jacobi. */
+double test_sym_max_eig(double *A, int n)
+{
+  for (int sweep = 0; sweep < 100; sweep++) {
+    double off = 0;
+    for (int p = 0; p < n; p++)
+      for (int q = p + 1; q < n; q++)
+        off += A[p * n + q] * A[p * n + q];
+    if (off < 1e-30)
+      break;
+    for (int p = 0; p < n; p++)
+      for (int q = p + 1; q < n; q++) {
+        double apq = A[p * n + q];
+        if (fabs(apq) < 1e-300)
+          continue;
+        double theta = (A[q * n + q] - A[p * n + p]) / (2 * apq);
+        double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
+        double c = 1 / sqrt(t * t + 1), s = t * c;
+        for (int k = 0; k < n; k++) {
+          double akp = A[k * n + p], akq = A[k * n + q];
+          A[k * n + p] = c * akp - s * akq;
+          A[k * n + q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < n; k++) {
+          double apk = A[p * n + k], aqk = A[q * n + k];
+          A[p * n + k] = c * apk - s * aqk;
+          A[q * n + k] = s * apk + c * aqk;
+        }
+      }
+  }
+  double m = -INFINITY;
+  for (int i = 0; i < n; i++)
+    m = fmax(m, A[i * n + i]);
+  return m;
+}

@@ -11,6 +11,10 @@ int test_cholesky(const double *A, int n, double *L);
 /** x = A^-1 b with A = L L'. */
 void test_chol_solve(const double *L, int n, const double *b, double *x);
 
+/** Largest eigenvalue of a symmetric n x n matrix (cyclic Jacobi; A is
+ *  overwritten). */
+double test_sym_max_eig(double *A, int n);
+
 /**
  * One step of M qdd + c(q, qd) + G = tau with the model's M and G, Coriolis
  * c = Mdot qd - 1/2 d/dq(qd' M qd) by central differences of M;

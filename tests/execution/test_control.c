@@ -155,42 +155,6 @@ static double tol_of(const double *a, int n)
 }
 
 
-/* Largest eigenvalue of a symmetric matrix, cyclic Jacobi. */
-static double sym_max_eig(double *A, int n)
-{
-  for (int sweep = 0; sweep < 100; sweep++) {
-    double off = 0;
-    for (int p = 0; p < n; p++)
-      for (int q = p + 1; q < n; q++)
-        off += A[p * n + q] * A[p * n + q];
-    if (off < 1e-30)
-      break;
-    for (int p = 0; p < n; p++)
-      for (int q = p + 1; q < n; q++) {
-        double apq = A[p * n + q];
-        if (fabs(apq) < 1e-300)
-          continue;
-        double theta = (A[q * n + q] - A[p * n + p]) / (2 * apq);
-        double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
-        double c = 1 / sqrt(t * t + 1), s = t * c;
-        for (int k = 0; k < n; k++) {
-          double akp = A[k * n + p], akq = A[k * n + q];
-          A[k * n + p] = c * akp - s * akq;
-          A[k * n + q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < n; k++) {
-          double apk = A[p * n + k], aqk = A[q * n + k];
-          A[p * n + k] = c * apk - s * aqk;
-          A[q * n + k] = s * apk + c * aqk;
-        }
-      }
-  }
-  double m = -INFINITY;
-  for (int i = 0; i < n; i++)
-    m = fmax(m, A[i * n + i]);
-  return m;
-}
-
 /* The damping matrix the controller applied at q: tau is affine in qd. */
 static void applied_damping(const firas_control_task_t *t, const double *q,
                             double *Dp, firas_control_info_t *info)
@@ -558,7 +522,7 @@ START_TEST(damping_bound_any_chain)
       for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
           A[i * n + j] = A[j * n + i] = 0.5 * (A[i * n + j] + A[j * n + i]);
-      double lam = sym_max_eig(A, n);
+      double lam = test_sym_max_eig(A, n);
       ck_assert_msg(dt * lam <= alpha * (1 + 1e-6),
                     "n %d gains %g/%g: dt lambda_max %g > %g", n, gains[gi][0],
                     gains[gi][1], dt * lam, alpha);

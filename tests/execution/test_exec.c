@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "exec.h"
+#include "firas/task.h"
 #include "firas_arm_state_t.h"
 
 extern long alloc_counter; /* tests/alloc_counter.c (linked with --wrap) */
@@ -512,7 +513,131 @@ START_TEST(field_status_over_interval)
 }
 END_TEST
 
+/* ---- attitude and posture */
+static double g_pq[FIRAS_MAX_JOINTS], g_pk[FIRAS_MAX_JOINTS];
+
+static firas_exec_task_t attitude_task(int64_t id, int kind, double dx, double dy, double dz)
+{
+  firas_exec_task_t t = task(id);
+  t.attitude = (int8_t)kind;
+  t.tool_axis[2] = 1;
+  const double nd = sqrt(dx * dx + dy * dy + dz * dz);
+  t.attitude_direction[0] = dx / nd, t.attitude_direction[1] = dy / nd;
+  t.attitude_direction[2] = dz / nd;
+  t.attitude_rpy[1] = 1.0;
+  t.attitude_gain = 3;
+  t.attitude_damping = 0.2;
+  return t;
+}
+
+/* Theta 4 (planar) holds an axis in its plane only; the reason of a drop
+ * is the model's; the status reports the attitude error. */
+START_TEST(attitude_judged_against_the_arm)
+{
+  setup();
+  exec_arm_state_t s = state_at(0);
+  exec_on_state(node, 0, &s); /* a state first: tasks are judged at its q */
+  firas_exec_task_t t = attitude_task(1, FIRAS_EXEC_TASK_T_ATTITUDE_FRAME, 1, 0, 0);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(dropped(), 1);
+  t = attitude_task(2, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS, 1, 1, 0); /* leaves the plane */
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(dropped(), 2);
+  t = attitude_task(2, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS, 1, 0, 0); /* the same id, judged again */
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  s = state_at(1);
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_STATUS);
+  /* q0's joints sum to 1.4 rad about y: the tool's z is (sin 1.4, 0, cos
+   * 1.4), pi/2 - 1.4 from x */
+  double sum = 0;
+  for (int j = 0; j < sc.num_joints; j++)
+    sum += sc.q0[j];
+  ck_assert_double_eq_tol(exec_node_status(node)->attitude_error, M_PI / 2 - sum, 1e-9);
+  ck_assert_int_eq(exec_node_status(node)->task_id, 2);
+  /* a wrong posture count is dropped */
+  t = attitude_task(3, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS, 1, 0, 0);
+  t.num_posture = sc.num_joints - 1;
+  t.posture_q = g_pq;
+  t.posture_kq = g_pk;
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(dropped(), 3);
+  teardown();
+}
+END_TEST
+
+/* A task admitted before any state is judged at the first one. */
+START_TEST(attitude_judged_at_the_first_state)
+{
+  setup();
+  firas_exec_task_t t = attitude_task(1, FIRAS_EXEC_TASK_T_ATTITUDE_FRAME, 1, 0, 0);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  exec_arm_state_t s = state_at(0);
+  ck_assert_int_eq(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND, 0);
+  ck_assert_int_eq(dropped(), 1);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED); /* resent: judged again */
+  ck_assert_int_eq(dropped(), 2);
+  t = attitude_task(2, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS, 0, 0, -1);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  s = state_at(1);
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->task_id, 2);
+  teardown();
+}
+END_TEST
+
+/* The attitude and posture reach the law: the node's command is, bit for
+ * bit, a controller's given the same task and field. */
+START_TEST(attitude_and_posture_carried_to_the_law)
+{
+  setup();
+  firas_exec_task_t t = attitude_task(1, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS, 1, 0, 0.2);
+  for (int j = 0; j < sc.num_joints; j++)
+    g_pq[j] = 0.1 * j, g_pk[j] = 1.5 + j;
+  t.num_posture = sc.num_joints;
+  t.posture_q = g_pq;
+  t.posture_kq = g_pk;
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  exec_arm_state_t s = state_at(0);
+  s.qd[1] = 0.3;
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  /* the same by hand */
+  firas_control_options_t o = firas_control_options_from_scenario(&sc);
+  o.log = NULL;
+  firas_control_t *c;
+  static firas_field_t f;
+  ck_assert_int_eq(firas_control_create(model, &o, &c), FIRAS_OK);
+  ck_assert_int_eq(firas_task_to_field(&t, sc.num_joints, &f, NULL, 0), FIRAS_OK);
+  ck_assert_int_eq(firas_control_set_field(c, &f), FIRAS_OK);
+  firas_control_task_t ct;
+  memset(&ct, 0, sizeof ct);
+  memcpy(ct.goal, t.goal, sizeof ct.goal);
+  memcpy(ct.kp, t.kp, sizeof ct.kp);
+  ct.xi1 = t.xi1, ct.xi2 = t.xi2;
+  ct.attitude = FIRAS_ATTITUDE_AXIS;
+  memcpy(ct.tool_axis, t.tool_axis, sizeof ct.tool_axis);
+  memcpy(ct.attitude_direction, t.attitude_direction, sizeof ct.attitude_direction);
+  ct.attitude_gain = t.attitude_gain, ct.attitude_damping = t.attitude_damping;
+  ct.num_posture = sc.num_joints;
+  memcpy(ct.posture_q, g_pq, sizeof ct.posture_q);
+  memcpy(ct.posture_kq, g_pk, sizeof ct.posture_kq);
+  double tau[FIRAS_MAX_JOINTS], plain[FIRAS_MAX_JOINTS];
+  firas_control_info_t info;
+  ck_assert_int_eq(firas_control_step(c, &ct, s.q, s.qd, tau, &info), FIRAS_OK);
+  for (int j = 0; j < sc.num_joints; j++)
+    ck_assert_msg(exec_node_command(node)->tau[j] == tau[j], "joint %d: %g vs %g", j,
+                  exec_node_command(node)->tau[j], tau[j]);
+  ck_assert(info.posture_energy > 0 && info.attitude_energy > 0);
+  /* and they matter: without them the torques differ */
+  ct.attitude = FIRAS_ATTITUDE_NONE;
+  ct.num_posture = 0;
+  ck_assert_int_eq(firas_control_step(c, &ct, s.q, s.qd, plain, NULL), FIRAS_OK);
+  ck_assert(memcmp(plain, tau, sizeof(double) * sc.num_joints) != 0);
+  firas_control_destroy(c);
+  teardown();
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"exec", "node", 0, NULL, NULL,
-     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval)}},
+     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law)}},
     {NULL}};
