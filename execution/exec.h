@@ -92,8 +92,8 @@ exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task
  * 1. exec_task_admit (the bus's thread, cheap): the task_id against the
  *    highest admitted (REPEAT, or DROPPED when older), the header
  *    (firas_task_check_header; DROPPED) and the attitude at the last
- *    state's q (firas_attitude_check, ~10 us; DROPPED). EXEC_TASK_PREPARE: hand `task`
- *    to step 2. Drops are counted and logged here.
+ *    state's q (firas_attitude_check, ~15 us; DROPPED). EXEC_TASK_PREPARE:
+ *    hand `task` to step 2. Drops are counted and logged here.
  * 2. exec_task_prepare (one preparer thread, slow): converts the field
  *    (firas_task_to_field, which judges the posture too), copies the
  *    attitude and posture into the control law's task, and has it build it

@@ -1,14 +1,17 @@
 /**
  * @file control.h
- * @brief The execution level's control law (paper §I–II), one tick at a time.
+ * @brief The execution level's control law (paper §I–III), one tick at a time.
  *
- *     tau = F_a + F_g + F_d + F_o + F_lim + F_v,  then checked: finite,
+ *     tau = F_a + F_g + F_d + F_att + F_q + F_o + F_lim + F_v,  then checked: finite,
  *           and within each effort: if a joint would exceed it, F_g is kept
  *           and all the rest scaled by one factor (the command keeps its
  *           direction), whatever still exceeds an effort is clamped
  *     F_a = -J' Kp (x - x_F)              attraction of the tool point x
  *     F_g = firas_gravity_torque()        gravity compensation
- *     F_d = -D' qd,  D = xi1 I + xi2 J'J  joint + Cartesian damping
+ *     F_d = -D' qd,  D = xi1 I + xi2 J'J (+ xi_o Jw'Jw)  joint + Cartesian
+ *                                         (+ attitude) damping
+ *     F_att = Jw' (s k_o m)               attitude of the tool frame (optional)
+ *     F_q = -s K_q (q - q_d)              joint posture attraction (optional)
  *     F_o = sum_k sum_j J_k' (-grad V_j(p_k))   obstacles at the PSPs
  *     F_lim = -dV_lim/dq                  joint-limit barriers (saturation)
  *     F_v                                 approach-speed bound (passive)
@@ -18,6 +21,39 @@
  * whatever gains the user gives (see firas_control_step()). F_o, F_lim and
  * F_v come from the field set by firas_control_set_field() (none at
  * create: the law of §I alone).
+ *
+ * Attitude and posture (paper III: "each additional constraint simply
+ * introduced by adding a corresponding potential function"), from the task
+ * (firas_control_task_t; off by default, and then bit for bit the law
+ * without them). The tool frame is the last link's: R its rotation, Jw its
+ * angular Jacobian (3 x n, firas_link_angular_jacobian), omega = Jw qd.
+ *  - AXIS: a = R t (t = tool_axis, tool frame), d = attitude_direction
+ *    (world), both normalised. V_att = k_o (1 - a.d) (J), the torque on
+ *    the tool frame m = -dV_att/dtheta = k_o (a x d) (N.m, world).
+ *  - FRAME: R_d = firas_rpy_to_matrix(attitude_rpy). V_att = k_o/2 sum_i
+ *    (1 - r_i . r_di) = k_o/2 (3 - tr(R_d' R)) (r_i, r_di the columns),
+ *    m = k_o/2 sum_i r_i x r_di.
+ *    In both, F_att = Jw' (s m) - xi_o Jw' omega (the damping part inside D,
+ *    so the damping bound covers it); k_o in N.m/rad, xi_o in N.m.s/rad.
+ *    info.attitude_error (rad): AXIS the angle between a and d (acos(a.d),
+ *    taken as atan2(|a x d|, a.d)), FRAME the rotation angle of R_d' R.
+ *  - posture: V_q = 1/2 (q - q_d)' K_q (q - q_d), K_q = diag(posture_kq)
+ *    (N.m/rad or N/m), F_q = -s K_q (q - q_d).
+ * Both torques are exact gradients of their potentials (with xi's >= 0 the
+ * energy T + V_a + V_att + V_q + V_o + V_lim never increases), and the
+ * obstacles' repulsion and the barriers stay on as they are. s is the
+ * stiffness guard's factor (firas_control_info_t.stiffness_scale), common
+ * to F_a, F_att's stiffness and F_q: with an attitude or a posture,
+ * dt^2 lambda_max(M^-1 s (J'KpJ + k_o Jw'Jw + K_q)) <= beta
+ * (firas_control_options_t.stiffness_margin), k_o I bounding the Hessian
+ * of V_att in the tool frame's rotation for both kinds (exact at the
+ * FRAME minimum). The energies reported (attraction_, attitude_,
+ * posture_energy) are those of the springs applied, scale s included.
+ * A light hand makes this bound bite early: on RAM (wrist roll 6e-5
+ * kg.m^2) it scales k_o above about dt^-2 I_roll = 60 N.m/rad, and the
+ * damping bound xi_o above about alpha I_roll / dt = 0.03 N.m.s/rad.
+ * Whether the arm can hold an attitude at all is the model's question
+ * (firas_attitude_check(), model.h); the law applies what it is given.
  *
  * Obstacle potentials, per primitive j of each object and each PSP k
  * (point p on a link, radius r of the link around it):

@@ -169,7 +169,8 @@ typedef struct {
  *    component the axis does not have is refused.
  * A FRAME on a planar arm is always refused; so is anything at a q where
  * the rank drops (a singularity), which the caller sees in `out`.
- * Does not allocate (fixed-size Eigen SVDs; ~10 us for 6 joints).
+ * Does not allocate (fixed-size Eigen SVDs; ~15 us with the fk for RAM's 6
+ * joints, ~7 us for Theta 4).
  *
  * @param kind       FIRAS_ATTITUDE_AXIS or FIRAS_ATTITUDE_FRAME
  *                   (FIRAS_ATTITUDE_NONE: always held, out->needed 0)
