@@ -97,6 +97,45 @@ START_TEST(round_trip_is_identical)
 }
 END_TEST
 
+/* An attitude and a posture cross the wire unchanged and still pass. */
+START_TEST(attitude_and_posture_round_trip)
+{
+  static char buf[1 << 16];
+  random_field(&g_in, N);
+  firas_exec_task_t msg;
+  memset(&msg, 0, sizeof msg);
+  ck_assert_int_eq(firas_task_from_field(&g_in, N, &g_store, &msg), FIRAS_OK);
+  msg.task_id = 9, msg.tolerance = msg.rest_speed = msg.stall_time_s = 0.1;
+  msg.attitude = FIRAS_EXEC_TASK_T_ATTITUDE_AXIS;
+  msg.tool_axis[1] = 1;
+  msg.attitude_direction[0] = sqrt(0.5), msg.attitude_direction[2] = -sqrt(0.5);
+  msg.attitude_rpy[2] = 0.25;
+  msg.attitude_gain = 4, msg.attitude_damping = 0.3;
+  for (int j = 0; j < N; j++)
+    g_store.posture_q[j] = 0.3 * j - 0.5, g_store.posture_kq[j] = 1 + j;
+  msg.num_posture = N;
+  msg.posture_q = g_store.posture_q;
+  msg.posture_kq = g_store.posture_kq;
+  const int len = firas_exec_task_t_encoded_size(&msg);
+  ck_assert_int_eq(firas_exec_task_t_encode(buf, 0, len, &msg), len);
+  firas_exec_task_t back;
+  ck_assert_int_eq(firas_exec_task_t_decode(buf, 0, len, &back), len);
+  char why[200] = "";
+  ck_assert_msg(firas_task_check_header(&back, why, sizeof why) == FIRAS_OK, "%s", why);
+  ck_assert_msg(firas_task_to_field(&back, N, &g_out, why, sizeof why) == FIRAS_OK, "%s", why);
+  ck_assert_int_eq(back.attitude, msg.attitude);
+  ck_assert(memcmp(back.tool_axis, msg.tool_axis, sizeof msg.tool_axis) == 0);
+  ck_assert(memcmp(back.attitude_direction, msg.attitude_direction,
+                   sizeof msg.attitude_direction) == 0);
+  ck_assert(memcmp(back.attitude_rpy, msg.attitude_rpy, sizeof msg.attitude_rpy) == 0);
+  ck_assert(back.attitude_gain == 4 && back.attitude_damping == 0.3);
+  ck_assert_int_eq(back.num_posture, N);
+  ck_assert(memcmp(back.posture_q, g_store.posture_q, sizeof(double) * N) == 0);
+  ck_assert(memcmp(back.posture_kq, g_store.posture_kq, sizeof(double) * N) == 0);
+  firas_exec_task_t_decode_cleanup(&back);
+}
+END_TEST
+
 /* The comparison above sees a one-ulp change anywhere: it can fail. */
 START_TEST(round_trip_sees_one_ulp)
 {
@@ -438,5 +477,5 @@ END_TEST
 
 const firas_tcase_t firas_tcases[] = {
     {"task", "codec", 0, NULL, NULL,
-     {FIRAS_TEST(round_trip_is_identical), FIRAS_TEST(round_trip_sees_one_ulp), FIRAS_TEST(every_bad_message_rejected_with_its_reason), FIRAS_TEST(field_check_codes_and_reasons), FIRAS_TEST(psps_alone), FIRAS_TEST(from_field_rejects_what_does_not_fit), FIRAS_TEST(codec_never_allocates)}},
+     {FIRAS_TEST(round_trip_is_identical), FIRAS_TEST(round_trip_sees_one_ulp), FIRAS_TEST(attitude_and_posture_round_trip), FIRAS_TEST(every_bad_message_rejected_with_its_reason), FIRAS_TEST(field_check_codes_and_reasons), FIRAS_TEST(psps_alone), FIRAS_TEST(from_field_rejects_what_does_not_fit), FIRAS_TEST(codec_never_allocates)}},
     {NULL}};

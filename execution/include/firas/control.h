@@ -338,8 +338,9 @@ int firas_control_swap_field(firas_control_t *ctl);
 int firas_control_field_waiting(const firas_control_t *ctl);
 
 /**
- * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_o + F_lim +
- * F_v (see the file comment for the field's terms).
+ * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_att + F_q +
+ * F_o + F_lim + F_v (see the file comment for the attitude, posture and
+ * field terms).
  *
  * Damping bound. Explicit damping integrated at step dt (the plant applies
  * tau from the state at the start of its step) is stable on a joint of
@@ -354,12 +355,17 @@ int firas_control_field_waiting(const firas_control_t *ctl);
  * that joint) and a sticky flag; the first time, one line goes to opt->log.
  *
  * @param ctl   controller
- * @param task  goal and gains (finite; kp, xi >= 0)
+ * @param task  goal and gains (finite; kp, xi >= 0); with an attitude its
+ *              kind AXIS or FRAME, finite vectors (AXIS: non-zero), k_o and
+ *              xi_o >= 0; with a posture num_posture == n, finite q_d and
+ *              K_q >= 0
  * @param q     n joint positions, rad or m (finite)
  * @param qd    n joint velocities, rad/s or m/s (finite)
  * @param tau   receives n torques/forces, N.m or N, finite and clamped
  * @param info  receives the tick's figures; may be NULL
- * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, a negative gain);
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, a negative gain,
+ *         an unknown attitude kind, a zero AXIS vector, num_posture neither
+ *         0 nor n);
  *         FIRAS_ERR_NONFINITE (non-finite input, or the law produced a
  *         non-finite value); FIRAS_ERR_UNSTABLE (mass matrix not positive
  *         definite). On error tau and info are left unchanged: send nothing.

@@ -36,6 +36,9 @@ typedef struct {
   firas_primitive_msg_t voids[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
   firas_psp_t psps[FIRAS_MAX_PSPS];
   double rho_q[FIRAS_MAX_JOINTS];
+  /** Room for a sender's joint posture (posture_q, posture_kq point here;
+   *  firas_task_from_field() leaves them alone). */
+  double posture_q[FIRAS_MAX_JOINTS], posture_kq[FIRAS_MAX_JOINTS];
 } firas_task_storage_t;
 
 /**
