@@ -451,7 +451,7 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
 
   int task_changed = 0;
   if (nd->have_pending && !pending_attitude_holds(nd, s))
-    nd->have_pending = 0; /* dropped: the current task (if any) goes on */
+    nd->have_pending = 0; /* dropped (no task ran before it) */
   if (nd->have_pending) {
     nd->task = nd->pending;
     nd->ctask = nd->pending_ctask;

@@ -53,8 +53,8 @@ void say(char *why, size_t len, const firas_attitude_rank_t &r, const char *kind
 {
   if (why && len)
     std::snprintf(why, len,
-                  "attitude %s needs %d rotations of the tool frame beyond the "
-                  "tool point, the arm has %d at this q (rank %d, tool point %d)%s",
+                  "attitude %s needs %d tool frame rotations beyond the tool "
+                  "point, the arm has %d at this q (rank %d, tool point %d)%s",
                   kind, r.needed, r.extra, r.extra + r.tool_rank, r.tool_rank, tail);
 }
 
@@ -80,7 +80,7 @@ void planar_case(const Jac &J, const Jac &Jw, const Vec3 &a, const Vec3 &d,
     r->on_cone = std::fabs(d.dot(w) - a.dot(w)) <= kConeTol;
     r->holds = r->on_cone;
     std::snprintf(tail, sizeof tail,
-                  ", and direction [%.3g %.3g %.3g] is off the cone its axis "
+                  "; direction [%.3g %.3g %.3g] is off the cone its axis "
                   "sweeps about [%.3g %.3g %.3g]",
                   d(0), d(1), d(2), w(0), w(1), w(2));
   }

@@ -61,8 +61,8 @@ START_TEST(theta4_holds_an_axis_in_its_plane_only)
   ck_assert_int_eq(r.needed, 3);
   ck_assert_int_eq(r.tool_rank, 2); /* planar: x and z */
   ck_assert_int_eq(r.extra, 1);
-  ck_assert_str_eq(why, "attitude FRAME needs 3 rotations of the tool frame beyond "
-                        "the tool point, the arm has 1 at this q (rank 3, tool point 2)");
+  ck_assert_str_eq(why, "attitude FRAME needs 3 tool frame rotations beyond the tool "
+                        "point, the arm has 1 at this q (rank 3, tool point 2)");
   /* AXIS in the plane, toward directions in the plane: the plain rank says
    * 1 < 2, the cone about y holds them */
   const double in_plane[][3] = {{1, 0, 0}, {0, 0, -1}, {0.6, 0, 0.8}, {-1, 0, 0}};

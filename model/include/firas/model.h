@@ -179,11 +179,11 @@ typedef struct {
  * @param direction  AXIS: the world direction it is drawn to (non-zero,
  *                   normalised here); unused (may be NULL) otherwise
  * @param out        receives the verdict and the ranks
- * @param why        when not held, one line such as "attitude AXIS needs 2
- *                   rotations of the tool frame beyond the tool point, the
- *                   arm has 1 at this q (rank 3, tool point 2), and
- *                   direction [0 1 0] is off the cone its axis sweeps about
- *                   [0 1 0]"; may be NULL (len 0)
+ * @param why        when not held, one line (< 220 characters) such as
+ *                   "attitude AXIS needs 2 tool frame rotations beyond the
+ *                   tool point, the arm has 1 at this q (rank 3, tool point
+ *                   2); direction [0 1 0] is off the cone its axis sweeps
+ *                   about [0 1 0]"; may be NULL (len 0)
  * @return FIRAS_OK (the verdict is in out->holds); FIRAS_ERR_INVALID_ARG
  *         (NULL model, data or out; an unknown kind; a NULL or zero vector
  *         for AXIS); FIRAS_ERR_NONFINITE (a non-finite vector).
