@@ -89,15 +89,16 @@ exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task
 /*
  * The same set-up off the tick, in three steps (execution/task_worker.c
  * runs step 2 on a thread of its own):
- * 1. exec_task_admit (the bus's thread, cheap): the task_id against the
+ * 1. exec_task_admit (the bus's thread, cheap; the thread of exec_on_state
+ *    too, since it reads the last state's q): the task_id against the
  *    highest admitted (REPEAT, or DROPPED when older), the header
  *    (firas_task_check_header; DROPPED) and the attitude at the last
  *    state's q (firas_attitude_check, ~15 us; DROPPED). EXEC_TASK_PREPARE:
  *    hand `task` to step 2. Drops are counted and logged here.
  * 2. exec_task_prepare (one preparer thread, slow): converts the field
  *    (firas_task_to_field, which judges the posture too), copies the
- *    attitude and posture into the control law's task, and has it build it
- *    (firas_control_prepare_field), while exec_on_state runs on the other
+ *    attitude and posture into the control law's task, and has the law
+ *    build the field (firas_control_prepare_field), while exec_on_state runs on the other
  *    thread. Returns 1 when done (the result, good or bad, waits for step
  *    3), 0 when the previous result has not been collected yet (nothing
  *    done: call again later). `task` is borrowed for the call.

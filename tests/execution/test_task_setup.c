@@ -327,6 +327,57 @@ START_TEST(task_and_field_start_together_off_the_tick)
 }
 END_TEST
 
+/* The attitude and the posture ride the set-up off the tick: the worker
+ * frees the decoded message after its preparation, the law still has
+ * them (their energies and error at the first state, from q0). */
+START_TEST(attitude_and_posture_off_the_tick)
+{
+  setup(); /* ram_obstacles: a spatial arm, which can hold an axis */
+  exec_node_t *nd = make_node();
+  task_worker_t *w;
+  ck_assert_int_eq(task_worker_start(nd, &w), FIRAS_OK);
+  exec_arm_state_t s = state_at(0);
+  exec_on_state(nd, 0, &s); /* the q the attitude is judged at */
+  firas_exec_task_t t = field_task(1);
+  static double pq[FIRAS_MAX_JOINTS], pk[FIRAS_MAX_JOINTS];
+  double Vq = 0;
+  for (int j = 0; j < sc.num_joints; j++) {
+    pq[j] = q0[j] + 0.1 * (j + 1), pk[j] = 2.0;
+    Vq += 0.5 * pk[j] * (q0[j] - pq[j]) * (q0[j] - pq[j]);
+  }
+  t.num_posture = sc.num_joints, t.posture_q = pq, t.posture_kq = pk;
+  t.attitude = FIRAS_EXEC_TASK_T_ATTITUDE_AXIS;
+  t.tool_axis[2] = 1, t.attitude_direction[2] = -1;
+  t.attitude_gain = 3, t.attitude_damping = 0.1;
+  const int n = firas_exec_task_t_encoded_size(&t);
+  void *buf = malloc((size_t)n);
+  ck_assert_int_eq(firas_exec_task_t_encode(buf, 0, n, &t), n);
+  firas_exec_task_t *h = calloc(1, sizeof *h);
+  ck_assert_int_eq(firas_exec_task_t_decode(buf, 0, n, h), n);
+  free(buf);
+  ck_assert_int_eq(exec_task_admit(nd, h), EXEC_TASK_PREPARE);
+  task_worker_submit(w, h); /* the worker frees h */
+  ck_assert_int_eq(task_worker_collect(w, 1), EXEC_TASK_ACCEPTED);
+  s = state_at(1);
+  ck_assert(exec_on_state(nd, 0, &s) & EXEC_SEND_COMMAND);
+  const firas_control_info_t *in = exec_node_info(nd);
+  double R[9];
+  firas_data_t *d;
+  ck_assert_int_eq(firas_data_create(model, &d), FIRAS_OK);
+  firas_fk(model, d, q0);
+  firas_link_pose(model, d, sc.num_joints - 1, R, NULL);
+  firas_data_destroy(d);
+  const double c = -R[8]; /* a.d with a = R z, d = -z */
+  ck_assert_double_eq_tol(in->attitude_energy, 3 * (1 - c), 1e-12);
+  ck_assert_double_eq_tol(in->attitude_error, acos(c), 1e-7);
+  ck_assert_double_eq_tol(in->posture_energy, Vq, 1e-12);
+  ck_assert_double_eq_tol(exec_node_status(nd)->attitude_error, acos(c), 1e-7);
+  task_worker_stop(w);
+  exec_node_destroy(nd);
+  teardown();
+}
+END_TEST
+
 START_TEST(failed_set_up_dropped_at_collect)
 {
   setup();
@@ -400,5 +451,6 @@ const firas_tcase_t firas_tcases[] = {
     {"task_setup", "node", 60, NULL, NULL,
      {FIRAS_TEST(task_and_field_start_together_off_the_tick),
       FIRAS_TEST(failed_set_up_dropped_at_collect),
+      FIRAS_TEST(attitude_and_posture_off_the_tick),
       FIRAS_TEST(no_allocation_on_the_tick_path)}},
     {NULL}};

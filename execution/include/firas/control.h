@@ -2,15 +2,17 @@
  * @file control.h
  * @brief The execution level's control law (paper §I–III), one tick at a time.
  *
- *     tau = F_a + F_g + F_d + F_att + F_q + F_o + F_lim + F_v,  then checked: finite,
- *           and within each effort: if a joint would exceed it, F_g is kept
- *           and all the rest scaled by one factor (the command keeps its
- *           direction), whatever still exceeds an effort is clamped
+ *     tau = F_a + F_g + F_d + F_att + F_q + F_o + F_lim + F_v,  then
+ *           checked: finite, and within each effort: if a joint would
+ *           exceed it, F_g is kept and all the rest scaled by one factor
+ *           (the command keeps its direction), whatever still exceeds an
+ *           effort is clamped
  *     F_a = -J' Kp (x - x_F)              attraction of the tool point x
  *     F_g = firas_gravity_torque()        gravity compensation
  *     F_d = -D' qd,  D = xi1 I + xi2 J'J (+ xi_o Jw'Jw)  joint + Cartesian
  *                                         (+ attitude) damping
- *     F_att = Jw' (s k_o m)               attitude of the tool frame (optional)
+ *     F_att = Jw' (s m)                   attitude of the tool frame (optional;
+ *                                         its damping is in D)
  *     F_q = -s K_q (q - q_d)              joint posture attraction (optional)
  *     F_o = sum_k sum_j J_k' (-grad V_j(p_k))   obstacles at the PSPs
  *     F_lim = -dV_lim/dq                  joint-limit barriers (saturation)
