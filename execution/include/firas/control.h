@@ -1,14 +1,19 @@
 /**
  * @file control.h
- * @brief The execution level's control law (paper §I–II), one tick at a time.
+ * @brief The execution level's control law (paper §I–III), one tick at a time.
  *
- *     tau = F_a + F_g + F_d + F_o + F_lim + F_v,  then checked: finite,
- *           and within each effort: if a joint would exceed it, F_g is kept
- *           and all the rest scaled by one factor (the command keeps its
- *           direction), whatever still exceeds an effort is clamped
+ *     tau = F_a + F_g + F_d + F_att + F_q + F_o + F_lim + F_v,  then
+ *           checked: finite, and within each effort: if a joint would
+ *           exceed it, F_g is kept and all the rest scaled by one factor
+ *           (the command keeps its direction), whatever still exceeds an
+ *           effort is clamped
  *     F_a = -J' Kp (x - x_F)              attraction of the tool point x
  *     F_g = firas_gravity_torque()        gravity compensation
- *     F_d = -D' qd,  D = xi1 I + xi2 J'J  joint + Cartesian damping
+ *     F_d = -D' qd,  D = xi1 I + xi2 J'J (+ xi_o Jw'Jw)  joint + Cartesian
+ *                                         (+ attitude) damping
+ *     F_att = Jw' (s m)                   attitude of the tool frame (optional;
+ *                                         its damping is in D)
+ *     F_q = -s K_q (q - q_d)              joint posture attraction (optional)
  *     F_o = sum_k sum_j J_k' (-grad V_j(p_k))   obstacles at the PSPs
  *     F_lim = -dV_lim/dq                  joint-limit barriers (saturation)
  *     F_v                                 approach-speed bound (passive)
@@ -18,6 +23,39 @@
  * whatever gains the user gives (see firas_control_step()). F_o, F_lim and
  * F_v come from the field set by firas_control_set_field() (none at
  * create: the law of §I alone).
+ *
+ * Attitude and posture (paper III: "each additional constraint simply
+ * introduced by adding a corresponding potential function"), from the task
+ * (firas_control_task_t; off by default, and then bit for bit the law
+ * without them). The tool frame is the last link's: R its rotation, Jw its
+ * angular Jacobian (3 x n, firas_link_angular_jacobian), omega = Jw qd.
+ *  - AXIS: a = R t (t = tool_axis, tool frame), d = attitude_direction
+ *    (world), both normalised. V_att = k_o (1 - a.d) (J), the torque on
+ *    the tool frame m = -dV_att/dtheta = k_o (a x d) (N.m, world).
+ *  - FRAME: R_d = firas_rpy_to_matrix(attitude_rpy). V_att = k_o/2 sum_i
+ *    (1 - r_i . r_di) = k_o/2 (3 - tr(R_d' R)) (r_i, r_di the columns),
+ *    m = k_o/2 sum_i r_i x r_di.
+ *    In both, F_att = Jw' (s m) - xi_o Jw' omega (the damping part inside D,
+ *    so the damping bound covers it); k_o in N.m/rad, xi_o in N.m.s/rad.
+ *    info.attitude_error (rad): AXIS the angle between a and d (acos(a.d),
+ *    taken as atan2(|a x d|, a.d)), FRAME the rotation angle of R_d' R.
+ *  - posture: V_q = 1/2 (q - q_d)' K_q (q - q_d), K_q = diag(posture_kq)
+ *    (N.m/rad or N/m), F_q = -s K_q (q - q_d).
+ * Both torques are exact gradients of their potentials (with xi's >= 0 the
+ * energy T + V_a + V_att + V_q + V_o + V_lim never increases), and the
+ * obstacles' repulsion and the barriers stay on as they are. s is the
+ * stiffness guard's factor (firas_control_info_t.stiffness_scale), common
+ * to F_a, F_att's stiffness and F_q: with an attitude or a posture,
+ * dt^2 lambda_max(M^-1 s (J'KpJ + k_o Jw'Jw + K_q)) <= beta
+ * (firas_control_options_t.stiffness_margin), k_o I bounding the Hessian
+ * of V_att in the tool frame's rotation for both kinds (exact at the
+ * FRAME minimum). The energies reported (attraction_, attitude_,
+ * posture_energy) are those of the springs applied, scale s included.
+ * A light hand makes this bound bite early: on RAM (wrist roll 6e-5
+ * kg.m^2) it scales k_o above about dt^-2 I_roll = 60 N.m/rad, and the
+ * damping bound xi_o above about alpha I_roll / dt = 0.03 N.m.s/rad.
+ * Whether the arm can hold an attitude at all is the model's question
+ * (firas_attitude_check(), model.h); the law applies what it is given.
  *
  * Obstacle potentials, per primitive j of each object and each PSP k
  * (point p on a link, radius r of the link around it):
@@ -178,12 +216,27 @@ firas_control_options_t firas_control_options_from_scenario(
 /** Clearance / margin reported when there is nothing to measure (m). */
 #define FIRAS_CONTROL_FAR 1e9
 
-/** What the control law is asked to do (see firas_exec_task_t). */
+/**
+ * What the control law is asked to do (see firas_exec_task_t). Zero the
+ * struct first: attitude FIRAS_ATTITUDE_NONE (0) and num_posture 0 are the
+ * law of §II alone, bit for bit what it was without these terms.
+ */
 typedef struct {
   double goal[3]; /**< tool goal x_F, world frame, m (finite) */
   double kp[3];   /**< attraction stiffness per world axis, N/m (>= 0) */
   double xi1;     /**< joint damping, N.m.s/rad or N.s/m (>= 0) */
   double xi2;     /**< Cartesian damping of the tool, N.s/m (>= 0) */
+  /* Attitude of the tool frame (the last link's), see F_att above. */
+  firas_attitude_kind_t attitude; /**< NONE, AXIS or FRAME */
+  double tool_axis[3];     /**< AXIS: t, tool frame (non-zero; normalised) */
+  double attitude_direction[3]; /**< AXIS: d, world frame (non-zero; normalised) */
+  double attitude_rpy[3];  /**< FRAME: R_d as URDF roll-pitch-yaw, world, rad */
+  double attitude_gain;    /**< k_o, N.m/rad (finite >= 0) */
+  double attitude_damping; /**< xi_o on the tool frame's omega, N.m.s/rad (>= 0) */
+  /* Joint posture attraction, see F_q above. */
+  int num_posture;                     /**< 0: none; else n */
+  double posture_q[FIRAS_MAX_JOINTS];  /**< q_d, rad or m (finite) */
+  double posture_kq[FIRAS_MAX_JOINTS]; /**< K_q diagonal, N.m/rad or N/m (>= 0) */
 } firas_control_task_t;
 
 /** What one tick computed, besides the torques. */
@@ -197,7 +250,8 @@ typedef struct {
                                  = stiffness_scale * Kp, the one applied) */
   double damping_scale_min; /**< min_j s_j this tick (1: not bounded) */
   int damping_joint;        /**< joint of damping_scale_min, -1 if 1.0 */
-  double stiffness_scale;   /**< factor applied to F_a this tick (1: none) */
+  double stiffness_scale;   /**< factor applied to F_a, and to F_att's and
+                                 F_q's stiffness, this tick (1: none) */
   int damping_bounded;      /**< sticky: 1 once the damping was bounded */
   int stiffness_bounded;    /**< sticky: 1 once the stiffness was bounded */
   int num_saturated;        /**< joints whose torque exceeded its effort this tick */
@@ -222,6 +276,12 @@ typedef struct {
   double min_limit_margin;  /**< min_j min(q_j - lower_j, upper_j - q_j), rad
                                  or m (FIRAS_CONTROL_FAR without limits) */
   int limit_joint;          /**< joint of min_limit_margin (-1: none) */
+
+  /* Attitude and posture (0 without them). */
+  double attitude_error;    /**< AXIS: angle between a and d; FRAME: the
+                                 rotation angle of R_d' R; rad, in [0, pi] */
+  double attitude_energy;   /**< V_att with the applied gain, J */
+  double posture_energy;    /**< V_q with the applied gains, J */
 } firas_control_info_t;
 
 /**
@@ -293,8 +353,9 @@ int firas_control_swap_field(firas_control_t *ctl);
 int firas_control_field_waiting(const firas_control_t *ctl);
 
 /**
- * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_o + F_lim +
- * F_v (see the file comment for the field's terms).
+ * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_att + F_q +
+ * F_o + F_lim + F_v (see the file comment for the attitude, posture and
+ * field terms).
  *
  * Damping bound. Explicit damping integrated at step dt (the plant applies
  * tau from the state at the start of its step) is stable on a joint of
@@ -309,12 +370,17 @@ int firas_control_field_waiting(const firas_control_t *ctl);
  * that joint) and a sticky flag; the first time, one line goes to opt->log.
  *
  * @param ctl   controller
- * @param task  goal and gains (finite; kp, xi >= 0)
+ * @param task  goal and gains (finite; kp, xi >= 0); with an attitude its
+ *              kind AXIS or FRAME, finite vectors (AXIS: non-zero), k_o and
+ *              xi_o >= 0; with a posture num_posture == n, finite q_d and
+ *              K_q >= 0
  * @param q     n joint positions, rad or m (finite)
  * @param qd    n joint velocities, rad/s or m/s (finite)
  * @param tau   receives n torques/forces, N.m or N, finite and clamped
  * @param info  receives the tick's figures; may be NULL
- * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, a negative gain);
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, a negative gain,
+ *         an unknown attitude kind, a zero AXIS vector, num_posture neither
+ *         0 nor n);
  *         FIRAS_ERR_NONFINITE (non-finite input, or the law produced a
  *         non-finite value); FIRAS_ERR_UNSTABLE (mass matrix not positive
  *         definite). On error tau and info are left unchanged: send nothing.
