@@ -183,10 +183,31 @@ static int plan_stages(strategic_node_t *nd)
   return 0;
 }
 
+/* 0 when the arm can hold the action's attitude where it is (the same
+ * check as execution's, model.h), else the action ends BAD_ACTION. */
+static int attitude_holds(strategic_node_t *nd)
+{
+  const firas_attitude_spec_t *a = &nd->op.attitude;
+  if (a->kind == FIRAS_ATTITUDE_NONE)
+    return 1;
+  firas_attitude_rank_t r;
+  char why[STRAT_DETAIL_LEN];
+  if (firas_attitude_check(nd->model, nd->data, a->kind, a->tool_axis,
+                           a->direction, &r, why, sizeof why) == FIRAS_OK &&
+      r.holds)
+    return 1;
+  strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
+                   FIRAS_ACTION_STATUS_T_REASON_BAD_ACTION, "%s", why);
+  return 0;
+}
+
 /* The route: via-points, then PATH's points or the goal; then stages. */
 static void plan_route(strategic_node_t *nd)
 {
   const firas_plan_op_t *op = &nd->op;
+  nd->planned = 1;
+  if (!attitude_holds(nd))
+    return;
   nd->num_route = nd->route_i = 0;
   for (int k = 0; k < op->num_via; k++) {
     add_point(nd, op->via[k].point, nd->opt.via_tolerance_m, 1, 0);
@@ -202,17 +223,18 @@ static void plan_route(strategic_node_t *nd)
   else
     add_point(nd, op->goal, op->tolerance, op->num_via > 0, 0);
   memcpy(nd->seg_from, nd->tool, sizeof nd->seg_from);
-  nd->planned = 1;
-  if (plan_stages(nd) == 0)
+  if (plan_stages(nd) == 0) {
+    nd->routed = 1;
     strat_log(nd, "route: %d points, %d stage(s)", nd->num_route,
               nd->num_stages);
+  }
 }
 
 void strat_action_start(strategic_node_t *nd, const firas_plan_op_t *op)
 {
   nd->op = *op;
   nd->running = 1;
-  nd->planned = 0;
+  nd->planned = nd->routed = 0;
   nd->state = FIRAS_ACTION_STATUS_T_STATE_RUNNING;
   nd->reason = FIRAS_ACTION_STATUS_T_REASON_NONE;
   snprintf(nd->detail, sizeof nd->detail, "started");

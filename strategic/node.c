@@ -103,6 +103,7 @@ void strategic_on_action(strategic_node_t *nd, const firas_action_t *msg)
   if (firas_action_to_op(msg, n, lower, upper, &op, why, sizeof why) !=
       FIRAS_OK) {
     nd->running = 1; /* so that it can end */
+    nd->routed = 0;  /* and sends no task */
     strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
                      FIRAS_ACTION_STATUS_T_REASON_BAD_ACTION, "%s", why);
     return;
@@ -318,7 +319,9 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
       strat_select(nd, nd->task_dirty || !nd->task_sent);
   }
   nd->exec_fresh = 0;
-  if (nd->have_state && nd->action_id > 0 && (nd->task_dirty || (nd->running && !nd->task_sent))) {
+  /* tasks only for an action whose route is planned (not a bad one); one
+   * that just ended still gets its last word (e.g. its normal gains back) */
+  if (nd->have_state && nd->routed && (nd->task_dirty || !nd->task_sent)) {
     build_task(nd);
     nd->status_dirty = 1;
   }

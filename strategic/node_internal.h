@@ -50,7 +50,8 @@ struct strategic_node {
   int64_t action_id;        /* 0: none yet */
   firas_plan_op_t op;
   int running;              /* 1 until it ends */
-  int planned;              /* its route is planned (needs a state) */
+  int planned;              /* its route was planned (needs a state) */
+  int routed;               /* ... and it is valid: tasks may be sent */
   int staged;               /* the object staged for its voids (-1: none) */
   int state, reason;
   char detail[STRAT_DETAIL_LEN];

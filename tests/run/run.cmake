@@ -8,7 +8,8 @@ target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
 
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_run_fixture)
-foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles)
+foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
+    arm7 wall trap path inside attitude clutter)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
@@ -22,6 +23,19 @@ add_test(NAME run.kill_execution
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_execution.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)
+
+# The strategic level's scenarios without its unlocking: the execution
+# level alone stalls where the paper says it does (inside the U; on the
+# plate), the strategic level's business (run.trap, run.wall reach them).
+foreach(case "trap;u;inside" "wall;plate;")
+  list(GET case 0 s)
+  list(GET case 1 object)
+  list(GET case 2 where)
+  add_test(NAME run.${s}_without_unlocking
+    COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/expect_locked.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR}/scenarios/${s}.json ${object} ${where})
+  set_tests_properties(run.${s}_without_unlocking PROPERTIES TIMEOUT 120)
+endforeach()
 
 # Faults: the strategic level killed mid-action and restarted.
 add_executable(test_strategic_fault ${CMAKE_CURRENT_LIST_DIR}/test_strategic_fault.c)

@@ -17,6 +17,8 @@ static double energy_tol = -1;
 static const char *expect_limit;
 static const char *expect_locked; /* --expect-locked OBJECT: the run of the
                                      execution level alone, held by OBJECT */
+static int locked_inside;         /* --expect-locked-inside OBJECT: and the
+                                     tool stalled within OBJECT's box */
 static firas_scenario_t sc;
 static firas_log_t *lg;
 static firas_model_t *model;
@@ -62,8 +64,8 @@ static double dist3(const double a[3], const double b[3])
 }
 
 /* --expect-locked OBJECT: the first op ends LOCKED, held by OBJECT, the tool
- * at rest short of the goal and within OBJECT's box (its primitives, boxes
- * without rotation: e.g. inside a U). */
+ * at rest short of the goal; --expect-locked-inside OBJECT: and within
+ * OBJECT's box (its primitives, boxes without rotation: e.g. inside a U). */
 static void locked_by(const char *name)
 {
   int i = object_index(name);
@@ -80,6 +82,10 @@ static void locked_by(const char *name)
                 "the execution level alone got %.1f mm from the goal",
                 1e3 * o->fig.final_distance);
   ck_assert_double_lt(o->fig.final_speed, sc.plan[0].rest_speed);
+  printf("locked by %s at [%.3f %.3f %.3f], %.1f mm from the goal\n", name,
+         o->fig.end[0], o->fig.end[1], o->fig.end[2], 1e3 * o->fig.final_distance);
+  if (!locked_inside)
+    return;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (int p = 0; p < sc.objects[i].num_primitives; p++) {
     const firas_prim_spec_t *pr = &sc.objects[i].primitives[p];
@@ -94,8 +100,6 @@ static void locked_by(const char *name)
     ck_assert_msg(o->fig.end[k] > lo[k] && o->fig.end[k] < hi[k],
                   "the tool stalled at [%.3f %.3f %.3f], outside \"%s\"'s box",
                   o->fig.end[0], o->fig.end[1], o->fig.end[2], name);
-  printf("locked by %s at [%.3f %.3f %.3f], %.1f mm from the goal\n", name,
-         o->fig.end[0], o->fig.end[1], o->fig.end[2], 1e3 * o->fig.final_distance);
 }
 
 START_TEST(every_goal_reached_and_at_rest)
@@ -291,7 +295,7 @@ int firas_test_args(int argc, char **argv, const char **only_case)
   (void)only_case;
   if (argc < 3) {
     fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n"
-                    "                [--expect-locked OBJECT]\n");
+                    "                [--expect-locked OBJECT | --expect-locked-inside OBJECT]\n");
     return 2;
   }
   scenario_path = argv[1];
@@ -303,6 +307,10 @@ int firas_test_args(int argc, char **argv, const char **only_case)
       expect_limit = argv[i + 1];
     else if (!strcmp(argv[i], "--expect-locked"))
       expect_locked = argv[i + 1];
+    else if (!strcmp(argv[i], "--expect-locked-inside")) {
+      expect_locked = argv[i + 1];
+      locked_inside = 1;
+    }
     else {
       fprintf(stderr, "test_run: unknown option %s\n", argv[i]);
       return 2;

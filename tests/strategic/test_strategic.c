@@ -370,6 +370,36 @@ START_TEST(node_timeout_silent_fault)
 }
 END_TEST
 
+START_TEST(node_refuses_an_attitude_the_arm_cannot_hold)
+{
+  load();
+  node(NULL);
+  nd->action_id = 1;
+  firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
+  op.attitude.kind = FIRAS_ATTITUDE_FRAME; /* Theta 4 is planar */
+  op.attitude.angle = 0.1;
+  op.attitude.gain = 5;
+  strat_action_start(nd, &op);
+  int send = poll_at(1000);
+  ck_assert_int_eq(send & STRATEGIC_SEND_TASK, 0);
+  const firas_action_status_t *s = strategic_status(nd);
+  ck_assert_int_eq(s->state, FIRAS_ACTION_STATUS_T_STATE_FAILED);
+  ck_assert_int_eq(s->reason, FIRAS_ACTION_STATUS_T_REASON_BAD_ACTION);
+  ck_assert_ptr_nonnull(strstr(s->detail, "FRAME"));
+  /* an axis in its plane it can hold */
+  node(NULL);
+  nd->action_id = 1;
+  op.attitude.kind = FIRAS_ATTITUDE_AXIS;
+  memcpy(op.attitude.tool_axis, (double[]){0, 0, 1}, 3 * sizeof(double));
+  memcpy(op.attitude.direction, (double[]){1, 0, 0}, 3 * sizeof(double));
+  strat_action_start(nd, &op);
+  ck_assert(poll_at(1000) & STRATEGIC_SEND_TASK);
+  ck_assert_int_eq(strategic_task(nd)->attitude, FIRAS_EXEC_TASK_T_ATTITUDE_AXIS);
+  ck_assert_double_eq(strategic_task(nd)->attitude_gain, 5);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"geometry", "geometry", 60, NULL, NULL,
      {FIRAS_TEST(opening_of_a_void), FIRAS_TEST(active_set_selects_and_keeps),
@@ -377,5 +407,6 @@ const firas_tcase_t firas_tcases[] = {
     {"node", "node", 60, NULL, NULL,
      {FIRAS_TEST(node_locks_after_its_attempts),
       FIRAS_TEST(node_done_no_unlock_and_resync),
-      FIRAS_TEST(node_timeout_silent_fault)}},
+      FIRAS_TEST(node_timeout_silent_fault),
+      FIRAS_TEST(node_refuses_an_attitude_the_arm_cannot_hold)}},
     {NULL}};
