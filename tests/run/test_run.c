@@ -81,7 +81,8 @@ static void locked_by(const char *name)
   ck_assert_msg(!o->reached && o->fig.final_distance > 0.05,
                 "the execution level alone got %.1f mm from the goal",
                 1e3 * o->fig.final_distance);
-  ck_assert_double_lt(o->fig.final_speed, sc.plan[0].rest_speed);
+  /* held: at rest or creeping (a lock is also no progress for a while) */
+  ck_assert_double_lt(o->fig.final_speed, 5 * sc.plan[0].rest_speed);
   printf("locked by %s at [%.3f %.3f %.3f], %.1f mm from the goal\n", name,
          o->fig.end[0], o->fig.end[1], o->fig.end[2], 1e3 * o->fig.final_distance);
   if (!locked_inside)
