@@ -64,7 +64,7 @@ static double dist3(const double a[3], const double b[3])
 }
 
 /* --expect-locked OBJECT: the first op ends LOCKED, held by OBJECT, the tool
- * at rest short of the goal; --expect-locked-inside OBJECT: and within
+ * held short of the goal; --expect-locked-inside OBJECT: and within
  * OBJECT's box (its primitives, boxes without rotation: e.g. inside a U). */
 static void locked_by(const char *name)
 {
