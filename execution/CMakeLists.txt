@@ -8,10 +8,15 @@ set_target_properties(firas_control PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Bus-free logic of the process (message checks, task, status), shared with
 # the tests.
+# An EXEC_TASK as the law's task (public: task_control.h), for execution
+# and the benchmark's replay.
+add_library(firas_task_control STATIC task_control.c)
+target_link_libraries(firas_task_control PUBLIC firas_control firas_lcmtypes)
+
 add_library(firas_exec STATIC exec.c)
 target_include_directories(firas_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_exec PROPERTIES FIRAS_PRIVATE_TO execution)
-target_link_libraries(firas_exec PUBLIC firas_control firas_lcmtypes)
+target_link_libraries(firas_exec PUBLIC firas_task_control)
 
 # The thread that sets tasks up off the tick (shared with the tests).
 find_package(Threads REQUIRED)

@@ -9,6 +9,7 @@
 
 #include "firas/bus.h"
 #include "firas/task.h"
+#include "firas/task_control.h"
 #include "firas_arm_state_t.h"
 
 #define US_PER_S 1e6
@@ -191,30 +192,6 @@ exec_task_result_t exec_task_admit(exec_node_t *nd, const firas_exec_task_t *t)
   return EXEC_TASK_PREPARE;
 }
 
-/* What the control law is given for t (the posture copied: t's arrays are
- * the caller's). t has passed firas_task_check_header and
- * firas_task_to_field (which judged the posture). */
-static void control_task_of(const firas_exec_task_t *t, firas_control_task_t *ct)
-{
-  memset(ct, 0, sizeof *ct);
-  memcpy(ct->goal, t->goal, sizeof ct->goal);
-  memcpy(ct->kp, t->kp, sizeof ct->kp);
-  ct->xi1 = t->xi1;
-  ct->xi2 = t->xi2;
-  ct->attitude = (firas_attitude_kind_t)t->attitude;
-  if (ct->attitude != FIRAS_ATTITUDE_NONE) {
-    memcpy(ct->tool_axis, t->tool_axis, sizeof ct->tool_axis);
-    memcpy(ct->attitude_direction, t->attitude_direction, sizeof ct->attitude_direction);
-    memcpy(ct->attitude_rpy, t->attitude_rpy, sizeof ct->attitude_rpy);
-    ct->attitude_gain = t->attitude_gain;
-    ct->attitude_damping = t->attitude_damping;
-  }
-  ct->num_posture = t->num_posture;
-  for (int j = 0; j < t->num_posture && j < FIRAS_MAX_JOINTS; j++) {
-    ct->posture_q[j] = t->posture_q[j];
-    ct->posture_kq[j] = t->posture_kq[j];
-  }
-}
 
 int exec_task_prepare(exec_node_t *nd, const firas_exec_task_t *t)
 {
@@ -233,7 +210,7 @@ int exec_task_prepare(exec_node_t *nd, const firas_exec_task_t *t)
   }
   nd->prep_task = *t;
   if (nd->prep_status == FIRAS_OK)
-    control_task_of(t, &nd->prep_ctask);
+    (void)firas_control_task_from_msg(t, &nd->prep_ctask);
   /* the arrays are the caller's: the field and prep_ctask hold our copy */
   nd->prep_task.objects = NULL;
   nd->prep_task.psps = NULL;

@@ -27,7 +27,7 @@ target_link_libraries(firas_kdl PUBLIC firas_model PkgConfig::KDL)
 
 # The benchmark's measuring parts (tools/bench.sh runs them).
 add_executable(firas-bench firas_bench.c)
-target_link_libraries(firas-bench PRIVATE firas_control firas_kdl firas_log firas_proc m)
+target_link_libraries(firas-bench PRIVATE firas_task_control firas_kdl firas_log firas_proc m)
 
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)

@@ -30,6 +30,7 @@
 #include "firas/model.h"
 #include "firas/proc.h"
 #include "firas/task.h"
+#include "firas/task_control.h"
 #include "firas/world.h"
 #include "firas_arm_state_t.h"
 
@@ -279,11 +280,10 @@ static firas_status_t replay_scenario(const firas_proc_t *p, const char *path,
   return st;
 }
 
-/* Makes task `id`'s field current in r->active, its header r->task (not
- * timed: execution prepares a field off the tick). Its attitude and
- * posture, which firas_control_task_t does not carry yet, are not
- * replayed (a task with them would show as a MISMATCH). 0 when the log
- * lacks that task; -1 when its field is refused. */
+/* Makes task `id`'s field current in r->active, its header (attitude and
+ * posture included) r->task (not timed: execution prepares a field off
+ * the tick). 0 when the log lacks that task; -1 when its field is
+ * refused. */
 static int replay_use_task(replay_t *r, int64_t id)
 {
   static firas_field_t field;
@@ -297,10 +297,7 @@ static int replay_use_task(replay_t *r, int64_t id)
             (long long)id, why[0] ? ": " : "", why);
     return -1;
   }
-  memcpy(r->task.goal, t->goal, sizeof r->task.goal);
-  memcpy(r->task.kp, t->kp, sizeof r->task.kp);
-  r->task.xi1 = t->xi1;
-  r->task.xi2 = t->xi2;
+  firas_control_task_from_msg(t, &r->task); /* judged by execution, logged */
   r->task_id = id;
   r->active_objects = field.num_objects;
   r->active_psps = field.num_psps;

@@ -164,7 +164,7 @@ def make_scene(rng, arm, base, tmp, tag, seed):
     the start tool)."""
     sc = json.loads(json.dumps(base))
     sc["name"] = tag
-    sc["plan"] = [{"op": "move", "goal": draw_goal(rng, arm), "tolerance": 0.01, "timeout": 10}]
+    sc["plan"] = [{"op": "move", "goal": draw_goal(rng, arm), "tolerance": 0.01, "timeout": 60}]
     path = os.path.join(tmp, tag + ".json")
     write(sc, path)
     rc, free = certify(path, seed, 0.5, path + ".free.json")

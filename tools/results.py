@@ -255,9 +255,31 @@ def main():
     if a.only:
         print("--only: docs/results.md left as it was")
         return
-    with open(os.path.join(ROOT, "docs", "results.md"), "w") as f:
+    path = os.path.join(ROOT, "docs", "results.md")
+    kept = kept_sections(path)
+    with open(path, "w") as f:
         f.write("\n".join(lines))
-    print("wrote docs/results.md")
+        if kept:
+            f.write("\n" + kept)
+    print("wrote docs/results.md" + (" (the randomized suite's section kept)" if kept else ""))
+
+
+# Sections another command regenerates (./firas suite: tools/random_scenes.py),
+# kept as they are when the paper's figures are rewritten.
+KEPT_BEGIN = "<!-- random_scenes.py: begin"
+KEPT_END = "<!-- random_scenes.py: end -->"
+
+
+def kept_sections(path):
+    try:
+        text = open(path).read()
+    except FileNotFoundError:
+        return ""
+    a = text.find(KEPT_BEGIN)
+    b = text.find(KEPT_END)
+    if a < 0 or b < a:
+        return ""
+    return text[a:b + len(KEPT_END)] + "\n"
 
 
 if __name__ == "__main__":
