@@ -343,6 +343,8 @@ static void describe_lock(strategic_node_t *nd, strat_lock_t *lk)
       firas_object_distance(o, p, lk->normal);
     }
     lk->clearance = nd->sc->objects[i].influence + lk->tool_radius + STAGE_GAP_M;
+    /* a gap the tool with its influence cannot pass joins two objects */
+    strat_cluster_box(&nd->world, i, 2 * lk->clearance, lk->lo, lk->hi);
   }
   lk->planar = strat_tool_plane(nd->model, nd->data, nd->sc, lk->plane_normal);
   static const double origin[3] = {0, 0, 0};
@@ -465,8 +467,12 @@ static void on_lock(strategic_node_t *nd, const char *how)
   if (nd->opt.unlock && d < nd->last_lock_distance - NEW_LOCK_M) {
     strat_lock_t lk;
     describe_lock(nd, &lk);
+    int gains = 0; /* gain weightings so far: at most two per action */
+    for (int k = 0; k < nd->num_attempts; k++)
+      gains += nd->attempts[k].kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING;
     nd->num_plans = strat_unlock_plans(&nd->world, &lk, nd->sc->control.kp,
-                                       nd->plans, STRAT_MAX_PLANS);
+                                       gains < 2 ? 2 - gains : 0, nd->plans,
+                                       STRAT_MAX_PLANS);
     nd->next_plan = 0;
     nd->last_lock_distance = d;
     strat_log(nd, "held by object %d: %d plan(s) to try", lk.object,

@@ -238,11 +238,3 @@ int strat_tool_plane(const firas_model_t *m, const firas_data_t *d,
   double lmin = min_eigen3(A, normal);
   return lmin <= 1e-9 * trace;
 }
-
-double strat_box_support(const strat_world_t *w, int i, const double u[3])
-{
-  double s = 0;
-  for (int k = 0; k < 3; k++)
-    s += 0.5 * (w->hi[i][k] - w->lo[i][k]) * fabs(u[k]);
-  return s;
-}

@@ -64,7 +64,4 @@ double strat_point_segment(const double x[3], const double a[3],
 int strat_tool_plane(const firas_model_t *m, const firas_data_t *d,
                      const firas_scenario_t *sc, double normal[3]);
 
-/* Support of object i's box in unit direction u from its centre, m. */
-double strat_box_support(const strat_world_t *w, int i, const double u[3]);
-
 #endif

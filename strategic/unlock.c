@@ -38,6 +38,8 @@ static void cross3(const double a[3], const double b[3], double c[3])
 static int gain_plans(const strat_lock_t *lk, const double kp[3],
                       strat_plan_t *out, int max)
 {
+  if (max > 2)
+    max = 2;
   int order[3] = {0, 1, 2}, n = 0;
   /* axes by how much the push is along them, strongest first */
   for (int i = 0; i < 3; i++)
@@ -47,7 +49,7 @@ static int gain_plans(const strat_lock_t *lk, const double kp[3],
         order[i] = order[j];
         order[j] = t;
       }
-  for (int r = 0; r < 3 && n < max && n < 2; r++) {
+  for (int r = 0; r < 3 && n < max; r++) {
     int ax = order[r];
     if (lk->planar && fabs(lk->plane_normal[ax]) > 1 - AXIS_MOVABLE)
       continue;
@@ -80,24 +82,33 @@ static int point_ok(const strat_world_t *w, const strat_lock_t *lk,
   return 1;
 }
 
-/* Intermediate points round the side d of object i: back out in front of
- * it if the tool is beside it, the front corner on that side, the far
- * corner (or abreast of the goal if nearer). */
-static int side_plan(const strat_world_t *w, const strat_lock_t *lk, int i,
+/* Support of the box [lo, hi] in unit direction u from its centre, m. */
+static double support(const strat_lock_t *lk, const double u[3])
+{
+  double s = 0;
+  for (int k = 0; k < 3; k++)
+    s += 0.5 * (lk->hi[k] - lk->lo[k]) * fabs(u[k]);
+  return s;
+}
+
+/* Intermediate points round the side d of the lock's box: back out in
+ * front of it if the tool is beside it, the front corner on that side, the
+ * far corner (or abreast of the goal if nearer). */
+static int side_plan(const strat_world_t *w, const strat_lock_t *lk,
                      const double e[3], const double d[3], strat_plan_t *p)
 {
-  const double *C = w->centre[i];
-  double he = strat_box_support(w, i, e), hd = strat_box_support(w, i, d);
-  double c = lk->clearance, t[3], g[3];
+  double C[3], t[3], g[3];
   for (int k = 0; k < 3; k++) {
+    C[k] = 0.5 * (lk->lo[k] + lk->hi[k]);
     t[k] = lk->tool[k] - C[k];
     g[k] = lk->goal[k] - C[k];
   }
+  double he = support(lk, e), hd = support(lk, d), c = lk->clearance;
   double td = dot3(t, d), te = dot3(t, e), ge = dot3(g, e);
   double front = -(he + c), side = hd + c, far = fmin(he + c, ge);
   memset(p, 0, sizeof *p);
   p->kind = FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT;
-  p->object = i;
+  p->object = lk->object;
   double pts[3][2] = {{td, front}, {side, front}, {side, far}};
   int first = te < front + 0.5 * c ? 1 : 0; /* already in front */
   for (int s = first; s < 3; s++) {
@@ -165,7 +176,7 @@ static int point_plans(const strat_world_t *w, const strat_lock_t *lk,
   strat_plan_t cand[4];
   int nc = 0;
   for (int s = 0; s < ns; s++)
-    if (side_plan(w, lk, lk->object, e, sides[s], &cand[nc])) {
+    if (side_plan(w, lk, e, sides[s], &cand[nc])) {
       memcpy(cand[nc].kp, kp, sizeof cand[nc].kp);
       nc++;
     }
@@ -183,10 +194,44 @@ static int point_plans(const strat_world_t *w, const strat_lock_t *lk,
 }
 
 int strat_unlock_plans(const strat_world_t *w, const strat_lock_t *lock,
-                       const double kp[3], strat_plan_t *out, int max)
+                       const double kp[3], int gain_plans_max,
+                       strat_plan_t *out, int max)
 {
   if (!w || !lock || !kp || !out || max <= 0)
     return 0;
-  int n = gain_plans(lock, kp, out, max);
+  int n = gain_plans(lock, kp, out, gain_plans_max < max ? gain_plans_max : max);
   return n + point_plans(w, lock, kp, out + n, max - n);
+}
+
+/* Gap between two boxes (0 when they overlap), m. */
+static double box_gap(const double alo[3], const double ahi[3],
+                      const double blo[3], const double bhi[3])
+{
+  double g2 = 0;
+  for (int k = 0; k < 3; k++) {
+    double g = fmax(0, fmax(blo[k] - ahi[k], alo[k] - bhi[k]));
+    g2 += g * g;
+  }
+  return sqrt(g2);
+}
+
+void strat_cluster_box(const strat_world_t *w, int i, double gap,
+                       double lo[3], double hi[3])
+{
+  int in[FIRAS_MAX_OBJECTS] = {0};
+  in[i] = 1;
+  memcpy(lo, w->lo[i], 3 * sizeof *lo);
+  memcpy(hi, w->hi[i], 3 * sizeof *hi);
+  for (int grown = 1; grown;) {
+    grown = 0;
+    for (int j = 0; j < w->num_objects; j++) {
+      if (in[j] || box_gap(lo, hi, w->lo[j], w->hi[j]) > gap)
+        continue;
+      in[j] = grown = 1;
+      for (int k = 0; k < 3; k++) {
+        lo[k] = fmin(lo[k], w->lo[j][k]);
+        hi[k] = fmax(hi[k], w->hi[j][k]);
+      }
+    }
+  }
 }

@@ -24,6 +24,9 @@ typedef struct {
 typedef struct {
   double tool[3], goal[3];
   int object;          /* the object holding the arm (-1: none known) */
+  double lo[3], hi[3]; /* the box around it and the objects clustered with
+                          it (boxes within `clearance` of each other): what
+                          a detour goes round, world, m */
   double normal[3];    /* unit: the holding object's push on the arm (its
                           distance gradient at the closest PSP), world */
   int planar;          /* the tool moves in a plane ... */
@@ -35,9 +38,17 @@ typedef struct {
 } strat_lock_t;
 
 /* Fills up to max plans in the order to try them; returns how many. kp is
- * the action's attractive stiffness. Points inside an object, or beyond
- * the arm's reach, are never proposed. */
+ * the action's attractive stiffness; gain_plans at most that many gain
+ * weightings. Points inside an object, or beyond the arm's reach, are
+ * never proposed. */
 int strat_unlock_plans(const strat_world_t *w, const strat_lock_t *lock,
-                       const double kp[3], strat_plan_t *out, int max);
+                       const double kp[3], int gain_plans, strat_plan_t *out,
+                       int max);
+
+/* The box of object i grown by every object whose box comes within gap of
+ * it, and of those in turn (a cluster: a detour round one of them would
+ * run into the next). */
+void strat_cluster_box(const strat_world_t *w, int i, double gap,
+                       double lo[3], double hi[3]);
 
 #endif

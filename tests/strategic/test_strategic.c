@@ -160,12 +160,13 @@ START_TEST(unlock_plans_for_a_wall)
   strat_lock_t lk = {.tool = {0.9, 0, 0.66}, .goal = {0.9, 0, 0.25},
                      .object = 0, .normal = {0, 0, 1}, .clearance = 0.165,
                      .reach = 1.2, .tool_radius = 0.025};
+  strat_cluster_box(&world, 0, 0.33, lk.lo, lk.hi);
   lk.planar = strat_tool_plane(model, data, &sc, lk.plane_normal);
   ck_assert_int_eq(lk.planar, 1);
   ck_assert_double_gt(fabs(lk.plane_normal[1]), 0.999);
   strat_plan_t p[STRAT_MAX_PLANS];
   const double kp[3] = {60, 60, 60};
-  int n = strat_unlock_plans(&world, &lk, kp, p, STRAT_MAX_PLANS);
+  int n = strat_unlock_plans(&world, &lk, kp, 2, p, STRAT_MAX_PLANS);
   ck_assert_int_ge(n, 2);
   /* the paper's order: gain weighting first (z, the push, weakened) */
   ck_assert_int_eq(p[0].kind, FIRAS_UNLOCK_ATTEMPT_T_KIND_GAIN_WEIGHTING);
@@ -186,6 +187,38 @@ START_TEST(unlock_plans_for_a_wall)
     ck_assert_double_lt(p[i].points[p[i].num_points - 1][0], 0.7);
   }
   ck_assert_int_eq(ip, 1); /* the far side is out of reach */
+}
+END_TEST
+
+START_TEST(unlock_goes_round_a_cluster)
+{
+  load();
+  add_box((double[]){0.9, 0, 0.5}, (double[]){0.1, 0.3, 0.02});
+  add_box((double[]){0.62, 0, 0.5}, (double[]){0.1, 0.3, 0.02}); /* 8 cm apart */
+  add_box((double[]){-0.8, 0, 0.5}, (double[]){0.1, 0.3, 0.02}); /* far */
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  double lo[3], hi[3];
+  strat_cluster_box(&world, 0, 0.33, lo, hi);
+  ck_assert_double_eq_tol(lo[0], 0.52, 1e-9);
+  ck_assert_double_eq_tol(hi[0], 1.0, 1e-9);
+  strat_cluster_box(&world, 0, 0.05, lo, hi); /* a gap the tool can pass */
+  ck_assert_double_eq_tol(lo[0], 0.8, 1e-9);
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
+  double tool[3];
+  arm_at(sc.q0, caps, tool);
+  strat_lock_t lk = {.tool = {0.9, 0, 0.66}, .goal = {0.9, 0, 0.25},
+                     .object = 0, .normal = {0, 0, 1}, .clearance = 0.165,
+                     .reach = 1.2, .tool_radius = 0.025};
+  strat_cluster_box(&world, 0, 0.33, lk.lo, lk.hi);
+  lk.planar = strat_tool_plane(model, data, &sc, lk.plane_normal);
+  strat_plan_t p[STRAT_MAX_PLANS];
+  int n = strat_unlock_plans(&world, &lk, (double[]){60, 60, 60}, 0, p, STRAT_MAX_PLANS);
+  ck_assert_int_ge(n, 1);
+  for (int i = 0; i < n; i++) {
+    ck_assert_int_eq(p[i].kind, FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT);
+    /* round the pair's near end, not into the gap between them */
+    ck_assert_double_lt(p[i].points[p[i].num_points - 1][0], 0.52 - 0.1);
+  }
 }
 END_TEST
 
@@ -403,7 +436,8 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"geometry", "geometry", 60, NULL, NULL,
      {FIRAS_TEST(opening_of_a_void), FIRAS_TEST(active_set_selects_and_keeps),
-      FIRAS_TEST(active_set_hysteresis), FIRAS_TEST(unlock_plans_for_a_wall)}},
+      FIRAS_TEST(active_set_hysteresis), FIRAS_TEST(unlock_plans_for_a_wall),
+      FIRAS_TEST(unlock_goes_round_a_cluster)}},
     {"node", "node", 60, NULL, NULL,
      {FIRAS_TEST(node_locks_after_its_attempts),
       FIRAS_TEST(node_done_no_unlock_and_resync),
