@@ -1,0 +1,52 @@
+# tests/fuzz/: the fuzzing of the guarded decoders (issue 10).
+# make_inputs wrote tests/data/fuzz/ (the seed corpus and the regression
+# files); run it again after a .lcm change: make_inputs tests/data/fuzz.
+add_executable(make_inputs ${CMAKE_CURRENT_LIST_DIR}/make_inputs.c)
+target_link_libraries(make_inputs PRIVATE firas_guard_samples)
+
+# The libFuzzer harness, with clang (-fsanitize=fuzzer,address,undefined),
+# beside the gcc build: one binary, bin/fuzz_decode, the type chosen by
+# FIRAS_FUZZ_TYPE. On when clang links a fuzzer (Debian: clang,
+# libclang-rt-dev); -DFIRAS_FUZZ=OFF turns it off.
+option(FIRAS_FUZZ "libFuzzer harnesses of the message decoders (clang)" ON)
+find_program(FIRAS_CLANG NAMES clang clang-19 clang-16 clang-14)
+set(fuzz_ok FALSE)
+if(FIRAS_FUZZ AND FIRAS_CLANG)
+  set(probe ${CMAKE_BINARY_DIR}/fuzz_probe)
+  file(WRITE ${probe}.c "#include <stddef.h>\n#include <stdint.h>\nint LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }\n")
+  execute_process(COMMAND ${FIRAS_CLANG} -fsanitize=fuzzer,address,undefined ${probe}.c -o ${probe}
+    RESULT_VARIABLE probe_rc OUTPUT_QUIET ERROR_QUIET)
+  if(probe_rc EQUAL 0)
+    set(fuzz_ok TRUE)
+  endif()
+endif()
+if(NOT fuzz_ok)
+  message(STATUS "fuzzers: off (no clang that links -fsanitize=fuzzer; Debian: clang libclang-rt-dev)")
+  return()
+endif()
+set(fuzz_srcs ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c)
+foreach(l ${FIRAS_LCM_FILES})
+  get_filename_component(t ${l} NAME_WE)
+  list(APPEND fuzz_srcs ${CMAKE_BINARY_DIR}/lcmgen/firas_${t}.c)
+endforeach()
+set(fuzz_incs -I${CMAKE_SOURCE_DIR}/lcmtypes/include -I${CMAKE_SOURCE_DIR}/lcmtypes
+  -I${CMAKE_SOURCE_DIR}/model/include -I${CMAKE_BINARY_DIR}/lcmgen)
+foreach(d ${LCM_INCLUDE_DIRS})
+  list(APPEND fuzz_incs -I${d})
+endforeach()
+set(fuzz_bin ${CMAKE_BINARY_DIR}/bin/fuzz_decode)
+add_custom_command(OUTPUT ${fuzz_bin}
+  COMMAND ${FIRAS_CLANG} -std=c11 -g -O1 -fno-omit-frame-pointer
+    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+    ${fuzz_incs} ${fuzz_srcs} ${LCM_LDFLAGS} -o ${fuzz_bin}
+  DEPENDS ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c
+    ${CMAKE_SOURCE_DIR}/lcmtypes/include/firas/guard.h ${FIRAS_LCM_FILES}
+  COMMENT "clang: fuzz_decode (libFuzzer, ASan, UBSan)" VERBATIM)
+add_custom_target(fuzz_decode ALL DEPENDS ${fuzz_bin})
+add_dependencies(fuzz_decode firas_lcmtypes)
+# Each guarded decoder fuzzed 20 s over its seeds; fails on any finding.
+foreach(t exec_task exec_status action action_status scenario_msg arm_state arm_command)
+  add_test(NAME fuzz.${t} COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/run_fuzz.sh ${fuzz_bin} ${t}
+    20 ${FIRAS_TEST_DATA}/fuzz)
+  set_tests_properties(fuzz.${t} PROPERTIES TIMEOUT 120)
+endforeach()
