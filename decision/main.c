@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "firas/guard.h"
 #include "firas/proc.h"
 #include "mission_node.h"
 
@@ -24,12 +25,26 @@ static const char usage[] =
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
+typedef struct {
+  mission_node_t *node;
+  firas_drop_log_t drops; /* messages that could not be decoded */
+} app_t;
+
+/* Through the guarded decoder (firas/guard.h): a refused status is counted
+ * and logged, never handed to the node. */
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
-                      const firas_action_status_t *msg, void *user)
+                      void *user)
 {
-  (void)rbuf;
-  (void)channel;
-  mission_node_on_status(user, msg);
+  app_t *a = user;
+  firas_action_status_t m;
+  char why[256];
+  if (firas_action_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m,
+                                         why, sizeof why) != FIRAS_OK) {
+    firas_drop(&a->drops, "%s: %s", channel, why);
+    return;
+  }
+  mission_node_on_status(a->node, &m);
+  firas_action_status_t_decode_cleanup(&m);
 }
 
 /* The mission on the bus until it is over. */
@@ -74,12 +89,13 @@ int main(int argc, char **argv)
     lcm_destroy(lcm);
     return firas_proc_exit_code(st);
   }
-  firas_action_status_t_subscription_t *sub = firas_action_status_t_subscribe(
-      lcm, p.ch.action_status, on_status, node);
+  app_t a = {.node = node, .drops = {.program = "firas-decision", .log = stderr}};
+  lcm_subscription_t *sub =
+      lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
   firas_proc_signals(0);
   run(&p, lcm, node);
   int failed = mission_node_failed(node);
-  firas_action_status_t_unsubscribe(lcm, sub);
+  lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
   mission_node_destroy(node);
   return failed ? 1 : 0;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "exec.h"
+#include "firas/guard.h"
 #include "firas/proc.h"
 #include "task_worker.h"
 
@@ -79,13 +80,15 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
                     void *user)
 {
   app_t *a = user;
-  /* Tasks are rare: lcm-gen's decoder allocates their arrays here (never
+  /* Tasks are rare: the guarded decoder allocates their arrays here (never
    * on the per-tick ARM_STATE path); the worker frees them when done. */
-  firas_exec_task_t *t = calloc(1, sizeof *t);
+  firas_exec_task_t *t = malloc(sizeof *t);
+  char why[256];
   if (!t)
     return; /* out of memory: as if lost on the bus (it is sent again) */
-  if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, t) < 0) {
-    exec_on_bad_message(a->node, channel, "cannot decode an exec_task_t");
+  if (firas_exec_task_decode_guarded(rbuf->data, (int)rbuf->data_size, t,
+                                     why, sizeof why) != FIRAS_OK) {
+    exec_on_bad_message(a->node, channel, why);
     free(t);
     return;
   }

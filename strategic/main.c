@@ -8,6 +8,7 @@
 #include <lcm/lcm.h>
 #include <stdio.h>
 
+#include "firas/guard.h"
 #include "firas/proc.h"
 #include "node.h"
 
@@ -32,39 +33,60 @@ typedef struct {
   strategic_node_t *node;
   const firas_channels_t *ch;
   lcm_t *lcm;
+  firas_drop_log_t drops; /* messages that could not be decoded */
 } app_t;
 
+/* Every message through its guarded decoder (firas/guard.h): a refused one
+ * is counted and logged, never handed to the node. */
 static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
-                      const firas_action_t *msg, void *user)
+                      void *user)
 {
-  (void)rbuf;
-  (void)channel;
-  strategic_on_action(((app_t *)user)->node, msg);
+  app_t *a = user;
+  firas_action_t m;
+  char why[256];
+  if (firas_action_decode_guarded(rbuf->data, (int)rbuf->data_size, &m, why,
+                                  sizeof why) != FIRAS_OK) {
+    firas_drop(&a->drops, "%s: %s", channel, why);
+    return;
+  }
+  strategic_on_action(a->node, &m);
+  firas_action_t_decode_cleanup(&m);
 }
 
 static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
                      void *user)
 {
-  (void)channel;
+  app_t *a = user;
   firas_arm_state_fixed_t st;
-  if (firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st) ==
-      FIRAS_OK)
-    strategic_on_state(((app_t *)user)->node, &st);
+  firas_status_t rc =
+      firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
+  if (rc == FIRAS_OK)
+    strategic_on_state(a->node, &st);
+  else
+    firas_drop(&a->drops, "%s: not an arm_state_t of at most %d joints (%s)",
+               channel, FIRAS_MAX_JOINTS, firas_strerror(rc));
 }
 
 static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
-                      const firas_exec_status_t *msg, void *user)
+                      void *user)
 {
-  (void)rbuf;
-  (void)channel;
-  strategic_on_exec_status(((app_t *)user)->node, msg);
+  app_t *a = user;
+  firas_exec_status_t m;
+  char why[256];
+  if (firas_exec_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m,
+                                       why, sizeof why) != FIRAS_OK) {
+    firas_drop(&a->drops, "%s: %s", channel, why);
+    return;
+  }
+  strategic_on_exec_status(a->node, &m);
+  firas_exec_status_t_decode_cleanup(&m);
 }
 
 static firas_status_t run(const firas_proc_t *p, app_t *a)
 {
-  firas_action_t_subscribe(a->lcm, p->ch.action, on_action, a);
+  lcm_subscribe(a->lcm, p->ch.action, on_action, a);
   lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
-  firas_exec_status_t_subscribe(a->lcm, p->ch.exec_status, on_status, a);
+  lcm_subscribe(a->lcm, p->ch.exec_status, on_status, a);
   firas_proc_signals(0);
   for (;;) {
     int stopping = firas_proc_stopping();
@@ -108,7 +130,7 @@ int main(int argc, char **argv)
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
   opt.unlock = !no_unlock;
-  app_t a = {.ch = &p.ch};
+  app_t a = {.ch = &p.ch, .drops = {.program = PROG, .log = stderr}};
   if ((st = strategic_node_create(&sc, &opt, stderr, &a.node)) != FIRAS_OK) {
     fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
     return 1;

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
-#include "firas_scenario_msg_t.h"
+#include "firas/guard.h"
 
 /* A growable array of decoded messages of one type. */
 static int grow(void **arr, int cap, size_t size)
@@ -17,8 +17,9 @@ static int grow(void **arr, int cap, size_t size)
   return 0;
 }
 
-/* Decodes ev into arr[num] (growing arr, and wall[] when given). */
-#define APPEND(log, arr, wall, num, cap, type, ev)                             \
+/* Decodes ev into arr[num] (growing arr, and wall[] when given) with the
+ * guarded decoder dec (firas/guard.h): a log is input like any other. */
+#define APPEND(log, arr, wall, num, cap, type, dec, ev)                        \
   do {                                                                         \
     if ((num) == (cap)) {                                                      \
       int nc = (cap) ? 2 * (cap) : 1024;                                       \
@@ -27,7 +28,7 @@ static int grow(void **arr, int cap, size_t size)
         goto nomem;                                                            \
       (cap) = nc;                                                              \
     }                                                                          \
-    if (type##_decode((ev)->data, 0, (ev)->datalen, &(log)->arr[num]) < 0) {   \
+    if (dec((ev)->data, (ev)->datalen, &(log)->arr[num], NULL, 0)) {          \
       (log)->num_undecoded++;                                                  \
     } else {                                                                   \
       if (wall)                                                                \
@@ -40,7 +41,7 @@ static int grow(void **arr, int cap, size_t size)
 static int keep_scenario(firas_log_t *log, const lcm_eventlog_event_t *ev)
 {
   firas_scenario_msg_t m;
-  if (firas_scenario_msg_t_decode(ev->data, 0, ev->datalen, &m) < 0) {
+  if (firas_scenario_msg_decode_guarded(ev->data, ev->datalen, &m, NULL, 0)) {
     log->num_undecoded++;
     return 0;
   }
@@ -80,18 +81,23 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     if (!strcmp(ev->channel, ch.arm_state))
-      APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t, ev);
+      APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t,
+             firas_arm_state_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.arm_command))
-      APPEND(log, commands, &log->command_wall_us, log->num_commands, cap_c, firas_arm_command_t, ev);
+      APPEND(log, commands, &log->command_wall_us, log->num_commands, cap_c, firas_arm_command_t,
+             firas_arm_command_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.exec_task))
-      APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t, ev);
+      APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t,
+             firas_exec_task_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.exec_status))
-      APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t, ev);
+      APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t,
+             firas_exec_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.action))
-      APPEND(log, actions, (int64_t **)NULL, log->num_actions, cap_a, firas_action_t, ev);
+      APPEND(log, actions, (int64_t **)NULL, log->num_actions, cap_a, firas_action_t,
+             firas_action_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.action_status))
       APPEND(log, action_statuses, (int64_t **)NULL, log->num_action_statuses, cap_as,
-             firas_action_status_t, ev);
+             firas_action_status_t, firas_action_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
     lcm_eventlog_free_event(ev);

@@ -18,9 +18,8 @@
 #include <unistd.h>
 
 #include "firas/bus.h"
+#include "firas/guard.h"
 #include "firas/proc.h"
-#include "firas_arm_state_t.h"
-#include "firas_exec_status_t.h"
 
 typedef struct {
   int have_state, have_status;
@@ -33,48 +32,53 @@ typedef struct {
   int exec_state;
   int num_objects;                   /* of the current task */
   double distance, speed, clearance; /* clearance: NAN when no object */
-  int64_t dropped;                   /* invalid messages ignored here */
+  firas_drop_log_t drops;            /* invalid messages ignored here */
 } view_t;
 
-static void on_arm_state(const lcm_recv_buf_t *rbuf, const char *channel,
-                         const firas_arm_state_t *m, void *user)
+static void on_arm_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-  (void)rbuf;
-  (void)channel;
   view_t *v = user;
-  if (m->utime < 0 || !isfinite(m->min_distance) || m->num_contacts < 0) {
-    v->dropped++;
+  firas_arm_state_fixed_t m;
+  firas_status_t rc = firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &m);
+  if (rc != FIRAS_OK || m.utime < 0 || !isfinite(m.min_distance) || m.num_contacts < 0) {
+    firas_drop(&v->drops, "%s: %s", channel,
+               rc != FIRAS_OK ? firas_strerror(rc) : "negative utime or contacts, or a NaN");
     return;
   }
   v->have_state = 1;
-  v->state_utime = m->utime;
-  v->faults = m->faults;
-  v->contacts = m->num_contacts;
-  v->min_distance = m->min_distance;
+  v->state_utime = m.utime;
+  v->faults = m.faults;
+  v->contacts = m.num_contacts;
+  v->min_distance = m.min_distance;
 }
 
-static void on_exec_status(const lcm_recv_buf_t *rbuf, const char *channel,
-                           const firas_exec_status_t *m, void *user)
+static void on_exec_status(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-  (void)rbuf;
-  (void)channel;
   view_t *v = user;
-  if (m->utime < 0 || !isfinite(m->distance) || !isfinite(m->speed) ||
-      m->num_objects < 0 || !firas_all_finite(m->clearance, m->num_objects)) {
-    v->dropped++;
+  firas_exec_status_t m;
+  char why[256];
+  if (firas_exec_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m, why,
+                                       sizeof why) != FIRAS_OK) {
+    firas_drop(&v->drops, "%s: %s", channel, why);
     return;
   }
-  v->have_status = 1;
-  v->status_utime = m->utime;
-  v->task_id = m->task_id;
-  v->exec_state = m->state;
-  v->distance = m->distance;
-  v->speed = m->speed;
-  v->clearance = NAN;
-  v->num_objects = m->num_objects;
-  for (int i = 0; i < m->num_objects; i++)
-    if (isnan(v->clearance) || m->clearance[i] < v->clearance)
-      v->clearance = m->clearance[i];
+  if (m.utime < 0 || !isfinite(m.distance) || !isfinite(m.speed) ||
+      !firas_all_finite(m.clearance, m.num_objects)) {
+    firas_drop(&v->drops, "%s: negative utime or a NaN", channel);
+  } else {
+    v->have_status = 1;
+    v->status_utime = m.utime;
+    v->task_id = m.task_id;
+    v->exec_state = m.state;
+    v->distance = m.distance;
+    v->speed = m.speed;
+    v->clearance = NAN;
+    v->num_objects = m.num_objects;
+    for (int i = 0; i < m.num_objects; i++)
+      if (isnan(v->clearance) || m.clearance[i] < v->clearance)
+        v->clearance = m.clearance[i];
+  }
+  firas_exec_status_t_decode_cleanup(&m);
 }
 
 /* One line, without a newline. */
@@ -169,12 +173,11 @@ static firas_status_t watch(const firas_proc_t *p, lcm_t *lcm, int tty)
   static view_t v;
   v.clearance = NAN;
   v.min_distance = 1e9;
-  firas_arm_state_t_subscription_t *s1 =
-      firas_arm_state_t_subscribe(lcm, p->ch.arm_state, on_arm_state, &v);
-  firas_exec_status_t_subscription_t *s2 =
-      firas_exec_status_t_subscribe(lcm, p->ch.exec_status, on_exec_status, &v);
+  v.drops = (firas_drop_log_t){.program = "firas-progress", .log = stderr};
+  lcm_subscription_t *s1 = lcm_subscribe(lcm, p->ch.arm_state, on_arm_state, &v);
+  lcm_subscription_t *s2 = lcm_subscribe(lcm, p->ch.exec_status, on_exec_status, &v);
   /* A watcher may miss states: only the latest matters. */
-  firas_arm_state_t_subscription_set_queue_capacity(s1, 4);
+  lcm_subscription_set_queue_capacity(s1, 4);
   screen_t o = {.tty = tty, .period_ns = tty ? 100000000LL : 1000000000LL,
                 .shown_task = -1, .shown_state = -1};
   firas_status_t st = FIRAS_OK;
@@ -194,10 +197,11 @@ static firas_status_t watch(const firas_proc_t *p, lcm_t *lcm, int tty)
       printf("%s\n", o.line);
     fflush(stdout);
   }
-  if (v.dropped)
-    fprintf(stderr, "firas-progress: ignored %lld invalid messages\n", (long long)v.dropped);
-  firas_arm_state_t_unsubscribe(lcm, s1);
-  firas_exec_status_t_unsubscribe(lcm, s2);
+  if (v.drops.dropped)
+    fprintf(stderr, "firas-progress: ignored %lld invalid messages\n",
+            (long long)v.drops.dropped);
+  lcm_unsubscribe(lcm, s1);
+  lcm_unsubscribe(lcm, s2);
   return st;
 }
 

@@ -6,17 +6,16 @@
  * EXEC_STATUS with utime <= t_k (in arrival order). Frames run from the
  * first instant at or after the first state to the last instant at or
  * before the last state: a run logged from utime 0 to D us gives
- * floor(D * fps / 1e6) + 1 frames, named PREFIX%06d.png by k. */
+ * floor(D * fps / 1e6) + 1 frames, named PREFIX%06d.png by k. Every
+ * message goes through its guarded decoder (firas/guard.h); a refused one
+ * is counted as invalid. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "app.h"
+#include "firas/guard.h"
 #include "firas/task.h"
-#include "firas_arm_state_t.h"
-#include "firas_exec_status_t.h"
-#include "firas_exec_task_t.h"
-#include "firas_scenario_msg_t.h"
 
 /* A frame is finalised once states reach this far past its instant, so
  * that an EXEC_TASK/EXEC_STATUS of that instant arriving a little after
@@ -99,7 +98,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
   (void)ch;
   app_t *a = user;
   firas_arm_state_t s;
-  if (firas_arm_state_t_decode(rbuf->data, 0, (int)rbuf->data_size, &s) < 0) {
+  if (firas_arm_state_decode_guarded(rbuf->data, (int)rbuf->data_size, &s, NULL, 0)) {
     a->invalid++;
     return;
   }
@@ -130,7 +129,7 @@ static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
   (void)ch;
   app_t *a = user;
   firas_exec_task_t t;
-  if (firas_exec_task_t_decode(rbuf->data, 0, (int)rbuf->data_size, &t) < 0) {
+  if (firas_exec_task_decode_guarded(rbuf->data, (int)rbuf->data_size, &t, NULL, 0)) {
     a->invalid++;
     return;
   }
@@ -173,7 +172,7 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
   (void)ch;
   app_t *a = user;
   firas_exec_status_t m;
-  if (firas_exec_status_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+  if (firas_exec_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m, NULL, 0)) {
     a->invalid++;
     return;
   }
@@ -205,7 +204,7 @@ static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
   (void)ch;
   app_t *a = user;
   firas_scenario_msg_t m;
-  if (firas_scenario_msg_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+  if (firas_scenario_msg_decode_guarded(rbuf->data, (int)rbuf->data_size, &m, NULL, 0)) {
     a->invalid++;
     return;
   }

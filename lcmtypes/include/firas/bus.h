@@ -3,7 +3,8 @@
  * @brief What every process of the bus shares about the messages: channel
  *        names, the exec state names, the no-allocation decoders of the
  *        fixed-layout messages (ARM_STATE, ARM_COMMAND). The EXEC_TASK codec
- *        is firas/task.h; the process skeleton firas/proc.h.
+ *        is firas/task.h; the process skeleton firas/proc.h; the guard every
+ *        lcm-gen decode goes through, firas/guard.h.
  *
  * Nothing here allocates; every function is thread-safe on distinct
  * arguments.
