@@ -4,6 +4,15 @@
 add_executable(make_inputs ${CMAKE_CURRENT_LIST_DIR}/make_inputs.c)
 target_link_libraries(make_inputs PRIVATE firas_guard_samples)
 
+# The regression files and a flood of truncated tasks onto live levels on
+# a private bus: nobody dies, execution's memory stays flat, drops logged.
+add_executable(bus_inject ${CMAKE_CURRENT_LIST_DIR}/bus_inject.c)
+target_link_libraries(bus_inject PRIVATE firas_lcmtypes)
+add_test(NAME guard.live_levels COMMAND ${FIRAS_NETNS} bash ${CMAKE_CURRENT_LIST_DIR}/inject.sh
+  ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:bus_inject> ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
+  ${FIRAS_TEST_DATA}/fuzz)
+set_tests_properties(guard.live_levels PROPERTIES TIMEOUT 120)
+
 # The libFuzzer harness, with clang (-fsanitize=fuzzer,address,undefined),
 # beside the gcc build: one binary, bin/fuzz_decode, the type chosen by
 # FIRAS_FUZZ_TYPE. On when clang links a fuzzer (Debian: clang,
