@@ -33,23 +33,39 @@ if(NOT fuzz_ok)
   message(STATUS "fuzzers: off (no clang that links -fsanitize=fuzzer; Debian: clang libclang-rt-dev)")
   return()
 endif()
-set(fuzz_srcs ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c)
+set(gen_srcs)
+set(gen_objs)
+set(fuzz_obj_dir ${CMAKE_BINARY_DIR}/fuzz_objs)
 foreach(l ${FIRAS_LCM_FILES})
   get_filename_component(t ${l} NAME_WE)
-  list(APPEND fuzz_srcs ${CMAKE_BINARY_DIR}/lcmgen/firas_${t}.c)
+  list(APPEND gen_srcs ${CMAKE_BINARY_DIR}/lcmgen/firas_${t}.c)
+  list(APPEND gen_objs ${fuzz_obj_dir}/firas_${t}.o)
 endforeach()
 set(fuzz_incs -I${CMAKE_SOURCE_DIR}/lcmtypes/include -I${CMAKE_SOURCE_DIR}/lcmtypes
   -I${CMAKE_SOURCE_DIR}/model/include -I${CMAKE_BINARY_DIR}/lcmgen)
 foreach(d ${LCM_INCLUDE_DIRS})
   list(APPEND fuzz_incs -I${d})
 endforeach()
+set(fuzz_flags -std=c11 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+  -fno-sanitize-recover=all)
+# lcm-gen's code apart: lcm_coretypes.h memcpy's an empty int8_t array
+# into lcm_malloc(0)'s NULL (every ACTION without via-points: formally
+# undefined, harmless in glibc), so UBSan's nonnull-attribute check is off
+# for it alone; the guard and the harness keep every check.
+file(MAKE_DIRECTORY ${fuzz_obj_dir})
+add_custom_command(OUTPUT ${gen_objs}
+  COMMAND ${FIRAS_CLANG} ${fuzz_flags} -fno-sanitize=nonnull-attribute -Wno-unused-parameter
+    ${fuzz_incs} -c ${gen_srcs}
+  WORKING_DIRECTORY ${fuzz_obj_dir}
+  DEPENDS ${FIRAS_LCM_FILES}
+  COMMENT "clang: lcm-gen's code for the fuzzer" VERBATIM)
 set(fuzz_bin ${CMAKE_BINARY_DIR}/bin/fuzz_decode)
 add_custom_command(OUTPUT ${fuzz_bin}
-  COMMAND ${FIRAS_CLANG} -std=c11 -g -O1 -fno-omit-frame-pointer
-    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-    ${fuzz_incs} ${fuzz_srcs} ${LCM_LDFLAGS} -o ${fuzz_bin}
+  COMMAND ${FIRAS_CLANG} ${fuzz_flags} -fsanitize=fuzzer ${fuzz_incs}
+    ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c ${gen_objs}
+    ${LCM_LDFLAGS} -o ${fuzz_bin}
   DEPENDS ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c
-    ${CMAKE_SOURCE_DIR}/lcmtypes/include/firas/guard.h ${FIRAS_LCM_FILES}
+    ${CMAKE_SOURCE_DIR}/lcmtypes/include/firas/guard.h ${gen_objs}
   COMMENT "clang: fuzz_decode (libFuzzer, ASan, UBSan)" VERBATIM)
 add_custom_target(fuzz_decode ALL DEPENDS ${fuzz_bin})
 add_dependencies(fuzz_decode firas_lcmtypes)
