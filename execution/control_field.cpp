@@ -649,9 +649,32 @@ void apply_speed_bound(firas_control_t *c, FieldInfo *fi)
   fi->speed_bounded = 1;
 }
 
+// The goal-aware factor applied to what the PSP loop added to c->tau since
+// c->tau_o: tau = tau_o + phi (tau - tau_o) - V_o J' grad phi, the exact
+// gradient of phi V_o (control.h).
+void apply_goal_factor(firas_control_t *c, const GoalFactor &gf, FieldInfo *fi)
+{
+  c->tau = c->tau_o + gf.phi * (c->tau - c->tau_o);
+  c->tau.noalias() -= fi->Vo * (c->J.transpose() * gf.grad);
+  fi->Vo *= gf.phi;
+}
+
 } // namespace
 
-firas_status_t field_forces(firas_control_t *c, const double *q, FieldInfo *fi)
+GoalFactor goal_factor(const Vec3 &e, double R)
+{
+  GoalFactor gf;
+  const double u2 = R > 0 ? e.squaredNorm() / (R * R) : 1.0;
+  if (u2 >= 1.0)
+    return gf; // off: phi = 1 and grad phi = 0, exactly the law without it
+  gf.on = true;
+  gf.phi = 1.0 - (1.0 - u2) * (1.0 - u2);
+  gf.grad = (4.0 * (1.0 - u2) / (R * R)) * e;
+  return gf;
+}
+
+firas_status_t field_forces(firas_control_t *c, const double *q, const GoalFactor &gf,
+                            FieldInfo *fi)
 {
   const firas_field_t *f = c->have_field ? &c->field : nullptr;
   joint_limits(c, f, q, fi);
@@ -670,9 +693,13 @@ firas_status_t field_forces(firas_control_t *c, const double *q, FieldInfo *fi)
   if (st != FIRAS_OK)
     return st;
   closest_first(c, f, fi);
+  if (gf.on)
+    c->tau_o = c->tau;
   for (int k = 0; k < f->num_psps; k++)
     if ((st = psp_forces(c, f, k, fi, &nv)) != FIRAS_OK)
       return st;
+  if (gf.on)
+    apply_goal_factor(c, gf, fi);
   if (nv > 0)
     apply_speed_bound(c, fi);
   return FIRAS_OK;

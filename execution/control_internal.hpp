@@ -45,6 +45,7 @@ struct firas_control {
   MatN M, Linv, D, A, Dv, K;
   Mat3N J, Jk, Jw;
   VecN qd, s, tau, tau_v, b;
+  VecN tau_o; // tau before the obstacles' forces (the goal-aware factor)
 
   // The field of forces (copied in by firas_control_set_field), its objects
   // built in one of two buffers (the other one receives the next field, so
@@ -108,6 +109,7 @@ struct firas_control {
   explicit firas_control(int nj)
       : n(nj), M(nj, nj), Linv(nj, nj), D(nj, nj), A(nj, nj), Dv(nj, nj),
         K(nj, nj), J(3, nj), Jk(3, nj), Jw(3, nj), qd(nj), s(nj), tau(nj), tau_v(nj), b(nj),
+        tau_o(nj),
         llt(nj), eig(nj)
   {
   }
@@ -157,9 +159,23 @@ void set_field_balls(firas_control_t *c, const firas_field_t *f, int slot);
 // without warm start. Both 0 after create.
 extern "C" void firas_control_internal_modes(firas_control_t *c, int full, int cold);
 
+// The goal-aware factor on the obstacle potentials (control.h): phi at the
+// tool, its gradient in x (1/m); on = false: the law without it, bit for bit.
+struct GoalFactor {
+  bool on = false;
+  double phi = 1.0;
+  Vec3 grad = Vec3::Zero();
+};
+
+// phi(e) = 1 - (1 - |e|^2/R^2)^2 for |e| < R (R > 0), else off.
+GoalFactor goal_factor(const Vec3 &e, double R);
+
 // F_o, F_lim and F_v at the current configuration (fk done, M factored into
-// c->Linv, c->qd set). Adds them to c->tau (control_field.cpp).
-firas_status_t field_forces(firas_control_t *c, const double *q, FieldInfo *fi);
+// c->Linv, c->qd set, c->J the tool's). Adds them to c->tau
+// (control_field.cpp); F_o scaled by gf, with -V_o J' grad phi; the figures
+// into *fi (V_o the scaled one).
+firas_status_t field_forces(firas_control_t *c, const double *q, const GoalFactor &gf,
+                            FieldInfo *fi);
 
 // One tick of firas_control_step, arguments checked non-NULL (control_step.cpp).
 firas_status_t control_tick(firas_control_t *c, const firas_control_task_t *task,

@@ -22,16 +22,17 @@ struct Tick {
   unsigned satmask = 0;
   FieldInfo fi;
   AttPost ap;               // attitude and posture (unscaled)
+  GoalFactor gf;            // the goal-aware factor on V_o
 };
 
 firas_status_t check_inputs(const firas_control_t *c, const firas_control_task_t *task,
                             const double *q, const double *qd_in)
 {
   if (!finite3(task->goal) || !finite3(task->kp) || !std::isfinite(task->xi1) ||
-      !std::isfinite(task->xi2))
+      !std::isfinite(task->xi2) || !std::isfinite(task->goal_radius))
     return FIRAS_ERR_NONFINITE;
   if (task->kp[0] < 0 || task->kp[1] < 0 || task->kp[2] < 0 || task->xi1 < 0 ||
-      task->xi2 < 0)
+      task->xi2 < 0 || task->goal_radius < 0)
     return FIRAS_ERR_INVALID_ARG;
   for (int j = 0; j < c->n; j++)
     if (!std::isfinite(q[j]) || !std::isfinite(qd_in[j]))
@@ -262,6 +263,7 @@ void report(const firas_control_t *c, const Tick &t, firas_control_info_t *info)
   info->speed_bounded = fi.speed_bounded;
   info->approach_speed_max = fi.approach_max;
   info->obstacle_energy = fi.Vo;
+  info->goal_factor = t.gf.phi;
   info->limit_energy = fi.Vlim;
   info->min_limit_margin = fi.margin;
   info->limit_joint = fi.margin_joint;
@@ -296,7 +298,8 @@ firas_status_t control_tick(firas_control_t *c, const firas_control_task_t *task
     c->tau += t.stiff_scale * t.ap.fq;
   for (int j = 0; j < c->n; j++)
     c->tau(j) += c->tau_g[j];
-  if ((st = field_forces(c, q, &t.fi)) != FIRAS_OK)
+  t.gf = goal_factor(t.e, task->goal_radius);
+  if ((st = field_forces(c, q, t.gf, &t.fi)) != FIRAS_OK)
     return st;
   for (int j = 0; j < c->n; j++)
     if (!std::isfinite(c->tau(j)))

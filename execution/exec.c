@@ -258,13 +258,13 @@ void exec_describe_task(const firas_exec_task_t *t, char *buf, size_t len)
   snprintf(buf, len,
            "task %lld: goal [%g %g %g] kp [%g %g %g] xi1 %g xi2 %g; %s "
            "potential, %d objects, %d PSPs, approach_speed %g m/s, eta_q %g; "
-           "attitude %s (gain %g, damping %g), posture %s",
+           "attitude %s (gain %g, damping %g), posture %s, goal radius %g m",
            (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2], t->kp[0],
            t->kp[1], t->kp[2], t->xi1, t->xi2,
            t->potential == FIRAS_EXEC_TASK_T_POTENTIAL_DISTANCE ? "distance" : "paper",
            (int)t->num_objects, (int)t->num_psps, t->approach_speed, t->eta_q, kinds[k],
            k ? t->attitude_gain : 0.0, k ? t->attitude_damping : 0.0,
-           t->num_posture > 0 ? "on" : "off");
+           t->num_posture > 0 ? "on" : "off", t->goal_radius);
 }
 
 const firas_exec_task_t *exec_node_task(const exec_node_t *nd)

@@ -16,6 +16,7 @@ firas_status_t firas_control_task_from_msg(const firas_exec_task_t *t,
   memcpy(ct->kp, t->kp, sizeof ct->kp);
   ct->xi1 = t->xi1;
   ct->xi2 = t->xi2;
+  ct->goal_radius = t->goal_radius;
   ct->attitude = (firas_attitude_kind_t)t->attitude;
   if (ct->attitude != FIRAS_ATTITUDE_NONE) {
     memcpy(ct->tool_axis, t->tool_axis, sizeof ct->tool_axis);

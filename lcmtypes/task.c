@@ -256,6 +256,9 @@ firas_status_t firas_task_check_header(const firas_exec_task_t *t, char *why,
   if (!nonneg_finite(t->xi1) || !nonneg_finite(t->xi2))
     return reason(code_of(t->xi1 + t->xi2), why, len,
                   "xi1 %g xi2 %g, expected finite >= 0", t->xi1, t->xi2);
+  if (!nonneg_finite(t->goal_radius))
+    return reason(code_of(t->goal_radius), why, len,
+                  "goal_radius %g, expected finite >= 0 (m; 0: off)", t->goal_radius);
   if (!pos_finite(t->tolerance) || !pos_finite(t->rest_speed) ||
       !pos_finite(t->stall_time_s))
     return reason(code_of(t->tolerance + t->rest_speed + t->stall_time_s), why, len,

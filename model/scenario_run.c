@@ -16,6 +16,7 @@
 #define MAX_DT_S 0.01
 #define DEFAULT_RHO_Q 0.2 /* rad or m, capped at a quarter of the range */
 #define DEFAULT_APPROACH_SPEED 0.25 /* m/s */
+#define DEFAULT_GOAL_RADIUS 0.1 /* m, docs/goal_near_objects.md */
 #define DEFAULT_UNLOCK_ATTEMPTS 6
 #define DEFAULT_UNLOCK_TIME_S 30.0 /* s of sim time, over all attempts */
 #define MAX_UNLOCK_ATTEMPTS 1000
@@ -25,13 +26,13 @@ firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
 {
   static const char *const keys[] = {"kp", "xi1", "xi2", "stall_time",
                                      "potential", "eta", "influence", "eta_q",
-                                     "rho_q", "approach_speed", NULL};
+                                     "rho_q", "approach_speed", "goal_radius", NULL};
   static const char *const potentials[] = {"paper", "distance", NULL};
   static const char *const kp_what =
       "a number >= 0 or an array of 3 numbers, each >= 0 (N/m)";
   static const char *const needed = "(required when there are objects)";
   const double stall = DEFAULT_STALL_TIME_S, zero = 0.0, nan = NAN,
-               approach = DEFAULT_APPROACH_SPEED;
+               approach = DEFAULT_APPROACH_SPEED, goal_r = DEFAULT_GOAL_RADIUS;
   firas_control_spec_t *ctl = &s->control;
   const cJSON *o, *kp;
   char p[PATH_LEN], kpp[PATH_LEN];
@@ -71,6 +72,8 @@ firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
   TRY(scn_get_number(c, o, p, "eta_q", NONNEGATIVE, NULL, &zero, &ctl->eta_q));
   TRY(scn_get_number(c, o, p, "approach_speed", POSITIVE, NULL, &approach,
                      &ctl->approach_speed));
+  TRY(scn_get_number(c, o, p, "goal_radius", NONNEGATIVE, NULL, &goal_r,
+                     &ctl->goal_radius));
 
   /* Joint-limit barrier reach: the joint's own limits.rho_q, else
    * control.rho_q, else min(DEFAULT_RHO_Q, range / 4). */

@@ -58,6 +58,13 @@ void strat_attractive_point(const strategic_node_t *nd, double x[3])
     x[k] = nd->seg_from[k] + s * u[k];
 }
 
+int strat_aims_at_goal(const strategic_node_t *nd)
+{
+  double x[3];
+  strat_attractive_point(nd, x);
+  return dist3(x, nd->op.goal) <= 1e-9;
+}
+
 double strat_goal_distance(const strategic_node_t *nd)
 {
   return nd->have_state ? dist3(nd->tool, nd->op.goal) : NAN;

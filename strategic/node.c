@@ -205,6 +205,9 @@ static void build_task(strategic_node_t *nd)
   memcpy(t->kp, nd->kp, sizeof t->kp);
   t->xi1 = sc->control.xi1;
   t->xi2 = sc->control.xi2;
+  /* the goal-aware repulsion round the op's goal itself, never round a
+   * via, route or detour point (docs/goal_near_objects.md) */
+  t->goal_radius = strat_aims_at_goal(nd) ? sc->control.goal_radius : 0;
   t->tolerance = tg ? tg->tolerance : nd->op.tolerance;
   t->rest_speed = nd->op.rest_speed;
   t->stall_time_s = sc->control.stall_time_s;

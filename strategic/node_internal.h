@@ -110,6 +110,9 @@ void strat_action_end(strategic_node_t *nd, int state, int reason,
                       const char *fmt, ...);
 const strat_point_t *strat_target(const strategic_node_t *nd);
 void strat_attractive_point(const strategic_node_t *nd, double x[3]);
+/* 1 when the attractive point is the op's goal itself (the goal-aware repulsion
+ * is on only then, docs/goal_near_objects.md), else 0. */
+int strat_aims_at_goal(const strategic_node_t *nd);
 double strat_goal_distance(const strategic_node_t *nd);
 
 /* node.c */

@@ -57,6 +57,24 @@
  * Whether the arm can hold an attitude at all is the model's question
  * (firas_attitude_check(), model.h); the law applies what it is given.
  *
+ * Goal-aware repulsion (optional, task.goal_radius R > 0; Ge & Cui 2000,
+ * "New potential functions for mobile robot path planning", IEEE T-RA
+ * 16(5), adapted to the PSPs; docs/goal_near_objects.md says why). The
+ * obstacle potential V_o (every PSP, object and void, below) is multiplied
+ * by a function of the tool point alone,
+ *     phi(x) = 1 - (1 - |e|^2/R^2)^2  for |e| < R,  1 beyond,  e = x - x_F,
+ * and F_o becomes the exact gradient of the product, -d(phi V_o)/dq =
+ *     phi F_o - V_o J' grad phi,   grad phi = 4 (1 - |e|^2/R^2) e / R^2.
+ * phi is C1 (phi = 1, grad phi = 0 at |e| = R), 0 at the goal with a zero
+ * gradient there: every configuration with the tool at x_F is an
+ * equilibrium of V_a + phi V_o whatever links lie inside an influence, so
+ * the field's minimum is the goal (the energy T + V_a + phi V_o + V_lim
+ * (+ V_att + V_q) still never increases). Beyond R from x_F the law is unchanged, bit
+ * for bit (so is it with R = 0: off); the barriers of the joint limits and
+ * the approach-speed bound (F_v) are never scaled, and phi V_o still grows
+ * without bound toward a contact wherever phi > 0. info.obstacle_energy is
+ * phi V_o, info.goal_factor phi.
+ *
  * Obstacle potentials, per primitive j of each object and each PSP k
  * (point p on a link, radius r of the link around it):
  *  - paper form (FIRAS_POTENTIAL_PAPER): V = eta (1/f - 1/f0)^2 for
@@ -237,6 +255,8 @@ typedef struct {
   int num_posture;                     /**< 0: none; else n */
   double posture_q[FIRAS_MAX_JOINTS];  /**< q_d, rad or m (finite) */
   double posture_kq[FIRAS_MAX_JOINTS]; /**< K_q diagonal, N.m/rad or N/m (>= 0) */
+  /** Goal-aware repulsion radius R, m (finite >= 0; 0: off), see above. */
+  double goal_radius;
 } firas_control_task_t;
 
 /** What one tick computed, besides the torques. */
@@ -271,7 +291,9 @@ typedef struct {
   int speed_bounded;        /**< the approach-speed bound acted on some PSP */
   double approach_speed_max;/**< fastest approach of a PSP toward an object
                                  inside its influence, m/s (0: none) */
-  double obstacle_energy;   /**< V_o = sum of the obstacle potentials, J */
+  double obstacle_energy;   /**< V_o = sum of the obstacle potentials, J
+                                 (times goal_factor) */
+  double goal_factor;       /**< phi applied to V_o this tick (1: none) */
   double limit_energy;      /**< V_lim = sum of the joint barriers, J */
   double min_limit_margin;  /**< min_j min(q_j - lower_j, upper_j - q_j), rad
                                  or m (FIRAS_CONTROL_FAR without limits) */
@@ -370,7 +392,7 @@ int firas_control_field_waiting(const firas_control_t *ctl);
  * that joint) and a sticky flag; the first time, one line goes to opt->log.
  *
  * @param ctl   controller
- * @param task  goal and gains (finite; kp, xi >= 0); with an attitude its
+ * @param task  goal and gains (finite; kp, xi, goal_radius >= 0); with an attitude its
  *              kind AXIS or FRAME, finite vectors (AXIS: non-zero), k_o and
  *              xi_o >= 0; with a posture num_posture == n, finite q_d and
  *              K_q >= 0

@@ -101,7 +101,7 @@ firas_status_t firas_task_psps_to_field(const firas_exec_task_t *msg,
 
 /**
  * Judges the task header: task_id > 0; goal finite (m); kp (N/m), xi1,
- * xi2 finite >= 0; tolerance (m), rest_speed (m/s), stall_time_s (s)
+ * xi2, goal_radius (m) finite >= 0; tolerance (m), rest_speed (m/s), stall_time_s (s)
  * finite > 0; attitude NONE, AXIS or FRAME, and with one: for AXIS
  * tool_axis and attitude_direction unit vectors (length within
  * FIRAS_TASK_UNIT_TOL of 1), for FRAME attitude_rpy finite, and

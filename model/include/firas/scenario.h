@@ -173,6 +173,8 @@ typedef struct {
                                        (control.rho_q, or the joint's limits.rho_q) */
   double approach_speed; /**< m/s, > 0: bound on a PSP's speed toward an
                               object inside its influence */
+  double goal_radius;    /**< m, >= 0: goal-aware repulsion within this
+                              distance of the goal (control.h); 0: off */
 } firas_control_spec_t;
 
 /** How the renderer looks at the scene (optional "camera" key). */
