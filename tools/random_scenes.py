@@ -18,7 +18,9 @@ Each certified scene runs twice on the same file (`./firas run`, lockstep,
 private bus): --mode strategic is the default run, --mode execution is
 execution alone (`./firas run --no-unlock`; when `./firas run --help` does
 not list that flag yet, both modes are the plain run and the output says
-so). The outcome comes from the run's summary.json, which firas-summary
+so). --mode strategic-no-goal-aware is the default run with the goal-aware
+repulsion off (control.goal_radius 0, docs/goal_near_objects.md); --mode
+goal runs it and then strategic on the same scenes: before and after. The outcome comes from the run's summary.json, which firas-summary
 computes from the log alone (contacts and limit margins from the plant's
 ARM_STATE, never from what a controller says of itself):
 
@@ -28,12 +30,16 @@ ARM_STATE, never from what a controller says of itself):
   contact  the plant's collision detection saw a link touch an object
   limit    a joint reached its limit
 
+and, among the stalled, the near misses: ops[0].final_distance_m of the
+summary between the op's tolerance and NEAR_MISS_M (the arm held off a
+clear goal by the field, docs/goal_near_objects.md).
 Prints one line per scene and a table of totals per arm and mode with the
 seed; --markdown FILE writes that table as the randomized-suite section of
 FILE (docs/results.md), replacing the section if it is there. --check
 exits 1 if any run ended in contact or at a limit. usage:
   random_scenes.py [--arm theta4|ram|arm7|all] [--seed S] [--count N]
-                   [--mode strategic|execution|both] [--certify-time S]
+                   [--mode strategic|execution|strategic-no-goal-aware|both|goal]
+                   [--certify-time S]
                    [--certify-only] [--out DIR] [--check] [--markdown FILE]
 """
 import argparse
@@ -67,7 +73,9 @@ ARMS = {
              "radii": (0.35, 0.85), "objects": (1, 4)},
 }
 OUTCOMES = ("reached", "stalled", "contact", "limit")
-MODES = ("strategic", "execution")
+MODES = ("strategic", "execution", "strategic-no-goal-aware")
+MODE_SETS = {"both": ("strategic", "execution"), "goal": ("strategic-no-goal-aware", "strategic")}
+NEAR_MISS_M = 0.025  # a stalled run ending this close to the goal is a near miss, m
 CLEAR_GOAL = 0.06  # an object's bounding sphere stays this far from the goal and the start tool, m
 MARKER_BEGIN = "<!-- random_scenes.py: begin (./firas suite regenerates this section) -->"
 MARKER_END = "<!-- random_scenes.py: end -->"
@@ -189,6 +197,23 @@ def classify(summary):
     return "stalled"
 
 
+def near_miss(summary):
+    """Stalled within NEAR_MISS_M of the goal but outside its tolerance."""
+    op = (summary.get("ops") or [{}])[0]
+    d, tol = op.get("final_distance_m", math.nan), op.get("tolerance_m", 0)
+    return classify(summary) == "stalled" and tol < d <= NEAR_MISS_M
+
+
+def without_goal_aware(path):
+    """A copy of the scene file with control.goal_radius 0: its path."""
+    with open(path) as f:
+        sc = json.load(f)
+    sc["control"]["goal_radius"] = 0
+    out = path[:-len(".json")] + "_no_goal_aware.json"
+    write(sc, out)
+    return out
+
+
 def no_unlock_flag():
     """['--no-unlock'] once ./firas run knows it (the strategic level), else []."""
     proc = subprocess.run([FIRAS, "run", "--help"], capture_output=True, text=True)
@@ -240,7 +265,7 @@ def run_arm(name, args, extra, results):
     os.makedirs(tmp, exist_ok=True)
     stats = {"redrawn": dict.fromkeys(("unreachable", "near", "start"), 0), "uncertified": 0,
              "detour": 0, "plan_times": [], "run_s": [],
-             "counts": {m: dict.fromkeys(OUTCOMES, 0) for m in args.modes}}
+             "counts": {m: dict.fromkeys(OUTCOMES + ("near",), 0) for m in args.modes}}
     for i in range(args.count):
         path, cert, ok = certified_scene(rng, name, arm, base, tmp, i, args, stats)
         op = cert["ops"][0]
@@ -258,9 +283,11 @@ def run_arm(name, args, extra, results):
         parts = []
         for mode in args.modes:
             t0 = time.monotonic()
-            s = run_scene(path, os.path.join(tmp, f"run{i}_{mode}"), extra[mode])
+            p = without_goal_aware(path) if mode == "strategic-no-goal-aware" else path
+            s = run_scene(p, os.path.join(tmp, f"run{i}_{mode}"), extra[mode])
             stats["run_s"].append(time.monotonic() - t0)
             stats["counts"][mode][classify(s)] += 1
+            stats["counts"][mode]["near"] += near_miss(s)
             parts.append(f"{mode}: {describe(s)}")
         print(head + f"certified in {op['planning_time_s']:.3f} s ({len(op['waypoints'])} waypoints); "
               + "; ".join(parts), flush=True)
@@ -279,14 +306,16 @@ def table(results, args, same):
                 "`--no-unlock`): both modes are the same run of firas-plan." if same else ""),
              "",
              "| arm | mode | seed | generated | not certified (not run) | run | reached | "
-             "stalled (handed up) | contact | limit hit |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             f"stalled (handed up) | of which near misses (tolerance < error <= {1e3 * NEAR_MISS_M:g} mm) "
+             "| contact | limit hit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, st in results.items():
         for mode in args.modes:
             c = st["counts"][mode]
-            n = sum(c.values())
+            n = sum(c[k] for k in OUTCOMES)
             lines.append(f"| {name} | {mode} | {args.seed} | {args.count} | {st['uncertified']} | {n} | "
-                         + " | ".join(pct(c[k], n) for k in OUTCOMES) + " |")
+                         + " | ".join(pct(c[k], n) for k in OUTCOMES[:2] + ("near",) + OUTCOMES[2:])
+                         + " |")
     lines += ["", "Drawn again before certification (not counted among the scenes): a goal "
               "the planner's IK cannot reach even without objects, a goal within 0.3 m of the "
               "start, a start that touches an object or is within the margin of one.", "",
@@ -304,21 +333,57 @@ def table(results, args, same):
     return lines
 
 
+GOAL_BEGIN = "<!-- random_scenes.py: goal begin (--mode goal regenerates this part) -->"
+GOAL_END = "<!-- random_scenes.py: goal end -->"
+
+
+def between(text, begin, end):
+    """(before, inside, after) of the first begin ... end of text, or None."""
+    if begin not in text or end not in text.split(begin, 1)[1]:
+        return None
+    head, rest = text.split(begin, 1)
+    inside, tail = rest.split(end, 1)
+    return head, inside, tail
+
+
+def suite_section(lines, args):
+    return ["## The randomized suite", "",
+            f"`./firas suite --seed {args.seed} --count {args.count} --arm {args.arm} --markdown` "
+            "(tools/random_scenes.py): obstacle scenes with boxes, cylinders and spheres "
+            "placed on the tool's straight path or the arm's sweep, each certified "
+            "solvable by the global planner (OMPL's RRTConnect in joint space, "
+            "decision/planner.h) before it runs; a scene not certified is counted apart "
+            "and not run. Outcomes from each run's log (the plant's contacts and joint "
+            "margins).", ""] + lines
+
+
+def goal_section(lines, args):
+    return ["### A clear goal near objects: before and after the goal-aware repulsion", "",
+            f"`python3 tools/random_scenes.py --mode goal --seed {args.seed} --count {args.count} "
+            f"--arm {args.arm} --markdown docs/results.md`: the same certified scenes run with "
+            "the strategic level, first with the goal-aware repulsion off (control.goal_radius "
+            "0: the law as it was), then on (the default, 0.1 m; "
+            "docs/goal_near_objects.md). A near miss is a run that ends stalled within "
+            f"{1e3 * NEAR_MISS_M:g} mm of the goal but outside its tolerance (10 mm): the "
+            "arm held off a goal it can rest at.", ""] + lines
+
+
 def write_markdown(path, lines, args):
-    section = [MARKER_BEGIN, "## The randomized suite", "",
-               f"`./firas suite --seed {args.seed} --count {args.count} --arm {args.arm} --markdown` "
-               "(tools/random_scenes.py): obstacle scenes with boxes, cylinders and spheres "
-               "placed on the tool's straight path or the arm's sweep, each certified "
-               "solvable by the global planner (OMPL's RRTConnect in joint space, "
-               "decision/planner.h) before it runs; a scene not certified is counted apart "
-               "and not run. Outcomes from each run's log (the plant's contacts and joint "
-               "margins).", ""] + lines + [MARKER_END]
+    """The suite's section of path (docs/results.md), which holds the goal
+    part (--mode goal) at its end; each mode replaces only its own part."""
     text = open(path).read() if os.path.exists(path) else ""
-    if MARKER_BEGIN in text and MARKER_END in text:
-        head, rest = text.split(MARKER_BEGIN, 1)
-        text = head + "\n".join(section) + rest.split(MARKER_END, 1)[1]
+    outer = between(text, MARKER_BEGIN, MARKER_END)
+    if outer is None:
+        text = text.rstrip("\n") + "\n\n" + MARKER_BEGIN + "\n" + MARKER_END + "\n"
+        outer = between(text, MARKER_BEGIN, MARKER_END)
+    head, inside, tail = outer
+    part = between(inside, GOAL_BEGIN, GOAL_END)
+    suite, goal = (part[0], GOAL_BEGIN + part[1] + GOAL_END + "\n") if part else (inside, "")
+    if args.mode == "goal":
+        goal = "\n".join([GOAL_BEGIN] + goal_section(lines, args) + [GOAL_END]) + "\n"
     else:
-        text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
+        suite = "\n" + "\n".join(suite_section(lines, args)) + "\n"
+    text = head + MARKER_BEGIN + (suite if suite.strip() else "\n") + ("\n" + goal if goal else "") + MARKER_END + tail
     with open(path, "w") as f:
         f.write(text)
     print(f"wrote the randomized-suite section of {path}")
@@ -329,7 +394,7 @@ def parse():
     ap.add_argument("--arm", choices=list(ARMS) + ["all"], default="theta4")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--count", type=int, default=36, help="scenes generated per arm")
-    ap.add_argument("--mode", choices=list(MODES) + ["both"], default="both")
+    ap.add_argument("--mode", choices=list(MODES) + list(MODE_SETS), default="both")
     ap.add_argument("--certify-time", type=float, default=2.0, help="planner time per scene, s")
     ap.add_argument("--out", help="keep the scenes and runs here")
     ap.add_argument("--check", action="store_true")
@@ -339,7 +404,7 @@ def parse():
     args = ap.parse_args()
     if args.count < 1 or args.seed < 1 or not args.certify_time > 0:
         ap.error("--count and --seed must be >= 1, --certify-time > 0")
-    args.modes = MODES if args.mode == "both" else (args.mode,)
+    args.modes = MODE_SETS.get(args.mode, (args.mode,))
     args.out = args.out or tempfile.mkdtemp(prefix="firas-random.")
     return args
 
@@ -347,7 +412,7 @@ def parse():
 def main():
     args = parse()
     flag = no_unlock_flag()
-    extra = {"strategic": [], "execution": flag}
+    extra = {"strategic": [], "execution": flag, "strategic-no-goal-aware": []}
     same = not flag and "execution" in args.modes
     if same and len(args.modes) > 1:
         print("random_scenes: ./firas run has no --no-unlock yet: both modes are the same run")

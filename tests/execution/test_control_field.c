@@ -198,8 +198,8 @@ static double ref_pair(const firas_primitive_t *pr, double sign, int paper,
   return ref_barrier(u, u0, ref_floor(1, u0), eta);
 }
 
-/* V_o + V_lim at q. */
-static double ref_V(const double *q)
+/* V_o at q. */
+static double ref_Vo(const double *q)
 {
   const int paper = field.potential == FIRAS_POTENTIAL_PAPER;
   double V = 0;
@@ -229,6 +229,13 @@ static double ref_V(const double *q)
                       paper ? o->f0[j] : o->influence, o->eta);
     }
   }
+  return V;
+}
+
+/* V_lim at q. */
+static double ref_Vlim(const double *q)
+{
+  double V = 0;
   if (field.eta_q > 0)
     for (int j = 0; j < sc.num_joints; j++) {
       V += ref_barrier(q[j] - sc.joints[j].lower, field.rho_q[j],
@@ -237,6 +244,30 @@ static double ref_V(const double *q)
                        ref_floor(0, field.rho_q[j]), field.eta_q);
     }
   return V;
+}
+
+/* V_o + V_lim at q. */
+static double ref_V(const double *q)
+{
+  return ref_Vo(q) + ref_Vlim(q);
+}
+
+/* The goal-aware factor of control.h at q: phi(|x - goal| / R), x the tool. */
+static double ref_phi(const double *q, const double goal[3], double R)
+{
+  double x[3], e2 = 0;
+  firas_fk(model, data, q);
+  firas_tool(model, data, x, NULL);
+  for (int r = 0; r < 3; r++)
+    e2 += (x[r] - goal[r]) * (x[r] - goal[r]);
+  const double u2 = R > 0 ? e2 / (R * R) : 1;
+  return u2 >= 1 ? 1 : 1 - (1 - u2) * (1 - u2);
+}
+
+/* phi V_o + V_lim at q: the field's potential with the goal-aware factor. */
+static double ref_V_goal(const double *q, const double goal[3], double R)
+{
+  return ref_phi(q, goal, R) * ref_Vo(q) + ref_Vlim(q);
 }
 
 static firas_control_task_t no_task(void)
@@ -952,6 +983,207 @@ START_TEST(energy_never_increases_with_obstacles)
 }
 END_TEST
 
+/* ---- the goal-aware repulsion (control.h: phi V_o, task.goal_radius) */
+
+/* tau - F_g at (q, 0) with the goal-aware factor (goal, R), no attraction. */
+static void goal_field_torque(const double *q, const double goal[3], double R, double *tf,
+                              firas_control_info_t *info)
+{
+  firas_control_task_t t = no_task();
+  memcpy(t.goal, goal, sizeof t.goal);
+  t.goal_radius = R;
+  double tau[N], g[N], zero[N] = {0};
+  ck_assert_int_eq(firas_control_step(ctl, &t, q, zero, tau, info), FIRAS_OK);
+  firas_fk(model, data, q);
+  firas_gravity_torque(model, data, g);
+  for (int j = 0; j < sc.num_joints; j++)
+    tf[j] = tau[j] - g[j];
+}
+
+/* A goal at `frac` R from the tool at q, in a direction drawn from seed. */
+static void goal_near_tool(const double *q, double R, double frac, unsigned *seed,
+                           double goal[3])
+{
+  double x[3], d[3], n = 0;
+  firas_fk(model, data, q);
+  firas_tool(model, data, x, NULL);
+  for (int r = 0; r < 3; r++) {
+    d[r] = (double)rand_r(seed) / RAND_MAX - 0.5;
+    n += d[r] * d[r];
+  }
+  for (int r = 0; r < 3; r++)
+    goal[r] = x[r] + frac * R * d[r] / sqrt(n);
+}
+
+/* With the goal-aware factor on (tool within R of the goal), the field's
+ * torque is -d(phi V_o + V_lim)/dq by central differences of the reference,
+ * in both forms, and the reported energy and factor are the reference's: a
+ * wrong product rule (e.g. phi F_o alone, without -V_o J' grad phi) fails.
+ * With the tool beyond R, or R = 0, the torque is bit for bit the law
+ * without it. */
+START_TEST(goal_aware_forces_are_minus_gradient)
+{
+  const firas_potential_form_t form = _i ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
+  theta4_world(form);
+  const int n = sc.num_joints;
+  const double R = 0.2;
+  unsigned seed = 23;
+  int checked = 0, tries = 0, product_terms = 0;
+  while (checked < 30 && tries < 5000) {
+    tries++;
+    double q[N], tf[N], tf0[N], goal[3], zero[N] = {0};
+    sample_q(q, &seed, 0.05);
+    firas_control_info_t info, info0;
+    field_torque(q, zero, tf0, &info0);
+    if (info0.penetration || info0.num_clamped > 0 || info0.obstacle_energy <= 0)
+      continue;
+    goal_near_tool(q, R, 0.2 + 0.7 * (double)rand_r(&seed) / RAND_MAX, &seed, goal);
+    goal_field_torque(q, goal, R, tf, &info);
+    const double phi = ref_phi(q, goal, R), V = ref_V_goal(q, goal, R);
+    ck_assert(phi > 0 && phi < 1);
+    ck_assert_double_eq_tol(info.goal_factor, phi, 1e-12);
+    ck_assert_double_eq_tol(info.obstacle_energy + info.limit_energy, V, 1e-10 * (1 + V));
+    double scale = 0;
+    for (int j = 0; j < n; j++)
+      scale = fmax(scale, fabs(tf[j]));
+    for (int j = 0; j < n; j++) {
+      const double h = 1e-6;
+      double qp[N], qm[N];
+      memcpy(qp, q, sizeof qp);
+      memcpy(qm, q, sizeof qm);
+      qp[j] += h;
+      qm[j] -= h;
+      const double dV = (ref_V_goal(qp, goal, R) - ref_V_goal(qm, goal, R)) / (2 * h);
+      ck_assert_msg(fabs(tf[j] + dV) <= 1e-5 * (1 + scale),
+                    "form %d joint %d: tau %.9g, -d(phi V)/dq %.9g", form, j, tf[j], -dV);
+    }
+    /* where the barriers are idle: phi F_o alone would be off by the
+     * product rule's -V_o J' grad phi */
+    double off = 0;
+    for (int j = 0; j < n && info0.limit_energy == 0; j++)
+      off = fmax(off, fabs(tf[j] - phi * tf0[j]));
+    product_terms += off > 1e-6 * (1 + scale);
+    /* beyond R from the goal, and with R = 0: the law without it, bit for bit */
+    double far[3] = {goal[0] + 10, goal[1], goal[2]}, tf1[N], tf2[N];
+    goal_field_torque(q, far, R, tf1, &info);
+    ck_assert_double_eq(info.goal_factor, 1);
+    goal_field_torque(q, goal, 0, tf2, NULL);
+    for (int j = 0; j < n; j++) {
+      ck_assert(memcmp(&tf1[j], &tf0[j], sizeof tf0[j]) == 0);
+      ck_assert(memcmp(&tf2[j], &tf0[j], sizeof tf0[j]) == 0);
+    }
+    checked++;
+  }
+  printf("%s form: goal-aware forces = -d(phi V)/dq at %d configurations (%d tried, "
+         "%d where the product rule's V_o term shows)\n",
+         form ? "distance" : "paper", checked, tries, product_terms);
+  ck_assert_int_ge(checked, 30);
+  ck_assert_int_ge(product_terms, 10);
+  unload();
+}
+END_TEST
+
+/* The defect the factor removes: with the tool at the goal and PSPs inside
+ * an influence, the law without it pushes the arm off the goal (the goal is
+ * no equilibrium); with it the field's torque there is exactly zero. */
+START_TEST(goal_is_equilibrium_with_goal_aware)
+{
+  theta4_world(FIRAS_POTENTIAL_PAPER);
+  const int n = sc.num_joints;
+  unsigned seed = 5;
+  int found = 0;
+  for (int tries = 0; tries < 5000 && found < 10; tries++) {
+    double q[N], tf0[N], tf[N], goal[3], zero[N] = {0};
+    sample_q(q, &seed, 0.05);
+    firas_control_info_t info0, info;
+    field_torque(q, zero, tf0, &info0);
+    if (info0.penetration || info0.num_clamped > 0 || info0.obstacle_energy <= 0)
+      continue;
+    firas_fk(model, data, q);
+    firas_tool(model, data, goal, NULL);
+    if (info0.limit_energy > 0)
+      continue; /* the joint barriers are not scaled: keep them out */
+    double f0 = 0;
+    for (int j = 0; j < n; j++)
+      f0 = fmax(f0, fabs(tf0[j]));
+    goal_field_torque(q, goal, 0.1, tf, &info);
+    ck_assert_double_eq(info.goal_factor, 0);
+    ck_assert_double_eq(info.obstacle_energy, 0);
+    for (int j = 0; j < n; j++)
+      ck_assert_msg(fabs(tf[j]) <= 1e-12 * (1 + f0), "joint %d: %g at the goal", j, tf[j]);
+    ck_assert(f0 > 1e-6); /* without the factor the field pushes off the goal */
+    found++;
+  }
+  ck_assert_int_ge(found, 10);
+  unload();
+}
+END_TEST
+
+/* T + V_a + phi V_o + V_lim never increases along a simulated run of theta4
+ * to a goal near a sphere with the goal-aware factor on (both forms), the
+ * tool within R of the goal for most of it with PSPs inside the sphere's
+ * influence; no penetration; and the goal is reached closer than without. */
+START_TEST(energy_never_increases_goal_aware)
+{
+  const firas_potential_form_t form = _i ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
+  load_file("theta4.json");
+  make_ctl(0);
+  field.potential = form;
+  add_object(prim(FIRAS_PRIM_SPHERE, 0.80, 0, 0.62, 0, 0, 0, 0.05, 0.05, 0.05), NULL,
+             form ? 0.002 : 0.05, 0.15);
+  psps_along_links(2);
+  field.approach_speed = 0.3;
+  field.eta_q = 0.01;
+  for (int j = 0; j < sc.num_joints; j++)
+    field.rho_q[j] = 0.3;
+  set_field();
+  double final[2];
+  for (int on = 0; on < 2; on++) {
+    firas_control_task_t t = no_task();
+    memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
+    memcpy(t.kp, sc.control.kp, sizeof t.kp);
+    t.xi1 = sc.control.xi1;
+    t.xi2 = sc.control.xi2;
+    t.goal_radius = on ? 0.15 : 0;
+    double q[N], qd[N] = {0}, tau[N], x[3];
+    memcpy(q, sc.q0, sizeof q);
+    firas_control_info_t info;
+    double T, va;
+    double E0 = 0, Eprev = 0, worst = 0;
+    int scaled = 0;
+    for (int k = 0; k <= 6000; k++) {
+      firas_fk(model, data, q);
+      firas_kinetic_energy(model, data, qd, &T);
+      firas_tool(model, data, x, NULL);
+      va = 0;
+      for (int r = 0; r < 3; r++)
+        va += 0.5 * t.kp[r] * (x[r] - t.goal[r]) * (x[r] - t.goal[r]);
+      const double E = T + va + ref_V_goal(q, t.goal, t.goal_radius);
+      if (k == 0)
+        E0 = Eprev = E;
+      worst = fmax(worst, (E - Eprev) / E0);
+      Eprev = E;
+      if (k == 6000)
+        break;
+      ck_assert_int_eq(firas_control_step(ctl, &t, q, qd, tau, &info), FIRAS_OK);
+      ck_assert(!info.penetration);
+      scaled += info.goal_factor < 1 && info.obstacle_energy > 0;
+      sim_step(tau, q, qd, sc.sim.dt_s);
+    }
+    final[on] = info.distance;
+    printf("%s form, goal-aware %s: E %.4g -> %.4g J, worst step increase %.2g of E0, "
+           "%d ticks scaled with V_o > 0, final distance %.3g mm\n",
+           form ? "distance" : "paper", on ? "on" : "off", E0, Eprev, worst, scaled,
+           1e3 * info.distance);
+    ck_assert_msg(worst < 1e-6, "energy rose by %g of E0 in one tick", worst);
+    if (on)
+      ck_assert_int_ge(scaled, 100);
+  }
+  ck_assert_double_le(final[1], final[0] + 1e-6);
+  unload();
+}
+END_TEST
+
 /* ram with 10 primitives (5 objects of 2) x 30 PSPs: box, cylinder, cone,
  * sphere, ellipsoid each with a superquadric on top, or (`cheap`) only the
  * shapes whose true distance is closed-form (ellipsoid -> sphere,
@@ -1069,6 +1301,9 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(limit_barriers_point_away), FIRAS_TEST(clamp_through_surface),
       FIRAS_TEST(approach_speed_bound),
       FIRAS_TEST_LOOP(energy_never_increases_with_obstacles, 0, 2),
+      FIRAS_TEST_LOOP(goal_aware_forces_are_minus_gradient, 0, 2),
+      FIRAS_TEST(goal_is_equilibrium_with_goal_aware),
+      FIRAS_TEST_LOOP(energy_never_increases_goal_aware, 0, 2),
       FIRAS_TEST(no_allocation_per_tick_with_field),
       FIRAS_TEST(set_field_rejects_bad_fields)}},
     {NULL}};
