@@ -667,9 +667,10 @@ GoalFactor goal_factor(const Vec3 &e, double R)
   const double u2 = R > 0 ? e.squaredNorm() / (R * R) : 1.0;
   if (u2 >= 1.0)
     return gf; // off: phi = 1 and grad phi = 0, exactly the law without it
+  const double w = 1.0 - FIRAS_GOAL_FACTOR_MIN;
   gf.on = true;
-  gf.phi = 1.0 - (1.0 - u2) * (1.0 - u2);
-  gf.grad = (4.0 * (1.0 - u2) / (R * R)) * e;
+  gf.phi = FIRAS_GOAL_FACTOR_MIN + w * (1.0 - (1.0 - u2) * (1.0 - u2));
+  gf.grad = (w * 4.0 * (1.0 - u2) / (R * R)) * e;
   return gf;
 }
 

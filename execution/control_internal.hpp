@@ -167,7 +167,8 @@ struct GoalFactor {
   Vec3 grad = Vec3::Zero();
 };
 
-// phi(e) = 1 - (1 - |e|^2/R^2)^2 for |e| < R (R > 0), else off.
+// phi(e) = phi_min + (1 - phi_min) (1 - (1 - |e|^2/R^2)^2) for |e| < R (R > 0),
+// else off.
 GoalFactor goal_factor(const Vec3 &e, double R);
 
 // F_o, F_lim and F_v at the current configuration (fk done, M factored into

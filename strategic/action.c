@@ -579,10 +579,22 @@ static int judge_goal(strategic_node_t *nd)
   return 1;
 }
 
-/* A lock: STALLED, or no progress along the route for lock_window_s. */
+/* 1 in the final approach under the goal-aware repulsion: the task has it
+ * and the tool is within its radius of the goal. There a link that must
+ * slide off an object near the goal makes the arm creep (the repulsion that
+ * drives the sliding is scaled down too, docs/goal_near_objects.md): slow,
+ * but not a lock while it progresses. */
+static int creeping_allowed(const strategic_node_t *nd)
+{
+  return nd->task_sent && nd->task.goal_radius > 0 &&
+         strat_goal_distance(nd) < nd->task.goal_radius;
+}
+
+/* A lock: STALLED (but in the goal-aware final approach), or no progress
+ * along the route for lock_window_s. */
 static void detect_lock(strategic_node_t *nd)
 {
-  if (nd->exec.state == FIRAS_EXEC_STATUS_T_STALLED) {
+  if (nd->exec.state == FIRAS_EXEC_STATUS_T_STALLED && !creeping_allowed(nd)) {
     on_lock(nd, "execution STALLED");
     return;
   }

@@ -261,7 +261,8 @@ static double ref_phi(const double *q, const double goal[3], double R)
   for (int r = 0; r < 3; r++)
     e2 += (x[r] - goal[r]) * (x[r] - goal[r]);
   const double u2 = R > 0 ? e2 / (R * R) : 1;
-  return u2 >= 1 ? 1 : 1 - (1 - u2) * (1 - u2);
+  const double m = FIRAS_GOAL_FACTOR_MIN;
+  return u2 >= 1 ? 1 : m + (1 - m) * (1 - (1 - u2) * (1 - u2));
 }
 
 /* phi V_o + V_lim at q: the field's potential with the goal-aware factor. */
@@ -1083,10 +1084,11 @@ START_TEST(goal_aware_forces_are_minus_gradient)
 }
 END_TEST
 
-/* The defect the factor removes: with the tool at the goal and PSPs inside
- * an influence, the law without it pushes the arm off the goal (the goal is
- * no equilibrium); with it the field's torque there is exactly zero. */
-START_TEST(goal_is_equilibrium_with_goal_aware)
+/* At the goal the factor is phi_min with a zero gradient: the field's
+ * torque that holds the arm off the goal (PSPs inside an influence) is
+ * exactly phi_min times the law's without it, no more, no less (a factor
+ * left at 1, or a stray gradient term, fails). */
+START_TEST(goal_factor_at_goal)
 {
   theta4_world(FIRAS_POTENTIAL_PAPER);
   const int n = sc.num_joints;
@@ -1099,18 +1101,22 @@ START_TEST(goal_is_equilibrium_with_goal_aware)
     field_torque(q, zero, tf0, &info0);
     if (info0.penetration || info0.num_clamped > 0 || info0.obstacle_energy <= 0)
       continue;
-    firas_fk(model, data, q);
-    firas_tool(model, data, goal, NULL);
     if (info0.limit_energy > 0)
       continue; /* the joint barriers are not scaled: keep them out */
+    firas_fk(model, data, q);
+    firas_tool(model, data, goal, NULL);
     double f0 = 0;
     for (int j = 0; j < n; j++)
       f0 = fmax(f0, fabs(tf0[j]));
     goal_field_torque(q, goal, 0.1, tf, &info);
-    ck_assert_double_eq(info.goal_factor, 0);
-    ck_assert_double_eq(info.obstacle_energy, 0);
+    ck_assert_double_eq(info.goal_factor, FIRAS_GOAL_FACTOR_MIN);
+    ck_assert_double_eq_tol(info.obstacle_energy,
+                            FIRAS_GOAL_FACTOR_MIN * info0.obstacle_energy,
+                            1e-12 * info0.obstacle_energy);
     for (int j = 0; j < n; j++)
-      ck_assert_msg(fabs(tf[j]) <= 1e-12 * (1 + f0), "joint %d: %g at the goal", j, tf[j]);
+      ck_assert_msg(fabs(tf[j] - FIRAS_GOAL_FACTOR_MIN * tf0[j]) <= 1e-12 * (1 + f0),
+                    "joint %d: %g at the goal, phi_min times %g expected", j, tf[j],
+                    tf0[j]);
     ck_assert(f0 > 1e-6); /* without the factor the field pushes off the goal */
     found++;
   }
@@ -1302,7 +1308,7 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(approach_speed_bound),
       FIRAS_TEST_LOOP(energy_never_increases_with_obstacles, 0, 2),
       FIRAS_TEST_LOOP(goal_aware_forces_are_minus_gradient, 0, 2),
-      FIRAS_TEST(goal_is_equilibrium_with_goal_aware),
+      FIRAS_TEST(goal_factor_at_goal),
       FIRAS_TEST_LOOP(energy_never_increases_goal_aware, 0, 2),
       FIRAS_TEST(no_allocation_per_tick_with_field),
       FIRAS_TEST(set_field_rejects_bad_fields)}},

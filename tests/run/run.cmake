@@ -9,7 +9,7 @@ target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_run_fixture)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
-    arm7 wall trap path inside attitude clutter)
+    arm7 wall trap path inside attitude clutter goal_near_object)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
@@ -36,6 +36,14 @@ foreach(case "trap;u;inside" "wall;plate;")
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json ${object} ${where})
   set_tests_properties(run.${s}_without_unlocking PROPERTIES TIMEOUT 120)
 endforeach()
+
+# A goal 10 cm from a box that the last links pass close to at the goal:
+# without the goal-aware repulsion the arm rests short of it, held by the
+# box, whatever the unlocking tries (run.goal_near_object reaches it).
+add_test(NAME run.goal_near_object_without_goal_aware
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/without_goal_aware.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/goal_near_object.json box)
+set_tests_properties(run.goal_near_object_without_goal_aware PROPERTIES TIMEOUT 120)
 
 # Faults: the strategic level killed mid-action and restarted.
 add_executable(test_strategic_fault ${CMAKE_CURRENT_LIST_DIR}/test_strategic_fault.c)

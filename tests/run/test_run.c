@@ -17,6 +17,10 @@ static double energy_tol = -1;
 static const char *expect_limit;
 static const char *expect_locked; /* --expect-locked OBJECT: the run of the
                                      execution level alone, held by OBJECT */
+static int locked_short;          /* --expect-short OBJECT: locked as above,
+                                     but held off a clear goal: short of it
+                                     by more than its tolerance, less than
+                                     5 cm (the goal-aware repulsion off) */
 static int locked_inside;         /* --expect-locked-inside OBJECT: and the
                                      tool stalled within OBJECT's box */
 static firas_scenario_t sc;
@@ -78,9 +82,16 @@ static void locked_by(const char *name)
   for (int k = 0; k < st->num_holding; k++)
     held |= st->holding[k] == i;
   ck_assert_msg(held, "the lock is not reported as held by \"%s\"", name);
-  ck_assert_msg(!o->reached && o->fig.final_distance > 0.05,
-                "the execution level alone got %.1f mm from the goal",
-                1e3 * o->fig.final_distance);
+  if (locked_short)
+    ck_assert_msg(!o->reached && o->fig.final_distance > sc.plan[0].tolerance &&
+                      o->fig.final_distance < 0.05,
+                  "expected to end short of the goal (tolerance %.1f mm, < 50 mm), "
+                  "ended %.1f mm from it", 1e3 * sc.plan[0].tolerance,
+                  1e3 * o->fig.final_distance);
+  else
+    ck_assert_msg(!o->reached && o->fig.final_distance > 0.05,
+                  "the execution level alone got %.1f mm from the goal",
+                  1e3 * o->fig.final_distance);
   /* held: at rest or creeping (a lock is also no progress for a while) */
   ck_assert_double_lt(o->fig.final_speed, 5 * sc.plan[0].rest_speed);
   printf("locked by %s at [%.3f %.3f %.3f], %.1f mm from the goal\n", name,
@@ -296,7 +307,8 @@ int firas_test_args(int argc, char **argv, const char **only_case)
   (void)only_case;
   if (argc < 3) {
     fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n"
-                    "                [--expect-locked OBJECT | --expect-locked-inside OBJECT]\n");
+                    "                [--expect-locked OBJECT | --expect-locked-inside OBJECT |\n"
+                    "                 --expect-short OBJECT]\n");
     return 2;
   }
   scenario_path = argv[1];
@@ -308,7 +320,10 @@ int firas_test_args(int argc, char **argv, const char **only_case)
       expect_limit = argv[i + 1];
     else if (!strcmp(argv[i], "--expect-locked"))
       expect_locked = argv[i + 1];
-    else if (!strcmp(argv[i], "--expect-locked-inside")) {
+    else if (!strcmp(argv[i], "--expect-short")) {
+      expect_locked = argv[i + 1];
+      locked_short = 1;
+    } else if (!strcmp(argv[i], "--expect-locked-inside")) {
       expect_locked = argv[i + 1];
       locked_inside = 1;
     }

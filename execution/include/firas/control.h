@@ -61,18 +61,24 @@
  * "New potential functions for mobile robot path planning", IEEE T-RA
  * 16(5), adapted to the PSPs; docs/goal_near_objects.md says why). The
  * obstacle potential V_o (every PSP, object and void, below) is multiplied
- * by a function of the tool point alone,
- *     phi(x) = 1 - (1 - |e|^2/R^2)^2  for |e| < R,  1 beyond,  e = x - x_F,
+ * by a function of the tool point alone, e = x - x_F, u = |e| / R,
+ *     phi(x) = phi_min + (1 - phi_min) (1 - (1 - u^2)^2)  for u < 1,
+ *              1 beyond,   phi_min = FIRAS_GOAL_FACTOR_MIN,
  * and F_o becomes the exact gradient of the product, -d(phi V_o)/dq =
- *     phi F_o - V_o J' grad phi,   grad phi = 4 (1 - |e|^2/R^2) e / R^2.
- * phi is C1 (phi = 1, grad phi = 0 at |e| = R), 0 at the goal with a zero
- * gradient there: every configuration with the tool at x_F is an
- * equilibrium of V_a + phi V_o whatever links lie inside an influence, so
- * the field's minimum is the goal (the energy T + V_a + phi V_o + V_lim
- * (+ V_att + V_q) still never increases). Beyond R from x_F the law is unchanged, bit
- * for bit (so is it with R = 0: off); the barriers of the joint limits and
- * the approach-speed bound (F_v) are never scaled, and phi V_o still grows
- * without bound toward a contact wherever phi > 0. info.obstacle_energy is
+ *     phi F_o - V_o J' grad phi,
+ *     grad phi = (1 - phi_min) 4 (1 - u^2) e / R^2.
+ * phi is C1 (phi = 1, grad phi = 0 at u = 1) and smallest at the goal,
+ * with a zero gradient there: the repulsion that holds a link off the goal
+ * is divided by up to 1/phi_min near it, so the field's equilibrium comes
+ * that much nearer the goal (an arm held 45 mm short rests about 2 mm
+ * from it), while -V_o J' grad phi pulls the tool toward the goal. phi_min
+ * > 0 keeps a barrier round every object at the goal too: with phi = 0
+ * there (Ge & Cui's own rho_g^n), a redundant arm's self-motion is
+ * unprotected once the tool is at the goal (seen: the elbow of arm7
+ * drifting into a box). The energy T + V_a + phi V_o + V_lim (+ V_att +
+ * V_q) still never increases. Beyond R from x_F the law is unchanged, bit
+ * for bit (so is it with R = 0: off); the joint-limit barriers and the
+ * approach-speed bound (F_v) are never scaled. info.obstacle_energy is
  * phi V_o, info.goal_factor phi.
  *
  * Obstacle potentials, per primitive j of each object and each PSP k
@@ -230,6 +236,9 @@ firas_control_options_t firas_control_options_default(void);
 /** Defaults with dt_s and effort[] taken from a scenario. */
 firas_control_options_t firas_control_options_from_scenario(
     const firas_scenario_t *sc);
+
+/** phi_min of the goal-aware repulsion: the factor on V_o at the goal. */
+#define FIRAS_GOAL_FACTOR_MIN 0.01
 
 /** Clearance / margin reported when there is nothing to measure (m). */
 #define FIRAS_CONTROL_FAR 1e9
