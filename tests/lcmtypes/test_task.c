@@ -111,6 +111,7 @@ START_TEST(attitude_and_posture_round_trip)
   msg.attitude_direction[0] = sqrt(0.5), msg.attitude_direction[2] = -sqrt(0.5);
   msg.attitude_rpy[2] = 0.25;
   msg.attitude_gain = 4, msg.attitude_damping = 0.3;
+  msg.goal_radius = 0.125;
   for (int j = 0; j < N; j++)
     g_store.posture_q[j] = 0.3 * j - 0.5, g_store.posture_kq[j] = 1 + j;
   msg.num_posture = N;
@@ -124,6 +125,7 @@ START_TEST(attitude_and_posture_round_trip)
   ck_assert_msg(firas_task_check_header(&back, why, sizeof why) == FIRAS_OK, "%s", why);
   ck_assert_msg(firas_task_to_field(&back, N, &g_out, why, sizeof why) == FIRAS_OK, "%s", why);
   ck_assert_int_eq(back.attitude, msg.attitude);
+  ck_assert(back.goal_radius == msg.goal_radius);
   ck_assert(memcmp(back.tool_axis, msg.tool_axis, sizeof msg.tool_axis) == 0);
   ck_assert(memcmp(back.attitude_direction, msg.attitude_direction,
                    sizeof msg.attitude_direction) == 0);
@@ -275,6 +277,8 @@ START_TEST(every_bad_message_rejected_with_its_reason)
       "tolerance 0 rest_speed 0.02 stall_time_s 1, expected finite > 0");
   BAD(t.stall_time_s = INFINITY, F,
       "tolerance 0.01 rest_speed 0.02 stall_time_s inf, expected finite > 0");
+  BAD(t.goal_radius = -0.1, I, "goal_radius -0.1, expected finite >= 0 (m; 0: off)");
+  BAD(t.goal_radius = NAN, F, "goal_radius nan, expected finite >= 0 (m; 0: off)");
   /* the attitude */
   BAD(t.attitude = 3, I, "attitude 3, expected 0 (none), 1 (axis) or 2 (frame)");
   BAD(t.attitude = -1, I, "attitude -1, expected 0 (none), 1 (axis) or 2 (frame)");

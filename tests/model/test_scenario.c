@@ -520,6 +520,7 @@ START_TEST(test_barrier_defaults)
   ck_assert_close(ctl->eta_q, 0, 0);     /* no barrier unless asked for */
   ck_assert_close(ctl->rho_q[0], 0.2, 0); /* range 4: min(0.2, 4/4) */
   ck_assert_close(ctl->approach_speed, 0.25, 0);
+  ck_assert_close(ctl->goal_radius, 0.1, 0); /* the goal-aware repulsion on */
   ck_assert_int_eq(sc.psps_given, 0);
   /* the automatic PSPs: 0.3 m at radius 0.03, spacing <= 0.03: 10
    * intervals, 11 spheres, each covering its 0.03 m of capsule; the tool is
@@ -764,6 +765,21 @@ START_TEST(test_capsule_numerical)
     ck_assert_close(j->inertia[k], S[k], 2e-3 * tr);
   /* the check has teeth: the com offset changes the answer far more */
   ck_assert(fabs(S[3]) > 2e-2 * tr);
+}
+END_TEST
+
+/* control.goal_radius: 0 turns the goal-aware repulsion off, a value is
+ * read as given, a negative one is refused naming the key. */
+START_TEST(test_goal_radius)
+{
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30, \"goal_radius\": 0", &sc);
+  ck_assert_close(sc.control.goal_radius, 0, 0);
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30, \"goal_radius\": 0.25", &sc);
+  ck_assert_close(sc.control.goal_radius, 0.25, 0);
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(parse_edit("\"xi2\": 30", "\"xi2\": 30, \"goal_radius\": -1", &sc, err),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "control.goal_radius") && strstr(err, ">= 0"), "%s", err);
 }
 END_TEST
 
@@ -1051,7 +1067,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
     /* world distances are slow in a Debug build */
     {"scenario", "values", 60, NULL, NULL,
-     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
     {"scenario", "inertia", 60, NULL, NULL,
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,

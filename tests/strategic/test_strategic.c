@@ -298,6 +298,8 @@ START_TEST(node_locks_after_its_attempts)
   ck_assert_double_eq(t->goal[2], 0.25);
   ck_assert_int_eq(t->num_objects, 1); /* the plate is on the route */
   ck_assert_int_gt(t->num_psps, 0);
+  ck_assert_double_gt(sc.control.goal_radius, 0);
+  ck_assert_double_eq(t->goal_radius, sc.control.goal_radius); /* aims at the goal */
   ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
   int64_t u = 1000;
   int seen_gain = 0, seen_point = 0;
@@ -313,6 +315,12 @@ START_TEST(node_locks_after_its_attempts)
       seen_point |= a->kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT;
       /* the task carries what the attempt tries */
       ck_assert(memcmp(strategic_task(nd)->kp, a->kp, sizeof a->kp) == 0);
+      /* the goal-aware repulsion only round the goal itself, never round
+       * a detour point (gain weighting aims at the goal) */
+      ck_assert_double_eq(strategic_task(nd)->goal_radius,
+                          a->kind == FIRAS_UNLOCK_ATTEMPT_T_KIND_INTERMEDIATE_POINT
+                              ? 0
+                              : sc.control.goal_radius);
     }
   }
   ck_assert(seen_gain && seen_point);
@@ -326,6 +334,46 @@ START_TEST(node_locks_after_its_attempts)
   ck_assert_int_eq(s->holding[0], 0);
   ck_assert_int_eq(s->num_joints, sc.num_joints);
   ck_assert_ptr_nonnull(strstr(s->detail, "after 3 unlocking attempt"));
+}
+END_TEST
+
+/* Within goal_radius of the goal, execution's STALLED is no lock while
+ * the no-progress window runs (the goal-aware final approach creeps,
+ * docs/goal_near_objects.md); with goal_radius 0 it is one at once; and
+ * no progress for the window is a lock either way. */
+START_TEST(node_lets_the_goal_aware_approach_creep)
+{
+  for (int on = 0; on < 2; on++) {
+    load();
+    add_box((double[]){0.2, 0, 1.6}, (double[]){0.05, 0.1, 0.05});
+    sc.control.goal_radius = on ? 0.1 : 0;
+    node(NULL);
+    state(1000);
+    double tool[3];
+    firas_fk(nd->model, nd->data, sc.q0);
+    firas_tool(nd->model, nd->data, tool, NULL);
+    nd->action_id = 1;
+    firas_plan_op_t op = move_op((double[]){tool[0] - 0.05, tool[1], tool[2]});
+    strat_action_start(nd, &op);
+    poll_at(1000);
+    ck_assert_double_eq(strategic_task(nd)->goal_radius, sc.control.goal_radius);
+    int64_t u = 1000;
+    for (int k = 0; k < 3; k++) { /* 1.5 s of STALLED at the same place */
+      u += 500000;
+      exec_status(u, FIRAS_EXEC_STATUS_T_STALLED, 0.05);
+      poll_at(u);
+    }
+    if (on)
+      ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+    else /* a lock at once: unlocking, or LOCKED when nothing is left to try */
+      ck_assert_int_ne(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+    for (int k = 0; k < 3; k++) { /* past the 2 s window without progress */
+      u += 500000;
+      exec_status(u, FIRAS_EXEC_STATUS_T_STALLED, 0.05);
+      poll_at(u);
+    }
+    ck_assert_int_ne(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+  }
 }
 END_TEST
 
@@ -440,6 +488,7 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(unlock_goes_round_a_cluster)}},
     {"node", "node", 60, NULL, NULL,
      {FIRAS_TEST(node_locks_after_its_attempts),
+      FIRAS_TEST(node_lets_the_goal_aware_approach_creep),
       FIRAS_TEST(node_done_no_unlock_and_resync),
       FIRAS_TEST(node_timeout_silent_fault),
       FIRAS_TEST(node_refuses_an_attitude_the_arm_cannot_hold)}},
