@@ -70,8 +70,8 @@
  * phi is C1 (phi = 1, grad phi = 0 at u = 1) and smallest at the goal,
  * with a zero gradient there: the repulsion that holds a link off the goal
  * is divided by up to 1/phi_min near it, so the field's equilibrium comes
- * that much nearer the goal (an arm held 45 mm short rests about 2 mm
- * from it), while -V_o J' grad phi pulls the tool toward the goal. phi_min
+ * much nearer the goal, while -V_o J' grad phi pulls the tool toward it
+ * (the issue's example, Theta 4 held 31 mm short, reaches it). phi_min
  * > 0 keeps a barrier round every object at the goal too: with phi = 0
  * there (Ge & Cui's own rho_g^n), a redundant arm's self-motion is
  * unprotected once the tool is at the goal (seen: the elbow of arm7
