@@ -7,6 +7,10 @@
 # exit codes): firas_proc, which only mains link, a library of its own
 # because it holds process-global state (the stop flag its signal handler
 # sets) that nodes, tests and tools reading logs must not carry.
+# A field added to a .lcm file needs its line in guard.c's layout of that
+# type (guard.decoders fails until it has one: the guard then walks another
+# length than lcm-gen decodes), and the fuzzing inputs written again:
+# build/bin/make_inputs tests/data/fuzz.
 set(FIRAS_LCM_TYPES arm_state_t arm_command_t exec_task_t exec_status_t
   action_t action_status_t unlock_attempt_t
   primitive_msg_t object_msg_t psp_t scenario_msg_t)

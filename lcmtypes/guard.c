@@ -75,7 +75,7 @@ static const field_t exec_task_f[] = {
     F64x("attitude_rpy", 3), F64("attitude_gain"), F64("attitude_damping"),
     COUNT("num_posture", FIRAS_MAX_JOINTS),
     ARR("posture_q", K_F64, 0, "num_posture", NULL, NULL),
-    ARR("posture_kq", K_F64, 0, "num_posture", NULL, NULL)};
+    ARR("posture_kq", K_F64, 0, "num_posture", NULL, NULL), F64("goal_radius")};
 LAYOUT(exec_task_l, "exec_task_t", exec_task_f);
 
 static const field_t exec_status_f[] = {
