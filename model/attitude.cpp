@@ -1,5 +1,6 @@
 // firas_attitude_check (include/firas/model.h): can the arm hold an attitude
-// of its tool frame beyond its tool point, from the ranks at the current q.
+// of its tool frame beyond its tool point, from the ranks at the current q;
+// firas_tool_plane: does its tool point move in a plane only.
 // Built on the public kinematics only (firas_tool, firas_link_pose,
 // firas_link_angular_jacobian); every matrix has a fixed maximum size.
 #include "firas/model.h"
@@ -148,5 +149,29 @@ extern "C" firas_status_t firas_attitude_check(const firas_model_t *model,
     planar_case(J, Jw, a, d, out, why, len);
   else
     say(why, len, *out, kind == FIRAS_ATTITUDE_AXIS ? "AXIS" : "FRAME", "");
+  return FIRAS_OK;
+}
+
+extern "C" firas_status_t firas_tool_plane(const firas_model_t *model,
+                                           const firas_data_t *data, int *planar,
+                                           double normal[3])
+{
+  if (!model || !data || !planar || !normal)
+    return FIRAS_ERR_INVALID_ARG;
+  const int n = firas_model_num_joints(model);
+  Jac J(3, n);
+  double x[3];
+  firas_status_t st = firas_tool(model, data, x, J.data());
+  if (st != FIRAS_OK)
+    return st;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(J * J.transpose());
+  Vec3 v = eig.eigenvectors().col(0); // eigenvalues ascending
+  int k;
+  v.cwiseAbs().maxCoeff(&k);
+  if (v(k) < 0)
+    v = -v;
+  for (int i = 0; i < 3; i++)
+    normal[i] = v(i);
+  *planar = eig.eigenvalues()(0) <= 1e-9 * eig.eigenvalues().sum();
   return FIRAS_OK;
 }

@@ -107,12 +107,12 @@ static void add_point(strategic_node_t *nd, const double x[3], double tol,
 /* 1 when a PSP centre or the tool is inside a void of object i. */
 static int arm_in_void(const strategic_node_t *nd, int i, int *which)
 {
-  *which = strat_void_containing(&nd->world, nd->sc, i, nd->tool);
+  *which = strat_void_containing(&nd->world, i, nd->tool);
   for (int k = 0; *which < 0 && k < nd->full.num_psps; k++) {
     double p[3];
     const firas_psp_spec_t *s = &nd->full.psps[k];
     firas_point_position(nd->model, nd->data, s->link, s->point, p);
-    *which = strat_void_containing(&nd->world, nd->sc, i, p);
+    *which = strat_void_containing(&nd->world, i, p);
   }
   return *which >= 0;
 }
@@ -134,7 +134,7 @@ static void opening_points(const strategic_node_t *nd, int i, int j,
 static int stage_object(strategic_node_t *nd, int i, strat_point_t *rest,
                         int nrest)
 {
-  int in_j, goal_j = strat_void_containing(&nd->world, nd->sc, i, nd->op.goal);
+  int in_j, goal_j = strat_void_containing(&nd->world, i, nd->op.goal);
   int arm_in = arm_in_void(nd, i, &in_j);
   nd->use_voids[i] = arm_in || goal_j >= 0;
   if (arm_in == (goal_j >= 0))
@@ -353,7 +353,7 @@ static void describe_lock(strategic_node_t *nd, strat_lock_t *lk)
     /* a gap the tool with its influence cannot pass joins two objects */
     strat_cluster_box(&nd->world, i, 2 * lk->clearance, lk->lo, lk->hi);
   }
-  lk->planar = strat_tool_plane(nd->model, nd->data, nd->sc, lk->plane_normal);
+  firas_tool_plane(nd->model, nd->data, &lk->planar, lk->plane_normal);
   static const double origin[3] = {0, 0, 0};
   firas_point_position(nd->model, nd->data, 0, origin, lk->base);
   lk->reach = 0.95 * arm_reach(nd->sc);

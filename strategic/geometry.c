@@ -120,10 +120,8 @@ firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w)
   return FIRAS_OK;
 }
 
-int strat_void_containing(const strat_world_t *w, const firas_scenario_t *sc,
-                          int i, const double x[3])
+int strat_void_containing(const strat_world_t *w, int i, const double x[3])
 {
-  (void)sc;
   const firas_object_t *o = &w->with_voids[i];
   for (int j = 0; j < o->num_voids; j++)
     if (firas_primitive_distance(&o->voids[j], x, NULL) < 0)
@@ -176,65 +174,4 @@ double strat_capsule_clearance(const firas_capsule_t *cap,
       FIRAS_OK)
     return -INFINITY;
   return c.distance;
-}
-
-/* Smallest eigenvalue of a symmetric 3x3 matrix and its unit eigenvector,
- * by cyclic Jacobi rotations. */
-static double min_eigen3(double A[3][3], double v_out[3])
-{
-  double V[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int sweep = 0; sweep < 50; sweep++) {
-    double off = fabs(A[0][1]) + fabs(A[0][2]) + fabs(A[1][2]);
-    if (off < 1e-300)
-      break;
-    for (int p = 0; p < 2; p++)
-      for (int q = p + 1; q < 3; q++) {
-        if (fabs(A[p][q]) < 1e-300)
-          continue;
-        double th = 0.5 * atan2(2 * A[p][q], A[q][q] - A[p][p]);
-        double c = cos(th), s = sin(th);
-        for (int k = 0; k < 3; k++) { /* A = A G */
-          double akp = A[k][p], akq = A[k][q];
-          A[k][p] = c * akp - s * akq;
-          A[k][q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < 3; k++) { /* A = G' A */
-          double apk = A[p][k], aqk = A[q][k];
-          A[p][k] = c * apk - s * aqk;
-          A[q][k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < 3; k++) {
-          double vkp = V[k][p], vkq = V[k][q];
-          V[k][p] = c * vkp - s * vkq;
-          V[k][q] = s * vkp + c * vkq;
-        }
-      }
-  }
-  int m = 0;
-  for (int k = 1; k < 3; k++)
-    if (A[k][k] < A[m][m])
-      m = k;
-  for (int k = 0; k < 3; k++)
-    v_out[k] = V[k][m];
-  return A[m][m];
-}
-
-int strat_tool_plane(const firas_model_t *m, const firas_data_t *d,
-                     const firas_scenario_t *sc, double normal[3])
-{
-  double J[3 * FIRAS_MAX_JOINTS];
-  int n = sc->num_joints;
-  if (firas_point_jacobian(m, d, n - 1, sc->tool, J) != FIRAS_OK)
-    return 0;
-  double A[3][3] = {{0}};
-  double trace = 0;
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++) {
-      for (int j = 0; j < n; j++)
-        A[r][c] += J[r * n + j] * J[c * n + j];
-      if (r == c)
-        trace += A[r][c];
-    }
-  double lmin = min_eigen3(A, normal);
-  return lmin <= 1e-9 * trace;
 }

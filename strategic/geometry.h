@@ -38,8 +38,7 @@ firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w);
 
 /* Index of the void of object i whose primitive contains x (its true shape:
  * distance < 0), or -1. */
-int strat_void_containing(const strat_world_t *w, const firas_scenario_t *sc,
-                          int i, const double x[3]);
+int strat_void_containing(const strat_world_t *w, int i, const double x[3]);
 
 /* The arm's link capsules at the configuration of the last firas_fk. */
 void strat_arm_capsules(const firas_model_t *m, const firas_data_t *d,
@@ -57,11 +56,5 @@ double strat_capsule_clearance(const firas_capsule_t *cap,
 /* Distance from point x to the segment a-b, m. */
 double strat_point_segment(const double x[3], const double a[3],
                            const double b[3]);
-
-/* The directions the tool can move in at the last firas_fk: 1 and the unit
- * normal of the plane when the tool's Jacobian has rank 2 (a planar arm),
- * 0 when it spans space. */
-int strat_tool_plane(const firas_model_t *m, const firas_data_t *d,
-                     const firas_scenario_t *sc, double normal[3]);
 
 #endif

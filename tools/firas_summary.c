@@ -155,12 +155,9 @@ static void print_run(const run_t *r)
 
 static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
 
-static cJSON *task_json(const firas_task_metrics_t *t, int ok)
+/* A segment's figures (a task's or an operation's), summary.json's keys. */
+static void add_figures(cJSON *o, const firas_task_metrics_t *t)
 {
-  cJSON *o = cJSON_CreateObject();
-  cJSON_AddNumberToObject(o, "task_id", (double)t->task_id);
-  cJSON_AddBoolToObject(o, "reached", ok);
-  cJSON_AddItemToObject(o, "goal", vec3(t->goal));
   cJSON_AddItemToObject(o, "start", vec3(t->start));
   cJSON_AddItemToObject(o, "end", vec3(t->end));
   cJSON_AddNumberToObject(o, "final_distance_m", t->final_distance);
@@ -173,6 +170,15 @@ static cJSON *task_json(const firas_task_metrics_t *t, int ok)
   cJSON_AddNumberToObject(o, "max_deviation_m", t->max_deviation);
   cJSON_AddNumberToObject(o, "max_energy_rise_J", t->max_energy_rise);
   cJSON_AddNumberToObject(o, "saturated_ticks", t->saturated_ticks);
+}
+
+static cJSON *task_json(const firas_task_metrics_t *t, int ok)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "task_id", (double)t->task_id);
+  cJSON_AddBoolToObject(o, "reached", ok);
+  cJSON_AddItemToObject(o, "goal", vec3(t->goal));
+  add_figures(o, t);
   return o;
 }
 
@@ -255,18 +261,7 @@ static cJSON *op_json(const run_t *r, const firas_op_metrics_t *om)
   cJSON_AddNumberToObject(o, "tolerance_m", om->tolerance);
   cJSON_AddNumberToObject(o, "start_s", (double)om->start_utime * 1e-6);
   cJSON_AddNumberToObject(o, "states", om->num_states);
-  cJSON_AddItemToObject(o, "start", vec3(f->start));
-  cJSON_AddItemToObject(o, "end", vec3(f->end));
-  cJSON_AddNumberToObject(o, "final_distance_m", f->final_distance);
-  cJSON_AddNumberToObject(o, "final_speed_mps", f->final_speed);
-  cJSON_AddNumberToObject(o, "time_to_tolerance_s", f->time_to_tolerance_s);
-  cJSON_AddNumberToObject(o, "settling_time_s", f->settling_time_s);
-  cJSON_AddNumberToObject(o, "path_length_m", f->path_length);
-  cJSON_AddNumberToObject(o, "straight_m", f->straight);
-  cJSON_AddNumberToObject(o, "overshoot_m", f->overshoot);
-  cJSON_AddNumberToObject(o, "max_deviation_m", f->max_deviation);
-  cJSON_AddNumberToObject(o, "max_energy_rise_J", f->max_energy_rise);
-  cJSON_AddNumberToObject(o, "saturated_ticks", f->saturated_ticks);
+  add_figures(o, f);
   cJSON_AddNumberToObject(o, "tasks", om->num_tasks);
   cJSON_AddNumberToObject(o, "first_task_id", (double)om->first_task_id);
   cJSON_AddNumberToObject(o, "last_task_id", (double)om->last_task_id);

@@ -179,8 +179,27 @@ START_TEST(bad_arguments_and_no_allocation)
 }
 END_TEST
 
+/* A planar arm's tool moves in its plane (normal y); RAM's in space. */
+START_TEST(tool_plane)
+{
+  int planar = -1;
+  double nrm[3];
+  load(0, NULL);
+  ck_assert_int_eq(firas_tool_plane(model, data, &planar, nrm), FIRAS_OK);
+  ck_assert_int_eq(planar, 1);
+  ck_assert_double_eq_tol(nrm[1], 1, 1e-12);
+  unload();
+  load(2, NULL);
+  ck_assert_int_eq(firas_tool_plane(model, data, &planar, nrm), FIRAS_OK);
+  ck_assert_int_eq(planar, 0);
+  ck_assert_int_eq(firas_tool_plane(model, data, NULL, nrm), FIRAS_ERR_INVALID_ARG);
+  unload();
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"attitude", "rank", 0, NULL, NULL,
      {FIRAS_TEST(theta4_holds_an_axis_in_its_plane_only), FIRAS_TEST(ram_holds_axis_and_frame),
-      FIRAS_TEST(other_arms), FIRAS_TEST(bad_arguments_and_no_allocation)}},
+      FIRAS_TEST(other_arms), FIRAS_TEST(bad_arguments_and_no_allocation),
+      FIRAS_TEST(tool_plane)}},
     {NULL}};

@@ -66,8 +66,8 @@ START_TEST(opening_of_a_void)
   /* the box around the true shape, and a point in the void */
   ck_assert_double_eq_tol(world.lo[0][0], 0.7, 1e-9);
   ck_assert_double_eq_tol(world.hi[0][2], 0.45, 1e-9);
-  ck_assert_int_eq(strat_void_containing(&world, &sc, 0, (double[]){0.9, 0, 0.35}), 0);
-  ck_assert_int_eq(strat_void_containing(&world, &sc, 0, (double[]){0.9, 0, 0.7}), -1);
+  ck_assert_int_eq(strat_void_containing(&world, 0, (double[]){0.9, 0, 0.35}), 0);
+  ck_assert_int_eq(strat_void_containing(&world, 0, (double[]){0.9, 0, 0.7}), -1);
 }
 END_TEST
 
@@ -161,7 +161,7 @@ START_TEST(unlock_plans_for_a_wall)
                      .object = 0, .normal = {0, 0, 1}, .clearance = 0.165,
                      .reach = 1.2, .tool_radius = 0.025};
   strat_cluster_box(&world, 0, 0.33, lk.lo, lk.hi);
-  lk.planar = strat_tool_plane(model, data, &sc, lk.plane_normal);
+  ck_assert_int_eq(firas_tool_plane(model, data, &lk.planar, lk.plane_normal), FIRAS_OK);
   ck_assert_int_eq(lk.planar, 1);
   ck_assert_double_gt(fabs(lk.plane_normal[1]), 0.999);
   strat_plan_t p[STRAT_MAX_PLANS];
@@ -210,7 +210,7 @@ START_TEST(unlock_goes_round_a_cluster)
                      .object = 0, .normal = {0, 0, 1}, .clearance = 0.165,
                      .reach = 1.2, .tool_radius = 0.025};
   strat_cluster_box(&world, 0, 0.33, lk.lo, lk.hi);
-  lk.planar = strat_tool_plane(model, data, &sc, lk.plane_normal);
+  ck_assert_int_eq(firas_tool_plane(model, data, &lk.planar, lk.plane_normal), FIRAS_OK);
   strat_plan_t p[STRAT_MAX_PLANS];
   int n = strat_unlock_plans(&world, &lk, (double[]){60, 60, 60}, 0, p, STRAT_MAX_PLANS);
   ck_assert_int_ge(n, 1);

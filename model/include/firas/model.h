@@ -133,6 +133,19 @@ firas_status_t firas_kinetic_energy(const firas_model_t *model,
 firas_status_t firas_potential_energy(const firas_model_t *model,
                                       const firas_data_t *data, double *U);
 
+/**
+ * Whether the tool point moves in a plane only, at the configuration of the
+ * last firas_fk(): the smallest eigenvalue of J J' (J the tool point's
+ * Jacobian) at most 1e-9 of its trace, as for a planar arm. `normal`
+ * receives that eigenvalue's unit eigenvector (the plane's normal when
+ * *planar; its largest component made positive). Does not allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a NULL pointer); the
+ *         kinematics' codes.
+ */
+firas_status_t firas_tool_plane(const firas_model_t *model,
+                                const firas_data_t *data, int *planar,
+                                double normal[3]);
+
 /** firas_attitude_check()'s verdict and the ranks it came from. */
 typedef struct {
   int holds;     /**< 1: the arm can hold the attitude at this q */
