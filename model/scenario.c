@@ -11,9 +11,12 @@
 #include "scenario_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
                                  firas_scenario_t *s)
@@ -107,16 +110,37 @@ firas_status_t firas_scenario_parse(const char *json, const char *source,
 static firas_status_t read_all(const char *path, char **text, size_t *len,
                                char *err, size_t err_len)
 {
-  FILE *f = fopen(path, "rb");
+  /* O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused
+   * below like every file that is not regular. */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  struct stat sb;
+  const char *why = NULL;
+  if (fd < 0 || fstat(fd, &sb) != 0)
+    why = strerror(errno);
+  else if (!S_ISREG(sb.st_mode))
+    why = "not a regular file";
+  else if (sb.st_size > FIRAS_SCENARIO_MAX_BYTES)
+    why = "larger than a scenario may be (FIRAS_SCENARIO_MAX_BYTES, 4 MiB)";
+  FILE *f = why == NULL ? fdopen(fd, "rb") : NULL;
   if (f == NULL) {
+    if (why == NULL)
+      why = strerror(errno);
     if (err != NULL && err_len > 0)
-      snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+      snprintf(err, err_len, "%s: cannot open: %s", path, why);
+    if (fd >= 0)
+      close(fd);
     return FIRAS_ERR_IO;
   }
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
   firas_status_t st = buf != NULL ? FIRAS_OK : FIRAS_ERR_NOMEM;
   while (st == FIRAS_OK) {
+    if (n > FIRAS_SCENARIO_MAX_BYTES) { /* it grew while being read */
+      if (err != NULL && err_len > 0)
+        snprintf(err, err_len, "%s: cannot read: larger than 4 MiB", path);
+      st = FIRAS_ERR_IO;
+      break;
+    }
     if (n + 1 >= cap) {
       char *bigger = realloc(buf, cap * 2);
       if (bigger == NULL) {

@@ -53,19 +53,35 @@ static const char usage[] =
     "Exit status: 0 done, 2 bad flag, or FILE exists, cannot be created or\n"
     "written, 1 LCM failed.\n";
 
-/* Records until a signal or a write failure. FIRAS_OK, FIRAS_ERR_LCM, or
- * FIRAS_ERR_IO (a write failed). */
+/* Subscribes (LCM compiles the regex then), creates the log file only
+ * once the regex is known good, and records until a signal or a write
+ * failure. FIRAS_OK, FIRAS_ERR_INVALID_ARG (a bad regex: no file is made),
+ * FIRAS_ERR_IO (the file cannot be created, or a write failed) or
+ * FIRAS_ERR_LCM. */
 static firas_status_t record(const firas_proc_t *p, lcm_t *lcm,
                              const char *regex, recorder_t *r)
 {
   lcm_subscription_t *sub = lcm_subscribe(lcm, regex, on_message, r);
+  if (sub == NULL) { /* LCM's own line above says where */
+    fprintf(stderr, "firas-logger: --channel '%s' is not a valid regular expression\n",
+            regex);
+    return FIRAS_ERR_INVALID_ARG;
+  }
   lcm_subscription_set_queue_capacity(sub, 0); /* 0: unbounded */
+  /* No message is dispatched before firas_proc_spin: none is lost. */
+  r->log = lcm_eventlog_create(p->args[0], "w");
+  if (!r->log) {
+    fprintf(stderr, "firas-logger: cannot create %s: %s\n", p->args[0], strerror(errno));
+    lcm_unsubscribe(lcm, sub);
+    return FIRAS_ERR_IO;
+  }
   fprintf(stderr, "firas-logger: recording %s into %s\n", regex, p->args[0]);
   firas_status_t st = firas_proc_spin(p, lcm);
   /* Take what is already queued, then close the file. */
   while (!r->failed && lcm_handle_timeout(lcm, 0) > 0)
     ;
   lcm_unsubscribe(lcm, sub);
+  lcm_eventlog_destroy(r->log);
   return r->failed ? FIRAS_ERR_IO : st;
 }
 
@@ -90,20 +106,15 @@ int main(int argc, char **argv)
     fprintf(stderr, "firas-logger: %s exists (use --force to overwrite)\n", path);
     return firas_proc_exit_code(FIRAS_ERR_IO);
   }
-  recorder_t r = {.log = lcm_eventlog_create(path, "w")};
-  if (!r.log) {
-    fprintf(stderr, "firas-logger: cannot create %s: %s\n", path, strerror(errno));
-    return firas_proc_exit_code(FIRAS_ERR_IO);
-  }
+  recorder_t r = {0};
   lcm_t *lcm = NULL;
-  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK) {
-    lcm_eventlog_destroy(r.log);
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
     return firas_proc_exit_code(st);
-  }
   firas_proc_signals(0);
   st = record(&p, lcm, regex, &r);
   lcm_destroy(lcm);
-  lcm_eventlog_destroy(r.log);
+  if (st == FIRAS_ERR_INVALID_ARG)
+    return firas_proc_exit_code(st);
   fprintf(stderr, "firas-logger: %lld events, %lld bytes of messages\n", (long long)r.events,
           (long long)r.bytes);
   return firas_proc_exit_code(st);

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "firas/scenario.h"
@@ -999,9 +1000,39 @@ START_TEST(test_io_errors)
                    FIRAS_ERR_IO);
   ck_assert_msg(strncmp(err, missing, strlen(missing)) == 0, "%s", err);
   ck_assert_msg(strstr(err, strerror(ENOENT)) != NULL, "%s", err);
-  ck_assert_int_eq(firas_scenario_load(BAD_DIR, &sc, err, sizeof err),
-                   FIRAS_ERR_IO);
-  ck_assert_msg(strstr(err, strerror(EISDIR)) != NULL, "%s", err);
+  /* Neither a folder, a device nor a FIFO is read (a FIFO without a
+   * writer would block the open, /dev/zero never ends). */
+  const char *odd[] = {BAD_DIR, "/dev/zero", NULL};
+  char fifo[] = "/tmp/firas-scenario-fifo-XXXXXX";
+  ck_assert_ptr_nonnull(mkdtemp(fifo));
+  char fifo_path[sizeof fifo + 8];
+  snprintf(fifo_path, sizeof fifo_path, "%s/f", fifo);
+  ck_assert_int_eq(mkfifo(fifo_path, 0600), 0);
+  odd[2] = fifo_path;
+  for (int i = 0; i < 3; i++) {
+    ck_assert_int_eq(firas_scenario_load(odd[i], &sc, err, sizeof err),
+                     FIRAS_ERR_IO);
+    ck_assert_msg(strstr(err, odd[i]) == err && strstr(err, "not a regular file"),
+                  "%s", err);
+  }
+  unlink(fifo_path);
+  rmdir(fifo);
+}
+END_TEST
+
+START_TEST(test_too_large)
+{
+  /* One byte over the bound is refused before it is read. */
+  char path[] = "/tmp/firas-scenario-XXXXXX";
+  int fd = mkstemp(path);
+  ck_assert_int_ge(fd, 0);
+  ck_assert_int_eq(ftruncate(fd, FIRAS_SCENARIO_MAX_BYTES + 1), 0);
+  close(fd);
+  char err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_load(path, &sc, err, sizeof err);
+  unlink(path);
+  ck_assert_int_eq(st, FIRAS_ERR_IO);
+  ck_assert_msg(strstr(err, "larger than") != NULL, "%s", err);
 }
 END_TEST
 
@@ -1072,5 +1103,5 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,
      {FIRAS_TEST(test_minimal_is_valid), FIRAS_TEST_LOOP(test_bad_file, 0, NUM_BAD),
-      FIRAS_TEST(test_bad_dir_matches_table), FIRAS_TEST(test_io_errors), FIRAS_TEST(test_nul_byte), FIRAS_TEST(test_api_arguments), FIRAS_TEST(test_message_stays_one_line)}},
+      FIRAS_TEST(test_bad_dir_matches_table), FIRAS_TEST(test_io_errors), FIRAS_TEST(test_too_large), FIRAS_TEST(test_nul_byte), FIRAS_TEST(test_api_arguments), FIRAS_TEST(test_message_stays_one_line)}},
     {NULL}};

@@ -28,4 +28,20 @@ err=$("$root/firas" run --timeout soon x.json 2>&1) || st=$?
 st=0
 err=$("$root/firas" replay /nonexistent/run.lcmlog 2>&1) || st=$?
 [ "$st" = 2 ] && [ "$(echo "$err" | wc -l)" = 1 ] || fail "missing log: status $st, '$err'"
+# Bad values, not only bad flags: exit 2 and a line naming the fault, never
+# a crash, a hang on a FIFO or a device, or a file left behind.
+dir=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-bad.XXXXXX")
+trap 'rm -f "$tmp"; rm -rf "$dir"' EXIT
+mkfifo "$dir/fifo"
+expect_refused() { # WHAT-TO-FIND COMMAND...: exit 2, stderr has WHAT-TO-FIND
+  local want=$1 st=0
+  shift
+  timeout 20 "$@" >"$tmp" 2>&1 || st=$?
+  [ "$st" = 2 ] && grep -q -- "$want" "$tmp" || fail "$* exited $st: $(head -c 300 "$tmp")"
+}
+expect_refused "not a valid regular expression" "$build/bin/firas-logger" --channel '(' "$dir/x.lcmlog"
+[ ! -e "$dir/x.lcmlog" ] || fail "firas-logger left a log behind after a bad --channel"
+for f in "$dir/fifo" /dev/zero "$dir"; do
+  expect_refused "not a regular file" "$build/bin/firas-scenario-check" "$f"
+done
 echo "ok"

@@ -210,6 +210,10 @@ typedef struct {
   firas_camera_spec_t camera;
 } firas_scenario_t;
 
+/** Largest scenario file firas_scenario_load reads, bytes (4 MiB: the
+ *  largest shipped scenario is a few kB). */
+#define FIRAS_SCENARIO_MAX_BYTES (4L * 1024 * 1024)
+
 /**
  * Loads and validates a scenario file (units and defaults: docs/scenarios.md;
  * PSPs are placed by firas_psps_auto when the file gives none). Allocates
@@ -221,7 +225,9 @@ typedef struct {
  *                 ..., got ..." (or "FILE:LINE:COL: ..." for a syntax
  *                 error); may be NULL
  * @param err_len  size of err in bytes (FIRAS_ERR_LEN is enough)
- * @return FIRAS_OK; FIRAS_ERR_IO (cannot open or read); FIRAS_ERR_NOMEM;
+ * @return FIRAS_OK; FIRAS_ERR_IO (cannot open or read, not a regular
+ *         file -- a FIFO or a device is refused without waiting on it --,
+ *         or over FIRAS_SCENARIO_MAX_BYTES); FIRAS_ERR_NOMEM;
  *         FIRAS_ERR_SCENARIO (invalid); FIRAS_ERR_INVALID_ARG (NULL path
  *         or out).
  */
