@@ -19,7 +19,7 @@ for tool in firas-plant firas-execution firas-strategic firas-decision firas-pro
   "$bin" --no-such-flag >"$tmp" 2>&1 || st=$?
   [ "$st" = 2 ] || fail "$tool --no-such-flag exited $st, expected 2"
 done
-for cmd in run replay plot suite; do
+for cmd in run replay plot suite setup build demo test results; do
   "$root/firas" "$cmd" --help | grep -q "usage: firas $cmd" || fail "./firas $cmd --help"
 done
 st=0
