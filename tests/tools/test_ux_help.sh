@@ -20,7 +20,8 @@ for tool in firas-plant firas-execution firas-strategic firas-decision firas-pro
   [ "$st" = 2 ] || fail "$tool --no-such-flag exited $st, expected 2"
 done
 for cmd in run replay plot suite setup build demo test results; do
-  "$root/firas" "$cmd" --help | grep -q "usage: firas $cmd" || fail "./firas $cmd --help"
+  out=$("$root/firas" "$cmd" --help) || fail "./firas $cmd --help exited $?"
+  grep -q "usage: firas $cmd" <<<"$out" || fail "./firas $cmd --help: $out"
 done
 st=0
 err=$("$root/firas" run --timeout soon x.json 2>&1) || st=$?
