@@ -23,6 +23,12 @@ for cmd in run replay plot suite setup build demo test results; do
   out=$("$root/firas" "$cmd" --help) || fail "./firas $cmd --help exited $?"
   grep -q "usage: firas $cmd" <<<"$out" || fail "./firas $cmd --help: $out"
 done
+# One version everywhere: ./firas's and every binary's.
+v=$("$root/firas" --version)
+[[ $v =~ ^firas\ [0-9]+\.[0-9]+ ]] || fail "./firas --version: '$v'"
+for tool in firas-plant firas-execution firas-strategic firas-decision; do
+  [ "$("$build/bin/$tool" --version)" = "$v" ] || fail "$tool --version differs from '$v'"
+done
 st=0
 err=$("$root/firas" run --timeout soon x.json 2>&1) || st=$?
 [ "$st" = 2 ] && [ "$(echo "$err" | wc -l)" = 1 ] || fail "bad --timeout: status $st, '$err'"
