@@ -56,7 +56,9 @@ Prints one line per scene, then per arm the columns side by side, every
 scene not reached in each column with its reason, and the certification's
 figures; --markdown FILE writes them as the randomized-suite section of FILE
 (docs/results.md), replacing that section. --check exits 1 if any run ended
-in contact, at a limit or with a process failed. --scene ARM:I runs only
+in contact, at a limit, with a process failed or with tick gaps in its
+log (how a shared bus shows: the states of another run's plant); 3 when the
+suite cannot go on (a run left no summary). --scene ARM:I runs only
 scene I of ARM (its files and logs under --out, for ./firas plot/replay).
 usage:
   random_scenes.py [--arm theta4|ram|arm7|all] [--seed S] [--count N] [-j N]
@@ -294,7 +296,7 @@ def run_scene(path, out, flags):
     with open(summary_path) as f:
         s = json.load(f)
     return {"kind": classify(s), "near": near_miss(s), "status": proc.returncode, "wall_s": wall,
-            "text": describe(s, proc.returncode), "out": out}
+            "gaps": s.get("tick_gaps", 0) > 0, "text": describe(s, proc.returncode), "out": out}
 
 
 def describe(summary, status):
@@ -312,6 +314,8 @@ def describe(summary, status):
         text += f' "{detail}"' if detail else ""
         if op.get("num_attempts"):
             text += f", {op['num_attempts']} unlocking attempts"
+    if summary.get("tick_gaps"):  # the states of another run's plant, or lost ones
+        text += f", {summary['tick_gaps']} plant ticks missing from the log"
     if summary.get("watchdog_ticks"):
         text += f", {summary['watchdog_ticks']} watchdog ticks"
     if status >= 3:
@@ -378,7 +382,8 @@ def run_all(pool, results, args, flags):
                 out = os.path.join(args.out, name, f"run{i}_{m}")
                 jobs[name, i, m] = pool.submit(run_scene, p, out, flags[m])
     for name, st in results.items():
-        st["counts"] = {m: dict.fromkeys(OUTCOMES + ("near", "failed"), 0) for m in args.modes}
+        st["counts"] = {m: dict.fromkeys(OUTCOMES + ("near", "failed", "gaps"), 0)
+                        for m in args.modes}
         st["missed"] = {m: [] for m in args.modes}
         for i, _, _ in st["uncertified"]:
             print(f"{name} #{i}: NOT certified: not run", flush=True)
@@ -388,7 +393,8 @@ def run_all(pool, results, args, flags):
                 st["counts"][m][r["kind"]] += 1
                 st["counts"][m]["near"] += r["near"]
                 st["counts"][m]["failed"] += r["status"] >= 3
-                if r["kind"] != "reached" or r["status"] >= 3:
+                st["counts"][m]["gaps"] += r["gaps"]
+                if r["kind"] != "reached" or r["status"] >= 3 or r["gaps"]:
                     st["missed"][m].append(f"{name} #{i} (`{os.path.basename(path)}`): {r['text']}")
             print(scene_line(name, i, path, op, records, args.modes), flush=True)
 
@@ -419,15 +425,16 @@ def side_by_side(results, args):
 def details(results, args):
     """Per arm and mode: every outcome, the near misses, process failures."""
     lines = ["| arm | column | reached | stalled | of which near misses (tolerance < error "
-             f"<= {1e3 * NEAR_MISS_M:g} mm) | contact | limit hit | a process failed |",
-             "|---|---|---|---|---|---|---|---|"]
+             f"<= {1e3 * NEAR_MISS_M:g} mm) | contact | limit hit | a process failed | log with tick "
+             "gaps (another run's plant on its bus, or states lost) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for name, st in results.items():
         for m in args.modes:
             c = st["counts"][m]
             n = sum(c[k] for k in OUTCOMES)
             lines.append(f"| {name} | {COLUMNS[m][1]} | "
-                         + " | ".join(pct(c[k], n) for k in ("reached", "stalled", "near",
-                                                              "contact", "limit", "failed"))
+                         + " | ".join(pct(c[k], n) for k in ("reached", "stalled", "near", "contact",
+                                                              "limit", "failed", "gaps"))
                          + " |")
     return lines
 
@@ -437,7 +444,8 @@ def misses(results, args):
     lines = []
     for m in args.modes:
         got = [x for st in results.values() for x in st["missed"][m]]
-        lines += [f"Not reached, {COLUMNS[m][1]} ({len(got)}):" + ("" if got else " none."), ""]
+        lines += [f"Not reached (or a process failed, or tick gaps), {COLUMNS[m][1]} ({len(got)}):"
+                  + ("" if got else " none."), ""]
         lines += [f"- {x}" for x in got] + ([""] if got else [])
     return lines
 
@@ -593,7 +601,8 @@ def main():
         results, note = suite(pool, args)
     except (SuiteError, firasc.ToolError) as e:
         pool.shutdown(wait=True, cancel_futures=True)
-        sys.exit(f"random_scenes: {e}")
+        print(f"random_scenes: {e}", file=sys.stderr)
+        sys.exit(3)
     pool.shutdown()
     if args.certify_only:
         return
@@ -605,7 +614,7 @@ def main():
     if args.markdown:
         write_markdown(args.markdown, lines, args)
     bad = sum(st["counts"][m][k] for st in results.values() for m in args.modes
-              for k in ("contact", "limit", "failed"))
+              for k in ("contact", "limit", "failed", "gaps"))
     if args.check and bad:
         sys.exit(1)
 

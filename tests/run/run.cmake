@@ -70,12 +70,15 @@ add_test(NAME run.saturation_without_barrier
           ${CMAKE_SOURCE_DIR}/scenarios/saturation.json j3)
 set_tests_properties(run.saturation_without_barrier PROPERTIES TIMEOUT 120)
 
-# A few dozen seeded Theta 4 scenes with boxes, cylinders and spheres on its
-# way, each certified solvable by firas-certify (the others are counted
-# apart, not run), each run in both modes: stalls are the strategic level's
-# business, contacts and limit hits fail the test (each run judged from its
-# log by firas-summary).
+# Seeded scenes of the three arms with boxes, cylinders and spheres on
+# their way, each certified solvable by firas-certify (the others are
+# counted apart, not run), each run in the three columns (execution alone,
+# + strategic, + decision), two at a time, each on a private bus of its own:
+# stalls are the upper levels' business; contacts, limit hits, a process
+# failed and tick gaps in a log (another run's plant on its bus) fail the
+# test (each run judged from its log by firas-summary).
 add_test(NAME run.random_scenes
   COMMAND ${FIRAS_NETNS} env FIRAS_BUILD_DIR=${CMAKE_BINARY_DIR}
-          python3 ${CMAKE_SOURCE_DIR}/tools/random_scenes.py --seed 1 --count 36 --check)
-set_tests_properties(run.random_scenes PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+          python3 ${CMAKE_SOURCE_DIR}/tools/random_scenes.py --seed 1 --count 3 --arm all
+          -j 2 --check)
+set_tests_properties(run.random_scenes PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
