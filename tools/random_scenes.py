@@ -107,6 +107,7 @@ COLUMNS = {"execution": (["--no-unlock", "--full-field", NO_REPLAN], "execution 
            "strategic-no-goal-aware": ([NO_REPLAN], "strategic, goal-aware off")}
 MODE_SETS = {"all": ("execution", "strategic", "decision"), "both": ("execution", "strategic"),
              "goal": ("strategic-no-goal-aware", "strategic")}
+TUNED_SEEDS = (1, 7, 11, 13, 4242, 9001)  # the seeds earlier sessions tuned the levels on
 NEAR_MISS_M = 0.025  # a stalled run ending this close to the goal is a near miss, m
 CLEAR_GOAL = 0.06  # an object's bounding sphere stays this far from the goal and the start tool, m
 MARKER_BEGIN = "<!-- random_scenes.py: begin (./firas suite regenerates this section) -->"
@@ -496,10 +497,12 @@ def suite_section(lines, args):
                      for m in args.modes)
     return ["## The randomized suite", "",
             f"`./firas suite --seed {args.seed} --count {args.count} --arm {args.arm} --markdown` "
-            "(tools/random_scenes.py; `-j N` runs N scenes at a time, default the machine's "
-            "cores, and changes nothing but the wall time). Seed "
-            f"{args.seed} is fresh: nothing was tuned on it (earlier sessions tuned on 1, 7, 11, "
-            "13, 4242, 9001). Obstacle scenes with boxes, cylinders and spheres placed on the "
+            "(tools/random_scenes.py; `-j N` runs N at a time, default the machine's cores, "
+            f"and changes nothing but the wall time: {args.wall_s / 60:.1f} min for {args.runs} "
+            f"runs at -j {args.jobs} here). Seed {args.seed} "
+            + ("is one the levels were tuned on" if args.seed in TUNED_SEEDS else "is fresh: not "
+               "one of those the levels were tuned on")
+            + f" ({', '.join(map(str, TUNED_SEEDS))}). Obstacle scenes with boxes, cylinders and spheres placed on the "
             "tool's straight path or the arm's sweep, each certified solvable by the global "
             "planner (OMPL's RRTConnect in joint space, decision/planner.h) before it runs; a "
             "scene not certified is counted apart and not run. Each certified scene runs in "
@@ -608,8 +611,9 @@ def main():
         return
     lines = table(results, args, note)
     print("\n".join(lines))
-    runs = sum(len(st["scenes"]) for st in results.values()) * len(args.modes)
-    print(f"wall time {time.monotonic() - t0:.0f} s for {runs} runs at -j {args.jobs}; "
+    args.runs = sum(len(st["scenes"]) for st in results.values()) * len(args.modes)
+    args.wall_s = time.monotonic() - t0
+    print(f"wall time {args.wall_s:.0f} s for {args.runs} runs at -j {args.jobs}; "
           f"scenes and runs in {args.out}")
     if args.markdown:
         write_markdown(args.markdown, lines, args)
