@@ -309,10 +309,13 @@ def describe(summary, status):
             f"closest {1e3 * summary.get('min_distance_m', math.nan):.1f} mm, "
             f"limit margin {summary.get('min_limit_margin', math.nan):.3f}")
     if kind != "reached":
-        why = " ".join(str(op[k]) for k in ("strategic_state", "strategic_reason") if op.get(k))
-        detail = op.get("strategic_detail")
-        text += f"; {why or 'outcome ' + str(summary.get('outcome'))}"
-        text += f' "{detail}"' if detail else ""
+        # Each level's typed outcome of the op, as the summary names them
+        # (LEVEL_state, LEVEL_reason, LEVEL_detail: strategic's, decision's).
+        whys = [f"{k[:-7]} " + " ".join(str(op[x]) for x in (k[:-7] + "_state", k)
+                                         if op.get(x))
+                + (f' "{op[k[:-7] + "_detail"]}"' if op.get(k[:-7] + "_detail") else "")
+                for k in op if k.endswith("_reason")]
+        text += "; " + ("; ".join(whys) or f"outcome {summary.get('outcome')}")
         if op.get("num_attempts"):
             text += f", {op['num_attempts']} unlocking attempts"
     if summary.get("tick_gaps"):  # the states of another run's plant, or lost ones
@@ -606,6 +609,9 @@ def main():
         pool.shutdown(wait=True, cancel_futures=True)
         print(f"random_scenes: {e}", file=sys.stderr)
         sys.exit(3)
+    except KeyboardInterrupt:  # the runs under way have their SIGINT too: start no other
+        pool.shutdown(wait=True, cancel_futures=True)
+        sys.exit(130)
     pool.shutdown()
     if args.certify_only:
         return
