@@ -90,6 +90,11 @@ static firas_status_t load(const options_t *o, run_t *r)
   firas_status_t st = o->scenario ? load_scenario(o, r) : FIRAS_OK;
   if (st != FIRAS_OK)
     return st;
+  char why[160];
+  if ((st = firas_log_check(o->log, why, sizeof why)) != FIRAS_OK) {
+    fprintf(stderr, "firas-summary: %s: %s\n", o->log, why);
+    return st;
+  }
   if ((st = firas_log_load(o->log, o->prefix, &r->log)) != FIRAS_OK) {
     fprintf(stderr, "firas-summary: %s: %s\n", o->log, firas_strerror(st));
     return st;

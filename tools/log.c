@@ -1,8 +1,11 @@
 #include "firas/log.h"
 
+#include <errno.h>
 #include <lcm/eventlog.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "firas/bus.h"
 #include "firas/guard.h"
@@ -59,6 +62,40 @@ static int keep_scenario(firas_log_t *log, const lcm_eventlog_event_t *ev)
   return 0;
 }
 
+firas_status_t firas_log_check(const char *path, char *why, size_t why_len)
+{
+  char tmp[8];
+  if (why == NULL || why_len == 0)
+    why = tmp, why_len = sizeof tmp;
+  struct stat sb;
+  if (path == NULL) {
+    snprintf(why, why_len, "no path");
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  if (stat(path, &sb) != 0) {
+    snprintf(why, why_len, "%s", strerror(errno));
+    return FIRAS_ERR_IO;
+  }
+  if (!S_ISREG(sb.st_mode)) {
+    snprintf(why, why_len, "not a regular file (an LCM log is one)");
+    return FIRAS_ERR_IO;
+  }
+  FILE *f = fopen(path, "rb");
+  if (f == NULL) {
+    snprintf(why, why_len, "%s", strerror(errno));
+    return FIRAS_ERR_IO;
+  }
+  unsigned char m[4];
+  size_t got = fread(m, 1, sizeof m, f);
+  fclose(f);
+  /* Every event of an LCM log starts with the magic 0xEDA1DA01 (big-endian). */
+  if (got != 0 && (got < 4 || m[0] != 0xED || m[1] != 0xA1 || m[2] != 0xDA || m[3] != 0x01)) {
+    snprintf(why, why_len, "not an LCM log (its first bytes are not LCM's event marker)");
+    return FIRAS_ERR_IO;
+  }
+  return FIRAS_OK;
+}
+
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out)
 {
@@ -68,6 +105,9 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   firas_channels_t ch;
   if (firas_channels_make(&ch, prefix) != FIRAS_OK)
     return FIRAS_ERR_INVALID_ARG;
+  firas_status_t st = firas_log_check(path, NULL, 0);
+  if (st != FIRAS_OK)
+    return st;
   lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
   if (!el)
     return FIRAS_ERR_IO;

@@ -51,4 +51,7 @@ expect_refused "not a valid regular expression" "$build/bin/firas-logger" --chan
 for f in "$dir/fifo" /dev/zero "$dir"; do
   expect_refused "not a regular file" "$build/bin/firas-scenario-check" "$f"
 done
+expect_refused "not a regular file" "$build/bin/firas-summary" --log "$dir"
+expect_refused "not a regular file" "$build/bin/firas-summary" --log /dev/null
+expect_refused "not an LCM log" "$build/bin/firas-summary" --log "$root/README.md"
 echo "ok"

@@ -43,6 +43,15 @@ typedef struct {
 } firas_log_t;
 
 /**
+ * Whether path can be an LCM log: a regular file, empty or starting with
+ * LCM's event marker. Reads 4 bytes; does not allocate.
+ * @param why      receives one line on failure (may be NULL)
+ * @return FIRAS_OK; FIRAS_ERR_IO (cannot be read, not a regular file, not
+ *         an LCM log); FIRAS_ERR_INVALID_ARG (NULL path)
+ */
+firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
+
+/**
  * Loads every firas message on the channels named with `prefix` (NULL or
  * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION,
  * ACTION_STATUS and SCENARIO. Allocates the whole log.
@@ -50,7 +59,8 @@ typedef struct {
  * @param out   receives the log, owned by the caller (firas_log_destroy);
  *              NULL on error
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL path or out, a prefix too
- *         long for a channel name); FIRAS_ERR_IO (cannot open);
+ *         long for a channel name); FIRAS_ERR_IO (cannot open, or not a
+ *         log: firas_log_check says why);
  *         FIRAS_ERR_NOMEM. A message that does not decode is counted in
  *         num_undecoded, not an error.
  */
