@@ -51,6 +51,10 @@ expect_refused "not a valid regular expression" "$build/bin/firas-logger" --chan
 for f in "$dir/fifo" /dev/zero "$dir"; do
   expect_refused "not a regular file" "$build/bin/firas-scenario-check" "$f"
 done
+expect_refused "cannot make a writable folder" "$root/firas" run --out /proc/firas/run "$root/scenarios/theta4.json"
+echo '{}' >"$dir/bad.json"
+expect_refused "name: expected" "$root/firas" run --out "$dir/refused" "$dir/bad.json"
+[ ! -e "$dir/refused" ] || fail "./firas run left an empty --out folder for a refused scenario"
 expect_refused "not a regular file" "$build/bin/firas-summary" --log "$dir"
 expect_refused "not a regular file" "$build/bin/firas-summary" --log /dev/null
 expect_refused "not an LCM log" "$build/bin/firas-summary" --log "$root/README.md"
