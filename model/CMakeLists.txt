@@ -2,7 +2,7 @@
 # dynamics (C++17/Eigen behind the C header include/firas/model.h), the
 # world's primitives. Its public headers: model/include/firas/.
 add_library(firas_model STATIC status.c scenario.c kinematics.cpp world.cpp psps.c
-  attitude.cpp)
+  attitude.cpp motion.c)
 target_sources(firas_model PRIVATE field.c)
 target_include_directories(firas_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_model PUBLIC PkgConfig::CJSON m PRIVATE Eigen3::Eigen)

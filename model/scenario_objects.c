@@ -86,12 +86,114 @@ static firas_status_t parse_prim_list(const ctx_t *c, const cJSON *obj,
   return FIRAS_OK;
 }
 
+/* ---- motion and presence ------------------------------------------------ */
+
+static firas_status_t parse_waypoints(const ctx_t *c, const cJSON *mo,
+                                      const char *path, firas_motion_spec_t *m)
+{
+  static const char *const keys[] = {"t", "xyz", NULL};
+  char what[96], p[PATH_LEN];
+  const cJSON *arr;
+  GOT_BUF;
+  snprintf(what, sizeof what, "an array of 1 to %d waypoints {\"t\": s, "
+           "\"xyz\": displacement}", FIRAS_MAX_WAYPOINTS);
+  TRY(scn_get_array(c, mo, path, "waypoints", what, 1, FIRAS_MAX_WAYPOINTS, 1,
+                    &arr, p, &m->num_waypoints));
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, p);) {
+    if (!cJSON_IsObject(it.e))
+      return scn_fail(c, it.path, "expected an object (a waypoint), got %s",
+                      GOT(it.e));
+    TRY(scn_check_keys(c, it.e, it.path, keys));
+    const range_t after = {it.i ? m->waypoint_t[it.i - 1] : 0.0, INFINITY,
+                           it.i > 0, 0};
+    TRY(scn_get_number(c, it.e, it.path, "t", after,
+                       it.i ? "(waypoint times strictly increase)" : NULL, NULL,
+                       &m->waypoint_t[it.i]));
+    TRY(scn_get_vector(c, it.e, it.path, "xyz", 3, ANY, m->waypoint_d[it.i]));
+  }
+  return FIRAS_OK;
+}
+
+/* objects[i].motion: a rigid translation of the object's scenario geometry. */
+static firas_status_t parse_motion(const ctx_t *c, const cJSON *ob,
+                                   const char *path, firas_motion_spec_t *m)
+{
+  static const char *const keys[] = {"type", "velocity", "start", "duration",
+                                     "axis", "amplitude", "period", "phase",
+                                     "waypoints", NULL};
+  static const char *const kinds[] = {"linear", "periodic", "waypoints", NULL};
+  static const char *const used[][5] = {
+      {"velocity", "start", "duration", NULL},
+      {"axis", "amplitude", "period", "phase", NULL},
+      {"waypoints", NULL}};
+  const double zero = 0.0, forever = INFINITY;
+  const range_t duration = {0.0, INFINITY, 1, 0};
+  char p[PATH_LEN];
+  const cJSON *mo;
+  TRY(scn_member(c, ob, path, "motion", "", 0, &mo, p));
+  if (mo == NULL) return FIRAS_OK;
+  GOT_BUF;
+  if (!cJSON_IsObject(mo))
+    return scn_fail(c, p, "expected an object (a motion), got %s", GOT(mo));
+  TRY(scn_check_keys(c, mo, p, keys));
+  int kind;
+  TRY(scn_get_choice(c, mo, p, "type", kinds, -1, &kind));
+  for (const cJSON *e = mo->child; e; e = e->next) { /* keys of another type */
+    int ok = !strcmp(e->string, "type") || e->string[0] == '_';
+    for (int k = 0; used[kind][k]; k++) ok |= !strcmp(e->string, used[kind][k]);
+    if (!ok) {
+      char q[PATH_LEN];
+      scn_path_key(q, p, e->string);
+      return scn_fail(c, q, "expected no %s for a %s motion", e->string,
+                      kinds[kind]);
+    }
+  }
+  m->kind = (firas_motion_kind_t)(kind + 1);
+  if (m->kind == FIRAS_MOTION_LINEAR) {
+    TRY(scn_get_vector(c, mo, p, "velocity", 3, ANY, m->velocity));
+    TRY(scn_get_number(c, mo, p, "start", NONNEGATIVE, NULL, &zero, &m->start_s));
+    TRY(scn_get_number(c, mo, p, "duration", duration, NULL, &forever,
+                       &m->duration_s));
+  } else if (m->kind == FIRAS_MOTION_PERIODIC) {
+    TRY(scn_get_vector(c, mo, p, "axis", 3, ANY, m->axis));
+    const double len = sqrt(m->axis[0] * m->axis[0] + m->axis[1] * m->axis[1] +
+                            m->axis[2] * m->axis[2]);
+    if (!(len > 1e-9)) {
+      char q[PATH_LEN];
+      scn_path_key(q, p, "axis");
+      return scn_fail(c, q, "expected a non-zero vector, got length %g", len);
+    }
+    for (int i = 0; i < 3; i++) m->axis[i] /= len;
+    TRY(scn_get_number(c, mo, p, "amplitude", POSITIVE, NULL, NULL, &m->amplitude));
+    TRY(scn_get_number(c, mo, p, "period", POSITIVE, NULL, NULL, &m->period_s));
+    TRY(scn_get_number(c, mo, p, "phase", ANY, NULL, &zero, &m->phase));
+  } else {
+    TRY(parse_waypoints(c, mo, p, m));
+  }
+  return FIRAS_OK;
+}
+
+/* objects[i].appears_at / disappears_at, s of sim time. */
+static firas_status_t parse_presence(const ctx_t *c, const cJSON *ob,
+                                     const char *path, firas_object_spec_t *o)
+{
+  const double zero = 0.0, never = INFINITY;
+  TRY(scn_get_number(c, ob, path, "appears_at", NONNEGATIVE, NULL, &zero,
+                     &o->appears_at));
+  const range_t later = {o->appears_at, INFINITY, 1, 0};
+  char note[64];
+  snprintf(note, sizeof note, "(after appears_at = %g)", o->appears_at);
+  return scn_get_number(c, ob, path, "disappears_at", later, note, &never,
+                        &o->disappears_at);
+}
+
 static firas_status_t parse_object(const ctx_t *c, const cJSON *obj,
                                    const char *path, firas_object_spec_t *ob,
                                    int *eta_given, int *influence_given)
 {
   static const char *const keys[] = {"name", "primitives", "voids", "eta",
-                                     "influence", "contact", NULL};
+                                     "influence", "contact", "motion",
+                                     "appears_at", "disappears_at", NULL};
   static const char *const contacts[] = {"physical", "sensed", NULL};
   const double zero = 0.0;
   GOT_BUF;
@@ -113,7 +215,8 @@ static firas_status_t parse_object(const ctx_t *c, const cJSON *obj,
   TRY(scn_get_choice(c, obj, path, "contact", contacts, FIRAS_CONTACT_PHYSICAL,
                      &mode));
   ob->contact = (firas_contact_mode_t)mode;
-  return FIRAS_OK;
+  TRY(parse_motion(c, obj, path, &ob->motion));
+  return parse_presence(c, obj, path, ob);
 }
 
 firas_status_t scn_parse_objects(const ctx_t *c, const cJSON *root,

@@ -61,3 +61,11 @@ firas_scenario_cli_test(cli_start_in_obstacle
    [ \"$rc\" -eq 2 ] && [ $(printf '%s\\n' \"$err\" | wc -l) -eq 1 ] &&
    printf '%s\\n' \"$err\" | grep -qF \"$2: initial.q: expected a start configuration clear of every object, got link 0 (joint \\\"j1\\\")\""
   ${bad}/initial_in_obstacle.json)
+
+# The evolving world: motions, presence, rigid translation (motion.h) and
+# their scenario keys.
+add_executable(test_motion ${CMAKE_CURRENT_LIST_DIR}/test_motion.c)
+target_link_libraries(test_motion PRIVATE firas_model firas_check_main m)
+target_compile_definitions(test_motion PRIVATE
+  FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_test(NAME scenario.motion COMMAND test_motion)

@@ -80,6 +80,33 @@ typedef enum {
   FIRAS_CONTACT_SENSED = 1    /**< contacts are detected and reported only */
 } firas_contact_mode_t;
 
+/** How an object moves (docs/scenarios.md, "objects[i].motion"): a rigid
+ *  translation of its scenario geometry by a displacement d(t), m, at sim
+ *  time t, s (firas_object_motion_at, motion.h). */
+typedef enum {
+  FIRAS_MOTION_NONE = 0,  /**< at rest: d = 0 */
+  FIRAS_MOTION_LINEAR,    /**< d = velocity (clamp(t - start_s, 0, duration_s)) */
+  FIRAS_MOTION_PERIODIC,  /**< d = amplitude sin(2 pi t / period_s + phase) axis */
+  FIRAS_MOTION_WAYPOINTS  /**< d linear between timed displacements, held
+                               before the first and after the last */
+} firas_motion_kind_t;
+
+#define FIRAS_MAX_WAYPOINTS 16 /**< timed displacements of one motion */
+
+typedef struct {
+  firas_motion_kind_t kind;
+  double velocity[3];  /**< LINEAR: m/s, world frame */
+  double start_s;      /**< LINEAR: s of sim time, >= 0 */
+  double duration_s;   /**< LINEAR: s, > 0 (INFINITY: for ever) */
+  double axis[3];      /**< PERIODIC: unit, world frame (normalised on load) */
+  double amplitude;    /**< PERIODIC: m, > 0 */
+  double period_s;     /**< PERIODIC: s, > 0 */
+  double phase;        /**< PERIODIC: rad */
+  int num_waypoints;   /**< WAYPOINTS: 1..FIRAS_MAX_WAYPOINTS, else 0 */
+  double waypoint_t[FIRAS_MAX_WAYPOINTS];    /**< s, strictly increasing, >= 0 */
+  double waypoint_d[FIRAS_MAX_WAYPOINTS][3]; /**< displacement there, m */
+} firas_motion_spec_t;
+
 /** An object: theta = union of primitives minus union of voids (paper II.1). */
 typedef struct {
   char name[FIRAS_NAME_LEN];
@@ -90,6 +117,10 @@ typedef struct {
   double eta;         /**< repulsion gain (object's own, else control.eta), > 0 */
   double influence;   /**< m from the surface (own, else control.influence), > 0 */
   firas_contact_mode_t contact;
+  firas_motion_spec_t motion; /**< kind NONE: at rest (the field's objects
+                                   ignore it: their geometry is current) */
+  double appears_at;    /**< s of sim time it is present from (default 0) */
+  double disappears_at; /**< s it is gone from, > appears_at (INFINITY: never) */
 } firas_object_spec_t;
 
 typedef enum {
