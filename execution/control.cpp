@@ -160,6 +160,8 @@ void copy_used(firas_field_t *dst, const firas_field_t *src)
   dst->num_objects = src->num_objects;
   std::memcpy(dst->objects, src->objects,
               (size_t)src->num_objects * sizeof src->objects[0]);
+  std::memcpy(dst->object_id, src->object_id,
+              (size_t)src->num_objects * sizeof src->object_id[0]);
   dst->num_psps = src->num_psps;
   std::memcpy(dst->psps, src->psps, (size_t)src->num_psps * sizeof src->psps[0]);
   dst->approach_speed = src->approach_speed;

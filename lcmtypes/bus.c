@@ -56,7 +56,11 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
       firas_channel_name(out->action, sizeof out->action, prefix,
                          FIRAS_CH_ACTION) ||
       firas_channel_name(out->action_status, sizeof out->action_status,
-                         prefix, FIRAS_CH_ACTION_STATUS)) {
+                         prefix, FIRAS_CH_ACTION_STATUS) ||
+      firas_channel_name(out->objects, sizeof out->objects, prefix,
+                         FIRAS_CH_OBJECTS) ||
+      firas_channel_name(out->world, sizeof out->world, prefix,
+                         FIRAS_CH_WORLD)) {
     memset(out, 0, sizeof *out);
     return FIRAS_ERR_INVALID_ARG;
   }

@@ -75,7 +75,8 @@ static const field_t exec_task_f[] = {
     F64x("attitude_rpy", 3), F64("attitude_gain"), F64("attitude_damping"),
     COUNT("num_posture", FIRAS_MAX_JOINTS),
     ARR("posture_q", K_F64, 0, "num_posture", NULL, NULL),
-    ARR("posture_kq", K_F64, 0, "num_posture", NULL, NULL), F64("goal_radius")};
+    ARR("posture_kq", K_F64, 0, "num_posture", NULL, NULL), F64("goal_radius"),
+    ARR("object_ids", K_I32, 0, "num_objects", NULL, NULL)};
 LAYOUT(exec_task_l, "exec_task_t", exec_task_f);
 
 static const field_t exec_status_f[] = {
@@ -87,7 +88,7 @@ static const field_t exec_status_f[] = {
     ARR("clearance", K_F64, 0, "num_objects", NULL, NULL),
     ARR("closest_psp", K_I32, 0, "num_objects", NULL, NULL),
     I8("penetration"), I8("speed_bounded"), F64("min_limit_margin"),
-    F64("attitude_error")};
+    F64("attitude_error"), I64("world_version"), I64("world_tick")};
 LAYOUT(exec_status_l, "exec_status_t", exec_status_f);
 
 static const field_t action_f[] = {
@@ -147,6 +148,19 @@ static const field_t arm_command_f[] = {
     I64("utime"), I64("tick"), COUNT("num_joints", FIRAS_MAX_JOINTS),
     ARR("tau", K_F64, 0, "num_joints", NULL, NULL), I64("task_id")};
 LAYOUT(arm_command_l, "arm_command_t", arm_command_f);
+
+/* OBJECTS and WORLD: per scenario object, presence and pose. */
+#define OBJECT_POSES                                                      \
+  COUNT("num_objects", FIRAS_MAX_OBJECTS),                                \
+      ARR("present", K_I8, 0, "num_objects", NULL, NULL),                 \
+      ARR("displacement", K_F64, 3, "num_objects", NULL, NULL),           \
+      ARR("quaternion", K_F64, 4, "num_objects", NULL, NULL),             \
+      ARR("velocity", K_F64, 3, "num_objects", NULL, NULL),               \
+      ARR("angular_velocity", K_F64, 3, "num_objects", NULL, NULL)
+static const field_t objects_f[] = {I64("utime"), I64("tick"), OBJECT_POSES};
+LAYOUT(objects_l, "objects_t", objects_f);
+static const field_t world_f[] = {I64("utime"), I64("tick"), I64("version"), OBJECT_POSES};
+LAYOUT(world_l, "world_t", world_f);
 
 /* ---- the walk ---- */
 
@@ -342,3 +356,5 @@ GUARDED(exec_status, exec_status_l)
 GUARDED(action, action_l)
 GUARDED(action_status, action_status_l)
 GUARDED(scenario_msg, scenario_l)
+GUARDED(objects, objects_l)
+GUARDED(world, world_l)

@@ -56,6 +56,9 @@ firas_status_t firas_task_from_field(const firas_field_t *f, int num_joints,
   }
   msg->num_objects = f->num_objects;
   msg->objects = st->objects;
+  for (int i = 0; i < f->num_objects; i++)
+    st->object_ids[i] = f->object_id[i];
+  msg->object_ids = st->object_ids;
   for (int k = 0; k < f->num_psps; k++) {
     st->psps[k].link = f->psps[k].link;
     memcpy(st->psps[k].point, f->psps[k].point, sizeof st->psps[k].point);
@@ -135,6 +138,9 @@ static firas_status_t message_rules(const firas_exec_task_t *t, int n, char *why
   if (t->num_objects > 0 && !t->objects)
     return reason(FIRAS_ERR_INVALID_ARG, why, len, "num_objects %d, expected 0..%d",
                   (int)t->num_objects, FIRAS_MAX_OBJECTS);
+  if (t->num_objects > 0 && !t->object_ids)
+    return reason(FIRAS_ERR_INVALID_ARG, why, len, "object_ids missing for %d objects",
+                  (int)t->num_objects);
   if (!pos_finite(t->approach_speed))
     return reason(isnan(t->approach_speed) ? FIRAS_ERR_NONFINITE
                                            : FIRAS_ERR_INVALID_ARG,
@@ -187,6 +193,8 @@ firas_status_t firas_task_to_field(const firas_exec_task_t *t, int n,
   for (int i = 0; i < no; i++)
     if ((st = object_to_spec(&t->objects[i], i, &f->objects[i], why, len)) != FIRAS_OK)
       return st;
+    else
+      f->object_id[i] = t->object_ids[i];
   if ((st = firas_task_psps_to_field(t, n, f->psps, why, len)) != FIRAS_OK)
     return st;
   f->num_psps = t->num_psps;

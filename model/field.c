@@ -16,6 +16,8 @@ firas_status_t firas_field_from_scenario(const firas_scenario_t *sc,
   out->potential = sc->control.potential;
   memcpy(out->objects, sc->objects, sizeof(sc->objects[0]) * sc->num_objects);
   out->num_objects = sc->num_objects;
+  for (int i = 0; i < sc->num_objects; i++)
+    out->object_id[i] = i;
   memcpy(out->psps, sc->psps, sizeof(sc->psps[0]) * sc->num_psps);
   out->num_psps = sc->num_psps;
   out->approach_speed = sc->control.approach_speed;
@@ -152,6 +154,10 @@ static firas_status_t check_scalars(const firas_field_t *f, int n, char *why,
   if (!isfinite(f->eta_q) || f->eta_q < 0)
     return fail(isfinite(f->eta_q) ? FIRAS_ERR_INVALID_ARG : FIRAS_ERR_NONFINITE, why,
                 len, "eta_q %g, expected finite >= 0", f->eta_q);
+  for (int i = 0; i < f->num_objects; i++)
+    if (f->object_id[i] < -1 || f->object_id[i] >= FIRAS_MAX_OBJECTS)
+      return fail(FIRAS_ERR_INVALID_ARG, why, len, "object_id[%d] %d, expected -1..%d", i,
+                  f->object_id[i], FIRAS_MAX_OBJECTS - 1);
   return f->eta_q > 0 ? firas_field_check_rho_q(f->rho_q, n, why, len) : FIRAS_OK;
 }
 

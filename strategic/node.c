@@ -159,6 +159,7 @@ static void build_field(strategic_node_t *nd)
     if (!nd->act.object[i])
       continue;
     nd->task_object[f->num_objects] = i;
+    f->object_id[f->num_objects] = i; /* rest geometry: execution moves it by WORLD */
     firas_object_spec_t *o = &f->objects[f->num_objects++];
     *o = nd->full.objects[i];
     if (!nd->use_voids[i])

@@ -27,6 +27,9 @@ static double posture[FIRAS_MAX_VIA][FIRAS_MAX_JOINTS];
 static double *row_p[FIRAS_MAX_PATH], *via_p[FIRAS_MAX_VIA], *posture_p[FIRAS_MAX_VIA];
 static double tol[FIRAS_MAX_PATH], clearance[FIRAS_MAX_OBJECTS];
 static int8_t has_posture[FIRAS_MAX_VIA];
+static int8_t present[FIRAS_MAX_OBJECTS];
+static double pose3[3][FIRAS_MAX_OBJECTS][3], quat[FIRAS_MAX_OBJECTS][4];
+static double *pose3_p[3][FIRAS_MAX_OBJECTS], *quat_p[FIRAS_MAX_OBJECTS];
 static int32_t ints[3][FIRAS_MSG_MAX_ATTEMPTS];
 static firas_unlock_attempt_t attempts[FIRAS_MSG_MAX_ATTEMPTS];
 static char text[3][600];
@@ -43,7 +46,8 @@ static int exec_task(int v, void *buf, int cap)
                          .num_objects = count(v, FIRAS_MAX_OBJECTS), .objects = objects,
                          .num_psps = count(v, FIRAS_MAX_PSPS), .psps = psps,
                          .num_joints = count(v, FIRAS_MAX_JOINTS), .rho_q = joints[0],
-                         .attitude = 1, .posture_q = joints[1], .posture_kq = joints[2]};
+                         .attitude = 1, .posture_q = joints[1], .posture_kq = joints[2],
+                         .object_ids = ints[1]};
   m.num_posture = v == 0 ? 0 : m.num_joints;
   dbls(m.goal, 3), dbls(m.kp, 3), dbls(m.tool_axis, 3), dbls(m.attitude_direction, 3);
   dbls(m.attitude_rpy, 3);
@@ -66,6 +70,8 @@ static int exec_task(int v, void *buf, int cap)
   }
   for (int r = 0; r < 3; r++)
     dbls(joints[r], FIRAS_MAX_JOINTS);
+  for (int i = 0; i < FIRAS_MAX_OBJECTS; i++)
+    ints[1][i] = rand() % FIRAS_MAX_OBJECTS - 1;
   return firas_exec_task_t_encoded_size(&m) > cap ? -1 : firas_exec_task_t_encode(buf, 0, cap, &m);
 }
 
@@ -76,6 +82,7 @@ static int exec_status(int v, void *buf, int cap)
                            .clearance = clearance, .closest_psp = ints[0]};
   dbls(m.tool, 3), dbls(m.goal, 3), dbls(clearance, FIRAS_MAX_OBJECTS);
   m.distance = dbl(), m.speed = dbl(), m.min_limit_margin = dbl();
+  m.world_version = rand(), m.world_tick = rand();
   return firas_exec_status_t_encoded_size(&m) > cap ? -1
                                                      : firas_exec_status_t_encode(buf, 0, cap, &m);
 }
@@ -157,6 +164,38 @@ static int arm_command(int v, void *buf, int cap)
              : firas_arm_command_t_encode(buf, 0, cap, &m);
 }
 
+/* OBJECTS' and WORLD's per-object poses, n objects. */
+static void poses(int n)
+{
+  for (int i = 0; i < FIRAS_MAX_OBJECTS; i++) {
+    present[i] = (int8_t)(rand() % 2);
+    quat_p[i] = quat[i], dbls(quat[i], 4);
+    for (int k = 0; k < 3; k++)
+      pose3_p[k][i] = pose3[k][i], dbls(pose3[k][i], 3);
+  }
+  (void)n;
+}
+
+static int objects_msg(int v, void *buf, int cap)
+{
+  firas_objects_t m = {.utime = rand(), .tick = rand(),
+                       .num_objects = count(v, FIRAS_MAX_OBJECTS), .present = present,
+                       .displacement = pose3_p[0], .quaternion = quat_p,
+                       .velocity = pose3_p[1], .angular_velocity = pose3_p[2]};
+  poses(m.num_objects);
+  return firas_objects_t_encoded_size(&m) > cap ? -1 : firas_objects_t_encode(buf, 0, cap, &m);
+}
+
+static int world(int v, void *buf, int cap)
+{
+  firas_world_t m = {.utime = rand(), .tick = rand(), .version = 1 + rand(),
+                     .num_objects = count(v, FIRAS_MAX_OBJECTS), .present = present,
+                     .displacement = pose3_p[0], .quaternion = quat_p,
+                     .velocity = pose3_p[1], .angular_velocity = pose3_p[2]};
+  poses(m.num_objects);
+  return firas_world_t_encoded_size(&m) > cap ? -1 : firas_world_t_encode(buf, 0, cap, &m);
+}
+
 /* The per-type glue: guarded decode + re-encode, lcm-gen decode. */
 #define GLUE(T)                                                                      \
   static int T##_round_trip(const void *buf, int len, void *out, int cap, char *why,  \
@@ -187,11 +226,14 @@ GLUE(action_status)
 GLUE(scenario_msg)
 GLUE(arm_state)
 GLUE(arm_command)
+GLUE(objects)
+GLUE(world)
 
 #define TYPE(T) {#T, firas_##T##_guard, T##_round_trip, T##_lcmgen}
 const sample_type_t sample_types[SAMPLE_TYPES] = {
     TYPE(exec_task),     TYPE(exec_status),  TYPE(action),     TYPE(action_status),
-    TYPE(scenario_msg), TYPE(arm_state),    TYPE(arm_command)};
+    TYPE(scenario_msg), TYPE(arm_state),    TYPE(arm_command), TYPE(objects),
+    TYPE(world)};
 
 const sample_type_t *sample_type(const char *name)
 {
@@ -205,6 +247,7 @@ int sample_encode(const sample_type_t *t, int variant, unsigned seed, void *buf,
 {
   srand(seed);
   static int (*const enc[SAMPLE_TYPES])(int, void *, int) = {
-      exec_task, exec_status, action, action_status, scenario_msg, arm_state, arm_command};
+      exec_task, exec_status, action, action_status, scenario_msg, arm_state, arm_command,
+      objects_msg, world};
   return enc[t - sample_types](variant, buf, cap);
 }

@@ -36,6 +36,7 @@ static void random_field(firas_field_t *f, int n)
   f->potential = rand() % 2 ? FIRAS_POTENTIAL_DISTANCE : FIRAS_POTENTIAL_PAPER;
   f->num_objects = rand() % (FIRAS_MAX_OBJECTS + 1);
   for (int i = 0; i < f->num_objects; i++) {
+    f->object_id[i] = rand() % (FIRAS_MAX_OBJECTS + 1) - 1;
     firas_object_spec_t *o = &f->objects[i];
     snprintf(o->name, sizeof o->name, "task object %d", i);
     o->num_primitives = 1 + rand() % FIRAS_MAX_OBJECT_PRIMS;
@@ -166,6 +167,7 @@ static firas_object_msg_t m_objs[2];
 static firas_primitive_msg_t m_prims[2], m_void;
 static firas_psp_t m_psps[3];
 static double m_rho[FIRAS_MAX_JOINTS];
+static int32_t m_ids[2];
 
 static firas_exec_task_t good_task(void)
 {
@@ -198,6 +200,8 @@ static firas_exec_task_t good_task(void)
   m_objs[0].voids = &m_void;
   t.num_objects = 2;
   t.objects = m_objs;
+  m_ids[0] = 4, m_ids[1] = -1;
+  t.object_ids = m_ids;
   memset(m_psps, 0, sizeof m_psps);
   for (int k = 0; k < 3; k++) {
     m_psps[k].link = k;
@@ -279,6 +283,10 @@ START_TEST(every_bad_message_rejected_with_its_reason)
       "tolerance 0.01 rest_speed 0.02 stall_time_s inf, expected finite > 0");
   BAD(t.goal_radius = -0.1, I, "goal_radius -0.1, expected finite >= 0 (m; 0: off)");
   BAD(t.goal_radius = NAN, F, "goal_radius nan, expected finite >= 0 (m; 0: off)");
+  /* the objects' scenario indices */
+  BAD(t.object_ids = NULL, I, "object_ids missing for 2 objects");
+  BAD(m_ids[1] = -2, I, "object_id[1] -2, expected -1..31");
+  BAD(m_ids[0] = FIRAS_MAX_OBJECTS, I, "object_id[0] 32, expected -1..31");
   /* the attitude */
   BAD(t.attitude = 3, I, "attitude 3, expected 0 (none), 1 (axis) or 2 (frame)");
   BAD(t.attitude = -1, I, "attitude -1, expected 0 (none), 1 (axis) or 2 (frame)");

@@ -30,6 +30,8 @@ extern "C" {
 #define FIRAS_CH_SCENARIO    "SCENARIO"
 #define FIRAS_CH_ACTION      "ACTION"
 #define FIRAS_CH_ACTION_STATUS "ACTION_STATUS"
+#define FIRAS_CH_OBJECTS     "OBJECTS"
+#define FIRAS_CH_WORLD       "WORLD"
 
 /** Longest channel name (prefix included) the processes accept. */
 #define FIRAS_CHANNEL_MAX 128
@@ -54,6 +56,8 @@ typedef struct {
   char scenario[FIRAS_CHANNEL_MAX];
   char action[FIRAS_CHANNEL_MAX];
   char action_status[FIRAS_CHANNEL_MAX];
+  char objects[FIRAS_CHANNEL_MAX];
+  char world[FIRAS_CHANNEL_MAX];
 } firas_channels_t;
 
 /**

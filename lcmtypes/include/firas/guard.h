@@ -53,7 +53,9 @@
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
+#include "firas_objects_t.h"
 #include "firas_scenario_msg_t.h"
+#include "firas_world_t.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -87,6 +89,8 @@ firas_status_t firas_exec_status_guard(const void *buf, int len, char *why, size
 firas_status_t firas_action_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_action_status_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_scenario_msg_guard(const void *buf, int len, char *why, size_t whylen);
+firas_status_t firas_objects_guard(const void *buf, int len, char *why, size_t whylen);
+firas_status_t firas_world_guard(const void *buf, int len, char *why, size_t whylen);
 
 /** The guard, then lcm-gen's decoder into out (see the file comment:
  *  out zeroed on error; on FIRAS_OK free with its decode_cleanup).
@@ -109,6 +113,10 @@ firas_status_t firas_action_status_decode_guarded(const void *buf, int len,
 firas_status_t firas_scenario_msg_decode_guarded(const void *buf, int len,
                                                  firas_scenario_msg_t *out, char *why,
                                                  size_t whylen);
+firas_status_t firas_objects_decode_guarded(const void *buf, int len, firas_objects_t *out,
+                                            char *why, size_t whylen);
+firas_status_t firas_world_decode_guarded(const void *buf, int len, firas_world_t *out,
+                                          char *why, size_t whylen);
 
 #ifdef __cplusplus
 }

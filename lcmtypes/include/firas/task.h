@@ -36,6 +36,7 @@ typedef struct {
   firas_primitive_msg_t voids[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
   firas_psp_t psps[FIRAS_MAX_PSPS];
   double rho_q[FIRAS_MAX_JOINTS];
+  int32_t object_ids[FIRAS_MAX_OBJECTS]; /**< the field's object_id */
   /** Room for a sender's joint posture (posture_q, posture_kq point here;
    *  firas_task_from_field() leaves them alone). */
   double posture_q[FIRAS_MAX_JOINTS], posture_kq[FIRAS_MAX_JOINTS];

@@ -35,6 +35,10 @@ typedef struct {
   int num_objects;                  /**< 0..FIRAS_MAX_OBJECTS */
   /** Shapes, eta and influence (> 0) of each object; contact is ignored. */
   firas_object_spec_t objects[FIRAS_MAX_OBJECTS];
+  /** The scenario index of each object (the one WORLD moves it by,
+   *  motion.h), -1..FIRAS_MAX_OBJECTS-1; -1: an object of no index, used
+   *  as given. */
+  int object_id[FIRAS_MAX_OBJECTS];
   int num_psps;                     /**< 0..FIRAS_MAX_PSPS */
   firas_psp_spec_t psps[FIRAS_MAX_PSPS]; /**< link < n, radius >= 0 */
   double approach_speed;            /**< m/s, > 0 (INFINITY: no bound) */
@@ -59,6 +63,7 @@ firas_status_t firas_field_from_scenario(const firas_scenario_t *sc,
  *  - approach_speed > 0 (INFINITY allowed: no bound); eta_q finite >= 0;
  *    when eta_q > 0, rho_q[j] finite > 0 for j < num_joints;
  *  - each PSP (firas_field_check_psps());
+ *  - each object_id in -1..FIRAS_MAX_OBJECTS-1;
  *  - each object: 1..FIRAS_MAX_OBJECT_PRIMS primitives, 0..
  *    FIRAS_MAX_OBJECT_PRIMS voids, eta and influence finite > 0; each
  *    primitive and void of a known type with a finite pose, all three sizes
