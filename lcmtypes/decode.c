@@ -9,6 +9,8 @@
 
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
+#include "firas_objects_t.h"
+#include "firas_world_t.h"
 
 typedef struct {
   const unsigned char *b;
@@ -107,4 +109,97 @@ firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
   rd_f64s(&r, c->tau, c->num_joints);
   c->task_id = rd_i64(&r);
   return r.bad ? FIRAS_ERR_SIZE : FIRAS_OK;
+}
+
+/* ---- OBJECTS and WORLD ---- */
+
+static firas_status_t poses_decode(const void *buf, int len, int64_t hash, int versioned,
+                                   firas_poses_msg_t *m)
+{
+  if (!buf || len < 0 || !m)
+    return FIRAS_ERR_INVALID_ARG;
+  rd_t r = {.b = buf, .len = len};
+  m->tick = FIRAS_DECODE_NO_TICK;
+  if (r.len >= 8 && rd_i64(&r) != hash)
+    return FIRAS_ERR_INVALID_ARG;
+  m->utime = rd_i64(&r);
+  m->tick = r.bad ? FIRAS_DECODE_NO_TICK : rd_i64(&r);
+  m->version = versioned ? rd_i64(&r) : 0;
+  firas_object_poses_t *p = &m->poses;
+  p->num_objects = rd_i32(&r);
+  if (r.bad)
+    return FIRAS_ERR_SIZE;
+  const int n = p->num_objects;
+  if (n < 0 || n > FIRAS_MAX_OBJECTS)
+    return FIRAS_ERR_SIZE;
+  for (int i = 0; i < n; i++)
+    p->present[i] = (int8_t)rd_bytes(&r, 1);
+  for (int i = 0; i < n; i++)
+    rd_f64s(&r, p->displacement[i], 3);
+  for (int i = 0; i < n; i++)
+    rd_f64s(&r, p->quaternion[i], 4);
+  for (int i = 0; i < n; i++)
+    rd_f64s(&r, p->velocity[i], 3);
+  for (int i = 0; i < n; i++)
+    rd_f64s(&r, p->angular_velocity[i], 3);
+  return r.bad ? FIRAS_ERR_SIZE : FIRAS_OK;
+}
+
+firas_status_t firas_objects_decode_fixed(const void *buf, int len, firas_poses_msg_t *out)
+{
+  return poses_decode(buf, len, __firas_objects_t_get_hash(), 0, out);
+}
+
+firas_status_t firas_world_decode_fixed(const void *buf, int len, firas_poses_msg_t *out)
+{
+  return poses_decode(buf, len, __firas_world_t_get_hash(), 1, out);
+}
+
+/* lcm-gen's messages point into the fixed storage (row pointers on the
+ * stack): encoding allocates nothing. */
+typedef struct {
+  int8_t present[FIRAS_MAX_OBJECTS];
+  double *d[FIRAS_MAX_OBJECTS], *q[FIRAS_MAX_OBJECTS], *v[FIRAS_MAX_OBJECTS],
+      *w[FIRAS_MAX_OBJECTS];
+} rows_t;
+
+static int rows_of(const firas_poses_msg_t *m, rows_t *r)
+{
+  if (!m || m->poses.num_objects < 0 || m->poses.num_objects > FIRAS_MAX_OBJECTS)
+    return 0;
+  firas_object_poses_t *p = (firas_object_poses_t *)&m->poses; /* lcm-gen's rows are not const */
+  for (int i = 0; i < p->num_objects; i++) {
+    r->present[i] = (int8_t)(p->present[i] != 0);
+    r->d[i] = p->displacement[i], r->q[i] = p->quaternion[i];
+    r->v[i] = p->velocity[i], r->w[i] = p->angular_velocity[i];
+  }
+  return 1;
+}
+
+int firas_objects_encode_fixed(const firas_poses_msg_t *m, void *buf, int cap)
+{
+  rows_t r;
+  if (!buf || !rows_of(m, &r))
+    return -1;
+  const firas_objects_t o = {.utime = m->utime, .tick = m->tick,
+                             .num_objects = m->poses.num_objects, .present = r.present,
+                             .displacement = r.d, .quaternion = r.q, .velocity = r.v,
+                             .angular_velocity = r.w};
+  if (firas_objects_t_encoded_size(&o) > cap)
+    return -1;
+  return firas_objects_t_encode(buf, 0, cap, &o);
+}
+
+int firas_world_encode_fixed(const firas_poses_msg_t *m, void *buf, int cap)
+{
+  rows_t r;
+  if (!buf || !rows_of(m, &r))
+    return -1;
+  const firas_world_t o = {.utime = m->utime, .tick = m->tick, .version = m->version,
+                           .num_objects = m->poses.num_objects, .present = r.present,
+                           .displacement = r.d, .quaternion = r.q, .velocity = r.v,
+                           .angular_velocity = r.w};
+  if (firas_world_t_encoded_size(&o) > cap)
+    return -1;
+  return firas_world_t_encode(buf, 0, cap, &o);
 }

@@ -77,7 +77,7 @@ firas_status_t firas_object_motion_at(const firas_object_spec_t *ob, double t_s,
     default: st = FIRAS_ERR_INVALID_ARG;
     }
     if (st == FIRAS_OK)
-      pr = ob->appears_at <= t_s && t_s < ob->disappears_at;
+      pr = ob->appears_at <= t_s && (ob->disappears_at <= 0.0 || t_s < ob->disappears_at);
     else
       memset(dd, 0, sizeof dd), memset(vv, 0, sizeof vv);
   }
@@ -90,7 +90,7 @@ firas_status_t firas_object_motion_at(const firas_object_spec_t *ob, double t_s,
 int firas_object_evolves(const firas_object_spec_t *ob)
 {
   return ob && (ob->motion.kind != FIRAS_MOTION_NONE || ob->appears_at > 0.0 ||
-                isfinite(ob->disappears_at));
+                ob->disappears_at > 0.0);
 }
 
 static int finite3(const double a[3])

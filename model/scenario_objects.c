@@ -177,7 +177,7 @@ static firas_status_t parse_motion(const ctx_t *c, const cJSON *ob,
 static firas_status_t parse_presence(const ctx_t *c, const cJSON *ob,
                                      const char *path, firas_object_spec_t *o)
 {
-  const double zero = 0.0, never = INFINITY;
+  const double zero = 0.0, never = 0.0; /* scenario.h: 0 is never */
   TRY(scn_get_number(c, ob, path, "appears_at", NONNEGATIVE, NULL, &zero,
                      &o->appears_at));
   const range_t later = {o->appears_at, INFINITY, 1, 0};

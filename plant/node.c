@@ -46,6 +46,13 @@ struct plant_node {
   int scenario_len;
   int64_t next_scenario_ns;
 
+  /* OBJECTS (the objects' true poses): every tick while one moves, appears
+   * or disappears, else every PLANT_OBJECTS_QUIET_TICKS (10 ms of sim time). */
+  firas_poses_msg_t objects;
+  int64_t next_objects_tick;
+  int64_t objects_quiet_ticks;
+  uint8_t objects_buf[FIRAS_POSES_MSG_MAX_BYTES];
+
   /* Outgoing state, preallocated. */
   firas_arm_state_t msg;
   double q[FIRAS_MAX_JOINTS], qd[FIRAS_MAX_JOINTS], tau[FIRAS_MAX_JOINTS];
@@ -234,11 +241,33 @@ static int publish_scenario(plant_node_t *r)
   return 0;
 }
 
+/* OBJECTS of the current state, before its ARM_STATE (so that a level
+ * answering the state has the poses of the same tick). */
+static int publish_objects(plant_node_t *r, int64_t tick)
+{
+  firas_poses_msg_t *m = &r->objects;
+  const int changing = firas_plant_objects(r->plant, &m->poses);
+  if (m->poses.num_objects == 0 ||
+      !(changing || tick >= r->next_objects_tick || r->waiting))
+    return 0;
+  m->tick = tick;
+  m->utime = sim_utime(r);
+  const int len = firas_objects_encode_fixed(m, r->objects_buf, (int)sizeof r->objects_buf);
+  if (len < 0 || r->io.publish(r->io.ctx, r->ch.objects, r->objects_buf, len) != 0) {
+    fprintf(r->log, PROG ": publishing %s failed\n", r->ch.objects);
+    return -1;
+  }
+  r->next_objects_tick = tick + r->objects_quiet_ticks;
+  return 0;
+}
+
 static int publish(plant_node_t *r)
 {
   firas_arm_state_t *m = &r->msg;
   int64_t tick = firas_plant_tick(r->plant);
   if (firas_wall_ns() >= r->next_scenario_ns && publish_scenario(r))
+    return -1;
+  if (publish_objects(r, tick))
     return -1;
   firas_plant_state(r->plant, r->q, r->qd, r->tau);
   m->tick = tick;
@@ -407,6 +436,9 @@ static void set_timing(plant_node_t *r)
                                            : PLANT_DEFAULT_WATCHDOG_S;
   r->watchdog_ns = llround(r->watchdog_s * 1e9);
   r->dt_ns = llround(sc->sim.dt_s * 1e9);
+  r->objects_quiet_ticks = llround(PLANT_OBJECTS_QUIET_S / sc->sim.dt_s);
+  if (r->objects_quiet_ticks < 1)
+    r->objects_quiet_ticks = 1;
   r->max_ticks = r->opt.duration_s > 0
                      ? (int64_t)ceil(r->opt.duration_s / sc->sim.dt_s - 1e-9)
                      : -1;

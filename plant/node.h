@@ -24,6 +24,10 @@
 #define PLANT_WAITING_REPUBLISH_NS 20000000LL
 #define PLANT_SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s (wall) */
 #define PLANT_SCENARIO_MAX_BYTES (4 << 20)    /* largest scenario file */
+/* OBJECTS: every tick while an object moves, appears or disappears (the
+ * sensor adds no delay to the world's latency), else every 10 ms of sim
+ * time (a level that starts late learns the world within 10 ms). */
+#define PLANT_OBJECTS_QUIET_S 0.010
 #define PLANT_DEFAULT_WATCHDOG_S 0.020
 
 /* What the node needs from the bus. */

@@ -12,6 +12,7 @@
 #include <ode/ode.h>
 
 #include "firas/model.h"
+#include "firas/motion.h"
 #include "firas/world.h"
 
 /*
@@ -93,7 +94,20 @@ struct firas_plant {
   dTriMeshDataID tri_data[PLANT_MAX_OBJ_GEOMS];
   firas_mesh_t mesh[PLANT_MAX_OBJ_GEOMS];
   dTriIndex *tri_index[PLANT_MAX_OBJ_GEOMS];
-  firas_object_t *obj; /* sc.num_objects world-model objects (distances) */
+  firas_object_t *obj; /* sc.num_objects world-model objects at their
+                          current pose (distances) */
+
+  /* The evolving world (motion.h): per object, its kinematic body (0: it
+   * never moves nor appears nor disappears: static geoms), its geoms
+   * obj_geom[geom_first..geom_end), and its current displacement, velocity
+   * and presence. live[0..num_live) are the present objects (copies of
+   * obj, for the clearance), live_index their scenario indices. */
+  dBodyID obj_body[FIRAS_MAX_OBJECTS];
+  int geom_first[FIRAS_MAX_OBJECTS], geom_end[FIRAS_MAX_OBJECTS];
+  firas_object_poses_t objs;
+  int changing; /* an object moved, appeared or disappeared in the last step */
+  firas_object_t *live;
+  int live_index[FIRAS_MAX_OBJECTS], num_live;
 
   /* Collision results of the current state: the physical contact points
    * (made joints at the next step), the counts, the distances. */
@@ -121,6 +135,8 @@ static int ode_initialised;
 
 static firas_status_t build_bodies(firas_plant_t *p, char *err,
                                    size_t err_len);
+static void attach_kinematic(firas_plant_t *p, int j);
+static void move_objects(firas_plant_t *p, double t_s, int all);
 static firas_status_t build_joints(firas_plant_t *p, char *err,
                                    size_t err_len);
 
@@ -270,7 +286,9 @@ static void near_cb(void *data, dGeomID g1, dGeomID g2)
     return;
   }
   const geom_tag_t *t1 = dGeomGetData(g1), *t2 = dGeomGetData(g2);
-  if (!t1 || !t2)
+  /* dSpaceCollide2 skips a disabled geom of one space only: an absent
+   * object's geoms are skipped here */
+  if (!t1 || !t2 || !dGeomIsEnabled(g1) || !dGeomIsEnabled(g2))
     return;
   if (t1->link < 0) { /* make g1 the link */
     dGeomID g = g1;
@@ -321,7 +339,9 @@ static void make_contact_joints(firas_plant_t *p)
 {
   for (int k = 0; k < p->num_joint_contacts; k++) {
     dJointID j = dJointCreateContact(p->world, p->contacts, &p->contact[k]);
-    dJointAttach(j, dGeomGetBody(p->contact[k].geom.g1), 0);
+    /* g2 is the object's: 0 when static, its kinematic body when it moves */
+    dJointAttach(j, dGeomGetBody(p->contact[k].geom.g1),
+                 dGeomGetBody(p->contact[k].geom.g2));
   }
 }
 
@@ -358,12 +378,12 @@ static void min_distance(firas_plant_t *p)
     caps[i].radius = p->sc.joints[i].radius;
   }
   firas_clearance_t c;
-  firas_capsules_clearance(caps, p->n, p->obj, p->sc.num_objects,
+  firas_capsules_clearance(caps, p->n, p->live, p->num_live,
                            FIRAS_PLANT_DISTANCE_SPACING, &c);
   p->costs.distance_evals += c.evals;
   t->min_distance = c.distance;
   t->closest_link = c.capsule;
-  t->closest_object = c.object;
+  t->closest_object = c.object >= 0 ? p->live_index[c.object] : -1;
 }
 
 /* Contacts and distances of the current state, timed (the costs count
@@ -595,6 +615,70 @@ static firas_status_t add_primitive(firas_plant_t *p, int j, int k, char *err,
   return FIRAS_OK;
 }
 
+/* Object j's geoms onto a kinematic body of its own at the origin (each
+ * geom keeps its world pose as its offset, a trimesh its world-frame
+ * vertices): moving the body translates them all, nothing is rebuilt. */
+static void attach_kinematic(firas_plant_t *p, int j)
+{
+  dBodyID b = dBodyCreate(p->world);
+  dBodySetKinematic(b);
+  dBodySetPosition(b, 0, 0, 0);
+  for (int k = p->geom_first[j]; k < p->geom_end[j]; k++) {
+    dGeomID g = p->obj_geom[k];
+    dVector3 pos;
+    dMatrix3 R;
+    dGeomCopyPosition(g, pos);
+    dGeomCopyRotation(g, R);
+    dGeomSetBody(g, b);
+    dGeomSetOffsetWorldPosition(g, pos[0], pos[1], pos[2]);
+    dGeomSetOffsetWorldRotation(g, R);
+  }
+  p->obj_body[j] = b;
+}
+
+/* The moving objects at sim time t_s (motion.h): bodies, world-model
+ * objects, presence (geoms enabled or not), the list of present objects.
+ * `all`: refresh every object's copy in live (after a presence change, and
+ * at creation). Allocation-free. */
+static void move_objects(firas_plant_t *p, double t_s, int all)
+{
+  firas_object_poses_t *o = &p->objs;
+  p->changing = 0;
+  for (int j = 0; j < p->sc.num_objects; j++) {
+    if (!p->obj_body[j])
+      continue;
+    double d[3], v[3], delta[3];
+    int present;
+    firas_object_motion_at(&p->sc.objects[j], t_s, d, v, &present);
+    for (int i = 0; i < 3; i++)
+      delta[i] = d[i] - o->displacement[j][i];
+    firas_object_translate(&p->obj[j], delta);
+    dBodySetPosition(p->obj_body[j], d[0], d[1], d[2]);
+    dBodySetLinearVel(p->obj_body[j], v[0], v[1], v[2]);
+    if (present != o->present[j]) {
+      for (int k = p->geom_first[j]; k < p->geom_end[j]; k++)
+        (present ? dGeomEnable : dGeomDisable)(p->obj_geom[k]);
+      all = 1;
+    }
+    p->changing |= present != o->present[j] || delta[0] != 0 || delta[1] != 0 ||
+                   delta[2] != 0;
+    memcpy(o->displacement[j], d, sizeof d);
+    memcpy(o->velocity[j], v, sizeof v);
+    o->present[j] = present;
+  }
+  if (all)
+    p->num_live = 0;
+  for (int j = 0, k = 0; j < p->sc.num_objects; j++) {
+    if (!o->present[j])
+      continue;
+    if (all || p->obj_body[j])
+      p->live[k] = p->obj[j];
+    p->live_index[k++] = j;
+    if (all)
+      p->num_live = k;
+  }
+}
+
 /* PLANT_OPEN_VOID_MESH_RES when a void of the object has a vertex of its
  * surface mesh outside every primitive (an opening), else PLANT_MESH_RES
  * (a closed void's walls are the void's own surface: no cut). */
@@ -671,7 +755,20 @@ static firas_status_t build_objects(firas_plant_t *p, char *err,
       p->obj_tag[k] = (geom_tag_t){-1, j};
       dGeomSetData(p->obj_geom[k], &p->obj_tag[k]);
     }
+    p->geom_first[j] = first;
+    p->geom_end[j] = p->num_obj_geoms;
+    if (firas_object_evolves(os))
+      attach_kinematic(p, j);
   }
+  p->live = calloc((size_t)no, sizeof *p->live);
+  if (!p->live) {
+    set_err(err, err_len, "plant: out of memory");
+    return FIRAS_ERR_NOMEM;
+  }
+  p->objs.num_objects = no;
+  for (int j = 0; j < no; j++)
+    p->objs.present[j] = 1, p->objs.quaternion[j][0] = 1;
+  move_objects(p, 0.0, 1);
   return FIRAS_OK;
 }
 
@@ -722,6 +819,7 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
   }
   warm_colliders(p);
   reserve_memory(p); /* steps once: before placing the arm at q0 */
+  move_objects(p, 0.0, 1); /* ... and the objects back at t = 0 */
   st = place_bodies(p, sc->q0);
   if (st != FIRAS_OK) {
     set_err(err, err_len, "plant: forward kinematics failed: %s",
@@ -850,6 +948,7 @@ void firas_plant_destroy(firas_plant_t *p)
     firas_mesh_free(&p->mesh[k]);
   }
   free(p->obj);
+  free(p->live);
   if (p->world)
     dWorldDestroy(p->world); /* also destroys its bodies and joints */
   firas_data_destroy(p->data);
@@ -860,6 +959,18 @@ void firas_plant_destroy(firas_plant_t *p)
 int firas_plant_num_joints(const firas_plant_t *p) { return p ? p->n : 0; }
 
 int64_t firas_plant_tick(const firas_plant_t *p) { return p ? p->tick : 0; }
+
+int firas_plant_objects(const firas_plant_t *p, firas_object_poses_t *out)
+{
+  if (!out)
+    return 0;
+  if (!p) {
+    memset(out, 0, sizeof *out);
+    return 0;
+  }
+  *out = p->objs;
+  return p->changing;
+}
 
 void firas_plant_ground_truth(const firas_plant_t *p, firas_plant_truth_t *out)
 {
@@ -965,6 +1076,7 @@ firas_status_t firas_plant_step(firas_plant_t *p, const double *tau_cmd,
   dWorldStep(p->world, p->sc.sim.dt_s);
   dJointGroupEmpty(p->contacts);
   p->tick++;
+  move_objects(p, (double)p->tick * p->sc.sim.dt_s, 0);
   read_state(p);
   firas_status_t st = firas_plant_check(p, err, err_len);
   if (st == FIRAS_OK)

@@ -24,6 +24,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firas/motion.h"
 #include "firas/scenario.h"
 #include "firas/status.h"
 
@@ -86,6 +87,18 @@ firas_status_t firas_plant_create(const firas_scenario_t *sc,
                                   firas_plant_t **out, char *err,
                                   size_t err_len);
 void firas_plant_destroy(firas_plant_t *plant); /**< NULL is a no-op */
+
+/**
+ * Copies the scenario objects' true poses of the current state into *out (zeros for a
+ * NULL plant). An object with a motion or presence events is an ODE
+ * kinematic body moved to firas_object_motion_at(tick * dt) after every
+ * step (its velocity given to ODE during the step, so contacts see a
+ * moving surface); an absent object's geoms are disabled and it counts in
+ * neither contacts nor min_distance. Allocation-free.
+ * @return 1 when an object moved, appeared or disappeared in the last step,
+ *         else 0.
+ */
+int firas_plant_objects(const firas_plant_t *plant, firas_object_poses_t *out);
 
 /** Number of joints (0 for NULL). */
 int firas_plant_num_joints(const firas_plant_t *plant);

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas/guard.h"
 #include "firas/proc.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
@@ -409,7 +410,72 @@ START_TEST(drop_log_one_line_a_second)
 }
 END_TEST
 
+/* OBJECTS and WORLD: the fixed encoders and decoders against lcm-gen's
+ * guarded decoder, truncation and counts refused, nothing lost. */
+START_TEST(poses_round_trip)
+{
+  static firas_poses_msg_t m, back;
+  static unsigned char buf[FIRAS_POSES_MSG_MAX_BYTES];
+  memset(&m, 0, sizeof m);
+  m.utime = 123456, m.tick = 123, m.version = 77;
+  m.poses.num_objects = FIRAS_MAX_OBJECTS;
+  for (int i = 0; i < FIRAS_MAX_OBJECTS; i++) {
+    m.poses.present[i] = i % 3 != 0;
+    for (int k = 0; k < 3; k++) {
+      m.poses.displacement[i][k] = 0.01 * i + k;
+      m.poses.velocity[i][k] = -0.5 * i + k;
+      m.poses.angular_velocity[i][k] = 1e-3 * k;
+    }
+    m.poses.quaternion[i][0] = 1, m.poses.quaternion[i][3] = 0.25 * i;
+  }
+  for (int world = 0; world < 2; world++) {
+    const int len = world ? firas_world_encode_fixed(&m, buf, sizeof buf)
+                          : firas_objects_encode_fixed(&m, buf, sizeof buf);
+    ck_assert_int_gt(len, 0);
+    ck_assert_int_le(len, FIRAS_POSES_MSG_MAX_BYTES);
+    memset(&back, 0xff, sizeof back);
+    firas_status_t st = world ? firas_world_decode_fixed(buf, len, &back)
+                              : firas_objects_decode_fixed(buf, len, &back);
+    ck_assert_int_eq(st, FIRAS_OK);
+    ck_assert_int_eq(back.tick, 123);
+    ck_assert_int_eq(back.version, world ? 77 : 0);
+    ck_assert_int_eq(back.poses.num_objects, FIRAS_MAX_OBJECTS);
+    for (int i = 0; i < FIRAS_MAX_OBJECTS; i++) {
+      ck_assert_int_eq(back.poses.present[i], m.poses.present[i]);
+      ck_assert(memcmp(back.poses.displacement[i], m.poses.displacement[i], 24) == 0);
+      ck_assert(memcmp(back.poses.quaternion[i], m.poses.quaternion[i], 32) == 0);
+      ck_assert(memcmp(back.poses.velocity[i], m.poses.velocity[i], 24) == 0);
+      ck_assert(memcmp(back.poses.angular_velocity[i], m.poses.angular_velocity[i], 24) == 0);
+    }
+    char why[200];
+    if (world) { /* lcm-gen reads the same */
+      firas_world_t w;
+      ck_assert_int_eq(firas_world_decode_guarded(buf, len, &w, why, sizeof why), FIRAS_OK);
+      ck_assert(w.displacement[5][1] == m.poses.displacement[5][1] && w.version == 77);
+      firas_world_t_decode_cleanup(&w);
+    } else {
+      firas_objects_t o;
+      ck_assert_int_eq(firas_objects_decode_guarded(buf, len, &o, why, sizeof why), FIRAS_OK);
+      ck_assert(o.velocity[7][2] == m.poses.velocity[7][2] && o.present[3] == 0);
+      firas_objects_t_decode_cleanup(&o);
+    }
+    for (int l = 0; l < len; l += 7)
+      ck_assert_int_eq(world ? firas_world_decode_fixed(buf, l, &back)
+                             : firas_objects_decode_fixed(buf, l, &back),
+                       FIRAS_ERR_SIZE);
+    /* the other type's fingerprint */
+    ck_assert_int_eq(world ? firas_objects_decode_fixed(buf, len, &back)
+                           : firas_world_decode_fixed(buf, len, &back),
+                     FIRAS_ERR_INVALID_ARG);
+  }
+  m.poses.num_objects = FIRAS_MAX_OBJECTS + 1;
+  ck_assert_int_eq(firas_world_encode_fixed(&m, buf, sizeof buf), -1);
+  m.poses.num_objects = 2;
+  ck_assert_int_eq(firas_world_encode_fixed(&m, buf, 20), -1);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"bus", "bus", 60, NULL, NULL,
-     {FIRAS_TEST(arm_state_matches_lcm_gen), FIRAS_TEST(arm_state_example), FIRAS_TEST(arm_command_matches_lcm_gen), FIRAS_TEST(garbled_refused), FIRAS_TEST(num_joints_out_of_range), FIRAS_TEST(channels_and_names), FIRAS_TEST(exit_codes), FIRAS_TEST(flag_table), FIRAS_TEST(drop_log_one_line_a_second)}},
+     {FIRAS_TEST(arm_state_matches_lcm_gen), FIRAS_TEST(arm_state_example), FIRAS_TEST(arm_command_matches_lcm_gen), FIRAS_TEST(garbled_refused), FIRAS_TEST(num_joints_out_of_range), FIRAS_TEST(channels_and_names), FIRAS_TEST(exit_codes), FIRAS_TEST(flag_table), FIRAS_TEST(drop_log_one_line_a_second), FIRAS_TEST(poses_round_trip)}},
     {NULL}};

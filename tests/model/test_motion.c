@@ -119,7 +119,7 @@ START_TEST(test_presence)
   ck_assert_int_eq(parse_with(""), FIRAS_OK);
   const firas_object_spec_t *o = &sc.objects[0];
   ck_assert_int_eq(firas_object_evolves(o), 0);
-  ck_assert(isinf(o->disappears_at));
+  ck_assert(o->disappears_at == 0); /* never */
   int pr;
   ck_assert_int_eq(firas_object_motion_at(o, 1e6, NULL, NULL, &pr), FIRAS_OK);
   ck_assert_int_eq(pr, 1);

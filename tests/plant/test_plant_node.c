@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas/motion.h"
 #include "firas_arm_command_t.h"
 #include "node.h"
 
@@ -23,6 +24,9 @@ static void load(void)
 typedef struct {
   plant_node_t *node;
   int states, scenarios, bad_sent;
+  int objects;                /* OBJECTS messages */
+  int64_t objects_tick[256];  /* their ticks */
+  double max_pose_error;      /* against firas_object_motion_at */
   firas_arm_state_fixed_t last;
   int64_t answer_tick; /* tick to answer at the next wait (-1: none) */
 } fake_t;
@@ -34,6 +38,18 @@ static int fake_publish(void *ctx, const char *ch, const void *buf, int len)
     ck_assert_int_eq(firas_arm_state_decode_fixed(buf, len, &f->last), FIRAS_OK);
     f->states++;
     f->answer_tick = f->last.tick;
+  } else if (strcmp(ch, "T/OBJECTS") == 0) {
+    static firas_poses_msg_t m;
+    ck_assert_int_eq(firas_objects_decode_fixed(buf, len, &m), FIRAS_OK);
+    ck_assert_int_eq(m.poses.num_objects, sc.num_objects);
+    ck_assert_int_eq(m.utime, m.tick * 1000);
+    if (f->objects < 256)
+      f->objects_tick[f->objects] = m.tick;
+    f->objects++;
+    double d[3];
+    firas_object_motion_at(&sc.objects[0], m.tick * sc.sim.dt_s, d, NULL, NULL);
+    for (int i = 0; i < 3; i++)
+      f->max_pose_error = fmax(f->max_pose_error, fabs(d[i] - m.poses.displacement[0][i]));
   } else {
     ck_assert_str_eq(ch, "T/SCENARIO");
     f->scenarios++;
@@ -90,6 +106,50 @@ START_TEST(plant_node_lockstep)
 }
 END_TEST
 
+/* OBJECTS: every 10 ticks while nothing moves, every tick while an object
+ * moves (ticks 51..70: linear from 0.05 s for 0.02 s), the true poses. */
+START_TEST(plant_node_objects_rate)
+{
+  load();
+  firas_object_spec_t *o = &sc.objects[sc.num_objects++];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "mover");
+  o->num_primitives = 1;
+  o->primitives[0].type = FIRAS_PRIM_SPHERE;
+  o->primitives[0].pose.xyz[0] = 2.0;
+  o->primitives[0].size[0] = o->primitives[0].size[1] = o->primitives[0].size[2] = 0.05;
+  o->eta = 0.01, o->influence = 0.1;
+  o->motion = (firas_motion_spec_t){.kind = FIRAS_MOTION_LINEAR, .velocity = {0, 0.5, 0},
+                                    .start_s = 0.05, .duration_s = 0.02};
+  static fake_t f;
+  f.answer_tick = -1;
+  firas_channels_t ch;
+  ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
+  const plant_io_t io = {.ctx = &f, .wait = fake_wait,
+                         .publish = fake_publish, .stopping = never};
+  plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
+                              .lockstep = 1, .duration_s = 0.100};
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f.node), FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(f.node), FIRAS_OK);
+  plant_node_destroy(f.node);
+  int moving = 0, max_gap = 0;
+  for (int k = 0; k < f.objects; k++) {
+    const int64_t t = f.objects_tick[k];
+    moving += t >= 51 && t <= 70;
+    if (k > 0)
+      max_gap = (int)fmax(max_gap, (double)(t - f.objects_tick[k - 1]));
+  }
+  printf("OBJECTS: %d messages in 100 ticks, %d while moving, largest gap %d ticks\n",
+         f.objects, moving, max_gap);
+  ck_assert_int_eq(f.objects_tick[0], 0);
+  ck_assert_int_eq(moving, 20);
+  ck_assert_int_le(max_gap, 10);
+  ck_assert_int_le(f.objects, 20 + 12);
+  ck_assert(f.max_pose_error == 0.0);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
-    {"plant_node", "plant_node", 60, NULL, NULL, {FIRAS_TEST(plant_node_lockstep)}},
+    {"plant_node", "plant_node", 60, NULL, NULL,
+     {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plant_node_objects_rate)}},
     {NULL}};

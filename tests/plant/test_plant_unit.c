@@ -10,6 +10,7 @@
 
 #include "firas/model.h"
 #include "firas/scenario.h"
+#include "firas/motion.h"
 #include "plant.h"
 
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
@@ -795,7 +796,125 @@ START_TEST(ground_truth_cost)
 }
 END_TEST
 
+/* ---- the evolving world ---------------------------------------------------- */
+
+/* theta4 with one box (half-extent 0.05 m) 0.35 m beside link 0's centre
+ * of mass along +x, with `motion` and presence as given. */
+static firas_scenario_t box_beside_link0(const firas_motion_spec_t *motion,
+                                         double appears_at, double disappears_at)
+{
+  firas_scenario_t sc = load(THETA4);
+  firas_plant_t *p = NULL;
+  ck_assert_int_eq(firas_plant_create(&sc, &p, NULL, 0), FIRAS_OK);
+  double R[9], c[3];
+  firas_plant_body_pose(p, 0, R, c);
+  firas_plant_destroy(p);
+  firas_object_spec_t *o = &sc.objects[0];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "mover");
+  o->num_primitives = 1;
+  o->primitives[0].type = FIRAS_PRIM_BOX;
+  for (int i = 0; i < 3; i++) {
+    o->primitives[0].size[i] = 0.05;
+    o->primitives[0].pose.xyz[i] = c[i] + (i == 0 ? 0.35 : 0.0);
+  }
+  o->eta = 0.01, o->influence = 0.1;
+  if (motion)
+    o->motion = *motion;
+  o->appears_at = appears_at, o->disappears_at = disappears_at;
+  sc.num_objects = 1;
+  return sc;
+}
+
+typedef struct {
+  int first_contact_tick; /* -1: none */
+  double min_distance, max_pose_error;
+  long allocs;
+} mover_run_t;
+
+/* `steps` steps with the brake on; contacts, distance, and the poses of
+ * firas_plant_objects against firas_object_motion_at(tick * dt). */
+static mover_run_t run_mover(const firas_scenario_t *sc, int steps)
+{
+  firas_plant_t *p = NULL;
+  ck_assert_int_eq(firas_plant_create(sc, &p, NULL, 0), FIRAS_OK);
+  mover_run_t r = {-1, 1e9, 0, 0};
+  static firas_object_poses_t poses;
+  for (int k = 0; k < steps; k++) {
+    const long before = plant_alloc_count; /* the step's alone (Check's asserts allocate) */
+    const firas_status_t st = firas_plant_step(p, NULL, 1, NULL, 0);
+    r.allocs += plant_alloc_count - before;
+    ck_assert_int_eq(st, FIRAS_OK);
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(p, &t);
+    if (t.num_contacts > 0 && r.first_contact_tick < 0)
+      r.first_contact_tick = (int)firas_plant_tick(p);
+    if (t.min_distance < r.min_distance)
+      r.min_distance = t.min_distance;
+    firas_plant_objects(p, &poses);
+    double d[3];
+    int present;
+    firas_object_motion_at(&sc->objects[0], (double)firas_plant_tick(p) * sc->sim.dt_s, d,
+                           NULL, &present);
+    ck_assert_int_eq(poses.present[0], present);
+    for (int i = 0; i < 3; i++)
+      r.max_pose_error = fmax(r.max_pose_error, fabs(poses.displacement[0][i] - d[i]));
+  }
+  firas_plant_destroy(p);
+  return r;
+}
+
+/* A box driven into the held arm (a kinematic body) makes contacts; the
+ * same box at rest makes none; no step allocates. */
+START_TEST(moving_object_drives_into_the_arm)
+{
+  firas_motion_spec_t m = {.kind = FIRAS_MOTION_LINEAR, .velocity = {-0.5, 0, 0},
+                           .start_s = 0.1, .duration_s = 0.6};
+  firas_scenario_t sc = box_beside_link0(&m, 0, 0);
+  mover_run_t r = run_mover(&sc, 800);
+  printf("mover: first contact at tick %d, min distance %.4f m, pose error %.3g m, "
+         "%ld allocations\n", r.first_contact_tick, r.min_distance, r.max_pose_error,
+         r.allocs);
+  ck_assert_msg(r.first_contact_tick > 100, "contact at tick %d", r.first_contact_tick);
+  ck_assert(r.min_distance < 0.0);
+  ck_assert(r.max_pose_error < 1e-12);
+  ck_assert_int_eq(r.allocs, 0);
+  firas_scenario_t still = box_beside_link0(NULL, 0, 0);
+  r = run_mover(&still, 800);
+  ck_assert_int_eq(r.first_contact_tick, -1);
+  ck_assert(r.min_distance > 0.2);
+}
+END_TEST
+
+/* A box overlapping link 0 that appears at 0.2 s and is gone at 0.4 s:
+ * contacts only while present, and min_distance ignores it otherwise. */
+START_TEST(object_appears_and_disappears)
+{
+  firas_motion_spec_t m = {.kind = FIRAS_MOTION_WAYPOINTS, .num_waypoints = 1,
+                           .waypoint_d = {{-0.35, 0, 0}}};
+  firas_scenario_t sc = box_beside_link0(&m, 0.2, 0.4);
+  firas_plant_t *p = NULL;
+  ck_assert_int_eq(firas_plant_create(&sc, &p, NULL, 0), FIRAS_OK);
+  static firas_object_poses_t poses;
+  for (int k = 1; k <= 600; k++) {
+    ck_assert_int_eq(firas_plant_step(p, NULL, 1, NULL, 0), FIRAS_OK);
+    firas_plant_truth_t t;
+    firas_plant_ground_truth(p, &t);
+    const int changed = firas_plant_objects(p, &poses);
+    const int present = k >= 200 && k < 400;
+    ck_assert_int_eq(poses.present[0], present);
+    ck_assert_int_eq(changed, k == 200 || k == 400);
+    if (present)
+      ck_assert_msg(t.num_contacts > 0 && t.min_distance < 0, "tick %d", k);
+    else
+      ck_assert_msg(t.num_contacts == 0 && t.closest_object == -1, "tick %d: %d contacts, closest object %d",
+                    k, t.num_contacts, t.closest_object);
+  }
+  firas_plant_destroy(p);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"plant_unit", "unit", 60, NULL, NULL,
-     {FIRAS_TEST(initial_pose_matches_model), FIRAS_TEST(one_step_matches_model_dynamics), FIRAS_TEST(angle_readback_matches_fk_after_motion), FIRAS_TEST(end_stops_hold_the_limits), FIRAS_TEST(brake_holds_a_moving_arm), FIRAS_TEST(nonfinite_command_refused), FIRAS_TEST(clamps_to_effort), FIRAS_TEST(explosion_detected), FIRAS_TEST(broken_constraint_detected), FIRAS_TEST(capsules_match_the_model), FIRAS_TEST(min_distance_is_analytic), FIRAS_TEST(open_box_contacts), FIRAS_TEST(no_allocation_in_steps_with_contacts), FIRAS_TEST(ground_truth_cost)}},
+     {FIRAS_TEST(initial_pose_matches_model), FIRAS_TEST(one_step_matches_model_dynamics), FIRAS_TEST(angle_readback_matches_fk_after_motion), FIRAS_TEST(end_stops_hold_the_limits), FIRAS_TEST(brake_holds_a_moving_arm), FIRAS_TEST(nonfinite_command_refused), FIRAS_TEST(clamps_to_effort), FIRAS_TEST(explosion_detected), FIRAS_TEST(broken_constraint_detected), FIRAS_TEST(capsules_match_the_model), FIRAS_TEST(min_distance_is_analytic), FIRAS_TEST(open_box_contacts), FIRAS_TEST(no_allocation_in_steps_with_contacts), FIRAS_TEST(ground_truth_cost), FIRAS_TEST(moving_object_drives_into_the_arm), FIRAS_TEST(object_appears_and_disappears)}},
     {NULL}};

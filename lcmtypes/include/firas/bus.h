@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "firas/motion.h"   /* firas_object_poses_t */
 #include "firas/scenario.h" /* FIRAS_MAX_JOINTS */
 #include "firas/status.h"
 
@@ -142,6 +143,33 @@ firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
 /** The same for a firas_arm_command_t. */
 firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
                                               firas_arm_command_fixed_t *out);
+
+/** An OBJECTS (objects_t.lcm) or WORLD (world_t.lcm) message in fixed
+ *  storage: the observation's utime and tick, WORLD's version (0 in
+ *  OBJECTS) and the poses (firas/motion.h; present as 0 or 1 as sent). */
+typedef struct {
+  int64_t utime, tick, version;
+  firas_object_poses_t poses;
+} firas_poses_msg_t;
+
+/**
+ * No-allocation decoders of OBJECTS and WORLD, as the two above (values
+ * not judged). FIRAS_ERR_SIZE also for num_objects outside
+ * 0..FIRAS_MAX_OBJECTS (poses.num_objects then holds it).
+ */
+firas_status_t firas_objects_decode_fixed(const void *buf, int len,
+                                          firas_poses_msg_t *out);
+firas_status_t firas_world_decode_fixed(const void *buf, int len,
+                                        firas_poses_msg_t *out);
+
+/**
+ * Encodes m as an OBJECTS (version ignored) or a WORLD message into buf
+ * (cap bytes; FIRAS_POSES_MSG_MAX_BYTES always fit). Never allocates.
+ * @return the length, or -1 (NULL, num_objects out of range, cap too small).
+ */
+int firas_objects_encode_fixed(const firas_poses_msg_t *m, void *buf, int cap);
+int firas_world_encode_fixed(const firas_poses_msg_t *m, void *buf, int cap);
+#define FIRAS_POSES_MSG_MAX_BYTES (64 + FIRAS_MAX_OBJECTS * (1 + 13 * 8))
 
 /**
  * The log of dropped messages. Zero it, set program and log (NULL: count

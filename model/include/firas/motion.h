@@ -21,6 +21,20 @@
 extern "C" {
 #endif
 
+/** Every scenario object's presence and pose (index i: the scenario's
+ *  objects[i]), as the plant knows them (OBJECTS) and decision keeps them
+ *  (WORLD). A pose is a rigid displacement of the scenario geometry; the
+ *  motions here translate, so the quaternion is 1 0 0 0 and the angular
+ *  velocity 0, but the fields say what a receiver must apply. */
+typedef struct {
+  int num_objects;                               /**< 0..FIRAS_MAX_OBJECTS */
+  int present[FIRAS_MAX_OBJECTS];                /**< 1: in the world */
+  double displacement[FIRAS_MAX_OBJECTS][3];     /**< from the scenario pose, m */
+  double quaternion[FIRAS_MAX_OBJECTS][4];       /**< rotation from it, w x y z */
+  double velocity[FIRAS_MAX_OBJECTS][3];         /**< m/s */
+  double angular_velocity[FIRAS_MAX_OBJECTS][3]; /**< rad/s */
+} firas_object_poses_t;
+
 /**
  * An object's displacement d (m, world frame, from its scenario geometry),
  * velocity v = dd/dt (m/s) and presence at sim time t_s (s):
@@ -32,7 +46,8 @@ extern "C" {
  *    waypoint_d[k]), v the segment's slope; the first displacement before
  *    waypoint_t[0] and the last after the last time, v = 0 there.
  *  - NONE: d = v = 0.
- * *present = appears_at <= t_s < disappears_at. Any of d, v, present may be
+ * *present = appears_at <= t_s < disappears_at (disappears_at 0: never).
+ * Any of d, v, present may be
  * NULL.
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL ob, unknown kind, a
  *         waypoint count out of range; outputs zeroed, present 0);
@@ -42,7 +57,8 @@ firas_status_t firas_object_motion_at(const firas_object_spec_t *ob, double t_s,
                                       double d[3], double v[3], int *present);
 
 /** 1 if the object ever moves, appears or disappears (a kind other than
- *  NONE, appears_at > 0 or a finite disappears_at), else 0 (also NULL). */
+ *  NONE, appears_at > 0 or disappears_at > 0), else 0 (also NULL): a
+ *  zeroed spec is static. */
 int firas_object_evolves(const firas_object_spec_t *ob);
 
 /**

@@ -120,7 +120,8 @@ typedef struct {
   firas_motion_spec_t motion; /**< kind NONE: at rest (the field's objects
                                    ignore it: their geometry is current) */
   double appears_at;    /**< s of sim time it is present from (default 0) */
-  double disappears_at; /**< s it is gone from, > appears_at (INFINITY: never) */
+  double disappears_at; /**< s it is gone from, > appears_at; 0: never (the
+                             default, so a zeroed spec is a static object) */
 } firas_object_spec_t;
 
 typedef enum {
