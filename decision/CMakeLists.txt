@@ -24,6 +24,12 @@ target_include_directories(firas_mission_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 set_target_properties(firas_mission_node PROPERTIES FIRAS_PRIVATE_TO decision)
 target_link_libraries(firas_mission_node PUBLIC firas_model firas_lcmtypes m)
 
+# The world representation (world_model.c): OBJECTS in, WORLD out.
+add_library(firas_world_model STATIC world_model.c)
+target_include_directories(firas_world_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(firas_world_model PROPERTIES FIRAS_PRIVATE_TO decision)
+target_link_libraries(firas_world_model PUBLIC firas_lcmtypes m)
+
 add_executable(firas-decision main.c)
-target_link_libraries(firas-decision PRIVATE firas_mission_node firas_proc)
+target_link_libraries(firas-decision PRIVATE firas_mission_node firas_world_model firas_proc)
 # ---- end of firas-decision -------------------------------------------------

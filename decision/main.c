@@ -14,6 +14,7 @@
 #include "firas/guard.h"
 #include "firas/proc.h"
 #include "mission_node.h"
+#include "world_model.h"
 
 static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
@@ -28,7 +29,36 @@ static const char usage[] =
 typedef struct {
   mission_node_t *node;
   firas_drop_log_t drops; /* messages that could not be decoded */
+  /* the world representation: OBJECTS in, WORLD out */
+  lcm_t *lcm;
+  const char *world_channel;
+  world_model_t world;
+  unsigned char world_buf[FIRAS_POSES_MSG_MAX_BYTES];
 } app_t;
+
+static void publish_world(app_t *a)
+{
+  int len = firas_world_encode_fixed(world_model_world(&a->world), a->world_buf,
+                                     (int)sizeof a->world_buf);
+  if (len > 0)
+    lcm_publish(a->lcm, a->world_channel, a->world_buf, len);
+  world_model_published(&a->world, firas_wall_ns());
+}
+
+/* OBJECTS, decoded without allocating: a new observation goes out as WORLD. */
+static void on_objects(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+  app_t *a = user;
+  static firas_poses_msg_t m;
+  char why[256] = "undecodable";
+  world_result_t r = WORLD_REFUSED;
+  if (firas_objects_decode_fixed(rbuf->data, (int)rbuf->data_size, &m) == FIRAS_OK)
+    r = world_model_on_objects(&a->world, &m, why, sizeof why);
+  if (r == WORLD_REFUSED)
+    firas_drop(&a->drops, "%s: %s", channel, why);
+  else if (r == WORLD_NEW)
+    publish_world(a);
+}
 
 /* Through the guarded decoder (firas/guard.h): a refused status is counted
  * and logged, never handed to the node. */
@@ -48,9 +78,11 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
 }
 
 /* The mission on the bus until it is over. */
-static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node)
+static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *app)
 {
   for (;;) {
+    if (world_model_due(&app->world, firas_wall_ns()))
+      publish_world(app);
     int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
     if (a & MISSION_DONE)
       return;
@@ -89,11 +121,16 @@ int main(int argc, char **argv)
     lcm_destroy(lcm);
     return firas_proc_exit_code(st);
   }
-  app_t a = {.node = node, .drops = {.program = "firas-decision", .log = stderr}};
+  static app_t a;
+  a = (app_t){.node = node, .drops = {.program = "firas-decision", .log = stderr},
+              .lcm = lcm, .world_channel = p.ch.world};
+  world_model_init(&a.world, sc.num_objects);
   lcm_subscription_t *sub =
       lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
+  lcm_subscription_t *obj_sub = lcm_subscribe(lcm, p.ch.objects, on_objects, &a);
   firas_proc_signals(0);
-  run(&p, lcm, node);
+  run(&p, lcm, node, &a);
+  lcm_unsubscribe(lcm, obj_sub);
   int failed = mission_node_failed(node);
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);

@@ -23,3 +23,8 @@ target_link_libraries(test_planner PRIVATE firas_planner firas_check_main m)
 target_compile_definitions(test_planner PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME decision.planner COMMAND test_planner)
+
+# decision/world_model.c: the world representation (OBJECTS in, WORLD out).
+add_executable(test_world_model ${CMAKE_CURRENT_LIST_DIR}/test_world_model.c)
+target_link_libraries(test_world_model PRIVATE firas_world_model firas_check_main m)
+add_test(NAME decision.world_model COMMAND test_world_model)
