@@ -4,6 +4,7 @@
 
 #include "control_internal.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -207,9 +208,68 @@ extern "C" int firas_control_swap_field(firas_control_t *ctl)
         h.valid = 0;
   ctl->cur = next;
   ctl->objects = ctl->objbuf[next];
+  std::memset(ctl->moved, 0, sizeof ctl->moved); // built at the field's geometry
+  std::memset(ctl->absent, 0, sizeof ctl->absent);
   ctl->have_field = ctl->next_have_field;
   ctl->prep_state.store(kPrepFree, std::memory_order_release);
   return 1;
+}
+
+namespace {
+
+// Where object i of the current field is to be, from world (follow_world).
+bool world_target(const firas_control_t *c, int i, const firas_object_poses_t *w,
+                  double ahead_s, double d[3], int *present)
+{
+  const int id = c->field.object_id[i];
+  *present = 1;
+  d[0] = d[1] = d[2] = 0.0;
+  if (id < 0 || id >= w->num_objects)
+    return true;
+  *present = w->present[id] != 0;
+  for (int a = 0; a < 3; a++)
+    d[a] = w->displacement[id][a] + ahead_s * w->velocity[id][a];
+  return finite3(d);
+}
+
+// Object i of the current buffer translated by delta, with its balls.
+void translate_object(firas_control_t *c, int i, const double delta[3])
+{
+  const int cur = c->cur;
+  firas_object_t *o = &c->objbuf[cur][i];
+  firas_object_translate(o, delta);
+  for (int j = 0; j < o->num_primitives + o->num_voids; j++)
+    for (int a = 0; a < 3; a++) {
+      c->bs_c[cur][i][j][a] += delta[a];
+      c->act[cur][i][j].c[a] += delta[a];
+    }
+}
+
+} // namespace
+
+extern "C" firas_status_t firas_control_follow_world(firas_control_t *ctl,
+                                                     const firas_object_poses_t *world,
+                                                     double ahead_s)
+{
+  if (!ctl || !world || world->num_objects < 0 || world->num_objects > FIRAS_MAX_OBJECTS)
+    return FIRAS_ERR_INVALID_ARG;
+  if (!std::isfinite(ahead_s))
+    return FIRAS_ERR_NONFINITE;
+  const int n = ctl->have_field ? ctl->field.num_objects : 0;
+  double d[FIRAS_MAX_OBJECTS][3];
+  int present[FIRAS_MAX_OBJECTS];
+  for (int i = 0; i < n; i++)
+    if (!world_target(ctl, i, world, ahead_s, d[i], &present[i]))
+      return FIRAS_ERR_NONFINITE;
+  for (int i = 0; i < n; i++) {
+    ctl->absent[i] = !present[i];
+    const double delta[3] = {d[i][0] - ctl->moved[i][0], d[i][1] - ctl->moved[i][1],
+                             d[i][2] - ctl->moved[i][2]};
+    if (delta[0] != 0 || delta[1] != 0 || delta[2] != 0)
+      translate_object(ctl, i, delta);
+    std::memcpy(ctl->moved[i], d[i], sizeof ctl->moved[i]);
+  }
+  return FIRAS_OK;
 }
 
 extern "C" int firas_control_field_waiting(const firas_control_t *ctl)

@@ -321,6 +321,8 @@ double elem_distance(firas_control_t *c, int k, int i, int e, const firas_primit
 void closest_first(firas_control_t *c, const firas_field_t *f, FieldInfo *fi)
 {
   for (int i = 0; i < f->num_objects; i++) {
+    if (c->absent[i]) // out of the world: no clearance, no force (field_forces)
+      continue;
     int best = 0;
     double blb = INFINITY;
     for (int k = 0; k < f->num_psps; k++) {
@@ -623,7 +625,8 @@ firas_status_t psp_forces(firas_control_t *c, const firas_field_t *f, int k,
   ps.rad = f->psps[k].radius;
   firas_status_t st = c->full_eval ? psp_jacobian(c, f, ps) : FIRAS_OK;
   for (int i = 0; i < f->num_objects && st == FIRAS_OK; i++)
-    st = object_on_psp(c, f, i, ps, fi, nv);
+    if (!c->absent[i])
+      st = object_on_psp(c, f, i, ps, fi, nv);
   if (st != FIRAS_OK || !force_matters(c, ps))
     return st;
   if ((st = psp_jacobian(c, f, ps)) != FIRAS_OK)

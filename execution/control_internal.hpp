@@ -8,6 +8,7 @@
 #define FIRAS_EXECUTION_CONTROL_INTERNAL_HPP
 
 #include "firas/control.h"
+#include "firas/motion.h"
 #include "firas/world.h"
 
 #include <Eigen/Cholesky>
@@ -87,6 +88,11 @@ struct firas_control {
   // Per void of the object being evaluated: level and gradient at p.
   double void_g[FIRAS_MAX_OBJECT_PRIMS];
   Vec3 void_grad[FIRAS_MAX_OBJECT_PRIMS];
+  // The evolving world (firas_control_follow_world): the displacement the
+  // current buffer's objects have from the field's geometry, and the
+  // objects taken out (reset by a swap; the tick's thread only).
+  double moved[FIRAS_MAX_OBJECTS][3]{};
+  int absent[FIRAS_MAX_OBJECTS]{};
   // --- Task set-up off the tick (firas_control_prepare_field, control.cpp):
   // the preparer builds into buffer 1 - cur (objbuf, bs_c, bs_r) and
   // next_field, then publishes kPrepReady; the tick's

@@ -69,6 +69,12 @@ struct exec_node {
   int32_t acc_psp[FIRAS_MAX_OBJECTS];
   int acc_penetration, acc_speed_bounded;
   double acc_margin;
+  /* the evolving world: the last WORLD taken (exec_on_world), how far its
+   * observation may be extrapolated, and what the last tick applied */
+  int have_world, follow_world;
+  double world_ahead_max_s;
+  firas_poses_msg_t world;
+  int64_t applied_version, applied_tick;
   /* what the status's arrays point to */
   double st_clearance[FIRAS_MAX_OBJECTS];
   int32_t st_psp[FIRAS_MAX_OBJECTS];
@@ -106,6 +112,8 @@ firas_status_t exec_node_create(const firas_model_t *model,
     return st;
   }
   nd->model = model;
+  nd->follow_world = 1;
+  nd->world_ahead_max_s = EXEC_WORLD_AHEAD_MAX_S;
   nd->n = firas_model_num_joints(model);
   nd->status_every = status_every;
   nd->log = log;
@@ -378,7 +386,57 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
   o->penetration = (int8_t)nd->acc_penetration;
   o->speed_bounded = (int8_t)nd->acc_speed_bounded;
   o->min_limit_margin = nd->acc_margin;
+  o->world_version = nd->applied_version;
+  o->world_tick = nd->applied_tick;
   reset_acc(nd);
+}
+
+/* ---- the evolving world ---- */
+
+void exec_set_world_options(exec_node_t *nd, int follow, double ahead_max_s)
+{
+  nd->follow_world = follow;
+  nd->world_ahead_max_s = isfinite(ahead_max_s) && ahead_max_s > 0 ? ahead_max_s : 0;
+}
+
+int exec_on_world(exec_node_t *nd, firas_status_t rc, const firas_poses_msg_t *w)
+{
+  if (rc != FIRAS_OK) {
+    firas_drop(&nd->drops, "WORLD: undecodable (%s)", firas_strerror(rc));
+    return 0;
+  }
+  const firas_object_poses_t *p = &w->poses;
+  for (int i = 0; i < p->num_objects; i++)
+    if ((p->present[i] != 0 && p->present[i] != 1) ||
+        !firas_all_finite(p->displacement[i], 3) || !firas_all_finite(p->velocity[i], 3)) {
+      firas_drop(&nd->drops, "WORLD tick %lld: object %d: present 0/1 and a finite "
+                 "displacement and velocity expected", (long long)w->tick, i);
+      return 0;
+    }
+  if (w->version < 1 || (nd->have_world && w->tick < nd->world.tick)) {
+    firas_drop(&nd->drops, "WORLD tick %lld version %lld: older than tick %lld or "
+               "no version", (long long)w->tick, (long long)w->version,
+               (long long)nd->world.tick);
+    return 0;
+  }
+  nd->world = *w;
+  nd->have_world = 1;
+  return 1;
+}
+
+/* The current field placed where the last WORLD says, its observation
+ * extrapolated with its velocity to the state's time (at most
+ * world_ahead_max_s). */
+static void follow_world(exec_node_t *nd, const exec_arm_state_t *s)
+{
+  if (!nd->have_world || !nd->follow_world)
+    return;
+  double ahead = (double)(s->utime - nd->world.utime) / US_PER_S;
+  ahead = ahead < 0 ? 0 : (ahead > nd->world_ahead_max_s ? nd->world_ahead_max_s : ahead);
+  if (firas_control_follow_world(nd->ctl, &nd->world.poses, ahead) != FIRAS_OK)
+    return; /* checked on arrival: cannot happen */
+  nd->applied_version = nd->world.version;
+  nd->applied_tick = nd->world.tick;
 }
 
 /* Folds one tick's field figures into the interval since the last status. */
@@ -449,6 +507,7 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
     return out;
   }
 
+  follow_world(nd, s);
   firas_status_t st =
       firas_control_step(nd->ctl, &nd->ctask, s->q, s->qd, nd->tau, &nd->info);
   if (st != FIRAS_OK) {

@@ -144,6 +144,24 @@ const firas_exec_status_t *exec_node_status(const exec_node_t *node);
  * FIRAS_CONTROL_FAR when no tick ran). num_objects is the current task's.
  */
 
+/*
+ * The evolving world. A WORLD (decoded without allocating: rc is
+ * firas_world_decode_fixed's status) is checked (present 0/1, finite
+ * displacements and velocities, version >= 1, tick not older than the last
+ * WORLD's; else counted, logged, 0) and kept (1). From then on every
+ * ARM_STATE first places the current field's objects where it says
+ * (firas_control_follow_world, by each object's object_id): its
+ * observation extrapolated with the velocity to the state's utime, by at
+ * most EXEC_WORLD_AHEAD_MAX_S (the latency left is then the extrapolation's
+ * error, not the message's age). EXEC_STATUS carries the WORLD version and
+ * observation tick the field of its tick used. Never allocates.
+ */
+#define EXEC_WORLD_AHEAD_MAX_S 0.05
+int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t *world);
+/* follow 0: WORLD is ignored (the field stays at the task's geometry: a
+ * test's negative control); ahead_max_s <= 0: no extrapolation. */
+void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);
+
 /* Last control info (valid once a command was sent). */
 const firas_control_info_t *exec_node_info(const exec_node_t *node);
 

@@ -20,7 +20,7 @@
 static const char usage[] =
     "usage: firas-execution --scenario FILE [--prefix P] [--lcm-url URL]\n"
     "                       [--status-every N] [--lockstep] [--rt-priority N]\n"
-    "                       [--cpu N] [--help]\n"
+    "                       [--cpu N] [--world-ahead S] [--ignore-world] [--help]\n"
     "  --scenario FILE    scenario JSON (the arm model, dt, efforts)\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
@@ -32,6 +32,8 @@ static const char usage[] =
     "                     state after it arrived and the run is reproducible;\n"
     "                     without it, a task starts at the first state after\n"
     "                     its set-up finished and no state ever waits\n"
+    "  --world-ahead S    WORLD extrapolated to each state by at most S s (0.05)\n"
+    "  --ignore-world     objects stay where the task put them (tests)\n"
     FIRAS_PROC_REALTIME_USAGE
     "  --version          the firas version\n";
 
@@ -76,6 +78,14 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   publish(a, exec_on_state(a->node, rc, &st));
 }
 
+static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
+{
+  static firas_poses_msg_t w; /* fixed storage: nothing allocates */
+  (void)channel;
+  exec_on_world(((app_t *)a)->node,
+                firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w);
+}
+
 static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
                     void *user)
 {
@@ -107,6 +117,7 @@ static firas_status_t run(const firas_proc_t *p, const firas_scenario_t *sc,
     return st;
   lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
   lcm_subscribe(a->lcm, p->ch.exec_task, on_task, a);
+  lcm_subscribe(a->lcm, p->ch.world, on_world, a);
   if ((st = task_worker_start(a->node, &a->worker)) != FIRAS_OK) {
     lcm_destroy(a->lcm);
     return st;
@@ -123,11 +134,17 @@ static firas_status_t run(const firas_proc_t *p, const firas_scenario_t *sc,
 int main(int argc, char **argv)
 {
   long status_every = 10;
+  double world_ahead = EXEC_WORLD_AHEAD_MAX_S;
+  int ignore_world = 0;
   static app_t a;
   const firas_flag_t flags[] = {
       {.name = "status-every", .kind = FIRAS_FLAG_INT, .out = &status_every,
        .min = 1, .max = 1000000, .expected = "an integer >= 1"},
       {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &a.lockstep,
+       .value = 1},
+      {.name = "world-ahead", .kind = FIRAS_FLAG_DOUBLE, .out = &world_ahead,
+       .min = 0, .max = 1, .expected = "seconds in [0, 1]"},
+      {.name = "ignore-world", .kind = FIRAS_FLAG_SWITCH, .out = &ignore_world,
        .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
@@ -150,6 +167,8 @@ int main(int argc, char **argv)
   a.ch = &p.ch;
   firas_control_options_t copt = firas_control_options_from_scenario(&sc);
   st = exec_node_create(model, &copt, (int)status_every, stderr, &a.node);
+  if (st == FIRAS_OK)
+    exec_set_world_options(a.node, !ignore_world, world_ahead);
   if (st != FIRAS_OK)
     fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
   else

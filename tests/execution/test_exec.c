@@ -358,6 +358,7 @@ END_TEST
 static firas_primitive_msg_t g_prims[2];
 static firas_object_msg_t g_objs[2];
 static firas_psp_t g_psps[3];
+static int32_t g_ids[2] = {0, 1}; /* the objects' scenario indices */
 
 /* task(id) plus a sphere (R 0.1) at `c` and a box, the tool and two link
  * PSPs. */
@@ -381,6 +382,7 @@ static firas_exec_task_t field_task(int64_t id, const double c[3])
   }
   t.num_objects = 2;
   t.objects = g_objs;
+  t.object_ids = g_ids;
   memset(g_psps, 0, sizeof g_psps);
   g_psps[0].link = sc.num_joints - 1;
   memcpy(g_psps[0].point, sc.tool, sizeof g_psps[0].point);
@@ -513,6 +515,115 @@ START_TEST(field_status_over_interval)
 }
 END_TEST
 
+/* ---- the evolving world */
+
+static firas_poses_msg_t world_at(int64_t tick, int64_t version, const double d0[3],
+                                  const double v0[3], int present0)
+{
+  firas_poses_msg_t w;
+  memset(&w, 0, sizeof w);
+  w.tick = tick, w.utime = tick * 1000, w.version = version;
+  w.poses.num_objects = 2;
+  for (int i = 0; i < 2; i++)
+    w.poses.present[i] = 1, w.poses.quaternion[i][0] = 1;
+  w.poses.present[0] = present0;
+  memcpy(w.poses.displacement[0], d0, sizeof w.poses.displacement[0]);
+  memcpy(w.poses.velocity[0], v0, sizeof w.poses.velocity[0]);
+  return w;
+}
+
+/* The tool's clearance from the sphere (R 0.1) centred at c + d. */
+static double tool_clearance(const double c[3], const double d[3])
+{
+  double tool[3], s = 0;
+  tool_at_q0(tool);
+  for (int i = 0; i < 3; i++)
+    s += (tool[i] - c[i] - d[i]) * (tool[i] - c[i] - d[i]);
+  return sqrt(s) - 0.1;
+}
+
+/* WORLD moves the task's object rigidly (by its object_id), extrapolated
+ * with its velocity to each state (bounded), takes an absent one out, is
+ * refused when older; EXEC_STATUS names the WORLD it used; the world left
+ * alone with follow off; nothing allocates. */
+START_TEST(world_moves_the_field)
+{
+  setup();
+  exec_node_destroy(node);
+  firas_control_options_t o = firas_control_options_from_scenario(&sc);
+  ck_assert_int_eq(exec_node_create(model, &o, 1, NULL, &node), FIRAS_OK);
+  double tool[3];
+  tool_at_q0(tool);
+  const double c[3] = {tool[0] + 0.5, tool[1], tool[2]}, zero[3] = {0, 0, 0};
+  firas_exec_task_t t = field_task(1, c);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  exec_arm_state_t s = state_at(0);
+  exec_on_state(node, 0, &s);
+  const firas_exec_status_t *st = exec_node_status(node);
+  ck_assert(fabs(st->clearance[0] - tool_clearance(c, zero)) < 1e-9);
+  ck_assert_int_eq(st->world_version, 0);
+  /* WORLD: the sphere 0.2 m nearer, still */
+  const double d1[3] = {-0.2, 0, 0}, v1[3] = {-1.0, 0, 0};
+  firas_poses_msg_t w = world_at(0, 1, d1, zero, 1);
+  ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 1);
+  s = state_at(1);
+  exec_on_state(node, 0, &s);
+  ck_assert(fabs(st->clearance[0] - tool_clearance(c, d1)) < 1e-9);
+  ck_assert_int_eq(st->world_version, 1);
+  ck_assert_int_eq(st->world_tick, 0);
+  /* moving at 1 m/s toward the tool, observed at tick 2, used at tick 12:
+   * extrapolated by 10 ms */
+  w = world_at(2, 2, d1, v1, 1);
+  ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 1);
+  s = state_at(12);
+  exec_on_state(node, 0, &s);
+  const double d2[3] = {-0.21, 0, 0};
+  ck_assert_msg(fabs(st->clearance[0] - tool_clearance(c, d2)) < 1e-9, "%g vs %g",
+                st->clearance[0], tool_clearance(c, d2));
+  /* ... by at most EXEC_WORLD_AHEAD_MAX_S */
+  s = state_at(2 + 1000);
+  exec_on_state(node, 0, &s);
+  const double d3[3] = {-0.2 - EXEC_WORLD_AHEAD_MAX_S, 0, 0};
+  ck_assert(fabs(st->clearance[0] - tool_clearance(c, d3)) < 1e-9);
+  /* an older WORLD is refused, the field stays */
+  const int64_t d0 = dropped();
+  w = world_at(1, 3, zero, zero, 1);
+  ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 0);
+  s = state_at(1002);
+  exec_on_state(node, 0, &s);
+  ck_assert_int_eq(dropped(), d0 + 1);
+  ck_assert(fabs(st->clearance[0] - tool_clearance(c, d3)) < 1e-9);
+  w = world_at(1003, 3, d1, zero, 1);
+  w.poses.velocity[1][2] = NAN;
+  ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 0);
+  /* absent: out of the field */
+  w = world_at(1003, 3, d1, zero, 0);
+  ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 1);
+  s = state_at(1004);
+  exec_on_state(node, 0, &s);
+  ck_assert(st->clearance[0] == FIRAS_CONTROL_FAR);
+  ck_assert(st->clearance[1] < FIRAS_CONTROL_FAR);
+  const long allocs0 = alloc_counter; /* (Check's asserts allocate: none below) */
+  for (int k = 1005; k < 1200; k++) {
+    s = state_at(k);
+    exec_on_state(node, 0, &s);
+    if (k % 7 == 0) { /* a WORLD now and then: the sphere back, moving */
+      w = world_at(k, 4 + k, d1, v1, 1);
+      exec_on_world(node, FIRAS_OK, &w);
+    }
+  }
+  ck_assert_int_eq(alloc_counter - allocs0, 0);
+  /* follow off: the task's geometry again at the next task */
+  exec_set_world_options(node, 0, 0);
+  t = field_task(2, c);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  s = state_at(1300);
+  exec_on_state(node, 0, &s);
+  ck_assert(fabs(st->clearance[0] - tool_clearance(c, zero)) < 1e-9);
+  teardown();
+}
+END_TEST
+
 /* ---- attitude and posture */
 static double g_pq[FIRAS_MAX_JOINTS], g_pk[FIRAS_MAX_JOINTS];
 
@@ -639,5 +750,5 @@ END_TEST
 
 const firas_tcase_t firas_tcases[] = {
     {"exec", "node", 0, NULL, NULL,
-     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law)}},
+     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law), FIRAS_TEST(world_moves_the_field)}},
     {NULL}};

@@ -178,6 +178,7 @@
 #include <stdio.h>
 
 #include "firas/field.h" /* firas_field_t, firas_field_from_scenario */
+#include "firas/motion.h" /* firas_object_poses_t */
 #include "firas/model.h"
 #include "firas/scenario.h"
 #include "firas/status.h"
@@ -382,6 +383,28 @@ int firas_control_swap_field(firas_control_t *ctl);
 /** 1 when a field prepared by firas_control_prepare_field() waits for
  *  firas_control_swap_field(), else 0 (also for NULL). Any thread. */
 int firas_control_field_waiting(const firas_control_t *ctl);
+
+/**
+ * The evolving world: each object i of the current field whose object_id
+ * (field.h) is an entry of `world` (0..world->num_objects-1) is placed at
+ * its geometry as the field gave it plus that entry's displacement +
+ * ahead_s * velocity (m, world frame; ahead_s: how far to extrapolate the
+ * observation, s), a rigid translation of the built object
+ * (firas_object_translate, motion.h: no f0 recomputed, nor anything of the
+ * broad phase but its centres); absent there (present 0) it is out of the
+ * field: no force, no speed bound, clearance FIRAS_CONTROL_FAR. Objects of
+ * no entry (object_id -1 or beyond world) stay as given. A field swapped
+ * in starts at its geometry with every object present. Rotations
+ * (quaternion, angular velocity) are not applied: motions translate. On the
+ * thread of firas_control_step (between ticks); never allocates; costs
+ * O(primitives).
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL ctl or world, num_objects
+ *         out of range); FIRAS_ERR_NONFINITE (ahead_s or a displacement
+ *         or velocity used not finite: nothing moved).
+ */
+firas_status_t firas_control_follow_world(firas_control_t *ctl,
+                                          const firas_object_poses_t *world,
+                                          double ahead_s);
 
 /**
  * One control tick at state (q, qd): tau = F_a + F_g + F_d + F_att + F_q +
