@@ -50,7 +50,10 @@ int strat_active_update(const strat_world_t *w, const firas_scenario_t *sc,
   const int n = sc->num_joints;
   int by_route = 0;
   for (int i = 0; i < w->num_objects; i++) {
-    double infl = sc->objects[i].influence;
+    if (!w->present[i])
+      continue; /* absent (WORLD): never active */
+    /* a moving object: what it can travel before the next selection too */
+    double infl = sc->objects[i].influence + w->travel[i];
     double enter = infl + margin, stay = infl + 1.5 * margin;
     double reach = a->object[i] ? stay : enter;
     const firas_object_t *obj = use_voids[i] ? &w->with_voids[i] : &w->solid[i];

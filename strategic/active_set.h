@@ -15,7 +15,9 @@
  * margin covers how far a link can travel between two selections and the
  * task's set-up: an object enters the set while still outside its
  * influence, where its force is zero, so the change never makes the
- * torques jump.
+ * torques jump. In an evolving world (WORLD, strat_world_move) an absent
+ * object is never active, and a moving one's influence counts what it can
+ * travel before the next selection (strat_world_t.travel).
  */
 #ifndef FIRAS_STRATEGIC_ACTIVE_SET_H
 #define FIRAS_STRATEGIC_ACTIVE_SET_H

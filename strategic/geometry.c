@@ -1,6 +1,8 @@
 /* The strategic level's view of the scene's geometry (geometry.h). */
 #include "geometry.h"
 
+#include "firas/motion.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -113,11 +115,47 @@ firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w)
   memset(w, 0, sizeof *w);
   w->num_objects = sc->num_objects;
   for (int i = 0; i < sc->num_objects; i++) {
+    w->present[i] = 1;
     firas_status_t st = build_object(&sc->objects[i], i, w);
     if (st != FIRAS_OK)
       return st;
   }
   return FIRAS_OK;
+}
+
+/* Object i of w, everything of it, by delta. */
+static void translate_object(strat_world_t *w, int i, const double delta[3])
+{
+  firas_object_translate(&w->with_voids[i], delta);
+  firas_object_translate(&w->solid[i], delta);
+  for (int k = 0; k < 3; k++) {
+    w->lo[i][k] += delta[k];
+    w->hi[i][k] += delta[k];
+    w->centre[i][k] += delta[k];
+    w->displacement[i][k] += delta[k];
+    for (int j = 0; j < FIRAS_MAX_OBJECT_PRIMS; j++)
+      w->opening[i][j].centre[k] += delta[k];
+  }
+}
+
+int strat_world_move(strat_world_t *w, const firas_object_poses_t *poses,
+                     double horizon_s)
+{
+  if (!w || !poses || poses->num_objects != w->num_objects)
+    return 0;
+  int changed = 0;
+  for (int i = 0; i < w->num_objects; i++) {
+    const double *d = poses->displacement[i], *v = poses->velocity[i];
+    const double delta[3] = {d[0] - w->displacement[i][0], d[1] - w->displacement[i][1],
+                             d[2] - w->displacement[i][2]};
+    if (delta[0] != 0 || delta[1] != 0 || delta[2] != 0)
+      translate_object(w, i, delta);
+    memcpy(w->displacement[i], d, sizeof w->displacement[i]); /* exact, not summed */
+    changed |= w->present[i] != (poses->present[i] != 0);
+    w->present[i] = poses->present[i] != 0;
+    w->travel[i] = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * horizon_s;
+  }
+  return changed;
 }
 
 int strat_void_containing(const strat_world_t *w, int i, const double x[3])

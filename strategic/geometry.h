@@ -9,6 +9,7 @@
 #define FIRAS_STRATEGIC_GEOMETRY_H
 
 #include "firas/model.h"
+#include "firas/motion.h"
 #include "firas/scenario.h"
 #include "firas/status.h"
 #include "firas/world.h"
@@ -28,6 +29,12 @@ typedef struct {
   double centre[FIRAS_MAX_OBJECTS][3];  /* of that box */
   double radius[FIRAS_MAX_OBJECTS];     /* ball around that box, m */
   strat_opening_t opening[FIRAS_MAX_OBJECTS][FIRAS_MAX_OBJECT_PRIMS];
+  /* The evolving world (strat_world_move): each object's displacement from
+   * the scenario's geometry (everything above is at it), presence, and how
+   * far it can travel before the next selection (speed x horizon), m. */
+  double displacement[FIRAS_MAX_OBJECTS][3];
+  int present[FIRAS_MAX_OBJECTS];
+  double travel[FIRAS_MAX_OBJECTS];
 } strat_world_t;
 
 /* Builds `w` (caller's storage, ~1 MB: static or heap) from the scenario's
@@ -35,6 +42,14 @@ typedef struct {
  * FIRAS_OK; FIRAS_ERR_INVALID_ARG (an object the model refuses);
  * FIRAS_ERR_NOMEM. */
 firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w);
+
+/* The world as WORLD says (poses of every scenario object: num_objects
+ * must be w's, else nothing is done and 0 returned): each object, its
+ * boxes, ball and openings translated rigidly to its displacement (no f0
+ * recomputed), its presence, and travel = |velocity| horizon_s. Returns 1
+ * when a presence changed, else 0. Allocation-free. */
+int strat_world_move(strat_world_t *w, const firas_object_poses_t *poses,
+                     double horizon_s);
 
 /* Index of the void of object i whose primitive contains x (its true shape:
  * distance < 0), or -1. */

@@ -82,11 +82,20 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
   firas_exec_status_t_decode_cleanup(&m);
 }
 
+static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
+{
+  static firas_poses_msg_t w; /* fixed storage: nothing allocates */
+  if (!strategic_on_world(((app_t *)a)->node,
+                          firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w))
+    firas_drop(&((app_t *)a)->drops, "%s: not a WORLD of the scenario's objects", channel);
+}
+
 static firas_status_t run(const firas_proc_t *p, app_t *a)
 {
   lcm_subscribe(a->lcm, p->ch.action, on_action, a);
   lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
   lcm_subscribe(a->lcm, p->ch.exec_status, on_status, a);
+  lcm_subscribe(a->lcm, p->ch.world, on_world, a);
   firas_proc_signals(0);
   for (;;) {
     int stopping = firas_proc_stopping();

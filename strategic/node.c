@@ -147,6 +147,26 @@ void strategic_on_exec_status(strategic_node_t *nd,
   nd->task_seen = 1;
 }
 
+int strategic_on_world(strategic_node_t *nd, firas_status_t rc,
+                       const firas_poses_msg_t *w)
+{
+  const firas_object_poses_t *p = &w->poses;
+  if (rc != FIRAS_OK || p->num_objects != nd->sc->num_objects ||
+      (nd->have_world && w->tick < nd->world_tick))
+    return 0;
+  for (int i = 0; i < p->num_objects; i++)
+    if (!firas_all_finite(p->displacement[i], 3) || !firas_all_finite(p->velocity[i], 3))
+      return 0;
+  nd->have_world = 1;
+  nd->world_tick = w->tick;
+  if (strat_world_move(&nd->world, p, 2 * nd->opt.reselect_s)) {
+    strat_log(nd, "world: an object appeared or disappeared (tick %lld)",
+              (long long)w->tick);
+    nd->next_select = 0; /* select again at the next poll */
+  }
+  return 1;
+}
+
 /* The task's field: the active objects (solid or with their voids) and the
  * PSPs of the active links; everything else as the scenario gives it. */
 static void build_field(strategic_node_t *nd)

@@ -80,6 +80,16 @@ void strategic_on_state(strategic_node_t *node,
                         const firas_arm_state_fixed_t *state);
 void strategic_on_exec_status(strategic_node_t *node,
                               const firas_exec_status_t *msg);
+/* A WORLD (decoded without allocating; rc: firas_world_decode_fixed's
+ * status). Taken when it has the scenario's object count, finite poses and
+ * a tick not older than the last WORLD's (else ignored: returns 0): the
+ * geometry follows it (strat_world_move; an object's travel over twice
+ * reselect_s, one selection period and the task's set-up), and a presence
+ * change forces a selection at the next poll. The tasks keep the
+ * scenario's geometry with each object's object_id: execution moves them
+ * by WORLD itself. Returns 1 when taken. */
+int strategic_on_world(strategic_node_t *node, firas_status_t rc,
+                       const firas_poses_msg_t *world);
 
 /* What strategic_poll asks the caller to publish. */
 enum { STRATEGIC_SEND_TASK = 1, STRATEGIC_SEND_STATUS = 2 };

@@ -45,6 +45,8 @@ struct strategic_node {
   int64_t exec_seen_ns;     /* wall time of the last status of our task */
   int64_t max_task_seen;    /* highest task_id any EXEC_STATUS carried */
   int64_t now_ns;
+  int have_world;
+  int64_t world_tick;       /* of the last WORLD taken */
 
   /* the action */
   int64_t action_id;        /* 0: none yet */

@@ -149,6 +149,62 @@ START_TEST(active_set_hysteresis)
 }
 END_TEST
 
+/* The evolving world: WORLD moves the geometry (boxes, ball, openings,
+ * clearances), an absent object is never active, a moving one enters
+ * earlier by what it travels before the next selection. */
+START_TEST(active_set_follows_the_world)
+{
+  load();
+  firas_capsule_t caps[FIRAS_MAX_JOINTS];
+  double tool[3];
+  arm_at(sc.q0, caps, tool);
+  /* 0.5 m above the tool: out of the set (0.12 + 0.15 < 0.5) */
+  add_box((double[]){tool[0], 0, tool[2] + 0.5 + 0.05}, (double[]){0.05, 0.2, 0.05});
+  ck_assert_int_eq(strat_world_build(&sc, &world), FIRAS_OK);
+  int use_voids[FIRAS_MAX_OBJECTS] = {0};
+  strat_active_t a;
+  memset(&a, 0, sizeof a);
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 0, &a);
+  ck_assert_int_eq(a.object[0], 0);
+  const double c0 = world.centre[0][2], clear0 = strat_capsule_clearance(&caps[3], &world.solid[0]);
+  /* moved 0.3 m down: in */
+  static firas_object_poses_t p;
+  memset(&p, 0, sizeof p);
+  p.num_objects = 1;
+  p.present[0] = 1;
+  p.quaternion[0][0] = 1;
+  p.displacement[0][2] = -0.3;
+  ck_assert_int_eq(strat_world_move(&world, &p, 0.1), 0);
+  ck_assert_double_eq_tol(world.centre[0][2], c0 - 0.3, 1e-12);
+  ck_assert_double_eq_tol(strat_capsule_clearance(&caps[3], &world.solid[0]), clear0 - 0.3, 1e-3);
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 0, &a), 1);
+  ck_assert_int_eq(a.object[0], 1);
+  /* gone: never active */
+  p.present[0] = 0;
+  ck_assert_int_eq(strat_world_move(&world, &p, 0.1), 1);
+  ck_assert_int_eq(strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 0, &a), 1);
+  ck_assert_int_eq(a.object[0], 0);
+  /* back where it was at first, present, still: out; coming down at 2 m/s
+   * over a 0.15 s horizon (0.3 m of travel): in */
+  p.present[0] = 1;
+  p.displacement[0][2] = 0;
+  ck_assert_int_eq(strat_world_move(&world, &p, 0.15), 1);
+  ck_assert_double_eq_tol(world.centre[0][2], c0, 1e-12);
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 0, &a);
+  ck_assert_int_eq(a.object[0], 0);
+  p.velocity[0][2] = -2.0;
+  strat_world_move(&world, &p, 0.15);
+  ck_assert_double_eq_tol(world.travel[0], 0.3, 1e-12);
+  strat_active_update(&world, &sc, caps, tool, NULL, 0, use_voids, 0.15, 0, &a);
+  ck_assert_int_eq(a.object[0], 1);
+  /* a count that is not the scenario's: nothing done */
+  p.num_objects = 2;
+  p.displacement[0][2] = -1;
+  ck_assert_int_eq(strat_world_move(&world, &p, 0.15), 0);
+  ck_assert_double_eq_tol(world.centre[0][2], c0, 1e-12);
+}
+END_TEST
+
 START_TEST(unlock_plans_for_a_wall)
 {
   load();
@@ -484,7 +540,7 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"geometry", "geometry", 60, NULL, NULL,
      {FIRAS_TEST(opening_of_a_void), FIRAS_TEST(active_set_selects_and_keeps),
-      FIRAS_TEST(active_set_hysteresis), FIRAS_TEST(unlock_plans_for_a_wall),
+      FIRAS_TEST(active_set_hysteresis), FIRAS_TEST(active_set_follows_the_world), FIRAS_TEST(unlock_plans_for_a_wall),
       FIRAS_TEST(unlock_goes_round_a_cluster)}},
     {"node", "node", 60, NULL, NULL,
      {FIRAS_TEST(node_locks_after_its_attempts),
