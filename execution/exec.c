@@ -71,7 +71,7 @@ struct exec_node {
   double acc_margin;
   /* the evolving world: the last WORLD taken (exec_on_world), how far its
    * observation may be extrapolated, and what the last tick applied */
-  int have_world, follow_world;
+  int have_world, follow_world, world_moving;
   double world_ahead_max_s;
   firas_poses_msg_t world;
   int64_t applied_version, applied_tick;
@@ -419,9 +419,22 @@ int exec_on_world(exec_node_t *nd, firas_status_t rc, const firas_poses_msg_t *w
                (long long)nd->world.tick);
     return 0;
   }
+  int moving = 0;
+  for (int i = 0; i < p->num_objects; i++)
+    moving |= (p->present[i] && (p->velocity[i][0] != 0 || p->velocity[i][1] != 0 ||
+                                 p->velocity[i][2] != 0)) ||
+              (nd->have_world && i < nd->world.poses.num_objects &&
+               p->present[i] != nd->world.poses.present[i]);
+  nd->world_moving = moving;
   nd->world = *w;
   nd->have_world = 1;
   return 1;
+}
+
+int exec_world_behind(const exec_node_t *nd, int64_t tick)
+{
+  const int64_t lag = nd->world_moving ? EXEC_WORLD_SYNC_TICKS : EXEC_WORLD_QUIET_TICKS;
+  return nd->have_world && nd->follow_world && tick - nd->world.tick > lag;
 }
 
 /* The current field placed where the last WORLD says, its observation

@@ -158,6 +158,17 @@ const firas_exec_status_t *exec_node_status(const exec_node_t *node);
  */
 #define EXEC_WORLD_AHEAD_MAX_S 0.05
 int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t *world);
+/* Lockstep (the plant waits for execution, not for decision's WORLD): 1
+ * when the WORLD held is older than state `tick` by more than
+ * EXEC_WORLD_SYNC_TICKS while the last WORLD showed a motion (else by more
+ * than EXEC_WORLD_QUIET_TICKS, OBJECTS' quiet period and one), so that the
+ * caller lets WORLD catch up before answering the state (at most
+ * EXEC_WORLD_WAIT_NS of wall time, main.c); 0 before any WORLD or when
+ * WORLD is ignored. */
+#define EXEC_WORLD_SYNC_TICKS 1
+#define EXEC_WORLD_QUIET_TICKS 11
+#define EXEC_WORLD_WAIT_NS 10000000LL
+int exec_world_behind(const exec_node_t *node, int64_t tick);
 /* follow 0: WORLD is ignored (the field stays at the task's geometry: a
  * test's negative control); ahead_max_s <= 0: no extrapolation. */
 void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);

@@ -2,12 +2,16 @@
 include(arch/boundaries.cmake)
 
 # Log reading and run figures, shared by the summary tool and the tests.
-add_library(firas_log STATIC log.c metrics.c)
+add_library(firas_log STATIC log.c metrics.c world_latency.c)
 target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 
 add_executable(firas-summary firas_summary.c)
 target_link_libraries(firas-summary PRIVATE firas_log firas_proc PkgConfig::CJSON)
+
+# The field's lag behind the moving world, from a run's log (world_latency.h).
+add_executable(firas-world-latency firas_world_latency.c)
+target_link_libraries(firas-world-latency PRIVATE firas_log)
 
 # Validates scenario files, or dumps one as loaded (docs/scenarios.md).
 add_executable(firas-scenario-check firas_scenario_check.c)

@@ -76,7 +76,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     lcm_eventlog_destroy(el);
     return FIRAS_ERR_NOMEM;
   }
-  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0;
+  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0, cap_o = 0, cap_w = 0;
   lcm_eventlog_event_t *ev;
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
@@ -98,6 +98,12 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     else if (!strcmp(ev->channel, ch.action_status))
       APPEND(log, action_statuses, (int64_t **)NULL, log->num_action_statuses, cap_as,
              firas_action_status_t, firas_action_status_decode_guarded, ev);
+    else if (!strcmp(ev->channel, ch.objects))
+      APPEND(log, objects, (int64_t **)NULL, log->num_objects_msgs, cap_o, firas_objects_t,
+             firas_objects_decode_guarded, ev);
+    else if (!strcmp(ev->channel, ch.world))
+      APPEND(log, worlds, (int64_t **)NULL, log->num_worlds, cap_w, firas_world_t,
+             firas_world_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
     lcm_eventlog_free_event(ev);
@@ -128,6 +134,12 @@ void firas_log_destroy(firas_log_t *log)
     firas_action_t_decode_cleanup(&log->actions[i]);
   for (int i = 0; i < log->num_action_statuses; i++)
     firas_action_status_t_decode_cleanup(&log->action_statuses[i]);
+  for (int i = 0; i < log->num_objects_msgs; i++)
+    firas_objects_t_decode_cleanup(&log->objects[i]);
+  for (int i = 0; i < log->num_worlds; i++)
+    firas_world_t_decode_cleanup(&log->worlds[i]);
+  free(log->objects);
+  free(log->worlds);
   free(log->states);
   free(log->state_wall_us);
   free(log->command_wall_us);

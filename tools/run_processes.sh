@@ -16,6 +16,7 @@
 #                     their defaults; the plant uses them in real time only)
 #   RUN_WALL_TIMEOUT  the mission's --wall-timeout (firas-decision), s
 #   RUN_STRATEGIC_ARGS  firas-strategic's own flags (--no-unlock, --full-field)
+#   RUN_EXECUTION_ARGS  firas-execution's own flags (--ignore-world, --world-ahead S)
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
 #                     (empty: /dev/null)
 #   RUN_SETSID        1: each process in a session of its own (setsid), so
@@ -35,7 +36,7 @@ RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   6    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     5    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
   'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_RT_ARGS-}'
-  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-}'
+  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-}'
   'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-}'
   'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT"'
 )

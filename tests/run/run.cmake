@@ -9,7 +9,7 @@ target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_run_fixture)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
-    arm7 wall trap path inside attitude clutter goal_near_object)
+    arm7 wall trap path inside attitude clutter goal_near_object moving)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
@@ -79,3 +79,13 @@ add_test(NAME run.random_scenes
   COMMAND ${FIRAS_NETNS} env FIRAS_BUILD_DIR=${CMAKE_BINARY_DIR}
           python3 ${CMAKE_SOURCE_DIR}/tools/random_scenes.py --seed 1 --count 36 --check)
 set_tests_properties(run.random_scenes PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+
+# The evolving world (issue 9): moving.json judged from its log (the truth
+# follows the scenario's motions, the field follows WORLD within a few
+# ticks), and the same run with execution ignoring WORLD touching the block.
+add_executable(test_evolving_world ${CMAKE_CURRENT_LIST_DIR}/test_evolving_world.c)
+target_link_libraries(test_evolving_world PRIVATE firas_run_fixture)
+add_test(NAME run.moving_world
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/moving_world.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/moving.json block)
+set_tests_properties(run.moving_world PROPERTIES TIMEOUT 240)

@@ -21,6 +21,8 @@
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
+#include "firas_objects_t.h"
+#include "firas_world_t.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -35,6 +37,8 @@ typedef struct {
   firas_exec_status_t *statuses; int num_statuses;
   firas_action_t *actions;       int num_actions;          /**< ACTION (decision) */
   firas_action_status_t *action_statuses; int num_action_statuses; /**< ACTION_STATUS (strategic) */
+  firas_objects_t *objects;      int num_objects_msgs;     /**< OBJECTS (plant: true poses) */
+  firas_world_t *worlds;         int num_worlds;           /**< WORLD (decision) */
   char *scenario_json;  /**< the scenario's text of the last SCENARIO message
                              (NUL-terminated), NULL if there is none */
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
@@ -45,7 +49,7 @@ typedef struct {
 /**
  * Loads every firas message on the channels named with `prefix` (NULL or
  * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION,
- * ACTION_STATUS and SCENARIO. Allocates the whole log.
+ * ACTION_STATUS, OBJECTS, WORLD and SCENARIO. Allocates the whole log.
  * @param path  an lcm-logger file
  * @param out   receives the log, owned by the caller (firas_log_destroy);
  *              NULL on error
