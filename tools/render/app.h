@@ -65,6 +65,8 @@ typedef struct job {
   const task_entry_t *task; /* owned by the app, never freed before the end */
   int have_status;
   status_sum_t st;
+  int have_objects;            /* the objects' poses (OBJECTS) at its state */
+  firas_object_poses_t objects;
   struct job *next;
 } job_t;
 
@@ -78,6 +80,10 @@ typedef struct {
   int have_last, n_last;
   int64_t last_utime, next_k;
   double last_q[FIRAS_MAX_JOINTS];
+  /* OBJECTS: the latest received, and the one of the last state (the
+   * plant sends a state's OBJECTS before the state) */
+  int have_objects, have_state_objects;
+  firas_object_poses_t objects, state_objects;
   job_t *pend_head, *pend_tail;
   int64_t invalid, out_of_order, num_states, last_state_ns;
   /* shared with the render thread */

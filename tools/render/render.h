@@ -21,6 +21,7 @@
 #include <stdio.h>
 
 #include "firas/model.h"
+#include "firas/motion.h"
 #include "firas/scenario.h"
 #include "firas/status.h"
 
@@ -124,6 +125,9 @@ typedef struct {
   double distance;               /**< its distance to the goal, m */
   int have_clearance;            /**< 1 if it reported objects */
   double min_clearance;          /**< smallest of its clearances, m */
+  /** The scenario objects' poses at the frame's state (OBJECTS): each drawn
+   *  displaced, an absent one not at all; NULL: as the scenario puts them. */
+  const firas_object_poses_t *objects;
 } rnd_frame_t;
 
 typedef struct rnd_scene rnd_scene_t;

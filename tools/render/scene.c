@@ -31,7 +31,9 @@ struct rnd_scene {
   firas_data_t *data;
   int num_objects;
   firas_object_t objects[FIRAS_MAX_OBJECTS];
-  GLuint floor_list, objects_list, hollow_list, envelopes_list, sphere_list, cylinder_list;
+  /* objects_list + o: object o (hollow or not), envelopes_list + o its
+   * envelopes: one list each, so that a frame can move or skip it */
+  GLuint floor_list, objects_list, envelopes_list, sphere_list, cylinder_list;
   GLuint link_lists[FIRAS_MAX_JOINTS];
   int envelopes;
   double *trail;
@@ -176,16 +178,16 @@ static void build_floor(rnd_scene_t *s)
 
 static firas_status_t build_world(rnd_scene_t *s, char *err, size_t err_len)
 {
-  s->objects_list = glGenLists(1);
-  s->hollow_list = glGenLists(1);
-  s->envelopes_list = glGenLists(1);
+  const int no = s->num_objects > 0 ? s->num_objects : 1;
+  s->objects_list = glGenLists(no);
+  s->envelopes_list = glGenLists(no);
   /* Solid objects, then those with voids (an enclosure), which are drawn
-   * translucent so that the arm inside them stays visible. */
+   * translucent so that the arm inside them stays visible (draw_objects). */
   for (int hollow = 0; hollow < 2; hollow++) {
-    glNewList(hollow ? s->hollow_list : s->objects_list, GL_COMPILE);
     for (int o = 0; o < s->num_objects; o++) {
       if ((s->objects[o].num_voids > 0) != hollow)
         continue;
+      glNewList(s->objects_list + (GLuint)o, GL_COMPILE);
       firas_mesh_t m = {0};
       static const GLubyte tint[4][3] = {
           {214, 140, 80}, {176, 150, 110}, {200, 110, 100}, {150, 160, 120}};
@@ -197,11 +199,11 @@ static firas_status_t build_world(rnd_scene_t *s, char *err, size_t err_len)
       }
       emit_mesh(&m);
       firas_mesh_free(&m);
+      glEndList();
     }
-    glEndList();
   }
-  glNewList(s->envelopes_list, GL_COMPILE);
   for (int o = 0; s->envelopes && o < s->num_objects; o++) {
+    glNewList(s->envelopes_list + (GLuint)o, GL_COMPILE);
     const firas_object_t *ob = &s->objects[o];
     for (int i = 0; i < ob->num_primitives; i++) {
       firas_mesh_t m = {0};
@@ -215,9 +217,29 @@ static firas_status_t build_world(rnd_scene_t *s, char *err, size_t err_len)
       emit_mesh(&m);
       firas_mesh_free(&m);
     }
+    glEndList();
   }
-  glEndList();
   return FIRAS_OK;
+}
+
+/* The objects whose list is `base + o` (solid, hollow or the envelopes),
+ * each where f's OBJECTS puts it (the scenario's pose without them);
+ * absent ones not at all. */
+static void draw_objects(const rnd_scene_t *s, const rnd_frame_t *f, GLuint base, int hollow)
+{
+  const firas_object_poses_t *p = f->objects;
+  for (int o = 0; o < s->num_objects; o++) {
+    if (base != s->envelopes_list && (s->objects[o].num_voids > 0) != hollow)
+      continue;
+    const int known = p && o < p->num_objects;
+    if (known && !p->present[o])
+      continue;
+    glPushMatrix();
+    if (known)
+      glTranslated(p->displacement[o][0], p->displacement[o][1], p->displacement[o][2]);
+    glCallList(base + (GLuint)o);
+    glPopMatrix();
+  }
 }
 
 /* ---- life cycle --------------------------------------------------------- */
@@ -500,15 +522,15 @@ static void draw_arm(const rnd_scene_t *s)
 }
 
 /* Translucent: hollow objects, then envelopes; blended, no depth writes. */
-static void draw_translucent(const rnd_scene_t *s)
+static void draw_translucent(const rnd_scene_t *s, const rnd_frame_t *f)
 {
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-  glCallList(s->hollow_list);
+  draw_objects(s, f, s->objects_list, 1);
   if (s->envelopes) {
     glColor4ub(90, 150, 230, 56);
-    glCallList(s->envelopes_list);
+    draw_objects(s, f, s->envelopes_list, 0);
   }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
@@ -622,9 +644,9 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
   begin_frame(s);
   glCallList(s->floor_list);
   glEnable(GL_LIGHTING);
-  glCallList(s->objects_list);
+  draw_objects(s, f, s->objects_list, 0);
   draw_arm(s);
-  draw_translucent(s);
+  draw_translucent(s, f);
   glDisable(GL_DEPTH_TEST); /* on top: trail, PSPs, markers */
   draw_trail(s);
   draw_psps(s, f);

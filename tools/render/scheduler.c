@@ -85,6 +85,8 @@ static int emit_frames_before(app_t *a, int64_t u, int inclusive)
     j->t_us = t;
     j->n = a->n_last;
     memcpy(j->q, a->last_q, sizeof(double) * (size_t)a->n_last);
+    if ((j->have_objects = a->have_state_objects))
+      j->objects = a->state_objects;
     if (a->pend_tail)
       a->pend_tail->next = j;
     else
@@ -114,6 +116,8 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
     else if (emit_frames_before(a, s.utime, 0))
       firas_proc_stop();
     a->have_last = 1;
+    if ((a->have_state_objects = a->have_objects))
+      a->state_objects = a->objects;
     a->n_last = s.num_joints;
     a->last_utime = s.utime;
     memcpy(a->last_q, s.q, sizeof(double) * (size_t)s.num_joints);
@@ -122,6 +126,25 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
     finalise_until(a, s.utime, 0);
   }
   firas_arm_state_t_decode_cleanup(&s);
+}
+
+/* OBJECTS: where the objects are (moving ones drawn there, absent ones not). */
+static void on_objects(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  app_t *a = user;
+  static firas_poses_msg_t m;
+  if (firas_objects_decode_fixed(rbuf->data, (int)rbuf->data_size, &m) != FIRAS_OK) {
+    a->invalid++;
+    return;
+  }
+  for (int i = 0; i < m.poses.num_objects; i++)
+    if (!firas_all_finite(m.poses.displacement[i], 3)) {
+      a->invalid++;
+      return;
+    }
+  a->objects = m.poses;
+  a->have_objects = 1;
 }
 
 static void on_task(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
@@ -229,12 +252,13 @@ static void on_scenario(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
 
 void rnd_sched_subscribe(app_t *a, lcm_t *lcm)
 {
-  lcm_subscription_t *subs[4] = {
+  lcm_subscription_t *subs[5] = {
       lcm_subscribe(lcm, a->o.proc.ch.arm_state, on_state, a),
       lcm_subscribe(lcm, a->o.proc.ch.exec_task, on_task, a),
       lcm_subscribe(lcm, a->o.proc.ch.exec_status, on_status, a),
-      lcm_subscribe(lcm, a->o.proc.ch.scenario, on_scenario, a)};
-  for (int i = 0; i < 4; i++)
+      lcm_subscribe(lcm, a->o.proc.ch.scenario, on_scenario, a),
+      lcm_subscribe(lcm, a->o.proc.ch.objects, on_objects, a)};
+  for (int i = 0; i < 5; i++)
     lcm_subscription_set_queue_capacity(subs[i], 0); /* 0: unbounded */
 }
 

@@ -136,7 +136,8 @@ static rnd_outcome_t draw_job(app_t *a, const firas_scenario_t *sc, rnd_scene_t 
     fail(a, RND_USER, err);
     return RND_USER;
   }
-  rnd_frame_t f = {.k = j->k, .utime = j->t_us, .num_joints = j->n, .q = j->q};
+  rnd_frame_t f = {.k = j->k, .utime = j->t_us, .num_joints = j->n, .q = j->q,
+                   .objects = j->have_objects ? &j->objects : NULL};
   if (j->task) {
     f.have_goal = 1;
     memcpy(f.goal, j->task->goal, sizeof f.goal);

@@ -223,6 +223,54 @@ START_TEST(tool_and_goal_pixels)
 }
 END_TEST
 
+/* A frame's OBJECTS: an object is drawn where they put it and not at all
+ * when absent (moving.json's block, rendered directly). */
+static void rgb_at(const unsigned char *rgb, int w, double px, double py, unsigned char out[3])
+{
+  const int x = (int)lround(px), y = (int)lround(py);
+  memcpy(out, rgb + 3 * ((size_t)y * (size_t)w + (size_t)x), 3);
+}
+
+START_TEST(moving_objects_drawn_where_they_are)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  load(FIRAS_SCENARIO_DIR "/moving.json", &sc, &m);
+  const int w = 320, h = 240;
+  rnd_camera_t cam;
+  ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+  rnd_scene_t *s;
+  char err[256];
+  ck_assert_msg(rnd_scene_create(&sc, &cam, w, h, 0, &s, err, sizeof err) == FIRAS_OK, "%s", err);
+  const double *rest = sc.objects[0].primitives[0].pose.xyz, d[3] = {-0.5, 0.8, 0.4};
+  const double there[3] = {rest[0] + d[0], rest[1] + d[1], rest[2] + d[2]};
+  double rx, ry, tx, ty;
+  ck_assert(rnd_project(&cam, w, h, rest, &rx, &ry) && rnd_project(&cam, w, h, there, &tx, &ty));
+  static firas_object_poses_t p;
+  memset(&p, 0, sizeof p);
+  p.num_objects = sc.num_objects;
+  for (int i = 0; i < sc.num_objects; i++)
+    p.present[i] = 1, p.quaternion[i][0] = 1;
+  unsigned char pix[3][2][3]; /* [as given, moved, absent][at rest, there] */
+  for (int c = 0; c < 3; c++) {
+    memcpy(p.displacement[0], d, sizeof d);
+    p.present[0] = c != 2;
+    rnd_frame_t f = {.k = c, .utime = 0, .num_joints = sc.num_joints, .q = sc.q0,
+                     .objects = c == 0 ? NULL : &p};
+    const unsigned char *rgb;
+    ck_assert_int_eq(rnd_scene_render(s, &f, &rgb), FIRAS_OK);
+    rgb_at(rgb, w, rx, ry, pix[c][0]);
+    rgb_at(rgb, w, tx, ty, pix[c][1]);
+  }
+  ck_assert(memcmp(pix[0][0], pix[1][0], 3) != 0); /* moved away from its rest pose */
+  ck_assert(memcmp(pix[1][0], pix[2][0], 3) == 0); /* ... where it is as absent */
+  ck_assert(memcmp(pix[1][1], pix[2][1], 3) != 0); /* drawn there, and not when absent */
+  ck_assert(memcmp(pix[0][1], pix[2][1], 3) == 0);
+  rnd_scene_destroy(s);
+  firas_model_destroy(m);
+}
+END_TEST
+
 int firas_test_args(int argc, char **argv, const char **only_case)
 {
   if (argc == 2 && !strcmp(argv[1], "unit")) {
@@ -240,6 +288,7 @@ int firas_test_args(int argc, char **argv, const char **only_case)
 
 const firas_tcase_t firas_tcases[] = {
     {"render", "unit", 60, NULL, NULL,
-     {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text)}},
+     {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text),
+      FIRAS_TEST(moving_objects_drawn_where_they_are)}},
     {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
     {NULL}};
