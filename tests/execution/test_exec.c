@@ -613,8 +613,22 @@ START_TEST(world_moves_the_field)
     }
   }
   ck_assert_int_eq(alloc_counter - allocs0, 0);
+  /* lockstep's wait: behind by more than 1 tick while the last WORLD moves,
+   * by more than the quiet period + 1 while it does not */
+  w = world_at(2000, 5000, d1, v1, 1);
+  exec_on_world(node, FIRAS_OK, &w);
+  ck_assert_int_eq(exec_world_behind(node, 2000 + EXEC_WORLD_SYNC_TICKS), 0);
+  ck_assert_int_eq(exec_world_behind(node, 2001 + EXEC_WORLD_SYNC_TICKS), 1);
+  w = world_at(2010, 5001, d1, zero, 1);
+  exec_on_world(node, FIRAS_OK, &w);
+  ck_assert_int_eq(exec_world_behind(node, 2010 + EXEC_WORLD_QUIET_TICKS), 0);
+  ck_assert_int_eq(exec_world_behind(node, 2011 + EXEC_WORLD_QUIET_TICKS), 1);
+  w = world_at(2020, 5002, d1, zero, 0); /* gone: a change, as a motion */
+  exec_on_world(node, FIRAS_OK, &w);
+  ck_assert_int_eq(exec_world_behind(node, 2022), 1);
   /* follow off: the task's geometry again at the next task */
   exec_set_world_options(node, 0, 0);
+  ck_assert_int_eq(exec_world_behind(node, 100000), 0); /* ignored: never waits */
   t = field_task(2, c);
   ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
   s = state_at(1300);
