@@ -7,6 +7,7 @@
  */
 #include <cJSON.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -63,6 +64,31 @@ static cJSON *prims(const firas_prim_spec_t *p, int n)
   return a;
 }
 
+static cJSON *motion(const firas_motion_spec_t *m)
+{
+  static const char *const kinds[] = {"none", "linear", "periodic", "waypoints"};
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "type", kinds[m->kind]);
+  cJSON_AddItemToObject(o, "velocity", vec(m->velocity, 3));
+  cJSON_AddNumberToObject(o, "start_s", m->start_s);
+  if (isfinite(m->duration_s))
+    cJSON_AddNumberToObject(o, "duration_s", m->duration_s);
+  else
+    cJSON_AddNullToObject(o, "duration_s");
+  cJSON_AddItemToObject(o, "axis", vec(m->axis, 3));
+  cJSON_AddNumberToObject(o, "amplitude", m->amplitude);
+  cJSON_AddNumberToObject(o, "period_s", m->period_s);
+  cJSON_AddNumberToObject(o, "phase", m->phase);
+  cJSON *w = cJSON_AddArrayToObject(o, "waypoints");
+  for (int k = 0; k < m->num_waypoints; k++) {
+    cJSON *p = cJSON_CreateObject();
+    cJSON_AddNumberToObject(p, "t", m->waypoint_t[k]);
+    cJSON_AddItemToObject(p, "xyz", vec(m->waypoint_d[k], 3));
+    cJSON_AddItemToArray(w, p);
+  }
+  return o;
+}
+
 static cJSON *object(const firas_object_spec_t *ob)
 {
   cJSON *o = cJSON_CreateObject();
@@ -72,6 +98,9 @@ static cJSON *object(const firas_object_spec_t *ob)
   cJSON_AddNumberToObject(o, "eta", ob->eta);
   cJSON_AddNumberToObject(o, "influence", ob->influence);
   cJSON_AddStringToObject(o, "contact", ob->contact == FIRAS_CONTACT_SENSED ? "sensed" : "physical");
+  cJSON_AddItemToObject(o, "motion", motion(&ob->motion));
+  cJSON_AddNumberToObject(o, "appears_at", ob->appears_at);
+  cJSON_AddNumberToObject(o, "disappears_at", ob->disappears_at);
   return o;
 }
 
