@@ -72,6 +72,11 @@ struct exec_node {
   /* the evolving world: the last WORLD taken (exec_on_world), how far its
    * observation may be extrapolated, and what the last tick applied */
   int have_world, follow_world, world_moving;
+  /* lockstep's wait for WORLD (exec_hold): the state held, since when */
+  int holding, world_late;
+  exec_arm_state_t held;
+  firas_status_t held_rc;
+  int64_t held_ns;
   double world_ahead_max_s;
   firas_poses_msg_t world;
   int64_t applied_version, applied_tick;
@@ -428,7 +433,32 @@ int exec_on_world(exec_node_t *nd, firas_status_t rc, const firas_poses_msg_t *w
   nd->world_moving = moving;
   nd->world = *w;
   nd->have_world = 1;
+  nd->world_late = 0;
   return 1;
+}
+
+int exec_hold(exec_node_t *nd, firas_status_t rc, const exec_arm_state_t *st, int64_t now_ns)
+{
+  if (nd->holding)
+    return 1;
+  if (nd->world_late || rc != FIRAS_OK || !exec_world_behind(nd, st->tick))
+    return 0;
+  nd->held = *st, nd->held_rc = rc, nd->held_ns = now_ns, nd->holding = 1;
+  return 1;
+}
+
+const exec_arm_state_t *exec_release(exec_node_t *nd, int64_t now_ns, firas_status_t *rc)
+{
+  if (!nd->holding)
+    return NULL;
+  if (exec_world_behind(nd, nd->held.tick)) {
+    if (now_ns - nd->held_ns <= EXEC_WORLD_WAIT_NS)
+      return NULL;
+    nd->world_late = 1; /* decision slow or gone: answer as it is */
+  }
+  nd->holding = 0;
+  *rc = nd->held_rc;
+  return &nd->held;
 }
 
 int exec_world_behind(const exec_node_t *nd, int64_t tick)

@@ -167,8 +167,19 @@ int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t 
  * WORLD is ignored. */
 #define EXEC_WORLD_SYNC_TICKS 1
 #define EXEC_WORLD_QUIET_TICKS 11
-#define EXEC_WORLD_WAIT_NS 10000000LL
+#define EXEC_WORLD_WAIT_NS 5000000LL
 int exec_world_behind(const exec_node_t *node, int64_t tick);
+/* The wait itself, on the thread of exec_on_state (main.c only moves the
+ * bytes). exec_hold: in lockstep, a state (rc: its decode status) with
+ * WORLD behind is held (copied; 1), unless a wait was in vain since the
+ * last WORLD; while one is held every state is (the plant offering it
+ * again: 1, ignored); else 0: answer it now. exec_release: the held state
+ * to answer now (rc its status), or NULL: once WORLD caught up (call it
+ * after exec_on_world), or after EXEC_WORLD_WAIT_NS of wall time (then no
+ * state waits again until a WORLD arrives). Never allocate. */
+int exec_hold(exec_node_t *node, firas_status_t rc, const exec_arm_state_t *st,
+              int64_t now_ns);
+const exec_arm_state_t *exec_release(exec_node_t *node, int64_t now_ns, firas_status_t *rc);
 /* follow 0: WORLD is ignored (the field stays at the task's geometry: a
  * test's negative control); ahead_max_s <= 0: no extrapolation. */
 void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);

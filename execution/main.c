@@ -44,11 +44,6 @@ typedef struct {
   int lockstep;          /* --lockstep: a state waits for a set-up */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */
-  /* lockstep: a state held until WORLD catches up (exec_world_behind) */
-  int holding, world_late; /* late: waited in vain, not again until a WORLD */
-  exec_arm_state_t held;
-  firas_status_t held_rc;
-  int64_t held_ns;
 } app_t;
 
 static void publish(app_t *a, int mask)
@@ -86,27 +81,26 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   exec_arm_state_t st;
   firas_status_t rc =
       firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
-  if (a->holding) /* lockstep: the plant offers the held state again */
-    return;
-  if (a->lockstep && !a->world_late && rc == FIRAS_OK &&
-      exec_world_behind(a->node, st.tick)) {
-    a->held = st, a->held_rc = rc, a->held_ns = firas_wall_ns(), a->holding = 1;
-    return; /* answered when WORLD catches up (on_world) or after EXEC_WORLD_WAIT_NS */
-  }
-  answer(a, rc, &st);
+  if (!(a->lockstep && exec_hold(a->node, rc, &st, firas_wall_ns())))
+    answer(a, rc, &st); /* else once WORLD catches up (release_held) */
+}
+
+/* Lockstep: the state held for WORLD, when it is to be answered. */
+static void release_held(app_t *a)
+{
+  firas_status_t rc;
+  const exec_arm_state_t *st = exec_release(a->node, firas_wall_ns(), &rc);
+  if (st)
+    answer(a, rc, st);
 }
 
 static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
 {
   static firas_poses_msg_t w; /* fixed storage: nothing allocates */
   (void)channel;
-  app_t *app = a;
-  exec_on_world(app->node, firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w);
-  app->world_late = 0;
-  if (app->holding && !exec_world_behind(app->node, app->held.tick)) {
-    app->holding = 0;
-    answer(app, app->held_rc, &app->held);
-  }
+  exec_on_world(((app_t *)a)->node,
+                firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w);
+  release_held(a);
 }
 
 static void on_task(const lcm_recv_buf_t *rbuf, const char *channel,
@@ -150,10 +144,7 @@ static firas_status_t run(const firas_proc_t *p, const firas_scenario_t *sc,
           sc->num_joints, sc->sim.dt_s, p->prefix);
   while (st == FIRAS_OK && !firas_proc_stopping()) {
     st = firas_proc_handle(p, a->lcm, 2, NULL);
-    if (a->holding && firas_wall_ns() - a->held_ns > EXEC_WORLD_WAIT_NS) {
-      a->holding = 0, a->world_late = 1; /* decision slow or gone: answer as it is */
-      answer(a, a->held_rc, &a->held);
-    }
+    release_held(a); /* a state held for WORLD too long */
   }
   task_worker_stop(a->worker);
   lcm_destroy(a->lcm);

@@ -626,6 +626,30 @@ START_TEST(world_moves_the_field)
   w = world_at(2020, 5002, d1, zero, 0); /* gone: a change, as a motion */
   exec_on_world(node, FIRAS_OK, &w);
   ck_assert_int_eq(exec_world_behind(node, 2022), 1);
+  /* the wait: held while behind, released when WORLD catches up, or after
+   * EXEC_WORLD_WAIT_NS (then no wait until the next WORLD) */
+  firas_status_t rc = FIRAS_ERR_IO;
+  s = state_at(2030);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 1000), 1);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 1001), 1); /* offered again */
+  ck_assert_ptr_null(exec_release(node, 2000, &rc));
+  w = world_at(2029, 5003, d1, v1, 1);
+  exec_on_world(node, FIRAS_OK, &w);
+  const exec_arm_state_t *h = exec_release(node, 3000, &rc);
+  ck_assert_ptr_nonnull(h);
+  ck_assert_int_eq(h->tick, 2030);
+  ck_assert_int_eq(rc, FIRAS_OK);
+  ck_assert_ptr_null(exec_release(node, 3001, &rc)); /* nothing held */
+  s = state_at(2032);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 10000), 1);
+  ck_assert_ptr_null(exec_release(node, 10000 + EXEC_WORLD_WAIT_NS, &rc));
+  ck_assert_ptr_nonnull(exec_release(node, 10001 + EXEC_WORLD_WAIT_NS, &rc));
+  s = state_at(2033); /* late: no wait */
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 20000000), 0);
+  exec_on_world(node, FIRAS_OK, &w);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 20000001), 1); /* a WORLD: waits again */
+  ck_assert_ptr_nonnull(exec_release(node, 40000000, &rc));
+  ck_assert_int_eq(exec_hold(node, FIRAS_ERR_SIZE, &s, 40000001), 0); /* undecodable: at once */
   /* follow off: the task's geometry again at the next task */
   exec_set_world_options(node, 0, 0);
   ck_assert_int_eq(exec_world_behind(node, 100000), 0); /* ignored: never waits */
