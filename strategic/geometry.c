@@ -115,7 +115,9 @@ firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w)
   memset(w, 0, sizeof *w);
   w->num_objects = sc->num_objects;
   for (int i = 0; i < sc->num_objects; i++) {
-    w->present[i] = 1;
+    /* before any WORLD: the scenario's word for t = 0 (an object that
+     * appears later is not there yet) */
+    firas_object_motion_at(&sc->objects[i], 0.0, NULL, NULL, &w->present[i]);
     firas_status_t st = build_object(&sc->objects[i], i, w);
     if (st != FIRAS_OK)
       return st;

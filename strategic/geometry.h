@@ -38,7 +38,7 @@ typedef struct {
 } strat_world_t;
 
 /* Builds `w` (caller's storage, ~1 MB: static or heap) from the scenario's
- * objects. Allocates only while meshing (freed before it returns).
+ * objects, each present as the scenario says for t = 0 (until a WORLD). Allocates only while meshing (freed before it returns).
  * FIRAS_OK; FIRAS_ERR_INVALID_ARG (an object the model refuses);
  * FIRAS_ERR_NOMEM. */
 firas_status_t strat_world_build(const firas_scenario_t *sc, strat_world_t *w);

@@ -97,6 +97,37 @@ START_TEST(field_follows_the_world)
 }
 END_TEST
 
+/* An object that appears and disappears near the arm is in strategic's
+ * active set only while present (ACTION_STATUS), and is in it for a while:
+ * the presence reached the level that selects. */
+START_TEST(presence_reaches_the_active_set)
+{
+  if (expect_contact)
+    return;
+  const double slack_s = 0.2; /* WORLD, a selection period, a status period */
+  for (int i = 0; i < sc.num_objects; i++) {
+    const firas_object_spec_t *o = &sc.objects[i];
+    if (o->appears_at <= 0 || o->disappears_at <= 0)
+      continue;
+    int active_inside = 0;
+    for (int k = 0; k < lg->num_action_statuses; k++) {
+      const firas_action_status_t *st = &lg->action_statuses[k];
+      const double t = st->utime * 1e-6;
+      for (int a = 0; a < st->num_active; a++) {
+        if (st->active[a] != i)
+          continue;
+        ck_assert_msg(t >= o->appears_at && t <= o->disappears_at + slack_s,
+                      "%s active at %.3f s, present [%g, %g) s", o->name, t, o->appears_at,
+                      o->disappears_at);
+        active_inside++;
+      }
+    }
+    printf("%s: active in %d ACTION_STATUS while present\n", o->name, active_inside);
+    ck_assert_msg(active_inside > 0, "%s never active while present", o->name);
+  }
+}
+END_TEST
+
 /* --expect-contact OBJECT: the plant saw the arm touch OBJECT. */
 START_TEST(arm_touched_the_object)
 {
@@ -142,5 +173,6 @@ int firas_test_args(int argc, char **argv, const char **only_case)
 const firas_tcase_t firas_tcases[] = {
     {"world", "from_log", 60, setup, teardown,
      {FIRAS_TEST(truth_follows_the_scenario), FIRAS_TEST(world_relays_the_observations),
-      FIRAS_TEST(field_follows_the_world), FIRAS_TEST(arm_touched_the_object)}},
+      FIRAS_TEST(field_follows_the_world), FIRAS_TEST(presence_reaches_the_active_set),
+      FIRAS_TEST(arm_touched_the_object)}},
     {NULL}};
