@@ -105,6 +105,7 @@ START_TEST(presence_reaches_the_active_set)
   if (expect_contact)
     return;
   const double slack_s = 0.2; /* WORLD, a selection period, a status period */
+  const double early_s = 0.01; /* a status stamped with the state before the WORLD */
   for (int i = 0; i < sc.num_objects; i++) {
     const firas_object_spec_t *o = &sc.objects[i];
     if (o->appears_at <= 0 || o->disappears_at <= 0)
@@ -116,7 +117,7 @@ START_TEST(presence_reaches_the_active_set)
       for (int a = 0; a < st->num_active; a++) {
         if (st->active[a] != i)
           continue;
-        ck_assert_msg(t >= o->appears_at && t <= o->disappears_at + slack_s,
+        ck_assert_msg(t >= o->appears_at - early_s && t <= o->disappears_at + slack_s,
                       "%s active at %.3f s, present [%g, %g) s", o->name, t, o->appears_at,
                       o->disappears_at);
         active_inside++;
