@@ -163,7 +163,8 @@ int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t 
  * EXEC_WORLD_SYNC_TICKS while the last WORLD showed a motion (else by more
  * than EXEC_WORLD_QUIET_TICKS, OBJECTS' quiet period and one), so that the
  * caller lets WORLD catch up before answering the state (at most
- * EXEC_WORLD_WAIT_NS of wall time, main.c); 0 before any WORLD or when
+ * EXEC_WORLD_WAIT_NS of wall time; main.c asks only when the scenario has
+ * an object that evolves); 0 before any WORLD or when
  * WORLD is ignored. */
 #define EXEC_WORLD_SYNC_TICKS 1
 #define EXEC_WORLD_QUIET_TICKS 11

@@ -42,6 +42,7 @@ typedef struct {
   exec_node_t *node;
   task_worker_t *worker; /* sets tasks up off the tick */
   int lockstep;          /* --lockstep: a state waits for a set-up */
+  int wait_world;        /* ... and for WORLD, when the scenario's world evolves */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */
 } app_t;
@@ -81,7 +82,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   exec_arm_state_t st;
   firas_status_t rc =
       firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
-  if (!(a->lockstep && exec_hold(a->node, rc, &st, firas_wall_ns())))
+  if (!(a->wait_world && exec_hold(a->node, rc, &st, firas_wall_ns())))
     answer(a, rc, &st); /* else once WORLD catches up (release_held) */
 }
 
@@ -189,6 +190,8 @@ int main(int argc, char **argv)
   st = exec_node_create(model, &copt, (int)status_every, stderr, &a.node);
   if (st == FIRAS_OK)
     exec_set_world_options(a.node, !ignore_world, world_ahead);
+  for (int i = 0; i < sc.num_objects; i++) /* a still world: nothing to wait for */
+    a.wait_world |= a.lockstep && firas_object_evolves(&sc.objects[i]);
   if (st != FIRAS_OK)
     fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
   else
