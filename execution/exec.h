@@ -144,6 +144,47 @@ const firas_exec_status_t *exec_node_status(const exec_node_t *node);
  * FIRAS_CONTROL_FAR when no tick ran). num_objects is the current task's.
  */
 
+/*
+ * The evolving world. A WORLD (decoded without allocating: rc is
+ * firas_world_decode_fixed's status) is checked (present 0/1, finite
+ * displacements and velocities, version >= 1, tick not older than the last
+ * WORLD's; else counted, logged, 0) and kept (1). From then on every
+ * ARM_STATE first places the current field's objects where it says
+ * (firas_control_follow_world, by each object's object_id): its
+ * observation extrapolated with the velocity to the state's utime, by at
+ * most EXEC_WORLD_AHEAD_MAX_S (the latency left is then the extrapolation's
+ * error, not the message's age). EXEC_STATUS carries the WORLD version and
+ * observation tick the field of its tick used. Never allocates.
+ */
+#define EXEC_WORLD_AHEAD_MAX_S 0.05
+int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t *world);
+/* Lockstep (the plant waits for execution, not for decision's WORLD): 1
+ * when the WORLD held is older than state `tick` by more than
+ * EXEC_WORLD_SYNC_TICKS while the last WORLD showed a motion (else by more
+ * than EXEC_WORLD_QUIET_TICKS, OBJECTS' quiet period and one), so that the
+ * caller lets WORLD catch up before answering the state (at most
+ * EXEC_WORLD_WAIT_NS of wall time; main.c asks only when the scenario has
+ * an object that evolves); 0 before any WORLD or when
+ * WORLD is ignored. */
+#define EXEC_WORLD_SYNC_TICKS 1
+#define EXEC_WORLD_QUIET_TICKS 11
+#define EXEC_WORLD_WAIT_NS 5000000LL
+int exec_world_behind(const exec_node_t *node, int64_t tick);
+/* The wait itself, on the thread of exec_on_state (main.c only moves the
+ * bytes). exec_hold: in lockstep, a state (rc: its decode status) with
+ * WORLD behind is held (copied; 1), unless a wait was in vain since the
+ * last WORLD; while one is held every state is (the plant offering it
+ * again: 1, ignored); else 0: answer it now. exec_release: the held state
+ * to answer now (rc its status), or NULL: once WORLD caught up (call it
+ * after exec_on_world), or after EXEC_WORLD_WAIT_NS of wall time (then no
+ * state waits again until a WORLD arrives). Never allocate. */
+int exec_hold(exec_node_t *node, firas_status_t rc, const exec_arm_state_t *st,
+              int64_t now_ns);
+const exec_arm_state_t *exec_release(exec_node_t *node, int64_t now_ns, firas_status_t *rc);
+/* follow 0: WORLD is ignored (the field stays at the task's geometry: a
+ * test's negative control); ahead_max_s <= 0: no extrapolation. */
+void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);
+
 /* Last control info (valid once a command was sent). */
 const firas_control_info_t *exec_node_info(const exec_node_t *node);
 
