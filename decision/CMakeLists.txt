@@ -19,10 +19,15 @@ target_link_libraries(firas_planner PUBLIC firas_model PRIVATE ${FIRAS_OMPL_LIBR
 # level, each followed through its ACTION_STATUS. Its logic without the bus
 # (mission_node.c, private to decision/ and the tests) and the process that
 # moves the bytes (main.c).
-add_library(firas_mission_node STATIC mission_node.c)
+# mission_node.c: the sequence; mission_retry.c: what a failed action
+# leads to; mission_report.c: the lines and MISSION_STATUS;
+# mission_journal.c: the journal a restart resumes from; replan.c: the
+# global planner's path as via-points.
+add_library(firas_mission_node STATIC mission_node.c mission_retry.c mission_report.c
+  mission_journal.c replan.c)
 target_include_directories(firas_mission_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_mission_node PROPERTIES FIRAS_PRIVATE_TO decision)
-target_link_libraries(firas_mission_node PUBLIC firas_model firas_lcmtypes m)
+target_link_libraries(firas_mission_node PUBLIC firas_model firas_lcmtypes firas_planner m)
 
 add_executable(firas-decision main.c)
 target_link_libraries(firas-decision PRIVATE firas_mission_node firas_proc)

@@ -1,10 +1,10 @@
 /*
- * firas-decision: the mission, one level above strategic: sends the
- * scenario's plan as one ACTION per op and follows each through its
- * ACTION_STATUS until DONE (next op), LOCKED or FAILED (the mission fails).
- * The logic (when to publish, each op's outcome) is in mission_node.c;
- * this file parses flags and moves bytes. One line per op outcome and one
- * for the mission on stdout.
+ * firas-decision: the mission, one level above strategic (docs/decision.md):
+ * the scenario's plan as one ACTION at a time, retries, the failure
+ * policy, global replanning of the locks strategic hands up, MISSION_STATUS
+ * and the journal it resumes from. The logic is in mission_node.c and
+ * replan.c; this file parses flags and moves bytes. One line per action's
+ * end and one for the mission on stdout.
  * Exit: 0 every op done, 1 the mission failed, 2 usage error.
  */
 #include <lcm/lcm.h>
@@ -14,19 +14,24 @@
 #include "firas/guard.h"
 #include "firas/proc.h"
 #include "mission_node.h"
+#include "replan.h"
 
 static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                      [--wall-timeout S] [--help]\n"
+    "                      [--wall-timeout S] [--journal FILE] [--help]\n"
     "  --scenario FILE    scenario JSON: its plan is the mission\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --wall-timeout S   give up after S s of wall time (default 300)\n"
+    "  --journal FILE     write the mission's state there after every change;\n"
+    "                     resume from it if it exists (a restart)\n"
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
 typedef struct {
   mission_node_t *node;
+  const firas_scenario_t *sc;
+  replan_t *replan;
   firas_drop_log_t drops; /* messages that could not be decoded */
 } app_t;
 
@@ -47,11 +52,25 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
   firas_action_status_t_decode_cleanup(&m);
 }
 
+/* The replan hook: the planner among the objects decision knows of (the
+ * scenario's; the world as observed once decision keeps one). */
+static firas_status_t replan(void *user, const double *q, const double goal[3],
+                             replan_result_t *out)
+{
+  const app_t *a = user;
+  replan_options_t o = replan_options_default();
+  o.time_limit_s = a->sc->mission.plan_time_s;
+  o.margin_m = a->sc->mission.plan_margin_m;
+  return replan_plan(a->replan, a->sc->objects, a->sc->num_objects, q, goal, &o, out);
+}
+
 /* The mission on the bus until it is over. */
 static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node)
 {
   for (;;) {
     int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
+    if (a & MISSION_PUBLISH_STATUS)
+      firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
     if (a & MISSION_DONE)
       return;
     if (a & MISSION_PUBLISH)
@@ -63,11 +82,11 @@ static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node)
 
 int main(int argc, char **argv)
 {
-  double wall_timeout = 300;
+  mission_options_t o = mission_options_default();
   const firas_flag_t flags[] = {
-      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &wall_timeout,
-       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
-       .expected = "seconds > 0"},
+      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &o.wall_timeout_s,
+       .min = 0, .max = HUGE_VAL, .min_exclusive = 1, .expected = "seconds > 0"},
+      {.name = "journal", .kind = FIRAS_FLAG_STRING, .out = &o.journal},
       {0}};
   const firas_proc_spec_t spec = {
       .program = "firas-decision", .usage = usage, .flags = flags,
@@ -77,26 +96,34 @@ int main(int argc, char **argv)
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
-  lcm_t *lcm = NULL;
-  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
-    return firas_proc_exit_code(st);
-  /* The mission's wall clock starts now, as the bus opens. */
-  mission_node_t *node = NULL;
-  st = mission_node_create(&sc, wall_timeout, firas_wall_ns(), stdout, stderr,
-                           &node);
-  if (st != FIRAS_OK) {
-    fprintf(stderr, "firas-decision: the plan does not fit ACTION messages\n");
-    lcm_destroy(lcm);
+  app_t a = {.sc = &sc, .drops = {.program = "firas-decision", .log = stderr}};
+  if ((st = replan_create(&sc, &a.replan)) != FIRAS_OK) {
+    fprintf(stderr, "firas-decision: the global planner: %s\n", firas_strerror(st));
     return firas_proc_exit_code(st);
   }
-  app_t a = {.node = node, .drops = {.program = "firas-decision", .log = stderr}};
-  lcm_subscription_t *sub =
-      lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
+  lcm_t *lcm = NULL;
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK) {
+    replan_destroy(a.replan);
+    return firas_proc_exit_code(st);
+  }
+  /* The mission's wall clock starts now, as the bus opens. */
+  o.start_ns = firas_wall_ns();
+  o.replan = replan, o.replan_user = &a;
+  st = mission_node_create(&sc, &o, &a.node);
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-decision: the plan does not fit ACTION messages, or the "
+            "journal is not this plan's\n");
+    lcm_destroy(lcm);
+    replan_destroy(a.replan);
+    return firas_proc_exit_code(st);
+  }
+  lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
   firas_proc_signals(0);
-  run(&p, lcm, node);
-  int failed = mission_node_failed(node);
+  run(&p, lcm, a.node);
+  int failed = mission_node_failed(a.node);
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
-  mission_node_destroy(node);
+  mission_node_destroy(a.node);
+  replan_destroy(a.replan);
   return failed ? 1 : 0;
 }

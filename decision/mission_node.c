@@ -1,5 +1,7 @@
-/* firas-decision's logic (mission_node.h): no LCM here. */
-#include "mission_node.h"
+/* firas-decision's logic (mission_node.h): no LCM here. The lines and the
+ * MISSION_STATUS are written by mission_report.c, the journal by
+ * mission_journal.c. */
+#include "mission_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -7,43 +9,23 @@
 
 #include "firas/action.h"
 #include "firas/bus.h"
-#include "firas_unlock_attempt_t.h"
 
 #define FIRST_REPUBLISH_NS 50000000LL /* until a status carries the action */
 #define REPUBLISH_NS 250000000LL      /* then */
+#define STATUS_PERIOD_NS 1000000000LL /* MISSION_STATUS at least this often */
 #define SILENT_NOTE_NS 2000000000LL   /* a log line after this much silence */
-#define KINDS_KEPT 16                 /* attempt kinds named in a line */
-#define HOLDING_KEPT 8                /* holding objects named in a line */
-#define DETAIL_LEN 256
+#define HOLD_TIMEOUT_MARGIN_S 10.0    /* the hold policy's HOLD: timeout - hold_s */
+#define HOLD_TOLERANCE_MIN_M 0.01     /* ... and its tolerance at least */
 
-/* What the latest status of the current action said (no pointers). */
-typedef struct {
-  int seen;                 /* a status carried the action_id */
-  int fresh;                /* new since the node looked */
-  int64_t utime;
-  int8_t state, reason;
-  char detail[DETAIL_LEN];
-  double distance;
-  int32_t num_attempts;
-  int8_t kinds[KINDS_KEPT];
-  int32_t num_holding;
-  int32_t holding[HOLDING_KEPT];
-} seen_t;
+mission_options_t mission_options_default(void)
+{
+  return (mission_options_t){.wall_timeout_s = 300, .out = stdout, .log = stderr};
+}
 
-struct mission_node {
-  const firas_scenario_t *sc;
-  FILE *out, *log;
-  int64_t wall_end;
-  int op;                   /* current op; sc->num_ops once over */
-  int done, failed;
-  int64_t latest_utime;     /* the latest sim time of any status, us */
-  firas_action_t action;
-  firas_action_storage_t storage;
-  seen_t s;
-  int64_t next_pub;
-  int64_t op_start_ns;      /* wall time of the op's first poll (-1: none yet) */
-  int silence_noted;
-};
+int64_t mission_action_id(int op, int attempt) /* attempt 1, 2, ...; 999: hold */
+{
+  return (int64_t)(op + 1) * MISSION_IDS_PER_OP + attempt;
+}
 
 void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
 {
@@ -52,6 +34,8 @@ void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
   if (nd->done || m->action_id != nd->action.action_id)
     return;
   seen_t *s = &nd->s;
+  if (!s->seen && nd->op < nd->sc->num_ops && nd->op_start[nd->op] < 0)
+    nd->op_start[nd->op] = m->utime, nd->changed = 1;
   s->seen = s->fresh = 1;
   s->utime = m->utime;
   s->state = m->state;
@@ -61,6 +45,11 @@ void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
     if ((unsigned char)*c < 0x20)
       *c = ' ';
   s->distance = m->distance;
+  memcpy(s->tool, m->tool, sizeof s->tool);
+  s->path_index = m->path_index;
+  s->num_q = m->q && m->num_joints == nd->sc->num_joints ? m->num_joints : 0;
+  if (s->num_q)
+    memcpy(s->q, m->q, (size_t)s->num_q * sizeof *s->q);
   s->num_attempts = m->attempts && m->num_attempts > 0 ? m->num_attempts : 0;
   for (int i = 0; i < s->num_attempts && i < KINDS_KEPT; i++)
     s->kinds[i] = m->attempts[i].kind;
@@ -69,120 +58,138 @@ void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
     s->holding[i] = m->holding[i];
 }
 
-/* The action of op nd->op (id op + 1); 0 on success. */
-static int start_op(mission_node_t *nd)
+/* The action in force becomes nd->work under a new id; 0 on success. */
+int mission_send(mission_node_t *nd, int64_t id)
 {
-  const firas_plan_op_t *op = &nd->sc->plan[nd->op];
-  if (firas_action_from_op(op, nd->op + 1, nd->sc->num_joints, &nd->storage,
+  if (firas_action_from_op(&nd->work, id, nd->sc->num_joints, &nd->storage,
                            &nd->action) != FIRAS_OK)
     return -1;
   memset(&nd->s, 0, sizeof nd->s);
   nd->next_pub = 0;
   nd->op_start_ns = -1;
   nd->silence_noted = 0;
+  nd->changed = 1;
   return 0;
 }
 
-
-/* ", 2 unlocking attempts (gain weighting, intermediate point)" and, when
- * the status names them, ", held by \"wall\"" into buf. */
-static void attempts_text(const mission_node_t *nd, char *buf, size_t n)
+/* Op nd->op's first action; 0 on success. */
+static int start_op(mission_node_t *nd)
 {
-  const seen_t *s = &nd->s;
-  size_t k = 0;
-  if (s->num_attempts == 0)
-    k += (size_t)snprintf(buf, n, ", no unlocking attempt");
-  else
-    k += (size_t)snprintf(buf, n, ", %d unlocking attempt%s (", (int)s->num_attempts,
-                          s->num_attempts == 1 ? "" : "s");
-  for (int i = 0; i < s->num_attempts && i < KINDS_KEPT && k < n; i++)
-    k += (size_t)snprintf(buf + k, n - k, "%s%s", i ? ", " : "", firas_unlock_kind_name(s->kinds[i]));
-  if (s->num_attempts > KINDS_KEPT && k < n)
-    k += (size_t)snprintf(buf + k, n - k, ", ...");
-  if (s->num_attempts > 0 && k < n)
-    k += (size_t)snprintf(buf + k, n - k, ")");
-  for (int i = 0; i < s->num_holding && i < HOLDING_KEPT && k < n; i++) {
-    const int o = s->holding[i];
-    const char *pre = i ? ", " : ", held by ";
-    if (o >= 0 && o < nd->sc->num_objects)
-      k += (size_t)snprintf(buf + k, n - k, "%s\"%s\"", pre, nd->sc->objects[o].name);
-    else
-      k += (size_t)snprintf(buf + k, n - k, "%sobject %d", pre, o);
-  }
+  nd->work = nd->sc->plan[nd->op];
+  nd->op_state[nd->op] = FIRAS_MISSION_STATUS_T_OP_RUNNING;
+  nd->op_attempts[nd->op] = 1;
+  return mission_send(nd, mission_action_id(nd->op, 1));
 }
 
-/* "op 2/3 path goal [x y z] (4 points)" */
-static void op_text(const mission_node_t *nd, char *buf, size_t n)
+/* The mission is over. */
+static void end_mission(mission_node_t *nd, int8_t outcome)
 {
-  static const char *const names[] = {"move", "path", "hold"};
-  const firas_plan_op_t *op = &nd->sc->plan[nd->op];
-  int k = snprintf(buf, n, "op %d/%d %s goal [%g %g %g]", nd->op + 1,
-                   nd->sc->num_ops, names[op->op], op->goal[0], op->goal[1],
-                   op->goal[2]);
-  if (k < 0 || (size_t)k >= n)
-    return;
-  if (op->op == FIRAS_OP_PATH)
-    snprintf(buf + k, n - (size_t)k, " (%d point%s)", op->num_path,
-             op->num_path == 1 ? "" : "s");
-  else if (op->op == FIRAS_OP_HOLD)
-    snprintf(buf + k, n - (size_t)k, " for %g s", op->hold_s);
+  nd->outcome = outcome;
+  nd->done = 1;
+  nd->changed = 1;
+  mission_report_mission(nd);
 }
 
-/* The op's line; outcome NULL: the state and reason of its last status. */
-static void report(const mission_node_t *nd, const char *outcome)
+/* The next op, or the end of the mission. */
+static void next_op(mission_node_t *nd)
 {
-  const seen_t *s = &nd->s;
-  char what[160], tail[512], state[64];
-  op_text(nd, what, sizeof what);
-  if (!s->seen) {
-    fprintf(nd->out, "%s: %s, no status for action %lld (is firas-strategic "
-            "running?)\n", what, outcome, (long long)nd->action.action_id);
-  } else {
-    attempts_text(nd, tail, sizeof tail);
-    if (outcome)
-      snprintf(state, sizeof state, "%s (last state %s %s)", outcome,
-               firas_action_state_name(s->state), firas_action_reason_name(s->reason));
-    else
-      snprintf(state, sizeof state, "%s %s", firas_action_state_name(s->state),
-               firas_action_reason_name(s->reason));
-    fprintf(nd->out, "%s: %s%s%s%s at sim %.3f s, distance %.3g mm%s\n", what, state,
-            s->detail[0] ? " \"" : "", s->detail, s->detail[0] ? "\"" : "",
-            s->utime * 1e-6, s->distance * 1e3, tail);
-  }
-}
-
-/* The op ends: its line, then the next op or the end of the mission. */
-static void finish(mission_node_t *nd, const char *outcome, int ok)
-{
-  report(nd, outcome);
-  const int n = nd->sc->num_ops;
-  if (!ok) {
-    char why[64];
-    if (outcome)
-      snprintf(why, sizeof why, "%s", outcome);
-    else
-      snprintf(why, sizeof why, "%s %s", firas_action_state_name(nd->s.state),
-               firas_action_reason_name(nd->s.reason));
-    fprintf(nd->out, "mission FAILED at op %d/%d: %s\n", nd->op + 1, n, why);
-    nd->failed = nd->done = 1;
-  } else if (++nd->op >= n) {
-    fprintf(nd->out, "mission DONE: %d/%d ops\n", n, n);
-    nd->done = 1;
-  } else if (start_op(nd) != 0) {
+  if (++nd->op < nd->sc->num_ops) {
+    if (start_op(nd) == 0)
+      return;
     fprintf(nd->log, "firas-decision: plan[%d] does not fit an ACTION\n", nd->op);
-    nd->failed = nd->done = 1;
+    nd->failed_op = nd->failed_op < 0 ? nd->op : nd->failed_op;
   }
-  fflush(nd->out);
+  end_mission(nd, nd->failed_op < 0 ? FIRAS_MISSION_STATUS_T_OUTCOME_DONE
+                                    : FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
+}
+
+/* The hold policy's action: a HOLD at the tool point of the last status. */
+static void start_hold(mission_node_t *nd)
+{
+  const firas_plan_op_t *op = &nd->sc->plan[nd->op];
+  memset(&nd->work, 0, sizeof nd->work);
+  nd->work.op = FIRAS_OP_HOLD;
+  memcpy(nd->work.goal, nd->s.seen ? nd->s.tool : op->goal, sizeof nd->work.goal);
+  nd->work.tolerance = fmax(op->tolerance, HOLD_TOLERANCE_MIN_M);
+  nd->work.rest_speed = op->rest_speed;
+  nd->work.hold_s = nd->sc->mission.hold_s;
+  nd->work.timeout_s = nd->sc->mission.hold_s + HOLD_TIMEOUT_MARGIN_S;
+  nd->holding = 1;
+  nd->outcome = FIRAS_MISSION_STATUS_T_OUTCOME_HOLDING;
+  if (mission_send(nd, mission_action_id(nd->op, MISSION_HOLD_ATTEMPT)) != 0)
+    end_mission(nd, FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
+}
+
+/* Op nd->op failed for good with `reason`: the mission's policy. */
+void mission_fail_op(mission_node_t *nd, int8_t reason, const char *why)
+{
+  const int k = nd->op;
+  nd->op_state[k] = FIRAS_MISSION_STATUS_T_OP_FAILED;
+  nd->op_reason[k] = reason;
+  nd->op_end[k] = nd->s.seen ? nd->s.utime : nd->latest_utime;
+  if (nd->failed_op < 0)
+    nd->failed_op = k;
+  mission_report_failure(nd, reason, why);
+  switch (nd->sc->mission.on_failure) {
+  case FIRAS_ON_FAILURE_SKIP: next_op(nd); break;
+  case FIRAS_ON_FAILURE_HOLD: start_hold(nd); break;
+  default: end_mission(nd, FIRAS_MISSION_STATUS_T_OUTCOME_FAILED); break;
+  }
+}
+
+/* The mission ends at once (wall timeout, signal, bus): no policy. */
+static void abort_mission(mission_node_t *nd, int8_t reason)
+{
+  mission_report_action(nd, firas_mission_reason_name(reason));
+  if (!nd->holding) {
+    nd->op_state[nd->op] = FIRAS_MISSION_STATUS_T_OP_FAILED;
+    nd->op_reason[nd->op] = reason;
+    nd->op_end[nd->op] = nd->latest_utime;
+    if (nd->failed_op < 0)
+      nd->failed_op = nd->op;
+  }
+  nd->abort_reason = reason;
+  end_mission(nd, FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
+}
+
+/* The action in force ended (its status is in nd->s). */
+static void action_ended(mission_node_t *nd)
+{
+  const seen_t *s = &nd->s;
+  mission_report_action(nd, NULL);
+  if (nd->holding) {
+    end_mission(nd, s->state == FIRAS_ACTION_STATUS_T_STATE_DONE
+                        ? FIRAS_MISSION_STATUS_T_OUTCOME_HELD
+                        : FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
+  } else if (s->state == FIRAS_ACTION_STATUS_T_STATE_DONE) {
+    nd->op_state[nd->op] = FIRAS_MISSION_STATUS_T_OP_DONE;
+    nd->op_reason[nd->op] = s->reason;
+    nd->op_end[nd->op] = s->utime;
+    next_op(nd);
+  } else {
+    mission_retry(nd); /* mission_retry.c: a replan, a resend, or the policy */
+  }
 }
 
 int mission_node_poll(mission_node_t *nd, int64_t now_ns, int stopping)
 {
+  int ask = 0;
   if (!nd->done && stopping)
-    finish(nd, "INTERRUPTED", 0);
+    abort_mission(nd, FIRAS_MISSION_STATUS_T_REASON_STOPPED);
   else if (!nd->done && now_ns > nd->wall_end)
-    finish(nd, "WALL_TIMEOUT", 0);
+    abort_mission(nd, FIRAS_MISSION_STATUS_T_REASON_WALL_TIMEOUT);
+  if (nd->changed || now_ns >= nd->next_status) {
+    if (nd->changed) {
+      nd->sequence++;
+      mission_journal_write(nd);
+    }
+    nd->changed = 0;
+    nd->next_status = now_ns + STATUS_PERIOD_NS;
+    mission_fill_status(nd);
+    ask |= MISSION_PUBLISH_STATUS;
+  }
   if (nd->done)
-    return MISSION_DONE;
+    return ask | MISSION_DONE;
   if (nd->op_start_ns < 0)
     nd->op_start_ns = now_ns;
   if (!nd->s.seen && !nd->silence_noted && now_ns - nd->op_start_ns >= SILENT_NOTE_NS) {
@@ -192,10 +199,10 @@ int mission_node_poll(mission_node_t *nd, int64_t now_ns, int stopping)
     nd->silence_noted = 1;
   }
   if (now_ns < nd->next_pub)
-    return 0;
+    return ask;
   nd->next_pub = now_ns + (nd->s.seen ? REPUBLISH_NS : FIRST_REPUBLISH_NS);
   nd->action.utime = nd->latest_utime;
-  return MISSION_PUBLISH;
+  return ask | MISSION_PUBLISH;
 }
 
 void mission_node_waited(mission_node_t *nd, int lcm_failed)
@@ -203,45 +210,61 @@ void mission_node_waited(mission_node_t *nd, int lcm_failed)
   if (nd->done)
     return;
   if (lcm_failed) {
-    finish(nd, "LCM_ERROR", 0);
+    abort_mission(nd, FIRAS_MISSION_STATUS_T_REASON_LCM_ERROR);
     return;
   }
   if (!nd->s.fresh)
     return;
   nd->s.fresh = 0;
   switch (nd->s.state) {
-  case FIRAS_ACTION_STATUS_T_STATE_DONE: finish(nd, NULL, 1); break;
+  case FIRAS_ACTION_STATUS_T_STATE_DONE:
   case FIRAS_ACTION_STATUS_T_STATE_LOCKED:
-  case FIRAS_ACTION_STATUS_T_STATE_FAILED: finish(nd, NULL, 0); break;
+  case FIRAS_ACTION_STATUS_T_STATE_FAILED: action_ended(nd); break;
   default: break; /* IDLE, RUNNING, UNLOCKING: it goes on */
   }
 }
 
+static int check_options(const firas_scenario_t *sc, const mission_options_t *o)
+{
+  return sc && o && o->out && o->log && o->wall_timeout_s > 0 && sc->num_ops >= 1 &&
+         sc->num_ops <= FIRAS_MAX_PLAN;
+}
+
 firas_status_t mission_node_create(const firas_scenario_t *sc,
-                                   double wall_timeout_s, int64_t start_ns,
-                                   FILE *out, FILE *log, mission_node_t **node)
+                                   const mission_options_t *opt,
+                                   mission_node_t **node)
 {
   if (!node)
     return FIRAS_ERR_INVALID_ARG;
   *node = NULL;
-  if (!sc || !out || !log || !(wall_timeout_s > 0) || sc->num_ops < 1 ||
-      sc->num_ops > FIRAS_MAX_PLAN)
+  if (!check_options(sc, opt))
     return FIRAS_ERR_INVALID_ARG;
   mission_node_t *nd = calloc(1, sizeof *nd);
   if (!nd)
     return FIRAS_ERR_NOMEM;
   nd->sc = sc;
-  nd->out = out;
-  nd->log = log;
-  nd->wall_end = start_ns + (int64_t)(fmin(wall_timeout_s, 1e9) * 1e9);
+  nd->opt = *opt;
+  nd->out = opt->out, nd->log = opt->log;
+  nd->wall_end = opt->start_ns + (int64_t)(fmin(opt->wall_timeout_s, 1e9) * 1e9);
+  nd->failed_op = -1;
+  nd->outcome = FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING;
+  for (int k = 0; k < sc->num_ops; k++)
+    nd->op_start[k] = nd->op_end[k] = -1;
   /* every op must fit before the mission starts */
   for (nd->op = 0; nd->op < sc->num_ops; nd->op++)
     if (start_op(nd) != 0) {
       free(nd);
       return FIRAS_ERR_INVALID_ARG;
     }
+  memset(nd->op_state, 0, sizeof nd->op_state);
+  memset(nd->op_attempts, 0, sizeof nd->op_attempts);
   nd->op = 0;
   start_op(nd);
+  firas_status_t st = mission_journal_resume(nd);
+  if (st != FIRAS_OK) {
+    free(nd);
+    return st;
+  }
   *node = nd;
   return FIRAS_OK;
 }
@@ -253,4 +276,12 @@ const firas_action_t *mission_node_action(const mission_node_t *node)
   return &node->action;
 }
 
-int mission_node_failed(const mission_node_t *node) { return node->failed; }
+const firas_mission_status_t *mission_node_status(const mission_node_t *node)
+{
+  return &node->status;
+}
+
+int mission_node_failed(const mission_node_t *node)
+{
+  return node->outcome != FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
+}

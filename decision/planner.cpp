@@ -348,6 +348,11 @@ firas_status_t firas_planner_create(const firas_scenario_t *sc, firas_planner_t 
   return FIRAS_OK;
 }
 
+double firas_planner_lever(const firas_planner_t *planner)
+{
+  return planner ? planner->lever : 0.0;
+}
+
 void firas_planner_destroy(firas_planner_t *planner)
 {
   if (!planner)

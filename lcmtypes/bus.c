@@ -4,6 +4,7 @@
 #include "firas_action_t.h"
 #include "firas_unlock_attempt_t.h"
 #include "firas_exec_status_t.h"
+#include "firas_mission_status_t.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -56,7 +57,9 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
       firas_channel_name(out->action, sizeof out->action, prefix,
                          FIRAS_CH_ACTION) ||
       firas_channel_name(out->action_status, sizeof out->action_status,
-                         prefix, FIRAS_CH_ACTION_STATUS)) {
+                         prefix, FIRAS_CH_ACTION_STATUS) ||
+      firas_channel_name(out->mission_status, sizeof out->mission_status,
+                         prefix, FIRAS_CH_MISSION_STATUS)) {
     memset(out, 0, sizeof *out);
     return FIRAS_ERR_INVALID_ARG;
   }
@@ -134,6 +137,52 @@ const char *firas_unlock_outcome_name(int outcome)
   case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_TIMEOUT: return "TIMEOUT";
   case FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_ABORTED: return "ABORTED";
   default: return "?";
+  }
+}
+
+const char *firas_mission_outcome_name(int outcome)
+{
+  switch (outcome) {
+  case FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING: return "RUNNING";
+  case FIRAS_MISSION_STATUS_T_OUTCOME_DONE: return "DONE";
+  case FIRAS_MISSION_STATUS_T_OUTCOME_FAILED: return "FAILED";
+  case FIRAS_MISSION_STATUS_T_OUTCOME_HELD: return "HELD";
+  case FIRAS_MISSION_STATUS_T_OUTCOME_HOLDING: return "HOLDING";
+  default: return "?";
+  }
+}
+
+const char *firas_mission_policy_name(int policy)
+{
+  switch (policy) {
+  case FIRAS_MISSION_STATUS_T_POLICY_STOP: return "stop";
+  case FIRAS_MISSION_STATUS_T_POLICY_SKIP: return "skip";
+  case FIRAS_MISSION_STATUS_T_POLICY_HOLD: return "hold";
+  default: return "?";
+  }
+}
+
+const char *firas_mission_op_state_name(int state)
+{
+  switch (state) {
+  case FIRAS_MISSION_STATUS_T_OP_PENDING: return "PENDING";
+  case FIRAS_MISSION_STATUS_T_OP_RUNNING: return "RUNNING";
+  case FIRAS_MISSION_STATUS_T_OP_DONE: return "DONE";
+  case FIRAS_MISSION_STATUS_T_OP_FAILED: return "FAILED";
+  default: return "?";
+  }
+}
+
+const char *firas_mission_reason_name(int reason)
+{
+  switch (reason) {
+  case FIRAS_MISSION_STATUS_T_REASON_NO_PATH: return "NO_PATH";
+  case FIRAS_MISSION_STATUS_T_REASON_START_INVALID: return "START_INVALID";
+  case FIRAS_MISSION_STATUS_T_REASON_PLANNER_ERROR: return "PLANNER_ERROR";
+  case FIRAS_MISSION_STATUS_T_REASON_WALL_TIMEOUT: return "WALL_TIMEOUT";
+  case FIRAS_MISSION_STATUS_T_REASON_STOPPED: return "STOPPED";
+  case FIRAS_MISSION_STATUS_T_REASON_LCM_ERROR: return "LCM_ERROR";
+  default: return firas_action_reason_name(reason);
   }
 }
 

@@ -128,6 +128,18 @@ static const field_t action_status_f[] = {
     ARR("holding", K_I32, 0, "num_holding", NULL, NULL)};
 LAYOUT(action_status_l, "action_status_t", action_status_f);
 
+static const field_t mission_status_f[] = {
+    I64("utime"), I64("sequence"), I8("outcome"), I8("policy"), I32("current_op"),
+    I64("action_id"), I32("replans"), I32("failed_op"), STR("detail", FIRAS_MSG_MAX_DETAIL),
+    COUNT("num_ops", FIRAS_MAX_PLAN),
+    ARR("op_state", K_I8, 0, "num_ops", NULL, NULL),
+    ARR("op_reason", K_I8, 0, "num_ops", NULL, NULL),
+    ARR("op_attempts", K_I32, 0, "num_ops", NULL, NULL),
+    ARR("op_replans", K_I32, 0, "num_ops", NULL, NULL),
+    ARR("op_start_utime", K_I64, 0, "num_ops", NULL, NULL),
+    ARR("op_end_utime", K_I64, 0, "num_ops", NULL, NULL)};
+LAYOUT(mission_status_l, "mission_status_t", mission_status_f);
+
 static const field_t scenario_f[] = {I64("utime"), STR("name", FIRAS_MSG_MAX_NAME),
                                      STR("path", FIRAS_MSG_MAX_NAME),
                                      STR("json", FIRAS_MSG_MAX_TEXT)};
@@ -342,3 +354,4 @@ GUARDED(exec_status, exec_status_l)
 GUARDED(action, action_l)
 GUARDED(action_status, action_status_l)
 GUARDED(scenario_msg, scenario_l)
+GUARDED(mission_status, mission_status_l)

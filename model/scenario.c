@@ -20,7 +20,7 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
 {
   static const char *const keys[] = {"name", "description", "gravity", "arm",
                                      "initial", "objects", "control", "psps",
-                                     "plan", "sim", "camera", NULL};
+                                     "plan", "mission", "sim", "camera", NULL};
   pending_t pend;
   GOT_BUF;
   if (!cJSON_IsObject(root))
@@ -39,6 +39,7 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
   scn_resolve_object_gains(s, &pend);
   TRY(scn_parse_psps(c, root, s));
   TRY(scn_parse_plan(c, root, s));
+  TRY(scn_parse_mission(c, root, &s->mission));
   TRY(scn_parse_camera(c, root, &s->camera));
   TRY(scn_parse_sim(c, root, &s->sim));
   /* last: needs the whole arm, the objects and the PSPs */

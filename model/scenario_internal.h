@@ -195,6 +195,8 @@ firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
                                  firas_scenario_t *s, const pending_t *pend);
 firas_status_t scn_parse_plan(const ctx_t *c, const cJSON *root,
                               firas_scenario_t *s);
+firas_status_t scn_parse_mission(const ctx_t *c, const cJSON *root,
+                                 firas_mission_spec_t *m);
 /* `arr` as one number per joint of s, each strictly inside its joint's
  * limits (initial.q, plan[k].via[i].q). */
 firas_status_t scn_to_q(const ctx_t *c, const cJSON *arr, const char *path,

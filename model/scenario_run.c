@@ -20,6 +20,12 @@
 #define DEFAULT_UNLOCK_ATTEMPTS 6
 #define DEFAULT_UNLOCK_TIME_S 30.0 /* s of sim time, over all attempts */
 #define MAX_UNLOCK_ATTEMPTS 1000
+#define DEFAULT_RETRIES 2
+#define MAX_RETRIES 100
+#define DEFAULT_HOLD_S 2.0       /* s of sim time: the hold policy's HOLD */
+#define DEFAULT_PLAN_TIME_S 2.0  /* s of wall time per replan */
+#define DEFAULT_PLAN_MARGIN_M 0.01
+#define DEFAULT_PLAN_POSTURE_GAIN 5.0 /* N.m/rad or N/m */
 
 firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
                                  firas_scenario_t *s, const pending_t *pend)
@@ -246,6 +252,25 @@ static firas_status_t parse_unlock(const ctx_t *c, const cJSON *obj,
                         &op->unlock_time_s);
 }
 
+/* "retries": an integer in [0, MAX_RETRIES], optional. */
+static firas_status_t parse_retries(const ctx_t *c, const cJSON *obj,
+                                    const char *path, firas_plan_op_t *op)
+{
+  const cJSON *it;
+  char p[PATH_LEN];
+  GOT_BUF;
+  op->retries = DEFAULT_RETRIES;
+  TRY(scn_member(c, obj, path, "retries", "", 0, &it, p));
+  if (it == NULL)
+    return FIRAS_OK;
+  double v = cJSON_IsNumber(it) ? it->valuedouble : -1;
+  if (!(v >= 0 && v <= MAX_RETRIES && v == floor(v)))
+    return scn_fail(c, p, "expected an integer in [0, %d] (ACTIONs decision may "
+                    "send for this op after the first), got %s", MAX_RETRIES, GOT(it));
+  op->retries = (int)v;
+  return FIRAS_OK;
+}
+
 /* "points": [{"point", "tolerance"}, ...]: the path, goal its last point. */
 static firas_status_t parse_points(const ctx_t *c, const cJSON *obj,
                                    const char *path, firas_plan_op_t *op)
@@ -284,8 +309,8 @@ static firas_status_t parse_op(const ctx_t *c, const cJSON *obj,
 {
   static const char *const kinds[] = {"move", "path", "hold", NULL};
 #define COMMON_KEYS "op", "tolerance", "timeout", "rest_speed", "attitude", \
-                    "via", "posture_gain", "unlock"
-  static const char *const keys[3][12] = {
+                    "via", "posture_gain", "unlock", "retries"
+  static const char *const keys[3][13] = {
       {COMMON_KEYS, "goal", NULL},
       {COMMON_KEYS, "points", NULL},
       {COMMON_KEYS, "goal", "duration", NULL}};
@@ -320,6 +345,7 @@ static firas_status_t parse_op(const ctx_t *c, const cJSON *obj,
                      &op->rest_speed));
   TRY(parse_attitude(c, obj, path, &op->attitude));
   TRY(parse_via(c, obj, path, s, op));
+  TRY(parse_retries(c, obj, path, op));
   return parse_unlock(c, obj, path, op);
 }
 
@@ -336,6 +362,38 @@ firas_status_t scn_parse_plan(const ctx_t *c, const cJSON *root,
   for (scn_elem_t it = SCN_ELEMS; scn_next(&it, plan, p);)
     TRY(parse_op(c, it.e, it.path, s, &s->plan[it.i]));
   return FIRAS_OK;
+}
+
+/* "mission": {"on_failure", "hold_time", "plan_time", "plan_margin",
+ * "posture_gain"},
+ * optional, each key optional. */
+firas_status_t scn_parse_mission(const ctx_t *c, const cJSON *root,
+                                 firas_mission_spec_t *m)
+{
+  static const char *const keys[] = {"on_failure", "hold_time", "plan_time",
+                                     "plan_margin", "posture_gain", NULL};
+  static const char *const policies[] = {"stop", "skip", "hold", NULL};
+  const double hold = DEFAULT_HOLD_S, plan_time = DEFAULT_PLAN_TIME_S,
+               margin = DEFAULT_PLAN_MARGIN_M, gain = DEFAULT_PLAN_POSTURE_GAIN;
+  const cJSON *o;
+  char p[PATH_LEN];
+  m->on_failure = FIRAS_ON_FAILURE_STOP;
+  m->hold_s = hold, m->plan_time_s = plan_time, m->plan_margin_m = margin;
+  m->posture_gain = gain;
+  if (!cJSON_GetObjectItemCaseSensitive(root, "mission"))
+    return FIRAS_OK;
+  TRY(scn_get_object(c, root, "", "mission", keys, &o, p));
+  int k;
+  TRY(scn_get_choice(c, o, p, "on_failure", policies, 0, &k));
+  m->on_failure = (firas_on_failure_t)k;
+  TRY(scn_get_number(c, o, p, "hold_time", POSITIVE, "(s of sim time)", &hold,
+                     &m->hold_s));
+  TRY(scn_get_number(c, o, p, "plan_time", POSITIVE, "(s of wall time per replan)",
+                     &plan_time, &m->plan_time_s));
+  TRY(scn_get_number(c, o, p, "plan_margin", NONNEGATIVE, "(m)", &margin,
+                     &m->plan_margin_m));
+  return scn_get_number(c, o, p, "posture_gain", POSITIVE, "(N.m/rad or N/m)",
+                        &gain, &m->posture_gain);
 }
 
 firas_status_t scn_parse_sim(const ctx_t *c, const cJSON *root,

@@ -20,7 +20,8 @@ static const struct {
 } channels[] = {{"exec_task", FIRAS_CH_EXEC_TASK},     {"exec_status", FIRAS_CH_EXEC_STATUS},
                 {"action", FIRAS_CH_ACTION},           {"action_status", FIRAS_CH_ACTION_STATUS},
                 {"scenario_msg", FIRAS_CH_SCENARIO},   {"arm_state", FIRAS_CH_ARM_STATE},
-                {"arm_command", FIRAS_CH_ARM_COMMAND}};
+                {"arm_command", FIRAS_CH_ARM_COMMAND},
+                {"mission_status", FIRAS_CH_MISSION_STATUS}};
 
 /* FILE's channel from its name (TYPE-...), or NULL. */
 static const char *channel_of(const char *path)

@@ -99,5 +99,7 @@ int main(int argc, char **argv)
   bad |= crash(dir, "action_status-num_attempts-536870913.bin", "action_status", 0, 123, wrap, 0);
   bad |= crash(dir, "scenario_msg-json-2147483647.bin", "scenario_msg", 0, 26, big, 0);
   bad |= crash(dir, "arm_state-num_joints-2147483647.bin", "arm_state", 0, 24, big, 0);
+  bad |= crash(dir, "mission_status-detail-2147483647.bin", "mission_status", 0, 46, big, 0);
+  bad |= crash(dir, "mission_status-num_ops-536870913.bin", "mission_status", 0, 51, wrap, 0);
   return bad;
 }

@@ -157,6 +157,30 @@ static int arm_command(int v, void *buf, int cap)
              : firas_arm_command_t_encode(buf, 0, cap, &m);
 }
 
+static int8_t states[FIRAS_MAX_PLAN], reasons[FIRAS_MAX_PLAN];
+static int64_t longs[2][FIRAS_MAX_PLAN];
+
+static int mission_status(int v, void *buf, int cap)
+{
+  int nd = count(v, 500);
+  memset(text[1], 'm', (size_t)nd);
+  text[1][nd] = '\0';
+  firas_mission_status_t m = {.utime = rand(), .sequence = rand(), .outcome = 1,
+                              .policy = 3, .current_op = rand() % 4, .action_id = rand(),
+                              .replans = rand() % 3, .failed_op = -1, .detail = text[1],
+                              .num_ops = count(v, FIRAS_MAX_PLAN), .op_state = states,
+                              .op_reason = reasons, .op_attempts = ints[0],
+                              .op_replans = ints[1], .op_start_utime = longs[0],
+                              .op_end_utime = longs[1]};
+  for (int i = 0; i < FIRAS_MAX_PLAN; i++) {
+    states[i] = (int8_t)(i % 4), reasons[i] = (int8_t)(i % 17);
+    longs[0][i] = rand(), longs[1][i] = -1;
+  }
+  return firas_mission_status_t_encoded_size(&m) > cap
+             ? -1
+             : firas_mission_status_t_encode(buf, 0, cap, &m);
+}
+
 /* The per-type glue: guarded decode + re-encode, lcm-gen decode. */
 #define GLUE(T)                                                                      \
   static int T##_round_trip(const void *buf, int len, void *out, int cap, char *why,  \
@@ -187,11 +211,12 @@ GLUE(action_status)
 GLUE(scenario_msg)
 GLUE(arm_state)
 GLUE(arm_command)
+GLUE(mission_status)
 
 #define TYPE(T) {#T, firas_##T##_guard, T##_round_trip, T##_lcmgen}
 const sample_type_t sample_types[SAMPLE_TYPES] = {
     TYPE(exec_task),     TYPE(exec_status),  TYPE(action),     TYPE(action_status),
-    TYPE(scenario_msg), TYPE(arm_state),    TYPE(arm_command)};
+    TYPE(scenario_msg), TYPE(arm_state),    TYPE(arm_command), TYPE(mission_status)};
 
 const sample_type_t *sample_type(const char *name)
 {
@@ -205,6 +230,7 @@ int sample_encode(const sample_type_t *t, int variant, unsigned seed, void *buf,
 {
   srand(seed);
   static int (*const enc[SAMPLE_TYPES])(int, void *, int) = {
-      exec_task, exec_status, action, action_status, scenario_msg, arm_state, arm_command};
+      exec_task, exec_status, action, action_status, scenario_msg, arm_state, arm_command,
+      mission_status};
   return enc[t - sample_types](variant, buf, cap);
 }

@@ -79,6 +79,7 @@ START_TEST(round_trip_every_op_kind)
     char why[200] = "";
     firas_status_t st = through_the_wire(&msg, &g_out, why, sizeof why);
     ck_assert_msg(st == FIRAS_OK, "op %d rejected: %s", k, why);
+    g_out.retries = op->retries; /* decision's own budget: not in an ACTION */
     ck_assert_msg(memcmp(op, &g_out, sizeof *op) == 0, "op %d differs", k);
   }
   /* a frame attitude (no file op has one) */
@@ -91,6 +92,7 @@ START_TEST(round_trip_every_op_kind)
   memset(&msg, 0, sizeof msg);
   ck_assert_int_eq(firas_action_from_op(&op, 9, g_sc.num_joints, &g_store, &msg), FIRAS_OK);
   ck_assert_int_eq(through_the_wire(&msg, &g_out, NULL, 0), FIRAS_OK);
+  g_out.retries = op.retries;
   ck_assert(memcmp(&op, &g_out, sizeof op) == 0);
 }
 END_TEST

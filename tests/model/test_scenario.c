@@ -238,6 +238,33 @@ END_TEST
 /* The plan's ops: move (an old file's, unchanged), path, hold, with an
  * attitude (normalised), via-points with postures and the unlocking budget. */
 #define MOVE_OP "{\"op\": \"move\", \"goal\": [0.2, 0, 0.2], \"tolerance\": 0.005, \"timeout\": 8}"
+/* The mission's keys: an op's retry budget, the plan's failure policy
+ * and the replanner's settings, with their documented defaults. */
+START_TEST(test_mission_keys)
+{
+  firas_scenario_t *s = &sc;
+  parse_edit_ok("\"xi2\": 30", "\"xi2\": 30", s);
+  ck_assert_int_eq(s->plan[0].retries, 2);
+  ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_STOP);
+  ck_assert_close(s->mission.hold_s, 2, 0);
+  ck_assert_close(s->mission.plan_time_s, 2, 0);
+  ck_assert_close(s->mission.plan_margin_m, 0.01, 0);
+  ck_assert_close(s->mission.posture_gain, 5, 0);
+  parse_edit_ok("\"timeout\": 8}", "\"timeout\": 8, \"retries\": 0}", s);
+  ck_assert_int_eq(s->plan[0].retries, 0);
+  parse_edit_ok("\"plan\": [", "\"mission\": {\"on_failure\": \"hold\", \"hold_time\": 3, "
+                "\"plan_time\": 0.5, \"plan_margin\": 0, \"posture_gain\": 2}, \"plan\": [", s);
+  ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_HOLD);
+  ck_assert_close(s->mission.hold_s, 3, 0);
+  ck_assert_close(s->mission.plan_time_s, 0.5, 0);
+  ck_assert_close(s->mission.plan_margin_m, 0, 0);
+  ck_assert_close(s->mission.posture_gain, 2, 0);
+  parse_edit_ok("\"plan\": [", "\"mission\": {\"on_failure\": \"skip\"}, \"plan\": [", s);
+  ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_SKIP);
+  ck_assert_close(s->mission.hold_s, 2, 0);
+}
+END_TEST
+
 START_TEST(test_plan_ops)
 {
   firas_scenario_t *s = &sc;
@@ -908,6 +935,12 @@ static const struct {
     {"unlock_attempts_negative.json", "plan[0].unlock.attempts", "got -1"},
     {"unlock_time_negative.json", "plan[0].unlock.time", ">= 0"},
     {"unlock_unknown_key.json", "plan[0].unlock.attempt", "unknown key"},
+    {"retries_fraction.json", "plan[0].retries", "an integer in [0, 100] (ACTIONs decision may send for this op after the first), got 1.5"},
+    {"retries_too_many.json", "plan[0].retries", "got 101"},
+    {"mission_policy_unknown.json", "mission.on_failure", "\"stop\", \"skip\" or \"hold\", got the string \"retry\""},
+    {"mission_hold_time_zero.json", "mission.hold_time", "> 0 (s of sim time), got 0"},
+    {"mission_unknown_key.json", "mission.policy", "unknown key"},
+    {"mission_not_object.json", "mission", "an object"},
     {"camera_eye_short.json", "camera.eye", "array of 3"},
     {"camera_fov_180.json", "camera.fov", "degrees"},
     {"camera_same_points.json", "camera.target", "other than camera.eye"},
@@ -1067,7 +1100,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
     /* world distances are slow in a Debug build */
     {"scenario", "values", 60, NULL, NULL,
-     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_mission_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
     {"scenario", "inertia", 60, NULL, NULL,
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,

@@ -175,6 +175,14 @@ firas_status_t firas_planner_state_valid(firas_planner_t *planner,
                                          const firas_planner_options_t *opt,
                                          int *valid, double *clearance_m);
 
+/**
+ * The planner's lever bound (see the file comment), m per rad: no point of
+ * the arm moves farther than lever x the joint-space distance; a motion
+ * checked every `step` sweeps 0.5 x step x lever between checked states
+ * (a caller choosing step for a wanted sweep needs it). 0 for NULL.
+ */
+double firas_planner_lever(const firas_planner_t *planner);
+
 #ifdef __cplusplus
 }
 #endif

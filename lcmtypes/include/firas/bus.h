@@ -30,6 +30,7 @@ extern "C" {
 #define FIRAS_CH_SCENARIO    "SCENARIO"
 #define FIRAS_CH_ACTION      "ACTION"
 #define FIRAS_CH_ACTION_STATUS "ACTION_STATUS"
+#define FIRAS_CH_MISSION_STATUS "MISSION_STATUS"
 
 /** Longest channel name (prefix included) the processes accept. */
 #define FIRAS_CHANNEL_MAX 128
@@ -54,6 +55,7 @@ typedef struct {
   char scenario[FIRAS_CHANNEL_MAX];
   char action[FIRAS_CHANNEL_MAX];
   char action_status[FIRAS_CHANNEL_MAX];
+  char mission_status[FIRAS_CHANNEL_MAX];
 } firas_channels_t;
 
 /**
@@ -85,6 +87,17 @@ const char *firas_action_reason_name(int reason);
 const char *firas_action_op_name(int op);
 const char *firas_unlock_kind_name(int kind);
 const char *firas_unlock_outcome_name(int outcome);
+
+/** Names of a mission_status_t outcome ("RUNNING", "DONE", "FAILED",
+ *  "HELD", "HOLDING"), policy ("stop", "skip", "hold": the scenario's
+ *  words), op state ("PENDING", "RUNNING", "DONE", "FAILED") and reason
+ *  (action_status_t's names, then "NO_PATH", "START_INVALID",
+ *  "PLANNER_ERROR", "WALL_TIMEOUT", "STOPPED", "LCM_ERROR"); "?" for any
+ *  other value. Static strings, never NULL. */
+const char *firas_mission_outcome_name(int outcome);
+const char *firas_mission_policy_name(int policy);
+const char *firas_mission_op_state_name(int state);
+const char *firas_mission_reason_name(int reason);
 
 /*
  * No-allocation decoders of the fixed-layout messages. lcm-gen's

@@ -53,6 +53,7 @@
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
+#include "firas_mission_status_t.h"
 #include "firas_scenario_msg_t.h"
 
 #ifdef __cplusplus
@@ -87,6 +88,7 @@ firas_status_t firas_exec_status_guard(const void *buf, int len, char *why, size
 firas_status_t firas_action_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_action_status_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_scenario_msg_guard(const void *buf, int len, char *why, size_t whylen);
+firas_status_t firas_mission_status_guard(const void *buf, int len, char *why, size_t whylen);
 
 /** The guard, then lcm-gen's decoder into out (see the file comment:
  *  out zeroed on error; on FIRAS_OK free with its decode_cleanup).
@@ -109,6 +111,9 @@ firas_status_t firas_action_status_decode_guarded(const void *buf, int len,
 firas_status_t firas_scenario_msg_decode_guarded(const void *buf, int len,
                                                  firas_scenario_msg_t *out, char *why,
                                                  size_t whylen);
+firas_status_t firas_mission_status_decode_guarded(const void *buf, int len,
+                                                   firas_mission_status_t *out, char *why,
+                                                   size_t whylen);
 
 #ifdef __cplusplus
 }

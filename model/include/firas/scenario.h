@@ -157,7 +157,30 @@ typedef struct {
                             (> 0 when a via has q, else 0) */
   int unlock_attempts; /**< unlocking budget: attempts, 0..1000 (file default 6) */
   double unlock_time_s;/**< ... and sim time over all of them, s, >= 0 (default 30) */
+  int retries;         /**< decision's retry budget: ACTIONs it may send for
+                            this op after the first, 0..100 (file default 2;
+                            docs/scenarios.md says what a retry is per reason) */
 } firas_plan_op_t;
+
+/** What the mission does when an op fails for good (docs/scenarios.md). */
+typedef enum {
+  FIRAS_ON_FAILURE_STOP = 0, /**< the mission ends there (the default) */
+  FIRAS_ON_FAILURE_SKIP,     /**< the next op goes on; the mission fails at the end */
+  FIRAS_ON_FAILURE_HOLD      /**< a HOLD where the arm is, then the mission ends */
+} firas_on_failure_t;
+
+/** The mission as a whole ("mission" key, optional). */
+typedef struct {
+  firas_on_failure_t on_failure; /**< default STOP */
+  double hold_s;       /**< HOLD policy: how long the arm is held, s of sim
+                            time, > 0 (default 2) */
+  double plan_time_s;  /**< the global planner's budget per replan, s of
+                            wall time, > 0 (default 2) */
+  double plan_margin_m;/**< clearance the plan keeps from every object, m,
+                            >= 0 (default 0.01) */
+  double posture_gain; /**< K_q toward each replanned via-point's posture,
+                            N.m/rad or N/m, > 0 (default 5) */
+} firas_mission_spec_t;
 
 typedef struct {
   double kp[3];       /**< N/m per world axis, >= 0 */
@@ -206,6 +229,7 @@ typedef struct {
   firas_psp_spec_t psps[FIRAS_MAX_PSPS];
   int num_ops;
   firas_plan_op_t plan[FIRAS_MAX_PLAN];
+  firas_mission_spec_t mission;
   firas_sim_spec_t sim;
   firas_camera_spec_t camera;
 } firas_scenario_t;
