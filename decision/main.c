@@ -18,13 +18,15 @@
 
 static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                      [--wall-timeout S] [--journal FILE] [--help]\n"
+    "                      [--wall-timeout S] [--journal FILE] [--no-replan] [--help]\n"
     "  --scenario FILE    scenario JSON: its plan is the mission\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --wall-timeout S   give up after S s of wall time (default 300)\n"
     "  --journal FILE     write the mission's state there after every change;\n"
     "                     resume from it if it exists (a restart)\n"
+    "  --no-replan        a lock strategic hands up fails its op (no global\n"
+    "                     replanning: the levels below alone, for comparison)\n"
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
@@ -83,10 +85,12 @@ static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node)
 int main(int argc, char **argv)
 {
   mission_options_t o = mission_options_default();
+  int no_replan = 0;
   const firas_flag_t flags[] = {
       {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &o.wall_timeout_s,
        .min = 0, .max = HUGE_VAL, .min_exclusive = 1, .expected = "seconds > 0"},
       {.name = "journal", .kind = FIRAS_FLAG_STRING, .out = &o.journal},
+      {.name = "no-replan", .kind = FIRAS_FLAG_SWITCH, .out = &no_replan, .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = "firas-decision", .usage = usage, .flags = flags,
@@ -108,7 +112,7 @@ int main(int argc, char **argv)
   }
   /* The mission's wall clock starts now, as the bus opens. */
   o.start_ns = firas_wall_ns();
-  o.replan = replan, o.replan_user = &a;
+  o.replan = no_replan ? NULL : replan, o.replan_user = &a;
   st = mission_node_create(&sc, &o, &a.node);
   if (st != FIRAS_OK) {
     fprintf(stderr, "firas-decision: the plan does not fit ACTION messages, or the "

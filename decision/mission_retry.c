@@ -66,7 +66,7 @@ static void replan(mission_node_t *nd)
   static replan_result_t r; /* ~2 kB; one node per process */
   const seen_t *s = &nd->s;
   if (!nd->opt.replan) {
-    mission_fail_op(nd, s->reason, "no global planner");
+    mission_fail_op(nd, s->reason, "replanning is off");
     return;
   }
   if (s->num_q != nd->sc->num_joints) {

@@ -6,7 +6,7 @@ add_library(firas_log STATIC log.c metrics.c)
 target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 
-add_executable(firas-summary firas_summary.c)
+add_executable(firas-summary firas_summary.c summary_mission.c)
 target_link_libraries(firas-summary PRIVATE firas_log firas_proc PkgConfig::CJSON)
 
 # Validates scenario files, or dumps one as loaded (docs/scenarios.md).

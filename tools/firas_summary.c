@@ -11,6 +11,7 @@
 #include "firas/log.h"
 #include "firas/metrics.h"
 #include "firas/proc.h"
+#include "summary_mission.h"
 
 static const char usage[] =
     "usage: firas-summary [--scenario FILE] --log RUN.lcmlog [--prefix P] [--json OUT]\n"
@@ -23,6 +24,8 @@ static const char usage[] =
     "plan: exit 0 if every op has its segment, ends within its tolerance\n"
     "(the tool from ARM_STATE) and strategic said DONE. Without, per task:\n"
     "exit 0 if there is one task per op, each reached with the arm at rest.\n"
+    "With decision (the log has MISSION_STATUS), its last one must also say\n"
+    "DONE: it names the op that failed and why (summary.json's \"mission\").\n"
     "1 if not, 2 on bad input.\n";
 
 typedef struct {
@@ -351,7 +354,8 @@ static cJSON *summarise(const run_t *r, int *all_reached)
   cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
   cJSON *ops = cJSON_AddArrayToObject(root, "ops");
   int by_ops = r->log->num_action_statuses > 0;
-  cJSON_AddStringToObject(root, "judged_by", by_ops ? "ops" : "tasks");
+  const firas_mission_status_t *mission = firas_log_mission(r->log);
+  cJSON_AddStringToObject(root, "judged_by", mission ? "mission" : by_ops ? "ops" : "tasks");
   if (by_ops) {
     *all_reached = summarise_ops(r, ops);
     tasks_json(r, tasks, 0);
@@ -361,6 +365,8 @@ static cJSON *summarise(const run_t *r, int *all_reached)
     *all_reached = tasks_json(r, tasks, 1) && m->num_tasks == r->sc.num_ops;
   }
   print_run(r);
+  if (mission)
+    *all_reached = summary_mission(&r->sc, mission, root) && *all_reached;
   printf("outcome: %s\n", *all_reached ? "plan done" : "plan NOT done");
   run_json(r, *all_reached, root);
   return root;

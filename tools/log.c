@@ -76,7 +76,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     lcm_eventlog_destroy(el);
     return FIRAS_ERR_NOMEM;
   }
-  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0;
+  int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0, cap_ms = 0;
   lcm_eventlog_event_t *ev;
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
@@ -98,6 +98,9 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     else if (!strcmp(ev->channel, ch.action_status))
       APPEND(log, action_statuses, (int64_t **)NULL, log->num_action_statuses, cap_as,
              firas_action_status_t, firas_action_status_decode_guarded, ev);
+    else if (!strcmp(ev->channel, ch.mission_status))
+      APPEND(log, mission_statuses, (int64_t **)NULL, log->num_mission_statuses, cap_ms,
+             firas_mission_status_t, firas_mission_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
     lcm_eventlog_free_event(ev);
@@ -136,6 +139,9 @@ void firas_log_destroy(firas_log_t *log)
   free(log->statuses);
   free(log->actions);
   free(log->action_statuses);
+  for (int i = 0; i < log->num_mission_statuses; i++)
+    firas_mission_status_t_decode_cleanup(&log->mission_statuses[i]);
+  free(log->mission_statuses);
   free(log->scenario_json);
   free(log->scenario_path);
   free(log);
@@ -155,6 +161,15 @@ const firas_action_t *firas_log_action(const firas_log_t *log, int64_t action_id
     if (log->actions[i].action_id == action_id)
       return &log->actions[i];
   return NULL;
+}
+
+const firas_mission_status_t *firas_log_mission(const firas_log_t *log)
+{
+  const firas_mission_status_t *best = NULL;
+  for (int i = 0; i < log->num_mission_statuses; i++)
+    if (!best || log->mission_statuses[i].sequence >= best->sequence)
+      best = &log->mission_statuses[i];
+  return best;
 }
 
 const firas_arm_command_t *firas_log_command_for(const firas_log_t *log,

@@ -18,6 +18,7 @@
 #   RUN_JOURNAL       firas-decision's --journal (empty: none): a restarted
 #                     decision resumes the mission from it
 #   RUN_STRATEGIC_ARGS  firas-strategic's own flags (--no-unlock, --full-field)
+#   RUN_DECISION_ARGS   firas-decision's own flags (--no-replan)
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
 #                     (empty: /dev/null)
 #   RUN_SETSID        1: each process in a session of its own (setsid), so
@@ -39,7 +40,7 @@ RUN_PROCESSES=(
   'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_RT_ARGS-}'
   'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-}'
   'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-}'
-  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"}'
+  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_DECISION_ARGS-}'
 )
 
 declare -gA RUN_PID=()    # name -> pid of the running process ("" once stopped)

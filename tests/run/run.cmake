@@ -9,12 +9,24 @@ target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_run_fixture)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
-    arm7 wall trap path inside attitude clutter goal_near_object)
+    arm7 wall trap path inside attitude clutter goal_near_object mission)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
   set_tests_properties(run.${s} PROPERTIES TIMEOUT 120)
 endforeach()
+
+# The decision level: a lock strategic cannot solve, handed up, replanned
+# (OMPL) and its via-points followed to the goal; a goal in a closed box:
+# NO_PATH, the arm held, the run's exit status 1.
+add_test(NAME run.deep_trap
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/deep_trap.json --expect-replan 1)
+set_tests_properties(run.deep_trap PROPERTIES TIMEOUT 120)
+add_test(NAME run.no_path
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/expect_mission_failed.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/no_path.json --expect-no-path 1)
+set_tests_properties(run.no_path PROPERTIES TIMEOUT 120)
 
 # Faults: the execution process killed mid-run and restarted.
 add_executable(test_fault ${CMAKE_CURRENT_LIST_DIR}/test_fault.c)

@@ -1,13 +1,15 @@
 /* Judges a whole run from its lcm-logger file: what crossed the bus,
  * evaluated with the model. Usage: test_run SCENARIO RUN.lcmlog
  * [--energy-tol J] [--expect-limit JOINT] (see energy_never_increases and
- * joints_strictly_inside_limits). */
+ * joints_strictly_inside_limits) [--expect-replan 1] [--expect-no-path 1]
+ * (replan_followed, no_path_and_held). */
 #include "check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "firas/bus.h"
 #include "firas/log.h"
 #include "firas/metrics.h"
 #include "run_fixture.h"
@@ -23,6 +25,9 @@ static int locked_short;          /* --expect-short OBJECT: locked as above,
                                      5 cm (the goal-aware repulsion off) */
 static int locked_inside;         /* --expect-locked-inside OBJECT: and the
                                      tool stalled within OBJECT's box */
+static int expect_replan;         /* --expect-replan 1: a lock handed up,
+                                     replanned, its via-points followed */
+static int expect_no_path;        /* --expect-no-path 1: NO_PATH, the arm held */
 static firas_scenario_t sc;
 static firas_log_t *lg;
 static firas_model_t *model;
@@ -114,23 +119,36 @@ static void locked_by(const char *name)
                   o->fig.end[0], o->fig.end[1], o->fig.end[2], name);
 }
 
+/* The last action (segment) carrying plan op j, or -1. */
+static int last_action_of(int j)
+{
+  int last = -1;
+  for (int i = 0; i < m.num_ops; i++)
+    if (m.ops[i].plan_op == j)
+      last = i;
+  return last;
+}
+
 START_TEST(every_goal_reached_and_at_rest)
 {
   if (expect_locked) {
     locked_by(expect_locked);
     return;
   }
-  /* With strategic (ACTION_STATUS in the log): per op, over its tasks;
-   * else one task per op. The figures are the same, from ARM_STATE. */
-  int n = m.num_ops > 0 ? m.num_ops : m.num_tasks;
-  ck_assert_int_eq(n, sc.num_ops);
-  for (int i = 0; i < n; i++) {
-    const firas_task_metrics_t *t = m.num_ops > 0 ? &m.ops[i].fig : &m.tasks[i];
+  if (expect_no_path)
+    return; /* no_path_and_held */
+  /* With strategic (ACTION_STATUS in the log): per op, over its tasks, the
+   * last action of each op (a retry or replan sends another); else one
+   * task per op. The figures are the same, from ARM_STATE. */
+  if (m.num_ops == 0)
+    ck_assert_int_eq(m.num_tasks, sc.num_ops);
+  for (int i = 0; i < sc.num_ops; i++) {
+    int a = m.num_ops > 0 ? last_action_of(i) : i;
+    ck_assert_msg(a >= 0, "no action carried op %d", i);
+    const firas_task_metrics_t *t = m.num_ops > 0 ? &m.ops[a].fig : &m.tasks[i];
     const firas_plan_op_t *op = &sc.plan[i];
-    if (m.num_ops > 0) {
-      ck_assert_int_eq(m.ops[i].plan_op, i);
-      ck_assert_int_eq(m.ops[i].last_status->state, FIRAS_ACTION_STATUS_T_STATE_DONE);
-    }
+    if (m.num_ops > 0)
+      ck_assert_int_eq(m.ops[a].last_status->state, FIRAS_ACTION_STATUS_T_STATE_DONE);
     for (int k = 0; k < 3; k++)
       ck_assert_double_eq(t->goal[k], op->goal[k]);
     ck_assert_msg(t->final_distance <= op->tolerance,
@@ -184,8 +202,10 @@ static void op_states(int i, int *first, int *last)
 START_TEST(path_points_passed_in_order)
 {
   for (int i = 0; i < m.num_ops; i++) {
+    if (m.ops[i].plan_op < 0 || expect_locked)
+      continue; /* an action outside the plan (the hold policy's) */
     const firas_plan_op_t *op = &sc.plan[m.ops[i].plan_op];
-    if (op->op != FIRAS_OP_PATH || expect_locked)
+    if (op->op != FIRAS_OP_PATH)
       continue;
     int first, last, next = 0;
     op_states(i, &first, &last);
@@ -209,6 +229,8 @@ END_TEST
 START_TEST(attitude_kept)
 {
   for (int i = 0; i < m.num_ops; i++) {
+    if (m.ops[i].plan_op < 0)
+      continue;
     const firas_attitude_spec_t *a = &sc.plan[m.ops[i].plan_op].attitude;
     if (a->kind == FIRAS_ATTITUDE_NONE)
       continue;
@@ -302,13 +324,120 @@ START_TEST(energy_never_increases)
 }
 END_TEST
 
+/* With decision (MISSION_STATUS in the log): its last word agrees with
+ * the ground truth: an op it calls DONE ends within its tolerance (the
+ * tool from ARM_STATE, its last action's segment), and the mission is
+ * DONE only if every op is. */
+START_TEST(mission_status_agrees)
+{
+  const firas_mission_status_t *ms = firas_log_mission(lg);
+  if (!ms || m.num_ops == 0) {
+    printf("mission: no MISSION_STATUS in the log\n");
+    return;
+  }
+  ck_assert_int_eq(ms->num_ops, sc.num_ops);
+  int all = 1;
+  for (int j = 0; j < sc.num_ops; j++) {
+    int a = last_action_of(j);
+    int reached = a >= 0 && m.ops[a].reached;
+    int done = ms->op_state[j] == FIRAS_MISSION_STATUS_T_OP_DONE;
+    ck_assert_msg(!done || reached, "MISSION_STATUS says op %d DONE; the log's arm "
+                  "ends %.1f mm from its goal", j + 1, a >= 0 ? 1e3 * m.ops[a].fig.final_distance : -1.0);
+    all &= done;
+  }
+  ck_assert_int_eq(ms->outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE, all);
+  if (!expect_locked && !expect_no_path)
+    ck_assert_msg(all, "mission %s, op %d failed: %s", firas_mission_outcome_name(ms->outcome),
+                  ms->failed_op + 1, ms->detail);
+  printf("mission: %s, %d replan(s), %d MISSION_STATUS messages\n",
+         firas_mission_outcome_name(ms->outcome), (int)ms->replans, lg->num_mission_statuses);
+}
+END_TEST
+
+/* --expect-replan: op 1's first action ended LOCKED after strategic's own
+ * attempts; the next action of the op (id + 1) carries via-points, each
+ * with a posture; the tool (ARM_STATE) passes near every via-point in
+ * order within 5 cm in that action's segment; the goal is reached (above). */
+START_TEST(replan_followed)
+{
+  if (!expect_replan)
+    return;
+  ck_assert_int_ge(m.num_ops, 2);
+  const firas_op_metrics_t *o = &m.ops[0], *r = &m.ops[1];
+  ck_assert_int_eq(o->last_status->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
+  ck_assert_int_ge(o->last_status->num_attempts, 1);
+  ck_assert_int_eq(r->action_id, o->action_id + 1);
+  ck_assert_int_eq(r->plan_op, o->plan_op);
+  const firas_action_t *a = r->action;
+  ck_assert_ptr_nonnull(a);
+  ck_assert_int_ge(a->num_via, 1);
+  for (int v = 0; v < a->num_via; v++)
+    ck_assert_int_eq(a->via_has_posture[v], 1);
+  int first, last, next = 0;
+  double closest = INFINITY, worst = 0;
+  op_states(1, &first, &last);
+  for (int k = first; k < last && next < a->num_via; k++) {
+    double x[3];
+    tool_at(k, x);
+    double d = dist3(x, a->via[next]);
+    closest = fmin(closest, d);
+    if (closest <= 0.05 && (d > closest || k + 1 == last)) {
+      worst = fmax(worst, closest); /* within 5 cm and past its nearest */
+      next++, closest = INFINITY;
+    }
+  }
+  ck_assert_msg(next == a->num_via, "via-point %d of %d [%.3f %.3f %.3f] never passed "
+                "within 5 cm (closest %.1f mm)", next + 1, a->num_via, a->via[next][0],
+                a->via[next][1], a->via[next][2], 1e3 * closest);
+  printf("replanned: %d unlocking attempts, then LOCKED; action %lld with %d via-points, "
+         "each passed within %.1f mm\n", o->last_status->num_attempts,
+         (long long)r->action_id, a->num_via, 1e3 * worst);
+}
+END_TEST
+
+/* --expect-no-path: op 1 LOCKED, then NO_PATH in MISSION_STATUS, a HOLD
+ * action (op 1's hold, id 1999) DONE HELD, during which the tool
+ * (ARM_STATE) stays within 1 cm of where it was; the mission HELD. */
+START_TEST(no_path_and_held)
+{
+  if (!expect_no_path)
+    return;
+  const firas_mission_status_t *ms = firas_log_mission(lg);
+  ck_assert_ptr_nonnull(ms);
+  ck_assert_int_eq(ms->outcome, FIRAS_MISSION_STATUS_T_OUTCOME_HELD);
+  ck_assert_int_eq(ms->failed_op, 0);
+  ck_assert_int_eq(ms->op_reason[0], FIRAS_MISSION_STATUS_T_REASON_NO_PATH);
+  ck_assert_int_ge(ms->replans, 1);
+  ck_assert_int_eq(m.ops[0].last_status->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
+  int h = m.num_ops - 1;
+  ck_assert_int_eq(m.ops[h].action_id, 1999);
+  ck_assert_int_eq(m.ops[h].action->op, FIRAS_ACTION_T_OP_HOLD);
+  ck_assert_int_eq(m.ops[h].last_status->state, FIRAS_ACTION_STATUS_T_STATE_DONE);
+  ck_assert_int_eq(m.ops[h].last_status->reason, FIRAS_ACTION_STATUS_T_REASON_HELD);
+  int first, last;
+  double x0[3], moved = 0;
+  op_states(h, &first, &last);
+  ck_assert_int_gt(last, first);
+  tool_at(first, x0);
+  for (int k = first; k < last; k++) {
+    double x[3];
+    tool_at(k, x);
+    moved = fmax(moved, dist3(x, x0));
+  }
+  ck_assert_msg(moved < 0.01, "the held arm's tool moved %.1f mm", 1e3 * moved);
+  printf("no path: NO_PATH after %d replan(s); held, the tool within %.2f mm\n",
+         (int)ms->replans, 1e3 * moved);
+}
+END_TEST
+
 int firas_test_args(int argc, char **argv, const char **only_case)
 {
   (void)only_case;
   if (argc < 3) {
     fprintf(stderr, "usage: test_run SCENARIO RUN.lcmlog [--energy-tol J] [--expect-limit JOINT]\n"
                     "                [--expect-locked OBJECT | --expect-locked-inside OBJECT |\n"
-                    "                 --expect-short OBJECT]\n");
+                    "                 --expect-short OBJECT] [--expect-replan 1]\n"
+                    "                [--expect-no-path 1]\n");
     return 2;
   }
   scenario_path = argv[1];
@@ -318,6 +447,10 @@ int firas_test_args(int argc, char **argv, const char **only_case)
       energy_tol = atof(argv[i + 1]);
     else if (!strcmp(argv[i], "--expect-limit"))
       expect_limit = argv[i + 1];
+    else if (!strcmp(argv[i], "--expect-replan"))
+      expect_replan = atoi(argv[i + 1]);
+    else if (!strcmp(argv[i], "--expect-no-path"))
+      expect_no_path = atoi(argv[i + 1]);
     else if (!strcmp(argv[i], "--expect-locked"))
       expect_locked = argv[i + 1];
     else if (!strcmp(argv[i], "--expect-short")) {
@@ -340,5 +473,6 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(plant_saw_no_fault), FIRAS_TEST(commands_finite_and_within_effort),
       FIRAS_TEST(joints_strictly_inside_limits), FIRAS_TEST(no_contact_ever),
       FIRAS_TEST(energy_never_increases), FIRAS_TEST(path_points_passed_in_order),
-      FIRAS_TEST(attitude_kept)}},
+      FIRAS_TEST(attitude_kept), FIRAS_TEST(mission_status_agrees),
+      FIRAS_TEST(replan_followed), FIRAS_TEST(no_path_and_held)}},
     {NULL}};

@@ -21,6 +21,7 @@
 #include "firas_arm_state_t.h"
 #include "firas_exec_status_t.h"
 #include "firas_exec_task_t.h"
+#include "firas_mission_status_t.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -35,6 +36,7 @@ typedef struct {
   firas_exec_status_t *statuses; int num_statuses;
   firas_action_t *actions;       int num_actions;          /**< ACTION (decision) */
   firas_action_status_t *action_statuses; int num_action_statuses; /**< ACTION_STATUS (strategic) */
+  firas_mission_status_t *mission_statuses; int num_mission_statuses; /**< MISSION_STATUS (decision) */
   char *scenario_json;  /**< the scenario's text of the last SCENARIO message
                              (NUL-terminated), NULL if there is none */
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
@@ -45,7 +47,7 @@ typedef struct {
 /**
  * Loads every firas message on the channels named with `prefix` (NULL or
  * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION,
- * ACTION_STATUS and SCENARIO. Allocates the whole log.
+ * ACTION_STATUS, MISSION_STATUS and SCENARIO. Allocates the whole log.
  * @param path  an lcm-logger file
  * @param out   receives the log, owned by the caller (firas_log_destroy);
  *              NULL on error
@@ -66,6 +68,11 @@ const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id)
 /** The action with this id (the last one logged: ACTION is republished), or
  *  NULL. log must not be NULL. */
 const firas_action_t *firas_log_action(const firas_log_t *log, int64_t action_id);
+
+/** The mission's last word: the MISSION_STATUS with the highest sequence
+ *  (a restarted decision goes on counting from its journal), the last
+ *  logged among equals; NULL if the log has none. log must not be NULL. */
+const firas_mission_status_t *firas_log_mission(const firas_log_t *log);
 
 /**
  * The command answering state tick `tick` (the last one logged), or NULL.

@@ -1,0 +1,17 @@
+/* firas-summary's mission part: what the log's last MISSION_STATUS says
+ * (tools/summary_mission.c). Internal to firas-summary. */
+#ifndef FIRAS_TOOLS_SUMMARY_MISSION_H
+#define FIRAS_TOOLS_SUMMARY_MISSION_H
+
+#include <cJSON.h>
+
+#include "firas/log.h"
+#include "firas/scenario.h"
+
+/* Prints the mission's lines (its outcome, then one per op: state, typed
+ * reason, actions, replans, sim times) and adds summary.json's "mission"
+ * to root. m: the log's last MISSION_STATUS (firas_log_mission), not NULL.
+ * Returns 1 if the mission is DONE with as many ops as the plan, else 0. */
+int summary_mission(const firas_scenario_t *sc, const firas_mission_status_t *m, cJSON *root);
+
+#endif
