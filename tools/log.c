@@ -93,13 +93,13 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
       APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t,
              firas_exec_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.action))
-      APPEND(log, actions, (int64_t **)NULL, log->num_actions, cap_a, firas_action_t,
+      APPEND(log, actions, &log->action_wall_us, log->num_actions, cap_a, firas_action_t,
              firas_action_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.action_status))
-      APPEND(log, action_statuses, (int64_t **)NULL, log->num_action_statuses, cap_as,
+      APPEND(log, action_statuses, &log->action_status_wall_us, log->num_action_statuses, cap_as,
              firas_action_status_t, firas_action_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.mission_status))
-      APPEND(log, mission_statuses, (int64_t **)NULL, log->num_mission_statuses, cap_ms,
+      APPEND(log, mission_statuses, &log->mission_status_wall_us, log->num_mission_statuses, cap_ms,
              firas_mission_status_t, firas_mission_status_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.scenario) && keep_scenario(log, ev) < 0)
       goto nomem;
@@ -142,6 +142,9 @@ void firas_log_destroy(firas_log_t *log)
   for (int i = 0; i < log->num_mission_statuses; i++)
     firas_mission_status_t_decode_cleanup(&log->mission_statuses[i]);
   free(log->mission_statuses);
+  free(log->action_wall_us);
+  free(log->action_status_wall_us);
+  free(log->mission_status_wall_us);
   free(log->scenario_json);
   free(log->scenario_path);
   free(log);

@@ -65,6 +65,15 @@ add_test(NAME run.kill_strategic
           ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
 set_tests_properties(run.kill_strategic PROPERTIES TIMEOUT 60)
 
+# Faults: the decision level killed mid-mission and restarted (it resumes
+# from its journal), then the strategic level: the mission completes.
+add_executable(test_mission_fault ${CMAKE_CURRENT_LIST_DIR}/test_mission_fault.c)
+target_link_libraries(test_mission_fault PRIVATE firas_run_fixture)
+add_test(NAME run.kill_decision
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_decision.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
+set_tests_properties(run.kill_decision PROPERTIES TIMEOUT 120)
+
 # Any serial chain: a generated 12-joint spatial arm, end to end.
 add_executable(make_chain ${CMAKE_CURRENT_LIST_DIR}/make_chain.c)
 target_link_libraries(make_chain PRIVATE firas_test_fixtures)

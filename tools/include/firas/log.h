@@ -35,8 +35,11 @@ typedef struct {
   firas_exec_task_t *tasks;      int num_tasks;
   firas_exec_status_t *statuses; int num_statuses;
   firas_action_t *actions;       int num_actions;          /**< ACTION (decision) */
+  int64_t *action_wall_us;       /**< receive time of each action, us */
   firas_action_status_t *action_statuses; int num_action_statuses; /**< ACTION_STATUS (strategic) */
+  int64_t *action_status_wall_us;/**< receive time of each, us */
   firas_mission_status_t *mission_statuses; int num_mission_statuses; /**< MISSION_STATUS (decision) */
+  int64_t *mission_status_wall_us; /**< receive time of each, us */
   char *scenario_json;  /**< the scenario's text of the last SCENARIO message
                              (NUL-terminated), NULL if there is none */
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
