@@ -63,6 +63,8 @@ static firas_status_t replan(void *user, const double *q, const double goal[3],
   replan_options_t o = replan_options_default();
   o.time_limit_s = a->sc->mission.plan_time_s;
   o.margin_m = a->sc->mission.plan_margin_m;
+  o.min_margin_m = fmin(o.min_margin_m, o.margin_m);
+  o.seed = a->sc->mission.plan_seed;
   return replan_plan(a->replan, a->sc->objects, a->sc->num_objects, q, goal, &o, out);
 }
 

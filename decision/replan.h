@@ -42,8 +42,14 @@ typedef struct {
 
 /* Replanning options; start from replan_options_default(). */
 typedef struct {
-  double time_limit_s;   /* planner budget, s of wall time, > 0 (default 2) */
-  double margin_m;       /* clearance kept from every object, m (default 0.01) */
+  double time_limit_s;   /* planner budget per search, s of wall time, > 0
+                            (default 2; at most two searches, below) */
+  double margin_m;       /* clearance kept from every object, m (default
+                            0.03: the field's repulsion lets the arm follow
+                            a plan that keeps clear of its strongest part) */
+  double min_margin_m;   /* no path at margin_m: a second search at this
+                            one, m (default 0.01: a goal or passage closer
+                            to objects) */
   double via_spacing_m;  /* densify: consecutive via tool points at most
                             this far apart, m, > 0 (default 0.08) */
   uint32_t seed;         /* > 0 (default 1); each call uses seed + call count */
@@ -64,11 +70,16 @@ void replan_destroy(replan_t *r); /* NULL is a no-op */
  * goal, among `objects` (num_objects; the current world), with opt (NULL:
  * defaults). A start within the margin of an object (a locked arm sits
  * where the field balances the attraction, often closer than the margin
- * + the planner's sweep) is not refused: the margin is loosened to half
+ * + the planner's sweep) is not refused: first an escape, a configuration
+ * near it (random samples within 0.05, 0.1, 0.2 then 0.4 rad of it in
+ * every joint) valid with the whole margin, reached by a straight segment
+ * that keeps half the start's clearance, becomes the plan's start (and
+ * the first via-point); if there is none, the margin is loosened to half
  * the start's clearance and the motion check made finer so that its sweep
- * stays under a quarter of it (out->margin_m says what was kept); only a
+ * stays under a quarter of it (out->margin_m says what was kept). Only a
  * start touching an object, or outside the joint limits, is
- * REPLAN_START_INVALID. The via-points are the plan's waypoints after the
+ * REPLAN_START_INVALID. No path at margin_m: a second search at
+ * min_margin_m (planning_time_s counts both). The via-points are the plan's waypoints after the
  * start, the goal configuration last, each segment cut so that the tool
  * points lie at most via_spacing_m apart; beyond FIRAS_MAX_VIA the spacing
  * grows.

@@ -24,7 +24,7 @@
 #define MAX_RETRIES 100
 #define DEFAULT_HOLD_S 2.0       /* s of sim time: the hold policy's HOLD */
 #define DEFAULT_PLAN_TIME_S 2.0  /* s of wall time per replan */
-#define DEFAULT_PLAN_MARGIN_M 0.01
+#define DEFAULT_PLAN_MARGIN_M 0.03
 #define DEFAULT_PLAN_POSTURE_GAIN 5.0 /* N.m/rad or N/m */
 
 firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,
@@ -365,13 +365,13 @@ firas_status_t scn_parse_plan(const ctx_t *c, const cJSON *root,
 }
 
 /* "mission": {"on_failure", "hold_time", "plan_time", "plan_margin",
- * "posture_gain"},
+ * "posture_gain", "plan_seed"},
  * optional, each key optional. */
 firas_status_t scn_parse_mission(const ctx_t *c, const cJSON *root,
                                  firas_mission_spec_t *m)
 {
   static const char *const keys[] = {"on_failure", "hold_time", "plan_time",
-                                     "plan_margin", "posture_gain", NULL};
+                                     "plan_margin", "posture_gain", "plan_seed", NULL};
   static const char *const policies[] = {"stop", "skip", "hold", NULL};
   const double hold = DEFAULT_HOLD_S, plan_time = DEFAULT_PLAN_TIME_S,
                margin = DEFAULT_PLAN_MARGIN_M, gain = DEFAULT_PLAN_POSTURE_GAIN;
@@ -380,6 +380,7 @@ firas_status_t scn_parse_mission(const ctx_t *c, const cJSON *root,
   m->on_failure = FIRAS_ON_FAILURE_STOP;
   m->hold_s = hold, m->plan_time_s = plan_time, m->plan_margin_m = margin;
   m->posture_gain = gain;
+  m->plan_seed = 1;
   if (!cJSON_GetObjectItemCaseSensitive(root, "mission"))
     return FIRAS_OK;
   TRY(scn_get_object(c, root, "", "mission", keys, &o, p));
@@ -392,8 +393,19 @@ firas_status_t scn_parse_mission(const ctx_t *c, const cJSON *root,
                      &plan_time, &m->plan_time_s));
   TRY(scn_get_number(c, o, p, "plan_margin", NONNEGATIVE, "(m)", &margin,
                      &m->plan_margin_m));
-  return scn_get_number(c, o, p, "posture_gain", POSITIVE, "(N.m/rad or N/m)",
-                        &gain, &m->posture_gain);
+  TRY(scn_get_number(c, o, p, "posture_gain", POSITIVE, "(N.m/rad or N/m)",
+                     &gain, &m->posture_gain));
+  const cJSON *it;
+  char sp[PATH_LEN];
+  GOT_BUF;
+  TRY(scn_member(c, o, p, "plan_seed", "", 0, &it, sp));
+  if (it == NULL)
+    return FIRAS_OK;
+  double v = cJSON_IsNumber(it) ? it->valuedouble : -1;
+  if (!(v >= 1 && v <= 2147483647.0 && v == floor(v)))
+    return scn_fail(c, sp, "expected an integer in [1, 2147483647], got %s", GOT(it));
+  m->plan_seed = (unsigned)v;
+  return FIRAS_OK;
 }
 
 firas_status_t scn_parse_sim(const ctx_t *c, const cJSON *root,

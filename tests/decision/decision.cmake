@@ -23,3 +23,10 @@ target_link_libraries(test_planner PRIVATE firas_planner firas_check_main m)
 target_compile_definitions(test_planner PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME decision.planner COMMAND test_planner)
+
+# decision/replan.c: a lock planned round with the real planner, as via-points.
+add_executable(test_replan ${CMAKE_CURRENT_LIST_DIR}/test_replan.c)
+target_link_libraries(test_replan PRIVATE firas_mission_node firas_check_main m)
+target_compile_definitions(test_replan PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME decision.replan COMMAND test_replan)

@@ -248,12 +248,15 @@ START_TEST(test_mission_keys)
   ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_STOP);
   ck_assert_close(s->mission.hold_s, 2, 0);
   ck_assert_close(s->mission.plan_time_s, 2, 0);
-  ck_assert_close(s->mission.plan_margin_m, 0.01, 0);
+  ck_assert_close(s->mission.plan_margin_m, 0.03, 0);
   ck_assert_close(s->mission.posture_gain, 5, 0);
+  ck_assert_int_eq(s->mission.plan_seed, 1);
   parse_edit_ok("\"timeout\": 8}", "\"timeout\": 8, \"retries\": 0}", s);
   ck_assert_int_eq(s->plan[0].retries, 0);
   parse_edit_ok("\"plan\": [", "\"mission\": {\"on_failure\": \"hold\", \"hold_time\": 3, "
-                "\"plan_time\": 0.5, \"plan_margin\": 0, \"posture_gain\": 2}, \"plan\": [", s);
+                "\"plan_time\": 0.5, \"plan_margin\": 0, \"posture_gain\": 2, \"plan_seed\": 7}, "
+                "\"plan\": [", s);
+  ck_assert_int_eq(s->mission.plan_seed, 7);
   ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_HOLD);
   ck_assert_close(s->mission.hold_s, 3, 0);
   ck_assert_close(s->mission.plan_time_s, 0.5, 0);
@@ -941,6 +944,7 @@ static const struct {
     {"mission_hold_time_zero.json", "mission.hold_time", "> 0 (s of sim time), got 0"},
     {"mission_unknown_key.json", "mission.policy", "unknown key"},
     {"mission_not_object.json", "mission", "an object"},
+    {"mission_plan_seed_zero.json", "mission.plan_seed", "an integer in [1, 2147483647], got 0"},
     {"camera_eye_short.json", "camera.eye", "array of 3"},
     {"camera_fov_180.json", "camera.fov", "degrees"},
     {"camera_same_points.json", "camera.target", "other than camera.eye"},

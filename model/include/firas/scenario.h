@@ -177,9 +177,12 @@ typedef struct {
   double plan_time_s;  /**< the global planner's budget per replan, s of
                             wall time, > 0 (default 2) */
   double plan_margin_m;/**< clearance the plan keeps from every object, m,
-                            >= 0 (default 0.01) */
+                            >= 0 (default 0.03; no path at it: a second
+                            search at min(it, 0.01)) */
   double posture_gain; /**< K_q toward each replanned via-point's posture,
                             N.m/rad or N/m, > 0 (default 5) */
+  unsigned plan_seed;  /**< the planner's first seed, 1..2^31-1 (default 1;
+                            the k-th replan of a run uses plan_seed + k - 1) */
 } firas_mission_spec_t;
 
 typedef struct {
