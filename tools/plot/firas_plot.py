@@ -10,6 +10,10 @@ Writes into DIR (default: the log's folder/plots):
   torques.png         each joint's torque against its effort limit
   clearance.png       smallest clearance over time (EXEC_STATUS clearance per
                       object, ARM_STATE min_distance), contacts
+  mission.png         the mission's operations on the time axis (the log's last
+                      MISSION_STATUS: each op's span, state and typed reason;
+                      each ACTION's start from ACTION_STATUS, replans marked),
+                      over the distance to the goal
 Exit: 0 written, 2 bad input (one line)."""
 import argparse
 import os
@@ -160,9 +164,61 @@ def plot_clearance(run, path):
     save(fig, path)
 
 
+OP_COLOURS = {"done": "#27ae60", "failed": "#c0392b", "running": "#f39c12",
+              "pending": "#bdc3c7"}
+
+
+def plot_mission(run, path):
+    fig, axes = new_figure(1, (8, 5))
+    ax = axes[0]
+    mission = run.summary.get("mission")
+    end = float(run.t[-1]) if len(run.t) else 0.0
+    if not mission:
+        ax.text(0.5, 0.5, "no MISSION_STATUS in the log", ha="center", transform=ax.transAxes)
+        save(fig, path)
+        return
+    ops = mission["ops"]
+    n = len(ops)
+    for k, op in enumerate(ops):
+        row = n - k
+        t0 = op["start_s"] if op["start_s"] >= 0 else None
+        if t0 is None:
+            continue
+        t1 = op["end_s"] if op["end_s"] >= 0 else end
+        ax.barh(row, t1 - t0, left=t0, height=0.5, color=OP_COLOURS.get(op["state"], "#95a5a6"))
+        ax.text(t0, row + 0.32, f"op {op['op']} {op['kind']}: {op['state'].upper()} "
+                f"{op['reason']} ({op['actions']} action(s), {op['replans']} replan(s))",
+                fontsize=7, va="bottom")
+    # each action's start (ACTION_STATUS segments): retries and replans marked
+    for a in run.ops:
+        k = a.get("plan_op", -1)
+        aid = int(a["action_id"])
+        row = n - k if 0 <= k < n else n - max(0, (mission.get("failed_op") or 1) - 1)
+        hold = aid % 1000 == 999
+        ax.plot([a["start_s"]], [row], "v" if hold else "|", color="#2c3e50", ms=10)
+        ax.annotate(f"{aid}{' hold' if hold else ''}{' retry' if aid % 1000 > 1 and not hold else ''}",
+                    (a["start_s"], row - 0.3), fontsize=6, ha="left", va="top")
+        if hold:
+            ax.barh(row, end - a["start_s"], left=a["start_s"], height=0.5, color="none",
+                    edgecolor="#2c3e50", hatch="//")
+    ax.set_yticks(range(1, n + 1))
+    ax.set_yticklabels([f"op {o['op']}" for o in reversed(ops)])
+    ax.set_ylim(0.3, n + 1)
+    ax.set_xlim(0, max(end, 1e-3))
+    ax.set_xlabel("sim time (s)")
+    if len(run.st_t):
+        ax2 = ax.twinx()
+        ax2.plot(run.st_t, run.distance, color="#34495e", lw=0.8, alpha=0.6)
+        ax2.set_ylabel("distance to the attractive point (m)", color="#34495e")
+    ax.grid(True, lw=0.3, axis="x")
+    ax.set_title(f"{run.scenario['name']}: mission {mission['outcome'].upper()} (policy "
+                 f"{mission['policy']}, {mission['replans']} replan(s))", fontsize=10)
+    save(fig, path)
+
+
 PLOTS = [("trajectory.png", plot_trajectory), ("distance_speed.png", plot_distance_speed),
          ("joints.png", plot_joints), ("torques.png", plot_torques),
-         ("clearance.png", plot_clearance)]
+         ("clearance.png", plot_clearance), ("mission.png", plot_mission)]
 
 
 def main(argv=None):

@@ -23,6 +23,6 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bench_scenario.h.tmp
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/bench_scenario.h.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/bench_scenario.h COPYONLY)
 
-add_executable(firas-render main.c cli.c run.c scheduler.c worker.c video.c bench.c)
+add_executable(firas-render main.c cli.c run.c scheduler.c plan_layer.c worker.c video.c bench.c)
 target_include_directories(firas-render PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(firas-render PRIVATE firas_render firas_proc Threads::Threads)

@@ -57,6 +57,23 @@ typedef struct {
   firas_psp_spec_t *psps;
 } task_entry_t;
 
+/** The decision layer at an instant: the via-points of the action in
+ *  force (its ACTION) and strategic's active set (ACTION_STATUS). */
+typedef struct {
+  int64_t utime, action_id;
+  int num_via;
+  double via[FIRAS_MAX_VIA][3];
+  int num_active;
+  int32_t active[FIRAS_MAX_OBJECTS];
+} plan_snap_t;
+
+/** An ACTION's via-points, by action_id (plan_layer.c). */
+typedef struct {
+  int64_t action_id;
+  int num_via;
+  double via[FIRAS_MAX_VIA][3];
+} action_via_t;
+
 /** One frame to draw: instant, state, latest task and status. */
 typedef struct job {
   int64_t k, t_us;
@@ -65,6 +82,8 @@ typedef struct job {
   const task_entry_t *task; /* owned by the app, never freed before the end */
   int have_status;
   status_sum_t st;
+  int have_plan;
+  plan_snap_t plan; /* the decision layer (a copy) */
   struct job *next;
 } job_t;
 
@@ -80,6 +99,10 @@ typedef struct {
   double last_q[FIRAS_MAX_JOINTS];
   job_t *pend_head, *pend_tail;
   int64_t invalid, out_of_order, num_states, last_state_ns;
+  plan_snap_t *snaps;     /* plan_layer.c: on every change, in order */
+  int num_snaps, cap_snaps;
+  action_via_t *acts;
+  int num_acts, cap_acts;
   /* shared with the render thread */
   pthread_mutex_t mu;
   pthread_cond_t cv;
@@ -112,6 +135,15 @@ rnd_outcome_t rnd_die_user(const char *msg);
  * @return RND_DONE, RND_FAILED (also when a log was interrupted), RND_USER
  */
 rnd_outcome_t rnd_run(app_t *a);
+
+/* ---- plan_layer.c (main thread) ------------------------------------------- */
+
+/** Subscribes ACTION and ACTION_STATUS (unbounded queues): the via-points
+ *  and the active set the frames draw. Refused messages count as invalid. */
+void rnd_plan_subscribe(app_t *a, lcm_t *lcm);
+/** The latest snapshot with utime <= t into *out; 0 if none. */
+int rnd_plan_at(const app_t *a, int64_t t, plan_snap_t *out);
+void rnd_plan_free(app_t *a);
 
 /* ---- scheduler.c (main thread) -------------------------------------------- */
 

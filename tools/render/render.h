@@ -33,6 +33,9 @@ extern "C" {
 #define RND_GOAL_RGB 0, 200, 255   /**< goal marker (unlit, drawn on top) */
 #define RND_TOOL_MARKER_PX 6       /**< tool marker radius, pixels */
 #define RND_GOAL_MARKER_PX 7       /**< goal marker half-size, pixels */
+#define RND_VIA_RGB 120, 70, 255   /**< decision's via-points (ACTION), on top */
+#define RND_ACTIVE_RGB 40, 255, 120 /**< outline of the active set's objects (ACTION_STATUS) */
+#define RND_VIA_MARKER_PX 4        /**< via-point marker half-size, pixels */
 
 /* ---- Camera ------------------------------------------------------------- */
 
@@ -124,6 +127,10 @@ typedef struct {
   double distance;               /**< its distance to the goal, m */
   int have_clearance;            /**< 1 if it reported objects */
   double min_clearance;          /**< smallest of its clearances, m */
+  int num_via;                   /**< the action in force's via-points (ACTION) */
+  const double (*via)[3];        /**< ... world, m (NULL when none) */
+  int num_active;                /**< the active set (ACTION_STATUS): scenario */
+  const int32_t *active;         /**< ... object indices (NULL when none) */
 } rnd_frame_t;
 
 typedef struct rnd_scene rnd_scene_t;

@@ -568,6 +568,58 @@ static void draw_psps(const rnd_scene_t *s, const rnd_frame_t *f)
   }
 }
 
+/* The pixel rectangle round primitive p's box (its 8 corners projected);
+ * 0 if a corner is behind the camera. */
+static int prim_rect(const rnd_scene_t *s, const firas_prim_spec_t *p, double r[4])
+{
+  double R[9];
+  firas_rpy_to_matrix(p->pose.rpy, R);
+  r[0] = r[1] = INFINITY, r[2] = r[3] = -INFINITY;
+  for (int c = 0; c < 8; c++) {
+    double l[3] = {c & 1 ? p->size[0] : -p->size[0], c & 2 ? p->size[1] : -p->size[1],
+                   c & 4 ? p->size[2] : -p->size[2]},
+           w[3], px, py;
+    for (int i = 0; i < 3; i++)
+      w[i] = p->pose.xyz[i] + R[3 * i] * l[0] + R[3 * i + 1] * l[1] + R[3 * i + 2] * l[2];
+    if (!rnd_project(&s->cam, s->w, s->h, w, &px, &py))
+      return 0;
+    r[0] = fmin(r[0], px), r[1] = fmin(r[1], py), r[2] = fmax(r[2], px), r[3] = fmax(r[3], py);
+  }
+  return 1;
+}
+
+/* The decision layer: the active set's objects outlined, the action's
+ * via-points joined in order (pixel space, under the goal and tool). */
+static void draw_plan(const rnd_scene_t *s, const rnd_frame_t *f)
+{
+  glLineWidth(2);
+  glColor3ub(RND_ACTIVE_RGB);
+  for (int i = 0; f->active && i < f->num_active; i++) {
+    int o = f->active[i];
+    if (o < 0 || o >= s->sc.num_objects)
+      continue;
+    for (int k = 0; k < s->sc.objects[o].num_primitives; k++) {
+      double r[4];
+      if (!prim_rect(s, &s->sc.objects[o].primitives[k], r))
+        continue;
+      glBegin(GL_LINE_LOOP);
+      glVertex2d(r[0] - 3, r[1] - 3), glVertex2d(r[2] + 3, r[1] - 3);
+      glVertex2d(r[2] + 3, r[3] + 3), glVertex2d(r[0] - 3, r[3] + 3);
+      glEnd();
+    }
+  }
+  double px, py;
+  glColor3ub(RND_VIA_RGB);
+  glBegin(GL_LINE_STRIP);
+  for (int i = 0; f->via && i < f->num_via; i++)
+    if (rnd_project(&s->cam, s->w, s->h, f->via[i], &px, &py))
+      glVertex2d(px, py);
+  glEnd();
+  for (int i = 0; f->via && i < f->num_via; i++)
+    if (rnd_project(&s->cam, s->w, s->h, f->via[i], &px, &py))
+      square(px, py, RND_VIA_MARKER_PX);
+}
+
 /* Pixel-space markers: goal, then the tool (on top of everything). */
 static void draw_markers(const rnd_scene_t *s, const rnd_frame_t *f, const double tool[3])
 {
@@ -576,6 +628,7 @@ static void draw_markers(const rnd_scene_t *s, const rnd_frame_t *f, const doubl
   glOrtho(0, s->w, s->h, 0, -1, 1);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
+  draw_plan(s, f);
   double px, py;
   if (f->have_goal && rnd_project(&s->cam, s->w, s->h, f->goal, &px, &py)) {
     glColor3ub(20, 20, 20);

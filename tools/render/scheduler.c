@@ -57,6 +57,7 @@ static void finalise(app_t *a, job_t *j)
       j->st = a->stats[i];
       break;
     }
+  j->have_plan = rnd_plan_at(a, j->t_us, &j->plan);
   push_ready(a, j);
 }
 
@@ -236,6 +237,7 @@ void rnd_sched_subscribe(app_t *a, lcm_t *lcm)
       lcm_subscribe(lcm, a->o.proc.ch.scenario, on_scenario, a)};
   for (int i = 0; i < 4; i++)
     lcm_subscription_set_queue_capacity(subs[i], 0); /* 0: unbounded */
+  rnd_plan_subscribe(a, lcm);
 }
 
 void rnd_sched_flush(app_t *a)
@@ -256,6 +258,7 @@ void rnd_sched_free(app_t *a)
   }
   free(a->tasks);
   free(a->stats);
+  rnd_plan_free(a);
   free(a->scn_json);
   while (a->ready_head) {
     job_t *j = a->ready_head;

@@ -143,6 +143,10 @@ static rnd_outcome_t draw_job(app_t *a, const firas_scenario_t *sc, rnd_scene_t 
     f.num_psps = j->task->num_psps;
     f.psps = j->task->psps;
   }
+  if (j->have_plan) {
+    f.num_via = j->plan.num_via, f.via = j->plan.via;
+    f.num_active = j->plan.num_active, f.active = j->plan.active;
+  }
   if (j->have_status) {
     f.have_status = 1, f.state = j->st.state, f.distance = j->st.distance;
     f.have_clearance = j->st.have_clearance, f.min_clearance = j->st.min_clearance;

@@ -161,6 +161,53 @@ static int pixel_is(const unsigned char *rgb, int w, int h, double px, double py
   return abs(p[0] - r) <= 2 && abs(p[1] - g) <= 2 && abs(p[2] - b) <= 2;
 }
 
+static int count_colour(const unsigned char *rgb, int w, int h, int r, int g, int b)
+{
+  int n = 0;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      n += pixel_is(rgb, w, h, x, y, r, g, b);
+  return n;
+}
+
+/* The decision layer: a frame with via-points and an active object shows
+ * the via colour at each via-point and the active set's outline; the same
+ * frame without them shows neither colour anywhere. */
+START_TEST(via_points_and_active_set)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  char path[4096];
+  snprintf(path, sizeof path, "%s/deep_trap.json", FIRAS_SCENARIO_DIR);
+  load(path, &sc, &m);
+  rnd_camera_t cam;
+  const int w = 320, h = 240;
+  ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+  rnd_scene_t *scene = NULL;
+  char err[256] = "";
+  ck_assert_msg(rnd_scene_create(&sc, &cam, w, h, 0, &scene, err, sizeof err) == FIRAS_OK,
+                "%s", err);
+  static const double via[3][3] = {{0.5, 0, 0.15}, {0.7, 0, 0.05}, {0.8, 0, 0.2}};
+  static const int32_t active[1] = {0};
+  rnd_frame_t f = {.k = 0, .utime = 0, .num_joints = sc.num_joints, .q = sc.q0,
+                   .num_via = 3, .via = via, .num_active = 1, .active = active};
+  const unsigned char *rgb;
+  ck_assert_int_eq(rnd_scene_render(scene, &f, &rgb), FIRAS_OK);
+  for (int i = 0; i < 3; i++) {
+    double px, py;
+    ck_assert(rnd_project(&cam, w, h, via[i], &px, &py));
+    ck_assert_msg(pixel_is(rgb, w, h, px, py, RND_VIA_RGB), "via-point %d not drawn", i);
+  }
+  ck_assert_int_gt(count_colour(rgb, w, h, RND_ACTIVE_RGB), 50);
+  f.k = 1, f.num_via = 0, f.via = NULL, f.num_active = 0, f.active = NULL;
+  ck_assert_int_eq(rnd_scene_render(scene, &f, &rgb), FIRAS_OK);
+  ck_assert_int_eq(count_colour(rgb, w, h, RND_VIA_RGB), 0);
+  ck_assert_int_eq(count_colour(rgb, w, h, RND_ACTIVE_RGB), 0);
+  rnd_scene_destroy(scene);
+  firas_model_destroy(m);
+}
+END_TEST
+
 START_TEST(tool_and_goal_pixels)
 {
   static firas_scenario_t sc;
@@ -240,6 +287,6 @@ int firas_test_args(int argc, char **argv, const char **only_case)
 
 const firas_tcase_t firas_tcases[] = {
     {"render", "unit", 60, NULL, NULL,
-     {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text)}},
+     {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text), FIRAS_TEST(via_points_and_active_set)}},
     {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
     {NULL}};
