@@ -153,6 +153,7 @@ static cJSON *plan(const firas_scenario_t *sc)
     cJSON_AddNumberToObject(o, "posture_gain", p->posture_gain);
     cJSON_AddNumberToObject(o, "unlock_attempts", p->unlock_attempts);
     cJSON_AddNumberToObject(o, "unlock_time_s", p->unlock_time_s);
+    cJSON_AddNumberToObject(o, "retries", p->retries);
     cJSON_AddItemToArray(a, o);
   }
   return a;
@@ -190,6 +191,14 @@ static cJSON *scenario_json(const firas_scenario_t *sc)
   cJSON_AddBoolToObject(root, "psps_given", sc->psps_given);
   cJSON_AddItemToObject(root, "psps", psps(sc));
   cJSON_AddItemToObject(root, "plan", plan(sc));
+  static const char *const policies[] = {"stop", "skip", "hold"};
+  cJSON *mi = cJSON_AddObjectToObject(root, "mission");
+  cJSON_AddStringToObject(mi, "on_failure", policies[sc->mission.on_failure]);
+  cJSON_AddNumberToObject(mi, "hold_s", sc->mission.hold_s);
+  cJSON_AddNumberToObject(mi, "plan_time_s", sc->mission.plan_time_s);
+  cJSON_AddNumberToObject(mi, "plan_margin_m", sc->mission.plan_margin_m);
+  cJSON_AddNumberToObject(mi, "posture_gain", sc->mission.posture_gain);
+  cJSON_AddNumberToObject(mi, "plan_seed", sc->mission.plan_seed);
   return sim_and_camera(sc, root);
 }
 
