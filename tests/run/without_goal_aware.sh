@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # A scenario with the goal-aware repulsion off (control.goal_radius = 0),
-# the strategic level with its unlocking: the mission must fail, LOCKED,
+# the strategic level with its unlocking and no global replanning
+# (--no-replan: the decision level's plan, postures at each via-point,
+# does reach this goal): the mission must fail, LOCKED,
 # held by OBJECT short of the goal (beyond its tolerance, within 5 cm),
 # judged from the log; run.SCENARIO shows the same run with it on reaching
 # the goal. Run inside tools/netns.sh.
@@ -17,7 +19,7 @@ sc["control"]["goal_radius"] = 0
 json.dump(sc, open(sys.argv[2], "w"))
 PY
 status=0
-FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --watchdog-ms 500 \
+FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --no-replan --watchdog-ms 500 \
   --out "$out/run" "$out/no_goal_aware.json" || status=$?
 if [ "$status" != 1 ]; then
   echo "expected the mission to fail (status 1), got $status; its process logs:"

@@ -16,8 +16,8 @@ rm "$out/run/scenario.json"  # the scenario must come from the log
   { cat "$out/plot.txt"; fail "./firas plot failed"; }
 cat "$out/plot.txt"
 grep -q warning "$out/plot.txt" && fail "the plot's kinematics disagree with EXEC_STATUS"
-for p in trajectory distance_speed joints torques clearance; do
+for p in trajectory distance_speed joints torques clearance mission; do
   test -s "$out/plots/$p.png" || fail "no $p.png"
 done
-[ "$(count_pngs "$out/plots")" = 5 ] || fail "expected 5 PNGs"
+[ "$(count_pngs "$out/plots")" = 6 ] || fail "expected 6 PNGs"
 echo "ok"
