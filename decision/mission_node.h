@@ -16,9 +16,10 @@
  * plan[k].retries, lasts; a retry is one more ACTION for the op):
  *   DONE                       the op is done; the next op
  *   LOCKED STALLED_UNRESOLVED  a global replan (the replan hook) from the
- *                              status's q to the op's goal (PATH: its
- *                              points not yet passed): the plan's
- *                              via-points in a new ACTION; no path:
+ *                              status's q to the op's goal (PATH: to
+ *                              the first point not yet passed, the
+ *                              rest kept): the plan's via-points in
+ *                              a new ACTION; no path:
  *                              the op fails NO_PATH (or START_INVALID,
  *                              PLANNER_ERROR), never retried
  *   FAILED TIMEOUT, EXECUTION_SILENT, ATTITUDE_LOST, INTERRUPTED

@@ -39,12 +39,13 @@ static void send_next(mission_node_t *nd, const char *what)
 
 /* The tool goal of a replan and the op's points it keeps: PATH keeps its
  * points from strategic's path_index on (counted after the action's
- * via-points), the others their goal. */
-static void replan_target(mission_node_t *nd)
+ * via-points) and the plan leads to the first of them; the others, to
+ * their goal. */
+static const double *replan_target(mission_node_t *nd)
 {
   firas_plan_op_t *w = &nd->work;
   if (w->op != FIRAS_OP_PATH)
-    return;
+    return w->goal;
   int from = nd->s.path_index - w->num_via;
   from = from < 0 ? 0 : from >= w->num_path ? w->num_path - 1 : from;
   memmove(w->path, w->path + from, (size_t)(w->num_path - from) * sizeof w->path[0]);
@@ -52,6 +53,7 @@ static void replan_target(mission_node_t *nd)
           (size_t)(w->num_path - from) * sizeof w->path_tolerance[0]);
   w->num_path -= from;
   w->path_tolerance[w->num_path - 1] = w->tolerance;
+  return w->path[0];
 }
 
 static int8_t replan_reason(replan_outcome_t o)
@@ -74,8 +76,8 @@ static void replan(mission_node_t *nd)
                     "the LOCKED status carries no joint configuration");
     return;
   }
-  replan_target(nd);
-  firas_status_t st = nd->opt.replan(nd->opt.replan_user, s->q, nd->work.goal, &r);
+  const double *target = replan_target(nd);
+  firas_status_t st = nd->opt.replan(nd->opt.replan_user, s->q, target, &r);
   nd->replans++;
   nd->op_replans[nd->op]++;
   nd->changed = 1;

@@ -221,8 +221,9 @@ START_TEST(every_op_done_in_order)
 }
 END_TEST
 
-/* A LOCKED status with the lock's q (q[0] = 0.7) and the tool. */
-static void locked(mission_node_t *nd, int64_t id, int64_t utime)
+/* A LOCKED status with the lock's q (q[0] = 0.7), the tool and the next
+ * route point path_index. */
+static void locked_at(mission_node_t *nd, int64_t id, int64_t utime, int path_index)
 {
   double q[FIRAS_MAX_JOINTS] = {0.7, 0.1, 0.2, 0.3, 0.4, 0.5};
   int32_t hold[1] = {0};
@@ -231,9 +232,14 @@ static void locked(mission_node_t *nd, int64_t id, int64_t utime)
                              .reason = FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED,
                              .detail = detail, .distance = 0.2, .tool = {0.1, 0.2, 0.3},
                              .num_joints = sc.num_joints, .q = q, .num_holding = 1,
-                             .holding = hold};
+                             .holding = hold, .path_index = path_index};
   mission_node_on_status(nd, &m);
   mission_node_waited(nd, 0);
+}
+
+static void locked(mission_node_t *nd, int64_t id, int64_t utime)
+{
+  locked_at(nd, id, utime, 0);
 }
 
 static void plan_found(int num_via)
@@ -284,6 +290,48 @@ START_TEST(locked_is_replanned_as_via_points)
                               "attempt, held by object 0\n"
                               "op 1/3: retry 1 of 2: replan 1: planned\n") == g_out,
                 "%s", g_out);
+  mission_node_destroy(nd);
+}
+END_TEST
+
+/* A PATH op locked past its first point: the replan aims at the points
+ * not yet passed (strategic's path_index), the goal unchanged. */
+START_TEST(path_replanned_from_its_next_point)
+{
+  load();
+  mission_node_t *nd = create(100, NULL);
+  plan_found(2);
+  POLL(nd, 0);
+  status(nd, 1001, DONE, REACHED, 100);
+  POLL(nd, 1 * MS);
+  ck_assert_int_eq(sc.plan[1].num_path, 2);
+  locked_at(nd, 2001, 200, 1); /* the first point passed */
+  ck_assert_int_eq(g_replans, 1);
+  const firas_action_t *a = mission_node_action(nd);
+  ck_assert_int_eq(a->action_id, 2002);
+  ck_assert_int_eq(a->op, FIRAS_ACTION_T_OP_PATH);
+  ck_assert_int_eq(a->num_path, 1);
+  ck_assert_double_eq(a->path[0][0], sc.plan[1].path[1][0]);
+  ck_assert_double_eq(a->goal[1], sc.plan[1].goal[1]);
+  ck_assert_double_eq(g_replan_goal[0], sc.plan[1].path[1][0]); /* the next point */
+  ck_assert_int_eq(a->num_via, 2);
+  /* locked before the first point: all points kept, planned to the first */
+  locked_at(nd, 2002, 300, 2); /* path_index counts the 2 via-points first */
+  ck_assert_int_eq(mission_node_action(nd)->action_id, 2003);
+  ck_assert_int_eq(mission_node_action(nd)->num_path, 1);
+  close_streams();
+  mission_node_destroy(nd);
+  load();
+  nd = create(100, NULL);
+  plan_found(2);
+  POLL(nd, 0);
+  status(nd, 1001, DONE, REACHED, 100);
+  POLL(nd, 1 * MS);
+  locked_at(nd, 2001, 200, 0);
+  ck_assert_int_eq(mission_node_action(nd)->num_path, 2);
+  ck_assert_double_eq(g_replan_goal[0], sc.plan[1].path[0][0]);
+  ck_assert_double_eq(g_replan_goal[2], sc.plan[1].path[0][2]);
+  close_streams();
   mission_node_destroy(nd);
 }
 END_TEST
@@ -565,6 +613,7 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"decision", "mission_node", 0, NULL, NULL,
      {FIRAS_TEST(every_op_done_in_order), FIRAS_TEST(locked_is_replanned_as_via_points),
+      FIRAS_TEST(path_replanned_from_its_next_point),
       FIRAS_TEST(no_path_and_the_policies), FIRAS_TEST(retry_budget_per_reason),
       FIRAS_TEST(journal_resumes_a_restart), FIRAS_TEST(silent_strategic_then_wall_timeout),
       FIRAS_TEST(stale_action_ids_ignored), FIRAS_TEST(wall_timeout_while_running_and_signal),
