@@ -10,6 +10,7 @@
 #include <lcm/lcm.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/resource.h>
 
 #include "firas/guard.h"
 #include "firas/proc.h"
@@ -124,6 +125,9 @@ int main(int argc, char **argv)
     return firas_proc_exit_code(st);
   }
   lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
+  /* A replan takes a core for up to seconds: the control loop's processes
+   * come first (nothing here is tick-bound; best effort). */
+  (void)setpriority(PRIO_PROCESS, 0, 19);
   firas_proc_signals(0);
   run(&p, lcm, a.node);
   int failed = mission_node_failed(a.node);

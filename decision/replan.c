@@ -26,7 +26,7 @@ struct replan {
 
 replan_options_t replan_options_default(void)
 {
-  return (replan_options_t){.time_limit_s = 2.0, .margin_m = 0.03, .min_margin_m = 0.01,
+  return (replan_options_t){.time_limit_s = 2.0, .margin_m = 0.05, .min_margin_m = 0.01,
                             .via_spacing_m = 0.08, .seed = 1};
 }
 

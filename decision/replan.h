@@ -45,7 +45,7 @@ typedef struct {
   double time_limit_s;   /* planner budget per search, s of wall time, > 0
                             (default 2; at most two searches, below) */
   double margin_m;       /* clearance kept from every object, m (default
-                            0.03: the field's repulsion lets the arm follow
+                            0.05: the field's repulsion lets the arm follow
                             a plan that keeps clear of its strongest part) */
   double min_margin_m;   /* no path at margin_m: a second search at this
                             one, m (default 0.01: a goal or passage closer

@@ -24,7 +24,7 @@
 #define MAX_RETRIES 100
 #define DEFAULT_HOLD_S 2.0       /* s of sim time: the hold policy's HOLD */
 #define DEFAULT_PLAN_TIME_S 2.0  /* s of wall time per replan */
-#define DEFAULT_PLAN_MARGIN_M 0.03
+#define DEFAULT_PLAN_MARGIN_M 0.05
 #define DEFAULT_PLAN_POSTURE_GAIN 5.0 /* N.m/rad or N/m */
 
 firas_status_t scn_parse_control(const ctx_t *c, const cJSON *root,

@@ -14,7 +14,7 @@ often the field then followed the via-points to the goal (the run's
 verdict from its log: summary.json outcome "done", i.e. MISSION_STATUS
 DONE and every op's end within its tolerance by the model), contacts.
 
-usage: tools/replan_bench.py [--runs N] [-j J] [--scenes a,b,c] [--markdown]
+usage: tools/replan_bench.py [--runs N] [-j J] [--scenes a,b,c] [--margin M] [--markdown]
 """
 import argparse
 import concurrent.futures as cf
@@ -33,9 +33,11 @@ PLANNED = re.compile(r"replan \d+: planned in ([0-9.]+) s: (\d+) waypoints, (\d+
 NOT_PLANNED = re.compile(r"planner: (\w+) in ([0-9.]+) s .*margin ([0-9.]+) mm")
 
 
-def one_run(name, unlock_off, seed, work):
+def one_run(name, unlock_off, seed, work, margin=None):
     sc = json.load(open(os.path.join(ROOT, "scenarios", name + ".json")))
     sc.setdefault("mission", {})["plan_seed"] = seed
+    if margin is not None:
+        sc["mission"]["plan_margin"] = margin
     if unlock_off:
         for op in sc["plan"]:
             op["unlock"] = {"attempts": 0}
@@ -69,12 +71,13 @@ def main():
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--scenes", default=",".join(SCENES))
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--margin", type=float, help="mission.plan_margin, m (default: the scene's)")
     a = ap.parse_args()
     names = a.scenes.split(",")
     rows = []
     with tempfile.TemporaryDirectory(prefix="firas-replan-bench.") as work, \
             cf.ThreadPoolExecutor(a.j) as ex:
-        jobs = {n: [ex.submit(one_run, n, SCENES.get(n, False), s, work)
+        jobs = {n: [ex.submit(one_run, n, SCENES.get(n, False), s, work, a.margin)
                     for s in range(1, a.runs + 1)] for n in names}
         for n in names:
             res = [j.result() for j in jobs[n]]

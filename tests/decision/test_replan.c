@@ -70,14 +70,14 @@ START_TEST(lock_within_margin_escapes_and_plans)
   ck_assert_int_eq(firas_model_create(&sc, &m), FIRAS_OK);
   ck_assert_int_eq(firas_data_create(m, &d), FIRAS_OK);
   const double c0 = clearance(m, d, LOCK);
-  ck_assert_double_lt(c0, 0.03); /* within the default margin: a lock's */
+  ck_assert_double_lt(c0, 0.05); /* within the default margin: a lock's */
   ck_assert_double_gt(c0, 0);
   const double *goal = sc.plan[0].goal;
   ck_assert_int_eq(replan_plan(r, sc.objects, sc.num_objects, LOCK, goal, NULL, &res),
                    FIRAS_OK);
   ck_assert_msg(res.outcome == REPLAN_FOUND, "%s", res.detail);
   ck_assert_msg(strstr(res.detail, "from an escape"), "%s", res.detail);
-  ck_assert_double_eq(res.margin_m, 0.03); /* the whole margin kept */
+  ck_assert_double_eq(res.margin_m, 0.05); /* the whole margin kept */
   ck_assert_double_eq_tol(res.start_clearance_m, c0, 0.003);
   ck_assert_int_ge(res.num_via, 2);
   ck_assert_int_le(res.num_via, FIRAS_MAX_VIA);
@@ -92,7 +92,7 @@ START_TEST(lock_within_margin_escapes_and_plans)
     ck_assert_msg(clearance(m, d, res.posture[i]) >= 0.5 * c0 - 0.002,
                   "via %d: %.1f mm clear", i, 1e3 * clearance(m, d, res.posture[i]));
   }
-  ck_assert_double_ge(clearance(m, d, res.posture[res.num_via - 1]), 0.03 - 0.002);
+  ck_assert_double_ge(clearance(m, d, res.posture[res.num_via - 1]), 0.05 - 0.002);
   ck_assert_double_le(dist3(res.via[res.num_via - 1], goal), 0.002);
   /* the escape segment keeps clear (at least half the lock's clearance) */
   for (int s = 0; s <= 50; s++) {

@@ -248,7 +248,7 @@ START_TEST(test_mission_keys)
   ck_assert_int_eq(s->mission.on_failure, FIRAS_ON_FAILURE_STOP);
   ck_assert_close(s->mission.hold_s, 2, 0);
   ck_assert_close(s->mission.plan_time_s, 2, 0);
-  ck_assert_close(s->mission.plan_margin_m, 0.03, 0);
+  ck_assert_close(s->mission.plan_margin_m, 0.05, 0);
   ck_assert_close(s->mission.posture_gain, 5, 0);
   ck_assert_int_eq(s->mission.plan_seed, 1);
   parse_edit_ok("\"timeout\": 8}", "\"timeout\": 8, \"retries\": 0}", s);

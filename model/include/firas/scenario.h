@@ -177,7 +177,7 @@ typedef struct {
   double plan_time_s;  /**< the global planner's budget per replan, s of
                             wall time, > 0 (default 2) */
   double plan_margin_m;/**< clearance the plan keeps from every object, m,
-                            >= 0 (default 0.03; no path at it: a second
+                            >= 0 (default 0.05; no path at it: a second
                             search at min(it, 0.01)) */
   double posture_gain; /**< K_q toward each replanned via-point's posture,
                             N.m/rad or N/m, > 0 (default 5) */
