@@ -1,64 +1,46 @@
 /*
- * firas-decision: the mission, one level above strategic: sends the
- * scenario's plan as one ACTION per op and follows each through its
- * ACTION_STATUS until DONE (next op), LOCKED or FAILED (the mission fails).
- * The logic (when to publish, each op's outcome) is in mission_node.c;
- * this file parses flags and moves bytes. One line per op outcome and one
- * for the mission on stdout.
+ * firas-decision: the mission, one level above strategic (docs/decision.md):
+ * the scenario's plan as one ACTION at a time, retries, the failure
+ * policy, global replanning of the locks strategic hands up (among the
+ * objects as the world has them), MISSION_STATUS, the journal it resumes
+ * from, and the world representation (OBJECTS in, WORLD out). The logic is
+ * in mission_node.c, replan.c and world_model.c; this file parses flags
+ * and moves bytes. One line per action's
+ * end and one for the mission on stdout.
  * Exit: 0 every op done, 1 the mission failed, 2 usage error.
  */
 #include <lcm/lcm.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/resource.h>
 
 #include "firas/guard.h"
 #include "firas/proc.h"
 #include "mission_node.h"
-#include "world_model.h"
+#include "replan.h"
+#include "world_bus.h"
 
 static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                      [--wall-timeout S] [--help]\n"
+    "                      [--wall-timeout S] [--journal FILE] [--no-replan] [--help]\n"
     "  --scenario FILE    scenario JSON: its plan is the mission\n"
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --wall-timeout S   give up after S s of wall time (default 300)\n"
+    "  --journal FILE     write the mission's state there after every change;\n"
+    "                     resume from it if it exists (a restart)\n"
+    "  --no-replan        a lock strategic hands up fails its op (no global\n"
+    "                     replanning: the levels below alone, for comparison)\n"
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
 typedef struct {
   mission_node_t *node;
+  const firas_scenario_t *sc;
+  replan_t *replan;
   firas_drop_log_t drops; /* messages that could not be decoded */
-  /* the world representation: OBJECTS in, WORLD out */
-  lcm_t *lcm;
-  const char *world_channel;
-  world_model_t world;
-  unsigned char world_buf[FIRAS_POSES_MSG_MAX_BYTES];
+  world_bus_t world; /* OBJECTS in, WORLD out */
 } app_t;
-
-static void publish_world(app_t *a)
-{
-  int len = firas_world_encode_fixed(world_model_world(&a->world), a->world_buf,
-                                     (int)sizeof a->world_buf);
-  if (len > 0)
-    lcm_publish(a->lcm, a->world_channel, a->world_buf, len);
-  world_model_published(&a->world, firas_wall_ns());
-}
-
-/* OBJECTS, decoded without allocating: a new observation goes out as WORLD. */
-static void on_objects(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
-{
-  app_t *a = user;
-  static firas_poses_msg_t m;
-  char why[256] = "undecodable";
-  world_result_t r = WORLD_REFUSED;
-  if (firas_objects_decode_fixed(rbuf->data, (int)rbuf->data_size, &m) == FIRAS_OK)
-    r = world_model_on_objects(&a->world, &m, why, sizeof why);
-  if (r == WORLD_REFUSED)
-    firas_drop(&a->drops, "%s: %s", channel, why);
-  else if (r == WORLD_NEW)
-    publish_world(a);
-}
 
 /* Through the guarded decoder (firas/guard.h): a refused status is counted
  * and logged, never handed to the node. */
@@ -77,13 +59,32 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
   firas_action_status_t_decode_cleanup(&m);
 }
 
+/* The replan hook: the planner among the objects as the world has them at
+ * the call (a snapshot: the plan does not foresee motions). */
+static firas_status_t replan(void *user, const double *q, const double goal[3],
+                             replan_result_t *out)
+{
+  const app_t *a = user;
+  static firas_object_spec_t now[FIRAS_MAX_OBJECTS];
+  int n = world_model_objects(&a->world.model, a->sc->objects, a->sc->num_objects, now, NULL);
+  if (n < 0)
+    return FIRAS_ERR_INVALID_ARG;
+  replan_options_t o = replan_options_default();
+  o.time_limit_s = a->sc->mission.plan_time_s;
+  o.margin_m = a->sc->mission.plan_margin_m;
+  o.min_margin_m = fmin(o.min_margin_m, o.margin_m);
+  o.seed = a->sc->mission.plan_seed;
+  return replan_plan(a->replan, now, n, q, goal, &o, out);
+}
+
 /* The mission on the bus until it is over. */
 static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *app)
 {
   for (;;) {
-    if (world_model_due(&app->world, firas_wall_ns()))
-      publish_world(app);
+    world_bus_poll(&app->world);
     int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
+    if (a & MISSION_PUBLISH_STATUS)
+      firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
     if (a & MISSION_DONE)
       return;
     if (a & MISSION_PUBLISH)
@@ -95,11 +96,13 @@ static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *
 
 int main(int argc, char **argv)
 {
-  double wall_timeout = 300;
+  mission_options_t o = mission_options_default();
+  int no_replan = 0;
   const firas_flag_t flags[] = {
-      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &wall_timeout,
-       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
-       .expected = "seconds > 0"},
+      {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &o.wall_timeout_s,
+       .min = 0, .max = HUGE_VAL, .min_exclusive = 1, .expected = "seconds > 0"},
+      {.name = "journal", .kind = FIRAS_FLAG_STRING, .out = &o.journal},
+      {.name = "no-replan", .kind = FIRAS_FLAG_SWITCH, .out = &no_replan, .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = "firas-decision", .usage = usage, .flags = flags,
@@ -109,31 +112,39 @@ int main(int argc, char **argv)
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
-  lcm_t *lcm = NULL;
-  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK)
-    return firas_proc_exit_code(st);
-  /* The mission's wall clock starts now, as the bus opens. */
-  mission_node_t *node = NULL;
-  st = mission_node_create(&sc, wall_timeout, firas_wall_ns(), stdout, stderr,
-                           &node);
-  if (st != FIRAS_OK) {
-    fprintf(stderr, "firas-decision: the plan does not fit ACTION messages\n");
-    lcm_destroy(lcm);
+  static app_t a; /* large (the WORLD buffer) */
+  a = (app_t){.sc = &sc, .drops = {.program = "firas-decision", .log = stderr}};
+  if ((st = replan_create(&sc, &a.replan)) != FIRAS_OK) {
+    fprintf(stderr, "firas-decision: the global planner: %s\n", firas_strerror(st));
     return firas_proc_exit_code(st);
   }
-  static app_t a;
-  a = (app_t){.node = node, .drops = {.program = "firas-decision", .log = stderr},
-              .lcm = lcm, .world_channel = p.ch.world};
-  world_model_init(&a.world, sc.num_objects);
-  lcm_subscription_t *sub =
-      lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
-  lcm_subscription_t *obj_sub = lcm_subscribe(lcm, p.ch.objects, on_objects, &a);
+  lcm_t *lcm = NULL;
+  if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK) {
+    replan_destroy(a.replan);
+    return firas_proc_exit_code(st);
+  }
+  /* The mission's wall clock starts now, as the bus opens. */
+  o.start_ns = firas_wall_ns();
+  o.replan = no_replan ? NULL : replan, o.replan_user = &a;
+  st = mission_node_create(&sc, &o, &a.node);
+  if (st != FIRAS_OK) {
+    fprintf(stderr, "firas-decision: the plan does not fit ACTION messages, or the "
+            "journal is not this plan's\n");
+    lcm_destroy(lcm);
+    replan_destroy(a.replan);
+    return firas_proc_exit_code(st);
+  }
+  lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
+  (void)world_bus_start(&a.world, lcm, &p.ch, sc.num_objects, &a.drops); /* as lcm_subscribe */
+  /* A replan takes a core for seconds: the control loop comes first (best effort). */
+  (void)setpriority(PRIO_PROCESS, 0, 19);
   firas_proc_signals(0);
-  run(&p, lcm, node, &a);
-  lcm_unsubscribe(lcm, obj_sub);
-  int failed = mission_node_failed(node);
+  run(&p, lcm, a.node, &a);
+  int failed = mission_node_failed(a.node);
+  world_bus_stop(&a.world);
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
-  mission_node_destroy(node);
+  mission_node_destroy(a.node);
+  replan_destroy(a.replan);
   return failed ? 1 : 0;
 }

@@ -1,6 +1,8 @@
 /* The world representation (world_model.h). */
 #include "world_model.h"
 
+#include "firas/motion.h"
+
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -107,4 +109,31 @@ void world_model_published(world_model_t *w, int64_t now_ns)
 const firas_poses_msg_t *world_model_world(const world_model_t *w)
 {
   return w ? &w->world : NULL;
+}
+
+int world_model_objects(const world_model_t *w, const firas_object_spec_t *rest, int n,
+                        firas_object_spec_t *out, int *indices)
+{
+  if (!w || !rest || !out || n != w->num_objects)
+    return -1;
+  int k = 0;
+  for (int i = 0; i < n; i++) {
+    double d[3] = {0, 0, 0}, v[3];
+    int present = 1;
+    if (w->observed) {
+      present = w->world.poses.present[i];
+      memcpy(d, w->world.poses.displacement[i], sizeof d);
+    } else if (firas_object_motion_at(&rest[i], 0, d, v, &present) != FIRAS_OK) {
+      return -1;
+    }
+    if (!present)
+      continue;
+    out[k] = rest[i];
+    if (firas_object_spec_translate(&out[k], d) != FIRAS_OK)
+      return -1;
+    if (indices)
+      indices[k] = i;
+    k++;
+  }
+  return k;
 }

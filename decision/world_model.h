@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "firas/bus.h" /* firas_poses_msg_t */
+#include "firas/scenario.h"
 
 #define WORLD_PERIOD_NS 100000000LL /* WORLD at least every 100 ms */
 #define WORLD_QUAT_TOL 1e-6         /* |q| within this of 1 */
@@ -59,5 +60,14 @@ void world_model_published(world_model_t *w, int64_t now_ns);
 
 /* The message to publish (firas_world_encode_fixed). */
 const firas_poses_msg_t *world_model_world(const world_model_t *w);
+
+/* The scenario's objects as the world has them now, for the global
+ * planner: out[k] is rest[i] displaced by its observed displacement, for
+ * every i present (absent ones left out; before any observation, presence
+ * and displacement from the scenario's motion at t = 0). out holds
+ * FIRAS_MAX_OBJECTS; indices[k] = i when indices is not NULL. Returns how
+ * many, or -1 (NULL, n not the world's count). */
+int world_model_objects(const world_model_t *w, const firas_object_spec_t *rest, int n,
+                        firas_object_spec_t *out, int *indices);
 
 #endif

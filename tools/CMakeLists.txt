@@ -6,7 +6,7 @@ add_library(firas_log STATIC log.c metrics.c world_latency.c)
 target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 
-add_executable(firas-summary firas_summary.c)
+add_executable(firas-summary firas_summary.c summary_mission.c)
 target_link_libraries(firas-summary PRIVATE firas_log firas_proc PkgConfig::CJSON)
 
 # The field's lag behind the moving world, from a run's log (world_latency.h).

@@ -28,3 +28,10 @@ add_test(NAME decision.planner COMMAND test_planner)
 add_executable(test_world_model ${CMAKE_CURRENT_LIST_DIR}/test_world_model.c)
 target_link_libraries(test_world_model PRIVATE firas_world_model firas_check_main m)
 add_test(NAME decision.world_model COMMAND test_world_model)
+
+# decision/replan.c: a lock planned round with the real planner, as via-points.
+add_executable(test_replan ${CMAKE_CURRENT_LIST_DIR}/test_replan.c)
+target_link_libraries(test_replan PRIVATE firas_mission_node firas_check_main m)
+target_compile_definitions(test_replan PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME decision.replan COMMAND test_replan)

@@ -101,5 +101,7 @@ int main(int argc, char **argv)
   bad |= crash(dir, "arm_state-num_joints-2147483647.bin", "arm_state", 0, 24, big, 0);
   bad |= crash(dir, "objects-num_objects-2147483647.bin", "objects", 0, 24, big, 0);
   bad |= crash(dir, "world-num_objects-536870913.bin", "world", 0, 32, wrap, 0);
+  bad |= crash(dir, "mission_status-detail-2147483647.bin", "mission_status", 0, 46, big, 0);
+  bad |= crash(dir, "mission_status-num_ops-536870913.bin", "mission_status", 0, 51, wrap, 0);
   return bad;
 }

@@ -23,6 +23,7 @@
 #include "firas_exec_task_t.h"
 #include "firas_objects_t.h"
 #include "firas_world_t.h"
+#include "firas_mission_status_t.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -36,9 +37,13 @@ typedef struct {
   firas_exec_task_t *tasks;      int num_tasks;
   firas_exec_status_t *statuses; int num_statuses;
   firas_action_t *actions;       int num_actions;          /**< ACTION (decision) */
+  int64_t *action_wall_us;       /**< receive time of each action, us */
   firas_action_status_t *action_statuses; int num_action_statuses; /**< ACTION_STATUS (strategic) */
   firas_objects_t *objects;      int num_objects_msgs;     /**< OBJECTS (plant: true poses) */
   firas_world_t *worlds;         int num_worlds;           /**< WORLD (decision) */
+  int64_t *action_status_wall_us;/**< receive time of each, us */
+  firas_mission_status_t *mission_statuses; int num_mission_statuses; /**< MISSION_STATUS (decision) */
+  int64_t *mission_status_wall_us; /**< receive time of each, us */
   char *scenario_json;  /**< the scenario's text of the last SCENARIO message
                              (NUL-terminated), NULL if there is none */
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
@@ -58,7 +63,7 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
 /**
  * Loads every firas message on the channels named with `prefix` (NULL or
  * "" for none): ARM_STATE, ARM_COMMAND, EXEC_TASK, EXEC_STATUS, ACTION,
- * ACTION_STATUS, OBJECTS, WORLD and SCENARIO. Allocates the whole log.
+ * ACTION_STATUS, MISSION_STATUS, OBJECTS, WORLD and SCENARIO. Allocates the whole log.
  * @param path  an lcm-logger file
  * @param out   receives the log, owned by the caller (firas_log_destroy);
  *              NULL on error
@@ -80,6 +85,11 @@ const firas_exec_task_t *firas_log_task(const firas_log_t *log, int64_t task_id)
 /** The action with this id (the last one logged: ACTION is republished), or
  *  NULL. log must not be NULL. */
 const firas_action_t *firas_log_action(const firas_log_t *log, int64_t action_id);
+
+/** The mission's last word: the MISSION_STATUS with the highest sequence
+ *  (a restarted decision goes on counting from its journal), the last
+ *  logged among equals; NULL if the log has none. log must not be NULL. */
+const firas_mission_status_t *firas_log_mission(const firas_log_t *log);
 
 /**
  * The command answering state tick `tick` (the last one logged), or NULL.
