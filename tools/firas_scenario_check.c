@@ -241,13 +241,32 @@ static const char usage[] =
     "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
     "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
 
-/* Loads `path` ("-": stdin, which the loader reads as /dev/stdin and names
- * so in its errors), printing the loader's line on failure. */
+/* The scenario on stdin, read whole (at most FIRAS_SCENARIO_MAX_BYTES:
+ * the loader itself refuses a pipe, which could be endless), parsed and
+ * named "/dev/stdin" in its errors. */
+static firas_status_t load_stdin(firas_scenario_t *sc, char *err, size_t err_len)
+{
+  static char text[FIRAS_SCENARIO_MAX_BYTES + 2];
+  size_t n = fread(text, 1, sizeof text - 1, stdin);
+  if (ferror(stdin) || n > FIRAS_SCENARIO_MAX_BYTES) {
+    snprintf(err, err_len, "/dev/stdin: cannot read: %s",
+             ferror(stdin) ? "read error" : "larger than 4 MiB");
+    return FIRAS_ERR_IO;
+  }
+  text[n] = '\0';
+  if (memchr(text, '\0', n) != NULL) {
+    snprintf(err, err_len, "/dev/stdin: a NUL byte: not JSON text");
+    return FIRAS_ERR_SCENARIO;
+  }
+  return firas_scenario_parse(text, "/dev/stdin", sc, err, err_len);
+}
+
+/* Loads `path` ("-": stdin), printing the loader's line on failure. */
 static firas_status_t load(const char *path, firas_scenario_t *sc)
 {
   char err[FIRAS_ERR_LEN];
-  firas_status_t st = firas_scenario_load(strcmp(path, "-") == 0 ? "/dev/stdin" : path, sc,
-                                          err, sizeof err);
+  firas_status_t st = strcmp(path, "-") == 0 ? load_stdin(sc, err, sizeof err)
+                                              : firas_scenario_load(path, sc, err, sizeof err);
   if (st != FIRAS_OK)
     fprintf(stderr, "%s\n", err);
   return st;
