@@ -25,5 +25,5 @@ target_include_directories(firas_task_worker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(firas_task_worker PROPERTIES FIRAS_PRIVATE_TO execution)
 target_link_libraries(firas_task_worker PUBLIC firas_exec Threads::Threads)
 
-add_executable(firas-execution main.c)
+add_executable(firas-execution main.c exec_bus.c)
 target_link_libraries(firas-execution PRIVATE firas_task_worker firas_exec firas_proc)

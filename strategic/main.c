@@ -25,7 +25,7 @@ static const char usage[] =
     "  --full-field     every object and PSP of the scenario in every task\n"
     "                   (no active set, no staging), for comparison\n"
     "  --version        the firas version\n"
-    "Listens to ACTION, ARM_STATE, EXEC_STATUS; sends EXEC_TASK and\n"
+    "Listens to ACTION, ARM_STATE, EXEC_STATUS, WORLD; sends EXEC_TASK and\n"
     "ACTION_STATUS. What it decides goes to stderr, one line each.\n"
     "exit status: 0 stopped by a signal, 1 the bus failed, 2 usage error\n";
 
@@ -53,8 +53,7 @@ static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
   firas_action_t_decode_cleanup(&m);
 }
 
-static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
-                     void *user)
+static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
   app_t *a = user;
   firas_arm_state_fixed_t st;
@@ -101,15 +100,12 @@ static firas_status_t run(const firas_proc_t *p, app_t *a)
     int stopping = firas_proc_stopping();
     int send = strategic_poll(a->node, firas_wall_ns(), stopping);
     if (send & STRATEGIC_SEND_TASK)
-      firas_exec_task_t_publish(a->lcm, p->ch.exec_task,
-                                strategic_task(a->node));
+      firas_exec_task_t_publish(a->lcm, p->ch.exec_task, strategic_task(a->node));
     if (send & STRATEGIC_SEND_STATUS)
-      firas_action_status_t_publish(a->lcm, p->ch.action_status,
-                                    strategic_status(a->node));
+      firas_action_status_t_publish(a->lcm, p->ch.action_status, strategic_status(a->node));
     if (stopping)
       return FIRAS_OK;
-    /* everything waiting, then one poll: the arm's state comes every tick,
-     * the level needs only the latest */
+    /* everything waiting, then one poll (only the latest arm state matters) */
     int handled = 0, timeout_ms = 10, n = 0;
     do {
       firas_status_t st = firas_proc_handle(p, a->lcm, timeout_ms, &handled);
@@ -125,10 +121,8 @@ int main(int argc, char **argv)
   strategic_options_t opt = strategic_options_default();
   int no_unlock = 0;
   const firas_flag_t flags[] = {
-      {.name = "no-unlock", .kind = FIRAS_FLAG_SWITCH, .out = &no_unlock,
-       .value = 1},
-      {.name = "full-field", .kind = FIRAS_FLAG_SWITCH, .out = &opt.full_field,
-       .value = 1},
+      {.name = "no-unlock", .kind = FIRAS_FLAG_SWITCH, .out = &no_unlock, .value = 1},
+      {.name = "full-field", .kind = FIRAS_FLAG_SWITCH, .out = &opt.full_field, .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
