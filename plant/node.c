@@ -36,6 +36,8 @@ struct plant_node {
   int64_t published_tick;    /* tick of the last published state */
   int64_t last_valid_ns;     /* wall time the last valid command arrived */
   int64_t applied, misses;
+  int64_t repeated_tick;     /* lockstep: a state published more than once (-1: none) */
+  int64_t duplicates;        /* second answers to it, after the first was taken */
   firas_drop_log_t drops;
   int braking, waiting;
 
@@ -82,6 +84,14 @@ static void drop(plant_node_t *r, int64_t tick, const char *fmt, ...)
 static int check_tick(plant_node_t *r, int64_t tick)
 {
   if (r->opt.lockstep) {
+    /* A state offered twice (state 0 while the plant waits) may be
+     * answered twice: the second answer, once the first was taken, is a
+     * duplicate, ignored and counted apart, not a fault. */
+    if (tick != r->published_tick && tick == r->repeated_tick &&
+        tick == r->last_applied_tick) {
+      r->duplicates++;
+      return -1;
+    }
     if (tick != r->published_tick) {
       drop(r, tick, "%s tick: expected %lld (lockstep)",
            tick < r->published_tick ? "stale" : "future",
@@ -344,8 +354,11 @@ static int lockstep_first_command(plant_node_t *r)
   while (!r->io.stopping() && !r->have_pending) {
     if (pump(r, firas_wall_ns() + PLANT_WAITING_REPUBLISH_NS, 1))
       return -1;
-    if (!r->have_pending && !r->io.stopping() && publish(r))
-      return -1;
+    if (!r->have_pending && !r->io.stopping()) {
+      r->repeated_tick = r->published_tick;
+      if (publish(r))
+        return -1;
+    }
   }
   r->waiting = 0;
   return 0;
@@ -459,7 +472,7 @@ firas_status_t plant_node_create(const firas_scenario_t *sc,
   if (!r)
     return FIRAS_ERR_NOMEM;
   *r = (plant_node_t){.sc = sc, .opt = *opt, .ch = *ch, .io = *io, .log = log,
-                      .n = sc->num_joints, .last_applied_tick = -1,
+                      .n = sc->num_joints, .last_applied_tick = -1, .repeated_tick = -1,
                       .published_tick = -1,
                       .drops = {.program = PROG, .log = log}};
   set_timing(r);
@@ -519,9 +532,9 @@ firas_status_t plant_node_run(plant_node_t *r)
     return st;
   fprintf(r->log,
           PROG ": stopped at tick %lld: %lld commands applied, %lld dropped, "
-               "%lld deadline misses\n",
+               "%lld duplicate answers to a repeated state, %lld deadline misses\n",
           (long long)firas_plant_tick(r->plant), (long long)r->applied,
-          (long long)r->drops.dropped, (long long)r->misses);
+          (long long)r->drops.dropped, (long long)r->duplicates, (long long)r->misses);
   log_costs(r);
   return FIRAS_OK;
 }

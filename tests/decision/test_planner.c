@@ -159,7 +159,9 @@ START_TEST(test_walled_in)
                 "outcome %s", firas_plan_outcome_name(res.outcome));
   ck_assert_int_eq(res.num_waypoints, 0);
   ck_assert_msg(res.planning_time_s < o.time_limit_s + 0.5, "took %.3f s", res.planning_time_s);
-  ck_assert_msg(res.planning_time_s >= o.time_limit_s, "gave up after %.3f s",
+  /* It searched for its whole budget, not giving up early (OMPL's clock
+   * starts a little before ours: 0.498 s of 0.5 was seen under load). */
+  ck_assert_msg(res.planning_time_s >= 0.9 * o.time_limit_s, "gave up after %.3f s",
                 res.planning_time_s);
 }
 END_TEST

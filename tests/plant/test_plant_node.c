@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "firas/bus.h"
 #include "firas/motion.h"
@@ -29,6 +30,7 @@ typedef struct {
   double max_pose_error;      /* against firas_object_motion_at */
   firas_arm_state_fixed_t last;
   int64_t answer_tick; /* tick to answer at the next wait (-1: none) */
+  int waits, dup_sent;  /* plant_node_duplicate_answer's controller */
 } fake_t;
 
 static int fake_publish(void *ctx, const char *ch, const void *buf, int len)
@@ -106,6 +108,62 @@ START_TEST(plant_node_lockstep)
 }
 END_TEST
 
+/* A controller slow to start: silent at the first wait (the plant offers
+ * state 0 again), then it answers state 0 once per copy it got, the
+ * second answer arriving after the plant moved on; then each state. */
+static void send_tick(fake_t *f, int64_t tick)
+{
+  double tau[FIRAS_MAX_JOINTS] = {0};
+  firas_arm_command_t c = {.tick = tick, .num_joints = sc.num_joints, .tau = tau};
+  uint8_t buf[512];
+  int len = firas_arm_command_t_encode(buf, 0, sizeof buf, &c);
+  plant_node_on_command(f->node, buf, len);
+}
+
+static int fake_wait_duplicate(void *ctx, int64_t timeout_ns)
+{
+  (void)timeout_ns;
+  fake_t *f = ctx;
+  if (f->waits++ < 2) { /* silent past the plant's wait for a first command */
+    struct timespec t = {0, (long)(PLANT_WAITING_REPUBLISH_NS + 5000000)};
+    if (f->waits == 1)
+      nanosleep(&t, NULL);
+    return 0;
+  }
+  if (f->answer_tick < 0)
+    return 0;
+  if (f->answer_tick == 1 && !f->dup_sent) {
+    send_tick(f, 0); /* the late answer to state 0's second copy */
+    f->dup_sent = 1;
+  }
+  send_tick(f, f->answer_tick);
+  f->answer_tick = -1;
+  return 1;
+}
+
+START_TEST(plant_node_duplicate_answer)
+{
+  load();
+  static fake_t f;
+  f.answer_tick = -1;
+  firas_channels_t ch;
+  ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
+  const plant_io_t io = {.ctx = &f, .wait = fake_wait_duplicate,
+                         .publish = fake_publish, .stopping = never};
+  plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
+                              .lockstep = 1, .duration_s = 0.010};
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f.node),
+                   FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(f.node), FIRAS_OK);
+  ck_assert_int_eq(f.dup_sent, 1);
+  ck_assert_int_eq(f.states, 12); /* state 0 twice, then 1..10 */
+  ck_assert_int_eq(f.last.commands_applied, 10);
+  ck_assert_int_eq(f.last.commands_dropped, 0); /* a duplicate is no fault */
+  ck_assert_int_eq(f.last.faults, 0);
+  plant_node_destroy(f.node);
+}
+END_TEST
+
 /* OBJECTS: every 10 ticks while nothing moves, every tick while an object
  * moves (ticks 51..70: linear from 0.05 s for 0.02 s), the true poses. */
 START_TEST(plant_node_objects_rate)
@@ -151,5 +209,6 @@ END_TEST
 
 const firas_tcase_t firas_tcases[] = {
     {"plant_node", "plant_node", 60, NULL, NULL,
-     {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plant_node_objects_rate)}},
+     {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plant_node_duplicate_answer),
+      FIRAS_TEST(plant_node_objects_rate)}},
     {NULL}};
