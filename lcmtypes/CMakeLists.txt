@@ -10,7 +10,7 @@
 # A field added to a .lcm file needs its line in guard.c's layout of that
 # type (guard.decoders fails until it has one: the guard then walks another
 # length than lcm-gen decodes), and the fuzzing inputs written again:
-# build/bin/make_inputs tests/data/fuzz.
+# build/tests/bin/make_inputs tests/data/fuzz.
 set(FIRAS_LCM_TYPES arm_state_t arm_command_t exec_task_t exec_status_t
   action_t action_status_t unlock_attempt_t mission_status_t
   primitive_msg_t object_msg_t psp_t scenario_msg_t objects_t world_t)

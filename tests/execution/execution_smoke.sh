@@ -8,7 +8,7 @@ log=$(mktemp "${TMPDIR:-/tmp}/firas-exec-smoke.XXXXXX")
 trap 'rm -f "$log"' EXIT
 "$build/bin/firas-execution" --scenario "$scenario" --prefix SMOKE_ 2>"$log" &
 pid=$!
-"$build/bin/exec_fakeplant" "$scenario" SMOKE_
+"$build/tests/bin/exec_fakeplant" "$scenario" SMOKE_
 rc=$?
 kill -TERM "$pid"
 wait "$pid"

@@ -14,7 +14,7 @@ add_test(NAME guard.live_levels COMMAND ${FIRAS_NETNS} bash ${CMAKE_CURRENT_LIST
 set_tests_properties(guard.live_levels PROPERTIES TIMEOUT 120)
 
 # The libFuzzer harness, with clang (-fsanitize=fuzzer,address,undefined),
-# beside the gcc build: one binary, bin/fuzz_decode, the type chosen by
+# beside the gcc build: one binary, tests/bin/fuzz_decode, the type chosen by
 # FIRAS_FUZZ_TYPE. On when clang links a fuzzer (Debian: clang,
 # libclang-rt-dev); -DFIRAS_FUZZ=OFF turns it off.
 option(FIRAS_FUZZ "libFuzzer harnesses of the message decoders (clang)" ON)
@@ -59,7 +59,7 @@ add_custom_command(OUTPUT ${gen_objs}
   WORKING_DIRECTORY ${fuzz_obj_dir}
   DEPENDS ${FIRAS_LCM_FILES}
   COMMENT "clang: lcm-gen's code for the fuzzer" VERBATIM)
-set(fuzz_bin ${CMAKE_BINARY_DIR}/bin/fuzz_decode)
+set(fuzz_bin ${CMAKE_BINARY_DIR}/tests/bin/fuzz_decode)
 add_custom_command(OUTPUT ${fuzz_bin}
   COMMAND ${FIRAS_CLANG} ${fuzz_flags} -fsanitize=fuzzer ${fuzz_incs}
     ${CMAKE_CURRENT_LIST_DIR}/fuzz_decode.c ${CMAKE_SOURCE_DIR}/lcmtypes/guard.c ${gen_objs}

@@ -5,7 +5,7 @@
 # finding; else libFuzzer's status, the finding saved in the temporary
 # folder (its path printed) and kept.
 #   run_fuzz.sh FUZZER TYPE SECONDS DATA     (the ctests: 20 s each)
-#   e.g. tests/fuzz/run_fuzz.sh build/bin/fuzz_decode exec_task 600 tests/data/fuzz
+#   e.g. tests/fuzz/run_fuzz.sh build/tests/bin/fuzz_decode exec_task 600 tests/data/fuzz
 set -eu
 [ $# -eq 4 ] || { echo "usage: run_fuzz.sh FUZZER TYPE SECONDS DATA" >&2; exit 2; }
 fuzzer=$1 type=$2 secs=$3 data=$4

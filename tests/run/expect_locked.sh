@@ -17,5 +17,5 @@ if [ "$status" != 1 ]; then
   tail -n 20 "$out"/*.txt
   exit 1
 fi
-"$build/bin/test_run" "$scenario" "$out/run.lcmlog" \
+"$build/tests/bin/test_run" "$scenario" "$out/run.lcmlog" \
   "--expect-locked${where:+-$where}" "$object"

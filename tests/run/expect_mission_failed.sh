@@ -20,4 +20,4 @@ if [ "$status" != 1 ]; then
 fi
 python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(s["outcome"] != "failed" or s["judged_by"] != "mission")' \
   "$out/summary.json" || { echo "summary.json: not failed, judged by the mission"; exit 1; }
-"$build/bin/test_run" "$scenario" "$out/run.lcmlog" "$@"
+"$build/tests/bin/test_run" "$scenario" "$out/run.lcmlog" "$@"

@@ -42,4 +42,4 @@ if [ "$status" != 0 ]; then
 fi
 grep -q "resumed from $out/decision.journal" "$out/decision2.txt" ||
   { echo "decision did not say it resumed"; cat "$out/decision2.txt"; exit 1; }
-"$build/bin/test_mission_fault" "$scenario" "$out/run.lcmlog" "$dk" "$dr" "$sk" "$sr"
+"$build/tests/bin/test_mission_fault" "$scenario" "$out/run.lcmlog" "$dk" "$dr" "$sk" "$sr"

@@ -26,4 +26,4 @@ run_stop_all
 if [ "$status" != 0 ]; then
   echo "mission failed ($status)"; cat "$out"/*.txt; exit 1
 fi
-"$build/bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"
+"$build/tests/bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"

@@ -28,4 +28,4 @@ run_stop_all
 if [ "$status" != 0 ]; then
   echo "mission failed ($status)"; tail -n 20 "$out"/*.txt; exit 1
 fi
-"$build/bin/test_strategic_fault" "$scenario" "$out/run.lcmlog" "$kill_us" "$restart_us"
+"$build/tests/bin/test_strategic_fault" "$scenario" "$out/run.lcmlog" "$kill_us" "$restart_us"

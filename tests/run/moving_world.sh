@@ -19,8 +19,8 @@ run() { # DIR [env...]: ./firas run into DIR
   test -s "$dir/run.lcmlog" || { echo "no log in $dir"; tail -n 20 "$dir"/*.txt; exit 1; }
 }
 run "$out/world"
-"$build/bin/test_run" "$scenario" "$out/world/run.lcmlog"
-"$build/bin/test_evolving_world" "$scenario" "$out/world/run.lcmlog"
+"$build/tests/bin/test_run" "$scenario" "$out/world/run.lcmlog"
+"$build/tests/bin/test_evolving_world" "$scenario" "$out/world/run.lcmlog"
 "$build/bin/firas-world-latency" "$out/world/run.lcmlog"
 run "$out/ignored" RUN_EXECUTION_ARGS=--ignore-world
-"$build/bin/test_evolving_world" "$scenario" "$out/ignored/run.lcmlog" --expect-contact "$object"
+"$build/tests/bin/test_evolving_world" "$scenario" "$out/ignored/run.lcmlog" --expect-contact "$object"

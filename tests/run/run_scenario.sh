@@ -17,7 +17,7 @@ FIRAS_BUILD_DIR=$build "$root/firas" run --no-render --watchdog-ms 500 --out "$o
   exit 1
 }
 test -s "$out/summary.json"
-"$build/bin/test_run" "$scenario" "$out/run.lcmlog" "$@" || {
+"$build/tests/bin/test_run" "$scenario" "$out/run.lcmlog" "$@" || {
   echo "lcm-logger said:"; cat "$out/logger.txt"
   echo "UDP counters of this bus:"; grep "^Udp:" /proc/net/snmp
   exit 1

@@ -26,4 +26,4 @@ if [ "$status" != 1 ]; then
   tail -n 20 "$out"/run/*.txt
   exit 1
 fi
-"$build/bin/test_run" "$out/no_goal_aware.json" "$out/run/run.lcmlog" --expect-short "$object"
+"$build/tests/bin/test_run" "$out/no_goal_aware.json" "$out/run/run.lcmlog" --expect-short "$object"

@@ -23,6 +23,10 @@ for cmd in run replay plot suite setup build demo test results; do
   out=$("$root/firas" "$cmd" --help) || fail "./firas $cmd --help exited $?"
   grep -q "usage: firas $cmd" <<<"$out" || fail "./firas $cmd --help: $out"
 done
+# build/bin is the user's: the firas-* tools only (the test programs are
+# in build/tests/bin).
+others=$(cd "$build/bin" && ls | grep -v '^firas-' || true)
+[ -z "$others" ] || fail "build/bin holds more than the firas-* tools: $others"
 # One version everywhere: ./firas's and every binary's.
 v=$("$root/firas" --version)
 [[ $v =~ ^firas\ [0-9]+\.[0-9]+ ]] || fail "./firas --version: '$v'"

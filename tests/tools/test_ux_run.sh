@@ -18,7 +18,7 @@ grep -Eq '^sim +[0-9.]+ s  task 1 MOVING +distance [0-9.]+ m' "$out/stdout.txt" 
 grep -Eq '^sim +[0-9.]+ s  task 1 REACHED' "$out/stdout.txt" || fail "no progress line for REACHED"
 grep -q '^run stopped: mission done' "$out/stdout.txt" || fail "no outcome line"
 # The log, from the bus, with the log reader.
-"$build/bin/test_ux_log" "$scenario" "$out/run/run.lcmlog" done || fail "the log is not complete"
+"$build/tests/bin/test_ux_log" "$scenario" "$out/run/run.lcmlog" done || fail "the log is not complete"
 # The summary, computed from that log.
 test -s "$out/run/summary.json" || fail "no summary.json"
 grep -q '"tasks"' "$out/run/summary.json" || fail "summary.json has no tasks"

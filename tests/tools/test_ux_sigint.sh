@@ -38,7 +38,7 @@ cat "$out/stdout.txt"
 grep -q '^run stopped: interrupted (SIGINT)' "$out/stdout.txt" || fail "no interrupted line"
 left=$(leftovers)
 [ -z "$left" ] || fail "left running after SIGINT: $left"
-"$build/bin/test_ux_log" "$out/long.json" "$out/run/run.lcmlog" interrupted ||
+"$build/tests/bin/test_ux_log" "$out/long.json" "$out/run/run.lcmlog" interrupted ||
   fail "the interrupted run's log"
 test -s "$out/run/summary.json" || fail "no summary.json after SIGINT"
 echo "ok"

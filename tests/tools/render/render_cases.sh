@@ -13,6 +13,7 @@
 set -euo pipefail
 build=$1 case=$2
 bin=$build/bin
+tbin=$build/tests/bin # the test programs
 root=$(cd "$(dirname "$0")/../../.." && pwd)
 work=$build/render_test
 theta4=$root/scenarios/theta4.json
@@ -29,10 +30,10 @@ case $case in
 setup)
   rm -rf "$work"
   mkdir -p "$work"
-  "$bin/render_make_log" "$theta4" "$work/fixed.lcmlog" 1.0
-  "$bin/render_make_log" "$theta4" "$work/short.lcmlog" 0.25
-  "$bin/render_make_log" "$theta4" "$work/noscn.lcmlog" 1.0 --no-scenario
-  "$bin/render_make_log" "$obstacles" "$work/obstacles.lcmlog" 1.0
+  "$tbin/render_make_log" "$theta4" "$work/fixed.lcmlog" 1.0
+  "$tbin/render_make_log" "$theta4" "$work/short.lcmlog" 0.25
+  "$tbin/render_make_log" "$theta4" "$work/noscn.lcmlog" 1.0 --no-scenario
+  "$tbin/render_make_log" "$obstacles" "$work/obstacles.lcmlog" 1.0
   "$render" --log "$work/fixed.lcmlog" --out "$work/ref"
   "$render" --log "$work/obstacles.lcmlog" --out "$work/obstacles" --envelopes
   ;;
@@ -62,8 +63,8 @@ count)
   echo "frame counts: 31, 26, 8, 2 for 1 s at 30, 25, 7, 1 fps; 8 for 0.25 s at 30 fps"
   ;;
 pixels)
-  "$bin/test_render" pixels "$theta4" "$work/fixed.lcmlog" "$work/ref" 30
-  "$bin/test_render" pixels "$obstacles" "$work/obstacles.lcmlog" "$work/obstacles" 30
+  "$tbin/test_render" pixels "$theta4" "$work/fixed.lcmlog" "$work/ref" 30
+  "$tbin/test_render" pixels "$obstacles" "$work/obstacles.lcmlog" "$work/obstacles" 30
   ;;
 fallback)
   set +e
