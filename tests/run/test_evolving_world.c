@@ -18,15 +18,7 @@ static const char *scenario_path, *log_path, *expect_contact;
 /* A few ticks; the error's tail is a corner of a waypoint motion met with
  * an observation that old (1 m/s x 25 ticks): the median is the rule. */
 static double max_median_age = 3, max_p95_age = 15, max_error_mm = 25, max_median_error_mm = 1;
-static firas_scenario_t sc;
-static firas_log_t *lg;
-static firas_model_t *model;
-static firas_data_t *data;
-
-static const run_fixture_t fixture = {&sc, &lg, &model, &data, NULL};
-
-static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
-static void teardown(void) { run_fixture_close(&fixture); }
+RUN_FIXTURE_DEFINE(0)
 
 /* Every OBJECTS is the scenario's motion at its tick, exactly; every object
  * that evolves did (it moved, or it was both present and absent). */

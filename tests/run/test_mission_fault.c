@@ -17,16 +17,7 @@
 
 static const char *scenario_path, *log_path;
 static int64_t dkill, drestart, skill, srestart;
-static firas_scenario_t sc;
-static firas_log_t *lg;
-static firas_model_t *model;
-static firas_data_t *data;
-static firas_run_metrics_t m;
-
-static const run_fixture_t fixture = {&sc, &lg, &model, &data, &m};
-
-static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
-static void teardown(void) { run_fixture_close(&fixture); }
+RUN_FIXTURE_DEFINE(1)
 
 /* Messages received in (from, to) among n with receive times wall[]. */
 static int received_between(const int64_t *wall, int n, int64_t from, int64_t to)

@@ -28,16 +28,7 @@ static int locked_inside;         /* --expect-locked-inside OBJECT: and the
 static int expect_replan;         /* --expect-replan 1: a lock handed up,
                                      replanned, its via-points followed */
 static int expect_no_path;        /* --expect-no-path 1: NO_PATH, the arm held */
-static firas_scenario_t sc;
-static firas_log_t *lg;
-static firas_model_t *model;
-static firas_data_t *data;
-static firas_run_metrics_t m;
-
-static const run_fixture_t fixture = {&sc, &lg, &model, &data, &m};
-
-static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
-static void teardown(void) { run_fixture_close(&fixture); }
+RUN_FIXTURE_DEFINE(1)
 
 START_TEST(log_is_complete)
 {

@@ -13,15 +13,7 @@
 
 static const char *scenario_path, *log_path;
 static int64_t kill_us, restart_us;
-static firas_scenario_t sc;
-static firas_log_t *lg;
-static firas_model_t *model;
-static firas_data_t *data;
-
-static const run_fixture_t fixture = {&sc, &lg, &model, &data, NULL};
-
-static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
-static void teardown(void) { run_fixture_close(&fixture); }
+RUN_FIXTURE_DEFINE(0)
 
 /* Highest task_id commanded up to wall time t (us). */
 static int64_t last_task_before(int64_t t)

@@ -18,16 +18,7 @@
 
 static const char *scenario_path, *log_path;
 static int interrupted;
-static firas_scenario_t sc;
-static firas_log_t *lg;
-static firas_model_t *model;
-static firas_data_t *data;
-static firas_run_metrics_t m;
-
-static const run_fixture_t fixture = {&sc, &lg, &model, &data, &m};
-
-static void setup(void) { run_fixture_open(&fixture, scenario_path, log_path); }
-static void teardown(void) { run_fixture_close(&fixture); }
+RUN_FIXTURE_DEFINE(1)
 
 /* The recorder was stopped cleanly: reading event after event ends exactly
  * at the end of the file (a torn last event would stop the reader early). */
