@@ -47,7 +47,9 @@ typedef struct {
   double com[3];     /**< centre of mass in the link frame, m */
   double inertia[6]; /**< ixx iyy izz ixy ixz iyz about the com, link axes, kg.m^2 */
   int inertia_given; /**< 0: inertia was computed as a solid capsule */
-  double tip[3];     /**< capsule runs from the link origin to tip (link frame), m */
+  double start[3];   /**< capsule runs from start (link frame, m; [0, 0, 0]
+                            unless the file or a URDF's geometry says otherwise) */
+  double tip[3];     /**< ... to tip (link frame), m */
   double radius;     /**< capsule radius, m; > 0 */
 } firas_joint_spec_t;
 
