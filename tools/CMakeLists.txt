@@ -11,7 +11,7 @@ target_link_libraries(firas-summary PRIVATE firas_log firas_proc PkgConfig::CJSO
 
 # The field's lag behind the moving world, from a run's log (world_latency.h).
 add_executable(firas-world-latency firas_world_latency.c)
-target_link_libraries(firas-world-latency PRIVATE firas_log)
+target_link_libraries(firas-world-latency PRIVATE firas_log firas_proc)
 
 # Validates scenario files, or dumps one as loaded (docs/scenarios.md).
 add_executable(firas-scenario-check firas_scenario_check.c)

@@ -7,7 +7,7 @@ source "$(dirname "$0")/test_ux_lib.sh"
 tmp=$(mktemp "${TMPDIR:-/tmp}/firas-ux-help.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
 for tool in firas-plant firas-execution firas-strategic firas-decision firas-progress firas-render firas-summary \
-    firas-scenario-check firas-logger firas-bench firas-certify; do
+    firas-scenario-check firas-logger firas-bench firas-certify firas-world-latency; do
   bin=$build/bin/$tool
   if [ ! -x "$bin" ]; then
     [ "$tool" = firas-render ] && { echo "$tool not built: skipped"; continue; }
@@ -30,8 +30,12 @@ others=$(cd "$build/bin" && ls | grep -v '^firas-' || true)
 # One version everywhere: ./firas's and every binary's.
 v=$("$root/firas" --version)
 [[ $v =~ ^firas\ [0-9]+\.[0-9]+ ]] || fail "./firas --version: '$v'"
-for tool in firas-plant firas-execution firas-strategic firas-decision; do
-  [ "$("$build/bin/$tool" --version)" = "$v" ] || fail "$tool --version differs from '$v'"
+# Every binary of build/bin, by what is there (a new tool is checked too;
+# the --help loop above already failed on one of its tools not built).
+for bin in "$build"/bin/firas-*; do
+  st=0
+  got=$("$bin" --version 2>&1) || st=$?
+  [ "$st" = 0 ] && [ "$got" = "$v" ] || fail "$(basename "$bin") --version: status $st, '$got', expected '$v'"
 done
 st=0
 err=$("$root/firas" run --timeout soon x.json 2>&1) || st=$?
