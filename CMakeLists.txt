@@ -24,6 +24,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Where cmake --install puts each part (every target's rule is beside it).
+include(GNUInstallDirs)
 
 enable_testing()
 add_subdirectory(lcmtypes)
@@ -34,6 +36,9 @@ add_subdirectory(strategic)
 add_subdirectory(decision)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+# The installed package as a whole: find_package(firas), firas.pc, data.
+include(cmake/package.cmake)
 
 # Who may use whom (tools/arch/boundaries.cmake, docs/architecture.md).
 firas_check_boundaries()

@@ -38,4 +38,5 @@ target_link_libraries(firas_world_model PUBLIC firas_lcmtypes m)
 # world_bus.c: the world representation's bytes (OBJECTS in, WORLD out).
 add_executable(firas-decision main.c world_bus.c)
 target_link_libraries(firas-decision PRIVATE firas_mission_node firas_world_model firas_proc)
+install(TARGETS firas-decision RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ---- end of firas-decision -------------------------------------------------

@@ -27,3 +27,4 @@ target_link_libraries(firas_task_worker PUBLIC firas_exec Threads::Threads)
 
 add_executable(firas-execution main.c exec_bus.c)
 target_link_libraries(firas-execution PRIVATE firas_task_worker firas_exec firas_proc)
+install(TARGETS firas-execution RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -44,3 +44,39 @@ target_compile_definitions(firas_proc PRIVATE FIRAS_VERSION="${PROJECT_VERSION}"
 set_source_files_properties(${gen_srcs} PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter")
 
 include(${CMAKE_CURRENT_LIST_DIR}/java.cmake)
+
+# ---- installed (cmake --install; cmake/package.cmake) ----------------------
+# libfiras_lcmtypes.so: the archive whole, over libfiras_model.so (shared
+# for the reason model/CMakeLists.txt gives), so that another program can
+# encode, decode and check the levels' messages; with the .lcm files, the
+# generated C headers (include/firas/firas_*_t.h, beside the bus headers
+# that include them) and lcm-gen's Python types (share/firas/python).
+# proc.h is not installed: the process skeleton is the levels' own.
+set_target_properties(firas_lcmtypes PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(firas_lcmtypes_shared SHARED ${PROJECT_SOURCE_DIR}/cmake/whole_archive.c)
+# libfiras_model.so first: the archive's model symbols resolve there, not
+# in a second copy from libfiras_model.a.
+target_link_libraries(firas_lcmtypes_shared PUBLIC firas_model_shared PkgConfig::LCM
+  PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,firas_lcmtypes>")
+target_include_directories(firas_lcmtypes_shared INTERFACE
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(firas_lcmtypes_shared PROPERTIES OUTPUT_NAME firas_lcmtypes
+  EXPORT_NAME lcmtypes VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+install(TARGETS firas_lcmtypes_shared EXPORT firasTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/firas/bus.h include/firas/guard.h include/firas/task.h
+  include/firas/action.h ${gen_hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/firas)
+install(FILES ${lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/firas/lcmtypes)
+set(py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
+set(py_files ${py_dir}/firas/__init__.py)
+foreach(t ${FIRAS_LCM_TYPES})
+  list(APPEND py_files ${py_dir}/firas/${t}.py)
+endforeach()
+add_custom_command(OUTPUT ${py_files}
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${py_dir}
+  COMMAND ${LCM_GEN} -p --ppath ${py_dir} ${lcm_files}
+  DEPENDS ${lcm_files}
+  COMMENT "lcm-gen -p firas types")
+add_custom_target(firas_lcmtypes_python ALL DEPENDS ${py_files})
+install(DIRECTORY ${py_dir}/firas DESTINATION ${CMAKE_INSTALL_DATADIR}/firas/python)

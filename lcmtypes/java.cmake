@@ -33,6 +33,7 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
     COMMENT "lcm-gen -j + javac: firas_lcmtypes.jar for lcm-spy"
     VERBATIM)
   add_custom_target(firas_lcmtypes_jar ALL DEPENDS ${FIRAS_LCMTYPES_JAR})
+  install(FILES ${FIRAS_LCMTYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 else()
   message(STATUS "firas: no JDK or no lcm.jar (Debian: default-jdk-headless, liblcm-java): "
                  "firas_lcmtypes.jar for lcm-spy is not built")

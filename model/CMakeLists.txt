@@ -12,3 +12,22 @@ target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
   scenario_objects.c scenario_run.c scenario_checks.c clearance.c
   world_superquadric.cpp world_distance.cpp world_envelope.cpp world_mesh.cpp)
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- installed (cmake --install; cmake/package.cmake) ----------------------
+# The installed model library is shared, libfiras_model.so, made of the
+# archive above whole: a program built against it then needs on its own link
+# line none of the archive's private dependencies (Eigen, cJSON, libstdc++,
+# whatever a new source file of model/ adds), and a dependency added here
+# needs no change to firas.pc or firasConfig.cmake. The build tree keeps
+# linking the archive: the tests count model/'s allocations by wrapping
+# malloc at link time, which a shared library would escape.
+add_library(firas_model_shared SHARED ${PROJECT_SOURCE_DIR}/cmake/whole_archive.c)
+target_link_libraries(firas_model_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,firas_model>")
+target_include_directories(firas_model_shared INTERFACE
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(firas_model_shared PROPERTIES OUTPUT_NAME firas_model EXPORT_NAME model
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+install(TARGETS firas_model_shared EXPORT firasTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/firas DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")

@@ -13,3 +13,4 @@ target_link_libraries(firas_plant_node PUBLIC firas_plant_core firas_lcmtypes)
 
 add_executable(firas-plant main.c)
 target_link_libraries(firas-plant PRIVATE firas_plant_node firas_proc)
+install(TARGETS firas-plant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,3 +9,4 @@ target_link_libraries(firas_strategic_node PUBLIC firas_model firas_lcmtypes m)
 
 add_executable(firas-strategic main.c)
 target_link_libraries(firas-strategic PRIVATE firas_strategic_node firas_proc)
+install(TARGETS firas-strategic RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -42,3 +42,7 @@ add_subdirectory(render)
 # (decision/planner.h): the randomized suites' certificate.
 add_executable(firas-certify firas_certify.c)
 target_link_libraries(firas-certify PRIVATE firas_planner firas_proc PkgConfig::CJSON)
+
+# The tools a user runs, installed beside the levels (cmake --install).
+install(TARGETS firas-summary firas-world-latency firas-scenario-check firas-progress
+  firas-bench firas-logger firas-certify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

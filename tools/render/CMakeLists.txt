@@ -26,3 +26,4 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/bench_scenario.h.tmp
 add_executable(firas-render main.c cli.c run.c scheduler.c plan_layer.c worker.c video.c bench.c)
 target_include_directories(firas-render PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(firas-render PRIVATE firas_render firas_proc Threads::Threads)
+install(TARGETS firas-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
