@@ -5,7 +5,8 @@
 # on an installed scenario, and compare their output with the same program
 # built in this tree. Also: P/bin holds the user binaries of build/bin and
 # nothing else, each answering --version; the model's private dependencies
-# (Eigen) reach no consumer's compile line.
+# (Eigen) reach no consumer's compile line; the installed Python types
+# decode the C encoder's bytes.
 # usage: test_install.sh BUILD REFERENCE-CONSUMER
 set -euo pipefail
 build=$1 reference=$2
@@ -41,6 +42,7 @@ cmake -S "$here/consumer" -B "$tmp/cmake" -DCMAKE_PREFIX_PATH="$prefix" \
   fail "find_package(firas): $(grep -m3 -iE 'error|could not' "$tmp/configure.txt")"
 cmake --build "$tmp/cmake" >"$tmp/cmake-build.txt" 2>&1 ||
   fail "the CMake consumer does not build: $(grep -m3 -E 'error' "$tmp/cmake-build.txt")"
+[ -s "$tmp/cmake/compile_commands.json" ] || fail "the CMake consumer left no compile_commands.json"
 ! grep -qi eigen "$tmp/cmake/compile_commands.json" ||
   fail "firas::model leaks Eigen into a consumer's compile line"
 "$tmp/cmake/consumer" "$scenario" >"$tmp/cmake.txt" || fail "the CMake consumer failed"
@@ -56,5 +58,17 @@ cc -std=c11 -o "$tmp/pc-consumer" "$here/consumer/consumer.c" $flags \
   fail "the pkg-config consumer does not build: $(grep -m3 error "$tmp/pc-build.txt")"
 "$tmp/pc-consumer" "$scenario" >"$tmp/pc.txt" || fail "the pkg-config consumer failed"
 diff "$tmp/reference.txt" "$tmp/pc.txt" >&2 || fail "the pkg-config consumer's output differs from the build tree's"
-cat "$tmp/reference.txt"
+# lcm-gen's installed Python types read the C encoder's bytes.
+hex=$(sed -n 's/^arm_state_t //p' "$tmp/reference.txt")
+PYTHONPATH=$prefix/share/firas/python python3 -c '
+import sys
+from firas import arm_state_t
+m = arm_state_t.decode(bytes.fromhex(sys.argv[1]))
+print("python: arm_state_t tick %d, q %s" % (m.tick, " ".join("%.17g" % v for v in m.q)))
+' "$hex" >"$tmp/python.txt" || fail "the installed Python types cannot decode the C encoder's ARM_STATE"
+q=$(sed -n 's/^ARM_STATE .* q //p' "$tmp/reference.txt")
+grep -qx "python: arm_state_t tick 1, q $q" "$tmp/python.txt" ||
+  fail "Python decoded '$(cat "$tmp/python.txt")', the C consumer encoded q $q"
+grep -v '^arm_state_t ' "$tmp/reference.txt"
+cat "$tmp/python.txt"
 echo "ok"

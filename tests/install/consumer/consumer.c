@@ -65,6 +65,10 @@ static int message(const firas_scenario_t *sc)
   firas_arm_state_t back;
   char why[128] = "";
   firas_status_t st = firas_arm_state_decode_guarded(buf, len, &back, why, sizeof why);
+  printf("arm_state_t ");
+  for (int i = 0; i < len; i++)
+    printf("%02x", (unsigned char)buf[i]);
+  printf("\n");
   free(buf);
   if (st != FIRAS_OK) {
     fprintf(stderr, "consumer: decode: %s\n", why);
