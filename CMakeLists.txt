@@ -26,6 +26,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Where cmake --install puts each part (every target's rule is beside it).
 include(GNUInstallDirs)
+include(cmake/shared_from_archive.cmake)
 
 enable_testing()
 add_subdirectory(lcmtypes)

@@ -52,17 +52,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/java.cmake)
 # generated C headers (include/firas/firas_*_t.h, beside the bus headers
 # that include them) and lcm-gen's Python types (share/firas/python).
 # proc.h is not installed: the process skeleton is the levels' own.
-set_target_properties(firas_lcmtypes PROPERTIES POSITION_INDEPENDENT_CODE ON)
-add_library(firas_lcmtypes_shared SHARED ${PROJECT_SOURCE_DIR}/cmake/whole_archive.c)
-# libfiras_model.so first: the archive's model symbols resolve there, not
-# in a second copy from libfiras_model.a.
-target_link_libraries(firas_lcmtypes_shared PUBLIC firas_model_shared PkgConfig::LCM
-  PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,firas_lcmtypes>")
-target_include_directories(firas_lcmtypes_shared INTERFACE
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(firas_lcmtypes_shared PROPERTIES OUTPUT_NAME firas_lcmtypes
-  EXPORT_NAME lcmtypes VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  INSTALL_RPATH "$ORIGIN")
+firas_shared_from_archive(firas_lcmtypes_shared firas_lcmtypes lcmtypes
+  firas_model_shared PkgConfig::LCM)
 install(TARGETS firas_lcmtypes_shared EXPORT firasTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/firas/bus.h include/firas/guard.h include/firas/task.h

@@ -21,12 +21,7 @@ set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # needs no change to firas.pc or firasConfig.cmake. The build tree keeps
 # linking the archive: the tests count model/'s allocations by wrapping
 # malloc at link time, which a shared library would escape.
-add_library(firas_model_shared SHARED ${PROJECT_SOURCE_DIR}/cmake/whole_archive.c)
-target_link_libraries(firas_model_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,firas_model>")
-target_include_directories(firas_model_shared INTERFACE
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(firas_model_shared PROPERTIES OUTPUT_NAME firas_model EXPORT_NAME model
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+firas_shared_from_archive(firas_model_shared firas_model model)
 install(TARGETS firas_model_shared EXPORT firasTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/firas DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
