@@ -113,6 +113,27 @@ firas_status_t firas_rpy_to_matrix(const double rpy[3], double R[9])
   return FIRAS_OK;
 }
 
+firas_status_t firas_arm_reach(const firas_scenario_t *sc, double first[3],
+                               double *reach)
+{
+  if (!sc || !first || !reach || sc->num_joints < 1)
+    return FIRAS_ERR_INVALID_ARG;
+  const Vec3 o0 = Eigen::Map<const Vec3>(sc->joints[0].origin.xyz);
+  const Vec3 p = Eigen::Map<const Vec3>(sc->base.xyz) + rpy_to_matrix(sc->base.rpy) * o0;
+  Eigen::Map<Vec3> out(first);
+  out = p;
+  double r = Eigen::Map<const Vec3>(sc->tool).norm();
+  for (int j = 0; j < sc->num_joints; j++) {
+    const firas_joint_spec_t &js = sc->joints[j];
+    if (j > 0)
+      r += Eigen::Map<const Vec3>(js.origin.xyz).norm();
+    if (js.type == FIRAS_JOINT_PRISMATIC)
+      r += std::fmax(std::fabs(js.lower), std::fabs(js.upper));
+  }
+  *reach = r;
+  return FIRAS_OK;
+}
+
 firas_status_t firas_model_create(const firas_scenario_t *sc,
                                   firas_model_t **out)
 {

@@ -46,7 +46,8 @@ static firas_status_t parse_root(const ctx_t *c, const cJSON *root,
   TRY(scn_parse_camera(c, root, &s->camera));
   TRY(scn_parse_sim(c, root, &s->sim));
   /* last: needs the whole arm, the objects and the PSPs */
-  return scn_check_geometry(c, s);
+  TRY(scn_check_geometry(c, s));
+  return scn_check_reach(c, s);
 }
 
 /* ---- entry points -------------------------------------------------------- */

@@ -2,7 +2,9 @@
  * The scenario's geometry, checked once everything is parsed: every void
  * cuts into its object's primitives (it may open through their surface)
  * without swallowing one whole, and the start pose is clear of every
- * object (link capsules and PSP spheres).
+ * object (link capsules and PSP spheres). Then the plan: every point the
+ * tool is sent to within the arm's reach and, when the tool point moves in
+ * a plane, in that plane.
  */
 #include "scenario_internal.h"
 
@@ -227,4 +229,123 @@ done:
   firas_model_destroy(model);
   free(objs);
   return st;
+}
+
+/* ---- reach: every point the plan sends the tool to ---------------------- */
+
+/* m: a planar arm's tool point stays this close to its plane (rounding) */
+#define PLANE_TOLERANCE_M 1e-6
+/* Fractions of each joint's range where planarity is confirmed besides q0:
+ * a spatial arm singular at q0 is not singular at all three. */
+static const double PLANE_PROBES[] = {0.37, 0.71};
+
+typedef struct {
+  double first[3], reach; /* firas_arm_reach */
+  int planar;             /* 1: the tool point moves in the plane below */
+  double normal[3], on[3];/* its unit normal and a point of it (world, m) */
+} reach_t;
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Is the tool point's plane at q the plane (normal, on)? */
+static int same_plane(firas_model_t *model, firas_data_t *data,
+                      const double *q, const reach_t *r)
+{
+  int planar = 0;
+  double n[3], x[3];
+  if (firas_fk(model, data, q) != FIRAS_OK ||
+      firas_tool_plane(model, data, &planar, n) != FIRAS_OK ||
+      firas_tool(model, data, x, NULL) != FIRAS_OK)
+    return 0;
+  const double d[3] = {x[0] - r->on[0], x[1] - r->on[1], x[2] - r->on[2]};
+  return planar && fabs(dot3(n, r->normal)) > 1 - 1e-9 &&
+         fabs(dot3(d, r->normal)) <= PLANE_TOLERANCE_M;
+}
+
+/* The plane the tool point moves in, if it moves in one: planar at q0 and
+ * in the same plane at every probe configuration. */
+static firas_status_t find_plane(const ctx_t *c, const firas_scenario_t *s,
+                                 reach_t *r)
+{
+  firas_model_t *model = NULL;
+  firas_data_t *data = NULL;
+  r->planar = 0;
+  if (firas_model_create(s, &model) != FIRAS_OK ||
+      firas_data_create(model, &data) != FIRAS_OK) {
+    firas_model_destroy(model);
+    return scn_fail(c, "arm", "expected an arm the kinematics accept, got a "
+                    "failure of firas_model_create");
+  }
+  if (firas_fk(model, data, s->q0) == FIRAS_OK &&
+      firas_tool_plane(model, data, &r->planar, r->normal) == FIRAS_OK &&
+      firas_tool(model, data, r->on, NULL) == FIRAS_OK) {
+    for (size_t k = 0; r->planar && k < sizeof PLANE_PROBES / sizeof *PLANE_PROBES; k++) {
+      double q[FIRAS_MAX_JOINTS];
+      for (int i = 0; i < s->num_joints; i++)
+        q[i] = s->joints[i].lower +
+               PLANE_PROBES[k] * (s->joints[i].upper - s->joints[i].lower);
+      r->planar = same_plane(model, data, q, r);
+    }
+  } else {
+    r->planar = 0;
+  }
+  for (int i = 0; i < 3; i++)
+    r->normal[i] += 0.0; /* -0 printed as 0 */
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+  return FIRAS_OK;
+}
+
+/* One point the tool is sent to (path: its JSON path; tol: the op's
+ * tolerance for it, m). */
+static firas_status_t check_point(const ctx_t *c, const reach_t *r,
+                                  const char *path, const double p[3],
+                                  double tol)
+{
+  const double d[3] = {p[0] - r->first[0], p[1] - r->first[1], p[2] - r->first[2]};
+  const double dist = sqrt(dot3(d, d));
+  if (dist - tol > r->reach)
+    return scn_fail(c, path, "expected a point within the arm's reach (%.4g m "
+                    "from its first joint at [%.4g, %.4g, %.4g], with the "
+                    "op's tolerance %.4g m), got one %.4g m from that joint",
+                    r->reach, r->first[0], r->first[1], r->first[2], tol, dist);
+  if (!r->planar) return FIRAS_OK;
+  const double e[3] = {p[0] - r->on[0], p[1] - r->on[1], p[2] - r->on[2]};
+  const double off = fabs(dot3(e, r->normal));
+  if (off > tol)
+    return scn_fail(c, path, "expected a point in the plane the arm's tool "
+                    "moves in (normal [%.4g, %.4g, %.4g] through [%.4g, %.4g, "
+                    "%.4g]), within the op's tolerance %.4g m, got one %.4g m "
+                    "off it", r->normal[0], r->normal[1], r->normal[2],
+                    r->on[0], r->on[1], r->on[2], tol, off);
+  return FIRAS_OK;
+}
+
+firas_status_t scn_check_reach(const ctx_t *c, const firas_scenario_t *s)
+{
+  reach_t r;
+  if (firas_arm_reach(s, r.first, &r.reach) != FIRAS_OK)
+    return scn_fail(c, "arm", "expected an arm with at least one joint, got "
+                    "none");
+  TRY(find_plane(c, s, &r));
+  char p[PATH_LEN];
+  for (int k = 0; k < s->num_ops; k++) {
+    const firas_plan_op_t *op = &s->plan[k];
+    for (int j = 0; j < op->num_path; j++) {
+      scn_mark_truncated(p, snprintf(p, PATH_LEN, "plan[%d].points[%d].point", k, j));
+      TRY(check_point(c, &r, p, op->path[j], op->path_tolerance[j]));
+    }
+    if (op->op != FIRAS_OP_PATH) {
+      scn_mark_truncated(p, snprintf(p, PATH_LEN, "plan[%d].goal", k));
+      TRY(check_point(c, &r, p, op->goal, op->tolerance));
+    }
+    for (int j = 0; j < op->num_via; j++) {
+      scn_mark_truncated(p, snprintf(p, PATH_LEN, "plan[%d].via[%d].point", k, j));
+      TRY(check_point(c, &r, p, op->via[j].point, op->tolerance));
+    }
+  }
+  return FIRAS_OK;
 }

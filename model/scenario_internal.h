@@ -11,7 +11,8 @@
  *   scenario_arm.c      arm: base, joints, limits, links, inertia; initial.q
  *   scenario_objects.c  objects, their primitives and voids; PSPs
  *   scenario_run.c      control, plan, sim, camera
- *   scenario_checks.c   geometry: voids inside objects, start pose clear
+ *   scenario_checks.c   geometry: voids inside objects, start pose clear,
+ *                       plan points within reach (and a planar arm's plane)
  *   scenario.c          the top level and the entry points
  */
 #ifndef FIRAS_SCENARIO_INTERNAL_H
@@ -207,5 +208,9 @@ firas_status_t scn_parse_camera(const ctx_t *c, const cJSON *root,
                                 firas_camera_spec_t *cam);
 /* scenario_checks.c: needs the whole arm, the objects and the PSPs. */
 firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s);
+/* scenario_checks.c: every plan goal, path point and via-point within the
+ * arm's reach (firas_arm_reach) and, for an arm whose tool moves in a
+ * plane, in that plane, each within its op's tolerance. */
+firas_status_t scn_check_reach(const ctx_t *c, const firas_scenario_t *s);
 
 #endif

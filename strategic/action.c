@@ -312,17 +312,14 @@ void strat_action_end(strategic_node_t *nd, int state, int reason,
 /* ------------------------------------------------------------------ */
 /* Unlocking. */
 
+/* The model's reach bound from the first joint, plus that joint's own
+ * offset (the lock measures from link 0's origin). */
 static double arm_reach(const firas_scenario_t *sc)
 {
-  double r = sqrt(sc->tool[0] * sc->tool[0] + sc->tool[1] * sc->tool[1] +
-                  sc->tool[2] * sc->tool[2]);
-  for (int j = 0; j < sc->num_joints; j++) {
-    const double *o = sc->joints[j].origin.xyz;
-    r += sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
-    if (sc->joints[j].type == FIRAS_JOINT_PRISMATIC)
-      r += fmax(fabs(sc->joints[j].lower), fabs(sc->joints[j].upper));
-  }
-  return r;
+  double first[3], r = 0;
+  (void)firas_arm_reach(sc, first, &r); /* the scenario has a joint */
+  const double *o = sc->joints[0].origin.xyz;
+  return r + sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
 }
 
 /* The lock as unlock.h sees it, from the last status of our task. */

@@ -101,7 +101,8 @@ static void chain_json(int n, int light_wrist, char *buf, size_t len)
     o += snprintf(buf + o, len - o, "%s%g", i ? "," : "", (i % 3 == 2 && !(light_wrist && i == n - 1)) ? 0.02 : 0.1 * ((i % 4) + 1));
   o += snprintf(buf + o, len - o,
                 "]},\"control\":{\"kp\":[60,60,60],\"xi1\":2.0,\"xi2\":30.0},"
-                "\"plan\":[{\"op\":\"move\",\"goal\":[0.3,0.1,0.5],"
+                /* the plan is the loader's: a goal every chain reaches (its first joint) */
+                "\"plan\":[{\"op\":\"move\",\"goal\":[0,0,0],"
                 "\"tolerance\":0.005,\"timeout\":8}],\"sim\":{\"dt\":0.001}}");
   ck_assert(o < len);
 }

@@ -72,8 +72,10 @@ static void chain_json(int n, int zero_every, char *buf, size_t len)
       prev_tip[0] * 1.2, prev_tip[1] * 1.2, prev_tip[2] * 1.2 + 0.05);
   for (int i = 0; i < n; i++) OUT("%s0.1", i ? ", " : "");
   OUT("]}, \"control\": {\"kp\": 50, \"xi1\": 1, \"xi2\": 20}, "
-      "\"plan\": [{\"op\": \"move\", \"goal\": [0.5, 0.1, 0.4], "
-      "\"tolerance\": 0.005, \"timeout\": 8}], \"sim\": {\"dt\": 0.001}}");
+      /* the goal at the first joint (in reach), tolerant enough to be in
+       * the plane of a chain whose tool moves in one */
+      "\"plan\": [{\"op\": \"move\", \"goal\": [0.1, -0.2, 0.3], "
+      "\"tolerance\": 0.5, \"timeout\": 8}], \"sim\": {\"dt\": 0.001}}");
 #undef OUT
   ck_assert_uint_lt(off, len);
 }

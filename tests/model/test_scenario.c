@@ -322,13 +322,13 @@ START_TEST(test_plan_ops)
   parse_edit_ok(MOVE_OP,
                 "{\"op\": \"move\", \"goal\": [0.2, 0, 0.2], \"tolerance\": 0.005, "
                 "\"timeout\": 8, \"attitude\": {\"rpy\": [0.1, 0.2, 0.3], "
-                "\"angle\": 0.2, \"gain\": 1}, \"via\": [{\"point\": [0.3, 0, 0.1]}, "
-                "{\"point\": [0.25, 0, 0.2], \"q\": [-1.5]}], \"posture_gain\": 4}", s);
+                "\"angle\": 0.2, \"gain\": 1}, \"via\": [{\"point\": [0.28, 0, 0.1]}, "
+                "{\"point\": [0.2, 0, 0.2], \"q\": [-1.5]}], \"posture_gain\": 4}", s);
   ck_assert_int_eq(op->attitude.kind, FIRAS_ATTITUDE_FRAME);
   ck_assert_close(op->attitude.rpy[1], 0.2, 0);
   ck_assert_int_eq(op->num_via, 2);
   ck_assert_int_eq(op->via[0].has_q, 0);
-  ck_assert_close(op->via[0].point[0], 0.3, 0);
+  ck_assert_close(op->via[0].point[0], 0.28, 0);
   ck_assert_int_eq(op->via[1].has_q, 1);
   ck_assert_close(op->via[1].q[0], -1.5, 0);
   ck_assert_close(op->posture_gain, 4, 0);
@@ -355,8 +355,11 @@ START_TEST(test_limits_range)
   /* a prismatic joint's limits are lengths: no pi bound */
   char *base = read_text(MINIMAL);
   char *a = variant(base, "\"type\": \"revolute\"", "\"type\": \"prismatic\"");
-  char *b = variant(a, "\"lower\": -2, \"upper\": 2",
-                    "\"lower\": -5, \"upper\": 5");
+  char *b0 = variant(a, "\"lower\": -2, \"upper\": 2",
+                     "\"lower\": -5, \"upper\": 5");
+  /* the tool slides along y at x = 0, z = 0.3: a goal on that line */
+  char *b = variant(b0, "\"goal\": [0.2, 0, 0.2]", "\"goal\": [0, 1.5, 0.3]");
+  free(b0);
   char err[FIRAS_ERR_LEN];
   ck_assert_msg(firas_scenario_parse(b, "p.json", &sc, err, sizeof err) ==
                     FIRAS_OK, "%s", err);
@@ -887,6 +890,10 @@ static const struct {
     {"obj_unknown_type.json", "objects[2].primitives[0].type", "\"superquadric\", got the string \"pyramid\""},
     {"obj_void_apart.json", "objects[1].voids[0]", "a void that cuts into object \"shell\"'s primitives, got one 0.3 m clear of them"},
     {"obj_void_swallows.json", "objects[1].voids[0]", "a void that leaves material of object \"shell\", got one holding its whole primitive 0"},
+    {"plan_goal_off_plane.json", "plan[0].goal", "in the plane the arm's tool moves in (normal [0, 1, 0] through [0.3963, 0, 0.4254]), within the op's tolerance 0.005 m, got one 0.1 m off it"},
+    {"plan_goal_out_of_reach.json", "plan[0].goal", "within the arm's reach (0.3 m from its first joint at [0, 0, 0], with the op's tolerance 0.005 m), got one 0.5385 m from that joint"},
+    {"plan_path_point_off_plane.json", "plan[0].points[1].point", "got one 0.03 m off it"},
+    {"plan_via_out_of_reach.json", "plan[0].via[1].point", "got one 0.9 m from that joint"},
     {"psp_link_fraction.json", "psps[0].link", "got 0.5"},
     {"psp_link_negative.json", "psps[0].link", "0 to 0"},
     {"psp_link_out_of_range.json", "psps[0].link", "0 to 0"},

@@ -35,6 +35,21 @@ extern "C" {
  */
 firas_status_t firas_rpy_to_matrix(const double rpy[3], double R[9]);
 
+/**
+ * A bound on how far the tool point can get from the arm's first joint,
+ * whatever q: *reach (m) = the sum of every later joint's origin offset
+ * |arm.joints[j].origin.xyz| (j >= 1), every prismatic joint's farthest
+ * travel max(|lower|, |upper|) and the tool offset |tool|. `first`
+ * receives the first joint's frame origin, world frame, m (the base pose
+ * applied to arm.joints[0].origin.xyz: fixed whatever q). No configuration
+ * puts the tool point farther from `first` than *reach. Pure; does not
+ * allocate.
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG if a pointer is NULL or the arm
+ *         has no joint.
+ */
+firas_status_t firas_arm_reach(const firas_scenario_t *sc, double first[3],
+                               double *reach);
+
 typedef struct firas_model firas_model_t;
 typedef struct firas_data firas_data_t;
 
