@@ -817,6 +817,31 @@ START_TEST(test_goal_radius)
 }
 END_TEST
 
+/* The reach bound is tight and never refuses a reachable point: the
+ * minimal arm (one joint, tool 0.3 m out) stretched sideways reaches
+ * [0.3, 0, 0] (q = pi/2, inside its limits); 2 mm past it is within the
+ * tolerance, 6 mm past is refused; a prismatic joint's travel counts. */
+START_TEST(test_reach_bound)
+{
+  const char *goal = "\"goal\": [0.2, 0, 0.2]";
+  parse_edit_ok(goal, "\"goal\": [0.3, 0, 0]", &sc);
+  parse_edit_ok(goal, "\"goal\": [0.302, 0, 0]", &sc);
+  char err[FIRAS_ERR_LEN];
+  ck_assert_int_eq(parse_edit(goal, "\"goal\": [0.306, 0, 0]", &sc, err), FIRAS_ERR_SCENARIO);
+  ck_assert_msg(strstr(err, "plan[0].goal: expected a point within the arm's reach (0.3 m"),
+                "%s", err);
+  /* the joint made prismatic along z, travel 0.5: the tool reaches 0.8 m up */
+  char *base = read_text(MINIMAL);
+  char *a = variant(base, "\"type\": \"revolute\"", "\"type\": \"prismatic\"");
+  char *b = variant(a, "\"axis\": [0, 1, 0]", "\"axis\": [0, 0, 1]");
+  char *c = variant(b, "\"lower\": -2, \"upper\": 2", "\"lower\": -0.2, \"upper\": 0.5");
+  char *d = variant(c, "\"q\": [0.5]", "\"q\": [0.1]");
+  char *e = variant(d, goal, "\"goal\": [0, 0, 0.8]");
+  ck_assert_msg(firas_scenario_parse(e, "p.json", &sc, err, sizeof err) == FIRAS_OK, "%s", err);
+  free(e), free(d), free(c), free(b), free(a), free(base);
+}
+END_TEST
+
 /* ---- errors -------------------------------------------------------------- */
 
 /* Each broken file, the location its error must name, and a fragment of
@@ -1142,7 +1167,7 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(test_shipped_all_load), FIRAS_TEST(test_shipped_arms), FIRAS_TEST(test_theta4_values)}},
     /* world distances are slow in a Debug build */
     {"scenario", "values", 60, NULL, NULL,
-     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_mission_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
+     {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_mission_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_reach_bound), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
     {"scenario", "inertia", 60, NULL, NULL,
      {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
     {"scenario", "errors", 60, NULL, NULL,
