@@ -61,11 +61,16 @@ def load_scenario(name):
     return firasc.scenario_file(path), path
 
 
+def seconds(t, never):
+    """A time of summary.json (null: never reached) for the table."""
+    return never if t is None else f"{t:.3f}"
+
+
 def row(name, label, ctl, t):
     ratio = t["path_length_m"] / t["straight_m"] if t["straight_m"] > 0 else float("nan")
-    settle = f"{t['settling_time_s']:.3f}" if t["settling_time_s"] >= 0 else "not settled"
+    settle = seconds(t["settling_time_s"], "not settled")
     return (f"| {name} | {label} | {ctl['xi1']:g} | {ctl['xi2']:g} | {settle} | "
-            f"{t['time_to_tolerance_s']:.3f} | {ratio:.3f} | {1e3 * t['overshoot_m']:.1f} | "
+            f"{seconds(t['time_to_tolerance_s'], 'never')} | {ratio:.3f} | {1e3 * t['overshoot_m']:.1f} | "
             f"{1e3 * t['max_deviation_m']:.1f} | {1e3 * t['final_distance_m']:.2f} |")
 
 
@@ -85,13 +90,13 @@ def outcome_lines(summary, log_figures):
     what = "op" if ops else "task"
     lines = []
     for i, t in enumerate(ops or summary.get("tasks", [])):
-        ttt = t.get("time_to_tolerance_s", -1)
+        ttt = t.get("time_to_tolerance_s")
         extra = (f" ({t['tasks']} task{'s' if t['tasks'] != 1 else ''}, strategic "
                  f"{t['strategic_state']} "
                  f"{t['strategic_reason']}, {t['num_attempts']} unlocking attempts)"
                  if ops else "")
         lines.append(f"- {what} {i + 1}: final error {1e3 * t['final_distance_m']:.2f} mm, "
-                     + (f"within tolerance after {ttt:.3f} s" if ttt >= 0
+                     + (f"within tolerance after {ttt:.3f} s" if ttt is not None
                         else "never within tolerance") + extra)
     f = log_figures
     lines.append(f"- last status: {f['final_state']} at {f['final_distance_m'] * 1e3:.2f} mm "
@@ -138,7 +143,7 @@ def figs_damping(tmp, lines, draw):
             sc["control"]["xi2"] = 0
             s, log, loaded = run(sc, tmp, f"joint-{xi1:g}")
             t = first_op(s)
-            if t["settling_time_s"] < 0:
+            if t["settling_time_s"] is None:
                 continue
             gap = abs(t["settling_time_s"] - cart_t["settling_time_s"])
             if best is None or gap < best[0]:

@@ -21,6 +21,23 @@ static const char *lower(const char *s, char *buf, size_t n)
 
 static double seconds(int64_t utime) { return utime < 0 ? -1 : (double)utime * 1e-6; }
 
+const char *summary_time(char *buf, size_t n, double t_s)
+{
+  if (t_s < 0)
+    snprintf(buf, n, "never");
+  else
+    snprintf(buf, n, "%.3f s", t_s);
+  return buf;
+}
+
+void summary_time_json(cJSON *o, const char *key, double t_s)
+{
+  if (t_s < 0)
+    cJSON_AddNullToObject(o, key);
+  else
+    cJSON_AddNumberToObject(o, key, t_s);
+}
+
 static cJSON *op_json(const firas_scenario_t *sc, const firas_mission_status_t *m, int k)
 {
   char b[32];
@@ -31,8 +48,8 @@ static cJSON *op_json(const firas_scenario_t *sc, const firas_mission_status_t *
   cJSON_AddStringToObject(o, "reason", firas_mission_reason_name(m->op_reason[k]));
   cJSON_AddNumberToObject(o, "actions", m->op_attempts[k]);
   cJSON_AddNumberToObject(o, "replans", m->op_replans[k]);
-  cJSON_AddNumberToObject(o, "start_s", seconds(m->op_start_utime[k]));
-  cJSON_AddNumberToObject(o, "end_s", seconds(m->op_end_utime[k]));
+  summary_time_json(o, "start_s", seconds(m->op_start_utime[k]));
+  summary_time_json(o, "end_s", seconds(m->op_end_utime[k]));
   return o;
 }
 
@@ -65,13 +82,15 @@ int summary_mission(const firas_scenario_t *sc, const firas_mission_status_t *m,
   else
     printf("mission: %s, %d/%d ops done, %d replan%s\n", firas_mission_outcome_name(m->outcome),
            done, (int)m->num_ops, (int)m->replans, m->replans == 1 ? "" : "s");
-  for (int k = 0; k < m->num_ops; k++)
-    printf("  op %d %s: %s %s, %d action%s, %d replan%s, sim %.3f .. %.3f s\n", k + 1,
+  for (int k = 0; k < m->num_ops; k++) {
+    char t0[24], t1[24];
+    printf("  op %d %s: %s %s, %d action%s, %d replan%s, sim %s .. %s\n", k + 1,
            k < sc->num_ops ? kinds[sc->plan[k].op] : "?",
            firas_mission_op_state_name(m->op_state[k]), firas_mission_reason_name(m->op_reason[k]),
            (int)m->op_attempts[k], m->op_attempts[k] == 1 ? "" : "s", (int)m->op_replans[k],
-           m->op_replans[k] == 1 ? "" : "s", seconds(m->op_start_utime[k]),
-           seconds(m->op_end_utime[k]));
+           m->op_replans[k] == 1 ? "" : "s", summary_time(t0, sizeof t0, seconds(m->op_start_utime[k])),
+           summary_time(t1, sizeof t1, seconds(m->op_end_utime[k])));
+  }
   return m->outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE && m->num_ops == sc->num_ops &&
          done == sc->num_ops;
 }

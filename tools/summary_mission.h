@@ -14,4 +14,10 @@
  * Returns 1 if the mission is DONE with as many ops as the plan, else 0. */
 int summary_mission(const firas_scenario_t *sc, const firas_mission_status_t *m, cJSON *root);
 
+/* A sim time for people: "1.234 s", or "never" for one not reached
+ * (t_s < 0: the metrics' and MISSION_STATUS's -1), into buf. */
+const char *summary_time(char *buf, size_t n, double t_s);
+/* key: t_s in summary.json, or null for a time not reached (t_s < 0). */
+void summary_time_json(cJSON *o, const char *key, double t_s);
+
 #endif

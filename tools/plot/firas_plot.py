@@ -181,10 +181,10 @@ def plot_mission(run, path):
     n = len(ops)
     for k, op in enumerate(ops):
         row = n - k
-        t0 = op["start_s"] if op["start_s"] >= 0 else None
+        t0 = op["start_s"]  # null: not started
         if t0 is None:
             continue
-        t1 = op["end_s"] if op["end_s"] >= 0 else end
+        t1 = op["end_s"] if op["end_s"] is not None else end
         ax.barh(row, t1 - t0, left=t0, height=0.5, color=OP_COLOURS.get(op["state"], "#95a5a6"))
         ax.text(t0, row + 0.32, f"op {op['op']} {op['kind']}: {op['state'].upper()} "
                 f"{op['reason']} ({op['actions']} action(s), {op['replans']} replan(s))",
