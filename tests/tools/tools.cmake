@@ -5,6 +5,10 @@ add_test(NAME tools.scenario_json
           $<TARGET_FILE:firas-scenario-check> ${FIRAS_TEST_DATA}/objects.json
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
           ${FIRAS_TEST_DATA}/bad/mass_negative.json)
+# docs/scenarios.md's PSP counts of the shipped arms, against the loader's.
+add_test(NAME tools.docs_psp_counts
+  COMMAND ${CMAKE_CURRENT_LIST_DIR}/test_docs_psp_counts.sh
+          $<TARGET_FILE:firas-scenario-check> ${CMAKE_SOURCE_DIR})
 add_test(NAME tools.series
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_tools_series.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
