@@ -13,7 +13,8 @@
 # build/tests/bin/make_inputs tests/data/fuzz.
 set(FIRAS_LCM_TYPES arm_state_t arm_command_t exec_task_t exec_status_t
   action_t action_status_t unlock_attempt_t mission_status_t
-  primitive_msg_t object_msg_t psp_t scenario_msg_t objects_t world_t)
+  primitive_msg_t object_msg_t psp_t scenario_msg_t objects_t world_t
+  scenario_request_t)
 set(gen_dir ${CMAKE_BINARY_DIR}/lcmgen)
 set(gen_srcs)
 set(gen_hdrs)

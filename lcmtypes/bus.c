@@ -63,7 +63,9 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
       firas_channel_name(out->world, sizeof out->world, prefix,
                          FIRAS_CH_WORLD) ||
       firas_channel_name(out->mission_status, sizeof out->mission_status,
-                         prefix, FIRAS_CH_MISSION_STATUS)) {
+                         prefix, FIRAS_CH_MISSION_STATUS) ||
+      firas_channel_name(out->scenario_request, sizeof out->scenario_request,
+                         prefix, FIRAS_CH_SCENARIO_REQUEST)) {
     memset(out, 0, sizeof *out);
     return FIRAS_ERR_INVALID_ARG;
   }

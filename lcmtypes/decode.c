@@ -9,6 +9,8 @@
 
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
+#include "firas_mission_status_t.h"
+#include "firas/guard.h"
 #include "firas_objects_t.h"
 #include "firas_world_t.h"
 
@@ -153,6 +155,37 @@ firas_status_t firas_objects_decode_fixed(const void *buf, int len, firas_poses_
 firas_status_t firas_world_decode_fixed(const void *buf, int len, firas_poses_msg_t *out)
 {
   return poses_decode(buf, len, __firas_world_t_get_hash(), 1, out);
+}
+
+/* mission_status_t in its field order (the guard has checked the
+ * layout): the head, the detail string, then the op arrays. */
+firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *outcome,
+                                              int64_t *end_utime)
+{
+  if (!outcome || !end_utime)
+    return FIRAS_ERR_INVALID_ARG;
+  firas_status_t st = firas_mission_status_guard(buf, len, NULL, 0);
+  if (st != FIRAS_OK)
+    return st;
+  rd_t r = {.b = buf, .len = len};
+  (void)rd_i64(&r); /* fingerprint */
+  const int64_t utime = rd_i64(&r);
+  (void)rd_i64(&r); /* sequence */
+  *outcome = (int8_t)rd_bytes(&r, 1);
+  r.pos += 1 + 4 + 8 + 4 + 4; /* policy, current_op, action_id, replans, failed_op */
+  const int32_t detail = rd_i32(&r); /* the detail's length, its NUL included */
+  r.pos += detail;
+  const int32_t n = rd_i32(&r);
+  r.pos += n * (1 + 1 + 4 + 4 + 8); /* op_state, op_reason, op_attempts, op_replans, op_start_utime */
+  int64_t end = -1;
+  for (int k = 0; k < n; k++) {
+    int64_t e = rd_i64(&r);
+    end = e > end ? e : end;
+  }
+  if (r.bad)
+    return FIRAS_ERR_SIZE;
+  *end_utime = end >= 0 ? end : utime;
+  return FIRAS_OK;
 }
 
 /* lcm-gen's messages point into the fixed storage (row pointers on the

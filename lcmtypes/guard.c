@@ -146,6 +146,9 @@ static const field_t scenario_f[] = {I64("utime"), STR("name", FIRAS_MSG_MAX_NAM
                                      STR("json", FIRAS_MSG_MAX_TEXT)};
 LAYOUT(scenario_l, "scenario_msg_t", scenario_f);
 
+static const field_t scenario_request_f[] = {I64("utime"), STR("requester", FIRAS_MSG_MAX_NAME)};
+LAYOUT(scenario_request_l, "scenario_request_t", scenario_request_f);
+
 static const field_t arm_state_f[] = {
     I64("utime"), I64("tick"), COUNT("num_joints", FIRAS_MAX_JOINTS),
     ARR("q", K_F64, 0, "num_joints", NULL, NULL),
@@ -371,3 +374,4 @@ GUARDED(scenario_msg, scenario_l)
 GUARDED(objects, objects_l)
 GUARDED(world, world_l)
 GUARDED(mission_status, mission_status_l)
+GUARDED(scenario_request, scenario_request_l)

@@ -15,8 +15,8 @@ static const char usage[] =
     "usage: " PROG " --scenario FILE [options]\n"
     "Simulates the scenario's arm (ODE) among its objects on the LCM bus: "
     "publishes ARM_STATE every step (with link-object contacts\n"
-    "and distances), SCENARIO (the file's text) at start and every second, "
-    "applies ARM_COMMAND torques.\n"
+    "and distances), SCENARIO (the file's text) at start, every second and "
+    "on a SCENARIO_REQUEST,\napplies ARM_COMMAND torques.\n"
     "  --scenario FILE    scenario JSON (required)\n"
     "  --lockstep         step only when the command answering the last state "
     "arrives (deterministic)\n"
@@ -30,6 +30,8 @@ static const char usage[] =
     "command (default: scenario sim.watchdog)\n"
     "  --duration S       exit 0 after S seconds of sim time (default: until "
     "SIGINT/SIGTERM)\n"
+    "  --end-after S      exit 0 S seconds of sim time after the mission's end "
+    "(MISSION_STATUS)\n"
     FIRAS_PROC_REALTIME_USAGE
     "                     (real time only: not with --lockstep)\n"
     "  --help             this text\n"
@@ -73,27 +75,34 @@ static int edge_publish(void *ctx, const char *channel, const void *buf,
   return lcm_publish(e->lcm, channel, buf, (unsigned)len) == 0 ? 0 : -1;
 }
 
-static void on_command(const lcm_recv_buf_t *rbuf, const char *channel,
+/* Every subscription: its bytes to one of the node's intakes. */
+typedef struct {
+  edge_t *e;
+  void (*intake)(plant_node_t *node, const void *buf, int len);
+} route_t;
+
+static void on_message(const lcm_recv_buf_t *rbuf, const char *channel,
                        void *user)
 {
   (void)channel;
-  edge_t *e = user;
-  plant_node_on_command(e->node, rbuf->data, (int)rbuf->data_size);
+  const route_t *r = user;
+  r->intake(r->e->node, rbuf->data, (int)rbuf->data_size);
 }
 
 int main(int argc, char **argv)
 {
-  plant_node_options_t opt = {.watchdog_s = -1, .duration_s = -1};
+  plant_node_options_t opt = {.watchdog_s = -1, .duration_s = -1, .end_after_s = -1};
   double watchdog_ms = -1;
   const firas_flag_t flags[] = {
       {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &opt.lockstep,
        .value = 1},
-      {.name = "watchdog-ms", .kind = FIRAS_FLAG_DOUBLE, .out = &watchdog_ms,
-       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
-       .expected = "a positive number"},
-      {.name = "duration", .kind = FIRAS_FLAG_DOUBLE, .out = &opt.duration_s,
-       .min = 0, .max = HUGE_VAL, .min_exclusive = 1,
-       .expected = "a positive number"},
+#define POSITIVE(flag, where)                                                  \
+  {.name = flag, .kind = FIRAS_FLAG_DOUBLE, .out = where, .min = 0,            \
+   .max = HUGE_VAL, .min_exclusive = 1, .expected = "a positive number"}
+      POSITIVE("watchdog-ms", &watchdog_ms),
+      POSITIVE("duration", &opt.duration_s),
+      POSITIVE("end-after", &opt.end_after_s),
+#undef POSITIVE
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
@@ -120,10 +129,21 @@ int main(int argc, char **argv)
     plant_node_destroy(e.node);
     return firas_proc_exit_code(st);
   }
-  lcm_subscription_t *sub = lcm_subscribe(e.lcm, p.ch.arm_command, on_command, &e);
+  /* MISSION_STATUS only when it ends the run (--end-after) */
+  static route_t routes[3] = {{&e, plant_node_on_command},
+                              {&e, plant_node_on_scenario_request},
+                              {&e, plant_node_on_mission}};
+  const char *channels[3] = {p.ch.arm_command, p.ch.scenario_request,
+                             opt.end_after_s > 0 ? p.ch.mission_status : NULL};
+  lcm_subscription_t *subs[3] = {NULL, NULL, NULL};
+  for (int k = 0; k < 3; k++)
+    if (channels[k])
+      subs[k] = lcm_subscribe(e.lcm, channels[k], on_message, &routes[k]);
   firas_proc_signals(0);
   st = plant_node_run(e.node);
-  lcm_unsubscribe(e.lcm, sub);
+  for (int k = 0; k < 3; k++)
+    if (subs[k])
+      lcm_unsubscribe(e.lcm, subs[k]);
   lcm_destroy(e.lcm);
   plant_node_destroy(e.node);
   return firas_proc_exit_code(st);

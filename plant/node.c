@@ -10,6 +10,8 @@
 #include <time.h>
 
 #include "firas_arm_state_t.h"
+#include "firas_mission_status_t.h"
+#include "firas/guard.h"
 #include "firas_scenario_msg_t.h"
 #include "plant.h"
 
@@ -40,6 +42,7 @@ struct plant_node {
   int64_t duplicates;        /* second answers to it, after the first was taken */
   firas_drop_log_t drops;
   int braking, waiting;
+  int mission_heard;         /* the mission's end fixed max_ticks */
 
   /* SCENARIO: the file's text, read once; the encoded message, rebuilt
    * (in place, same size) with the current utime before each publication. */
@@ -47,6 +50,8 @@ struct plant_node {
   uint8_t *scenario_buf;
   int scenario_len;
   int64_t next_scenario_ns;
+  int64_t last_scenario_ns;   /* wall time of the last SCENARIO */
+  firas_drop_log_t request_drops; /* malformed SCENARIO_REQUESTs */
 
   /* OBJECTS (the objects' true poses): every tick while one moves, appears
    * or disappears, else every PLANT_OBJECTS_QUIET_TICKS (10 ms of sim time). */
@@ -141,6 +146,32 @@ void plant_node_on_command(plant_node_t *r, const void *buf, int len)
   r->pending_tick = c.tick;
   r->have_pending = 1;
   r->last_valid_ns = firas_wall_ns();
+}
+
+void plant_node_on_mission(plant_node_t *r, const void *buf, int len)
+{
+  int8_t outcome;
+  int64_t end_utime;
+  if (r->opt.end_after_s <= 0 || r->mission_heard ||
+      firas_mission_end_decode_fixed(buf, len, &outcome, &end_utime) != FIRAS_OK)
+    return;
+  if (outcome != FIRAS_MISSION_STATUS_T_OUTCOME_DONE &&
+      outcome != FIRAS_MISSION_STATUS_T_OUTCOME_FAILED &&
+      outcome != FIRAS_MISSION_STATUS_T_OUTCOME_HELD)
+    return;
+  r->mission_heard = 1;
+  const double dt = r->sc->sim.dt_s;
+  int64_t stop = llround((double)end_utime * 1e-6 / dt) +
+                 (int64_t)ceil(r->opt.end_after_s / dt - 1e-9);
+  const int64_t now = firas_plant_tick(r->plant);
+  if (stop <= now) {
+    fprintf(r->log, PROG ": the mission's end was heard at tick %lld, past the "
+            "stop at tick %lld (%g s after it): stopping now\n", (long long)now,
+            (long long)stop, r->opt.end_after_s);
+    stop = now + 1;
+  }
+  if (r->max_ticks < 0 || stop < r->max_ticks)
+    r->max_ticks = stop;
 }
 
 /* Moves the pending command into the held one. */
@@ -247,8 +278,21 @@ static int publish_scenario(plant_node_t *r)
     fprintf(r->log, PROG ": publishing %s failed\n", r->ch.scenario);
     return -1;
   }
-  r->next_scenario_ns = firas_wall_ns() + PLANT_SCENARIO_PERIOD_NS;
+  r->last_scenario_ns = firas_wall_ns();
+  r->next_scenario_ns = r->last_scenario_ns + PLANT_SCENARIO_PERIOD_NS;
   return 0;
+}
+
+void plant_node_on_scenario_request(plant_node_t *r, const void *buf, int len)
+{
+  char why[160];
+  if (firas_scenario_request_guard(buf, len, why, sizeof why) != FIRAS_OK) {
+    firas_drop(&r->request_drops, "%s: %s", r->ch.scenario_request, why);
+    return;
+  }
+  const int64_t soonest = r->last_scenario_ns + PLANT_SCENARIO_ANSWER_GAP_NS;
+  if (soonest < r->next_scenario_ns)
+    r->next_scenario_ns = soonest;
 }
 
 /* OBJECTS of the current state, before its ARM_STATE (so that a level
@@ -474,7 +518,8 @@ firas_status_t plant_node_create(const firas_scenario_t *sc,
   *r = (plant_node_t){.sc = sc, .opt = *opt, .ch = *ch, .io = *io, .log = log,
                       .n = sc->num_joints, .last_applied_tick = -1, .repeated_tick = -1,
                       .published_tick = -1,
-                      .drops = {.program = PROG, .log = log}};
+                      .drops = {.program = PROG, .log = log},
+                      .request_drops = {.program = PROG, .log = log}};
   set_timing(r);
   firas_status_t st = scenario_setup(r);
   char err[FIRAS_ERR_LEN];

@@ -23,6 +23,8 @@
 /* lockstep: state 0 is offered again every 20 ms until the first command */
 #define PLANT_WAITING_REPUBLISH_NS 20000000LL
 #define PLANT_SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s (wall) */
+/* ... and at the next state after a SCENARIO_REQUEST, at most every 50 ms */
+#define PLANT_SCENARIO_ANSWER_GAP_NS 50000000LL
 #define PLANT_SCENARIO_MAX_BYTES (4 << 20)    /* largest scenario file */
 /* OBJECTS: every tick while an object moves, appears or disappears (the
  * sensor adds no delay to the world's latency), else every 10 ms of sim
@@ -48,6 +50,9 @@ typedef struct {
   int lockstep;              /* 1: step only on the answer to the last state */
   double watchdog_s;         /* <= 0: the scenario's sim.watchdog, else 20 ms */
   double duration_s;         /* <= 0: run until stopped */
+  double end_after_s;        /* > 0: exit this long (sim time) after the
+                                mission's end heard on MISSION_STATUS; <= 0:
+                                MISSION_STATUS is not listened to */
 } plant_node_options_t;
 
 typedef struct plant_node plant_node_t;
@@ -70,7 +75,21 @@ void plant_node_destroy(plant_node_t *node); /* NULL is a no-op */
  * finite, tick), then pending for the next step; else counted, logged. */
 void plant_node_on_command(plant_node_t *node, const void *buf, int len);
 
-/* Runs until stopped or --duration. Real time: one step per dt on an
+/* A SCENARIO_REQUEST's bytes (scenario_request_t, checked by its guard;
+ * a malformed one is counted and logged): SCENARIO goes out with the next
+ * state, at most PLANT_SCENARIO_ANSWER_GAP_NS after the previous one, so
+ * a process that joined late need not wait for the periodic one. Does not
+ * allocate. */
+void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len);
+
+/* A MISSION_STATUS's bytes (with end_after_s > 0): once the mission has
+ * ended (DONE, FAILED or HELD), the run stops end_after_s of sim time after
+ * the mission's end (firas_mission_end_decode_fixed), so that a run's
+ * length is a fixed sim time whatever the wall clock. Heard only after that
+ * time: one line, and the run stops at the next step. Does not allocate. */
+void plant_node_on_mission(plant_node_t *node, const void *buf, int len);
+
+/* Runs until stopped, --duration or the mission's end plus end_after_s. Real time: one step per dt on an
  * absolute deadline (traffic handled until it, then clock_nanosleep
  * TIMER_ABSTIME on CLOCK_MONOTONIC); a wake-up more than dt late is a
  * deadline miss (counted, published in ARM_STATE) and re-anchors the

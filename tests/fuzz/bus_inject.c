@@ -22,7 +22,8 @@ static const struct {
                 {"scenario_msg", FIRAS_CH_SCENARIO},   {"arm_state", FIRAS_CH_ARM_STATE},
                 {"arm_command", FIRAS_CH_ARM_COMMAND}, {"objects", FIRAS_CH_OBJECTS},
                 {"world", FIRAS_CH_WORLD},
-                {"mission_status", FIRAS_CH_MISSION_STATUS}};
+                {"mission_status", FIRAS_CH_MISSION_STATUS},
+                {"scenario_request", FIRAS_CH_SCENARIO_REQUEST}};
 
 /* FILE's channel from its name (TYPE-...), or NULL. */
 static const char *channel_of(const char *path)

@@ -71,7 +71,7 @@ add_custom_target(fuzz_decode ALL DEPENDS ${fuzz_bin})
 add_dependencies(fuzz_decode firas_lcmtypes)
 # Each guarded decoder fuzzed 20 s over its seeds; fails on any finding.
 foreach(t exec_task exec_status action action_status scenario_msg arm_state arm_command
-    objects world mission_status)
+    objects world mission_status scenario_request)
   add_test(NAME fuzz.${t} COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/run_fuzz.sh ${fuzz_bin} ${t}
     20 ${FIRAS_TEST_DATA}/fuzz)
   set_tests_properties(fuzz.${t} PROPERTIES TIMEOUT 120)

@@ -1,7 +1,8 @@
 /* libFuzzer harness of the guarded decoders (lcmtypes/include/firas/
  * guard.h), built with clang -fsanitize=fuzzer,address,undefined. The
  * type is FIRAS_FUZZ_TYPE (exec_task, exec_status, action, action_status,
- * scenario_msg, arm_state, arm_command, objects, world, mission_status). Each input is one message: the
+ * scenario_msg, arm_state, arm_command, objects, world, mission_status,
+ * scenario_request). Each input is one message: the
  * guarded decoder must refuse it or decode it so that lcm-gen re-encodes
  * exactly the bytes it took; a crash, an overrun, undefined behaviour, a
  * leak or a mismatch is a finding.
@@ -19,7 +20,8 @@ static int g_type = -1, g_unguarded;
 static unsigned char g_out[1 << 21];
 
 #define TYPES(X) X(exec_task) X(exec_status) X(action) X(action_status) \
-  X(scenario_msg) X(arm_state) X(arm_command) X(objects) X(world) X(mission_status)
+  X(scenario_msg) X(arm_state) X(arm_command) X(objects) X(world) X(mission_status) \
+  X(scenario_request)
 
 #define NAME(T) #T,
 static const char *const names[] = {TYPES(NAME)};
@@ -63,7 +65,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
       g_type = i;
   if (g_type < 0) {
     fprintf(stderr, "fuzz_decode: FIRAS_FUZZ_TYPE=%s: expected exec_task, exec_status, "
-                    "action, action_status, scenario_msg, arm_state, arm_command, objects, world or mission_status\n",
+                    "action, action_status, scenario_msg, arm_state, arm_command, objects, world, mission_status or scenario_request\n",
             t ? t : "(unset)");
     exit(2);
   }

@@ -143,6 +143,17 @@ static int scenario_msg(int v, void *buf, int cap)
              : firas_scenario_msg_t_encode(buf, 0, cap, &m);
 }
 
+static int scenario_request(int v, void *buf, int cap)
+{
+  int n = count(v, 60);
+  memset(text[0], 'r', (size_t)n);
+  text[0][n] = '\0';
+  firas_scenario_request_t m = {.utime = rand(), .requester = text[0]};
+  return firas_scenario_request_t_encoded_size(&m) > cap
+             ? -1
+             : firas_scenario_request_t_encode(buf, 0, cap, &m);
+}
+
 static int arm_state(int v, void *buf, int cap)
 {
   firas_arm_state_t m = {.utime = rand(), .tick = rand(),
@@ -253,12 +264,13 @@ GLUE(arm_command)
 GLUE(objects)
 GLUE(world)
 GLUE(mission_status)
+GLUE(scenario_request)
 
 #define TYPE(T) {#T, firas_##T##_guard, T##_round_trip, T##_lcmgen}
 const sample_type_t sample_types[SAMPLE_TYPES] = {
     TYPE(exec_task),     TYPE(exec_status),  TYPE(action),     TYPE(action_status),
     TYPE(scenario_msg), TYPE(arm_state),    TYPE(arm_command), TYPE(objects),
-    TYPE(world), TYPE(mission_status)};
+    TYPE(world), TYPE(mission_status), TYPE(scenario_request)};
 
 const sample_type_t *sample_type(const char *name)
 {
@@ -273,6 +285,6 @@ int sample_encode(const sample_type_t *t, int variant, unsigned seed, void *buf,
   srand(seed);
   static int (*const enc[SAMPLE_TYPES])(int, void *, int) = {
       exec_task, exec_status, action, action_status, scenario_msg, arm_state, arm_command,
-      objects_msg, world, mission_status};
+      objects_msg, world, mission_status, scenario_request};
   return enc[t - sample_types](variant, buf, cap);
 }

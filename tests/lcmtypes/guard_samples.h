@@ -19,7 +19,7 @@ typedef struct {
   int (*lcmgen_decode)(const void *buf, int len);
 } sample_type_t;
 
-#define SAMPLE_TYPES 10
+#define SAMPLE_TYPES 11
 extern const sample_type_t sample_types[SAMPLE_TYPES];
 
 /* The type named name, or NULL. */

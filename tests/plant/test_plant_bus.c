@@ -7,7 +7,7 @@
  * usage: test_plant_bus [TCASE]   (gravity, watchdog_lockstep,
  *        watchdog_realtime, bad_commands, determinism, explode, contact_box,
  *        contact_cylinder, contact_cone, contact_sensed, enclosure,
- *        scenario_msg)
+ *        scenario_msg, scenario_request)
  */
 #include "check_main.h"
 #include <cjson/cJSON.h>
@@ -31,6 +31,7 @@
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
 #include "firas_scenario_msg_t.h"
+#include "firas_scenario_request_t.h"
 
 #define THETA4 FIRAS_SCENARIO_DIR "/theta4.json"
 #define PLANT_DATA FIRAS_TEST_DATA_DIR "/plant"
@@ -965,6 +966,51 @@ START_TEST(scenario_msg)
 }
 END_TEST
 
+/* Serves the bus until `n` more states have come (or 10 s of wall time). */
+static void pump_states(sess_t *s, int n)
+{
+  const int want = s->nrec + n;
+  const int64_t end = firas_wall_ns() + 10000 * MS;
+  while (s->nrec < want && firas_wall_ns() < end)
+    lcm_handle_timeout(s->lcm, 5);
+}
+
+/* A process that joins late asks for the scenario: the lockstep plant,
+ * waiting for its first command, offers state 0 every 20 ms and SCENARIO
+ * every second; a SCENARIO_REQUEST sent 10 states after the first
+ * SCENARIO is answered within the next 15 states (the periodic one comes
+ * some 50 states after the first), by the file's text. */
+START_TEST(scenario_on_request)
+{
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, THETA4, "R_");
+  s->silent_from = 0; /* never answer: the plant stays at state 0 */
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
+                        "--prefix", "R_", NULL};
+  pid_t pid = spawn(argv, NULL);
+  const int64_t end = firas_wall_ns() + 10000 * MS;
+  while (s->nscn == 0 && firas_wall_ns() < end)
+    lcm_handle_timeout(s->lcm, 5);
+  ck_assert_int_eq(s->nscn, 1);
+  pump_states(s, 10);
+  ck_assert_int_eq(s->nscn, 1);
+  char ch[FIRAS_CHANNEL_MAX];
+  firas_channel_name(ch, sizeof ch, "R_", FIRAS_CH_SCENARIO_REQUEST);
+  firas_scenario_request_t rq = {.utime = 0, .requester = "test_plant_bus"};
+  const int asked_at = s->nrec;
+  ck_assert_int_eq(firas_scenario_request_t_publish(s->lcm, ch, &rq), 0);
+  pump_states(s, 15);
+  ck_assert_int_eq(stop_plant(s, pid), 0);
+  printf("SCENARIO on request: asked after %d states, %d SCENARIO, the second after %d states\n",
+         asked_at, s->nscn, s->nscn > 1 ? s->scn[1].after_states : -1);
+  ck_assert_int_ge(s->nscn, 2);
+  ck_assert_int_le(s->scn[1].after_states, asked_at + 15);
+  ck_assert_str_eq(s->scn[1].path, THETA4);
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"plant_bus", "gravity", 120, NULL, NULL, {FIRAS_TEST(gravity_holds_anywhere)}},
     {"plant_bus", "watchdog_lockstep", 120, NULL, NULL, {FIRAS_TEST(watchdog_lockstep)}},
@@ -978,4 +1024,5 @@ const firas_tcase_t firas_tcases[] = {
     {"plant_bus", "contact_sensed", 120, NULL, NULL, {FIRAS_TEST(contact_sensed)}},
     {"plant_bus", "enclosure", 120, NULL, NULL, {FIRAS_TEST(enclosure_inner_walls)}},
     {"plant_bus", "scenario_msg", 120, NULL, NULL, {FIRAS_TEST(scenario_msg)}},
+    {"plant_bus", "scenario_request", 120, NULL, NULL, {FIRAS_TEST(scenario_on_request)}},
     {NULL}};

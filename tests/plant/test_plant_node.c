@@ -9,6 +9,8 @@
 #include "firas/bus.h"
 #include "firas/motion.h"
 #include "firas_arm_command_t.h"
+#include "firas_mission_status_t.h"
+#include "firas_scenario_request_t.h"
 #include "node.h"
 
 static firas_scenario_t sc;
@@ -207,8 +209,116 @@ START_TEST(plant_node_objects_rate)
 }
 END_TEST
 
+/* ---- the run's end and the scenario on request --------------------------- */
+
+/* A controller answering each state that also, at state `at`, hands the
+ * node one other message (`extra`: a MISSION_STATUS or a request),
+ * after `pause_ns` of wall time (the request: past the answer gap). */
+typedef struct {
+  fake_t f;
+  int64_t at, pause_ns;
+  uint8_t extra[256];
+  int extra_len, sent;
+  void (*intake)(plant_node_t *, const void *, int);
+} extra_t;
+
+static int fake_wait_extra(void *ctx, int64_t timeout_ns)
+{
+  extra_t *x = ctx;
+  if (!x->sent && x->f.answer_tick == x->at) {
+    struct timespec t = {0, (long)x->pause_ns};
+    if (x->pause_ns > 0)
+      nanosleep(&t, NULL);
+    x->intake(x->f.node, x->extra, x->extra_len);
+    x->sent = 1;
+  }
+  x->f.bad_sent = 1; /* every answer a good one */
+  return fake_wait(&x->f, timeout_ns);
+}
+
+static void run_extra(extra_t *x, double end_after_s)
+{
+  load();
+  x->f.answer_tick = -1;
+  firas_channels_t ch;
+  ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
+  const plant_io_t io = {.ctx = x, .wait = fake_wait_extra,
+                         .publish = fake_publish, .stopping = never};
+  plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
+                              .lockstep = 1, .duration_s = 0.100,
+                              .end_after_s = end_after_s};
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &x->f.node), FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(x->f.node), FIRAS_OK);
+  plant_node_destroy(x->f.node);
+}
+
+/* A MISSION_STATUS DONE whose last op ended at 20 ms, heard at tick 30:
+ * the run stops at 20 ms + end_after 15 ms = tick 35, whenever it was heard
+ * (before 100 ms of --duration); without end_after it runs to 100. */
+static int mission_done(uint8_t *buf, int cap, int8_t outcome)
+{
+  int8_t st[2] = {FIRAS_MISSION_STATUS_T_OP_DONE, FIRAS_MISSION_STATUS_T_OP_DONE};
+  int8_t rs[2] = {1, 1};
+  int32_t at[2] = {1, 1}, rp[2] = {0, 0};
+  int64_t t0[2] = {0, 10000}, t1[2] = {10000, 20000};
+  firas_mission_status_t m = {.utime = 29000, .sequence = 3, .outcome = outcome,
+                              .current_op = -1, .failed_op = -1, .detail = "done",
+                              .num_ops = 2, .op_state = st, .op_reason = rs,
+                              .op_attempts = at, .op_replans = rp,
+                              .op_start_utime = t0, .op_end_utime = t1};
+  return firas_mission_status_t_encode(buf, 0, cap, &m);
+}
+
+START_TEST(plant_node_end_after_mission)
+{
+  static extra_t x;
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission;
+  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
+  ck_assert_int_gt(x.extra_len, 0);
+  run_extra(&x, 0.015);
+  ck_assert_int_eq(x.sent, 1);
+  ck_assert_int_eq(x.f.last.tick, 35);
+  /* still running: no end */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission;
+  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING);
+  run_extra(&x, 0.015);
+  ck_assert_int_eq(x.f.last.tick, 100);
+  /* not asked to end the run: MISSION_STATUS changes nothing */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission;
+  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
+  run_extra(&x, 0);
+  ck_assert_int_eq(x.f.last.tick, 100);
+}
+END_TEST
+
+/* A SCENARIO_REQUEST at state 5 (60 ms after the start's SCENARIO, past
+ * the answer gap): a second SCENARIO in a run far shorter than the 1 s
+ * period; a malformed request is dropped and answers nothing. */
+START_TEST(plant_node_scenario_on_request)
+{
+  static extra_t x;
+  memset(&x, 0, sizeof x);
+  x.at = 5, x.pause_ns = 60000000, x.intake = plant_node_on_scenario_request;
+  firas_scenario_request_t rq = {.utime = 0, .requester = "test"};
+  x.extra_len = firas_scenario_request_t_encode(x.extra, 0, sizeof x.extra, &rq);
+  ck_assert_int_gt(x.extra_len, 0);
+  run_extra(&x, 0);
+  ck_assert_int_eq(x.sent, 1);
+  ck_assert_int_eq(x.f.scenarios, 2);
+  memset(&x, 0, sizeof x);
+  x.at = 5, x.pause_ns = 60000000, x.intake = plant_node_on_scenario_request;
+  x.extra_len = firas_scenario_request_t_encode(x.extra, 0, sizeof x.extra, &rq) - 1;
+  run_extra(&x, 0);
+  ck_assert_int_eq(x.f.scenarios, 1);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"plant_node", "plant_node", 60, NULL, NULL,
      {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plant_node_duplicate_answer),
-      FIRAS_TEST(plant_node_objects_rate)}},
+      FIRAS_TEST(plant_node_objects_rate), FIRAS_TEST(plant_node_end_after_mission),
+      FIRAS_TEST(plant_node_scenario_on_request)}},
     {NULL}};

@@ -30,3 +30,12 @@ if(TARGET firas_lcmtypes_jar)
             ${CMAKE_BINARY_DIR}/lcmtypes/firas_lcmtypes.jar
             ${CMAKE_SOURCE_DIR}/lcmtypes)
 endif()
+
+# Two lockstep runs of theta4: the same states, the same end, 0.5 s of sim
+# time (500 ticks) after the mission's (./firas run's RUN_TAIL_S).
+add_executable(log_digest ${CMAKE_CURRENT_LIST_DIR}/log_digest.c)
+target_link_libraries(log_digest PRIVATE firas_log)
+add_test(NAME ux.repeat
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_ux_repeat.sh ${CMAKE_BINARY_DIR}
+          ${ux_scenario} 500)
+set_tests_properties(ux.repeat PROPERTIES TIMEOUT 240)

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "app.h"
+#include "firas_scenario_request_t.h"
 
 static int mkdir_p(const char *dir)
 {
@@ -76,6 +77,24 @@ static rnd_outcome_t open_bus(const options_t *o, lcm_t **lcm)
   return firas_proc_lcm(&o->proc, lcm) == FIRAS_OK ? RND_DONE : RND_USER;
 }
 
+/* Live: a SCENARIO_REQUEST, every 500 ms of wall time until a SCENARIO
+ * came (started after the plant's, the renderer would wait for the next
+ * periodic one, or for none once the plant stopped). The SCENARIO handler
+ * runs on this thread, so a->scn_json is read here without the lock. */
+static void ask_scenario(app_t *a, lcm_t *lcm, int64_t *next_ns)
+{
+  const int64_t now = firas_wall_ns();
+  if (a->scn_json || now < *next_ns)
+    return;
+  firas_scenario_request_t m = {.utime = a->have_last ? a->last_utime : 0,
+                                .requester = (char *)PROG};
+  uint8_t buf[128];
+  const int len = firas_scenario_request_t_encode(buf, 0, sizeof buf, &m);
+  if (len < 0 || lcm_publish(lcm, a->o.proc.ch.scenario_request, buf, (unsigned)len) != 0)
+    fprintf(stderr, PROG ": warning: publishing %s failed\n", a->o.proc.ch.scenario_request);
+  *next_ns = now + 500000000LL;
+}
+
 /* Receives until the log ends, a signal, a failure or --idle. */
 static void receive(app_t *a, lcm_t *lcm)
 {
@@ -86,7 +105,9 @@ static void receive(app_t *a, lcm_t *lcm)
     return;
   }
   fprintf(stderr, PROG ": listening (%s)\n", o->url ? o->url : "LCM_DEFAULT_URL");
+  int64_t next_request_ns = 0;
   while (!firas_proc_stopping() && !rnd_has_failed(a)) {
+    ask_scenario(a, lcm, &next_request_ns);
     if (firas_proc_handle(&o->proc, lcm, 100, NULL) != FIRAS_OK)
       break;
     if (o->idle_s > 0 && a->have_last &&

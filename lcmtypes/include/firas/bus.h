@@ -34,6 +34,7 @@ extern "C" {
 #define FIRAS_CH_OBJECTS     "OBJECTS"
 #define FIRAS_CH_WORLD       "WORLD"
 #define FIRAS_CH_MISSION_STATUS "MISSION_STATUS"
+#define FIRAS_CH_SCENARIO_REQUEST "SCENARIO_REQUEST"
 
 /** Longest channel name (prefix included) the processes accept. */
 #define FIRAS_CHANNEL_MAX 128
@@ -61,6 +62,7 @@ typedef struct {
   char objects[FIRAS_CHANNEL_MAX];
   char world[FIRAS_CHANNEL_MAX];
   char mission_status[FIRAS_CHANNEL_MAX];
+  char scenario_request[FIRAS_CHANNEL_MAX];
 } firas_channels_t;
 
 /**
@@ -174,6 +176,18 @@ firas_status_t firas_objects_decode_fixed(const void *buf, int len,
                                           firas_poses_msg_t *out);
 firas_status_t firas_world_decode_fixed(const void *buf, int len,
                                         firas_poses_msg_t *out);
+
+/**
+ * The end of a mission from a MISSION_STATUS (mission_status_t.lcm), read
+ * without allocating (the guard's checks first: firas_mission_status_guard):
+ * *outcome (OUTCOME_*) and *end_utime, the sim time the mission ended, us:
+ * the latest op_end_utime (the message's utime if no op ended). Values not
+ * judged beyond the layout.
+ * @return FIRAS_OK; the guard's codes (FIRAS_ERR_INVALID_ARG: a NULL
+ *         pointer, another type's fingerprint, a malformed message).
+ */
+firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *outcome,
+                                              int64_t *end_utime);
 
 /**
  * Encodes m as an OBJECTS (version ignored) or a WORLD message into buf

@@ -56,6 +56,7 @@
 #include "firas_objects_t.h"
 #include "firas_mission_status_t.h"
 #include "firas_scenario_msg_t.h"
+#include "firas_scenario_request_t.h"
 #include "firas_world_t.h"
 
 #ifdef __cplusplus
@@ -93,6 +94,7 @@ firas_status_t firas_scenario_msg_guard(const void *buf, int len, char *why, siz
 firas_status_t firas_objects_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_world_guard(const void *buf, int len, char *why, size_t whylen);
 firas_status_t firas_mission_status_guard(const void *buf, int len, char *why, size_t whylen);
+firas_status_t firas_scenario_request_guard(const void *buf, int len, char *why, size_t whylen);
 
 /** The guard, then lcm-gen's decoder into out (see the file comment:
  *  out zeroed on error; on FIRAS_OK free with its decode_cleanup).
@@ -122,6 +124,9 @@ firas_status_t firas_world_decode_guarded(const void *buf, int len, firas_world_
 firas_status_t firas_mission_status_decode_guarded(const void *buf, int len,
                                                    firas_mission_status_t *out, char *why,
                                                    size_t whylen);
+firas_status_t firas_scenario_request_decode_guarded(const void *buf, int len,
+                                                     firas_scenario_request_t *out, char *why,
+                                                     size_t whylen);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# A lockstep run's length is the scenario's, not the wall clock's: two
+# `./firas run`s of SCENARIO log the same states, end on the same joint
+# positions bit for bit, and stop TAIL_TICKS after the mission's end
+# (the plant's --end-after), judged from the logs (log_digest). Inside
+# tools/netns.sh.
+# usage: test_ux_repeat.sh BUILD SCENARIO TAIL_TICKS
+build=$1 scenario=$2 tail_ticks=$3
+source "$(dirname "$0")/test_ux_lib.sh"
+out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-repeat.XXXXXX")
+trap 'rm -rf "$out"' EXIT
+for i in 1 2; do
+  "$root/firas" run --no-render --out "$out/run$i" "$scenario" >"$out/stdout$i.txt" 2>&1 ||
+    { cat "$out/stdout$i.txt"; fail "run $i exited $?"; }
+  "$build/tests/bin/log_digest" "$scenario" "$out/run$i/run.lcmlog" >"$out/digest$i.txt" ||
+    fail "run $i: no digest of its log"
+  cat "$out/digest$i.txt"
+done
+cmp -s "$out/digest1.txt" "$out/digest2.txt" || fail "two runs of $scenario differ"
+read -r _ states _ last _ end _ <"$out/digest1.txt"
+[ "$end" -ge 0 ] || fail "no mission end in the log"
+[ "$last" = $((end + tail_ticks)) ] ||
+  fail "the run stopped at tick $last, not $tail_ticks after the mission's end ($end)"
+[ "$states" = $((last + 1)) ] || fail "$states states for ticks 0..$last"
+echo "ok"
