@@ -2,7 +2,7 @@
 include(arch/boundaries.cmake)
 
 # Log reading and run figures, shared by the summary tool and the tests.
-add_library(firas_log STATIC log.c metrics.c world_latency.c)
+add_library(firas_log STATIC log.c metrics.c stall.c world_latency.c)
 target_include_directories(firas_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_log PUBLIC firas_lcmtypes firas_model m)
 

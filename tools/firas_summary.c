@@ -3,6 +3,7 @@
  * model (tools/metrics.c). */
 #include <cJSON.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include "firas/log.h"
 #include "firas/metrics.h"
 #include "firas/proc.h"
+#include "firas/stall.h"
 #include "summary_mission.h"
 
 static const char usage[] =
@@ -26,7 +28,11 @@ static const char usage[] =
     "exit 0 if there is one task per op, each reached with the arm at rest.\n"
     "With decision (the log has MISSION_STATUS), its last one must also say\n"
     "DONE: it names the op that failed and why (summary.json's \"mission\").\n"
-    "1 if not, 2 on bad input.\n";
+    "1 if not, 2 on bad input. The last line is the verdict in words (also\n"
+    "summary.json's \"verdict\"): done, or failed and what held the arm at a\n"
+    "stall (an object pushing back on a PSP, a joint barrier, saturated\n"
+    "torques), then \", degraded: ...\" with the plant's watchdog ticks,\n"
+    "dropped commands and deadline misses when there were any (\"degraded\").\n";
 
 typedef struct {
   const char *scenario, *log, *prefix, *json, *series;
@@ -40,6 +46,7 @@ typedef struct {
   firas_model_t *model;
   firas_data_t *data;
   firas_run_metrics_t m;
+  char why[512]; /* the first op (or task) not done: why it stalled ("": no stall) */
 } run_t;
 
 /* FIRAS_OK: parsed (o->exit_now after --help/--version); else one line said. */
@@ -127,14 +134,39 @@ static int have_min_distance(const run_t *r)
 
 static void print_task(const firas_task_metrics_t *t, int ok)
 {
+  char t0[24], t1[24];
   printf("  task %lld -> [%.3f %.3f %.3f]: %s, final error %.2f mm, speed %.4f m/s,\n"
-         "    time to tolerance %.3f s, settled %.3f s, path %.3f m / straight %.3f m"
+         "    time to tolerance %s, settled %s, path %.3f m / straight %.3f m"
          " (x%.3f), overshoot %.1f mm, deviation %.1f mm\n",
          (long long)t->task_id, t->goal[0], t->goal[1], t->goal[2],
          ok ? "REACHED" : "NOT REACHED", 1e3 * t->final_distance, t->final_speed,
-         t->time_to_tolerance_s, t->settling_time_s, t->path_length, t->straight,
+         summary_time(t0, sizeof t0, t->time_to_tolerance_s),
+         summary_time(t1, sizeof t1, t->settling_time_s), t->path_length, t->straight,
          t->straight > 0 ? t->path_length / t->straight : 0, 1e3 * t->overshoot,
          1e3 * t->max_deviation);
+}
+
+/* "    why it stalled: ..." (execution said STALLED, or `locked`: strategic
+ * judged the lock), else "    at its end: ..." below an op or a task not
+ * done, from tasks first..last up to `until` (us); the first of them kept
+ * for the verdict. */
+static void print_cause(run_t *r, int64_t first, int64_t last, int64_t until, int locked,
+                        cJSON *o)
+{
+  char cause[sizeof r->why - 16];
+  int found = 0;
+  if (first <= 0 ||
+      firas_stall_cause(&r->sc, r->log, first, last, until, &found, cause, sizeof cause) != FIRAS_OK)
+    found = 0;
+  if (!found) {
+    cJSON_AddNullToObject(o, "stall_cause");
+    return;
+  }
+  const char *what = found == 1 || locked ? "stalled" : "at its end";
+  printf("    %s: %s\n", found == 1 || locked ? "why it stalled" : what, cause);
+  cJSON_AddStringToObject(o, "stall_cause", cause);
+  if (!r->why[0])
+    snprintf(r->why, sizeof r->why, "%s: %s", what, cause);
 }
 
 /* Limits, obstacles and the plant's counters, below the tasks. */
@@ -170,8 +202,8 @@ static void add_figures(cJSON *o, const firas_task_metrics_t *t)
   cJSON_AddItemToObject(o, "end", vec3(t->end));
   cJSON_AddNumberToObject(o, "final_distance_m", t->final_distance);
   cJSON_AddNumberToObject(o, "final_speed_mps", t->final_speed);
-  cJSON_AddNumberToObject(o, "time_to_tolerance_s", t->time_to_tolerance_s);
-  cJSON_AddNumberToObject(o, "settling_time_s", t->settling_time_s);
+  summary_time_json(o, "time_to_tolerance_s", t->time_to_tolerance_s);
+  summary_time_json(o, "settling_time_s", t->settling_time_s);
   cJSON_AddNumberToObject(o, "path_length_m", t->path_length);
   cJSON_AddNumberToObject(o, "straight_m", t->straight);
   cJSON_AddNumberToObject(o, "overshoot_m", t->overshoot);
@@ -281,13 +313,15 @@ static void print_op(const run_t *r, const firas_op_metrics_t *om)
 {
   const firas_task_metrics_t *f = &om->fig;
   const firas_action_status_t *st = om->last_status;
+  char t0[24], t1[24];
   printf("  action %lld (%s, plan op %d) -> [%.3f %.3f %.3f] within %.1f mm: %s, final error "
-         "%.2f mm, speed %.4f m/s,\n    time to tolerance %.3f s, settled %.3f s, path %.3f m / "
+         "%.2f mm, speed %.4f m/s,\n    time to tolerance %s, settled %s, path %.3f m / "
          "straight %.3f m, overshoot %.1f mm, deviation %.1f mm, %d saturated ticks, %d tasks\n",
          (long long)om->action_id, om->action ? firas_action_op_name(om->action->op) : "no ACTION logged",
          om->plan_op + 1, f->goal[0], f->goal[1], f->goal[2], 1e3 * om->tolerance,
          om->num_states == 0 ? "NO STATE" : om->reached ? "REACHED" : "NOT REACHED",
-         1e3 * f->final_distance, f->final_speed, f->time_to_tolerance_s, f->settling_time_s,
+         1e3 * f->final_distance, f->final_speed, summary_time(t0, sizeof t0, f->time_to_tolerance_s),
+         summary_time(t1, sizeof t1, f->settling_time_s),
          f->path_length, f->straight, 1e3 * f->overshoot, 1e3 * f->max_deviation,
          f->saturated_ticks, om->num_tasks);
   printf("    strategic: %s (%s) \"%s\"; active set %d objects", firas_action_state_name(st->state),
@@ -306,15 +340,23 @@ static void print_op(const run_t *r, const firas_op_metrics_t *om)
 
 /* Per op: every op of the plan has a segment (its last action's), reached
  * (ground truth) and DONE by strategic; no action outside the plan. */
-static int summarise_ops(const run_t *r, cJSON *ops)
+static int summarise_ops(run_t *r, cJSON *ops)
 {
   const firas_run_metrics_t *m = &r->m;
   printf("run %s: %d states (%.3f s sim), %d actions for %d planned ops, %d tasks\n",
          r->sc.name, m->num_states, m->sim_time_s, m->num_ops, r->sc.num_ops, m->num_tasks);
   int done = 1;
   for (int i = 0; i < m->num_ops; i++) {
-    print_op(r, &m->ops[i]);
-    cJSON_AddItemToArray(ops, op_json(r, &m->ops[i]));
+    const firas_op_metrics_t *om = &m->ops[i];
+    print_op(r, om);
+    cJSON *oj = op_json(r, om);
+    cJSON_AddItemToArray(ops, oj);
+    const firas_action_status_t *as = om->last_status;
+    if (as->state != FIRAS_ACTION_STATUS_T_STATE_DONE)
+      print_cause(r, om->first_task_id, om->last_task_id, as->utime,
+                  as->state == FIRAS_ACTION_STATUS_T_STATE_LOCKED, oj);
+    else
+      cJSON_AddNullToObject(oj, "stall_cause");
     if (m->ops[i].plan_op < 0) {
       printf("    action %lld carries none of the plan's ops\n", (long long)m->ops[i].action_id);
       done = 0;
@@ -336,7 +378,7 @@ static int summarise_ops(const run_t *r, cJSON *ops)
 
 /* Every task's figures into `tasks` (printed if `print`); 1 if each was
  * reached at rest. */
-static int tasks_json(const run_t *r, cJSON *tasks, int print)
+static int tasks_json(run_t *r, cJSON *tasks, int print)
 {
   int all_reached = 1;
   for (int i = 0; i < r->m.num_tasks; i++) {
@@ -345,15 +387,50 @@ static int tasks_json(const run_t *r, cJSON *tasks, int print)
     all_reached &= ok;
     if (print)
       print_task(t, ok);
-    cJSON_AddItemToArray(tasks, task_json(t, ok));
+    cJSON *tj = task_json(t, ok);
+    cJSON_AddItemToArray(tasks, tj);
+    if (print && !ok)
+      print_cause(r, t->task_id, t->task_id, INT64_MAX, 0, tj);
   }
   return all_reached;
+}
+
+/* The plant's counters that say a run was degraded, as "N watchdog ticks,
+ * M dropped commands" (those not 0) into buf; 1 if any. */
+static int degraded(const firas_run_metrics_t *m, char *buf, size_t n)
+{
+  const long long v[] = {m->watchdog_ticks, (long long)m->commands_dropped,
+                         (long long)m->deadline_misses};
+  const char *what[] = {"watchdog tick", "dropped command", "deadline miss"};
+  const char *plural[] = {"s", "s", "es"};
+  size_t used = 0;
+  buf[0] = '\0';
+  for (int k = 0; k < 3; k++)
+    if (v[k] > 0 && used < n)
+      used += (size_t)snprintf(buf + used, n - used, "%s%lld %s%s", used ? ", " : "", v[k],
+                               what[k], v[k] == 1 ? "" : plural[k]);
+  return used > 0;
+}
+
+/* The run's verdict in one line ("done", "failed: CAUSE", either with ",
+ * degraded: COUNTS"), printed last and in summary.json ("verdict",
+ * "degraded"). */
+static void verdict(const run_t *r, int all_reached, cJSON *root)
+{
+  char counts[160], line[sizeof r->why + 200];
+  int deg = degraded(&r->m, counts, sizeof counts);
+  snprintf(line, sizeof line, "%s%s%s%s%s", all_reached ? "done" : "failed",
+           !all_reached && r->why[0] ? ": " : "", all_reached ? "" : r->why,
+           deg ? ", degraded: " : "", deg ? counts : "");
+  printf("outcome: %s (%s)\n", all_reached ? "plan done" : "plan NOT done", line);
+  cJSON_AddStringToObject(root, "verdict", line);
+  cJSON_AddBoolToObject(root, "degraded", deg);
 }
 
 /* Prints the summary and builds summary.json; *all_reached: the verdict,
  * per op with strategic (ACTION_STATUS in the log), else one task per op,
  * each reached. */
-static cJSON *summarise(const run_t *r, int *all_reached)
+static cJSON *summarise(run_t *r, int *all_reached)
 {
   const firas_run_metrics_t *m = &r->m;
   cJSON *root = cJSON_CreateObject(), *tasks = cJSON_AddArrayToObject(root, "tasks");
@@ -372,7 +449,7 @@ static cJSON *summarise(const run_t *r, int *all_reached)
   print_run(r);
   if (mission)
     *all_reached = summary_mission(&r->sc, mission, root) && *all_reached;
-  printf("outcome: %s\n", *all_reached ? "plan done" : "plan NOT done");
+  verdict(r, *all_reached, root);
   run_json(r, *all_reached, root);
   return root;
 }

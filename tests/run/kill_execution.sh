@@ -27,3 +27,13 @@ if [ "$status" != 0 ]; then
   echo "mission failed ($status)"; cat "$out"/*.txt; exit 1
 fi
 "$build/tests/bin/test_fault" "$scenario" "$out/run.lcmlog" "$watchdog_ms"
+# The summary says the run was degraded: the mission done, the plant braked
+# while execution was dead (its watchdog ticks, counted from ARM_STATE).
+"$build/bin/firas-summary" --scenario "$scenario" --log "$out/run.lcmlog" \
+  --json "$out/summary.json" >"$out/summary.txt" || { cat "$out/summary.txt"; exit 1; }
+grep -E '^outcome: plan done \(done, degraded: [0-9]+ watchdog ticks?' "$out/summary.txt" ||
+  { cat "$out/summary.txt"; echo "the summary does not say the run was degraded"; exit 1; }
+grep -q '"degraded":	true' "$out/summary.json" || { echo "summary.json: no \"degraded\": true"; exit 1; }
+n=$(sed -n 's/^\t"watchdog_ticks":\t\([0-9]*\),$/\1/p' "$out/summary.json")
+grep -q "degraded: $n watchdog tick" "$out/summary.txt" && [ "$n" -gt 0 ] ||
+  { echo "the verdict's count is not summary.json's watchdog_ticks ($n)"; exit 1; }
