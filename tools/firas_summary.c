@@ -417,12 +417,12 @@ static int degraded(const firas_run_metrics_t *m, char *buf, size_t n)
  * "degraded"). */
 static void verdict(const run_t *r, int all_reached, cJSON *root)
 {
-  char counts[160], line[sizeof r->why + 200];
+  char counts[160], tail[sizeof r->why + 200], line[sizeof tail + 8];
   int deg = degraded(&r->m, counts, sizeof counts);
-  snprintf(line, sizeof line, "%s%s%s%s%s", all_reached ? "done" : "failed",
-           !all_reached && r->why[0] ? ": " : "", all_reached ? "" : r->why,
-           deg ? ", degraded: " : "", deg ? counts : "");
-  printf("outcome: %s (%s)\n", all_reached ? "plan done" : "plan NOT done", line);
+  snprintf(tail, sizeof tail, "%s%s%s%s", !all_reached && r->why[0] ? ": " : "",
+           all_reached ? "" : r->why, deg ? ", degraded: " : "", deg ? counts : "");
+  snprintf(line, sizeof line, "%s%s", all_reached ? "done" : "failed", tail);
+  printf("outcome: %s%s\n", all_reached ? "plan done" : "plan NOT done", tail);
   cJSON_AddStringToObject(root, "verdict", line);
   cJSON_AddBoolToObject(root, "degraded", deg);
 }

@@ -31,7 +31,7 @@ fi
 # while execution was dead (its watchdog ticks, counted from ARM_STATE).
 "$build/bin/firas-summary" --scenario "$scenario" --log "$out/run.lcmlog" \
   --json "$out/summary.json" >"$out/summary.txt" || { cat "$out/summary.txt"; exit 1; }
-grep -E '^outcome: plan done \(done, degraded: [0-9]+ watchdog ticks?' "$out/summary.txt" ||
+grep -E '^outcome: plan done, degraded: [0-9]+ watchdog ticks?' "$out/summary.txt" ||
   { cat "$out/summary.txt"; echo "the summary does not say the run was degraded"; exit 1; }
 grep -q '"degraded":	true' "$out/summary.json" || { echo "summary.json: no \"degraded\": true"; exit 1; }
 n=$(sed -n 's/^\t"watchdog_ticks":\t\([0-9]*\),$/\1/p' "$out/summary.json")
