@@ -10,8 +10,12 @@ source "$(dirname "$0")/test_ux_lib.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-repeat.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 for i in 1 2; do
-  "$root/firas" run --no-render --out "$out/run$i" "$scenario" >"$out/stdout$i.txt" 2>&1 ||
+  # a watchdog the suite's load cannot trip: a run that brakes is degraded,
+  # and its length is the load's (its verdict says so)
+  "$root/firas" run --no-render --watchdog-ms "$UX_WATCHDOG_MS" --out "$out/run$i" "$scenario" \
+    >"$out/stdout$i.txt" 2>&1 ||
     { cat "$out/stdout$i.txt"; fail "run $i exited $?"; }
+  tail -n 1 "$out/stdout$i.txt" # the verdict: degraded or not
   "$build/tests/bin/log_digest" "$scenario" "$out/run$i/run.lcmlog" >"$out/digest$i.txt" ||
     fail "run $i: no digest of its log"
   cat "$out/digest$i.txt"
