@@ -296,6 +296,10 @@ void strat_action_end(strategic_node_t *nd, int state, int reason,
   if (nd->attempting)
     end_attempt(nd, FIRAS_UNLOCK_ATTEMPT_T_OUTCOME_ABORTED);
   nd->running = 0;
+  const int on_status = nd->task_sent && nd->exec.task_id == nd->task.task_id &&
+                        nd->exec.utime > 0;
+  nd->end_utime = on_status ? nd->exec.utime : nd->utime;
+  nd->end_tick = on_status ? nd->exec.tick : nd->tick;
   nd->state = state;
   nd->reason = reason;
   va_list ap;

@@ -286,8 +286,9 @@ static void build_status(strategic_node_t *nd)
 {
   firas_action_status_t *s = &nd->status;
   const int n = nd->sc->num_joints;
-  s->utime = nd->utime;
-  s->tick = nd->tick;
+  const int ended = !nd->running && nd->action_id != 0;
+  s->utime = ended ? nd->end_utime : nd->utime;
+  s->tick = ended ? nd->end_tick : nd->tick;
   s->action_id = nd->action_id;
   s->state = nd->state;
   s->reason = nd->reason;

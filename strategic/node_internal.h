@@ -52,6 +52,11 @@ struct strategic_node {
   int64_t action_id;        /* 0: none yet */
   firas_plan_op_t op;
   int running;              /* 1 until it ends */
+  int64_t end_utime, end_tick; /* once ended: the sim time it was judged at
+                                  (its task's last EXEC_STATUS, else the
+                                  latest state), what ACTION_STATUS then
+                                  carries, so that the end's time does not
+                                  depend on when strategic read the bus */
   int planned;              /* its route was planned (needs a state) */
   int routed;               /* ... and it is valid: tasks may be sent */
   int staged;               /* the object staged for its voids (-1: none) */
