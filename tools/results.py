@@ -34,6 +34,11 @@ import firaslog  # noqa: E402
 FIRAS = os.path.join(ROOT, "firas")
 FIG_DIR = os.path.join(ROOT, "docs", "figures")
 XI1_CANDIDATES = [0.5, 1, 2, 4, 6, 8, 12, 16, 24, 32]
+# The plant's watchdog for these runs, ms of wall time: a lockstep run is
+# reproducible only while it never brakes (a loaded machine can hold a
+# command back beyond the 20 ms default: the run is then degraded and its
+# figures are the load's, not the scenario's).
+WATCHDOG_MS = 1000
 
 
 def run(scenario, tmp, tag):
@@ -44,12 +49,16 @@ def run(scenario, tmp, tag):
         json.dump(scenario, f)
     loaded = firasc.scenario(path=path)
     out = os.path.join(tmp, f"out-{loaded['name']}-{tag}")
-    proc = subprocess.run([FIRAS, "run", "--no-render", "--out", out, path],
+    proc = subprocess.run([FIRAS, "run", "--no-render", "--watchdog-ms", str(WATCHDOG_MS),
+                           "--out", out, path],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if proc.returncode not in (0, 1):
         sys.exit(f"results: run {tag} of {scenario['name']} failed:\n{proc.stdout}")
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
+    if summary.get("degraded"):
+        print(f"results: warning: run {tag} of {scenario['name']} was degraded "
+              f"({summary.get('verdict')}): its figures are not reproducible")
     return summary, os.path.join(out, "run.lcmlog"), loaded
 
 
