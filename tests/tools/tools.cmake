@@ -23,3 +23,8 @@ add_executable(test_tools_ops ${CMAKE_CURRENT_LIST_DIR}/test_tools_ops.c)
 target_link_libraries(test_tools_ops PRIVATE firas_log firas_check_main PkgConfig::CJSON m)
 add_test(NAME tools.ops
   COMMAND test_tools_ops $<TARGET_FILE:firas-summary> ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+
+# What holds the arm at a stall (tools/stall.c), from a log built in memory.
+add_executable(test_stall ${CMAKE_CURRENT_LIST_DIR}/test_stall.c)
+target_link_libraries(test_stall PRIVATE firas_log firas_check_main m)
+add_test(NAME tools.stall COMMAND test_stall ${CMAKE_SOURCE_DIR}/scenarios/trap.json)
