@@ -34,6 +34,11 @@ import firaslog  # noqa: E402
 FIRAS = os.path.join(ROOT, "firas")
 FIG_DIR = os.path.join(ROOT, "docs", "figures")
 XI1_CANDIDATES = [0.5, 1, 2, 4, 6, 8, 12, 16, 24, 32]
+# The plant's watchdog for these runs, ms of wall time: a lockstep run is
+# reproducible only while it never brakes (a loaded machine can hold a
+# command back beyond the 20 ms default: the run is then degraded and its
+# figures are the load's, not the scenario's).
+WATCHDOG_MS = 1000
 
 
 def run(scenario, tmp, tag):
@@ -44,12 +49,16 @@ def run(scenario, tmp, tag):
         json.dump(scenario, f)
     loaded = firasc.scenario(path=path)
     out = os.path.join(tmp, f"out-{loaded['name']}-{tag}")
-    proc = subprocess.run([FIRAS, "run", "--no-render", "--out", out, path],
+    proc = subprocess.run([FIRAS, "run", "--no-render", "--watchdog-ms", str(WATCHDOG_MS),
+                           "--out", out, path],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if proc.returncode not in (0, 1):
         sys.exit(f"results: run {tag} of {scenario['name']} failed:\n{proc.stdout}")
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
+    if summary.get("degraded"):
+        print(f"results: warning: run {tag} of {scenario['name']} was degraded "
+              f"({summary.get('verdict')}): its figures are not reproducible")
     return summary, os.path.join(out, "run.lcmlog"), loaded
 
 
@@ -61,11 +70,16 @@ def load_scenario(name):
     return firasc.scenario_file(path), path
 
 
+def seconds(t, never):
+    """A time of summary.json (null: never reached) for the table."""
+    return never if t is None else f"{t:.3f}"
+
+
 def row(name, label, ctl, t):
     ratio = t["path_length_m"] / t["straight_m"] if t["straight_m"] > 0 else float("nan")
-    settle = f"{t['settling_time_s']:.3f}" if t["settling_time_s"] >= 0 else "not settled"
+    settle = seconds(t["settling_time_s"], "not settled")
     return (f"| {name} | {label} | {ctl['xi1']:g} | {ctl['xi2']:g} | {settle} | "
-            f"{t['time_to_tolerance_s']:.3f} | {ratio:.3f} | {1e3 * t['overshoot_m']:.1f} | "
+            f"{seconds(t['time_to_tolerance_s'], 'never')} | {ratio:.3f} | {1e3 * t['overshoot_m']:.1f} | "
             f"{1e3 * t['max_deviation_m']:.1f} | {1e3 * t['final_distance_m']:.2f} |")
 
 
@@ -85,13 +99,13 @@ def outcome_lines(summary, log_figures):
     what = "op" if ops else "task"
     lines = []
     for i, t in enumerate(ops or summary.get("tasks", [])):
-        ttt = t.get("time_to_tolerance_s", -1)
+        ttt = t.get("time_to_tolerance_s")
         extra = (f" ({t['tasks']} task{'s' if t['tasks'] != 1 else ''}, strategic "
                  f"{t['strategic_state']} "
                  f"{t['strategic_reason']}, {t['num_attempts']} unlocking attempts)"
                  if ops else "")
         lines.append(f"- {what} {i + 1}: final error {1e3 * t['final_distance_m']:.2f} mm, "
-                     + (f"within tolerance after {ttt:.3f} s" if ttt >= 0
+                     + (f"within tolerance after {ttt:.3f} s" if ttt is not None
                         else "never within tolerance") + extra)
     f = log_figures
     lines.append(f"- last status: {f['final_state']} at {f['final_distance_m'] * 1e3:.2f} mm "
@@ -138,7 +152,7 @@ def figs_damping(tmp, lines, draw):
             sc["control"]["xi2"] = 0
             s, log, loaded = run(sc, tmp, f"joint-{xi1:g}")
             t = first_op(s)
-            if t["settling_time_s"] < 0:
+            if t["settling_time_s"] is None:
                 continue
             gap = abs(t["settling_time_s"] - cart_t["settling_time_s"])
             if best is None or gap < best[0]:

@@ -5,6 +5,10 @@ add_test(NAME tools.scenario_json
           $<TARGET_FILE:firas-scenario-check> ${FIRAS_TEST_DATA}/objects.json
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json
           ${FIRAS_TEST_DATA}/bad/mass_negative.json)
+# docs/scenarios.md's PSP counts of the shipped arms, against the loader's.
+add_test(NAME tools.docs_psp_counts
+  COMMAND ${CMAKE_CURRENT_LIST_DIR}/test_docs_psp_counts.sh
+          $<TARGET_FILE:firas-scenario-check> ${CMAKE_SOURCE_DIR})
 add_test(NAME tools.series
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_tools_series.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json)
@@ -19,3 +23,8 @@ add_executable(test_tools_ops ${CMAKE_CURRENT_LIST_DIR}/test_tools_ops.c)
 target_link_libraries(test_tools_ops PRIVATE firas_log firas_check_main PkgConfig::CJSON m)
 add_test(NAME tools.ops
   COMMAND test_tools_ops $<TARGET_FILE:firas-summary> ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+
+# What holds the arm at a stall (tools/stall.c), from a log built in memory.
+add_executable(test_stall ${CMAKE_CURRENT_LIST_DIR}/test_stall.c)
+target_link_libraries(test_stall PRIVATE firas_log firas_check_main m)
+add_test(NAME tools.stall COMMAND test_stall ${CMAKE_SOURCE_DIR}/scenarios/trap.json)
