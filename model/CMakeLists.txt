@@ -9,6 +9,6 @@ target_link_libraries(firas_model PUBLIC PkgConfig::CJSON m PRIVATE Eigen3::Eige
 # The scenario loader by concern and the world model by operation
 # (scenario_internal.h and world_internal.hpp say which file holds what).
 target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
-  scenario_objects.c scenario_run.c scenario_checks.c clearance.c
+  scenario_objects.c scenario_run.c scenario_checks.c scenario_override.c clearance.c
   world_superquadric.cpp world_distance.cpp world_envelope.cpp world_mesh.cpp)
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -108,7 +108,7 @@ firas_status_t firas_scenario_parse(const char *json, const char *source,
 }
 
 /* Reads a whole file into a '\0'-terminated buffer. */
-static firas_status_t read_all(const char *path, char **text, size_t *len,
+firas_status_t scn_read_all(const char *path, char **text, size_t *len,
                                char *err, size_t err_len)
 {
   /* O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused
@@ -186,7 +186,7 @@ firas_status_t firas_scenario_load(const char *path, firas_scenario_t *out,
   memset(out, 0, sizeof *out);
   char *text = NULL;
   size_t len = 0;
-  TRY(read_all(path, &text, &len, err, err_len));
+  TRY(scn_read_all(path, &text, &len, err, err_len));
   firas_status_t st;
   const char *nul = memchr(text, '\0', len);
   if (nul != NULL) {

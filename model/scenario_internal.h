@@ -13,6 +13,7 @@
  *   scenario_run.c      control, plan, sim, camera
  *   scenario_checks.c   geometry: voids inside objects, start pose clear
  *   scenario.c          the top level and the entry points
+ *   scenario_override.c --set KEY=VALUE on the text, before the loader
  */
 #ifndef FIRAS_SCENARIO_INTERNAL_H
 #define FIRAS_SCENARIO_INTERNAL_H
@@ -75,6 +76,12 @@ firas_status_t scn_fail_at(const ctx_t *c, const char *where, const char *fmt,
 /* "SOURCE: PATH: <message>"; returns FIRAS_ERR_SCENARIO. */
 PRINTF_LIKE(3, 4)
 firas_status_t scn_fail(const ctx_t *c, const char *path, const char *fmt, ...);
+
+/* Reads the file at path whole into *text ('\0'-terminated, len bytes
+ * before it; malloc'd, the caller frees it); errors as
+ * firas_scenario_load's FIRAS_ERR_IO / FIRAS_ERR_NOMEM (scenario.c). */
+firas_status_t scn_read_all(const char *path, char **text, size_t *len,
+                            char *err, size_t err_len);
 
 /* What a JSON value is, for the "got ..." half of a message. */
 const char *scn_describe(const cJSON *it, char *buf, size_t n);

@@ -232,14 +232,26 @@ static cJSON *scenario_json(const firas_scenario_t *sc)
 }
 
 static const char usage[] =
-    "usage: firas-scenario-check FILE...\n"
-    "       firas-scenario-check --json [FILE|-]\n"
+    "usage: firas-scenario-check [--set KEY=VALUE]... FILE...\n"
+    "       firas-scenario-check --json [--set KEY=VALUE]... [FILE|-]\n"
+    "       firas-scenario-check --effective [--set KEY=VALUE]... FILE\n"
     "Loads and validates each scenario file (docs/scenarios.md).\n"
     "Prints \"FILE: ok (N joints, M ops)\" on stdout for a valid file and\n"
     "one error line \"FILE: JSON.PATH: expected ...\" on stderr otherwise.\n"
+    "--set KEY=VALUE  (repeatable) overrides a value of every FILE before it\n"
+    "                 is validated: KEY a JSON path in the file's syntax\n"
+    "                 (control.kp, plan[0].goal), VALUE JSON (80, [0.6,0,0.4],\n"
+    "                 '\"paper\"'); a bad one: one line naming it, exit 2.\n"
     "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
     "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
+    "--effective: prints FILE with the --set overrides applied, in the\n"
+    "scenario's own syntax, once it is valid (what ./firas run runs).\n"
     "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
+
+/* The --set overrides of the command line (taken out of argv). */
+#define MAX_SETS 64
+static const char *sets[MAX_SETS];
+static int num_sets;
 
 /* The scenario on stdin, read whole (at most FIRAS_SCENARIO_MAX_BYTES:
  * the loader itself refuses a pipe, which could be endless), parsed and
@@ -258,15 +270,28 @@ static firas_status_t load_stdin(firas_scenario_t *sc, char *err, size_t err_len
     snprintf(err, err_len, "/dev/stdin: a NUL byte: not JSON text");
     return FIRAS_ERR_SCENARIO;
   }
-  return firas_scenario_parse(text, "/dev/stdin", sc, err, err_len);
+  if (num_sets == 0)
+    return firas_scenario_parse(text, "/dev/stdin", sc, err, err_len);
+  char *merged = NULL;
+  firas_status_t st = firas_scenario_override(text, sets, num_sets, &merged, err, err_len);
+  if (st == FIRAS_ERR_SCENARIO) /* not JSON: the loader's line and column */
+    return firas_scenario_parse(text, "/dev/stdin", sc, err, err_len);
+  if (st == FIRAS_OK)
+    st = firas_scenario_parse(merged, "/dev/stdin (with --set)", sc, err, err_len);
+  free(merged);
+  return st;
 }
 
-/* Loads `path` ("-": stdin), printing the loader's line on failure. */
-static firas_status_t load(const char *path, firas_scenario_t *sc)
+/* Loads `path` ("-": stdin) with the --set overrides, printing the
+ * loader's line on failure; *effective (if non-NULL) as
+ * firas_scenario_load_set. */
+static firas_status_t load(const char *path, firas_scenario_t *sc, char **effective)
 {
   char err[FIRAS_ERR_LEN];
-  firas_status_t st = strcmp(path, "-") == 0 ? load_stdin(sc, err, sizeof err)
-                                              : firas_scenario_load(path, sc, err, sizeof err);
+  firas_status_t st = strcmp(path, "-") == 0
+                          ? load_stdin(sc, err, sizeof err)
+                          : firas_scenario_load_set(path, sets, num_sets, sc,
+                                                    effective, err, sizeof err);
   if (st != FIRAS_OK)
     fprintf(stderr, "%s\n", err);
   return st;
@@ -275,7 +300,7 @@ static firas_status_t load(const char *path, firas_scenario_t *sc)
 static int dump(const char *path)
 {
   static firas_scenario_t sc; /* large: keep it off the stack */
-  if (load(path, &sc) != FIRAS_OK)
+  if (load(path, &sc, NULL) != FIRAS_OK)
     return 2;
   cJSON *root = scenario_json(&sc);
   char *text = root ? cJSON_Print(root) : NULL;
@@ -289,12 +314,55 @@ static int dump(const char *path)
   return 0;
 }
 
+/* The text that validated, in the file's own syntax, on stdout. */
+static int effective(const char *path)
+{
+  static firas_scenario_t sc;
+  char *text = NULL;
+  if (load(path, &sc, &text) != FIRAS_OK)
+    return 2;
+  int ok = puts(text) >= 0 && fflush(stdout) == 0;
+  free(text);
+  if (!ok)
+    fprintf(stderr, "firas-scenario-check: cannot write the scenario\n");
+  return ok ? 0 : 2;
+}
+
+/* Takes every --set KEY=VALUE (or --set=KEY=VALUE) out of argv into sets;
+ * returns the new argc, or -1 after an error line. */
+static int take_sets(int argc, char **argv)
+{
+  int n = 1;
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    if (strcmp(argv[i], "--set") == 0) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "firas-scenario-check: option '--set' needs KEY=VALUE\n");
+        return -1;
+      }
+      v = argv[++i];
+    } else if (strncmp(argv[i], "--set=", 6) == 0) {
+      v = argv[i] + 6;
+    } else {
+      argv[n++] = argv[i];
+      continue;
+    }
+    if (num_sets == MAX_SETS) {
+      fprintf(stderr, "firas-scenario-check: more than %d --set\n", MAX_SETS);
+      return -1;
+    }
+    sets[num_sets++] = v;
+  }
+  argv[n] = NULL;
+  return n;
+}
+
 static int check(char **files, int n)
 {
   static firas_scenario_t sc;
   int bad = 0;
   for (int i = 0; i < n; i++) {
-    if (load(files[i], &sc) == FIRAS_OK)
+    if (load(files[i], &sc, NULL) == FIRAS_OK)
       printf("%s: ok (%d joint%s, %d op%s)\n", files[i], sc.num_joints,
              sc.num_joints == 1 ? "" : "s", sc.num_ops, sc.num_ops == 1 ? "" : "s");
     else
@@ -305,10 +373,13 @@ static int check(char **files, int n)
 
 int main(int argc, char **argv)
 {
-  int json = 0;
+  int json = 0, eff = 0;
   const firas_flag_t flags[] = {
       {.name = "json", .kind = FIRAS_FLAG_SWITCH, .out = &json, .value = 1},
+      {.name = "effective", .kind = FIRAS_FLAG_SWITCH, .out = &eff, .value = 1},
       {0}};
+  if ((argc = take_sets(argc, argv)) < 0)
+    return 2;
   const firas_proc_spec_t spec = {.program = "firas-scenario-check",
                                   .usage = usage, .flags = flags,
                                   .max_args = INT_MAX, .args_name = "FILE"};
@@ -316,6 +387,10 @@ int main(int argc, char **argv)
   firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
+  if (json && eff) {
+    fprintf(stderr, "firas-scenario-check: --json or --effective, not both\n");
+    return 2;
+  }
   if (json && p.num_args > 1) {
     fprintf(stderr, "firas-scenario-check: --json takes one FILE (or -), got %d\n",
             p.num_args);
@@ -323,6 +398,13 @@ int main(int argc, char **argv)
   }
   if (json)
     return dump(p.num_args == 1 ? p.args[0] : "-");
+  if (eff) {
+    if (p.num_args != 1) {
+      fprintf(stderr, "firas-scenario-check: --effective takes one FILE, got %d\n", p.num_args);
+      return 2;
+    }
+    return effective(p.args[0]);
+  }
   if (p.num_args == 0) {
     fprintf(stderr, "firas-scenario-check: FILE... is required (see --help)\n");
     return 2;

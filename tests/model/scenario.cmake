@@ -69,3 +69,29 @@ target_link_libraries(test_motion PRIVATE firas_model firas_check_main m)
 target_compile_definitions(test_motion PRIVATE
   FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_test(NAME scenario.motion COMMAND test_motion)
+
+# --set KEY=VALUE on a scenario (firas_scenario_override, _load_set), and
+# through firas-scenario-check.
+add_executable(test_scenario_override ${CMAKE_CURRENT_LIST_DIR}/test_scenario_override.c)
+target_link_libraries(test_scenario_override PRIVATE firas_model firas_check_main m)
+target_compile_definitions(test_scenario_override PRIVATE
+  FIRAS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}")
+add_test(NAME scenario.override COMMAND test_scenario_override)
+firas_scenario_cli_test(cli_set
+  "out=$(\"$1\" --set control.kp=80 --set 'plan[0].goal=[0.6,0,0.4]' --json \"$2\") || exit 1
+   printf '%s\\n' \"$out\" | tr -d ' \\t\\n' | grep -qF '\"kp\":[80,80,80]' || exit 1
+   printf '%s\\n' \"$out\" | tr -d ' \\t\\n' | grep -qF '\"goal\":[0.6,0,0.4]' || exit 1
+   \"$1\" --effective --set=control.xi1=5 \"$2\" | \"$1\" --json - | tr -d ' \\t\\n' | grep -qF '\"xi1\":5,' || exit 1
+   err=$(\"$1\" --set 'plan[3].goal=[0,0,1]' \"$2\" 2>&1 >/dev/null)
+   rc=$?
+   printf '%s\\n' \"$err\"
+   [ \"$rc\" -eq 2 ] && [ $(printf '%s\\n' \"$err\" | wc -l) -eq 1 ] &&
+   printf '%s\\n' \"$err\" | grep -qF -- '--set plan[3].goal=[0,0,1]: plan has 1 element: no [3]' || exit 1
+   err=$(\"$1\" --set control.kp=-1 \"$2\" 2>&1 >/dev/null)
+   rc=$?
+   printf '%s\\n' \"$err\"
+   [ \"$rc\" -eq 2 ] && printf '%s\\n' \"$err\" | grep -qF -- \"$2 with --set control.kp=-1: control.kp: expected\" || exit 1
+   \"$1\" --set >/dev/null 2>&1
+   [ $? -eq 2 ]"
+  ${scn}/theta4.json)

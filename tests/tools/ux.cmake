@@ -30,3 +30,8 @@ if(TARGET firas_lcmtypes_jar)
             ${CMAKE_BINARY_DIR}/lcmtypes/firas_lcmtypes.jar
             ${CMAKE_SOURCE_DIR}/lcmtypes)
 endif()
+
+# ./firas run --set KEY=VALUE: what ran, from the log.
+add_test(NAME ux.set
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_ux_set.sh ${CMAKE_BINARY_DIR} ${ux_scenario})
+set_tests_properties(ux.set PROPERTIES TIMEOUT 180)

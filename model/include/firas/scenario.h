@@ -305,6 +305,50 @@ firas_status_t firas_scenario_parse(const char *json, const char *source,
                                     firas_scenario_t *out, char *err,
                                     size_t err_len);
 
+/**
+ * Overrides values of a scenario's JSON text, as `--set KEY=VALUE` does on
+ * the command line (`./firas run`, firas-scenario-check), in order.
+ * KEY is a JSON path in the loader's own syntax, the one its errors print:
+ * key names joined by '.', array elements as [N] (`control.kp`,
+ * `plan[0].goal`, `objects[1].primitives[0].pose.xyz`). VALUE is JSON
+ * text (`80`, `[0.6,0,0.4]`, `"paper"`, `{"op":"hold"}`). The key named
+ * last is replaced, or added to its object when absent; missing objects on
+ * the way are created; an array index must exist. The result is not
+ * validated: firas_scenario_parse it (firas_scenario_load_set does both).
+ * Allocates the result (and the JSON tree while it works).
+ * @param json      the scenario's text, '\0'-terminated
+ * @param sets      num_sets strings "KEY=VALUE" (num_sets may be 0)
+ * @param out       on success the new text (cJSON_Print, indented),
+ *                  malloc'd: the caller frees it with free(); else NULL
+ * @param err       one line on failure, "--set KEY=VALUE: why", e.g.
+ *                  "--set plan[3].goal=[0,0,1]: plan has 1 element: no [3]
+ *                  ..."; may be NULL
+ * @param err_len   size of err (FIRAS_ERR_LEN is enough)
+ * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (a bad KEY=VALUE: no '=', a
+ *         malformed key, a path through a number or a missing element, a
+ *         VALUE that is not JSON; or NULL arguments); FIRAS_ERR_SCENARIO
+ *         (json is not JSON); FIRAS_ERR_NOMEM.
+ */
+firas_status_t firas_scenario_override(const char *json,
+                                       const char *const *sets, int num_sets,
+                                       char **out, char *err, size_t err_len);
+
+/**
+ * firas_scenario_load with overrides: reads the file at path, applies
+ * sets (firas_scenario_override), validates the result exactly like a
+ * file. The loader's errors then name the file and the overrides as their
+ * source: "FILE with --set control.kp=-1: control.kp: expected ...". A
+ * file that is not JSON gets firas_scenario_load's own line.
+ * @param effective if non-NULL, on success the text that was validated
+ *                  (malloc'd, the caller frees it), else NULL
+ * @return as firas_scenario_load, plus firas_scenario_override's
+ *         FIRAS_ERR_INVALID_ARG for a bad KEY=VALUE.
+ */
+firas_status_t firas_scenario_load_set(const char *path,
+                                       const char *const *sets, int num_sets,
+                                       firas_scenario_t *out, char **effective,
+                                       char *err, size_t err_len);
+
 #ifdef __cplusplus
 }
 #endif
