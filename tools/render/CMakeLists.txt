@@ -5,7 +5,7 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(Threads REQUIRED)
 
 # The core, shared with the tests (they project with the same camera).
-add_library(firas_render STATIC camera.c scene.c font.c png.c)
+add_library(firas_render STATIC camera.c scene.c font.c png.c legend.c)
 target_include_directories(firas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firas_render PUBLIC firas_model firas_lcmtypes
   PkgConfig::OSMESA PkgConfig::PNG PkgConfig::CJSON m)

@@ -128,39 +128,23 @@ static double arm_reach(const firas_scenario_t *sc)
 
 enum { MAXP = 512 }; /* points to frame, at most */
 
-/* Points to frame: the reach (a disc in the arm's plane, else a sphere)
- * clipped a little under the floor, the objects, the goals. Returns how
- * many. */
-static int frame_points(const firas_scenario_t *sc, const double base[3], double reach,
-                        int planar, const double axis[3], double pts[MAXP][3])
+/* The scene's points at q0 (d holds its fk): the base, every link's origin
+ * and tip, the tool, each object primitive's bounding sphere (6 points),
+ * every op's goal and path points. Returns how many. */
+static int scene_points(const firas_scenario_t *sc, const firas_model_t *model,
+                        const firas_data_t *d, double pts[MAXP][3])
 {
   int np = 0;
-  double floor_z = fmin(0.0, base[2]) - 0.15 * reach;
-  double e1[3], e2[3], z[3] = {0, 0, 1}, x[3] = {1, 0, 0};
-  if (planar) {
-    cross3(axis, fabs(axis[2]) < 0.9 ? z : x, e1);
-    normalize3(e1);
-    cross3(axis, e1, e2);
+  double R[9];
+  for (int i = 0; i < sc->num_joints && np + 2 <= MAXP; i++) {
+    firas_link_pose(model, d, i, R, pts[np++]);
+    firas_point_position(model, d, i, sc->joints[i].tip, pts[np++]);
   }
-  for (int k = 0; k < 72; k++)
-    for (int l = 0; l < (planar ? 1 : 5); l++) {
-      double th = k * 5 * DEG, ph = planar ? 0 : (-60 + 30 * l) * DEG;
-      double *p = pts[np++];
-      for (int i = 0; i < 3; i++)
-        p[i] = planar ? base[i] + reach * (cos(th) * e1[i] + sin(th) * e2[i])
-                      : base[i] + reach * (i == 0   ? cos(ph) * cos(th)
-                                           : i == 1 ? cos(ph) * sin(th)
-                                                    : sin(ph));
-      if (p[2] < floor_z)
-        p[2] = floor_z;
-    }
-  if (!planar) {
-    memcpy(pts[np], base, sizeof pts[np]);
-    pts[np++][2] += reach;
-  }
+  if (np < MAXP)
+    firas_tool(model, d, pts[np++], NULL);
   for (int o = 0; o < sc->num_objects; o++) {
     const firas_object_spec_t *ob = &sc->objects[o];
-    for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP - FIRAS_MAX_PLAN; i++) {
+    for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP; i++) {
       const firas_prim_spec_t *p = &ob->primitives[i];
       double r = norm3(p->size);
       for (int k = 0; k < 6; k++) {
@@ -169,9 +153,35 @@ static int frame_points(const firas_scenario_t *sc, const double base[3], double
       }
     }
   }
-  for (int i = 0; i < sc->num_ops; i++)
-    memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+  for (int i = 0; i < sc->num_ops; i++) {
+    if (np < MAXP)
+      memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+    for (int k = 0; k < sc->plan[i].num_path && np < MAXP; k++)
+      memcpy(pts[np++], sc->plan[i].path[k], sizeof pts[0]);
+  }
   return np;
+}
+
+/* The box to frame: the scene's points grown by half the arm's
+ * reach on every side (where the arm goes between them; in its plane only
+ * for a planar arm, axis non-NULL), the growth never beyond the reach
+ * around the base nor more than a tenth of it under the floor. Its 8
+ * corners into box[8][3]. */
+static void frame_box(const double pts[][3], int np, const double base[3],
+                      double reach, const double *axis, double box[8][3])
+{
+  double lo0[3] = {1e300, 1e300, 1e300}, hi0[3] = {-1e300, -1e300, -1e300}, lo[3], hi[3];
+  for (int k = 0; k < np; k++)
+    grow(lo0, hi0, pts[k], 0);
+  for (int i = 0; i < 3; i++) {
+    double m = 0.5 * reach * (axis ? 1 - fabs(axis[i]) : 1);
+    lo[i] = fmax(lo0[i] - m, fmin(lo0[i], base[i] - reach));
+    hi[i] = fmin(hi0[i] + m, fmax(hi0[i], base[i] + reach));
+  }
+  lo[2] = fmax(lo[2], fmin(lo0[2], fmin(0.0, base[2]) - 0.1 * reach));
+  for (int c = 0; c < 8; c++)
+    for (int i = 0; i < 3; i++)
+      box[c][i] = c & (1 << i) ? hi[i] : lo[i];
 }
 
 /* Viewing direction and up hint: perpendicular to a planar arm's plane
@@ -227,27 +237,28 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   firas_data_t *d = NULL;
   if (firas_data_create(model, &d) != FIRAS_OK)
     return FIRAS_ERR_NOMEM;
-  double R[9], base[3];
+  double pts[MAXP][3];
+  int np = 0;
   firas_status_t st = firas_fk(model, d, sc->q0);
   if (st == FIRAS_OK)
-    st = firas_link_pose(model, d, 0, R, base);
+    np = scene_points(sc, model, d, pts);
   firas_data_destroy(d);
   if (st != FIRAS_OK)
     return st;
+  const double *base = pts[0]; /* joint 0's origin */
   double reach = arm_reach(sc), axis[3];
   int planar;
   if ((st = rnd_is_planar(sc, model, &planar, axis)) != FIRAS_OK)
     return st;
-  double pts[MAXP][3];
-  int np = frame_points(sc, base, reach, planar, axis, pts);
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (int k = 0; k < np; k++)
-    grow(lo, hi, pts[k], 0);
-  double target[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double box[8][3];
+  frame_box((const double(*)[3])pts, np, base, reach, planar ? axis : NULL, box);
+  double target[3];
+  for (int i = 0; i < 3; i++)
+    target[i] = (box[0][i] + box[7][i]) / 2;
   double fwd[3], up_hint[3], f[3], u[3], r[3];
   view_direction(planar, axis, fwd, up_hint);
   orient(f, u, r, fwd, up_hint);
-  double dist = fit_distance((const double(*)[3])pts, np, target, f, u, r, width, height);
+  double dist = fit_distance((const double(*)[3])box, 8, target, f, u, r, width, height);
   for (int i = 0; i < 3; i++) {
     cam->target[i] = target[i];
     cam->eye[i] = target[i] - dist * f[i];

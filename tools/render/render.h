@@ -66,9 +66,11 @@ firas_status_t rnd_is_planar(const firas_scenario_t *sc,
  * The default camera for sc at width x height pixels: a planar arm seen
  * perpendicular to its plane (x right, z up when the plane is vertical;
  * from above when it is horizontal), a spatial arm in three-quarter view
- * (azimuth -45 deg, elevation 30 deg); framing the arm's reach at q0 (cut
- * a little under the floor), the objects and the plan's goals with a 5 %
- * margin, 40 deg vertical field of view.
+ * (azimuth -45 deg, elevation 30 deg); framing the arm at q0, the
+ * objects and the plan's goals and path points, grown by half the arm's
+ * reach (in its plane for a planar arm; never beyond the reach around the
+ * base, at most a tenth of it under the floor), with a 5 % margin, 40 deg
+ * vertical field of view.
  * @param model  built from sc (borrowed)
  * @param cam    receives the camera (untouched on error)
  * Allocates (a firas_data_t, freed before it returns).
@@ -197,6 +199,30 @@ int rnd_text(unsigned char *rgb, int width, int height, int x, int y,
 
 /** Width in pixels of text drawn at `scale` (a value, not a status). */
 int rnd_text_width(const char *text, int scale);
+
+/** The overlay's font scale for a width x height frame: 1 up to 540 px
+ *  high, then the height / 360 rounded (2 at 720, 3 at 1080, 4 at 1440),
+ *  so that the text keeps its size on the page (a value, not a status). */
+int rnd_text_scale(int width, int height);
+
+/** What a frame draws, for its legend (1: drawn). The arm, the tool point
+ *  and the tool path always are. */
+typedef struct {
+  int goal, psps, objects, active, via;
+} rnd_legend_t;
+
+/** Frames less high than this get no legend (it would hide the scene). */
+#define RND_LEGEND_MIN_HEIGHT 360
+
+/**
+ * Draws the legend into a finished top-down RGB frame (bottom left: one
+ * swatch and name per kind of thing `what` says is drawn) and, when there
+ * are PSPs and objects, the PSPs' colour scale (bottom right:
+ * rnd_psp_colour from clearance / influence 0 to 1). Text at
+ * rnd_text_scale; nothing when height < RND_LEGEND_MIN_HEIGHT or a
+ * pointer is NULL. No allocation; cannot fail.
+ */
+void rnd_legend(unsigned char *rgb, int width, int height, const rnd_legend_t *what);
 
 /**
  * Writes a top-down RGB image (width x height, 3 bytes a pixel) as an

@@ -403,7 +403,7 @@ static void square(double x, double y, double r)
 
 static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
 {
-  int scale = s->w >= 640 ? 2 : 1;
+  int scale = rnd_text_scale(s->w, s->h);
   char l1[160], l2[200], dist[32], clear[40];
   snprintf(l1, sizeof l1, "%.40s  T = %.3f S", s->sc.name, f->utime * 1e-6);
   if (f->have_status)
@@ -519,6 +519,31 @@ static void draw_arm(const rnd_scene_t *s)
                  (double[3]){1.2 * j->radius, 1.2 * j->radius, 1.2 * j->radius},
                  s->sphere_list);
   }
+}
+
+/* The tool: a thin steel rod from the last link's tip to the tool point
+ * (the point the goal attracts; its marker is drawn on top). */
+static void draw_tool(const rnd_scene_t *s)
+{
+  int n = s->sc.num_joints - 1;
+  const firas_joint_spec_t *j = &s->sc.joints[n];
+  double d[3] = {s->sc.tool[0] - j->tip[0], s->sc.tool[1] - j->tip[1],
+                 s->sc.tool[2] - j->tip[2]};
+  double L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(L > 1e-6))
+    return;
+  double R[9], p[3], mid[3], r = 0.4 * j->radius;
+  firas_link_pose(s->model, s->data, n, R, p);
+  for (int i = 0; i < 3; i++) {
+    double m = j->tip[i] + d[i] / 2;
+    d[i] /= L;
+    mid[i] = m;
+  }
+  double mid_w[3];
+  for (int i = 0; i < 3; i++)
+    mid_w[i] = p[i] + R[3 * i] * mid[0] + R[3 * i + 1] * mid[1] + R[3 * i + 2] * mid[2];
+  glColor3ub(150, 154, 160);
+  call_along(R, mid_w, d, (double[3]){r, r, L / 2}, s->cylinder_list);
 }
 
 /* Translucent: hollow objects, then envelopes; blended, no depth writes. */
@@ -699,6 +724,7 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
   glEnable(GL_LIGHTING);
   draw_objects(s, f, s->objects_list, 0);
   draw_arm(s);
+  draw_tool(s);
   draw_translucent(s, f);
   glDisable(GL_DEPTH_TEST); /* on top: trail, PSPs, markers */
   draw_trail(s);
@@ -709,6 +735,12 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
     return FIRAS_ERR_IO;
   read_back(s);
   overlay(s, f);
+  rnd_legend(s->rgb, s->w, s->h,
+             &(rnd_legend_t){.goal = f->have_goal,
+                             .psps = (f->psps ? f->num_psps : s->sc.num_psps) > 0,
+                             .objects = s->num_objects > 0,
+                             .active = f->active && f->num_active > 0,
+                             .via = f->via && f->num_via > 0});
   *rgb = s->rgb;
   return FIRAS_OK;
 }
