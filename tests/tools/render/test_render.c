@@ -333,9 +333,59 @@ int firas_test_args(int argc, char **argv, const char **only_case)
   return 2;
 }
 
+/* Magenta (the tool point's colour) pixels in the w x h box at (x0, y0). */
+static int tool_colour_in(const unsigned char *rgb, int w, int h, int x0, int y0, int bw, int bh)
+{
+  int n = 0;
+  for (int y = y0; y < y0 + bh; y++)
+    for (int x = x0; x < x0 + bw; x++)
+      n += pixel_is(rgb, w, h, x, y, RND_TOOL_RGB);
+  return n;
+}
+
+/* The legend (bottom left: a tool-point swatch among its entries) and the
+ * clearance scale (bottom right: rnd_psp_colour at 0.5) on a frame large
+ * enough; neither on a small one; the font scales with the height. */
+START_TEST(legend_and_scale)
+{
+  ck_assert_int_eq(rnd_text_scale(320, 240), 1);
+  ck_assert_int_eq(rnd_text_scale(960, 720), 2);
+  ck_assert_int_eq(rnd_text_scale(1920, 1440), 4);
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  load(FIRAS_SCENARIO_DIR "/obstacle.json", &sc, &m);
+  ck_assert_int_gt(sc.num_objects, 0);
+  float mid[3];
+  rnd_psp_colour(1, 0.5, mid);
+  for (int big = 0; big < 2; big++) {
+    const int w = big ? 960 : 320, h = big ? 720 : 240;
+    rnd_camera_t cam;
+    ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+    rnd_scene_t *s;
+    char err[256];
+    ck_assert_msg(rnd_scene_create(&sc, &cam, w, h, 0, &s, err, sizeof err) == FIRAS_OK, "%s", err);
+    rnd_frame_t f = {.k = 0, .utime = 0, .num_joints = sc.num_joints, .q = sc.q0};
+    const unsigned char *rgb;
+    ck_assert_int_eq(rnd_scene_render(s, &f, &rgb), FIRAS_OK);
+    int swatch = tool_colour_in(rgb, w, h, 0, h - 120, 40, 120);
+    int scale = count_colour(rgb, w, h, (int)lroundf(255 * mid[0]), (int)lroundf(255 * mid[1]),
+                             (int)lroundf(255 * mid[2]));
+    if (big) {
+      ck_assert_msg(swatch >= 49, "legend: %d tool-coloured pixels bottom left", swatch);
+      ck_assert_msg(scale >= 14, "clearance scale: %d pixels of its middle colour", scale);
+    } else {
+      ck_assert_int_eq(swatch, 0);
+    }
+    rnd_scene_destroy(s);
+  }
+  firas_model_destroy(m);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"render", "unit", 60, NULL, NULL,
      {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text),
-      FIRAS_TEST(moving_objects_drawn_where_they_are), FIRAS_TEST(via_points_and_active_set)}},
+      FIRAS_TEST(moving_objects_drawn_where_they_are), FIRAS_TEST(via_points_and_active_set),
+      FIRAS_TEST(legend_and_scale)}},
     {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
     {NULL}};
