@@ -14,8 +14,11 @@ Every number is read from a fresh run: summary.json and firas-summary
 --series (tools/metrics.c, from the log; tools/plot/firaslog.py). Scenarios
 are written here as files, and read (also back) only through the C loader
 (firas-scenario-check --json, tools/plot/firasc.py). PNGs go to
-docs/figures/. Run it through ./firas results (it sets up build/venv).
-  --only 1,3   draw only these figures (docs/results.md is then left alone)
+docs/figures/, with a PDF of each (vector: for a paper). Run it through
+./firas results (it sets up build/venv).
+  --only 1,3      draw only these figures (docs/results.md is then left alone)
+  --format LIST   the files of each figure (default png,pdf; also svg)
+  --dpi N         the PNGs' resolution (default 200: large enough to print)
 """
 import argparse
 import json
@@ -27,6 +30,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
 
+import drawing  # noqa: E402
 import figures  # noqa: E402
 import firasc  # noqa: E402
 import firaslog  # noqa: E402
@@ -220,7 +224,15 @@ def main():
     ap = argparse.ArgumentParser(description="rerun the paper's figures")
     ap.add_argument("--only", help="comma-separated figure numbers (1-5); "
                     "docs/results.md is not rewritten")
+    ap.add_argument("--format", default="png,pdf",
+                    help="comma-separated: png, pdf, svg (default png,pdf)")
+    ap.add_argument("--dpi", type=int, default=200,
+                    help="PNG resolution, dots per inch (default 200)")
     a = ap.parse_args()
+    try:
+        drawing.set_output(drawing.parse_formats(a.format), a.dpi)
+    except ValueError as e:
+        sys.exit(f"results: --format/--dpi: {e}")
     draw = {1, 2, 3, 4, 5}
     if a.only:
         try:

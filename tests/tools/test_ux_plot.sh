@@ -20,4 +20,24 @@ for p in trajectory distance_speed joints torques clearance mission; do
   test -s "$out/plots/$p.png" || fail "no $p.png"
 done
 [ "$(count_pngs "$out/plots")" = 6 ] || fail "expected 6 PNGs"
+# For a paper: PDF and SVG beside a PNG at a chosen resolution.
+"$root/firas" plot --format png,pdf,svg --dpi 200 --out "$out/paper" "$out/run/run.lcmlog" >"$out/paper.txt" 2>&1 ||
+  { cat "$out/paper.txt"; fail "./firas plot --format png,pdf,svg failed"; }
+for p in trajectory distance_speed joints torques clearance mission; do
+  head -c 5 "$out/paper/$p.pdf" | grep -q '^%PDF-' || fail "$p.pdf is not a PDF"
+  grep -q '<svg' "$out/paper/$p.svg" || fail "$p.svg is not an SVG"
+done
+# PNG width in pixels (IHDR, bytes 17-20) scales with --dpi: 200 against 100.
+width() { od -An -tu1 -j16 -N4 "$1" | awk '{print $1*16777216+$2*65536+$3*256+$4}'; }
+w1=$(width "$out/plots/joints.png") w2=$(width "$out/paper/joints.png")
+echo "joints.png: $w1 px wide at 100 dpi, $w2 px at 200 dpi"
+[ "$w2" -eq $((2 * w1)) ] || fail "--dpi 200 did not double the PNG's width ($w1 -> $w2)"
+for bad in "--format gif" "--dpi 0"; do
+  st=0
+  # shellcheck disable=SC2086
+  "$root/firas" plot $bad --out "$out/bad" "$out/run/run.lcmlog" >"$out/bad.txt" 2>&1 || st=$?
+  cat "$out/bad.txt"
+  [ "$st" = 2 ] && [ "$(wc -l <"$out/bad.txt")" = 1 ] && grep -q -- "${bad%% *}" "$out/bad.txt" ||
+    fail "plot $bad: expected one line naming ${bad%% *} and exit 2, got status $st"
+done
 echo "ok"

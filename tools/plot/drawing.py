@@ -1,4 +1,6 @@
 """Drawing pieces shared by the plot tool and the paper's figures."""
+import os
+
 import matplotlib
 
 matplotlib.use("Agg")  # files only: no display needed
@@ -78,6 +80,16 @@ def draw_arm(ax, run, i, view, colour=ARM_COLOUR, alpha=1.0, lw=None, label=None
                 solid_capstyle="round", label=label if k == 0 else None)
         if joints:
             ax.plot([ua], [va], "o", color="white", mec=colour, ms=3, alpha=alpha)
+    # The tool, from the last link's tip to the tool point (the point the
+    # goal attracts): without it the arm looks short of its goal.
+    if len(run.links[i]):
+        ua, va = view.project(run.links[i][-1][3:])
+        ut, vt = view.project(run.tool[i])
+        ax.plot([ua, ut], [va, vt], color=colour, alpha=alpha,
+                lw=max(1.0, 0.5 * (lw if lw is not None else 120 * run.arm.radius[-1])),
+                solid_capstyle="butt")
+        if joints:
+            ax.plot([ut], [vt], "o", color=colour, ms=3.5, alpha=alpha)
     return run.tool[i]
 
 
@@ -104,7 +116,45 @@ def new_figure(ncols=1, size=(6.4, 4.8)):
     return fig, list(axes[0])
 
 
-def save(fig, path, dpi=100):
+# What save() writes: one file per format, PNG at `dpi` (PDF and SVG are
+# vector; dpi only sizes what they embed). set_output() changes it.
+FORMATS = ("png", "pdf", "svg")
+OUTPUT = {"formats": ("png",), "dpi": None}  # dpi None: each figure's own
+
+
+def parse_formats(text):
+    """'png,pdf' -> ('png', 'pdf'); ValueError naming what was expected."""
+    fmts = tuple(f.strip().lower() for f in text.split(",") if f.strip())
+    bad = [f for f in fmts if f not in FORMATS]
+    if not fmts or bad:
+        raise ValueError(f"expected a comma-separated list of {', '.join(FORMATS)}, "
+                         f"got '{text}'")
+    return fmts
+
+
+def set_output(formats=None, dpi=None):
+    """The formats and PNG resolution (dots per inch, 10 to 1200) of every
+    save() after it; None keeps the current one."""
+    if formats is not None:
+        OUTPUT["formats"] = parse_formats(",".join(formats))
+    if dpi is not None:
+        if not 10 <= dpi <= 1200:
+            raise ValueError(f"expected a dpi from 10 to 1200, got {dpi}")
+        OUTPUT["dpi"] = dpi
+
+
+def save(fig, path, dpi=None):
+    """Writes fig as path's stem in every format of OUTPUT (path's own
+    extension is replaced); dpi: this figure's default when set_output was
+    not given one. Returns the paths written."""
     fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
+    stem = os.path.splitext(path)[0]
+    out = []
+    for fmt in OUTPUT["formats"]:
+        p = f"{stem}.{fmt}"
+        # metadata: no date in PDF or SVG, so a figure drawn again is the same file
+        meta = {"Date": None} if fmt in ("pdf", "svg") else {}
+        fig.savefig(p, dpi=OUTPUT["dpi"] or dpi or 100, metadata=meta)
+        out.append(p)
     plt.close(fig)
+    return out

@@ -10,7 +10,7 @@ import firaslog
 from drawing import (draw_arm, draw_goals, draw_objects, new_figure, save, setup_axes,
                      tool_path, workspace_bounds)
 
-DPI = 80  # the figures are committed: keep them small
+DPI = 80  # when set_output gives none (tools/results.py gives 200)
 
 
 def run_figures(run):

@@ -14,6 +14,9 @@ Writes into DIR (default: the log's folder/plots):
                       MISSION_STATUS: each op's span, state and typed reason;
                       each ACTION's start from ACTION_STATUS, replans marked),
                       over the distance to the goal
+--format png,pdf,svg writes each plot in each of these formats (default png;
+PDF and SVG are vector, for a paper), --dpi N the PNGs' resolution (default
+100).
 Exit: 0 written, 2 bad input (one line)."""
 import argparse
 import os
@@ -22,8 +25,10 @@ import sys
 import numpy as np
 
 import firaslog
+from drawing import OUTPUT
 from drawing import (ARM_COLOUR, draw_arm, draw_goals, draw_objects, new_figure,
-                     save, setup_axes, tool_path, workspace_bounds)
+                     parse_formats, save, set_output, setup_axes, tool_path,
+                     workspace_bounds)
 
 
 def plot_trajectory(run, path):
@@ -227,7 +232,18 @@ def main(argv=None):
     ap.add_argument("--out", help="folder for the PNGs (default: LOG's folder/plots)")
     ap.add_argument("--prefix", default="", help="channel prefix of the run")
     ap.add_argument("--scenario", help="scenario file, for logs without a SCENARIO message")
+    ap.add_argument("--format", default="png", metavar="png,pdf,svg",
+                    help="the formats to write, comma-separated (default png)")
+    ap.add_argument("--dpi", type=int, default=100,
+                    help="PNG resolution, dots per inch (default 100)")
     a = ap.parse_args(argv)
+    for flag, apply in (("--format", lambda: set_output(formats=parse_formats(a.format))),
+                        ("--dpi", lambda: set_output(dpi=a.dpi))):
+        try:
+            apply()
+        except ValueError as e:
+            print(f"firas plot: {flag}: {e}", file=sys.stderr)
+            return 2
     out = a.out or os.path.join(os.path.dirname(os.path.abspath(a.log)), "plots")
     try:
         run = firaslog.load(a.log, a.prefix, a.scenario)
@@ -241,7 +257,8 @@ def main(argv=None):
     os.makedirs(out, exist_ok=True)
     for name, fn in PLOTS:
         fn(run, os.path.join(out, name))
-    print(f"plots: {len(PLOTS)} PNGs in {out} ({len(run.t)} states, "
+    kinds = "/".join(f.upper() for f in OUTPUT["formats"])
+    print(f"plots: {len(PLOTS)} {kinds} plots in {out} ({len(run.t)} states, "
           f"{run.t[-1]:.3f} s sim; scenario from {run.scenario_source}; "
           f"kinematics within {fk:.1e} m of EXEC_STATUS)")
     return 0
