@@ -31,6 +31,11 @@ if(TARGET firas_lcmtypes_jar)
             ${CMAKE_SOURCE_DIR}/lcmtypes)
 endif()
 
+# docs/scripting.md: the Python example following a real run over LCM.
+add_test(NAME ux.scripting
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_scripting.sh ${CMAKE_BINARY_DIR} ${ux_scenario})
+set_tests_properties(ux.scripting PROPERTIES TIMEOUT 200)
+
 # ./firas run --set KEY=VALUE: what ran, from the log.
 add_test(NAME ux.set
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_ux_set.sh ${CMAKE_BINARY_DIR} ${ux_scenario})
