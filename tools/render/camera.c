@@ -129,10 +129,11 @@ static double arm_reach(const firas_scenario_t *sc)
 enum { MAXP = 512 }; /* points to frame, at most */
 
 /* The scene's points at q0 (d holds its fk): the base, every link's origin
- * and tip, the tool, each object primitive's bounding sphere (6 points),
- * every op's goal and path points. Returns how many. */
+ * and tip, the tool, every op's goal and path points (*moving: how many
+ * so far, where the arm goes), then each object primitive's bounding
+ * sphere (6 points). Returns how many. */
 static int scene_points(const firas_scenario_t *sc, const firas_model_t *model,
-                        const firas_data_t *d, double pts[MAXP][3])
+                        const firas_data_t *d, double pts[MAXP][3], int *moving)
 {
   int np = 0;
   double R[9];
@@ -142,6 +143,13 @@ static int scene_points(const firas_scenario_t *sc, const firas_model_t *model,
   }
   if (np < MAXP)
     firas_tool(model, d, pts[np++], NULL);
+  for (int i = 0; i < sc->num_ops; i++) {
+    if (np < MAXP)
+      memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+    for (int k = 0; k < sc->plan[i].num_path && np < MAXP; k++)
+      memcpy(pts[np++], sc->plan[i].path[k], sizeof pts[0]);
+  }
+  *moving = np;
   for (int o = 0; o < sc->num_objects; o++) {
     const firas_object_spec_t *ob = &sc->objects[o];
     for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP; i++) {
@@ -153,35 +161,41 @@ static int scene_points(const firas_scenario_t *sc, const firas_model_t *model,
       }
     }
   }
-  for (int i = 0; i < sc->num_ops; i++) {
-    if (np < MAXP)
-      memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
-    for (int k = 0; k < sc->plan[i].num_path && np < MAXP; k++)
-      memcpy(pts[np++], sc->plan[i].path[k], sizeof pts[0]);
-  }
   return np;
 }
 
-/* The box to frame: the scene's points grown by half the arm's
- * reach on every side (where the arm goes between them; in its plane only
- * for a planar arm, axis non-NULL), the growth never beyond the reach
- * around the base nor more than a tenth of it under the floor. Its 8
- * corners into box[8][3]. */
-static void frame_box(const double pts[][3], int np, const double base[3],
-                      double reach, const double *axis, double box[8][3])
+/* What to frame: each of the scene's points, and each of the first
+ * `moving` (the arm's and the goals') moved by half the arm's reach along
+ * every world axis (in its plane only for a planar arm,
+ * axis non-NULL) for where the arm goes between them, the moves never
+ * beyond the reach around the base nor more than a tenth of it under the
+ * floor. Into out (7 np at most); returns how many. */
+static int frame_cloud(const double pts[][3], int np, int moving, const double base[3],
+                       double reach, const double *axis, double (*out)[3])
 {
   double lo0[3] = {1e300, 1e300, 1e300}, hi0[3] = {-1e300, -1e300, -1e300}, lo[3], hi[3];
   for (int k = 0; k < np; k++)
     grow(lo0, hi0, pts[k], 0);
   for (int i = 0; i < 3; i++) {
-    double m = 0.5 * reach * (axis ? 1 - fabs(axis[i]) : 1);
-    lo[i] = fmax(lo0[i] - m, fmin(lo0[i], base[i] - reach));
-    hi[i] = fmin(hi0[i] + m, fmax(hi0[i], base[i] + reach));
+    lo[i] = fmin(lo0[i], base[i] - reach);
+    hi[i] = fmax(hi0[i], base[i] + reach);
   }
   lo[2] = fmax(lo[2], fmin(lo0[2], fmin(0.0, base[2]) - 0.1 * reach));
-  for (int c = 0; c < 8; c++)
-    for (int i = 0; i < 3; i++)
-      box[c][i] = c & (1 << i) ? hi[i] : lo[i];
+  int n = 0;
+  for (int k = 0; k < np; k++) {
+    memcpy(out[n++], pts[k], sizeof out[0]);
+    for (int i = 0; k < moving && i < 3; i++) {
+      double m = 0.5 * reach * (axis ? 1 - fabs(axis[i]) : 1);
+      if (!(m > 1e-9))
+        continue;
+      for (int sg = -1; sg <= 1; sg += 2) {
+        memcpy(out[n], pts[k], sizeof out[0]);
+        out[n][i] = fmin(hi[i], fmax(lo[i], pts[k][i] + sg * m));
+        n++;
+      }
+    }
+  }
+  return n;
 }
 
 /* Viewing direction and up hint: perpendicular to a planar arm's plane
@@ -238,10 +252,10 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   if (firas_data_create(model, &d) != FIRAS_OK)
     return FIRAS_ERR_NOMEM;
   double pts[MAXP][3];
-  int np = 0;
+  int np = 0, moving = 0;
   firas_status_t st = firas_fk(model, d, sc->q0);
   if (st == FIRAS_OK)
-    np = scene_points(sc, model, d, pts);
+    np = scene_points(sc, model, d, pts, &moving);
   firas_data_destroy(d);
   if (st != FIRAS_OK)
     return st;
@@ -250,15 +264,20 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   int planar;
   if ((st = rnd_is_planar(sc, model, &planar, axis)) != FIRAS_OK)
     return st;
-  double box[8][3];
-  frame_box((const double(*)[3])pts, np, base, reach, planar ? axis : NULL, box);
-  double target[3];
+  double(*cloud)[3] = malloc(7 * (size_t)np * sizeof *cloud);
+  if (!cloud)
+    return FIRAS_ERR_NOMEM;
+  int nc = frame_cloud((const double(*)[3])pts, np, moving, base, reach, planar ? axis : NULL, cloud);
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, target[3];
+  for (int k = 0; k < nc; k++)
+    grow(lo, hi, cloud[k], 0);
   for (int i = 0; i < 3; i++)
-    target[i] = (box[0][i] + box[7][i]) / 2;
+    target[i] = (lo[i] + hi[i]) / 2;
   double fwd[3], up_hint[3], f[3], u[3], r[3];
   view_direction(planar, axis, fwd, up_hint);
   orient(f, u, r, fwd, up_hint);
-  double dist = fit_distance((const double(*)[3])box, 8, target, f, u, r, width, height);
+  double dist = fit_distance((const double(*)[3])cloud, nc, target, f, u, r, width, height);
+  free(cloud);
   for (int i = 0; i < 3; i++) {
     cam->target[i] = target[i];
     cam->eye[i] = target[i] - dist * f[i];

@@ -66,11 +66,12 @@ firas_status_t rnd_is_planar(const firas_scenario_t *sc,
  * The default camera for sc at width x height pixels: a planar arm seen
  * perpendicular to its plane (x right, z up when the plane is vertical;
  * from above when it is horizontal), a spatial arm in three-quarter view
- * (azimuth -45 deg, elevation 30 deg); framing the arm at q0, the
- * objects and the plan's goals and path points, grown by half the arm's
- * reach (in its plane for a planar arm; never beyond the reach around the
- * base, at most a tenth of it under the floor), with a 5 % margin, 40 deg
- * vertical field of view.
+ * (azimuth -45 deg, elevation 30 deg); framing the arm at q0 and the
+ * plan's goals and path points, each also moved by half the arm's reach
+ * along every world axis (in its plane for a planar arm; never beyond the
+ * reach around the base, at most a tenth of it under the floor), and the
+ * objects, with a 5 % margin, 40 deg vertical field of view. Allocates
+ * (and frees) its working points.
  * @param model  built from sc (borrowed)
  * @param cam    receives the camera (untouched on error)
  * Allocates (a firas_data_t, freed before it returns).

@@ -333,6 +333,55 @@ int firas_test_args(int argc, char **argv, const char **only_case)
   return 2;
 }
 
+/* The default view frames the arm: at q0 every joint, link tip and the
+ * tool, and every goal, are inside the frame, and the arm spans at least
+ * this much of the frame's height or width (framing the whole reach, as it
+ * did, gave theta4 37 %, ram 17 %; theta4_enclosure, framed by its
+ * enclosure, 33 % either way). */
+START_TEST(framing)
+{
+  static const char *const names[] = {"theta4.json", "ram.json", "theta4_enclosure.json"};
+  static const double least[] = {0.45, 0.25, 0.30};
+  for (int n = 0; n < 3; n++) {
+    static firas_scenario_t sc;
+    firas_model_t *m;
+    firas_data_t *d;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", FIRAS_SCENARIO_DIR, names[n]);
+    load(path, &sc, &m);
+    ck_assert_int_eq(firas_data_create(m, &d), FIRAS_OK);
+    ck_assert_int_eq(firas_fk(m, d, sc.q0), FIRAS_OK);
+    const int w = 960, h = 720;
+    rnd_camera_t cam;
+    ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+    double pts[2 * FIRAS_MAX_JOINTS + 1 + FIRAS_MAX_PLAN][3], R[9];
+    int np = 0;
+    for (int i = 0; i < sc.num_joints; i++) {
+      firas_link_pose(m, d, i, R, pts[np++]);
+      firas_point_position(m, d, i, sc.joints[i].tip, pts[np++]);
+    }
+    firas_tool(m, d, pts[np++], NULL);
+    int arm = np;
+    for (int i = 0; i < sc.num_ops; i++)
+      memcpy(pts[np++], sc.plan[i].goal, sizeof pts[0]);
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (int k = 0; k < np; k++) {
+      double px, py;
+      ck_assert(rnd_project(&cam, w, h, pts[k], &px, &py));
+      ck_assert_msg(px >= 0 && px < w && py >= 0 && py < h, "%s: point %d at (%.0f, %.0f)",
+                    names[n], k, px, py);
+      if (k < arm)
+        x0 = fmin(x0, px), x1 = fmax(x1, px), y0 = fmin(y0, py), y1 = fmax(y1, py);
+    }
+    double span = fmax((x1 - x0) / w, (y1 - y0) / h);
+    ck_assert_msg(span >= least[n], "%s: the arm spans %.0f%% of the frame, less than %.0f%%",
+                  names[n], 100 * span, 100 * least[n]);
+    firas_data_destroy(d);
+    firas_model_destroy(m);
+  }
+}
+END_TEST
+
 /* Magenta (the tool point's colour) pixels in the w x h box at (x0, y0). */
 static int tool_colour_in(const unsigned char *rgb, int w, int h, int x0, int y0, int bw, int bh)
 {
@@ -386,6 +435,6 @@ const firas_tcase_t firas_tcases[] = {
     {"render", "unit", 60, NULL, NULL,
      {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text),
       FIRAS_TEST(moving_objects_drawn_where_they_are), FIRAS_TEST(via_points_and_active_set),
-      FIRAS_TEST(legend_and_scale)}},
+      FIRAS_TEST(legend_and_scale), FIRAS_TEST(framing)}},
     {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
     {NULL}};
