@@ -401,6 +401,16 @@ static void square(double x, double y, double r)
   glEnd();
 }
 
+/* Pixel sizes of the markers and lines drawn on top, scaled with the frame
+ * as its text is (x1 up to about 720 px high, then half the text's
+ * scale: x2 at 1440), so that a
+ * frame rendered large for print keeps them in proportion. */
+static double px_scale(const rnd_scene_t *s)
+{
+  int t = rnd_text_scale(s->w, s->h);
+  return t > 2 ? t / 2.0 : 1.0;
+}
+
 static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
 {
   int scale = rnd_text_scale(s->w, s->h);
@@ -566,7 +576,7 @@ static void draw_trail(const rnd_scene_t *s)
 {
   if (s->trail_n <= 1)
     return;
-  glLineWidth(2);
+  glLineWidth((GLfloat)(2 * px_scale(s)));
   glColor3ub(240, 130, 20);
   glBegin(GL_LINE_STRIP);
   for (int i = 0; i < s->trail_n; i++)
@@ -594,7 +604,7 @@ static void draw_psps(const rnd_scene_t *s, const rnd_frame_t *f)
   const firas_psp_spec_t *psps = f->psps ? f->psps : s->sc.psps;
   int num_psps = f->psps ? f->num_psps : s->sc.num_psps;
   for (int pass = 0; pass < 2; pass++) {
-    glPointSize(pass ? 5 : 8);
+    glPointSize((GLfloat)((pass ? 5 : 8) * px_scale(s)));
     glBegin(GL_POINTS);
     for (int i = 0; i < num_psps; i++) {
       int link = psps[i].link;
@@ -639,7 +649,8 @@ static int prim_rect(const rnd_scene_t *s, const firas_prim_spec_t *p, double r[
  * via-points joined in order (pixel space, under the goal and tool). */
 static void draw_plan(const rnd_scene_t *s, const rnd_frame_t *f)
 {
-  glLineWidth(2);
+  const double k = px_scale(s);
+  glLineWidth((GLfloat)(2 * k));
   glColor3ub(RND_ACTIVE_RGB);
   for (int i = 0; f->active && i < f->num_active; i++) {
     int o = f->active[i];
@@ -664,7 +675,7 @@ static void draw_plan(const rnd_scene_t *s, const rnd_frame_t *f)
   glEnd();
   for (int i = 0; f->via && i < f->num_via; i++)
     if (rnd_project(&s->cam, s->w, s->h, f->via[i], &px, &py))
-      square(px, py, RND_VIA_MARKER_PX);
+      square(px, py, RND_VIA_MARKER_PX * k);
 }
 
 /* Pixel-space markers: goal, then the tool (on top of everything). */
@@ -676,18 +687,18 @@ static void draw_markers(const rnd_scene_t *s, const rnd_frame_t *f, const doubl
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   draw_plan(s, f);
-  double px, py;
+  double px, py, k = px_scale(s);
   if (f->have_goal && rnd_project(&s->cam, s->w, s->h, f->goal, &px, &py)) {
     glColor3ub(20, 20, 20);
-    square(px, py, RND_GOAL_MARKER_PX + 2);
+    square(px, py, (RND_GOAL_MARKER_PX + 2) * k);
     glColor3ub(RND_GOAL_RGB);
-    square(px, py, RND_GOAL_MARKER_PX);
+    square(px, py, RND_GOAL_MARKER_PX * k);
   }
   if (rnd_project(&s->cam, s->w, s->h, tool, &px, &py)) {
     glColor3ub(20, 20, 20);
-    disc(px, py, RND_TOOL_MARKER_PX + 2);
+    disc(px, py, (RND_TOOL_MARKER_PX + 2) * k);
     glColor3ub(RND_TOOL_RGB);
-    disc(px, py, RND_TOOL_MARKER_PX);
+    disc(px, py, RND_TOOL_MARKER_PX * k);
   }
 }
 

@@ -431,10 +431,47 @@ START_TEST(legend_and_scale)
 }
 END_TEST
 
+/* The markers drawn on top grow with a frame rendered for print: the tool
+ * point's disc covers four times the pixels at 1920 x 1440 as at 960 x 720
+ * (twice the radius), as the text does. */
+START_TEST(markers_scale)
+{
+  static firas_scenario_t sc;
+  firas_model_t *m;
+  firas_data_t *d;
+  load(FIRAS_SCENARIO_DIR "/theta4.json", &sc, &m);
+  ck_assert_int_eq(firas_data_create(m, &d), FIRAS_OK);
+  ck_assert_int_eq(firas_fk(m, d, sc.q0), FIRAS_OK);
+  double tool[3];
+  firas_tool(m, d, tool, NULL);
+  int disc[2];
+  for (int big = 0; big < 2; big++) {
+    const int w = big ? 1920 : 960, h = big ? 1440 : 720;
+    rnd_camera_t cam;
+    ck_assert_int_eq(rnd_camera_default(&sc, m, w, h, &cam), FIRAS_OK);
+    rnd_scene_t *s;
+    char err[256];
+    ck_assert_msg(rnd_scene_create(&sc, &cam, w, h, 0, &s, err, sizeof err) == FIRAS_OK, "%s", err);
+    rnd_frame_t f = {.k = 0, .utime = 0, .num_joints = sc.num_joints, .q = sc.q0};
+    const unsigned char *rgb;
+    ck_assert_int_eq(rnd_scene_render(s, &f, &rgb), FIRAS_OK);
+    double px, py;
+    ck_assert(rnd_project(&cam, w, h, tool, &px, &py));
+    int r = 4 * RND_TOOL_MARKER_PX * (big + 1);
+    disc[big] = tool_colour_in(rgb, w, h, (int)px - r, (int)py - r, 2 * r, 2 * r);
+    rnd_scene_destroy(s);
+  }
+  ck_assert_msg(disc[1] > 3 * disc[0] && disc[1] < 5 * disc[0],
+                "tool disc: %d pixels at 960 x 720, %d at 1920 x 1440", disc[0], disc[1]);
+  firas_data_destroy(d);
+  firas_model_destroy(m);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"render", "unit", 60, NULL, NULL,
      {FIRAS_TEST(schedule), FIRAS_TEST(planar_detection), FIRAS_TEST(default_camera), FIRAS_TEST(camera_key), FIRAS_TEST(text),
       FIRAS_TEST(moving_objects_drawn_where_they_are), FIRAS_TEST(via_points_and_active_set),
-      FIRAS_TEST(legend_and_scale), FIRAS_TEST(framing)}},
+      FIRAS_TEST(legend_and_scale), FIRAS_TEST(framing), FIRAS_TEST(markers_scale)}},
     {"render", "pixels", 60, NULL, NULL, {FIRAS_TEST(tool_and_goal_pixels)}},
     {NULL}};
