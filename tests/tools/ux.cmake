@@ -39,3 +39,13 @@ add_test(NAME ux.repeat
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_ux_repeat.sh ${CMAKE_BINARY_DIR}
           ${ux_scenario} 500)
 set_tests_properties(ux.repeat PROPERTIES TIMEOUT 240)
+
+# docs/scripting.md: the Python example following a real run over LCM.
+add_test(NAME ux.scripting
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_scripting.sh ${CMAKE_BINARY_DIR} ${ux_scenario})
+set_tests_properties(ux.scripting PROPERTIES TIMEOUT 200)
+
+# ./firas run --set KEY=VALUE: what ran, from the log.
+add_test(NAME ux.set
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_ux_set.sh ${CMAKE_BINARY_DIR} ${ux_scenario})
+set_tests_properties(ux.set PROPERTIES TIMEOUT 180)

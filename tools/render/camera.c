@@ -128,39 +128,31 @@ static double arm_reach(const firas_scenario_t *sc)
 
 enum { MAXP = 512 }; /* points to frame, at most */
 
-/* Points to frame: the reach (a disc in the arm's plane, else a sphere)
- * clipped a little under the floor, the objects, the goals. Returns how
- * many. */
-static int frame_points(const firas_scenario_t *sc, const double base[3], double reach,
-                        int planar, const double axis[3], double pts[MAXP][3])
+/* The scene's points at q0 (d holds its fk): the base, every link's origin
+ * and tip, the tool, every op's goal and path points (*moving: how many
+ * so far, where the arm goes), then each object primitive's bounding
+ * sphere (6 points). Returns how many. */
+static int scene_points(const firas_scenario_t *sc, const firas_model_t *model,
+                        const firas_data_t *d, double pts[MAXP][3], int *moving)
 {
   int np = 0;
-  double floor_z = fmin(0.0, base[2]) - 0.15 * reach;
-  double e1[3], e2[3], z[3] = {0, 0, 1}, x[3] = {1, 0, 0};
-  if (planar) {
-    cross3(axis, fabs(axis[2]) < 0.9 ? z : x, e1);
-    normalize3(e1);
-    cross3(axis, e1, e2);
+  double R[9];
+  for (int i = 0; i < sc->num_joints && np + 2 <= MAXP; i++) {
+    firas_link_pose(model, d, i, R, pts[np++]);
+    firas_point_position(model, d, i, sc->joints[i].tip, pts[np++]);
   }
-  for (int k = 0; k < 72; k++)
-    for (int l = 0; l < (planar ? 1 : 5); l++) {
-      double th = k * 5 * DEG, ph = planar ? 0 : (-60 + 30 * l) * DEG;
-      double *p = pts[np++];
-      for (int i = 0; i < 3; i++)
-        p[i] = planar ? base[i] + reach * (cos(th) * e1[i] + sin(th) * e2[i])
-                      : base[i] + reach * (i == 0   ? cos(ph) * cos(th)
-                                           : i == 1 ? cos(ph) * sin(th)
-                                                    : sin(ph));
-      if (p[2] < floor_z)
-        p[2] = floor_z;
-    }
-  if (!planar) {
-    memcpy(pts[np], base, sizeof pts[np]);
-    pts[np++][2] += reach;
+  if (np < MAXP)
+    firas_tool(model, d, pts[np++], NULL);
+  for (int i = 0; i < sc->num_ops; i++) {
+    if (np < MAXP)
+      memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
+    for (int k = 0; k < sc->plan[i].num_path && np < MAXP; k++)
+      memcpy(pts[np++], sc->plan[i].path[k], sizeof pts[0]);
   }
+  *moving = np;
   for (int o = 0; o < sc->num_objects; o++) {
     const firas_object_spec_t *ob = &sc->objects[o];
-    for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP - FIRAS_MAX_PLAN; i++) {
+    for (int i = 0; i < ob->num_primitives && np + 6 <= MAXP; i++) {
       const firas_prim_spec_t *p = &ob->primitives[i];
       double r = norm3(p->size);
       for (int k = 0; k < 6; k++) {
@@ -169,9 +161,41 @@ static int frame_points(const firas_scenario_t *sc, const double base[3], double
       }
     }
   }
-  for (int i = 0; i < sc->num_ops; i++)
-    memcpy(pts[np++], sc->plan[i].goal, sizeof pts[0]);
   return np;
+}
+
+/* What to frame: each of the scene's points, and each of the first
+ * `moving` (the arm's and the goals') moved by half the arm's reach along
+ * every world axis (in its plane only for a planar arm,
+ * axis non-NULL) for where the arm goes between them, the moves never
+ * beyond the reach around the base nor more than a tenth of it under the
+ * floor. Into out (7 np at most); returns how many. */
+static int frame_cloud(const double pts[][3], int np, int moving, const double base[3],
+                       double reach, const double *axis, double (*out)[3])
+{
+  double lo0[3] = {1e300, 1e300, 1e300}, hi0[3] = {-1e300, -1e300, -1e300}, lo[3], hi[3];
+  for (int k = 0; k < np; k++)
+    grow(lo0, hi0, pts[k], 0);
+  for (int i = 0; i < 3; i++) {
+    lo[i] = fmin(lo0[i], base[i] - reach);
+    hi[i] = fmax(hi0[i], base[i] + reach);
+  }
+  lo[2] = fmax(lo[2], fmin(lo0[2], fmin(0.0, base[2]) - 0.1 * reach));
+  int n = 0;
+  for (int k = 0; k < np; k++) {
+    memcpy(out[n++], pts[k], sizeof out[0]);
+    for (int i = 0; k < moving && i < 3; i++) {
+      double m = 0.5 * reach * (axis ? 1 - fabs(axis[i]) : 1);
+      if (!(m > 1e-9))
+        continue;
+      for (int sg = -1; sg <= 1; sg += 2) {
+        memcpy(out[n], pts[k], sizeof out[0]);
+        out[n][i] = fmin(hi[i], fmax(lo[i], pts[k][i] + sg * m));
+        n++;
+      }
+    }
+  }
+  return n;
 }
 
 /* Viewing direction and up hint: perpendicular to a planar arm's plane
@@ -227,27 +251,33 @@ firas_status_t rnd_camera_default(const firas_scenario_t *sc,
   firas_data_t *d = NULL;
   if (firas_data_create(model, &d) != FIRAS_OK)
     return FIRAS_ERR_NOMEM;
-  double R[9], base[3];
+  double pts[MAXP][3];
+  int np = 0, moving = 0;
   firas_status_t st = firas_fk(model, d, sc->q0);
   if (st == FIRAS_OK)
-    st = firas_link_pose(model, d, 0, R, base);
+    np = scene_points(sc, model, d, pts, &moving);
   firas_data_destroy(d);
   if (st != FIRAS_OK)
     return st;
+  const double *base = pts[0]; /* joint 0's origin */
   double reach = arm_reach(sc), axis[3];
   int planar;
   if ((st = rnd_is_planar(sc, model, &planar, axis)) != FIRAS_OK)
     return st;
-  double pts[MAXP][3];
-  int np = frame_points(sc, base, reach, planar, axis, pts);
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (int k = 0; k < np; k++)
-    grow(lo, hi, pts[k], 0);
-  double target[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double(*cloud)[3] = malloc(7 * (size_t)np * sizeof *cloud);
+  if (!cloud)
+    return FIRAS_ERR_NOMEM;
+  int nc = frame_cloud((const double(*)[3])pts, np, moving, base, reach, planar ? axis : NULL, cloud);
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, target[3];
+  for (int k = 0; k < nc; k++)
+    grow(lo, hi, cloud[k], 0);
+  for (int i = 0; i < 3; i++)
+    target[i] = (lo[i] + hi[i]) / 2;
   double fwd[3], up_hint[3], f[3], u[3], r[3];
   view_direction(planar, axis, fwd, up_hint);
   orient(f, u, r, fwd, up_hint);
-  double dist = fit_distance((const double(*)[3])pts, np, target, f, u, r, width, height);
+  double dist = fit_distance((const double(*)[3])cloud, nc, target, f, u, r, width, height);
+  free(cloud);
   for (int i = 0; i < 3; i++) {
     cam->target[i] = target[i];
     cam->eye[i] = target[i] - dist * f[i];

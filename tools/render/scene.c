@@ -401,9 +401,19 @@ static void square(double x, double y, double r)
   glEnd();
 }
 
+/* Pixel sizes of the markers and lines drawn on top, scaled with the frame
+ * as its text is (x1 up to about 720 px high, then half the text's
+ * scale: x2 at 1440), so that a
+ * frame rendered large for print keeps them in proportion. */
+static double px_scale(const rnd_scene_t *s)
+{
+  int t = rnd_text_scale(s->w, s->h);
+  return t > 2 ? t / 2.0 : 1.0;
+}
+
 static void overlay(rnd_scene_t *s, const rnd_frame_t *f)
 {
-  int scale = s->w >= 640 ? 2 : 1;
+  int scale = rnd_text_scale(s->w, s->h);
   char l1[160], l2[200], dist[32], clear[40];
   snprintf(l1, sizeof l1, "%.40s  T = %.3f S", s->sc.name, f->utime * 1e-6);
   if (f->have_status)
@@ -521,6 +531,31 @@ static void draw_arm(const rnd_scene_t *s)
   }
 }
 
+/* The tool: a thin steel rod from the last link's tip to the tool point
+ * (the point the goal attracts; its marker is drawn on top). */
+static void draw_tool(const rnd_scene_t *s)
+{
+  int n = s->sc.num_joints - 1;
+  const firas_joint_spec_t *j = &s->sc.joints[n];
+  double d[3] = {s->sc.tool[0] - j->tip[0], s->sc.tool[1] - j->tip[1],
+                 s->sc.tool[2] - j->tip[2]};
+  double L = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(L > 1e-6))
+    return;
+  double R[9], p[3], mid[3], r = 0.4 * j->radius;
+  firas_link_pose(s->model, s->data, n, R, p);
+  for (int i = 0; i < 3; i++) {
+    double m = j->tip[i] + d[i] / 2;
+    d[i] /= L;
+    mid[i] = m;
+  }
+  double mid_w[3];
+  for (int i = 0; i < 3; i++)
+    mid_w[i] = p[i] + R[3 * i] * mid[0] + R[3 * i + 1] * mid[1] + R[3 * i + 2] * mid[2];
+  glColor3ub(150, 154, 160);
+  call_along(R, mid_w, d, (double[3]){r, r, L / 2}, s->cylinder_list);
+}
+
 /* Translucent: hollow objects, then envelopes; blended, no depth writes. */
 static void draw_translucent(const rnd_scene_t *s, const rnd_frame_t *f)
 {
@@ -541,7 +576,7 @@ static void draw_trail(const rnd_scene_t *s)
 {
   if (s->trail_n <= 1)
     return;
-  glLineWidth(2);
+  glLineWidth((GLfloat)(2 * px_scale(s)));
   glColor3ub(240, 130, 20);
   glBegin(GL_LINE_STRIP);
   for (int i = 0; i < s->trail_n; i++)
@@ -569,7 +604,7 @@ static void draw_psps(const rnd_scene_t *s, const rnd_frame_t *f)
   const firas_psp_spec_t *psps = f->psps ? f->psps : s->sc.psps;
   int num_psps = f->psps ? f->num_psps : s->sc.num_psps;
   for (int pass = 0; pass < 2; pass++) {
-    glPointSize(pass ? 5 : 8);
+    glPointSize((GLfloat)((pass ? 5 : 8) * px_scale(s)));
     glBegin(GL_POINTS);
     for (int i = 0; i < num_psps; i++) {
       int link = psps[i].link;
@@ -614,7 +649,8 @@ static int prim_rect(const rnd_scene_t *s, const firas_prim_spec_t *p, double r[
  * via-points joined in order (pixel space, under the goal and tool). */
 static void draw_plan(const rnd_scene_t *s, const rnd_frame_t *f)
 {
-  glLineWidth(2);
+  const double k = px_scale(s);
+  glLineWidth((GLfloat)(2 * k));
   glColor3ub(RND_ACTIVE_RGB);
   for (int i = 0; f->active && i < f->num_active; i++) {
     int o = f->active[i];
@@ -639,7 +675,7 @@ static void draw_plan(const rnd_scene_t *s, const rnd_frame_t *f)
   glEnd();
   for (int i = 0; f->via && i < f->num_via; i++)
     if (rnd_project(&s->cam, s->w, s->h, f->via[i], &px, &py))
-      square(px, py, RND_VIA_MARKER_PX);
+      square(px, py, RND_VIA_MARKER_PX * k);
 }
 
 /* Pixel-space markers: goal, then the tool (on top of everything). */
@@ -651,18 +687,18 @@ static void draw_markers(const rnd_scene_t *s, const rnd_frame_t *f, const doubl
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   draw_plan(s, f);
-  double px, py;
+  double px, py, k = px_scale(s);
   if (f->have_goal && rnd_project(&s->cam, s->w, s->h, f->goal, &px, &py)) {
     glColor3ub(20, 20, 20);
-    square(px, py, RND_GOAL_MARKER_PX + 2);
+    square(px, py, (RND_GOAL_MARKER_PX + 2) * k);
     glColor3ub(RND_GOAL_RGB);
-    square(px, py, RND_GOAL_MARKER_PX);
+    square(px, py, RND_GOAL_MARKER_PX * k);
   }
   if (rnd_project(&s->cam, s->w, s->h, tool, &px, &py)) {
     glColor3ub(20, 20, 20);
-    disc(px, py, RND_TOOL_MARKER_PX + 2);
+    disc(px, py, (RND_TOOL_MARKER_PX + 2) * k);
     glColor3ub(RND_TOOL_RGB);
-    disc(px, py, RND_TOOL_MARKER_PX);
+    disc(px, py, RND_TOOL_MARKER_PX * k);
   }
 }
 
@@ -699,6 +735,7 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
   glEnable(GL_LIGHTING);
   draw_objects(s, f, s->objects_list, 0);
   draw_arm(s);
+  draw_tool(s);
   draw_translucent(s, f);
   glDisable(GL_DEPTH_TEST); /* on top: trail, PSPs, markers */
   draw_trail(s);
@@ -709,6 +746,12 @@ firas_status_t rnd_scene_render(rnd_scene_t *s, const rnd_frame_t *f,
     return FIRAS_ERR_IO;
   read_back(s);
   overlay(s, f);
+  rnd_legend(s->rgb, s->w, s->h,
+             &(rnd_legend_t){.goal = f->have_goal,
+                             .psps = (f->psps ? f->num_psps : s->sc.num_psps) > 0,
+                             .objects = s->num_objects > 0,
+                             .active = f->active && f->num_active > 0,
+                             .via = f->via && f->num_via > 0});
   *rgb = s->rgb;
   return FIRAS_OK;
 }
