@@ -14,12 +14,12 @@ source "$(dirname "$0")/test_ux_lib.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 py=$build/venv/bin/python
 [ -x "$py" ] || fail "no $build/venv: run ./firas test (or ./firas plot) to create it"
-[ -f "$build/lcmpy/.stamp" ] || fail "no $build/lcmpy: run ./firas test (or ./firas plot)"
+[ -f "$build/lcmtypes/python/firas/__init__.py" ] || fail "no $build/lcmtypes/python: run ./firas test (or ./firas plot)"
 [ "${FIRAS_IN_NETNS:-}" = 1 ] || fail "run inside tools/netns.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-scripting.XXXXXX")
 pid=
 trap '[ -z "$pid" ] || kill "$pid" 2>/dev/null; rm -rf "$out"' EXIT
-export PYTHONPATH=$build/lcmpy
+export PYTHONPATH=$build/lcmtypes/python
 "$py" "$root/tools/examples/drive_run.py" --wait 170 --json "$out/heard.json" \
   >"$out/drive.txt" 2>"$out/drive.err" &
 pid=$!

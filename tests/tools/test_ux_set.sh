@@ -9,7 +9,7 @@ build=$1 scenario=$2
 source "$(dirname "$0")/test_ux_lib.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 py=$build/venv/bin/python
-[ -x "$py" ] && [ -f "$build/lcmpy/.stamp" ] || fail "no $build/venv or $build/lcmpy: run ./firas test to create them"
+[ -x "$py" ] && [ -f "$build/lcmtypes/python/firas/__init__.py" ] || fail "no $build/venv or $build/lcmtypes/python: run ./firas test to create them"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-ux-set.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 st=0
@@ -20,7 +20,7 @@ cat "$out/stdout.txt"
 # The run's folder holds what ran: the file with its overrides.
 "$build/bin/firas-scenario-check" --json "$out/run/scenario.json" | tr -d ' \t\n' >"$out/dump.txt"
 grep -qF '"goal":[0.6,0,0.4]' "$out/dump.txt" || fail "scenario.json does not have the --set goal"
-PYTHONPATH=$build/lcmpy "$py" - "$out/run/run.lcmlog" "$build/bin/firas-scenario-check" <<'PY' || fail "the log does not say the override ran"
+PYTHONPATH=$build/lcmtypes/python "$py" - "$out/run/run.lcmlog" "$build/bin/firas-scenario-check" <<'PY' || fail "the log does not say the override ran"
 import json, math, subprocess, sys
 import lcm
 from firas import exec_status_t, scenario_msg_t

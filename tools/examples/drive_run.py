@@ -16,8 +16,8 @@ ACTION_STATUS for it (DONE, LOCKED or FAILED).
                                         [--wait S] [--json FILE]
                                         [--goal X Y Z [--tolerance M]]
 
-Needs the `lcm` package and the types generated into build/lcmpy (./firas
-plot or ./firas test make both: build/venv/bin/python, PYTHONPATH=build/lcmpy).
+Needs the `lcm` package and the types generated into build/lcmtypes/python (./firas
+plot or ./firas test make both: build/venv/bin/python, PYTHONPATH=build/lcmtypes/python).
 --json FILE writes what it heard: the outcome, the last MISSION_STATUS's
 sequence and utime, the last ARM_STATE's tick and q, the last tool point.
 Exit status: 0 mission (--goal: action) done, 1 failed (or held, or
@@ -33,7 +33,7 @@ try:
     import lcm
     from firas import action_status_t, action_t, arm_state_t, exec_status_t, mission_status_t
 except ImportError as e:
-    sys.exit(f"drive_run: {e}: use build/venv/bin/python with PYTHONPATH=build/lcmpy "
+    sys.exit(f"drive_run: {e}: use build/venv/bin/python with PYTHONPATH=build/lcmtypes/python "
              "(see docs/scripting.md)")
 
 # The mission's outcomes by the message's own constants (mission_status_t.lcm).

@@ -1,5 +1,5 @@
 """Reads a firas run's log (lcm-logger format) with the `lcm` package and
-lcm-gen's Python types (build/lcmpy, put on PYTHONPATH by ./firas), and
+lcm-gen's Python types (build/lcmtypes/python, put on PYTHONPATH by ./firas), and
 gives the plots what they draw.
 
 The scenario and every figure come from the C tools (firasc.py): the
