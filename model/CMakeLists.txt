@@ -12,3 +12,7 @@ target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
   scenario_objects.c scenario_run.c scenario_checks.c clearance.c
   world_superquadric.cpp world_distance.cpp world_envelope.cpp world_mesh.cpp)
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# A scenario's arm from a URDF file (urdf.cpp): urdfdom parses it.
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+target_sources(firas_model PRIVATE urdf.cpp)
+target_link_libraries(firas_model PRIVATE PkgConfig::URDFDOM)

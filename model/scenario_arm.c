@@ -3,10 +3,12 @@
  * inertia physics of a link) and "initial".
  */
 #include "scenario_internal.h"
+#include "urdf_internal.h"
 
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* ---- inertia ------------------------------------------------------------- */
@@ -82,6 +84,24 @@ static void capsule_inertia(double m, double r, const double tip[3],
   out[3] = I[0][1]; out[4] = I[0][2]; out[5] = I[1][2];
 }
 
+firas_status_t scn_check_inertia(const ctx_t *c, const char *path,
+                                 const char *what, const double v[6])
+{
+  double I[3][3];
+  inertia_matrix(v, I);
+  if (!positive_definite(I))
+    return scn_fail(c, path, "%sexpected a positive-definite inertia [ixx, "
+                    "iyy, izz, ixy, ixz, iyz] (leading minors > 0), got "
+                    "[%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", what, v[0], v[1],
+                    v[2], v[3], v[4], v[5]);
+  if (!physically_valid(I))
+    return scn_fail(c, path, "%sexpected a physically possible inertia (each "
+                    "principal moment at most the sum of the other two), got "
+                    "[%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", what, v[0], v[1],
+                    v[2], v[3], v[4], v[5]);
+  return FIRAS_OK;
+}
+
 /* ---- sections ------------------------------------------------------------ */
 
 static firas_status_t parse_pose(const ctx_t *c, const cJSON *obj,
@@ -148,20 +168,7 @@ static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
   }
   TRY(scn_to_vector(c, inertia, ip, 6, ANY, j->inertia));
   j->inertia_given = 1;
-  double I[3][3];
-  const double *v = j->inertia;
-  inertia_matrix(v, I);
-  if (!positive_definite(I))
-    return scn_fail(c, ip, "expected a positive-definite inertia [ixx, iyy, "
-                    "izz, ixy, ixz, iyz] (leading minors > 0), got [%.6g, "
-                    "%.6g, %.6g, %.6g, %.6g, %.6g]", v[0], v[1], v[2], v[3],
-                    v[4], v[5]);
-  if (!physically_valid(I))
-    return scn_fail(c, ip, "expected a physically possible inertia (each "
-                    "principal moment at most the sum of the other two), got "
-                    "[%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", v[0], v[1], v[2],
-                    v[3], v[4], v[5]);
-  return FIRAS_OK;
+  return scn_check_inertia(c, ip, "", j->inertia);
 }
 
 static firas_status_t parse_joint(const ctx_t *c, const cJSON *obj,
@@ -200,6 +207,155 @@ static firas_status_t parse_joint(const ctx_t *c, const cJSON *obj,
   return parse_link(c, obj, path, j);
 }
 
+/* ---- an arm from a URDF file (urdf.cpp imports it) ----------------------- */
+
+void scn_scenario_dir(const ctx_t *c, char out[SCN_URDF_PATH_MAX])
+{
+  const char *slash = strrchr(c->source, '/');
+  if (slash == NULL)
+    snprintf(out, SCN_URDF_PATH_MAX, ".");
+  else if (slash == c->source)
+    snprintf(out, SCN_URDF_PATH_MAX, "/");
+  else
+    snprintf(out, SCN_URDF_PATH_MAX, "%.*s", (int)(slash - c->source),
+             c->source);
+}
+
+/* The members of the map obj[key] (an object of names; absent: none), each
+ * checked to be a name of a URDF element, distinct, at most max of them. */
+static firas_status_t map_members(const ctx_t *c, const cJSON *obj,
+                                  const char *path, const char *key,
+                                  const cJSON **map, char mp[PATH_LEN])
+{
+  GOT_BUF;
+  TRY(scn_member(c, obj, path, key, "", 0, map, mp));
+  if (*map == NULL) return FIRAS_OK;
+  if (!cJSON_IsObject(*map))
+    return scn_fail(c, mp, "expected an object (names to values), got %s",
+                    GOT(*map));
+  int n = 0;
+  for (const cJSON *e = (*map)->child; e != NULL; e = e->next, n++) {
+    char ep[PATH_LEN];
+    scn_path_key(ep, mp, e->string);
+    if (n >= SCN_URDF_MAX_OVERRIDES)
+      return scn_fail(c, ep, "expected at most %d entries", SCN_URDF_MAX_OVERRIDES);
+    size_t len = strlen(e->string);
+    if (len == 0 || len >= FIRAS_NAME_LEN)
+      return scn_fail(c, ep, "expected a URDF name of 1 to %d characters",
+                      FIRAS_NAME_LEN - 1);
+    for (const cJSON *d = (*map)->child; d != e; d = d->next)
+      if (strcmp(d->string, e->string) == 0)
+        return scn_fail(c, ep, "expected each name once, got it twice");
+  }
+  return FIRAS_OK;
+}
+
+static firas_status_t parse_urdf_overrides(const ctx_t *c, const cJSON *arm,
+                                           const char *ap, scn_urdf_arm_t *a)
+{
+  static const char *const cap_keys[] = {"start", "tip", "radius", NULL};
+  const cJSON *map;
+  char mp[PATH_LEN], ep[PATH_LEN];
+  TRY(map_members(c, arm, ap, "locked_joints", &map, mp));
+  for (const cJSON *e = map ? map->child : NULL; e; e = e->next) {
+    scn_urdf_lock_t *l = &a->locks[a->num_locks++];
+    snprintf(l->name, sizeof l->name, "%s", e->string);
+    scn_path_key(ep, mp, e->string);
+    TRY(scn_to_number(c, e, ep, ANY, NULL, &l->value));
+  }
+  TRY(map_members(c, arm, ap, "joint_limits", &map, mp));
+  for (const cJSON *e = map ? map->child : NULL; e; e = e->next) {
+    scn_urdf_limits_t *l = &a->limits[a->num_limits++];
+    double v[2];
+    snprintf(l->name, sizeof l->name, "%s", e->string);
+    scn_path_key(ep, mp, e->string);
+    TRY(scn_to_vector(c, e, ep, 2, ANY, v));
+    if (!(v[0] < v[1]))
+      return scn_fail(c, ep, "expected [lower, upper] with lower < upper, got "
+                      "[%g, %g]", v[0], v[1]);
+    l->lower = v[0];
+    l->upper = v[1];
+  }
+  TRY(map_members(c, arm, ap, "capsules", &map, mp));
+  for (const cJSON *e = map ? map->child : NULL; e; e = e->next) {
+    scn_urdf_capsule_t *k = &a->capsules[a->num_capsules++];
+    snprintf(k->name, sizeof k->name, "%s", e->string);
+    scn_path_key(ep, mp, e->string);
+    GOT_BUF;
+    if (!cJSON_IsObject(e))
+      return scn_fail(c, ep, "expected an object {start, tip, radius}, got %s",
+                      GOT(e));
+    TRY(scn_check_keys(c, e, ep, cap_keys));
+    TRY(scn_get_vector(c, e, ep, "start", 3, ANY, k->start));
+    TRY(scn_get_vector(c, e, ep, "tip", 3, ANY, k->tip));
+    TRY(scn_get_number(c, e, ep, "radius", POSITIVE, NULL, NULL, &k->radius));
+  }
+  return FIRAS_OK;
+}
+
+/* arm.package_path: directories relative to the scenario's folder. */
+static firas_status_t parse_package_path(const ctx_t *c, const cJSON *arm,
+                                         const char *ap, scn_urdf_arm_t *a)
+{
+  const cJSON *arr;
+  char pp[PATH_LEN], what[64], dir[SCN_URDF_PATH_MAX];
+  int n;
+  snprintf(what, sizeof what, "an array of 1 to %d directories",
+           SCN_URDF_MAX_DIRS);
+  TRY(scn_get_array(c, arm, ap, "package_path", what, 1, SCN_URDF_MAX_DIRS, 0,
+                    &arr, pp, &n));
+  scn_scenario_dir(c, dir);
+  for (scn_elem_t it = SCN_ELEMS; scn_next(&it, arr, pp);) {
+    GOT_BUF;
+    const char *d = cJSON_GetStringValue(it.e);
+    if (d == NULL || d[0] == '\0')
+      return scn_fail(c, it.path, "expected a directory, got %s", GOT(it.e));
+    int len = d[0] == '/'
+                  ? snprintf(a->dirs[it.i], SCN_URDF_PATH_MAX, "%s", d)
+                  : snprintf(a->dirs[it.i], SCN_URDF_PATH_MAX, "%s/%s", dir, d);
+    if (len >= SCN_URDF_PATH_MAX)
+      return scn_fail(c, it.path, "expected a path shorter than %d bytes",
+                      SCN_URDF_PATH_MAX);
+  }
+  a->num_dirs = n;
+  return FIRAS_OK;
+}
+
+static firas_status_t parse_urdf_keys(const ctx_t *c, const cJSON *root,
+                                      firas_scenario_t *s, scn_urdf_arm_t *a)
+{
+  static const char *const keys[] = {"urdf", "base_link", "tip_link", "tool",
+                                     "base", "package_path", "locked_joints",
+                                     "joint_limits", "capsules", NULL};
+  const cJSON *arm, *urdf;
+  char ap[PATH_LEN], up[PATH_LEN];
+  TRY(scn_get_object(c, root, "", "arm", keys, &arm, ap));
+  TRY(scn_get_string(c, arm, ap, "urdf", "a URDF file (path or package:// "
+                     "URI)", &urdf, up));
+  a->urdf = urdf->valuestring;
+  TRY(scn_get_name(c, arm, ap, "base_link", a->base_link));
+  TRY(scn_get_name(c, arm, ap, "tip_link", a->tip_link));
+  TRY(scn_get_vector(c, arm, ap, "tool", 3, ANY, a->tool));
+  TRY(parse_pose(c, arm, ap, "base", &s->base));
+  TRY(parse_package_path(c, arm, ap, a));
+  return parse_urdf_overrides(c, arm, ap, a);
+}
+
+/* An arm {"urdf": ...}: its keys, then urdf.cpp's import. */
+static firas_status_t parse_urdf_arm(const ctx_t *c, const cJSON *root,
+                                     firas_scenario_t *s)
+{
+  scn_urdf_arm_t *a = calloc(1, sizeof *a); /* 64 KiB of paths */
+  if (a == NULL) {
+    scn_fail(c, "arm", "out of memory");
+    return FIRAS_ERR_NOMEM;
+  }
+  firas_status_t st = parse_urdf_keys(c, root, s, a);
+  if (st == FIRAS_OK) st = scn_urdf_import(c, a, s);
+  free(a);
+  return st;
+}
+
 firas_status_t scn_parse_arm(const ctx_t *c, const cJSON *root,
                              firas_scenario_t *s, pending_t *pend)
 {
@@ -207,6 +363,9 @@ firas_status_t scn_parse_arm(const ctx_t *c, const cJSON *root,
   const cJSON *arm, *joints;
   char ap[PATH_LEN], jp[PATH_LEN], what[64];
   int n;
+  arm = cJSON_GetObjectItemCaseSensitive(root, "arm");
+  if (cJSON_IsObject(arm) && cJSON_HasObjectItem(arm, "urdf"))
+    return parse_urdf_arm(c, root, s);
   TRY(scn_get_object(c, root, "", "arm", keys, &arm, ap));
   TRY(parse_pose(c, arm, ap, "base", &s->base));
   snprintf(what, sizeof what, "an array of 1 to %d joints", FIRAS_MAX_JOINTS);
