@@ -22,3 +22,16 @@ add_executable(test_attitude ${CMAKE_CURRENT_LIST_DIR}/test_attitude.c ${FIRAS_W
 target_link_libraries(test_attitude PRIVATE firas_test_fixtures firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME model.attitude_rank COMMAND test_attitude)
+
+# The URDF import against KDL built from the same URDF through urdfdom, the
+# import's errors (tests/data/urdf/), and the self-contained expansion.
+pkg_check_modules(URDFDOM_TEST REQUIRED IMPORTED_TARGET urdfdom)
+add_executable(test_urdf ${CMAKE_CURRENT_LIST_DIR}/test_urdf.cpp)
+target_link_libraries(test_urdf PRIVATE firas_model firas_check_main
+  PkgConfig::URDFDOM_TEST PkgConfig::KDL)
+target_compile_definitions(test_urdf PRIVATE
+  FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}"
+  FIRAS_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/scenarios/robots/example-robot-data/robots")
+foreach(case kdl)
+  add_test(NAME model.urdf_${case} COMMAND test_urdf ${case})
+endforeach()

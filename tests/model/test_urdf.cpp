@@ -1,0 +1,199 @@
+// The URDF import (model/urdf.cpp) against Orocos KDL built from the same
+// URDF through urdfdom, as kdl_parser does it (its conversion is written
+// here: the Debian kdl_parser pulls in ROS): the frames of every link of
+// the chain and the tool point to 1e-12, gravity torques and the mass
+// matrix to 1e-9 (KDL's tree solvers, so the locked fingers off the chain
+// weigh on it as they do on the merged links), at random configurations.
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <string>
+
+#include <kdl/tree.hpp>
+#include <kdl/treefksolverpos_recursive.hpp>
+#include <kdl/treeidsolver_recursive_newton_euler.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+// After the C++ headers: check.h defines macros (fail) that clash with them.
+#include "check_main.h"
+
+extern "C" {
+#include "firas/model.h"
+#include "firas/scenario.h"
+}
+
+namespace {
+
+using Locks = std::map<std::string, double>;
+
+KDL::Frame to_kdl(const urdf::Pose &p)
+{
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y,
+                                              p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+// kdl_parser's toKdl(JointSharedPtr).
+KDL::Joint to_kdl(const urdf::Joint &j)
+{
+  KDL::Frame F = to_kdl(j.parent_to_joint_origin_transform);
+  KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
+  switch (j.type) {
+  case urdf::Joint::REVOLUTE:
+  case urdf::Joint::CONTINUOUS:
+    return KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::RotAxis);
+  case urdf::Joint::PRISMATIC:
+    return KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::TransAxis);
+  default: return KDL::Joint(j.name, KDL::Joint::None);
+  }
+}
+
+// kdl_parser's toKdl(InertialSharedPtr).
+KDL::RigidBodyInertia to_kdl(const urdf::InertialSharedPtr &i)
+{
+  if (!i) return KDL::RigidBodyInertia();
+  KDL::Frame origin = to_kdl(i->origin);
+  KDL::RotationalInertia I(i->ixx, i->iyy, i->izz, i->ixy, i->ixz, i->iyz);
+  KDL::RigidBodyInertia rot = origin.M * KDL::RigidBodyInertia(0, KDL::Vector::Zero(), I);
+  return KDL::RigidBodyInertia(i->mass, origin.p, rot.getRotationalInertia());
+}
+
+// kdl_parser's addChildrenToTree, a locked joint folded into a fixed one.
+void add_children(const urdf::LinkConstSharedPtr &root, const Locks &locks,
+                  KDL::Tree &tree)
+{
+  for (const urdf::LinkSharedPtr &child : root->child_links) {
+    const urdf::Joint &uj = *child->parent_joint;
+    KDL::Segment seg(child->name, to_kdl(uj), to_kdl(uj.parent_to_joint_origin_transform),
+                     to_kdl(child->inertial));
+    auto lk = locks.find(uj.name);
+    if (lk != locks.end())
+      seg = KDL::Segment(child->name, KDL::Joint(KDL::Joint::None), seg.pose(lk->second),
+                         to_kdl(child->inertial));
+    ck_assert(tree.addSegment(seg, root->name));
+    add_children(child, locks, tree);
+  }
+}
+
+struct Case {
+  const char *scenario; // in tests/data/urdf
+  const char *urdf;     // in scenarios/robots/example-robot-data/robots
+  const char *base_link, *tip_link;
+  double tool[3];       // in tip_link's frame, as the scenario says
+  Locks locks;          // what the test expects the import to lock
+};
+
+const Case cases[] = {
+    {"panda.json", "panda_description/urdf/panda.urdf", "panda_link0", "panda_hand_tcp",
+     {0, 0, 0}, {{"panda_finger_joint1", 0.04}, {"panda_finger_joint2", 0.04}}},
+    {"panda_link8.json", "panda_description/urdf/panda.urdf", "panda_link0", "panda_link8",
+     {0.01, 0.02, 0.1}, {{"panda_finger_joint1", 0.01}, {"panda_finger_joint2", 0.01}}},
+    {"ur5.json", "ur_description/urdf/ur5_robot.urdf", "base_link", "tool0", {0, 0, 0.05}, {}},
+};
+const int num_cases = sizeof cases / sizeof cases[0];
+
+KDL::Frame firas_frame(const double R[9], const double p[3])
+{
+  return KDL::Frame(KDL::Rotation(R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]),
+                    KDL::Vector(p[0], p[1], p[2]));
+}
+
+void same_frame(const KDL::Frame &a, const KDL::Frame &b, const std::string &what)
+{
+  for (int r = 0; r < 3; r++) {
+    ck_assert_msg(std::fabs(a.p(r) - b.p(r)) < 1e-12, "%s: p[%d] %.17g vs %.17g",
+                  what.c_str(), r, a.p(r), b.p(r));
+    for (int c = 0; c < 3; c++)
+      ck_assert_msg(std::fabs(a.M(r, c) - b.M(r, c)) < 1e-12, "%s: R(%d,%d)", what.c_str(), r, c);
+  }
+}
+
+} // namespace
+
+START_TEST(same_as_kdl)
+{
+  const Case &tc = cases[_i];
+  std::string path = std::string(FIRAS_TEST_DATA_DIR "/urdf/") + tc.scenario;
+  firas_scenario_t sc;
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(path.c_str(), &sc, err, sizeof err) == FIRAS_OK, "%s", err);
+  urdf::ModelInterfaceSharedPtr m =
+      urdf::parseURDFFile(std::string(FIRAS_ROBOTS_DIR "/") + tc.urdf);
+  ck_assert(m != nullptr);
+  // KDL's tree: the scenario's base pose, then base_link's subtree.
+  KDL::Tree tree("world");
+  const firas_pose_t &b = sc.base;
+  urdf::LinkConstSharedPtr base = m->getLink(tc.base_link);
+  ck_assert(base != nullptr);
+  KDL::Frame base_frame(KDL::Rotation::RPY(b.rpy[0], b.rpy[1], b.rpy[2]),
+                        KDL::Vector(b.xyz[0], b.xyz[1], b.xyz[2]));
+  ck_assert(tree.addSegment(KDL::Segment(base->name, KDL::Joint(KDL::Joint::None), base_frame),
+                            "world"));
+  add_children(base, tc.locks, tree);
+  const int n = sc.num_joints;
+  ck_assert_int_eq((int)tree.getNrOfJoints(), n);
+  std::string links[FIRAS_MAX_JOINTS];
+  int qnr[FIRAS_MAX_JOINTS];
+  for (int i = 0; i < n; i++) {
+    urdf::JointConstSharedPtr uj = m->getJoint(sc.joints[i].name);
+    ck_assert_msg(uj != nullptr, "%s", sc.joints[i].name);
+    links[i] = uj->child_link_name;
+    qnr[i] = GetTreeElementQNr(tree.getSegment(links[i])->second);
+  }
+  // ... the tool point: tool in tip_link's frame
+  const std::string tip = tc.tip_link;
+  const double *tool_tip = tc.tool;
+
+  firas_model_t *model = nullptr;
+  firas_data_t *data = nullptr;
+  ck_assert_int_eq(firas_model_create(&sc, &model), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(model, &data), FIRAS_OK);
+  KDL::TreeFkSolverPos_recursive fk(tree);
+  KDL::TreeIdSolver_RNE id_g(tree, KDL::Vector(sc.gravity[0], sc.gravity[1], sc.gravity[2]));
+  KDL::TreeIdSolver_RNE id_m(tree, KDL::Vector::Zero());
+  srand48(7 + _i);
+  for (int trial = 0; trial < 40; trial++) {
+    KDL::JntArray q(n), zero(n), tau(n);
+    double qa[FIRAS_MAX_JOINTS];
+    for (int i = 0; i < n; i++) {
+      const firas_joint_spec_t &j = sc.joints[i];
+      qa[i] = q(qnr[i]) = j.lower + (j.upper - j.lower) * drand48();
+    }
+    firas_fk(model, data, qa);
+    for (int i = 0; i < n; i++) {
+      KDL::Frame f;
+      ck_assert_int_ge(fk.JntToCart(q, f, links[i]), 0);
+      double R[9], p[3];
+      firas_link_pose(model, data, i, R, p);
+      same_frame(firas_frame(R, p), f, links[i]);
+    }
+    KDL::Frame ft;
+    ck_assert_int_ge(fk.JntToCart(q, ft, tip), 0);
+    KDL::Vector xt = ft * KDL::Vector(tool_tip[0], tool_tip[1], tool_tip[2]);
+    double x[3], J[3 * FIRAS_MAX_JOINTS];
+    firas_tool(model, data, x, J);
+    for (int r = 0; r < 3; r++) ck_assert_double_eq_tol(x[r], xt(r), 1e-12);
+    ck_assert_int_ge(id_g.CartToJnt(q, zero, zero, KDL::WrenchMap(), tau), 0);
+    double g[FIRAS_MAX_JOINTS], M[FIRAS_MAX_JOINTS * FIRAS_MAX_JOINTS];
+    firas_gravity_torque(model, data, g);
+    for (int i = 0; i < n; i++)
+      ck_assert_msg(std::fabs(g[i] - tau(qnr[i])) < 1e-9, "%s: g %.17g vs %.17g",
+                    links[i].c_str(), g[i], tau(qnr[i]));
+    firas_mass_matrix(model, data, M);
+    for (int c = 0; c < n; c++) {
+      KDL::JntArray e(n);
+      e(qnr[c]) = 1;
+      ck_assert_int_ge(id_m.CartToJnt(q, zero, e, KDL::WrenchMap(), tau), 0);
+      for (int r = 0; r < n; r++)
+        ck_assert_msg(std::fabs(M[r * n + c] - tau(qnr[r])) < 1e-9, "M(%d,%d) %.17g vs %.17g",
+                      r, c, M[r * n + c], tau(qnr[r]));
+    }
+  }
+  firas_data_destroy(data);
+  firas_model_destroy(model);
+}
+END_TEST
+
+const firas_tcase_t firas_tcases[] = {
+    {"urdf", "kdl", 60, NULL, NULL, {FIRAS_TEST_LOOP(same_as_kdl, 0, num_cases)}},
+    {NULL, NULL, 0, NULL, NULL, {}}};
