@@ -14,5 +14,5 @@ target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # A scenario's arm from a URDF file (urdf.cpp): urdfdom parses it.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-target_sources(firas_model PRIVATE urdf.cpp)
+target_sources(firas_model PRIVATE urdf.cpp urdf_expand.c)
 target_link_libraries(firas_model PRIVATE PkgConfig::URDFDOM)

@@ -11,6 +11,7 @@
 
 #include "firas_arm_state_t.h"
 #include "firas_scenario_msg_t.h"
+#include "firas/urdf.h"
 #include "plant.h"
 
 #define PROG PLANT_NODE_PROG
@@ -229,6 +230,20 @@ static firas_status_t scenario_setup(plant_node_t *r)
     return FIRAS_ERR_IO;
   }
   r->scenario_text[len] = '\0';
+  /* a URDF arm goes out as the chain it was imported into: a log of the
+   * run then needs no URDF or mesh file (firas/urdf.h) */
+  char *expanded = NULL, err[FIRAS_ERR_LEN];
+  firas_status_t st = firas_scenario_self_contained(r->scenario_text, r->sc,
+                                                    &expanded, err, sizeof err);
+  if (st != FIRAS_OK) {
+    fprintf(r->log, PROG ": %s: %s\n", path,
+            st == FIRAS_ERR_NOMEM ? "out of memory" : err);
+    return st;
+  }
+  if (expanded != NULL) {
+    free(r->scenario_text);
+    r->scenario_text = expanded;
+  }
   r->scenario_len = encode_scenario(r, NULL, 0, 0);
   r->scenario_buf = malloc((size_t)r->scenario_len);
   if (!r->scenario_buf) {
