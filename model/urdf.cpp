@@ -221,6 +221,13 @@ firas_status_t find_path(const Import &im, const urdf::ModelInterface &m,
               "of joints from one to the other", a->tip_link, a->base_link);
 }
 
+bool on_path(const Chain &ch, const std::string &joint)
+{
+  for (size_t i = 1; i < ch.path.size(); i++)
+    if (ch.path[i]->parent_joint->name == joint) return true;
+  return false;
+}
+
 int find_lock(const Import &im, const std::string &name)
 {
   for (int i = 0; i < im.a->num_locks; i++)
@@ -230,7 +237,8 @@ int find_lock(const Import &im, const std::string &name)
 
 // The transform a joint off the chain is locked in: its arm.locked_joints
 // value, or a mimic's multiplier * its master's + offset.
-firas_status_t locked_motion(Import &im, const urdf::Joint &j, Iso &T)
+firas_status_t locked_motion(Import &im, const Chain &ch, const urdf::Joint &j,
+                             Iso &T)
 {
   const char *jn = j.name.c_str();
   if (j.type == urdf::Joint::FLOATING || j.type == urdf::Joint::PLANAR)
@@ -240,6 +248,11 @@ firas_status_t locked_motion(Import &im, const urdf::Joint &j, Iso &T)
   int k = find_lock(im, j.name);
   if (j.mimic) {
     int mk = find_lock(im, j.mimic->joint_name);
+    if (mk < 0 && on_path(ch, j.mimic->joint_name))
+      return fail(im, "joint '%s': expected a mimic of a locked joint off the "
+                  "chain, got a mimic of '%s', a joint of the chain from '%s' "
+                  "to '%s'", jn, j.mimic->joint_name.c_str(), im.a->base_link,
+                  im.a->tip_link);
     if (k >= 0 || mk < 0)
       return fail(im, "joint '%s': a mimic joint off the chain from '%s' to "
                   "'%s' follows its master '%s': expected arm.locked_joints.%s "
@@ -270,13 +283,6 @@ firas_status_t locked_motion(Import &im, const urdf::Joint &j, Iso &T)
   return FIRAS_OK;
 }
 
-bool on_path(const Chain &ch, const urdf::Joint &j)
-{
-  for (size_t i = 1; i < ch.path.size(); i++)
-    if (ch.path[i]->parent_joint->name == j.name) return true;
-  return false;
-}
-
 // Every link below `l` (body `b`, at T in its frame): a moving joint on the
 // path starts a body; a fixed or locked one keeps the link in l's.
 firas_status_t walk(Import &im, Chain &ch, const urdf::LinkConstSharedPtr &l,
@@ -294,7 +300,7 @@ firas_status_t walk(Import &im, Chain &ch, const urdf::LinkConstSharedPtr &l,
     if (!child) continue;
     Iso origin = pose_iso(j->parent_to_joint_origin_transform);
     const char *jn = j->name.c_str();
-    if (j->type != urdf::Joint::FIXED && on_path(ch, *j)) {
+    if (j->type != urdf::Joint::FIXED && on_path(ch, j->name)) {
       if (j->type != urdf::Joint::REVOLUTE &&
           j->type != urdf::Joint::CONTINUOUS &&
           j->type != urdf::Joint::PRISMATIC)
@@ -315,7 +321,7 @@ firas_status_t walk(Import &im, Chain &ch, const urdf::LinkConstSharedPtr &l,
       continue;
     }
     Iso motion = Iso::Identity();
-    if (j->type != urdf::Joint::FIXED) TRY(locked_motion(im, *j, motion));
+    if (j->type != urdf::Joint::FIXED) TRY(locked_motion(im, ch, *j, motion));
     TRY(walk(im, ch, child, b, T * origin * motion));
   }
   return FIRAS_OK;
@@ -371,6 +377,10 @@ firas_status_t joint_spec(Import &im, const Body &b, firas_joint_spec_t *j)
     }
     lo = l.lower, hi = l.upper;
   }
+  if (continuous && k < 0)
+    return fail(im, "joint '%s': expected limits within [-pi, pi] for a "
+                "continuous joint (the plant's hinge stops), got none: add "
+                "arm.joint_limits.%s: [lower, upper]", jn, jn);
   if (j->type == FIRAS_JOINT_REVOLUTE && (lo < -FIRAS_PI || hi > FIRAS_PI))
     return fail(im, "joint '%s': expected a revolute joint's limits within "
                 "[-pi, pi] (the plant's hinge stops), got [%g, %g]: add "
