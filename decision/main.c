@@ -24,6 +24,7 @@ static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
     "                      [--wall-timeout S] [--journal FILE] [--no-replan] [--help]\n"
     "  --scenario FILE    scenario JSON: its plan is the mission\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --wall-timeout S   give up after S s of wall time (default 300)\n"

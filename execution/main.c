@@ -18,6 +18,7 @@ static const char usage[] =
     "                       [--status-every N] [--lockstep] [--rt-priority N]\n"
     "                       [--cpu N] [--world-ahead S] [--ignore-world] [--help]\n"
     "  --scenario FILE    scenario JSON (the arm model, dt, efforts)\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P         channel prefix (default none)\n"
     "  --lcm-url URL      LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --status-every N   EXEC_STATUS every N states (default 10), and\n"

@@ -26,7 +26,7 @@
 /* getopt_long values of the common flags; own flags are OWN + index. */
 enum {
   C_SCENARIO = 1, C_PREFIX, C_LCM_URL, C_HELP, C_VERSION, C_RT_PRIORITY,
-  C_CPU, OWN = 256
+  C_CPU, C_PACKAGE_PATH, OWN = 256
 };
 
 /* The common flags with a value to check, parsed like own flags. */
@@ -103,6 +103,9 @@ static int build_options(const firas_proc_spec_t *s, struct option *o)
   int k = 0;
   if (s->common & FIRAS_PROC_SCENARIO)
     o[k++] = (struct option){"scenario", required_argument, NULL, C_SCENARIO};
+  if (s->common & (FIRAS_PROC_SCENARIO | FIRAS_PROC_PACKAGE_PATH))
+    o[k++] = (struct option){"package-path", required_argument, NULL,
+                             C_PACKAGE_PATH};
   if (s->common & FIRAS_PROC_PREFIX)
     o[k++] = (struct option){"prefix", required_argument, NULL, C_PREFIX};
   if (s->common & FIRAS_PROC_LCM_URL)
@@ -125,6 +128,26 @@ static int build_options(const firas_proc_spec_t *s, struct option *o)
   return 0;
 }
 
+/* --package-path DIRS: prepended to FIRAS_PACKAGE_PATH, which the
+ * scenario loader and the children of the process then read. */
+static int prepend_package_path(const firas_proc_spec_t *s, const char *dirs)
+{
+  const char *old = getenv("FIRAS_PACKAGE_PATH");
+  size_t n = strlen(dirs) + (old ? strlen(old) : 0) + 2;
+  char *v = dirs[0] ? malloc(n) : NULL;
+  if (v == NULL) {
+    fprintf(stderr, "%s: --package-path: %s\n", s->program,
+            dirs[0] ? "out of memory" : "expected directories DIR[:DIR...], "
+            "got ''");
+    return -1;
+  }
+  snprintf(v, n, "%s%s%s", dirs, old && old[0] ? ":" : "", old ? old : "");
+  int bad = setenv("FIRAS_PACKAGE_PATH", v, 1);
+  free(v);
+  if (bad) fprintf(stderr, "%s: --package-path: %s\n", s->program, strerror(errno));
+  return bad ? -1 : 0;
+}
+
 /* One getopt_long result. 0: go on; 1: --help/--version done; -1: error. */
 static int take(const firas_proc_spec_t *s, int c, char **argv,
                 firas_proc_t *p)
@@ -133,6 +156,7 @@ static int take(const firas_proc_spec_t *s, int c, char **argv,
   case C_SCENARIO: p->scenario = optarg; return 0;
   case C_PREFIX: p->prefix = optarg; return 0;
   case C_LCM_URL: p->lcm_url = optarg; return 0;
+  case C_PACKAGE_PATH: return prepend_package_path(s, optarg);
   case C_RT_PRIORITY:
     if (set_own(s, &rt_priority_flag, optarg))
       return -1;

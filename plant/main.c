@@ -18,6 +18,7 @@ static const char usage[] =
     "and distances), SCENARIO (the file's text) at start and every second, "
     "applies ARM_COMMAND torques.\n"
     "  --scenario FILE    scenario JSON (required)\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --lockstep         step only when the command answering the last state "
     "arrives (deterministic)\n"
     "                     default: real time, one step per dt of wall time, "

@@ -18,6 +18,7 @@ static const char usage[] =
     "usage: firas-strategic --scenario FILE [--prefix P] [--lcm-url URL]\n"
     "                       [--no-unlock] [--full-field] [--help]\n"
     "  --scenario FILE  scenario JSON: the arm, its gains, the objects\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P       channel prefix (default none)\n"
     "  --lcm-url URL    LCM provider (default $LCM_DEFAULT_URL)\n"
     "  --no-unlock      no unlocking: a lock goes up as LOCKED at once\n"

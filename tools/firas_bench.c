@@ -832,6 +832,7 @@ static const char usage[] =
     "                            active set leaves out exerts no force\n"
     "  --scenario FILE           activeset: the run's scenario (default: the log's\n"
     "                            SCENARIO message)\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P                activeset: the run's channel prefix\n"
     "  --lcm-url URL             the bus (default LCM_DEFAULT_URL)\n"
     "  --help                    this text\n";

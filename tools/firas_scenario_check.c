@@ -239,6 +239,7 @@ static const char usage[] =
     "one error line \"FILE: JSON.PATH: expected ...\" on stderr otherwise.\n"
     "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
     "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
 
 /* The scenario on stdin, read whole (at most FIRAS_SCENARIO_MAX_BYTES:
@@ -311,6 +312,7 @@ int main(int argc, char **argv)
       {0}};
   const firas_proc_spec_t spec = {.program = "firas-scenario-check",
                                   .usage = usage, .flags = flags,
+                                  .common = FIRAS_PROC_PACKAGE_PATH,
                                   .max_args = INT_MAX, .args_name = "FILE"};
   firas_proc_t p;
   firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);

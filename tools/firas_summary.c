@@ -26,7 +26,8 @@ static const char usage[] =
     "exit 0 if there is one task per op, each reached with the arm at rest.\n"
     "With decision (the log has MISSION_STATUS), its last one must also say\n"
     "DONE: it names the op that failed and why (summary.json's \"mission\").\n"
-    "1 if not, 2 on bad input.\n";
+    "1 if not, 2 on bad input.\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE;
 
 typedef struct {
   const char *scenario, *log, *prefix, *json, *series;

@@ -32,6 +32,20 @@ target_link_libraries(test_urdf PRIVATE firas_model firas_check_main
 target_compile_definitions(test_urdf PRIVATE
   FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}"
   FIRAS_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/scenarios/robots/example-robot-data/robots")
-foreach(case kdl)
+foreach(case kdl errors self_contained)
   add_test(NAME model.urdf_${case} COMMAND test_urdf ${case})
 endforeach()
+
+# package:// through --package-path (before $FIRAS_PACKAGE_PATH, both in the
+# order given) and the variable alone; not found: one line naming them all.
+add_test(NAME model.urdf_package_path
+  COMMAND sh -c "unset FIRAS_PACKAGE_PATH
+    err=$(\"$1\" \"$2\" 2>&1) && exit 1
+    printf '%s\\n' \"$err\" | grep -qF 'no package path (--package-path, FIRAS_PACKAGE_PATH, arm.package_path)' || exit 1
+    err=$(FIRAS_PACKAGE_PATH=/a:/b \"$1\" --package-path /c:/d \"$2\" 2>&1) && exit 1
+    printf '%s\\n' \"$err\"
+    printf '%s\\n' \"$err\" | grep -qF 'tried /c/example-robot-data, /d/example-robot-data, /a/example-robot-data, /b/example-robot-data' || exit 1
+    \"$1\" --package-path /c:\"$3\" \"$2\" || exit 1
+    FIRAS_PACKAGE_PATH=\"$3\" \"$1\" \"$2\""
+  check $<TARGET_FILE:firas-scenario-check> ${FIRAS_TEST_DATA}/urdf/panda_no_path.json
+  ${PROJECT_SOURCE_DIR}/scenarios/robots)

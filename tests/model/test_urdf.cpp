@@ -6,6 +6,9 @@
 // weigh on it as they do on the merged links), at random configurations.
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <string>
 
@@ -20,6 +23,7 @@
 extern "C" {
 #include "firas/model.h"
 #include "firas/scenario.h"
+#include "firas/urdf.h"
 }
 
 namespace {
@@ -194,6 +198,85 @@ START_TEST(same_as_kdl)
 }
 END_TEST
 
+// What the plant publishes on SCENARIO (firas_scenario_self_contained)
+// parses back to the identical scenario, byte for byte, with no URDF file
+// or package path to be found: the source names a folder that does not
+// exist and FIRAS_PACKAGE_PATH is unset.
+START_TEST(self_contained)
+{
+  const Case &tc = cases[_i];
+  std::string path = std::string(FIRAS_TEST_DATA_DIR "/urdf/") + tc.scenario;
+  firas_scenario_t sc, back;
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(firas_scenario_load(path.c_str(), &sc, err, sizeof err) == FIRAS_OK, "%s", err);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  char *out = nullptr;
+  ck_assert_int_eq(firas_scenario_self_contained(text.str().c_str(), &sc, &out, err, sizeof err),
+                   FIRAS_OK);
+  ck_assert_msg(out != nullptr, "a URDF arm must be expanded");
+  ck_assert_msg(std::strstr(out, "\"urdf\":") == nullptr, "%s", out);
+  unsetenv("FIRAS_PACKAGE_PATH");
+  firas_status_t st = firas_scenario_parse(out, "/nonexistent/moved/away.json", &back, err,
+                                           sizeof err);
+  ck_assert_msg(st == FIRAS_OK, "%s", err);
+  free(out);
+  ck_assert_int_eq(back.num_joints, sc.num_joints);
+  for (int i = 0; i < sc.num_joints; i++)
+    ck_assert_msg(std::memcmp(&back.joints[i], &sc.joints[i], sizeof sc.joints[i]) == 0,
+                  "joint %d (%s) differs", i, sc.joints[i].name);
+  ck_assert(std::memcmp(&back.base, &sc.base, sizeof sc.base) == 0);
+  ck_assert(std::memcmp(back.tool, sc.tool, sizeof sc.tool) == 0);
+  ck_assert(std::memcmp(&back, &sc, sizeof sc) == 0);
+  // a hand-written arm is left as it is
+  const char *hand = "{\"arm\": {\"joints\": []}}";
+  ck_assert_int_eq(firas_scenario_self_contained(hand, &sc, &out, err, sizeof err), FIRAS_OK);
+  ck_assert(out == nullptr);
+}
+END_TEST
+
+// One bad URDF per error kind (tests/data/urdf/bad/NAME.json, .urdf): one
+// line naming the scenario, the URDF file and the element at fault.
+struct Bad {
+  const char *name;    // NAME.json reads NAME.urdf
+  const char *element; // what the message must name
+  const char *says;    // and the gist of it
+};
+const Bad bad[] = {
+    {"branch", "joint 'side_joint'", "expected its position in arm.locked_joints.side_joint"},
+    {"mimic", "joint 'side_joint'", "got a mimic of 'shoulder', a joint of the chain"},
+    {"floating", "joint 'side_joint'", "got a floating one"},
+    {"missing_link", "link named 'forearm' (arm.tip_link)", "got none"},
+    {"continuous", "joint 'elbow'", "add arm.joint_limits.elbow"},
+    {"zero_mass", "link 'upper'", "mass > 0"},
+    {"missing_mesh", "link 'lower': collision mesh 'meshes/no_such.stl'", "no_such.stl"},
+    {"package_not_found", "link 'lower'",
+     "package 'no_such_package' of 'package://no_such_package/meshes/lower.stl' not found: "
+     "tried " FIRAS_TEST_DATA_DIR "/urdf/bad/./no_such_package"},
+    {"malformed", "malformed.urdf: expected a URDF robot", "urdfdom: "},
+};
+const int num_bad = sizeof bad / sizeof bad[0];
+
+START_TEST(errors)
+{
+  const Bad &b = bad[_i];
+  std::string dir = FIRAS_TEST_DATA_DIR "/urdf/bad/";
+  std::string path = dir + b.name + ".json";
+  firas_scenario_t sc;
+  char err[FIRAS_ERR_LEN];
+  unsetenv("FIRAS_PACKAGE_PATH");
+  ck_assert_int_eq(firas_scenario_load(path.c_str(), &sc, err, sizeof err), FIRAS_ERR_SCENARIO);
+  std::string e = err, head = path + ": arm.urdf: " + dir + b.name + ".urdf: ";
+  ck_assert_msg(e.compare(0, head.size(), head) == 0, "%s", err);
+  ck_assert_msg(e.find(b.element) != std::string::npos, "%s", err);
+  ck_assert_msg(e.find(b.says) != std::string::npos, "%s", err);
+  ck_assert_msg(e.find('\n') == std::string::npos, "%s", err);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"urdf", "kdl", 60, NULL, NULL, {FIRAS_TEST_LOOP(same_as_kdl, 0, num_cases)}},
+    {"urdf", "errors", 60, NULL, NULL, {FIRAS_TEST_LOOP(errors, 0, num_bad)}},
+    {"urdf", "self_contained", 60, NULL, NULL, {FIRAS_TEST_LOOP(self_contained, 0, num_cases)}},
     {NULL, NULL, 0, NULL, NULL, {}}};

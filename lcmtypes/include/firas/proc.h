@@ -7,7 +7,9 @@
  * signals, and runs its node; the skeleton owns everything a process does
  * the same way as every other:
  *
- *   - common flags: --scenario FILE, --prefix P, --lcm-url URL (each only
+ *   - common flags: --scenario FILE, --package-path DIRS (with --scenario:
+ *     prepended to $FIRAS_PACKAGE_PATH, docs/urdf.md), --prefix P,
+ *     --lcm-url URL (each only
  *     where the program takes it), --help, --version ("firas X.Y", the
  *     CMake project version); --flag=value and --flag value both work;
  *   - one-line errors "PROGRAM: ..." on stderr, then exit status 2;
@@ -70,12 +72,21 @@ enum {
   FIRAS_PROC_PREFIX = 4u,            /**< --prefix P */
   FIRAS_PROC_LCM_URL = 8u,           /**< --lcm-url URL */
   FIRAS_PROC_BUS = 12u,              /**< --prefix and --lcm-url */
-  FIRAS_PROC_REALTIME = 16u          /**< --rt-priority N, --cpu N */
+  FIRAS_PROC_REALTIME = 16u,         /**< --rt-priority N, --cpu N */
+  FIRAS_PROC_PACKAGE_PATH = 32u      /**< --package-path DIRS (implied by
+                                          FIRAS_PROC_SCENARIO): prepended to
+                                          $FIRAS_PACKAGE_PATH (docs/urdf.md) */
 };
 
 /** --rt-priority when not given: SCHED_FIFO 40, below the kernel's
  *  threaded interrupt handlers (50) that carry the bus's traffic. */
 #define FIRAS_PROC_RT_PRIORITY_DEFAULT 40
+
+/** The --help line of --package-path, for a usage text. */
+#define FIRAS_PROC_PACKAGE_PATH_USAGE                                        \
+  "  --package-path DIRS  where a URDF's package://NAME is found: DIR/NAME\n" \
+  "                     for each DIR of DIRS (colon-separated), before\n"    \
+  "                     $FIRAS_PACKAGE_PATH (docs/urdf.md)\n"
 
 /** The --help lines of FIRAS_PROC_REALTIME's flags, for a usage text. */
 #define FIRAS_PROC_REALTIME_USAGE                                            \
