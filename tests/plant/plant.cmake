@@ -21,7 +21,7 @@ target_compile_definitions(test_plant_bus PRIVATE
 add_dependencies(test_plant_bus firas-plant)
 foreach(tc gravity watchdog_lockstep watchdog_realtime bad_commands
            determinism explode contact_box contact_cylinder contact_cone
-           contact_sensed enclosure scenario_msg)
+           contact_sensed enclosure scenario_msg scenario_urdf)
   add_test(NAME plant.${tc} COMMAND ${FIRAS_NETNS} $<TARGET_FILE:test_plant_bus> ${tc})
   set_tests_properties(plant.${tc} PROPERTIES TIMEOUT 120)
 endforeach()

@@ -7,7 +7,7 @@
  * usage: test_plant_bus [TCASE]   (gravity, watchdog_lockstep,
  *        watchdog_realtime, bad_commands, determinism, explode, contact_box,
  *        contact_cylinder, contact_cone, contact_sensed, enclosure,
- *        scenario_msg)
+ *        scenario_msg, scenario_urdf)
  */
 #include "check_main.h"
 #include <cjson/cJSON.h>
@@ -965,6 +965,38 @@ START_TEST(scenario_msg)
 }
 END_TEST
 
+/* A URDF arm: what crosses the bus is the chain it was imported into, which
+ * parses back to the identical scenario with no URDF or mesh reachable (a
+ * source in a folder that does not exist, no package path). */
+START_TEST(scenario_urdf)
+{
+  const char *path = FIRAS_TEST_DATA_DIR "/urdf/ur5.json";
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, path, "U_");
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", path, "--lockstep",
+                        "--prefix", "U_", "--watchdog-ms", "2000", NULL};
+  pid_t pid = spawn(argv, NULL);
+  pump_ms(s, 1200);
+  ck_assert_int_eq(stop_plant(s, pid), 0);
+  ck_assert_msg(s->nscn >= 1 && s->scn_bad == 0, "%d SCENARIO, %d bad", s->nscn,
+                s->scn_bad);
+  ck_assert_msg(s->nrec > 0, "no ARM_STATE");
+  const char *json = s->scn[0].json;
+  ck_assert_msg(strstr(json, "\"urdf\":") == NULL && strstr(json, "\"joints\":"),
+                "SCENARIO's arm is not the expanded chain");
+  unsetenv("FIRAS_PACKAGE_PATH");
+  firas_scenario_t *back = calloc(1, sizeof *back);
+  char err[FIRAS_ERR_LEN] = "";
+  ck_assert_msg(firas_scenario_parse(json, "/nonexistent/moved/ur5.json", back, err,
+                                     sizeof err) == FIRAS_OK, "%s", err);
+  ck_assert_msg(memcmp(back, &s->sc, sizeof *back) == 0,
+                "the published scenario differs from the loaded one");
+  free(back);
+  sess_close(s);
+  free(s);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"plant_bus", "gravity", 120, NULL, NULL, {FIRAS_TEST(gravity_holds_anywhere)}},
     {"plant_bus", "watchdog_lockstep", 120, NULL, NULL, {FIRAS_TEST(watchdog_lockstep)}},
@@ -978,4 +1010,5 @@ const firas_tcase_t firas_tcases[] = {
     {"plant_bus", "contact_sensed", 120, NULL, NULL, {FIRAS_TEST(contact_sensed)}},
     {"plant_bus", "enclosure", 120, NULL, NULL, {FIRAS_TEST(enclosure_inner_walls)}},
     {"plant_bus", "scenario_msg", 120, NULL, NULL, {FIRAS_TEST(scenario_msg)}},
+    {"plant_bus", "scenario_urdf", 120, NULL, NULL, {FIRAS_TEST(scenario_urdf)}},
     {NULL}};
