@@ -48,9 +48,10 @@ struct Import {
 template <typename... Args>
 firas_status_t fail(const Import &im, const char *fmt, Args... args)
 {
-  char msg[FIRAS_ERR_LEN];
+  char msg[FIRAS_ERR_LEN], clean[FIRAS_ERR_LEN];
   std::snprintf(msg, sizeof msg, fmt, args...);
-  return scn_fail(im.c, "arm.urdf", "%s: %s", im.file.c_str(), msg);
+  scn_printable(clean, sizeof clean, msg, sizeof msg); // names from the file
+  return scn_fail(im.c, "arm.urdf", "%s: %s", im.file.c_str(), clean);
 }
 
 bool is_dir(const std::string &p)
@@ -343,6 +344,9 @@ firas_status_t joint_spec(Import &im, const Body &b, firas_joint_spec_t *j)
 {
   const urdf::Joint &u = *b.joint;
   const char *jn = u.name.c_str();
+  if (u.name.size() >= FIRAS_NAME_LEN)
+    return fail(im, "joint '%s': expected a name of at most %d characters",
+                jn, FIRAS_NAME_LEN - 1);
   std::snprintf(j->name, sizeof j->name, "%s", jn);
   j->type = u.type == urdf::Joint::PRISMATIC ? FIRAS_JOINT_PRISMATIC
                                              : FIRAS_JOINT_REVOLUTE;
