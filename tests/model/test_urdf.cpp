@@ -275,8 +275,41 @@ START_TEST(errors)
 }
 END_TEST
 
+// The scenario's own keys about the URDF: a name the chain does not use is
+// an error (a typo), a locked position outside the joint's limits too.
+START_TEST(override_errors)
+{
+  static const char *const arms[][2] = {
+      {"\"urdf\": \"branch.urdf\", \"locked_joints\": {\"side_joint\": 0.1}, "
+       "\"joint_limits\": {\"elbw\": [-1, 1]}",
+       "inline.json: arm.joint_limits.elbw: expected a moving joint of the chain of "},
+      {"\"urdf\": \"branch.urdf\", \"locked_joints\": {\"side_joint\": 2.0}",
+       "branch.urdf: joint 'side_joint': expected a locked position within its limits "
+       "[-1.5, 1.5], got 2"},
+      {"\"urdf\": \"branch.urdf\", \"locked_joints\": {\"side_joint\": 0.1}, "
+       "\"capsules\": {\"side\": {\"start\": [0, 0, 0], \"tip\": [0, 0, 1], \"radius\": 0.1}}",
+       "inline.json: arm.capsules.side: expected a moving link of the chain"},
+  };
+  const char *a = arms[_i][0], *want = arms[_i][1];
+  char text[2048], err[FIRAS_ERR_LEN];
+  std::snprintf(text, sizeof text,
+                "{\"name\": \"x\", \"gravity\": [0, 0, -9.81], \"arm\": {%s, "
+                "\"base_link\": \"base\", \"tip_link\": \"lower\", \"tool\": [0, 0, 0.2], "
+                "\"base\": {\"xyz\": [0, 0, 0], \"rpy\": [0, 0, 0]}}, \"initial\": {\"q\": "
+                "[0.1, 0.1]}, \"control\": {\"kp\": [60, 60, 60], \"xi1\": 2, \"xi2\": 30}, "
+                "\"plan\": [{\"op\": \"move\", \"goal\": [0.2, 0, 0.4], \"tolerance\": "
+                "0.005, \"timeout\": 8}], \"sim\": {\"dt\": 0.001}}", a);
+  firas_scenario_t sc;
+  ck_assert_int_eq(firas_scenario_parse(text, FIRAS_TEST_DATA_DIR "/urdf/bad/inline.json", &sc,
+                                        err, sizeof err),
+                   FIRAS_ERR_SCENARIO);
+  ck_assert_msg(std::strstr(err, want) != nullptr, "%s", err);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"urdf", "kdl", 60, NULL, NULL, {FIRAS_TEST_LOOP(same_as_kdl, 0, num_cases)}},
-    {"urdf", "errors", 60, NULL, NULL, {FIRAS_TEST_LOOP(errors, 0, num_bad)}},
+    {"urdf", "errors", 60, NULL, NULL,
+     {FIRAS_TEST_LOOP(errors, 0, num_bad), FIRAS_TEST_LOOP(override_errors, 0, 3)}},
     {"urdf", "self_contained", 60, NULL, NULL, {FIRAS_TEST_LOOP(self_contained, 0, num_cases)}},
     {NULL, NULL, 0, NULL, NULL, {}}};
