@@ -20,6 +20,8 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+# Mesh files (STL, COLLADA) of a URDF's collision geometry (model/mesh_file.c).
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_program(LCM_GEN lcm-gen REQUIRED)
 

@@ -12,3 +12,7 @@ target_sources(firas_model PRIVATE scenario_json.c scenario_arm.c
   scenario_objects.c scenario_run.c scenario_checks.c clearance.c
   world_superquadric.cpp world_distance.cpp world_envelope.cpp world_mesh.cpp)
 set_target_properties(firas_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The capsule around a link's collision geometry (capsule.h); mesh files
+# through assimp, which no user of the library sees.
+target_sources(firas_model PRIVATE capsule.cpp mesh_file.c)
+target_link_libraries(firas_model PRIVATE PkgConfig::ASSIMP)

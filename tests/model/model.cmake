@@ -22,3 +22,11 @@ add_executable(test_attitude ${CMAKE_CURRENT_LIST_DIR}/test_attitude.c ${FIRAS_W
 target_link_libraries(test_attitude PRIVATE firas_test_fixtures firas_check_main m
   ${FIRAS_WRAP_ALLOC_FLAGS})
 add_test(NAME model.attitude_rank COMMAND test_attitude)
+
+# capsule.h: the capsule around a link's collision geometry, mesh files.
+add_executable(test_capsule ${CMAKE_CURRENT_LIST_DIR}/test_capsule.c ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_capsule PRIVATE firas_model firas_check_main m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_capsule PRIVATE FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME model.capsule COMMAND test_capsule)
+set_tests_properties(model.capsule PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
