@@ -15,17 +15,14 @@
 
 #include "firas/scenario.h"
 #include "firas/status.h"
+#include "firas/world.h" /* firas_capsule_t */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/** A capsule: the points within radius (m, >= 0) of the segment [a, b]
- *  (a == b: a sphere). */
-typedef struct {
-  double a[3], b[3];
-  double radius;
-} firas_capsule_t;
+/* A capsule: world.h's firas_capsule_t, the points within radius (m,
+ * >= 0) of the segment [a, b] (a == b: a sphere); here in the link frame. */
 
 /** A link's collision geometry, element by element, in the link frame. */
 typedef enum {
