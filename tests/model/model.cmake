@@ -25,10 +25,9 @@ add_test(NAME model.attitude_rank COMMAND test_attitude)
 
 # The URDF import against KDL built from the same URDF through urdfdom, the
 # import's errors (tests/data/urdf/), and the self-contained expansion.
-pkg_check_modules(URDFDOM_TEST REQUIRED IMPORTED_TARGET urdfdom)
 add_executable(test_urdf ${CMAKE_CURRENT_LIST_DIR}/test_urdf.cpp)
 target_link_libraries(test_urdf PRIVATE firas_model firas_check_main
-  PkgConfig::URDFDOM_TEST PkgConfig::KDL)
+  PkgConfig::URDFDOM PkgConfig::KDL)
 target_compile_definitions(test_urdf PRIVATE
   FIRAS_TEST_DATA_DIR="${FIRAS_TEST_DATA}"
   FIRAS_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/scenarios/robots/example-robot-data/robots")
@@ -49,3 +48,11 @@ add_test(NAME model.urdf_package_path
     FIRAS_PACKAGE_PATH=\"$3\" \"$1\" \"$2\""
   check $<TARGET_FILE:firas-scenario-check> ${FIRAS_TEST_DATA}/urdf/panda_no_path.json
   ${PROJECT_SOURCE_DIR}/scenarios/robots)
+
+# capsule.h: the capsule around a link's collision geometry, mesh files.
+add_executable(test_capsule ${CMAKE_CURRENT_LIST_DIR}/test_capsule.c ${FIRAS_WRAP_ALLOC})
+target_link_libraries(test_capsule PRIVATE firas_model firas_check_main m
+  ${FIRAS_WRAP_ALLOC_FLAGS})
+target_compile_definitions(test_capsule PRIVATE FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME model.capsule COMMAND test_capsule)
+set_tests_properties(model.capsule PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
