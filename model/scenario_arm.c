@@ -364,8 +364,11 @@ firas_status_t scn_parse_arm(const ctx_t *c, const cJSON *root,
   char ap[PATH_LEN], jp[PATH_LEN], what[64];
   int n;
   arm = cJSON_GetObjectItemCaseSensitive(root, "arm");
-  if (cJSON_IsObject(arm) && cJSON_HasObjectItem(arm, "urdf"))
+  if (cJSON_IsObject(arm) && cJSON_HasObjectItem(arm, "urdf")) {
+    /* no joint of a URDF arm has its own barrier reach */
+    for (int i = 0; i < FIRAS_MAX_JOINTS; i++) pend->rho_q[i] = NAN;
     return parse_urdf_arm(c, root, s);
+  }
   TRY(scn_get_object(c, root, "", "arm", keys, &arm, ap));
   TRY(parse_pose(c, arm, ap, "base", &s->base));
   snprintf(what, sizeof what, "an array of 1 to %d joints", FIRAS_MAX_JOINTS);
