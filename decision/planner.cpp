@@ -30,7 +30,7 @@ namespace og = ompl::geometric;
 struct firas_planner {
   int n;
   double lower[FIRAS_MAX_JOINTS], upper[FIRAS_MAX_JOINTS];
-  double tip[FIRAS_MAX_JOINTS][3], radius[FIRAS_MAX_JOINTS];
+  double start[FIRAS_MAX_JOINTS][3], tip[FIRAS_MAX_JOINTS][3], radius[FIRAS_MAX_JOINTS];
   double lever; // sqrt(sum_j r_j^2), m per rad (planner.h)
   firas_model_t *model;
   firas_data_t *data;
@@ -64,7 +64,7 @@ double clearance_at(firas_planner *p, const double *q, double spacing)
   firas_fk(p->model, p->data, q);
   firas_capsule_t caps[FIRAS_MAX_JOINTS];
   for (int i = 0; i < p->n; i++) {
-    firas_link_pose(p->model, p->data, i, nullptr, caps[i].a);
+    firas_point_position(p->model, p->data, i, p->start[i], caps[i].a);
     firas_point_position(p->model, p->data, i, p->tip[i], caps[i].b);
     caps[i].radius = p->radius[i];
   }
@@ -277,7 +277,8 @@ double lever_bound(const firas_scenario_t *sc)
   double ext[FIRAS_MAX_JOINTS], sum = 0, l2 = 0;
   for (int k = 0; k < n; k++) {
     const double *next = k + 1 < n ? sc->joints[k + 1].origin.xyz : sc->tool;
-    ext[k] = std::fmax(norm3(sc->joints[k].tip), norm3(next));
+    ext[k] = std::fmax(norm3(sc->joints[k].start),
+                       std::fmax(norm3(sc->joints[k].tip), norm3(next)));
   }
   for (int j = n - 1; j >= 0; j--) {
     sum += ext[j];
@@ -330,6 +331,7 @@ firas_status_t firas_planner_create(const firas_scenario_t *sc, firas_planner_t 
   p->n = sc->num_joints;
   for (int j = 0; j < p->n; j++) {
     p->lower[j] = sc->joints[j].lower, p->upper[j] = sc->joints[j].upper;
+    std::memcpy(p->start[j], sc->joints[j].start, sizeof p->start[j]);
     std::memcpy(p->tip[j], sc->joints[j].tip, sizeof p->tip[j]);
     p->radius[j] = sc->joints[j].radius;
   }

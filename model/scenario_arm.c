@@ -54,14 +54,17 @@ static bool physically_valid(double I[3][3])
 }
 
 /*
- * Solid capsule (cylinder of length L = |tip| plus two hemispheres, radius r,
- * uniform density, total mass m) from the link origin to tip, about the
- * given com (parallel axes from the capsule's centre tip/2), link axes.
+ * Solid capsule (cylinder of length L = |tip - start| plus two hemispheres,
+ * radius r, uniform density, total mass m) from start to tip, about the
+ * given com (parallel axes from the capsule's centre (start + tip)/2), link
+ * axes.
  */
-static void capsule_inertia(double m, double r, const double tip[3],
-                            const double com[3], double out[6])
+static void capsule_inertia(double m, double r, const double start[3],
+                            const double tip[3], const double com[3],
+                            double out[6])
 {
-  double L = sqrt(tip[0] * tip[0] + tip[1] * tip[1] + tip[2] * tip[2]);
+  double e[3] = {tip[0] - start[0], tip[1] - start[1], tip[2] - start[2]};
+  double L = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   double v_cyl = FIRAS_PI * r * r * L, v_sph = 4.0 / 3.0 * FIRAS_PI * r * r * r;
   double m_cyl = m * v_cyl / (v_cyl + v_sph), m_sph = m - m_cyl;
   double axial = m_cyl * r * r / 2 + m_sph * 2 * r * r / 5;
@@ -71,8 +74,8 @@ static void capsule_inertia(double m, double r, const double tip[3],
                       m_sph * (2 * r * r / 5 + L * L / 4 + 3 * L * r / 8);
   double u[3] = {0, 0, 1}, d[3], I[3][3];
   if (L > 0)
-    for (int a = 0; a < 3; a++) u[a] = tip[a] / L;
-  for (int a = 0; a < 3; a++) d[a] = com[a] - tip[a] / 2;
+    for (int a = 0; a < 3; a++) u[a] = e[a] / L;
+  for (int a = 0; a < 3; a++) d[a] = com[a] - (start[a] + tip[a]) / 2;
   double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++)
@@ -131,18 +134,21 @@ static firas_status_t parse_link(const ctx_t *c, const cJSON *obj,
                                  const char *path, firas_joint_spec_t *j)
 {
   static const char *const keys[] = {"mass", "com", "inertia", "shape", NULL};
-  static const char *const shape_keys[] = {"tip", "radius", NULL};
-  const cJSON *o, *shape, *inertia;
-  char p[PATH_LEN], sp[PATH_LEN], ip[PATH_LEN];
+  static const char *const shape_keys[] = {"start", "tip", "radius", NULL};
+  const cJSON *o, *shape, *inertia, *start;
+  char p[PATH_LEN], sp[PATH_LEN], ip[PATH_LEN], stp[PATH_LEN];
   TRY(scn_get_object(c, obj, path, "link", keys, &o, p));
   TRY(scn_get_number(c, o, p, "mass", POSITIVE, NULL, NULL, &j->mass));
   TRY(scn_get_vector(c, o, p, "com", 3, ANY, j->com));
   TRY(scn_get_object(c, o, p, "shape", shape_keys, &shape, sp));
+  TRY(scn_member(c, shape, sp, "start", "", 0, &start, stp));
+  memset(j->start, 0, sizeof j->start); /* the link origin unless given */
+  if (start != NULL) TRY(scn_to_vector(c, start, stp, 3, ANY, j->start));
   TRY(scn_get_vector(c, shape, sp, "tip", 3, ANY, j->tip));
   TRY(scn_get_number(c, shape, sp, "radius", POSITIVE, NULL, NULL, &j->radius));
   TRY(scn_member(c, o, p, "inertia", "", 0, &inertia, ip));
   if (inertia == NULL) {
-    capsule_inertia(j->mass, j->radius, j->tip, j->com, j->inertia);
+    capsule_inertia(j->mass, j->radius, j->start, j->tip, j->com, j->inertia);
     j->inertia_given = 0;
     return FIRAS_OK;
   }

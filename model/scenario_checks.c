@@ -134,7 +134,7 @@ static double clearance(const firas_scenario_t *s, const firas_object_t *objs,
 }
 
 /*
- * At q0, every link capsule (the link's axis swept by its radius) and every
+ * At q0, every link capsule ([start, tip] swept by its radius) and every
  * PSP sphere must keep a positive clearance from every object.
  */
 static firas_status_t check_start_clear(const ctx_t *c,
@@ -149,10 +149,9 @@ static firas_status_t check_start_clear(const ctx_t *c,
                     "accept, got a failure of firas_fk");
   for (int i = 0; i < s->num_joints; i++) {
     const firas_joint_spec_t *j = &s->joints[i];
-    const double origin[3] = {0, 0, 0};
     double a[3], b[3], at[3];
     int which;
-    firas_point_position(model, data, i, origin, a);
+    firas_point_position(model, data, i, j->start, a);
     firas_point_position(model, data, i, j->tip, b);
     /* the deepest point of the link, so the message says how far in */
     double worst = clearance(s, objs, a, b, j->radius, &which, at);

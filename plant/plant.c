@@ -345,7 +345,8 @@ static void make_contact_joints(firas_plant_t *p)
   }
 }
 
-/* World position of link i's origin and tip, from its ODE body. */
+/* World position of link i's capsule ends (shape start and tip), from its
+ * ODE body. */
 static void link_segment(const firas_plant_t *p, int i, double a[3],
                          double b[3])
 {
@@ -355,10 +356,13 @@ static void link_segment(const firas_plant_t *p, int i, double a[3],
   for (int k = 0; k < 3; k++) {
     double rc = R[4 * k] * js->com[0] + R[4 * k + 1] * js->com[1] +
                 R[4 * k + 2] * js->com[2];
+    double rs = R[4 * k] * js->start[0] + R[4 * k + 1] * js->start[1] +
+                R[4 * k + 2] * js->start[2];
     double rt = R[4 * k] * js->tip[0] + R[4 * k + 1] * js->tip[1] +
                 R[4 * k + 2] * js->tip[2];
-    a[k] = c[k] - rc;
-    b[k] = a[k] + rt;
+    double origin = c[k] - rc;
+    a[k] = origin + rs;
+    b[k] = origin + rt;
   }
 }
 
@@ -494,31 +498,32 @@ static void rot_z_to(const double u[3], dMatrix3 m)
   to_ode_rot(R, m);
 }
 
-/* Every link: a capsule from its origin to shape.tip (a sphere if the tip
- * is the origin), on its body; ODE offsets are in the body's frame, whose
- * origin is the link's centre of mass. */
+/* Every link: a capsule from shape.start to shape.tip (a sphere if they
+ * meet), on its body; ODE offsets are in the body's frame, whose origin is
+ * the link's centre of mass. */
 static firas_status_t build_links(firas_plant_t *p, char *err, size_t err_len)
 {
   for (int i = 0; i < p->n; i++) {
     const firas_joint_spec_t *js = &p->sc.joints[i];
-    const double *t = js->tip;
-    double len = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    const double *s = js->start, *t = js->tip;
+    double e[3] = {t[0] - s[0], t[1] - s[1], t[2] - s[2]};
+    double len = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
     dGeomID g;
     double mid[3];
     if (len > 1e-9) {
       g = dCreateCapsule(p->space, js->radius, len);
-      double u[3] = {t[0] / len, t[1] / len, t[2] / len};
+      double u[3] = {e[0] / len, e[1] / len, e[2] / len};
       dMatrix3 m;
       rot_z_to(u, m);
       dGeomSetBody(g, p->body[i]);
       dGeomSetOffsetRotation(g, m);
       for (int k = 0; k < 3; k++)
-        mid[k] = 0.5 * t[k] - js->com[k];
+        mid[k] = 0.5 * (s[k] + t[k]) - js->com[k];
     } else {
       g = dCreateSphere(p->space, js->radius);
       dGeomSetBody(g, p->body[i]);
       for (int k = 0; k < 3; k++)
-        mid[k] = -js->com[k];
+        mid[k] = s[k] - js->com[k];
     }
     if (!g) {
       set_err(err, err_len, "plant: link of joint %s: ODE refused its capsule",

@@ -10,8 +10,9 @@
  * Collision: every object of the scenario is real ODE geometry (box,
  * cylinder and sphere natively; cone, ellipsoid, superquadric as a triangle
  * mesh of the true surface; an object with voids as one mesh of its
- * material surface, voids as cavities), every link a capsule from its frame
- * origin to shape.tip (a sphere when the tip is at the origin) on its body.
+ * material surface, voids as cavities), every link a capsule from its
+ * shape.start (default: the frame origin) to shape.tip (a sphere when they
+ * meet) on its body.
  * Links collide with objects only. Contacts are ODE contact joints (the arm
  * bumps) unless the object's contact mode is FIRAS_CONTACT_SENSED; either
  * way they are counted (firas_plant_ground_truth).

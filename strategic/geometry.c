@@ -173,9 +173,8 @@ void strat_arm_capsules(const firas_model_t *m, const firas_data_t *d,
                         const firas_scenario_t *sc,
                         firas_capsule_t caps[FIRAS_MAX_JOINTS])
 {
-  static const double origin[3] = {0, 0, 0};
   for (int l = 0; l < sc->num_joints; l++) {
-    firas_point_position(m, d, l, origin, caps[l].a);
+    firas_point_position(m, d, l, sc->joints[l].start, caps[l].a);
     firas_point_position(m, d, l, sc->joints[l].tip, caps[l].b);
     caps[l].radius = sc->joints[l].radius;
   }

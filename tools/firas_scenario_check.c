@@ -42,6 +42,7 @@ static cJSON *joint(const firas_joint_spec_t *j)
   cJSON_AddItemToObject(o, "com", vec(j->com, 3));
   cJSON_AddItemToObject(o, "inertia", vec(j->inertia, 6));
   cJSON_AddBoolToObject(o, "inertia_given", j->inertia_given);
+  cJSON_AddItemToObject(o, "start", vec(j->start, 3));
   cJSON_AddItemToObject(o, "tip", vec(j->tip, 3));
   cJSON_AddNumberToObject(o, "radius", j->radius);
   return o;

@@ -392,9 +392,8 @@ firas_status_t firas_state_figures(const firas_scenario_t *sc,
   firas_status_t st = firas_fk(model, data, s->q);
   if (st == FIRAS_OK)
     st = firas_tool(model, data, out->tool, NULL);
-  static const double origin[3] = {0, 0, 0};
   for (int i = 0; i < sc->num_joints && st == FIRAS_OK; i++) {
-    st = firas_point_position(model, data, i, origin, out->link_start[i]);
+    st = firas_point_position(model, data, i, sc->joints[i].start, out->link_start[i]);
     if (st == FIRAS_OK)
       st = firas_point_position(model, data, i, sc->joints[i].tip, out->link_tip[i]);
     out->limit_margin[i] = limit_margin(&sc->joints[i], s->q[i]);

@@ -43,6 +43,7 @@ for i, (dj, fj) in enumerate(zip(d["joints"], f["arm"]["joints"])):
         ok &= eq(f"joints[{i}].{k}", dj[k], fj["limits"][k])
     for k in ("mass", "com"):
         ok &= eq(f"joints[{i}].{k}", dj[k], fj["link"][k])
+    ok &= eq(f"joints[{i}].start", dj["start"], fj["link"]["shape"].get("start", [0, 0, 0]))
     ok &= eq(f"joints[{i}].tip", dj["tip"], fj["link"]["shape"]["tip"])
     ok &= eq(f"joints[{i}].radius", dj["radius"], fj["link"]["shape"]["radius"])
     ok &= eq(f"joints[{i}].inertia_given", dj["inertia_given"], "inertia" in fj["link"])

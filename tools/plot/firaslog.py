@@ -35,7 +35,8 @@ class Run:
     """A run's messages and figures as numpy arrays, in sim time (s).
 
     states (firas-summary --series): t, tick, q, tau (n x joints), tool
-            (n x 3), links (n x joints x 6: each capsule axis, start and tip),
+            (n x 3), links (n x joints x 6: each capsule axis, its shape
+            start and tip, world),
             limit_margin (n x joints), num_contacts, max_penetration,
             min_distance (nan: no object)
     statuses: st_t, st_tick, task_id, state, tool_status, goal, distance, speed,

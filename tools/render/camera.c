@@ -115,8 +115,9 @@ static double arm_reach(const firas_scenario_t *sc)
       reach += norm3(j->origin.xyz);
     if (j->type == FIRAS_JOINT_PRISMATIC)
       reach += fmax(fabs(j->lower), fabs(j->upper));
-    if (i == sc->num_joints - 1 && norm3(j->tip) > norm3(sc->tool))
-      reach += norm3(j->tip) - norm3(sc->tool);
+    double ends = fmax(norm3(j->start), norm3(j->tip)); /* the capsule's */
+    if (i == sc->num_joints - 1 && ends > norm3(sc->tool))
+      reach += ends - norm3(sc->tool);
     if (j->radius > rmax)
       rmax = j->radius;
   }

@@ -304,7 +304,8 @@ firas_status_t rnd_scene_create(const firas_scenario_t *sc,
   glEndList();
   for (int i = 0; i < sc->num_joints; i++) {
     const firas_joint_spec_t *j = &sc->joints[i];
-    double L = sqrt(j->tip[0] * j->tip[0] + j->tip[1] * j->tip[1] + j->tip[2] * j->tip[2]);
+    double e[3] = {j->tip[0] - j->start[0], j->tip[1] - j->start[1], j->tip[2] - j->start[2]};
+    double L = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
     s->link_lists[i] = glGenLists(1);
     glNewList(s->link_lists[i], GL_COMPILE);
     emit_capsule(L, j->radius, 24, 6);
@@ -499,15 +500,18 @@ static void draw_arm(const rnd_scene_t *s)
   for (int i = 0; i < s->sc.num_joints; i++) {
     const firas_joint_spec_t *j = &s->sc.joints[i];
     firas_link_pose(s->model, s->data, i, R, p);
-    double L = sqrt(j->tip[0] * j->tip[0] + j->tip[1] * j->tip[1] + j->tip[2] * j->tip[2]);
+    /* the capsule from its shape start to its tip */
+    double e[3] = {j->tip[0] - j->start[0], j->tip[1] - j->start[1], j->tip[2] - j->start[2]};
+    double L = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), ps[3];
     double d[3] = {0, 0, 1};
     if (L > 1e-9)
-      d[0] = j->tip[0] / L, d[1] = j->tip[1] / L, d[2] = j->tip[2] / L;
+      d[0] = e[0] / L, d[1] = e[1] / L, d[2] = e[2] / L;
+    firas_point_position(s->model, s->data, i, j->start, ps);
     if (i % 2)
       glColor3ub(110, 150, 205);
     else
       glColor3ub(70, 110, 170);
-    call_along(R, p, d, NULL, s->link_lists[i]);
+    call_along(R, ps, d, NULL, s->link_lists[i]);
     /* joint: a dark cylinder along a revolute axis, a sphere otherwise */
     glColor3ub(55, 58, 64);
     if (j->type == FIRAS_JOINT_REVOLUTE)

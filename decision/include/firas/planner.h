@@ -10,7 +10,7 @@
  *
  *  - space: R^n, n the arm's joints, bounded by each joint's limits pulled
  *    in by `joint_margin` (a state is strictly inside the limits);
- *  - state validity: every link capsule (link origin to tip, its radius:
+ *  - state validity: every link capsule (shape start to tip, its radius:
  *    model/'s firas_capsules_clearance) at least `margin_m` + `sweep_m`
  *    clear of every object's material, sweep_m = step/2 x the arm's lever
  *    bound (below): with motions checked every `step` (OMPL's discrete

@@ -237,7 +237,7 @@ firas_status_t firas_object_mesh(const firas_object_t *obj, int resolution,
 void firas_mesh_free(firas_mesh_t *mesh);
 
 /**
- * Places PSPs along every link capsule of sc (from the link origin to its
+ * Places PSPs along every link capsule of sc (from its shape start to its
  * tip, with its radius) so that no gap between neighbouring PSP spheres is
  * wider than the link radius, plus one at the tool point (model/psps.c
  * gives the rules). Writes at most max entries of out; *num receives the

@@ -159,7 +159,7 @@ firas_status_t firas_run_metrics(const firas_scenario_t *sc,
 typedef struct {
   double tool[3];                          /**< tool point, world, m */
   double link_start[FIRAS_MAX_JOINTS][3];  /**< each link capsule's axis from
-                                                its link origin ... m */
+                                                its shape start, world ... m */
   double link_tip[FIRAS_MAX_JOINTS][3];    /**< ... to its shape tip, world, m */
   double limit_margin[FIRAS_MAX_JOINTS];   /**< min(q - lower, upper - q), rad or m */
 } firas_state_figures_t;
