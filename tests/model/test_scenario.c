@@ -799,6 +799,42 @@ START_TEST(test_capsule_numerical)
 }
 END_TEST
 
+/* shape.start: read as given, [0, 0, 0] without it; the default inertia
+ * is that of the capsule [start, tip] (the same as [0, tip - start] about
+ * com - start); a bad vector is refused naming the key. */
+START_TEST(test_shape_start)
+{
+  const char *from = "\"shape\": {\"tip\": [0, 0, 0.3], \"radius\": 0.03}";
+  parse_edit_ok(from, "\"shape\": {\"start\": [0.01, -0.02, 0.05], \"tip\": [0.1, 0, 0.4], "
+                "\"radius\": 0.03}", &sc);
+  const double want[3] = {0.01, -0.02, 0.05};
+  for (int k = 0; k < 3; k++) ck_assert_close(sc.joints[0].start[k], want[k], 0);
+  double I[6];
+  memcpy(I, sc.joints[0].inertia, sizeof I);
+  parse_edit_ok("\"com\": [0, 0, 0.15],\n                \"shape\": {\"tip\": [0, 0, 0.3], "
+                "\"radius\": 0.03}",
+                "\"com\": [-0.01, 0.02, 0.1],\n                \"shape\": {\"tip\": [0.09, "
+                "0.02, 0.35], \"radius\": 0.03}", &sc);
+  for (int k = 0; k < 6; k++) ck_assert_close(sc.joints[0].inertia[k], I[k], 1e-15);
+  ck_assert(fabs(I[4]) > 1e-6); /* the oblique axis shows in ixz */
+  parse_edit_ok(from, from, &sc);
+  for (int k = 0; k < 3; k++) ck_assert_close(sc.joints[0].start[k], 0, 0);
+  char err[FIRAS_ERR_LEN];
+  const char *bad[][2] = {
+      {"\"shape\": {\"start\": [0, 0], \"tip\": [0, 0, 0.3], \"radius\": 0.03}", "array of 3"},
+      {"\"shape\": {\"start\": \"origin\", \"tip\": [0, 0, 0.3], \"radius\": 0.03}", "array of 3"},
+      {"\"shape\": {\"start\": [0, \"a\", 0], \"tip\": [0, 0, 0.3], \"radius\": 0.03}", ""},
+      {"\"shape\": {\"begin\": [0, 0, 0], \"tip\": [0, 0, 0.3], \"radius\": 0.03}", "unknown key"}};
+  for (int i = 0; i < 4; i++) {
+    ck_assert_int_eq(parse_edit(from, bad[i][0], &sc, err), FIRAS_ERR_SCENARIO);
+    const char *path = i == 3 ? "edit.json: arm.joints[0].link.shape.begin: expected"
+                              : "edit.json: arm.joints[0].link.shape.start";
+    ck_assert_msg(strncmp(err, path, strlen(path)) == 0 && strstr(err, bad[i][1]) != NULL,
+                  "%s", err);
+  }
+}
+END_TEST
+
 /* control.goal_radius: 0 turns the goal-aware repulsion off, a value is
  * read as given, a negative one is refused naming the key. */
 START_TEST(test_goal_radius)
@@ -1137,7 +1173,7 @@ const firas_tcase_t firas_tcases[] = {
     {"scenario", "values", 60, NULL, NULL,
      {FIRAS_TEST(test_kp_scalar), FIRAS_TEST(test_axis_normalised), FIRAS_TEST(test_optional_keys), FIRAS_TEST(test_plan_ops), FIRAS_TEST(test_mission_keys), FIRAS_TEST(test_comments_and_description), FIRAS_TEST(test_limits_range), FIRAS_TEST(test_max_joints), FIRAS_TEST(test_given_inertia), FIRAS_TEST(test_failure_leaves_zeroes), FIRAS_TEST(test_objects_values), FIRAS_TEST(test_barrier_defaults), FIRAS_TEST(test_goal_radius), FIRAS_TEST(test_start_clearance), FIRAS_TEST(test_open_void)}},
     {"scenario", "inertia", 60, NULL, NULL,
-     {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical)}},
+     {FIRAS_TEST(test_capsule_along_z), FIRAS_TEST(test_capsule_along_x_offset_com), FIRAS_TEST(test_capsule_sphere), FIRAS_TEST(test_capsule_numerical), FIRAS_TEST(test_shape_start)}},
     {"scenario", "errors", 60, NULL, NULL,
      {FIRAS_TEST(test_minimal_is_valid), FIRAS_TEST_LOOP(test_bad_file, 0, NUM_BAD),
       FIRAS_TEST(test_bad_dir_matches_table), FIRAS_TEST(test_io_errors), FIRAS_TEST(test_too_large), FIRAS_TEST(test_nul_byte), FIRAS_TEST(test_api_arguments), FIRAS_TEST(test_message_stays_one_line)}},

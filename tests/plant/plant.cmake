@@ -40,3 +40,9 @@ target_link_libraries(test_plant_node PRIVATE firas_plant_node firas_check_main 
 target_compile_definitions(test_plant_node PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME plant.node COMMAND test_plant_node)
+
+# shape.start: a capsule [s, t] is the same arm as one written with its
+# joint moved to s (PSPs, start-pose check, the plant's ODE capsule).
+add_executable(test_plant_capsule_start ${CMAKE_CURRENT_LIST_DIR}/test_plant_capsule_start.c)
+target_link_libraries(test_plant_capsule_start PRIVATE firas_plant_core firas_check_main m)
+add_test(NAME plant.capsule_start COMMAND test_plant_capsule_start)
