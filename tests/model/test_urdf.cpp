@@ -5,6 +5,7 @@
 // matrix to 1e-9 (KDL's tree solvers, so the locked fingers off the chain
 // weigh on it as they do on the merged links), at random configurations.
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -102,9 +103,14 @@ KDL::Frame firas_frame(const double R[9], const double p[3])
                     KDL::Vector(p[0], p[1], p[2]));
 }
 
+double g_max_frame, g_max_g, g_max_m; // largest deviations seen, printed
+
 void same_frame(const KDL::Frame &a, const KDL::Frame &b, const std::string &what)
 {
   for (int r = 0; r < 3; r++) {
+    g_max_frame = std::fmax(g_max_frame, std::fabs(a.p(r) - b.p(r)));
+    for (int c = 0; c < 3; c++)
+      g_max_frame = std::fmax(g_max_frame, std::fabs(a.M(r, c) - b.M(r, c)));
     ck_assert_msg(std::fabs(a.p(r) - b.p(r)) < 1e-12, "%s: p[%d] %.17g vs %.17g",
                   what.c_str(), r, a.p(r), b.p(r));
     for (int c = 0; c < 3; c++)
@@ -155,6 +161,7 @@ START_TEST(same_as_kdl)
   KDL::TreeFkSolverPos_recursive fk(tree);
   KDL::TreeIdSolver_RNE id_g(tree, KDL::Vector(sc.gravity[0], sc.gravity[1], sc.gravity[2]));
   KDL::TreeIdSolver_RNE id_m(tree, KDL::Vector::Zero());
+  g_max_frame = g_max_g = g_max_m = 0;
   srand48(7 + _i);
   for (int trial = 0; trial < 40; trial++) {
     KDL::JntArray q(n), zero(n), tau(n);
@@ -180,6 +187,7 @@ START_TEST(same_as_kdl)
     ck_assert_int_ge(id_g.CartToJnt(q, zero, zero, KDL::WrenchMap(), tau), 0);
     double g[FIRAS_MAX_JOINTS], M[FIRAS_MAX_JOINTS * FIRAS_MAX_JOINTS];
     firas_gravity_torque(model, data, g);
+    for (int i = 0; i < n; i++) g_max_g = std::fmax(g_max_g, std::fabs(g[i] - tau(qnr[i])));
     for (int i = 0; i < n; i++)
       ck_assert_msg(std::fabs(g[i] - tau(qnr[i])) < 1e-9, "%s: g %.17g vs %.17g",
                     links[i].c_str(), g[i], tau(qnr[i]));
@@ -188,11 +196,15 @@ START_TEST(same_as_kdl)
       KDL::JntArray e(n);
       e(qnr[c]) = 1;
       ck_assert_int_ge(id_m.CartToJnt(q, zero, e, KDL::WrenchMap(), tau), 0);
+      for (int r = 0; r < n; r++) g_max_m = std::fmax(g_max_m, std::fabs(M[r * n + c] - tau(qnr[r])));
       for (int r = 0; r < n; r++)
         ck_assert_msg(std::fabs(M[r * n + c] - tau(qnr[r])) < 1e-9, "M(%d,%d) %.17g vs %.17g",
                       r, c, M[r * n + c], tau(qnr[r]));
     }
   }
+  std::printf("%s: %d joints, largest deviation from KDL over 40 configurations: frames "
+              "%.2g, gravity %.2g N.m, mass matrix %.2g\n", tc.scenario, n, g_max_frame, g_max_g,
+              g_max_m);
   firas_data_destroy(data);
   firas_model_destroy(model);
 }
