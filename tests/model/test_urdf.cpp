@@ -118,6 +118,21 @@ void same_frame(const KDL::Frame &a, const KDL::Frame &b, const std::string &wha
   }
 }
 
+// KDL's tree: the scenario's base pose, then base_link's subtree.
+KDL::Tree kdl_tree(const Case &tc, const firas_scenario_t &sc, const urdf::ModelInterface &m)
+{
+  KDL::Tree tree("world");
+  const firas_pose_t &b = sc.base;
+  urdf::LinkConstSharedPtr base = m.getLink(tc.base_link);
+  ck_assert(base != nullptr);
+  KDL::Frame base_frame(KDL::Rotation::RPY(b.rpy[0], b.rpy[1], b.rpy[2]),
+                        KDL::Vector(b.xyz[0], b.xyz[1], b.xyz[2]));
+  ck_assert(tree.addSegment(KDL::Segment(base->name, KDL::Joint(KDL::Joint::None), base_frame),
+                            "world"));
+  add_children(base, tc.locks, tree);
+  return tree;
+}
+
 } // namespace
 
 START_TEST(same_as_kdl)
@@ -130,16 +145,7 @@ START_TEST(same_as_kdl)
   urdf::ModelInterfaceSharedPtr m =
       urdf::parseURDFFile(std::string(FIRAS_ROBOTS_DIR "/") + tc.urdf);
   ck_assert(m != nullptr);
-  // KDL's tree: the scenario's base pose, then base_link's subtree.
-  KDL::Tree tree("world");
-  const firas_pose_t &b = sc.base;
-  urdf::LinkConstSharedPtr base = m->getLink(tc.base_link);
-  ck_assert(base != nullptr);
-  KDL::Frame base_frame(KDL::Rotation::RPY(b.rpy[0], b.rpy[1], b.rpy[2]),
-                        KDL::Vector(b.xyz[0], b.xyz[1], b.xyz[2]));
-  ck_assert(tree.addSegment(KDL::Segment(base->name, KDL::Joint(KDL::Joint::None), base_frame),
-                            "world"));
-  add_children(base, tc.locks, tree);
+  KDL::Tree tree = kdl_tree(tc, sc, *m);
   const int n = sc.num_joints;
   ck_assert_int_eq((int)tree.getNrOfJoints(), n);
   std::string links[FIRAS_MAX_JOINTS];
