@@ -42,6 +42,7 @@ static cJSON *joint(const firas_joint_spec_t *j)
   cJSON_AddItemToObject(o, "com", vec(j->com, 3));
   cJSON_AddItemToObject(o, "inertia", vec(j->inertia, 6));
   cJSON_AddBoolToObject(o, "inertia_given", j->inertia_given);
+  cJSON_AddItemToObject(o, "start", vec(j->start, 3));
   cJSON_AddItemToObject(o, "tip", vec(j->tip, 3));
   cJSON_AddNumberToObject(o, "radius", j->radius);
   return o;
@@ -246,6 +247,7 @@ static const char usage[] =
     "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
     "--effective: prints FILE with the --set overrides applied, in the\n"
     "scenario's own syntax, once it is valid (what ./firas run runs).\n"
+    FIRAS_PROC_PACKAGE_PATH_USAGE
     "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
 
 /* The --set overrides of the command line (taken out of argv). */
@@ -382,6 +384,7 @@ int main(int argc, char **argv)
     return 2;
   const firas_proc_spec_t spec = {.program = "firas-scenario-check",
                                   .usage = usage, .flags = flags,
+                                  .common = FIRAS_PROC_PACKAGE_PATH,
                                   .max_args = INT_MAX, .args_name = "FILE"};
   firas_proc_t p;
   firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
