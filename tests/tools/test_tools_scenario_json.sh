@@ -98,6 +98,17 @@ ok &= eq("theta4 control.rho_q (default)", t["control"]["rho_q"], [0.2] * 4)
 sys.exit(0 if ok else 1)
 PY
 
+# A link's shape.start, given: in the dump as written (theta4's first link).
+python3 - "$theta4" >"$tmp/start.json" <<'PY' || fail "writing the start variant"
+import json, sys
+f = json.load(open(sys.argv[1]))
+f["arm"]["joints"][0]["link"]["shape"]["start"] = [0, 0, 0.01]
+print(json.dumps(f))
+PY
+"$check" --json "$tmp/start.json" >"$tmp/start.dump" || fail "--json with shape.start"
+python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["joints"][0]["start"]
+sys.exit(0 if s == [0, 0, 0.01] else 1)' "$tmp/start.dump" || fail "joints[0].start not in the dump"
+
 # Rejected: the loader's line, exit 2, nothing on stdout; from stdin too.
 for src in file stdin; do
   rc=0
