@@ -42,7 +42,9 @@ target_compile_definitions(test_plant_node PRIVATE
 add_test(NAME plant.node COMMAND test_plant_node)
 
 # shape.start: a capsule [s, t] is the same arm as one written with its
-# joint moved to s (PSPs, start-pose check, the plant's ODE capsule).
+# joint moved to s (PSPs, start-pose check, the plant's ODE capsule, the
+# planner's clearance, strategic's link capsules).
 add_executable(test_plant_capsule_start ${CMAKE_CURRENT_LIST_DIR}/test_plant_capsule_start.c)
-target_link_libraries(test_plant_capsule_start PRIVATE firas_plant_core firas_check_main m)
+target_link_libraries(test_plant_capsule_start PRIVATE firas_plant_core firas_planner
+  firas_strategic_node firas_check_main m)
 add_test(NAME plant.capsule_start COMMAND test_plant_capsule_start)

@@ -4,7 +4,8 @@
  * arm B writes the same geometry with its joint moved up its own axis to s
  * and the capsule [0, t - s]. Both must be one arm to every consumer: the
  * PSPs (world positions at several q), the start-pose check at load and
- * the plant's ODE capsule and ground truth, against a sphere placed on
+ * the plant's ODE capsule and ground truth, the planner's clearance and
+ * strategic's link capsules, against a sphere placed on
  * the capsule's axis just beyond s (clear by 5 mm, or 5 mm into it).
  * A consumer that took the capsule from the link origin would see A's
  * link reach down to the base, and the sphere 16 mm clear.
@@ -17,8 +18,10 @@
 #include <string.h>
 
 #include "firas/model.h"
+#include "firas/planner.h"
 #include "firas/scenario.h"
 #include "firas/world.h"
+#include "geometry.h" /* strategic's */
 #include "plant.h"
 
 #define ck_assert_close(a, b, tol)                                             \
@@ -160,7 +163,50 @@ START_TEST(test_plant_same)
 }
 END_TEST
 
+/* The planner's state clearance and strategic's link capsules, at several q. */
+START_TEST(test_planner_strategic_same)
+{
+  char err[FIRAS_ERR_LEN];
+  ck_assert_msg(load('A', 0.005, &a, err) == FIRAS_OK, "%s", err);
+  ck_assert_msg(load('B', 0.005, &b, err) == FIRAS_OK, "%s", err);
+  firas_planner_t *pa, *pb;
+  ck_assert_int_eq(firas_planner_create(&a, &pa), FIRAS_OK);
+  ck_assert_int_eq(firas_planner_create(&b, &pb), FIRAS_OK);
+  firas_model_t *ma, *mb;
+  firas_data_t *da, *db;
+  ck_assert_int_eq(firas_model_create(&a, &ma), FIRAS_OK);
+  ck_assert_int_eq(firas_model_create(&b, &mb), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(ma, &da), FIRAS_OK);
+  ck_assert_int_eq(firas_data_create(mb, &db), FIRAS_OK);
+  for (double q = -1.5; q <= 1.5; q += 0.5) {
+    int va, vb;
+    double ca, cb;
+    ck_assert_int_eq(firas_planner_state_valid(pa, &q, NULL, &va, &ca), FIRAS_OK);
+    ck_assert_int_eq(firas_planner_state_valid(pb, &q, NULL, &vb, &cb), FIRAS_OK);
+    ck_assert_int_eq(va, vb);
+    ck_assert_close(ca, cb, 1e-9);
+    if (q == 0) ck_assert_close(ca, 0.005, FIRAS_PLANT_DISTANCE_SPACING);
+    firas_capsule_t capa[FIRAS_MAX_JOINTS], capb[FIRAS_MAX_JOINTS];
+    firas_fk(ma, da, &q);
+    firas_fk(mb, db, &q);
+    strat_arm_capsules(ma, da, &a, capa);
+    strat_arm_capsules(mb, db, &b, capb);
+    for (int i = 0; i < 3; i++) {
+      ck_assert_close(capa[0].a[i], capb[0].a[i], 1e-12);
+      ck_assert_close(capa[0].b[i], capb[0].b[i], 1e-12);
+    }
+  }
+  firas_data_destroy(da);
+  firas_data_destroy(db);
+  firas_model_destroy(ma);
+  firas_model_destroy(mb);
+  firas_planner_destroy(pa);
+  firas_planner_destroy(pb);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"capsule_start", "same_arm", 30, NULL, NULL,
-     {FIRAS_TEST(test_psps_same), FIRAS_TEST(test_load_check_same), FIRAS_TEST(test_plant_same)}},
+     {FIRAS_TEST(test_psps_same), FIRAS_TEST(test_load_check_same), FIRAS_TEST(test_plant_same),
+      FIRAS_TEST(test_planner_strategic_same)}},
     {NULL}};
