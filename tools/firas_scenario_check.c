@@ -14,6 +14,7 @@
 
 #include "firas/proc.h"
 #include "firas/scenario.h"
+#include "firas/urdf.h"
 
 /* ---- the dump: firas_scenario_t as JSON, field by field ---------------- */
 
@@ -246,7 +247,8 @@ static const char usage[] =
     "--json: prints the loaded scenario (defaults filled in, PSPs placed)\n"
     "as JSON instead; FILE '-' or none reads the scenario from stdin.\n"
     "--effective: prints FILE with the --set overrides applied, in the\n"
-    "scenario's own syntax, once it is valid (what ./firas run runs).\n"
+    "scenario's own syntax, once it is valid (what ./firas run runs; a\n"
+    "URDF arm as the chain it was imported into, docs/urdf.md).\n"
     FIRAS_PROC_PACKAGE_PATH_USAGE
     "Exit status: 0 if every file is valid, 2 otherwise or on bad usage.\n";
 
@@ -316,14 +318,22 @@ static int dump(const char *path)
   return 0;
 }
 
-/* The text that validated, in the file's own syntax, on stdout. */
+/* The text that validated, in the file's own syntax, on stdout; a URDF
+ * arm written out as the chain it was imported into, so that the text
+ * reads the same from any folder (./firas run runs it from the run's). */
 static int effective(const char *path)
 {
   static firas_scenario_t sc;
-  char *text = NULL;
+  char *text = NULL, *whole = NULL, err[FIRAS_ERR_LEN];
   if (load(path, &sc, &text) != FIRAS_OK)
     return 2;
-  int ok = puts(text) >= 0 && fflush(stdout) == 0;
+  if (firas_scenario_self_contained(text, &sc, &whole, err, sizeof err) != FIRAS_OK) {
+    fprintf(stderr, "firas-scenario-check: %s\n", err);
+    free(text);
+    return 2;
+  }
+  int ok = puts(whole ? whole : text) >= 0 && fflush(stdout) == 0;
+  free(whole);
   free(text);
   if (!ok)
     fprintf(stderr, "firas-scenario-check: cannot write the scenario\n");
