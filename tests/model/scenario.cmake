@@ -95,3 +95,9 @@ firas_scenario_cli_test(cli_set
    \"$1\" --set >/dev/null 2>&1
    [ $? -eq 2 ]"
   ${scn}/theta4.json)
+
+# --effective of a URDF arm: the imported chain, so the text reads anywhere
+# (here from stdin, which has no folder to find a relative URDF from).
+firas_scenario_cli_test(cli_set_urdf
+  "\"$1\" --effective --set control.kp=50 \"$2\" | \"$1\" --json - | tr -d ' \\t\\n' | grep -qF '\"kp\":[50,50,50]'"
+  ${scn}/ur5_table.json)

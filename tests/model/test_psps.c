@@ -152,12 +152,13 @@ static void check_coverage(const char *what, int configs, double *worst_axis,
                            centres[k]);
     for (int i = 0; i < sc.num_joints; i++) {
       const firas_joint_spec_t *j = &sc.joints[i];
-      const double *t = j->tip, r = j->radius;
+      const double *t = j->tip, *st = j->start, r = j->radius;
+      const double ax[3] = {t[0] - st[0], t[1] - st[1], t[2] - st[2]};
       /* two unit vectors across the axis, for rings on the surface */
-      double L = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+      double L = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
       double a[3] = {0, 0, 1}, e1[3], e2[3];
       if (L > 0)
-        for (int k = 0; k < 3; k++) a[k] = t[k] / L;
+        for (int k = 0; k < 3; k++) a[k] = ax[k] / L;
       double h[3] = {fabs(a[0]) < 0.9 ? 1.0 : 0.0, fabs(a[0]) < 0.9 ? 0.0 : 1.0,
                      0};
       e1[0] = a[1] * h[2] - a[2] * h[1];
@@ -170,7 +171,8 @@ static void check_coverage(const char *what, int configs, double *worst_axis,
       e2[2] = a[0] * e1[1] - a[1] * e1[0];
       for (int s = 0; s <= AXIS_SAMPLES; s++) {
         double u = (double)s / AXIS_SAMPLES;
-        double pl[3] = {u * t[0], u * t[1], u * t[2]}, pw[3];
+        double pl[3] = {st[0] + u * ax[0], st[1] + u * ax[1], st[2] + u * ax[2]},
+               pw[3];
         firas_point_position(model, data, i, pl, pw);
         double d = to_psps((const double(*)[3])centres, num, pw);
         ck_assert_msg(d <= r / 2, "%s: config %d, link %d, axis at %.4f: "

@@ -28,6 +28,7 @@
 #include "firas/bus.h"
 #include "firas/model.h"
 #include "firas/scenario.h"
+#include "firas/urdf.h"
 #include "firas_arm_command_t.h"
 #include "firas_arm_state_t.h"
 #include "firas_scenario_msg_t.h"
@@ -282,7 +283,14 @@ static const char *scenario_copy(const char *src, const char *tag, edit_fn edit,
   size_t len = fread(text, 1, sizeof text - 1, f);
   fclose(f);
   text[len] = '\0';
-  cJSON *root = cJSON_Parse(text);
+  /* a URDF arm as its imported chain: the copy lives in another folder */
+  static firas_scenario_t sc;
+  char err[FIRAS_ERR_LEN], *whole = NULL;
+  ck_assert_msg(firas_scenario_load(src, &sc, err, sizeof err) == FIRAS_OK, "%s", err);
+  ck_assert_msg(firas_scenario_self_contained(text, &sc, &whole, err, sizeof err) ==
+                    FIRAS_OK, "%s", err);
+  cJSON *root = cJSON_Parse(whole ? whole : text);
+  free(whole);
   ck_assert_msg(root != NULL, "parse %s", src);
   edit(root, arg);
   char *out = cJSON_Print(root);

@@ -9,7 +9,8 @@ target_link_libraries(firas_run_fixture PUBLIC firas_log firas_check_main m)
 add_executable(test_run ${CMAKE_CURRENT_LIST_DIR}/test_run.c)
 target_link_libraries(test_run PRIVATE firas_run_fixture)
 foreach(s theta4 rotheta2 ram obstacle theta4_enclosure saturation ram_obstacles
-    arm7 wall trap path inside attitude clutter goal_near_object moving mission)
+    arm7 wall trap path inside attitude clutter goal_near_object moving mission
+    panda_shelf ur5_table)
   add_test(NAME run.${s}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/run_scenario.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/${s}.json)
