@@ -76,12 +76,13 @@ for p in /proc/[0-9]*; do
 done
 
 # The page: every row of issue 11's table with numbers, KDL's table, the
-# active set's table (F: a time, 3 significant digits: 123 or 4.56), the run.
+# active set's table (F: a time, 3 significant digits: 123 or 4.56; a loaded
+# machine's 108 µs has no decimals), the run.
 F='[0-9]+(\.[0-9]+)?'
-for row in "execution tick, ram, no obstacles \| $R µs" \
-    "execution tick, ram among 10 primitives × 30 PSPs \| $R µs median" \
-    "setting a new task with objects \| firas_control_set_field of 10 primitives: $R ms" \
-    "exact distance, ellipsoid / superquadric \| ellipsoid: cold $R µs median" \
+for row in "execution tick, ram, no obstacles \| $F µs" \
+    "execution tick, ram among 10 primitives × 30 PSPs \| $F µs median" \
+    "setting a new task with objects \| firas_control_set_field of 10 primitives: $F ms" \
+    "exact distance, ellipsoid / superquadric \| ellipsoid: cold $F µs median" \
     "real-time, 1 s per scenario, other core loaded" \
     "lockstep loop rate over the bare LCM ping-pong" \
     "ram \| mass matrix \| $N \| $N \| $R" \
