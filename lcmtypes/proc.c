@@ -46,6 +46,22 @@ static void on_signal(int sig)
   g_stop = 1;
 }
 
+/* $FIRAS_LAUNCHER_PID (tools/run_processes.sh sets it to the shell that
+ * starts the process): the launcher's death sends SIGTERM, which stops the
+ * process like a Ctrl-C. Set after the handler; then the parent is checked,
+ * since a launcher that died before prctl() sends nothing: a parent other
+ * than the launcher means it is gone already, and the process stops. */
+static void follow_launcher(void)
+{
+  const char *v = getenv("FIRAS_LAUNCHER_PID");
+  char *end = NULL;
+  long pid = v ? strtol(v, &end, 10) : 0;
+  if (!v || end == v || *end != '\0' || pid <= 1)
+    return;
+  if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != (pid_t)pid)
+    g_stop = 1;
+}
+
 void firas_proc_signals(unsigned flags)
 {
   struct sigaction sa;
@@ -56,6 +72,7 @@ void firas_proc_signals(unsigned flags)
   sigaction(SIGTERM, &sa, NULL);
   if (flags & FIRAS_PROC_IGNORE_SIGPIPE)
     signal(SIGPIPE, SIG_IGN);
+  follow_launcher();
 }
 
 int firas_proc_stopping(void) { return g_stop != 0; }

@@ -80,10 +80,14 @@ run_start() {
   eval "argv=(${RUN_COL_args[$name]})"
   local run=("$RUN_BIN/${RUN_COL_bin[$name]}" "${argv[@]}")
   [ "${RUN_SETSID:-0}" != 1 ] || run=(setsid "${run[@]}")
+  # The process dies with this shell (firas_proc_signals: PR_SET_PDEATHSIG),
+  # even in a session of its own: a SIGKILLed launcher leaves nothing behind.
+  # $BASHPID here, before the fork: the shell that is the process's parent.
+  local launcher=$BASHPID
   if [ "${RUN_COL_stdout[$name]}" = err ]; then
-    "${run[@]}" >"$err" 2>&1 &
+    FIRAS_LAUNCHER_PID=$launcher "${run[@]}" >"$err" 2>&1 &
   else
-    "${run[@]}" 2>"$err" &
+    FIRAS_LAUNCHER_PID=$launcher "${run[@]}" 2>"$err" &
   fi
   RUN_PID[$name]=$!
 }

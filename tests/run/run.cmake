@@ -114,3 +114,10 @@ add_test(NAME run.moving_world
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/moving_world.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/moving.json block)
 set_tests_properties(run.moving_world PROPERTIES TIMEOUT 240)
+
+# Supervision: `./firas run` SIGKILLed mid-run leaves none of its
+# processes behind (they die with their launcher).
+add_test(NAME run.kill_launcher
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_launcher.sh ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
+set_tests_properties(run.kill_launcher PROPERTIES TIMEOUT 60)

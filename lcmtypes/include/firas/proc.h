@@ -156,6 +156,10 @@ enum { FIRAS_PROC_IGNORE_SIGPIPE = 1 };
  * SIGINT and SIGTERM set the stop flag (no SA_RESTART: a blocking wait
  * returns EINTR); with FIRAS_PROC_IGNORE_SIGPIPE, SIGPIPE is ignored (a
  * closed pipe on stdout is then a write error, not death).
+ * With $FIRAS_LAUNCHER_PID set (a pid, by tools/run_processes.sh), the
+ * process dies with its launcher: PR_SET_PDEATHSIG gives it SIGTERM when
+ * its parent exits, and a parent other than that pid (the launcher died
+ * before) sets the stop flag at once. Unset: no link to the parent.
  */
 void firas_proc_signals(unsigned flags);
 /**
