@@ -28,7 +28,7 @@ launcher=$!
 want=6
 for ((i = 0; i < 200; i++)); do
   # Its firas-* children (not a sleep or date of the script's loop).
-  mapfile -t kids < <(ps -o pid=,comm= --ppid "$launcher" | awk '$2 ~ /^firas-/ {print $1}')
+  mapfile -t kids < <(ps -o pid=,comm= --ppid "$launcher" | awk '$2 ~ /^firas-/ {print $1}' || true)
   [ "${#kids[@]}" -lt "$want" ] || [ "$(stat -c %s "$out/run/run.lcmlog" 2>/dev/null || echo 0)" -lt 100000 ] || break
   sleep 0.05
 done

@@ -121,3 +121,10 @@ add_test(NAME run.kill_launcher
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_launcher.sh ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
 set_tests_properties(run.kill_launcher PROPERTIES TIMEOUT 60)
+
+# Supervision: the recorder SIGKILLed mid-run fails the run (status 3, the
+# log called incomplete), never a verdict from a log that stops early.
+add_test(NAME run.kill_recorder
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_recorder.sh ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
+set_tests_properties(run.kill_recorder PROPERTIES TIMEOUT 60)
