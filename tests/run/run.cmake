@@ -128,3 +128,9 @@ add_test(NAME run.kill_recorder
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/kill_recorder.sh ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
 set_tests_properties(run.kill_recorder PROPERTIES TIMEOUT 60)
+
+# Faults: the recorder killed and restarted into a second log (the fault
+# matrix's rows): the joined log judges the run and names its gap.
+add_test(NAME run.fault_recorder
+  COMMAND ${CMAKE_CURRENT_LIST_DIR}/fault_recorder.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(run.fault_recorder PROPERTIES TIMEOUT 90)
