@@ -28,6 +28,11 @@
 #   RUN_SETSID        1: each process in a session of its own (setsid), so
 #                     that a Ctrl-C on the terminal reaches only the caller,
 #                     which then stops them in order (./firas run)
+#
+# Each process dies with the shell that started it ($FIRAS_LAUNCHER_PID:
+# SIGTERM when that shell exits, even SIGKILLed; firas_proc_signals), so
+# call run_start from the shell that lives as long as the run, not from a
+# $(...) or a background subshell that exits first.
 
 # Start: in `start` order, waiting `pause` s after one (the logger subscribes
 # at start: give it that moment before any traffic). Stop: in `stop` order,
