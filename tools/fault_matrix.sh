@@ -111,11 +111,13 @@ table() {
   done
 }
 
+load=$(cut -d' ' -f1 /proc/loadavg) # the machine's, before the runs
 rows=$(table)
 section="<!-- fault_matrix.sh: begin (tools/fault_matrix.sh --results docs/results.md BUILD rewrites it) -->
 ## Fault matrix: each process killed and restarted
 
-Measured by \`tools/fault_matrix.sh\` on $(basename "$scenario" .json) (real time), $(date -u +%Y-%m-%d):
+Measured by \`tools/fault_matrix.sh\` on $(basename "$scenario" .json) (real time), $(date -u +%Y-%m-%d),
+$(nproc) cores, load average $load at the start:
 each process SIGKILLed at the moment given, restarted ${DOWN_S} s later
 (decision with its journal; the recorder into a second log, joined to the
 first for the judgement: the ${DOWN_S} s it was down are missing from it).
