@@ -11,7 +11,9 @@
 #define KINDS_KEPT 16   /* attempt kinds named in a line */
 #define HOLDING_KEPT 8  /* holding objects named in a line */
 #define DETAIL_LEN 256
-#define MISSION_IDS_PER_OP 1000 /* action_id = (op + 1) * 1000 + attempt */
+#define MISSION_IDS_PER_OP 1000 /* action_id = base + (op + 1) * 1000 + attempt */
+/* The bases are multiples of this, above every id of a mission. */
+#define MISSION_IDS_PER_RUN ((int64_t)(FIRAS_MAX_PLAN + 1) * MISSION_IDS_PER_OP)
 #define MISSION_HOLD_ATTEMPT 999
 
 /* What the latest status of the action in force said (no pointers). */
@@ -45,6 +47,8 @@ struct mission_node {
   int failed_op;            /* -1: none */
   int replans;
   int64_t latest_utime;     /* the latest sim time of any status, us */
+  int64_t id_base;          /* added to every action_id: 0, or above the ids
+                               of an earlier decision (mission_node_on_status) */
   firas_plan_op_t work;     /* the op as the action in force carries it */
   firas_action_t action;
   firas_action_storage_t storage;
@@ -62,7 +66,7 @@ struct mission_node {
   firas_mission_status_t status; /* its arrays point at the per-op ones */
 };
 
-int64_t mission_action_id(int op, int attempt);
+int64_t mission_action_id(const mission_node_t *nd, int op, int attempt);
 /* The action in force becomes nd->work under id; 0 on success. */
 int mission_send(mission_node_t *nd, int64_t id);
 /* Op nd->op failed for good: the line, then the mission's policy. */

@@ -94,6 +94,7 @@ static firas_status_t restore(mission_node_t *nd, const firas_mission_status_t *
   nd->work.retries = sc->plan[m->current_op].retries;
   nd->op = m->current_op;
   nd->holding = m->outcome == FIRAS_MISSION_STATUS_T_OUTCOME_HOLDING;
+  nd->id_base = a->action_id / MISSION_IDS_PER_RUN * MISSION_IDS_PER_RUN;
   return mission_send(nd, a->action_id) == 0 ? FIRAS_OK : FIRAS_ERR_INVALID_ARG;
 }
 

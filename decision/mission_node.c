@@ -22,15 +22,33 @@ mission_options_t mission_options_default(void)
   return (mission_options_t){.wall_timeout_s = 300, .out = stdout, .log = stderr};
 }
 
-int64_t mission_action_id(int op, int attempt) /* attempt 1, 2, ...; 999: hold */
+int64_t mission_action_id(const mission_node_t *nd, int op, int attempt) /* attempt 1, 2, ...; 999: hold */
 {
-  return (int64_t)(op + 1) * MISSION_IDS_PER_OP + attempt;
+  return nd->id_base + (int64_t)(op + 1) * MISSION_IDS_PER_OP + attempt;
+}
+
+/* A status of an action above ours before any of ours: an earlier decision
+ * (restarted without its journal) had strategic run it, and strategic
+ * refuses older ids. The ids go on above it (a new base), and the action in
+ * force is sent again with its new id: a new sender is seen as new. */
+static void rebase_above(mission_node_t *nd, int64_t seen_id)
+{
+  const int64_t base = (seen_id / MISSION_IDS_PER_RUN + 1) * MISSION_IDS_PER_RUN;
+  const int64_t id = nd->action.action_id - nd->id_base + base;
+  fprintf(nd->log, "firas-decision: action %lld of an earlier decision in force: "
+                   "action ids go on from %lld\n", (long long)seen_id, (long long)base);
+  nd->id_base = base;
+  if (mission_send(nd, id) != 0)
+    mission_fail_op(nd, FIRAS_MISSION_STATUS_T_REASON_BAD_ACTION, "could not send it again");
 }
 
 void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
 {
   if (m->utime > nd->latest_utime)
     nd->latest_utime = m->utime;
+  if (!nd->done && !nd->s.seen && nd->action.action_id > 0 &&
+      m->action_id > nd->action.action_id)
+    rebase_above(nd, m->action_id);
   if (nd->done || m->action_id != nd->action.action_id)
     return;
   seen_t *s = &nd->s;
@@ -78,7 +96,7 @@ static int start_op(mission_node_t *nd)
   nd->work = nd->sc->plan[nd->op];
   nd->op_state[nd->op] = FIRAS_MISSION_STATUS_T_OP_RUNNING;
   nd->op_attempts[nd->op] = 1;
-  return mission_send(nd, mission_action_id(nd->op, 1));
+  return mission_send(nd, mission_action_id(nd, nd->op, 1));
 }
 
 /* The mission is over. */
@@ -116,7 +134,7 @@ static void start_hold(mission_node_t *nd)
   nd->work.timeout_s = nd->sc->mission.hold_s + HOLD_TIMEOUT_MARGIN_S;
   nd->holding = 1;
   nd->outcome = FIRAS_MISSION_STATUS_T_OUTCOME_HOLDING;
-  if (mission_send(nd, mission_action_id(nd->op, MISSION_HOLD_ATTEMPT)) != 0)
+  if (mission_send(nd, mission_action_id(nd, nd->op, MISSION_HOLD_ATTEMPT)) != 0)
     end_mission(nd, FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
 }
 

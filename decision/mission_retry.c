@@ -29,10 +29,10 @@ static void send_next(mission_node_t *nd, const char *what)
   const int k = nd->op;
   const int n = ++nd->op_attempts[k];
   snprintf(nd->detail, sizeof nd->detail, "op %d/%d: %s (action %lld)", k + 1,
-           nd->sc->num_ops, what, (long long)mission_action_id(k, n));
+           nd->sc->num_ops, what, (long long)mission_action_id(nd, k, n));
   fprintf(nd->out, "op %d/%d: retry %d of %d: %s\n", k + 1, nd->sc->num_ops, n - 1,
           nd->sc->plan[k].retries, what);
-  if (mission_send(nd, mission_action_id(k, n)) != 0)
+  if (mission_send(nd, mission_action_id(nd, k, n)) != 0)
     mission_fail_op(nd, FIRAS_MISSION_STATUS_T_REASON_BAD_ACTION,
                     "the retry does not fit an ACTION");
 }

@@ -531,13 +531,30 @@ START_TEST(silent_strategic_then_wall_timeout)
 }
 END_TEST
 
+START_TEST(higher_action_id_rebases)
+{
+  mission_node_t *nd = mission(100);
+  ck_assert_int_eq(POLL(nd, 0), MISSION_PUBLISH);
+  /* an earlier decision's action in force (restarted without a journal):
+   * strategic refuses 1001 as older, so the ids go on above 2001 */
+  status(nd, 2001, RUNNING, NONE, 200000);
+  ck_assert_int_eq(mission_node_action(nd)->action_id, 33000 + 1001);
+  ck_assert_int_eq(POLL(nd, 50 * MS), MISSION_PUBLISH);
+  status(nd, 2001, RUNNING, NONE, 250000); /* lower now: ignored */
+  ck_assert_int_eq(mission_node_action(nd)->action_id, 34001);
+  status(nd, 34001, RUNNING, NONE, 300000);
+  ck_assert_int_eq(POLL(nd, 100 * MS), MISSION_PUBLISH);
+  ck_assert_int_eq(POLL(nd, 340 * MS), 0); /* acknowledged */
+  mission_node_destroy(nd);
+}
+END_TEST
+
 START_TEST(stale_action_ids_ignored)
 {
   mission_node_t *nd = mission(100);
   ck_assert_int_eq(POLL(nd, 0), MISSION_PUBLISH);
-  /* statuses of other actions (a previous run's, a future id) change nothing */
+  /* statuses of lower ids (a previous action's, none) change nothing */
   status(nd, 7, DONE, REACHED, 100000);
-  status(nd, 2001, FAILED, FIRAS_ACTION_STATUS_T_REASON_TIMEOUT, 200000);
   status(nd, -1, LOCKED, NONE, 300000);
   ck_assert_int_eq(POLL(nd, 50 * MS), MISSION_PUBLISH); /* no ack yet */
   ck_assert_int_eq(mission_node_action(nd)->action_id, 1001);
@@ -616,6 +633,6 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(path_replanned_from_its_next_point),
       FIRAS_TEST(no_path_and_the_policies), FIRAS_TEST(retry_budget_per_reason),
       FIRAS_TEST(journal_resumes_a_restart), FIRAS_TEST(silent_strategic_then_wall_timeout),
-      FIRAS_TEST(stale_action_ids_ignored), FIRAS_TEST(wall_timeout_while_running_and_signal),
+      FIRAS_TEST(stale_action_ids_ignored), FIRAS_TEST(higher_action_id_rebases), FIRAS_TEST(wall_timeout_while_running_and_signal),
       FIRAS_TEST(create_rejects)}},
     {NULL}};

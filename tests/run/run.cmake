@@ -134,3 +134,10 @@ set_tests_properties(run.kill_recorder PROPERTIES TIMEOUT 60)
 add_test(NAME run.fault_recorder
   COMMAND ${CMAKE_CURRENT_LIST_DIR}/fault_recorder.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(run.fault_recorder PROPERTIES TIMEOUT 90)
+
+# Faults: the decision level restarted without its journal (a new mission):
+# strategic refuses its lower action ids until it goes on above them.
+add_test(NAME run.restart_decision_fresh
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/restart_decision_fresh.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
+set_tests_properties(run.restart_decision_fresh PROPERTIES TIMEOUT 150)
