@@ -26,6 +26,9 @@ struct exec_node {
   int have_state;
   int64_t last_tick, last_utime;
   double last_q[FIRAS_MAX_JOINTS];
+  /* the binding (exec.h): our instance id, the plant's run id, and the
+   * wall time of its last state */
+  int64_t instance_id, run_id, run_seen_ns;
 
   /* task: current, and the one that replaces it at the next state; each
    * with what the control law is given (its attitude and posture) */
@@ -108,7 +111,9 @@ firas_status_t exec_node_create(const firas_model_t *model,
     return FIRAS_ERR_NOMEM;
   firas_control_options_t o = copt ? *copt : firas_control_options_default();
   o.log = log;
-  firas_status_t st = firas_control_create(model, &o, &nd->ctl);
+  firas_status_t st = firas_random_id(&nd->instance_id);
+  if (st == FIRAS_OK)
+    st = firas_control_create(model, &o, &nd->ctl);
   if (st == FIRAS_OK)
     st = firas_data_create(model, &nd->data);
   if (st != FIRAS_OK) {
@@ -285,6 +290,32 @@ const firas_exec_task_t *exec_node_task(const exec_node_t *nd)
   return nd->have_pending ? &nd->pending : nd->have_task ? &nd->task : NULL;
 }
 
+/* 1 when s is of the plant we follow. A state of another run id while
+ * that plant is alive (a state of it within EXEC_PLANT_GONE_S) is dropped;
+ * after, it is a restarted plant: the old tick sequence is forgotten and
+ * the new plant's ticks are taken from where they are (0). */
+static int same_run(exec_node_t *nd, const exec_arm_state_t *s)
+{
+  const int64_t now = firas_wall_ns();
+  if (nd->have_state && s->run_id != nd->run_id) {
+    if (now - nd->run_seen_ns < (int64_t)(EXEC_PLANT_GONE_S * 1e9)) {
+      drop(nd, "ARM_STATE tick %lld: run id %llx, not the live plant's %llx",
+           (long long)s->tick, (unsigned long long)s->run_id,
+           (unsigned long long)nd->run_id);
+      return 0;
+    }
+    if (nd->log)
+      fprintf(nd->log, "firas-execution: a new plant (run id %llx after %llx, silent "
+              "%.2f s): resynchronised at its tick %lld\n", (unsigned long long)s->run_id,
+              (unsigned long long)nd->run_id, (double)(now - nd->run_seen_ns) * 1e-9,
+              (long long)s->tick);
+    nd->have_state = 0;
+  }
+  nd->run_id = s->run_id;
+  nd->run_seen_ns = now;
+  return 1;
+}
+
 static int check_state(exec_node_t *nd, firas_status_t rc,
                        const exec_arm_state_t *s)
 {
@@ -321,6 +352,8 @@ static int check_state(exec_node_t *nd, firas_status_t rc,
          s->min_distance);
     return 0;
   }
+  if (!same_run(nd, s))
+    return 0;
   if (nd->have_state && (s->tick < nd->last_tick || s->utime < nd->last_utime)) {
     drop(nd, "ARM_STATE: tick %lld utime %lld older than tick %lld utime %lld",
          (long long)s->tick, (long long)s->utime, (long long)nd->last_tick,
@@ -336,8 +369,14 @@ static int8_t next_state(exec_node_t *nd, const exec_arm_state_t *s)
   const firas_exec_task_t *t = &nd->task;
   const firas_control_info_t *in = &nd->info;
   const int8_t cur = nd->state;
-  /* FAULT_WAITING only says the lockstep plant waits for our first command. */
-  if (s->faults & ~FIRAS_ARM_STATE_T_FAULT_WAITING) {
+  /* another controller holds the arm: our commands are dropped */
+  if (s->holder_id != 0 && s->holder_id != nd->instance_id) {
+    nd->slow_since_utime = s->utime;
+    return FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL;
+  }
+  /* FAULT_WAITING only says the lockstep plant waits for our first command;
+   * FAULT_FOREIGN that another's commands were dropped: ours go on. */
+  if (s->faults & ~(FIRAS_ARM_STATE_T_FAULT_WAITING | FIRAS_ARM_STATE_T_FAULT_FOREIGN)) {
     nd->slow_since_utime = s->utime; /* braking is not a stall */
     return FIRAS_EXEC_STATUS_T_FAULT;
   }
@@ -568,6 +607,8 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
   nd->cmd.tick = s->tick;
   nd->cmd.num_joints = nd->n;
   nd->cmd.task_id = nd->task.task_id;
+  nd->cmd.run_id = s->run_id;
+  nd->cmd.instance_id = nd->instance_id;
   out |= EXEC_SEND_COMMAND;
 
   int8_t prev = nd->state;
@@ -582,6 +623,11 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
 const firas_arm_command_t *exec_node_command(const exec_node_t *nd)
 {
   return &nd->cmd;
+}
+
+int64_t exec_node_instance_id(const exec_node_t *nd)
+{
+  return nd->instance_id;
 }
 
 const firas_exec_status_t *exec_node_status(const exec_node_t *nd)

@@ -26,8 +26,13 @@ typedef firas_arm_state_fixed_t exec_arm_state_t;
 /*
  * Status states, from each answered ARM_STATE (sim time = state utime):
  *   IDLE     no task yet (ARM_STATE is not answered at all).
- *   FAULT    the state's faults has any bit but FAULT_WAITING set (WAITING
- *            only says the lockstep plant waits for our first command).
+ *   NOT_IN_CONTROL  the state's holder_id is another controller's: the
+ *            plant drops our commands (arm_state_t.lcm). Commands still
+ *            go out, so that the arm is taken over once its holder has
+ *            been silent for the watchdog time and the arm braked.
+ *   FAULT    the state's faults has any bit but FAULT_WAITING and
+ *            FAULT_FOREIGN set (WAITING only says the lockstep plant waits
+ *            for our first command, FOREIGN that another's were dropped).
  *   REACHED  distance <= tolerance and speed <= rest_speed; with hysteresis,
  *            it is left only when distance > 1.5 tolerance or speed > 1.5
  *            rest_speed, so noise at the boundary does not flood the bus.
@@ -45,6 +50,13 @@ typedef firas_arm_state_fixed_t exec_arm_state_t;
 /* Hysteresis: REACHED holds until distance > EXEC_REACHED_EXIT *
  * tolerance or speed > EXEC_REACHED_EXIT * rest_speed. */
 #define EXEC_REACHED_EXIT 1.5
+
+/* The plant we follow is gone when it has published no state for this
+ * long (wall time): a state of another run id is then a restarted plant,
+ * followed at once from its tick; before, it is dropped (a replayed or
+ * foreign plant's). Well above the plant's slowest republication (20 ms
+ * while a lockstep plant waits). */
+#define EXEC_PLANT_GONE_S 0.2
 
 typedef struct exec_node exec_node_t;
 
@@ -136,6 +148,9 @@ int exec_on_state(exec_node_t *node, firas_status_t rc,
 
 const firas_arm_command_t *exec_node_command(const exec_node_t *node);
 const firas_exec_status_t *exec_node_status(const exec_node_t *node);
+/* This controller's instance id (firas_random_id at creation, never 0): in
+ * every ARM_COMMAND, with the run id of the state it answers. */
+int64_t exec_node_instance_id(const exec_node_t *node);
 /*
  * The status's field figures cover every tick since the previous status:
  * clearance[i] / closest_psp[i] the smallest clearance of object i of the

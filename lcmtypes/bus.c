@@ -6,7 +6,9 @@
 #include "firas_exec_status_t.h"
 #include "firas_mission_status_t.h"
 
+#include <errno.h>
 #include <math.h>
+#include <sys/random.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -38,6 +40,25 @@ int64_t firas_wall_ns(void)
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+firas_status_t firas_random_id(int64_t *out)
+{
+  if (!out)
+    return FIRAS_ERR_INVALID_ARG;
+  for (int tries = 0; tries < 8; tries++) {
+    uint64_t v = 0;
+    ssize_t n = getrandom(&v, sizeof v, 0);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n != (ssize_t)sizeof v)
+      return FIRAS_ERR_IO;
+    if (v != 0) {
+      memcpy(out, &v, sizeof *out);
+      return FIRAS_OK;
+    }
+  }
+  return FIRAS_ERR_IO;
 }
 
 firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
@@ -80,6 +101,7 @@ const char *firas_exec_state_name(int state)
   case FIRAS_EXEC_STATUS_T_REACHED: return "REACHED";
   case FIRAS_EXEC_STATUS_T_STALLED: return "STALLED";
   case FIRAS_EXEC_STATUS_T_FAULT: return "FAULT";
+  case FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL: return "NOT_IN_CONTROL";
   default: return "?";
   }
 }

@@ -95,6 +95,9 @@ firas_status_t firas_arm_state_decode_fixed(const void *buf, int len,
   s->min_distance = rd_f64(&r);
   s->closest_link = rd_i32(&r);
   s->closest_object = rd_i32(&r);
+  s->run_id = rd_i64(&r);
+  s->holder_id = rd_i64(&r);
+  s->foreign_commands = rd_i64(&r);
   return r.bad ? FIRAS_ERR_SIZE : FIRAS_OK;
 }
 
@@ -110,6 +113,8 @@ firas_status_t firas_arm_command_decode_fixed(const void *buf, int len,
     return st;
   rd_f64s(&r, c->tau, c->num_joints);
   c->task_id = rd_i64(&r);
+  c->run_id = rd_i64(&r);
+  c->instance_id = rd_i64(&r);
   return r.bad ? FIRAS_ERR_SIZE : FIRAS_OK;
 }
 

@@ -156,12 +156,14 @@ static const field_t arm_state_f[] = {
     ARR("tau", K_F64, 0, "num_joints", NULL, NULL),
     I32("faults"), I64("commands_applied"), I64("commands_dropped"),
     I64("deadline_misses"), I32("num_contacts"), F64("max_penetration"),
-    F64("min_distance"), I32("closest_link"), I32("closest_object")};
+    F64("min_distance"), I32("closest_link"), I32("closest_object"),
+    I64("run_id"), I64("holder_id"), I64("foreign_commands")};
 LAYOUT(arm_state_l, "arm_state_t", arm_state_f);
 
 static const field_t arm_command_f[] = {
     I64("utime"), I64("tick"), COUNT("num_joints", FIRAS_MAX_JOINTS),
-    ARR("tau", K_F64, 0, "num_joints", NULL, NULL), I64("task_id")};
+    ARR("tau", K_F64, 0, "num_joints", NULL, NULL), I64("task_id"),
+    I64("run_id"), I64("instance_id")};
 LAYOUT(arm_command_l, "arm_command_t", arm_command_f);
 
 /* OBJECTS and WORLD: per scenario object, presence and pose. */

@@ -45,6 +45,13 @@ struct plant_node {
   int braking, waiting;
   int mission_heard;         /* the mission's end fixed max_ticks */
 
+  /* The binding (node.h): this run's id, the instance holding the arm (0:
+   * none yet), commands of any other instance or run, and their count at
+   * the previous state (FAULT_FOREIGN). */
+  int64_t run_id, holder_id;
+  int64_t foreign, foreign_published;
+  firas_drop_log_t foreign_log;
+
   /* SCENARIO: the file's text, read once; the encoded message, rebuilt
    * (in place, same size) with the current utime before each publication. */
   char *scenario_text;
@@ -119,6 +126,58 @@ static int check_tick(plant_node_t *r, int64_t tick)
   return 0;
 }
 
+/* ---- the binding: one controller holds the arm ------------------------- */
+
+/* A new instance may take the arm only from a holder silent for the
+ * watchdog time while the arm is braked (never by racing it). */
+static int may_take_over(const plant_node_t *r)
+{
+  return r->braking && firas_wall_ns() - r->last_valid_ns >= r->watchdog_ns;
+}
+
+/* 0: the command's run and instance may move the arm (the holder, or the
+ * first instance, or one taking over from a silent holder); -1: foreign,
+ * dropped and counted apart from commands_dropped. */
+static int check_binding(plant_node_t *r, const firas_arm_command_fixed_t *c)
+{
+  if (c->run_id != r->run_id || c->instance_id == 0) {
+    r->foreign++;
+    firas_drop(&r->foreign_log, "ARM_COMMAND tick %lld: foreign: run id %llx, "
+               "this run is %llx", (long long)c->tick,
+               (unsigned long long)c->run_id, (unsigned long long)r->run_id);
+    return -1;
+  }
+  if (c->instance_id == r->holder_id || r->holder_id == 0 || may_take_over(r))
+    return 0;
+  r->foreign++;
+  firas_drop(&r->foreign_log, "ARM_COMMAND tick %lld: foreign: instance %llx, "
+             "the arm is held by %llx", (long long)c->tick,
+             (unsigned long long)c->instance_id, (unsigned long long)r->holder_id);
+  return -1;
+}
+
+/* An accepted command of another instance than the holder's: it holds the
+ * arm now. */
+static void grant(plant_node_t *r, int64_t instance_id)
+{
+  if (instance_id == r->holder_id)
+    return;
+  if (r->holder_id == 0)
+    fprintf(r->log, PROG ": the arm is granted to controller %llx at tick %lld\n",
+            (unsigned long long)instance_id, (long long)r->published_tick);
+  else
+    fprintf(r->log, PROG ": controller %llx silent and the arm braked: the arm "
+            "is granted to controller %llx at tick %lld\n",
+            (unsigned long long)r->holder_id, (unsigned long long)instance_id,
+            (long long)r->published_tick);
+  r->holder_id = instance_id;
+}
+
+int64_t plant_node_run_id(const plant_node_t *r)
+{
+  return r->run_id;
+}
+
 void plant_node_on_command(plant_node_t *r, const void *buf, int len)
 {
   firas_arm_command_fixed_t c;
@@ -141,8 +200,9 @@ void plant_node_on_command(plant_node_t *r, const void *buf, int len)
       drop(r, c.tick, "tau[%d] = %g is not finite", i, c.tau[i]);
       return;
     }
-  if (check_tick(r, c.tick))
+  if (check_binding(r, &c) || check_tick(r, c.tick))
     return;
+  grant(r, c.instance_id);
   memcpy(r->pending, c.tau, sizeof(double) * (size_t)r->n);
   r->pending_tick = c.tick;
   r->have_pending = 1;
@@ -342,7 +402,11 @@ static int publish(plant_node_t *r)
   m->tick = tick;
   m->utime = sim_utime(r);
   m->faults = (r->braking ? FIRAS_ARM_STATE_T_FAULT_WATCHDOG : 0) |
-              (r->waiting ? FIRAS_ARM_STATE_T_FAULT_WAITING : 0);
+              (r->waiting ? FIRAS_ARM_STATE_T_FAULT_WAITING : 0) |
+              (r->foreign > r->foreign_published ? FIRAS_ARM_STATE_T_FAULT_FOREIGN : 0);
+  m->run_id = r->run_id;
+  m->holder_id = r->holder_id;
+  m->foreign_commands = r->foreign;
   m->commands_applied = r->applied;
   m->commands_dropped = r->drops.dropped;
   m->deadline_misses = r->misses;
@@ -359,6 +423,7 @@ static int publish(plant_node_t *r)
     return -1;
   }
   r->published_tick = tick;
+  r->foreign_published = r->foreign;
   return 0;
 }
 
@@ -534,9 +599,14 @@ firas_status_t plant_node_create(const firas_scenario_t *sc,
                       .n = sc->num_joints, .last_applied_tick = -1, .repeated_tick = -1,
                       .published_tick = -1,
                       .drops = {.program = PROG, .log = log},
-                      .request_drops = {.program = PROG, .log = log}};
+                      .request_drops = {.program = PROG, .log = log},
+                      .foreign_log = {.program = PROG, .log = log}};
   set_timing(r);
-  firas_status_t st = scenario_setup(r);
+  firas_status_t st = firas_random_id(&r->run_id);
+  if (st != FIRAS_OK)
+    fprintf(log, PROG ": getrandom: %s: no run id\n", strerror(errno));
+  else
+    st = scenario_setup(r);
   char err[FIRAS_ERR_LEN];
   if (st == FIRAS_OK) {
     st = firas_plant_create(sc, &r->plant, err, sizeof err);
@@ -583,18 +653,20 @@ static void log_costs(const plant_node_t *r)
 
 firas_status_t plant_node_run(plant_node_t *r)
 {
-  fprintf(r->log, PROG ": %s, %d joints, dt %g s, %s, watchdog %g ms, %s -> %s\n",
-          r->sc->name, r->n, r->sc->sim.dt_s,
+  fprintf(r->log, PROG ": %s, %d joints, dt %g s, %s, watchdog %g ms, %s -> %s, "
+          "run id %llx\n", r->sc->name, r->n, r->sc->sim.dt_s,
           r->opt.lockstep ? "lockstep" : "real time", r->watchdog_s * 1e3,
-          r->ch.arm_command, r->ch.arm_state);
+          r->ch.arm_command, r->ch.arm_state, (unsigned long long)r->run_id);
   firas_status_t st = r->opt.lockstep ? run_lockstep(r) : run_realtime(r);
   if (st != FIRAS_OK)
     return st;
   fprintf(r->log,
           PROG ": stopped at tick %lld: %lld commands applied, %lld dropped, "
-               "%lld duplicate answers to a repeated state, %lld deadline misses\n",
+               "%lld duplicate answers to a repeated state, %lld deadline misses, "
+               "%lld foreign commands\n",
           (long long)firas_plant_tick(r->plant), (long long)r->applied,
-          (long long)r->drops.dropped, (long long)r->duplicates, (long long)r->misses);
+          (long long)r->drops.dropped, (long long)r->duplicates, (long long)r->misses,
+          (long long)r->foreign);
   log_costs(r);
   return FIRAS_OK;
 }

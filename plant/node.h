@@ -72,8 +72,21 @@ firas_status_t plant_node_create(const firas_scenario_t *sc,
 void plant_node_destroy(plant_node_t *node); /* NULL is a no-op */
 
 /* An ARM_COMMAND's bytes: decoded without allocating, checked (size,
- * finite, tick), then pending for the next step; else counted, logged. */
+ * finite), bound (below), tick-checked, then pending for the next step;
+ * else counted (commands_dropped), logged.
+ * The binding: the node draws a run id at creation (firas_random_id) and
+ * publishes it, the holder's instance id and foreign_commands in every
+ * ARM_STATE. A command of another run_id, or with instance_id 0, is
+ * foreign; so is one of another instance than the holder's, unless the arm
+ * is braked and the holder's last valid command is at least the watchdog
+ * time old (then the newcomer takes the arm over, logged). The first valid
+ * command's instance is granted the arm. A foreign command is dropped,
+ * counted in foreign_commands (not commands_dropped), logged (rate-limited)
+ * and flagged with FAULT_FOREIGN in the next state. */
 void plant_node_on_command(plant_node_t *node, const void *buf, int len);
+
+/* This run's id (never 0), what every ARM_STATE carries. */
+int64_t plant_node_run_id(const plant_node_t *node);
 
 /* A SCENARIO_REQUEST's bytes (scenario_request_t, checked by its guard;
  * a malformed one is counted and logged): SCENARIO goes out with the next

@@ -129,6 +129,10 @@ void strategic_on_state(strategic_node_t *nd,
 void strategic_on_exec_status(strategic_node_t *nd,
                               const firas_exec_status_t *msg)
 {
+  /* a controller the plant refuses (another holds the arm): not the one
+   * that moves it, its status is no word on our task */
+  if (msg->state == FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL)
+    return;
   if (msg->task_id > nd->max_task_seen)
     nd->max_task_seen = msg->task_id;
   nd->exec_seen_ns = nd->now_ns; /* execution is alive */

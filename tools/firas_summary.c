@@ -32,7 +32,9 @@ static const char usage[] =
     "summary.json's \"verdict\"): done, or failed and what held the arm at a\n"
     "stall (an object pushing back on a PSP, a joint barrier, saturated\n"
     "torques), then \", degraded: ...\" with the plant's watchdog ticks,\n"
-    "dropped commands and deadline misses when there were any (\"degraded\").\n";
+    "dropped commands, deadline misses and foreign commands (another\n"
+    "controller's or run's, dropped by the plant) when there were any\n"
+    "(\"degraded\").\n";
 
 typedef struct {
   const char *scenario, *log, *prefix, *json, *series;
@@ -188,9 +190,10 @@ static void print_run(const run_t *r)
              r->sc.objects[m->min_distance_object].name, m->min_distance_time_s);
     printf("\n");
   }
-  printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps\n",
+  printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps, "
+         "%lld foreign commands\n",
          m->watchdog_ticks, (long long)m->commands_dropped, (long long)m->deadline_misses,
-         m->tick_gaps);
+         m->tick_gaps, (long long)m->foreign_commands);
 }
 
 static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
@@ -233,6 +236,7 @@ static void run_json(const run_t *r, int all_reached, cJSON *root)
   cJSON_AddNumberToObject(root, "tick_gaps", m->tick_gaps);
   cJSON_AddNumberToObject(root, "watchdog_ticks", m->watchdog_ticks);
   cJSON_AddNumberToObject(root, "commands_dropped", (double)m->commands_dropped);
+  cJSON_AddNumberToObject(root, "foreign_commands", (double)m->foreign_commands);
   cJSON_AddNumberToObject(root, "deadline_misses", (double)m->deadline_misses);
   cJSON_AddNumberToObject(root, "min_limit_margin", m->min_limit_margin);
   cJSON_AddNumberToObject(root, "max_effort_ratio", m->max_effort_ratio);
@@ -400,12 +404,13 @@ static int tasks_json(run_t *r, cJSON *tasks, int print)
 static int degraded(const firas_run_metrics_t *m, char *buf, size_t n)
 {
   const long long v[] = {m->watchdog_ticks, (long long)m->commands_dropped,
-                         (long long)m->deadline_misses};
-  const char *what[] = {"watchdog tick", "dropped command", "deadline miss"};
-  const char *plural[] = {"s", "s", "es"};
+                         (long long)m->deadline_misses, (long long)m->foreign_commands};
+  const char *what[] = {"watchdog tick", "dropped command", "deadline miss",
+                        "foreign command"};
+  const char *plural[] = {"s", "s", "es", "s"};
   size_t used = 0;
   buf[0] = '\0';
-  for (int k = 0; k < 3; k++)
+  for (int k = 0; k < 4; k++)
     if (v[k] > 0 && used < n)
       used += (size_t)snprintf(buf + used, n - used, "%s%lld %s%s", used ? ", " : "", v[k],
                                what[k], v[k] == 1 ? "" : plural[k]);

@@ -76,6 +76,7 @@ static void count_state(firas_run_metrics_t *out, const firas_arm_state_t *s)
     out->watchdog_ticks++;
   out->commands_dropped = s->commands_dropped;
   out->deadline_misses = s->deadline_misses;
+  out->foreign_commands = s->foreign_commands;
 }
 
 /* The plant's collision detection in one state. */
@@ -244,10 +245,14 @@ static void count_statuses(const firas_log_t *log, firas_run_metrics_t *out)
       if (st->clearance[i] < out->min_psp_clearance)
         out->min_psp_clearance = st->clearance[i];
   }
-  if (log->num_statuses > 0) {
-    out->final_state = log->statuses[log->num_statuses - 1].state;
-    out->final_distance = log->statuses[log->num_statuses - 1].distance;
-  }
+  /* the last word of the controller holding the arm (a refused one's
+   * NOT_IN_CONTROL is not about the arm) */
+  for (int k = log->num_statuses - 1; k >= 0; k--)
+    if (log->statuses[k].state != FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL) {
+      out->final_state = log->statuses[k].state;
+      out->final_distance = log->statuses[k].distance;
+      break;
+    }
 }
 
 /* 1 if the action carries plan op `op`: same kind, goal and tolerance (the

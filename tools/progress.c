@@ -65,7 +65,7 @@ static void on_exec_status(const lcm_recv_buf_t *rbuf, const char *channel, void
   if (m.utime < 0 || !isfinite(m.distance) || !isfinite(m.speed) ||
       !firas_all_finite(m.clearance, m.num_objects)) {
     firas_drop(&v->drops, "%s: negative utime or a NaN", channel);
-  } else {
+  } else if (m.state != FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL) { /* a refused one's */
     v->have_status = 1;
     v->status_utime = m.utime;
     v->task_id = m.task_id;

@@ -158,7 +158,9 @@ static int arm_state(int v, void *buf, int cap)
 {
   firas_arm_state_t m = {.utime = rand(), .tick = rand(),
                          .num_joints = count(v, FIRAS_MAX_JOINTS), .q = joints[0],
-                         .qd = joints[1], .tau = joints[2], .num_contacts = 1};
+                         .qd = joints[1], .tau = joints[2], .num_contacts = 1,
+                         .run_id = rand() + 1, .holder_id = rand(),
+                         .foreign_commands = rand()};
   m.min_distance = dbl();
   return firas_arm_state_t_encoded_size(&m) > cap ? -1
                                                    : firas_arm_state_t_encode(buf, 0, cap, &m);
@@ -168,7 +170,8 @@ static int arm_command(int v, void *buf, int cap)
 {
   firas_arm_command_t m = {.utime = rand(), .tick = rand(),
                            .num_joints = count(v, FIRAS_MAX_JOINTS), .tau = joints[3],
-                           .task_id = rand()};
+                           .task_id = rand(), .run_id = rand() + 1,
+                           .instance_id = rand() + 1};
   dbls(joints[3], FIRAS_MAX_JOINTS);
   return firas_arm_command_t_encoded_size(&m) > cap
              ? -1

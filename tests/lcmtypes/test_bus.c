@@ -63,7 +63,8 @@ static firas_arm_state_t random_state(void)
       .deadline_misses = (int64_t)rnd64(),
       .num_contacts = (int32_t)mrand48(), .max_penetration = rnd_double(),
       .min_distance = rnd_double(), .closest_link = (int32_t)mrand48(),
-      .closest_object = (int32_t)mrand48()};
+      .closest_object = (int32_t)mrand48(), .run_id = (int64_t)rnd64(),
+      .holder_id = (int64_t)rnd64(), .foreign_commands = (int64_t)rnd64()};
   return m;
 }
 
@@ -85,6 +86,9 @@ static void assert_state_eq(const firas_arm_state_t *a,
   ck_assert(same_double(a->min_distance, b->min_distance));
   ck_assert_int_eq(a->closest_link, b->closest_link);
   ck_assert_int_eq(a->closest_object, b->closest_object);
+  ck_assert_int_eq(a->run_id, b->run_id);
+  ck_assert_int_eq(a->holder_id, b->holder_id);
+  ck_assert_int_eq(a->foreign_commands, b->foreign_commands);
 }
 
 START_TEST(arm_state_matches_lcm_gen)
@@ -184,7 +188,8 @@ START_TEST(arm_command_matches_lcm_gen)
       g_tau[i] = rnd_double();
     firas_arm_command_t m = {.utime = (int64_t)rnd64(), .tick = (int64_t)rnd64(),
                              .num_joints = n, .tau = g_tau,
-                             .task_id = (int64_t)rnd64()};
+                             .task_id = (int64_t)rnd64(), .run_id = (int64_t)rnd64(),
+                             .instance_id = (int64_t)rnd64()};
     int len = firas_arm_command_t_encode(buf, 0, sizeof buf, &m);
     firas_arm_command_t ref;
     ck_assert_int_eq(firas_arm_command_t_decode(buf, 0, len, &ref), len);
@@ -199,6 +204,8 @@ START_TEST(arm_command_matches_lcm_gen)
     ck_assert_int_eq(got.num_joints, ref.num_joints);
     ck_assert(same_doubles(got.tau, ref.tau, n));
     ck_assert_int_eq(got.task_id, ref.task_id);
+    ck_assert_int_eq(got.run_id, ref.run_id);
+    ck_assert_int_eq(got.instance_id, ref.instance_id);
     firas_arm_command_t_decode_cleanup(&ref);
     for (int cut = 0; cut < len; cut++) {
       ck_assert_int_lt(firas_arm_command_t_decode(buf, 0, cut, &ref), 0);
@@ -299,7 +306,9 @@ START_TEST(channels_and_names)
   ck_assert_str_eq(firas_action_reason_name(FIRAS_ACTION_STATUS_T_REASON_SUPERSEDED),
                    "SUPERSEDED");
   ck_assert_str_eq(firas_action_reason_name(-1), "?");
-  ck_assert_str_eq(firas_exec_state_name(5), "?");
+  ck_assert_str_eq(firas_exec_state_name(FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL),
+                   "NOT_IN_CONTROL");
+  ck_assert_str_eq(firas_exec_state_name(6), "?");
   ck_assert_str_eq(firas_exec_state_name(-1), "?");
 }
 END_TEST

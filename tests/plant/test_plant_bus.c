@@ -69,6 +69,7 @@ struct sess {
   rec_t *recs;
   int nrec, cap;
   int64_t last_answered;
+  int64_t run_id;      /* the plant's, from its last state: our commands carry it */
   int64_t silent_from; /* do not answer states with tick >= this */
   double sin_amp;      /* extra sinusoidal torque, N.m */
   double huge_at[2];   /* tick -> +1e6, tick -> -1e6 on every joint */
@@ -105,7 +106,8 @@ static pid_t spawn(const char *const *argv, const char *stderr_path)
 static void send_cmd(sess_t *s, int64_t tick, int nj, const double *tau)
 {
   firas_arm_command_t c = {.utime = 0, .tick = tick, .num_joints = nj,
-                           .tau = (double *)tau, .task_id = 0};
+                           .tau = (double *)tau, .task_id = 0,
+                           .run_id = s->run_id, .instance_id = 1};
   ck_assert_int_eq(firas_arm_command_t_publish(s->lcm, s->ch_cmd, &c), 0);
 }
 
@@ -122,6 +124,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   memset(r, 0, sizeof *r);
   r->recv_ns = firas_wall_ns();
   (void)rbuf;
+  s->run_id = m->run_id;
   r->tick = m->tick, r->utime = m->utime, r->faults = m->faults;
   r->applied = m->commands_applied, r->dropped = m->commands_dropped;
   r->misses = m->deadline_misses, r->nj = m->num_joints;

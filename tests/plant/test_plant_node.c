@@ -71,7 +71,7 @@ static int fake_wait(void *ctx, int64_t timeout_ns)
     return 0;
   double tau[FIRAS_MAX_JOINTS] = {0};
   firas_arm_command_t c = {.tick = f->answer_tick, .num_joints = sc.num_joints,
-                           .tau = tau};
+                           .tau = tau, .run_id = f->last.run_id, .instance_id = 1};
   uint8_t buf[512];
   if (!f->bad_sent) {
     c.num_joints = sc.num_joints - 1;
@@ -116,7 +116,8 @@ END_TEST
 static void send_tick(fake_t *f, int64_t tick)
 {
   double tau[FIRAS_MAX_JOINTS] = {0};
-  firas_arm_command_t c = {.tick = tick, .num_joints = sc.num_joints, .tau = tau};
+  firas_arm_command_t c = {.tick = tick, .num_joints = sc.num_joints, .tau = tau,
+                           .run_id = f->last.run_id, .instance_id = 1};
   uint8_t buf[512];
   int len = firas_arm_command_t_encode(buf, 0, sizeof buf, &c);
   plant_node_on_command(f->node, buf, len);

@@ -75,7 +75,7 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix);
 
 /**
  * Name of an exec_status_t state (FIRAS_EXEC_STATUS_T_IDLE .. _FAULT):
- * "IDLE", "MOVING", "REACHED", "STALLED", "FAULT"; "?" for any other
+ * "IDLE", "MOVING", "REACHED", "STALLED", "FAULT", "NOT_IN_CONTROL"; "?" for any other
  * value. A static string, never NULL.
  */
 const char *firas_exec_state_name(int state);
@@ -130,6 +130,7 @@ typedef struct {
   int32_t num_contacts;
   double max_penetration, min_distance;
   int32_t closest_link, closest_object;
+  int64_t run_id, holder_id, foreign_commands;
 } firas_arm_state_fixed_t;
 
 /** A firas_arm_command_t (arm_command_t.lcm: units there) in fixed storage. */
@@ -138,6 +139,7 @@ typedef struct {
   int32_t num_joints;
   double tau[FIRAS_MAX_JOINTS];
   int64_t task_id;
+  int64_t run_id, instance_id;
 } firas_arm_command_fixed_t;
 
 /**
@@ -223,6 +225,12 @@ void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
 
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);
+
+/** A random id (getrandom(2), 8 bytes), never 0: the plant's run id, a
+ *  controller's instance id (arm_state_t.lcm, arm_command_t.lcm). Does not
+ *  allocate. @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (out NULL);
+ *  FIRAS_ERR_IO (the kernel gave no random bytes: errno says why). */
+firas_status_t firas_random_id(int64_t *out);
 
 #ifdef __cplusplus
 }

@@ -110,6 +110,8 @@ typedef struct {
   int watchdog_ticks;     /**< states braked by the watchdog after control started */
   int64_t commands_dropped; /**< plant's count at the last state */
   int64_t deadline_misses;  /**< plant's count at the last state */
+  int64_t foreign_commands; /**< plant's count at the last state: commands of
+                                 another controller or run, dropped */
   double sim_time_s;        /**< (last_tick - first_tick) dt, s */
   double last_state_time_s; /**< utime of the last state, s */
   double min_limit_margin;  /**< min over states and joints of the distance to a
