@@ -41,6 +41,13 @@ target_compile_definitions(test_plant_node PRIVATE
   FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 add_test(NAME plant.node COMMAND test_plant_node)
 
+# The binding of one controller to the arm (plant/node.c), through a fake io.
+add_executable(test_plant_bind ${CMAKE_CURRENT_LIST_DIR}/test_plant_bind.c)
+target_link_libraries(test_plant_bind PRIVATE firas_plant_node firas_check_main m)
+target_compile_definitions(test_plant_bind PRIVATE
+  FIRAS_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+add_test(NAME plant.bind COMMAND test_plant_bind)
+
 # shape.start: a capsule [s, t] is the same arm as one written with its
 # joint moved to s (PSPs, start-pose check, the plant's ODE capsule, the
 # planner's clearance, strategic's link capsules).
