@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "exec.h"
 #include "firas/task.h"
@@ -786,7 +787,61 @@ START_TEST(attitude_and_posture_carried_to_the_law)
 }
 END_TEST
 
+/* The binding: commands carry the state's run id and our instance id;
+ * another holder: NOT_IN_CONTROL (commands still go out); FAULT_FOREIGN
+ * under our own hold is no fault; another run id is dropped while the
+ * plant we follow is alive, and followed from its tick 0 once it is gone
+ * (a restarted plant). */
+START_TEST(binding_run_and_instance)
+{
+  setup();
+  firas_exec_task_t t = task(1);
+  exec_on_task(node, &t);
+  const int64_t me = exec_node_instance_id(node), run = 0x7777;
+  ck_assert(me != 0);
+  exec_arm_state_t s = state_at(0);
+  s.run_id = run;
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->run_id, run);
+  ck_assert_int_eq(exec_node_command(node)->instance_id, me);
+  for (int k = 1; k < 50; k++) {
+    s = state_at(k);
+    s.run_id = run, s.holder_id = me, s.faults = FIRAS_ARM_STATE_T_FAULT_FOREIGN;
+    exec_on_state(node, 0, &s);
+    ck_assert_int_eq(exec_node_status(node)->state, FIRAS_EXEC_STATUS_T_MOVING);
+  }
+  s = state_at(50);
+  s.run_id = run, s.holder_id = me + 1;
+  int out = exec_on_state(node, 0, &s);
+  ck_assert(out & EXEC_SEND_COMMAND);
+  ck_assert(out & EXEC_SEND_STATUS);
+  ck_assert_int_eq(exec_node_status(node)->state, FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL);
+  s = state_at(51);
+  s.run_id = run, s.holder_id = me;
+  exec_on_state(node, 0, &s);
+  ck_assert_int_eq(exec_node_status(node)->state, FIRAS_EXEC_STATUS_T_MOVING);
+  /* a replayed (or foreign) plant's state while ours is alive: dropped */
+  const int64_t d = dropped();
+  s = state_at(0);
+  s.run_id = run + 1;
+  ck_assert_int_eq(exec_on_state(node, 0, &s), 0);
+  ck_assert_int_eq(dropped(), d + 1);
+  /* ours silent past EXEC_PLANT_GONE_S: a restarted plant, from tick 0 */
+  struct timespec gone = {0, (long)(EXEC_PLANT_GONE_S * 1e9) + 50000000L};
+  nanosleep(&gone, NULL);
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->tick, 0);
+  ck_assert_int_eq(exec_node_command(node)->run_id, run + 1);
+  s = state_at(1);
+  s.run_id = run + 1;
+  ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(dropped(), d + 1);
+  teardown();
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"exec", "node", 0, NULL, NULL,
-     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law), FIRAS_TEST(world_moves_the_field)}},
+     {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law), FIRAS_TEST(world_moves_the_field),
+      FIRAS_TEST(binding_run_and_instance)}},
     {NULL}};
