@@ -26,9 +26,9 @@ struct exec_node {
   int have_state;
   int64_t last_tick, last_utime;
   double last_q[FIRAS_MAX_JOINTS];
-  /* the binding (exec.h): our instance id, the plant's run id, and the
-   * wall time of its last state */
-  int64_t instance_id, run_id, run_seen_ns;
+  /* the binding (exec.h): our instance id, the plant we follow */
+  int64_t instance_id;
+  firas_run_follow_t run;
 
   /* task: current, and the one that replaces it at the next state; each
    * with what the control law is given (its attitude and posture) */
@@ -290,29 +290,26 @@ const firas_exec_task_t *exec_node_task(const exec_node_t *nd)
   return nd->have_pending ? &nd->pending : nd->have_task ? &nd->task : NULL;
 }
 
-/* 1 when s is of the plant we follow. A state of another run id while
- * that plant is alive (a state of it within EXEC_PLANT_GONE_S) is dropped;
- * after, it is a restarted plant: the old tick sequence is forgotten and
- * the new plant's ticks are taken from where they are (0). */
+/* 1 when s is of the plant we follow (firas_run_follow, exec.h): another
+ * run id while that plant is alive is dropped; after, it is a restarted
+ * plant: the old tick sequence is forgotten and the new plant's ticks are
+ * taken from where they are (0). */
 static int same_run(exec_node_t *nd, const exec_arm_state_t *s)
 {
-  const int64_t now = firas_wall_ns();
-  if (nd->have_state && s->run_id != nd->run_id) {
-    if (now - nd->run_seen_ns < (int64_t)(EXEC_PLANT_GONE_S * 1e9)) {
-      drop(nd, "ARM_STATE tick %lld: run id %llx, not the live plant's %llx",
-           (long long)s->tick, (unsigned long long)s->run_id,
-           (unsigned long long)nd->run_id);
-      return 0;
-    }
+  const int64_t now = firas_wall_ns(), before = nd->run.run_id, seen = nd->run.seen;
+  int restarted;
+  if (!firas_run_follow(&nd->run, s->run_id, now, FIRAS_PLANT_GONE_NS, &restarted)) {
+    drop(nd, "ARM_STATE tick %lld: run id %llx, not the live plant's %llx",
+         (long long)s->tick, (unsigned long long)s->run_id, (unsigned long long)before);
+    return 0;
+  }
+  if (restarted) {
     if (nd->log)
       fprintf(nd->log, "firas-execution: a new plant (run id %llx after %llx, silent "
               "%.2f s): resynchronised at its tick %lld\n", (unsigned long long)s->run_id,
-              (unsigned long long)nd->run_id, (double)(now - nd->run_seen_ns) * 1e-9,
-              (long long)s->tick);
+              (unsigned long long)before, (double)(now - seen) * 1e-9, (long long)s->tick);
     nd->have_state = 0;
   }
-  nd->run_id = s->run_id;
-  nd->run_seen_ns = now;
   return 1;
 }
 

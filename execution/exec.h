@@ -51,12 +51,11 @@ typedef firas_arm_state_fixed_t exec_arm_state_t;
  * tolerance or speed > EXEC_REACHED_EXIT * rest_speed. */
 #define EXEC_REACHED_EXIT 1.5
 
-/* The plant we follow is gone when it has published no state for this
- * long (wall time): a state of another run id is then a restarted plant,
- * followed at once from its tick; before, it is dropped (a replayed or
- * foreign plant's). Well above the plant's slowest republication (20 ms
- * while a lockstep plant waits). */
-#define EXEC_PLANT_GONE_S 0.2
+/* The plant we follow is gone when it has published no state for
+ * FIRAS_PLANT_GONE_NS (bus.h, wall time): a state of another run id is
+ * then a restarted plant, followed at once from its tick; before, it is
+ * dropped and counted (a replayed or foreign plant's). */
+#define EXEC_PLANT_GONE_S (FIRAS_PLANT_GONE_NS * 1e-9)
 
 typedef struct exec_node exec_node_t;
 

@@ -61,6 +61,21 @@ firas_status_t firas_random_id(int64_t *out)
   return FIRAS_ERR_IO;
 }
 
+int firas_run_follow(firas_run_follow_t *f, int64_t run_id, int64_t now, int64_t gone,
+                     int *restarted)
+{
+  if (restarted)
+    *restarted = 0;
+  if (f->have && run_id != f->run_id) {
+    if (now - f->seen < gone)
+      return 0;
+    if (restarted)
+      *restarted = 1;
+  }
+  *f = (firas_run_follow_t){1, run_id, now};
+  return 1;
+}
+
 firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
 {
   if (!out)

@@ -117,6 +117,11 @@ void strategic_on_state(strategic_node_t *nd,
   const int n = nd->sc->num_joints;
   if (s->num_joints != n || !firas_all_finite(s->q, n))
     return;
+  int restarted;
+  if (!firas_run_follow(&nd->run, s->run_id, firas_wall_ns(), FIRAS_PLANT_GONE_NS, &restarted))
+    return; /* another plant's (a replayed log's) while ours is alive */
+  if (restarted)
+    nd->have_state = 0; /* a restarted plant: its time from where it is */
   if (nd->have_state && s->utime < nd->utime)
     return; /* older than what we have */
   memcpy(nd->q, s->q, n * sizeof *nd->q);

@@ -36,6 +36,7 @@ struct strategic_node {
   /* the bus as heard */
   int have_state, state_fresh;
   int64_t utime, tick; /* of the latest ARM_STATE */
+  firas_run_follow_t run; /* its plant (firas_run_follow, bus.h) */
   double q[FIRAS_MAX_JOINTS];
   double tool[3];
   firas_exec_status_t exec; /* latest status of our task (arrays below) */

@@ -40,6 +40,33 @@ static int grow(void **arr, int cap, size_t size)
     }                                                                          \
   } while (0)
 
+/* The run a log follows, as execution does (firas_run_follow, in the
+ * logger's time), and of the commands, those of that run from the
+ * controller the last state names as holder (any while none holds it). */
+typedef struct {
+  firas_run_follow_t run;
+  int64_t holder_id;
+} followed_t;
+
+/* 1 when the ARM_STATE or ARM_COMMAND event ev is of the run followed. */
+static int of_the_run(followed_t *f, const lcm_eventlog_event_t *ev, int is_state)
+{
+  if (is_state) {
+    firas_arm_state_fixed_t s;
+    if (firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) != FIRAS_OK)
+      return 1; /* APPEND counts it as undecoded */
+    if (!firas_run_follow(&f->run, s.run_id, ev->timestamp, FIRAS_PLANT_GONE_NS / 1000, NULL))
+      return 0;
+    f->holder_id = s.holder_id;
+    return 1;
+  }
+  firas_arm_command_fixed_t c;
+  if (firas_arm_command_decode_fixed(ev->data, ev->datalen, &c) != FIRAS_OK)
+    return 1;
+  return !f->run.have ||
+         (c.run_id == f->run.run_id && (f->holder_id == 0 || c.instance_id == f->holder_id));
+}
+
 /* Keeps the scenario of a SCENARIO event (the last one wins). */
 static int keep_scenario(firas_log_t *log, const lcm_eventlog_event_t *ev)
 {
@@ -119,9 +146,13 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0, cap_o = 0, cap_w = 0;
   int cap_ms = 0;
   lcm_eventlog_event_t *ev;
+  followed_t run = {0};
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
-    if (!strcmp(ev->channel, ch.arm_state))
+    const int is_state = !strcmp(ev->channel, ch.arm_state);
+    if ((is_state || !strcmp(ev->channel, ch.arm_command)) && !of_the_run(&run, ev, is_state))
+      log->num_foreign++;
+    else if (is_state)
       APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t,
              firas_arm_state_decode_guarded, ev);
     else if (!strcmp(ev->channel, ch.arm_command))

@@ -37,6 +37,19 @@ add_test(NAME run.kill_execution
           ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
 set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)
 
+# One controller holds the arm (issue 10), judged from the bus: an intruder
+# answering every state, a second execution mid-run, a log replayed at 4x.
+add_executable(intruder ${CMAKE_CURRENT_LIST_DIR}/intruder.c)
+target_link_libraries(intruder PRIVATE firas_lcmtypes)
+add_executable(bind_judge ${CMAKE_CURRENT_LIST_DIR}/bind_judge.c)
+target_link_libraries(bind_judge PRIVATE firas_lcmtypes)
+foreach(mode intruder second replay)
+  add_test(NAME run.bind_${mode}
+    COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/bind.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR}/scenarios/theta4.json ${mode})
+  set_tests_properties(run.bind_${mode} PROPERTIES TIMEOUT 180)
+endforeach()
+
 # The strategic level's scenarios without its unlocking: the execution
 # level alone stalls where the paper says it does (inside the U; on the
 # plate), the strategic level's business (run.trap, run.wall reach them).

@@ -232,6 +232,29 @@ int64_t firas_wall_ns(void);
  *  FIRAS_ERR_IO (the kernel gave no random bytes: errno says why). */
 firas_status_t firas_random_id(int64_t *out);
 
+/** The plant a receiver of ARM_STATE follows: its run id and when its
+ *  last state came. Zero-initialise. */
+typedef struct {
+  int have;
+  int64_t run_id, seen;
+} firas_run_follow_t;
+
+/** The plant's silence (wall time) after which a state of another run id
+ *  is a restarted plant, not a foreign one (a replayed log's): well above
+ *  its slowest republication (20 ms while a lockstep plant waits). */
+#define FIRAS_PLANT_GONE_NS 200000000LL
+
+/**
+ * Whether a state of run_id, arriving at time now (any clock; gone in its
+ * unit), is of the plant f follows: 1 and f updated if it is the followed
+ * run, or the first, or another once the followed one has published nothing
+ * for `gone` (then *restarted, if not NULL, is set to 1: forget the old
+ * tick sequence); 0 if another run's while the followed plant is alive.
+ * Does not allocate.
+ */
+int firas_run_follow(firas_run_follow_t *f, int64_t run_id, int64_t now, int64_t gone,
+                     int *restarted);
+
 #ifdef __cplusplus
 }
 #endif

@@ -49,6 +49,11 @@ typedef struct {
   char *scenario_path;  /**< the file it was read from, as published; NULL likewise */
   int num_events;    /**< every event in the file, any channel */
   int num_undecoded; /**< events on our channels that failed to decode */
+  int num_foreign;   /**< ARM_STATEs of another plant while the one followed
+                          was alive (a replayed log's), and ARM_COMMANDs of
+                          another run or of a controller that did not hold
+                          the arm: left out of states / commands (see
+                          firas_log_load) */
 } firas_log_t;
 
 /**
@@ -72,6 +77,12 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
  *         log: firas_log_check says why);
  *         FIRAS_ERR_NOMEM. A message that does not decode is counted in
  *         num_undecoded, not an error.
+ * The arm's traffic is the run's own only: the plant of the first
+ * ARM_STATE is followed, one of another run id only once the followed one
+ * published nothing for 200 ms of the logger's time (a restarted plant),
+ * and ARM_COMMANDs of that run from the controller the last state names
+ * as holder (all of the run's while none holds it); the rest (a replayed
+ * log's, an intruder's, a refused controller's) is counted in num_foreign.
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# One controller holds the arm (issue 10), judged from what crossed the bus
+# (tests/run/bind_judge.c on lcm-logger's files). Lockstep runs of SCENARIO:
+#   intruder  a run alone, then one with tests/bin/intruder answering every
+#             ARM_STATE (40 N.m on joint 1, the right tick and run id, its
+#             own instance id): the same q at every tick, foreign counted
+#   second    a second firas-execution started mid-run: refused
+#             (NOT_IN_CONTROL), foreign counted, the goal reached by the first
+#   replay    an old (real-time) run's ARM_STATE and ARM_COMMAND replayed at
+#             4x onto a live run (lcm-logplayer): the same q at every tick as
+#             the run alone, the live controller never answers the old run,
+#             the old commands dropped and counted, the summary says done
+# Run inside tools/netns.sh. usage: bind.sh BUILD SCENARIO intruder|second|replay
+set -euo pipefail
+build=$1 scenario=$2 mode=$3
+source "$(dirname "$0")/../../tools/run_processes.sh"
+out=$(mktemp -d "${TMPDIR:-/tmp}/firas-bind.XXXXXX")
+extra=
+cleanup() {
+  [ -n "$extra" ] && kill "$extra" 2>/dev/null || true
+  run_kill_all; wait 2>/dev/null || true; [ -n "${BIND_KEEP:-}" ] || rm -rf "$out"
+}
+trap cleanup EXIT
+# A lockstep run is the same run at every tick unless its plant brakes: a
+# watchdog no loaded machine reaches, so that any difference is the
+# intruder's (the lockstep brake itself is plant.watchdog_lockstep's).
+RUN_BIN=$build/bin RUN_SCENARIO=$scenario RUN_PLANT_MODE=--lockstep RUN_PREFIX=
+RUN_WATCHDOG_MS=5000 RUN_END_AFTER=0.5 RUN_WALL_TIMEOUT=60
+
+# run NAME [hook]: one run to the mission's end, the hook (a function) run
+# once the processes started; its log in $out/NAME.lcmlog.
+run() {
+  local name=$1 hook=${2:-}
+  RUN_LOG=$out/$name.lcmlog RUN_ERR_DIR=$out/$name
+  mkdir -p "$RUN_ERR_DIR"
+  run_start_all logger plant execution strategic decision
+  [ -z "$hook" ] || "$hook"
+  local status=0
+  run_wait decision || status=$?
+  run_wait plant || true
+  [ -n "$extra" ] && { kill -TERM "$extra" 2>/dev/null || true; wait "$extra" || true; extra=; }
+  run_stop_all
+  if [ "$status" != 0 ]; then
+    echo "$name: mission failed ($status)"; tail -n 5 "$RUN_ERR_DIR"/*.txt; exit 1
+  fi
+  "$build/bin/firas-summary" --scenario "$scenario" --log "$out/$name.lcmlog" \
+    --json "$out/$name.json" >"$out/$name.summary" ||
+    { echo "$name: the summary says the run failed"; cat "$out/$name.summary"; exit 1; }
+  tail -n 1 "$out/$name.summary"
+}
+
+# Until the plant granted the arm to the run's execution (its log line):
+# the first valid command wins it while the plant waits, so an intruder
+# there before the controller would hold it (only a key tells them apart).
+granted() {
+  local k
+  for k in $(seq 600); do
+    grep -q "the arm is granted" "$RUN_ERR_DIR/plant.txt" 2>/dev/null && return 0
+    sleep 0.05
+  done
+  echo "the plant never granted the arm"; exit 1
+}
+start_intruder() { granted; "$build/tests/bin/intruder" >"$out/intruder.txt" & extra=$!; }
+start_second() {
+  granted # mid-run: the first holds the arm
+  "$build/bin/firas-execution" --scenario "$scenario" --lockstep \
+    2>"$out/second.txt" & extra=$!
+}
+start_replay() {
+  granted
+  lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra=$!
+}
+
+[ "$mode" = second ] || run alone
+case $mode in
+  intruder)
+    run intruded start_intruder
+    cat "$out/intruder.txt"
+    "$build/tests/bin/bind_judge" same "$out/alone.lcmlog" "$out/intruded.lcmlog" ;;
+  second)
+    RUN_END_AFTER=3 run second start_second # time for it to start and get a task
+    grep -q "foreign command" "$out/second.summary" ||
+      { echo "the summary reports no foreign command"; cat "$out/second.summary"; exit 1; }
+    "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
+  replay)
+    RUN_PLANT_MODE= run old
+    run replayed start_replay
+    "$build/tests/bin/bind_judge" replay "$out/alone.lcmlog" "$out/replayed.lcmlog" ;;
+  *) echo "bind.sh: unknown mode $mode" >&2; exit 2 ;;
+esac
