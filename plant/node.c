@@ -142,9 +142,13 @@ static int check_binding(plant_node_t *r, const firas_arm_command_fixed_t *c)
 {
   if (c->run_id != r->run_id || c->instance_id == 0) {
     r->foreign++;
-    firas_drop(&r->foreign_log, "ARM_COMMAND tick %lld: foreign: run id %llx, "
-               "this run is %llx", (long long)c->tick,
-               (unsigned long long)c->run_id, (unsigned long long)r->run_id);
+    if (c->instance_id == 0)
+      firas_drop(&r->foreign_log, "ARM_COMMAND tick %lld: foreign: no instance id",
+                 (long long)c->tick);
+    else
+      firas_drop(&r->foreign_log, "ARM_COMMAND tick %lld: foreign: run id %llx, "
+                 "this run is %llx", (long long)c->tick,
+                 (unsigned long long)c->run_id, (unsigned long long)r->run_id);
     return -1;
   }
   if (c->instance_id == r->holder_id || r->holder_id == 0 || may_take_over(r))

@@ -41,30 +41,56 @@ static int grow(void **arr, int cap, size_t size)
   } while (0)
 
 /* The run a log follows, as execution does (firas_run_follow, in the
- * logger's time), and of the commands, those of that run from the
- * controller the last state names as holder (any while none holds it). */
-typedef struct {
-  firas_run_follow_t run;
-  int64_t holder_id;
-} followed_t;
+ * logger's time); its commands, then only those of a controller that held
+ * the arm (keep_holders). */
+#define LOG_MAX_HOLDERS 64
 
 /* 1 when the ARM_STATE or ARM_COMMAND event ev is of the run followed. */
-static int of_the_run(followed_t *f, const lcm_eventlog_event_t *ev, int is_state)
+static int of_the_run(firas_run_follow_t *f, const lcm_eventlog_event_t *ev, int is_state)
 {
   if (is_state) {
     firas_arm_state_fixed_t s;
     if (firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) != FIRAS_OK)
       return 1; /* APPEND counts it as undecoded */
-    if (!firas_run_follow(&f->run, s.run_id, ev->timestamp, FIRAS_PLANT_GONE_NS / 1000, NULL))
-      return 0;
-    f->holder_id = s.holder_id;
-    return 1;
+    return firas_run_follow(f, s.run_id, ev->timestamp, FIRAS_PLANT_GONE_NS / 1000, NULL);
   }
   firas_arm_command_fixed_t c;
   if (firas_arm_command_decode_fixed(ev->data, ev->datalen, &c) != FIRAS_OK)
     return 1;
-  return !f->run.have ||
-         (c.run_id == f->run.run_id && (f->holder_id == 0 || c.instance_id == f->holder_id));
+  return !f->have || c.run_id == f->run_id;
+}
+
+/* Leaves out the commands of every instance no kept state names as the
+ * holder (an intruder's, a refused controller's); all of them if none
+ * does (a log from before the binding). */
+static void keep_holders(firas_log_t *log)
+{
+  int64_t holders[LOG_MAX_HOLDERS];
+  int nh = 0;
+  for (int i = 0; i < log->num_states; i++) {
+    const int64_t h = log->states[i].holder_id;
+    int k = 0;
+    while (k < nh && holders[k] != h)
+      k++;
+    if (h != 0 && k == nh && nh < LOG_MAX_HOLDERS)
+      holders[nh++] = h;
+  }
+  if (nh == 0)
+    return;
+  int kept = 0;
+  for (int i = 0; i < log->num_commands; i++) {
+    int k = 0;
+    while (k < nh && holders[k] != log->commands[i].instance_id)
+      k++;
+    if (k == nh) {
+      firas_arm_command_t_decode_cleanup(&log->commands[i]);
+      log->num_foreign++;
+      continue;
+    }
+    log->commands[kept] = log->commands[i];
+    log->command_wall_us[kept++] = log->command_wall_us[i];
+  }
+  log->num_commands = kept;
 }
 
 /* Keeps the scenario of a SCENARIO event (the last one wins). */
@@ -146,7 +172,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   int cap_s = 0, cap_c = 0, cap_t = 0, cap_st = 0, cap_a = 0, cap_as = 0, cap_o = 0, cap_w = 0;
   int cap_ms = 0;
   lcm_eventlog_event_t *ev;
-  followed_t run = {0};
+  firas_run_follow_t run = {0};
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     const int is_state = !strcmp(ev->channel, ch.arm_state);
@@ -184,6 +210,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
+  keep_holders(log);
   *out = log;
   return FIRAS_OK;
 nomem:

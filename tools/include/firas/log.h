@@ -51,7 +51,7 @@ typedef struct {
   int num_undecoded; /**< events on our channels that failed to decode */
   int num_foreign;   /**< ARM_STATEs of another plant while the one followed
                           was alive (a replayed log's), and ARM_COMMANDs of
-                          another run or of a controller that did not hold
+                          another run or of a controller that never held
                           the arm: left out of states / commands (see
                           firas_log_load) */
 } firas_log_t;
@@ -80,9 +80,9 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
  * The arm's traffic is the run's own only: the plant of the first
  * ARM_STATE is followed, one of another run id only once the followed one
  * published nothing for 200 ms of the logger's time (a restarted plant),
- * and ARM_COMMANDs of that run from the controller the last state names
- * as holder (all of the run's while none holds it); the rest (a replayed
- * log's, an intruder's, a refused controller's) is counted in num_foreign.
+ * and ARM_COMMANDs of that run from a controller some state names as the
+ * holder (all of the run's if none does); the rest (a replayed log's, an
+ * intruder's, a refused controller's) is counted in num_foreign.
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);
