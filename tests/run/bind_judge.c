@@ -114,15 +114,19 @@ static void load(const char *path, run_t *r)
          r->cmds_40, r->not_in_control);
 }
 
-/* The live q of b at every tick both have is a's, and b reached a's end. */
+/* The live q of b is a's, bit for bit, at every tick up to the end of the
+ * shorter run (a run's last ticks follow when the mission's end was heard:
+ * load, not control), and each has every one of those ticks. */
 static void same_q(const run_t *a, const run_t *b)
 {
-  CHECK(b->last_tick >= a->last_tick, "the run ended at tick %lld, the reference at %lld",
-        (long long)b->last_tick, (long long)a->last_tick);
+  const int64_t end = a->last_tick < b->last_tick ? a->last_tick : b->last_tick;
+  CHECK(end > 0, "no common tick");
   long compared = 0;
-  for (int64_t t = 0; t <= a->last_tick && t < MAX_TICKS; t++) {
-    if (!a->have[t] || !b->have[t])
-      continue;
+  for (int64_t t = 0; t <= end && t < MAX_TICKS; t++) {
+    if (!a->have[t] || !b->have[t]) {
+      CHECK(0, "tick %lld missing from %s", (long long)t, a->have[t] ? "the run" : "the reference");
+      return;
+    }
     compared++;
     if (memcmp(a->q[t], b->q[t], sizeof(double) * (size_t)a->nj)) {
       CHECK(0, "tick %lld: q differs from the reference's (q1 %.17g vs %.17g)", (long long)t,
@@ -130,8 +134,7 @@ static void same_q(const run_t *a, const run_t *b)
       return;
     }
   }
-  printf("bind_judge: q identical at %ld ticks\n", compared);
-  CHECK(compared > a->last_tick / 2, "only %ld ticks in common", compared);
+  printf("bind_judge: q identical at %ld ticks (to tick %lld)\n", compared, (long long)end);
 }
 
 int main(int argc, char **argv)
