@@ -75,7 +75,7 @@ firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix);
 
 /**
  * Name of an exec_status_t state (FIRAS_EXEC_STATUS_T_IDLE .. _FAULT):
- * "IDLE", "MOVING", "REACHED", "STALLED", "FAULT"; "?" for any other
+ * "IDLE", "MOVING", "REACHED", "STALLED", "FAULT", "NOT_IN_CONTROL"; "?" for any other
  * value. A static string, never NULL.
  */
 const char *firas_exec_state_name(int state);
@@ -130,6 +130,7 @@ typedef struct {
   int32_t num_contacts;
   double max_penetration, min_distance;
   int32_t closest_link, closest_object;
+  int64_t run_id, holder_id, foreign_commands;
 } firas_arm_state_fixed_t;
 
 /** A firas_arm_command_t (arm_command_t.lcm: units there) in fixed storage. */
@@ -138,6 +139,7 @@ typedef struct {
   int32_t num_joints;
   double tau[FIRAS_MAX_JOINTS];
   int64_t task_id;
+  int64_t run_id, instance_id;
 } firas_arm_command_fixed_t;
 
 /**
@@ -223,6 +225,35 @@ void firas_drop(firas_drop_log_t *d, const char *fmt, ...)
 
 /** Monotonic wall clock, ns. */
 int64_t firas_wall_ns(void);
+
+/** A random id (getrandom(2), 8 bytes), never 0: the plant's run id, a
+ *  controller's instance id (arm_state_t.lcm, arm_command_t.lcm). Does not
+ *  allocate. @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (out NULL);
+ *  FIRAS_ERR_IO (the kernel gave no random bytes: errno says why). */
+firas_status_t firas_random_id(int64_t *out);
+
+/** The plant a receiver of ARM_STATE follows: its run id and when its
+ *  last state came. Zero-initialise. */
+typedef struct {
+  int have;
+  int64_t run_id, seen;
+} firas_run_follow_t;
+
+/** The plant's silence (wall time) after which a state of another run id
+ *  is a restarted plant, not a foreign one (a replayed log's): well above
+ *  its slowest republication (20 ms while a lockstep plant waits). */
+#define FIRAS_PLANT_GONE_NS 200000000LL
+
+/**
+ * Whether a state of run_id, arriving at time now (any clock; gone in its
+ * unit), is of the plant f follows: 1 and f updated if it is the followed
+ * run, or the first, or another once the followed one has published nothing
+ * for `gone` (then *restarted, if not NULL, is set to 1: forget the old
+ * tick sequence); 0 if another run's while the followed plant is alive.
+ * Does not allocate.
+ */
+int firas_run_follow(firas_run_follow_t *f, int64_t run_id, int64_t now, int64_t gone,
+                     int *restarted);
 
 #ifdef __cplusplus
 }
