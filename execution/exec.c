@@ -26,6 +26,7 @@ struct exec_node {
   int have_state;
   int64_t last_tick, last_utime;
   double last_q[FIRAS_MAX_JOINTS];
+  int have_answer; /* cmd answers the last state (cmd.tick) */
 
   /* task: current, and the one that replaces it at the next state; each
    * with what the control law is given (its attitude and posture) */
@@ -519,6 +520,12 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
 {
   if (!check_state(nd, rc, s))
     return 0;
+  /* The lockstep plant offers a state again while its command is late or
+   * lost: the same command again, the control law not stepped twice. */
+  if (nd->have_answer && nd->cmd.tick == s->tick && nd->last_tick == s->tick &&
+      memcmp(nd->last_q, s->q, sizeof(double) * nd->n) == 0)
+    return EXEC_SEND_COMMAND;
+  nd->have_answer = 0;
   nd->have_state = 1;
   nd->last_tick = s->tick;
   nd->last_utime = s->utime;
@@ -568,6 +575,7 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
   nd->cmd.tick = s->tick;
   nd->cmd.num_joints = nd->n;
   nd->cmd.task_id = nd->task.task_id;
+  nd->have_answer = 1;
   out |= EXEC_SEND_COMMAND;
 
   int8_t prev = nd->state;

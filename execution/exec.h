@@ -128,6 +128,9 @@ void exec_on_bad_message(exec_node_t *node, const char *channel,
  * An ARM_STATE arrived (rc: firas_arm_state_decode_fixed()'s status; a
  * failed decode is counted and logged, FIRAS_ERR_SIZE with num_joints out
  * of 0..FIRAS_MAX_JOINTS as a wrong size, any other as undecodable).
+ * A state answered already (same tick, same q: the lockstep plant offers
+ * it again while its command is late or lost) is answered with the same
+ * command, the control law not stepped again and nothing else changed.
  * Returns a mask of EXEC_SEND_*: the command and status to publish are in
  * exec_node_command() / exec_node_status(). Never allocates.
  */

@@ -13,6 +13,7 @@ const char *firas_strerror(firas_status_t status)
   case FIRAS_ERR_LCM: return "LCM error";
   case FIRAS_ERR_UNSTABLE: return "simulation unstable";
   case FIRAS_ERR_STALE: return "stale message";
+  case FIRAS_ERR_TIMEOUT: return "peer silent too long";
   }
   return "unknown status";
 }

@@ -27,8 +27,12 @@ static const char usage[] =
     "SCENARIO)\n"
     "  --lcm-url URL      LCM provider URL (default: $LCM_DEFAULT_URL or LCM's "
     "default)\n"
-    "  --watchdog-ms MS   brake after MS ms of wall time without a valid "
+    "  --watchdog-ms MS   real time: brake after MS ms of wall time without a valid "
     "command (default: scenario sim.watchdog)\n"
+    "  --silence-limit S  lockstep (which never brakes: sim time waits, the "
+    "state is offered again\n"
+    "                     every 20 ms): end the run (exit 1) after S s of wall "
+    "time without its command (default 5)\n"
     "  --duration S       exit 0 after S seconds of sim time (default: until "
     "SIGINT/SIGTERM)\n"
     "  --end-after S      exit 0 S seconds of sim time after the mission's end "
@@ -92,7 +96,8 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel,
 
 int main(int argc, char **argv)
 {
-  plant_node_options_t opt = {.watchdog_s = -1, .duration_s = -1, .end_after_s = -1};
+  plant_node_options_t opt = {.watchdog_s = -1, .silence_s = -1, .duration_s = -1,
+                              .end_after_s = -1};
   double watchdog_ms = -1;
   const firas_flag_t flags[] = {
       {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &opt.lockstep,
@@ -101,6 +106,7 @@ int main(int argc, char **argv)
   {.name = flag, .kind = FIRAS_FLAG_DOUBLE, .out = where, .min = 0,            \
    .max = HUGE_VAL, .min_exclusive = 1, .expected = "a positive number"}
       POSITIVE("watchdog-ms", &watchdog_ms),
+      POSITIVE("silence-limit", &opt.silence_s),
       POSITIVE("duration", &opt.duration_s),
       POSITIVE("end-after", &opt.end_after_s),
 #undef POSITIVE

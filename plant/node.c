@@ -41,6 +41,9 @@ struct plant_node {
   int64_t applied, misses;
   int64_t repeated_tick;     /* lockstep: a state published more than once (-1: none) */
   int64_t duplicates;        /* second answers to it, after the first was taken */
+  int64_t resent, resent_this; /* lockstep: states offered again (all; this tick's) */
+  int64_t silence_ns;        /* lockstep: silence that ends the run */
+  double silence_s;
   firas_drop_log_t drops;
   int braking, waiting;
   int mission_heard;         /* the mission's end fixed max_ticks */
@@ -90,8 +93,8 @@ static void drop(plant_node_t *r, int64_t tick, const char *fmt, ...)
 static int check_tick(plant_node_t *r, int64_t tick)
 {
   if (r->opt.lockstep) {
-    /* A state offered twice (state 0 while the plant waits) may be
-     * answered twice: the second answer, once the first was taken, is a
+    /* A state offered again (its command late or lost) may be answered
+     * twice: the second answer, once the first was taken, is a
      * duplicate, ignored and counted apart, not a fault. */
     if (tick != r->published_tick && tick == r->repeated_tick &&
         tick == r->last_applied_tick) {
@@ -316,8 +319,10 @@ static int publish_objects(plant_node_t *r, int64_t tick)
 {
   firas_poses_msg_t *m = &r->objects;
   const int changing = firas_plant_objects(r->plant, &m->poses);
+  /* a state offered again brings its OBJECTS again (lost, maybe, too) */
   if (m->poses.num_objects == 0 ||
-      !(changing || tick >= r->next_objects_tick || r->waiting))
+      !(changing || tick >= r->next_objects_tick || r->waiting ||
+        tick == r->published_tick))
     return 0;
   m->tick = tick;
   m->utime = sim_utime(r);
@@ -403,57 +408,51 @@ static firas_status_t loop_end(firas_status_t st)
 
 /* ---- loops -------------------------------------------------------------- */
 
-/* Lockstep: not a single step before the first command; state 0 offered
- * again every 20 ms meanwhile. */
-static int lockstep_first_command(plant_node_t *r)
+/* Lockstep: the last state published waits for its command, offered again
+ * every PLANT_RESEND_NS (a lost state or command costs that, never a
+ * brake: sim time waits too). 0: a command is pending, or stopping; -1: a
+ * failure; 1: silent for silence_ns since the state first went out (once
+ * control began: a controller may be slow to start), logged. */
+static int lockstep_await(plant_node_t *r)
 {
-  r->waiting = 1;
-  if (publish(r))
-    return -1;
+  const int64_t since = firas_wall_ns();
   while (!r->io.stopping() && !r->have_pending) {
-    if (pump(r, firas_wall_ns() + PLANT_WAITING_REPUBLISH_NS, 1))
+    if (pump(r, firas_wall_ns() + PLANT_RESEND_NS, 1))
       return -1;
-    if (!r->have_pending && !r->io.stopping()) {
-      r->repeated_tick = r->published_tick;
-      if (publish(r))
-        return -1;
+    if (r->have_pending || r->io.stopping())
+      break;
+    if (!r->waiting && firas_wall_ns() - since >= r->silence_ns) {
+      fprintf(r->log, PROG ": lockstep: no command for state %lld in %g s of "
+              "wall time (offered %lld times): the controller is silent, "
+              "ending the run\n", (long long)r->published_tick, r->silence_s,
+              (long long)(r->resent_this + 1));
+      return 1;
     }
+    r->repeated_tick = r->published_tick;
+    r->resent++;
+    r->resent_this++;
+    if (publish(r))
+      return -1;
   }
-  r->waiting = 0;
   return 0;
 }
 
+/* Lockstep: not a single step before the first command (state 0 flagged
+ * WAITING meanwhile), then one step per answer to the last state. */
 static firas_status_t run_lockstep(plant_node_t *r)
 {
-  if (lockstep_first_command(r))
+  r->waiting = 1;
+  if (publish(r))
     return FIRAS_ERR_LCM;
-  int64_t deadline = 0;
   while (!r->io.stopping()) {
-    if (!r->braking) {
-      if (pump(r, r->last_valid_ns + r->watchdog_ns, 1))
-        return FIRAS_ERR_LCM;
-      if (r->io.stopping())
-        break;
-      if (!r->have_pending) {
-        set_braking(r, 1, "no valid command");
-        deadline = firas_wall_ns();
-      }
-    }
-    if (r->braking) {
-      /* Braked: wall-clock steps, still accepting the answer to the last
-       * published state (which resumes lockstep at once). */
-      deadline += r->dt_ns;
-      if (pump(r, deadline, 1))
-        return FIRAS_ERR_LCM;
-      if (r->io.stopping())
-        break;
-      if (r->have_pending)
-        set_braking(r, 0, NULL);
-      else
-        sleep_until(r, deadline);
-    }
-    if (r->have_pending)
-      take_command(r);
+    r->resent_this = 0;
+    int rc = lockstep_await(r);
+    if (rc)
+      return rc < 0 ? FIRAS_ERR_LCM : FIRAS_ERR_TIMEOUT;
+    if (r->io.stopping())
+      break;
+    r->waiting = 0;
+    take_command(r);
     firas_status_t st = step_publish(r);
     if (st != FIRAS_OK)
       return loop_end(st);
@@ -507,6 +506,8 @@ static void set_timing(plant_node_t *r)
                   : sc->sim.watchdog_s > 0 ? sc->sim.watchdog_s
                                            : PLANT_DEFAULT_WATCHDOG_S;
   r->watchdog_ns = llround(r->watchdog_s * 1e9);
+  r->silence_s = r->opt.silence_s > 0 ? r->opt.silence_s : PLANT_DEFAULT_SILENCE_S;
+  r->silence_ns = llround(r->silence_s * 1e9);
   r->dt_ns = llround(sc->sim.dt_s * 1e9);
   r->objects_quiet_ticks = llround(PLANT_OBJECTS_QUIET_S / sc->sim.dt_s);
   if (r->objects_quiet_ticks < 1)
@@ -583,18 +584,25 @@ static void log_costs(const plant_node_t *r)
 
 firas_status_t plant_node_run(plant_node_t *r)
 {
-  fprintf(r->log, PROG ": %s, %d joints, dt %g s, %s, watchdog %g ms, %s -> %s\n",
-          r->sc->name, r->n, r->sc->sim.dt_s,
-          r->opt.lockstep ? "lockstep" : "real time", r->watchdog_s * 1e3,
-          r->ch.arm_command, r->ch.arm_state);
+  if (r->opt.lockstep)
+    fprintf(r->log, PROG ": %s, %d joints, dt %g s, lockstep (no brake: a state "
+            "offered again every %lld ms, %g s of silence end the run), %s -> %s\n",
+            r->sc->name, r->n, r->sc->sim.dt_s, PLANT_RESEND_NS / 1000000LL,
+            r->silence_s, r->ch.arm_command, r->ch.arm_state);
+  else
+    fprintf(r->log, PROG ": %s, %d joints, dt %g s, real time, watchdog %g ms, %s -> %s\n",
+            r->sc->name, r->n, r->sc->sim.dt_s, r->watchdog_s * 1e3,
+            r->ch.arm_command, r->ch.arm_state);
   firas_status_t st = r->opt.lockstep ? run_lockstep(r) : run_realtime(r);
   if (st != FIRAS_OK)
     return st;
   fprintf(r->log,
           PROG ": stopped at tick %lld: %lld commands applied, %lld dropped, "
-               "%lld duplicate answers to a repeated state, %lld deadline misses\n",
+               "%lld states offered again, %lld duplicate answers to them, "
+               "%lld deadline misses\n",
           (long long)firas_plant_tick(r->plant), (long long)r->applied,
-          (long long)r->drops.dropped, (long long)r->duplicates, (long long)r->misses);
+          (long long)r->drops.dropped, (long long)r->resent,
+          (long long)r->duplicates, (long long)r->misses);
   log_costs(r);
   return FIRAS_OK;
 }

@@ -20,8 +20,12 @@
 #include "firas/status.h"
 
 #define PLANT_NODE_PROG "firas-plant"
-/* lockstep: state 0 is offered again every 20 ms until the first command */
-#define PLANT_WAITING_REPUBLISH_NS 20000000LL
+/* lockstep: the state waiting for its command (state 0 before the first
+ * one) is offered again every 20 ms of wall time until it comes: a lost
+ * state or command costs 20 ms, never a brake */
+#define PLANT_RESEND_NS 20000000LL
+/* lockstep: a controller silent this long (wall time) ends the run */
+#define PLANT_DEFAULT_SILENCE_S 5.0
 #define PLANT_SCENARIO_PERIOD_NS 1000000000LL /* SCENARIO every 1 s (wall) */
 /* ... and at the next state after a SCENARIO_REQUEST, at most every 50 ms */
 #define PLANT_SCENARIO_ANSWER_GAP_NS 50000000LL
@@ -48,7 +52,11 @@ typedef struct {
 typedef struct {
   const char *scenario_path; /* published on SCENARIO with the file's text */
   int lockstep;              /* 1: step only on the answer to the last state */
-  double watchdog_s;         /* <= 0: the scenario's sim.watchdog, else 20 ms */
+  double watchdog_s;         /* real time: <= 0: the scenario's sim.watchdog,
+                                else 20 ms (lockstep never brakes) */
+  double silence_s;          /* lockstep: wall time without the command
+                                awaited, once control began, that ends the
+                                run (<= 0: PLANT_DEFAULT_SILENCE_S) */
   double duration_s;         /* <= 0: run until stopped */
   double end_after_s;        /* > 0: exit this long (sim time) after the
                                 mission's end heard on MISSION_STATUS; <= 0:
@@ -89,7 +97,12 @@ void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len
  * time: one line, and the run stops at the next step. Does not allocate. */
 void plant_node_on_mission(plant_node_t *node, const void *buf, int len);
 
-/* Runs until stopped, --duration or the mission's end plus end_after_s. Real time: one step per dt on an
+/* Runs until stopped, --duration or the mission's end plus end_after_s.
+ * Lockstep: a step only on the command answering the last state, which is
+ * offered again every PLANT_RESEND_NS until it comes (counted, and a second
+ * answer to it counted apart as a duplicate); no brake, since sim time
+ * waits; silence_s without it (after the first command) ends the run:
+ * one line, FIRAS_ERR_TIMEOUT. Real time: one step per dt on an
  * absolute deadline (traffic handled until it, then clock_nanosleep
  * TIMER_ABSTIME on CLOCK_MONOTONIC); a wake-up more than dt late is a
  * deadline miss (counted, published in ARM_STATE) and re-anchors the
@@ -98,6 +111,7 @@ void plant_node_on_mission(plant_node_t *node, const void *buf, int len);
  * does not block: firas_proc_realtime's stderr). Logs the start line and, on success,
  * the stop line and the ground-truth costs. Returns FIRAS_OK;
  * FIRAS_ERR_UNSTABLE (the state exploded: nothing was published for it);
+ * FIRAS_ERR_TIMEOUT (lockstep: the controller fell silent);
  * FIRAS_ERR_LCM (waiting or publishing failed); the plant's other step
  * errors. */
 firas_status_t plant_node_run(plant_node_t *node);

@@ -188,9 +188,10 @@ static void print_run(const run_t *r)
              r->sc.objects[m->min_distance_object].name, m->min_distance_time_s);
     printf("\n");
   }
-  printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps\n",
+  printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps, "
+         "%d states offered again\n",
          m->watchdog_ticks, (long long)m->commands_dropped, (long long)m->deadline_misses,
-         m->tick_gaps);
+         m->tick_gaps, m->states_again);
 }
 
 static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
@@ -231,6 +232,7 @@ static void run_json(const run_t *r, int all_reached, cJSON *root)
   cJSON_AddNumberToObject(root, "states", m->num_states);
   cJSON_AddNumberToObject(root, "sim_time_s", m->sim_time_s);
   cJSON_AddNumberToObject(root, "tick_gaps", m->tick_gaps);
+  cJSON_AddNumberToObject(root, "states_again", m->states_again);
   cJSON_AddNumberToObject(root, "watchdog_ticks", m->watchdog_ticks);
   cJSON_AddNumberToObject(root, "commands_dropped", (double)m->commands_dropped);
   cJSON_AddNumberToObject(root, "deadline_misses", (double)m->deadline_misses);

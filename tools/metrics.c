@@ -339,8 +339,10 @@ static firas_status_t count_states(const firas_scenario_t *sc, const firas_model
       out->error = "an ARM_STATE's num_joints is not the scenario's";
       return FIRAS_ERR_SIZE;
     }
-    if (firas_log_state_repeats(log, k))
+    if (firas_log_state_repeats(log, k)) {
+      out->states_again++;
       continue;
+    }
     count_state(out, s);
     count_contacts(out, s);
     count_limits(sc, out, s);

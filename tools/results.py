@@ -290,13 +290,14 @@ def main():
         f.write("\n".join(lines))
         if kept:
             f.write("\n" + kept)
-    print("wrote docs/results.md" + (" (the randomized suite's section kept)" if kept else ""))
+    print("wrote docs/results.md" + (" (the sections of other commands kept)" if kept else ""))
 
 
-# Sections another command regenerates (./firas suite: tools/random_scenes.py),
-# kept as they are when the paper's figures are rewritten.
-KEPT_BEGIN = "<!-- random_scenes.py: begin"
-KEPT_END = "<!-- random_scenes.py: end -->"
+# Sections other commands regenerate (./firas suite: tools/random_scenes.py;
+# the loss table: tools/loss_table.py), kept as they are when the paper's
+# figures are rewritten.
+KEPT = (("<!-- random_scenes.py: begin", "<!-- random_scenes.py: end -->"),
+        ("<!-- loss_table.py: begin", "<!-- loss_table.py: end -->"))
 
 
 def kept_sections(path):
@@ -304,11 +305,13 @@ def kept_sections(path):
         text = open(path).read()
     except FileNotFoundError:
         return ""
-    a = text.find(KEPT_BEGIN)
-    b = text.find(KEPT_END)
-    if a < 0 or b < a:
-        return ""
-    return text[a:b + len(KEPT_END)] + "\n"
+    kept = ""
+    for begin, end in KEPT:
+        a = text.find(begin)
+        b = text.find(end)
+        if a >= 0 and b > a:
+            kept += text[a:b + len(end)] + "\n"
+    return kept
 
 
 if __name__ == "__main__":

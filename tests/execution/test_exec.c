@@ -111,9 +111,22 @@ START_TEST(silent_before_a_task_then_answers_every_state)
       ck_assert_int_eq(exec_node_status(node)->task_id, 1);
     }
   }
-  /* the same tick again (a lockstep plant resending): answered again */
+  /* the same state again (a lockstep plant resending it, its command
+   * lost): answered again with the same command, the law not stepped: a
+   * task pending meanwhile starts only at the next new state */
+  double tau29[FIRAS_MAX_JOINTS];
+  memcpy(tau29, exec_node_command(node)->tau, sizeof(double) * sc.num_joints);
+  firas_exec_task_t t2 = task(2);
+  ck_assert_int_eq(exec_on_task(node, &t2), EXEC_TASK_ACCEPTED);
   exec_arm_state_t s = state_at(29);
+  ck_assert_int_eq(exec_on_state(node, 0, &s), EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->tick, 29);
+  ck_assert_int_eq(exec_node_command(node)->task_id, 1);
+  ck_assert_int_eq(memcmp(exec_node_command(node)->tau, tau29,
+                          sizeof(double) * sc.num_joints), 0);
+  s = state_at(30);
   ck_assert(exec_on_state(node, 0, &s) & EXEC_SEND_COMMAND);
+  ck_assert_int_eq(exec_node_command(node)->task_id, 2);
   ck_assert_int_eq(dropped(), 0);
   teardown();
 }
@@ -589,7 +602,7 @@ START_TEST(world_moves_the_field)
   const int64_t d0 = dropped();
   w = world_at(1, 3, zero, zero, 1);
   ck_assert_int_eq(exec_on_world(node, FIRAS_OK, &w), 0);
-  s = state_at(1002);
+  s = state_at(1003); /* a new state: a repeated one changes nothing */
   exec_on_state(node, 0, &s);
   ck_assert_int_eq(dropped(), d0 + 1);
   ck_assert(fabs(st->clearance[0] - tool_clearance(c, d3)) < 1e-9);

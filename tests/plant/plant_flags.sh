@@ -27,6 +27,9 @@ expect2 --scenario "$tmp/bad.json"
 expect2 --scenario "$scen" --watchdog-ms 0
 expect2 --scenario "$scen" --watchdog-ms abc
 expect2 --scenario "$scen" --watchdog-ms nan
+expect2 --scenario "$scen" --silence-limit 0
+expect2 --scenario "$scen" --silence-limit -5
+expect2 --scenario "$scen" --silence-limit 5s
 expect2 --scenario "$scen" --duration -1
 expect2 --scenario "$scen" --duration 1s
 expect2 --scenario "$scen" --prefix "$(printf '%0200d' 0)"

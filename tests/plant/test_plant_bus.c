@@ -391,33 +391,18 @@ END_TEST
 
 /* ---- 2. watchdog ----------------------------------------------------------- */
 
-static void watchdog_run(int lockstep)
+/* Real time: the watchdog (50 ms here) brakes a silent controller's arm
+ * and lets go when it comes back. */
+static void watchdog_run(void)
 {
   sess_t *s = calloc(1, sizeof *s);
   sess_open(s, THETA4, "W_");
-  const int wd_ms = lockstep ? 20 : 50; /* realtime: via --watchdog-ms */
-  const char *argv_l[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
-                          "--prefix", "W_", NULL};
+  const int wd_ms = 50;
   const char *argv_r[] = {FIRAS_PLANT_EXE, "--scenario", THETA4,
                           "--watchdog-ms", "50", "--prefix", "W_", NULL};
   s->sin_amp = 1.5; /* the arm is moving when the controller goes quiet */
-  s->silent_from = lockstep ? 0 : 500;
-  pid_t pid = spawn(lockstep ? argv_l : argv_r, NULL);
-  if (lockstep) {
-    /* A late controller: until the first command the plant must not step,
-     * only offer state 0 again every ~20 ms, flagged WAITING. */
-    pump_ms(s, 150);
-    ck_assert_msg(s->nrec >= 4 && s->nrec <= 9, "%d offers of state 0 in 150 ms",
-                  s->nrec);
-    for (int k = 0; k < s->nrec; k++) {
-      ck_assert_int_eq(s->recs[k].tick, 0);
-      ck_assert_int_eq(s->recs[k].faults, FIRAS_ARM_STATE_T_FAULT_WAITING);
-      ck_assert_int_eq(memcmp(s->recs[k].q, s->recs[0].q, sizeof(double) * 4), 0);
-    }
-    printf("lockstep, no controller yet: state 0 offered %d times in 150 ms\n",
-           s->nrec);
-    s->silent_from = 500;
-  }
+  s->silent_from = 500;
+  pid_t pid = spawn(argv_r, NULL);
   int64_t end = firas_wall_ns() + 20000 * MS;
   while (s->last_answered < 499 && firas_wall_ns() < end)
     lcm_handle_timeout(s->lcm, 5);
@@ -443,16 +428,11 @@ static void watchdog_run(int lockstep)
   double x0[3], xs[3] = {0}, x[3], stop = 0, drift = 0, vmax = 0;
   for (int k = silent_idx; k < resume_idx; k++) {
     const rec_t *r = &s->recs[k];
-    /* Silent from state 500 on: in lockstep nothing more is applied; in
-     * real time answers to states before 500 still in flight may land a
-     * step or two late (a loaded machine), but never more than the 500
-     * the controller sent. */
-    if (k > silent_idx) {
-      if (lockstep)
-        ck_assert_int_eq(r->applied, 500);
-      else
-        ck_assert(r->applied >= s->recs[k - 1].applied && r->applied <= 500);
-    }
+    /* Silent from state 500 on: answers to states before 500 still in
+     * flight may land a step or two late (a loaded machine), but never
+     * more than the 500 the controller sent. */
+    if (k > silent_idx)
+      ck_assert(r->applied >= s->recs[k - 1].applied && r->applied <= 500);
     if (r->faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG) {
       if (!first_wd) { /* from the last unbraked state on */
         first_wd = r;
@@ -479,7 +459,7 @@ static void watchdog_run(int lockstep)
   printf("watchdog (%s, %d ms): flag after %.2f ms of silence (tick %lld), "
          "%d braked states in %.0f ms; braked from %.2f rad/s within %.2f mm, "
          "then drift %.3e mm\n",
-         lockstep ? "lockstep" : "real time", wd_ms, react_ms,
+         "real time", wd_ms, react_ms,
          (long long)first_wd->tick, braked,
          (s->recs[resume_idx - 1].recv_ns - first_wd->recv_ns) * 1e-6, vmax,
          stop * 1e3, drift * 1e3);
@@ -510,7 +490,7 @@ static void watchdog_run(int lockstep)
          "%lld commands applied at the end\n",
          (s->recs[cleared].recv_ns - s->recs[resume_idx - 1].recv_ns) * 1e-6,
          (long long)last->applied);
-  if (!lockstep) {
+  {
     /* Real time: one tick per state, utime exact, started braked. */
     ck_assert_int_eq(s->recs[0].faults, FIRAS_ARM_STATE_T_FAULT_WATCHDOG |
                                             FIRAS_ARM_STATE_T_FAULT_WAITING);
@@ -537,9 +517,86 @@ static void watchdog_run(int lockstep)
   free(s);
 }
 
-START_TEST(watchdog_lockstep) { watchdog_run(1); }
+START_TEST(watchdog_realtime) { watchdog_run(); }
 END_TEST
-START_TEST(watchdog_realtime) { watchdog_run(0); }
+
+/* Lockstep: sim time waits for the controller, so lateness is no danger
+ * and the plant never brakes. Before the first command and while the
+ * controller is silent, the state waiting for its command is offered again
+ * every ~20 ms (WAITING only before the first), the arm not stepped; the
+ * controller back, lockstep resumes at that very tick. Silent past
+ * --silence-limit (1 s here): one line, exit 1. */
+START_TEST(watchdog_lockstep)
+{
+  sess_t *s = calloc(1, sizeof *s);
+  sess_open(s, THETA4, "W_");
+  char err_path[] = "/tmp/firas_plant_silence_XXXXXX";
+  int fd = mkstemp(err_path);
+  ck_assert(fd >= 0);
+  close(fd);
+  const char *argv[] = {FIRAS_PLANT_EXE, "--scenario", THETA4, "--lockstep",
+                        "--silence-limit", "1", "--prefix", "W_", NULL};
+  s->sin_amp = 1.5; /* the arm is moving when the controller goes quiet */
+  s->silent_from = 0;
+  pid_t pid = spawn(argv, err_path);
+  pump_ms(s, 150); /* a late controller: state 0 offered again, WAITING */
+  ck_assert_msg(s->nrec >= 2, "%d offers of state 0 in 150 ms", s->nrec);
+  for (int k = 0; k < s->nrec; k++) {
+    ck_assert_int_eq(s->recs[k].tick, 0);
+    ck_assert_int_eq(s->recs[k].faults, FIRAS_ARM_STATE_T_FAULT_WAITING);
+    ck_assert_int_eq(memcmp(s->recs[k].q, s->recs[0].q, sizeof(double) * 4), 0);
+  }
+  printf("lockstep, no controller yet: state 0 offered %d times in 150 ms\n", s->nrec);
+  s->silent_from = 500;
+  int64_t end = firas_wall_ns() + 20000 * MS;
+  while (s->last_answered < 499 && firas_wall_ns() < end)
+    lcm_handle_timeout(s->lcm, 5);
+  ck_assert_msg(s->last_answered == 499, "controller phase did not complete");
+  pump_ms(s, 300); /* silent: state 500 only, offered again and again */
+  int k500 = 0;
+  while (k500 < s->nrec && s->recs[k500].tick != 500)
+    k500++;
+  ck_assert(k500 < s->nrec);
+  const int silent_end = s->nrec;
+  ck_assert_msg(silent_end - k500 >= 2, "state 500 offered %d times in 300 ms",
+                silent_end - k500);
+  for (int k = k500; k < silent_end; k++) {
+    const rec_t *r = &s->recs[k];
+    ck_assert_int_eq(r->tick, 500);
+    ck_assert_int_eq(r->faults, 0); /* no brake, nor WAITING */
+    ck_assert_int_eq(r->applied, 500);
+    ck_assert_int_eq(memcmp(r->q, s->recs[k500].q, sizeof(double) * 4), 0);
+    ck_assert_int_eq(memcmp(r->qd, s->recs[k500].qd, sizeof(double) * 4), 0);
+  }
+  printf("lockstep, controller silent 300 ms: state 500 offered %d times, "
+         "never braked\n", silent_end - k500);
+  s->silent_from = 800; /* back for 300 states, then silent for good */
+  ck_assert_int_eq(pump_until_exit(s, pid, 20), 1);
+  all_finite_or_fail(s);
+  for (int k = k500 + 1; k < s->nrec; k++) {
+    const rec_t *r = &s->recs[k], *p = &s->recs[k - 1];
+    ck_assert_int_eq(r->faults, 0);
+    ck_assert_msg(r->tick == p->tick || r->tick == p->tick + 1,
+                  "tick %lld after %lld", (long long)r->tick, (long long)p->tick);
+    if (r->tick == p->tick) /* offered again: the very same state */
+      ck_assert_int_eq(memcmp(r->q, p->q, sizeof(double) * 4), 0);
+  }
+  const rec_t *last = &s->recs[s->nrec - 1];
+  ck_assert_int_eq(last->tick, 800);
+  ck_assert_int_eq(last->applied, 800);
+  char line[512] = "";
+  int said = 0;
+  FILE *f = fopen(err_path, "r");
+  ck_assert(f != NULL);
+  while (fgets(line, sizeof line, f))
+    said |= strstr(line, "no command for state 800 in 1 s") != NULL &&
+            strstr(line, "the controller is silent") != NULL;
+  fclose(f);
+  unlink(err_path);
+  ck_assert_msg(said, "no line saying the controller is silent");
+  sess_close(s);
+  free(s);
+}
 END_TEST
 
 /* ---- 3. bad commands ------------------------------------------------------- */

@@ -9,6 +9,7 @@
 #include "firas/bus.h"
 #include "firas/motion.h"
 #include "firas_arm_command_t.h"
+#include "firas_arm_state_t.h"
 #include "firas_mission_status_t.h"
 #include "firas_scenario_request_t.h"
 #include "node.h"
@@ -33,6 +34,10 @@ typedef struct {
   firas_arm_state_fixed_t last;
   int64_t answer_tick; /* tick to answer at the next wait (-1: none) */
   int waits, dup_sent;  /* plant_node_duplicate_answer's controller */
+  int faults_seen;      /* every state's faults, or-ed */
+  int64_t lose_tick;    /* lossy controller: its first answer to it is lost */
+  int64_t silent_from;  /* ... and no answer from this state on */
+  int copies[32];       /* states published per tick (ticks < 32) */
 } fake_t;
 
 static int fake_publish(void *ctx, const char *ch, const void *buf, int len)
@@ -42,6 +47,9 @@ static int fake_publish(void *ctx, const char *ch, const void *buf, int len)
     ck_assert_int_eq(firas_arm_state_decode_fixed(buf, len, &f->last), FIRAS_OK);
     f->states++;
     f->answer_tick = f->last.tick;
+    f->faults_seen |= f->last.faults;
+    if (f->last.tick >= 0 && f->last.tick < 32)
+      f->copies[f->last.tick]++;
   } else if (strcmp(ch, "T/OBJECTS") == 0) {
     static firas_poses_msg_t m;
     ck_assert_int_eq(firas_objects_decode_fixed(buf, len, &m), FIRAS_OK);
@@ -127,7 +135,7 @@ static int fake_wait_duplicate(void *ctx, int64_t timeout_ns)
   (void)timeout_ns;
   fake_t *f = ctx;
   if (f->waits++ < 2) { /* silent past the plant's wait for a first command */
-    struct timespec t = {0, (long)(PLANT_WAITING_REPUBLISH_NS + 5000000)};
+    struct timespec t = {0, (long)(PLANT_RESEND_NS + 5000000)};
     if (f->waits == 1)
       nanosleep(&t, NULL);
     return 0;
@@ -152,8 +160,10 @@ START_TEST(plant_node_duplicate_answer)
   ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
   const plant_io_t io = {.ctx = &f, .wait = fake_wait_duplicate,
                          .publish = fake_publish, .stopping = never};
+  /* a silence limit shorter than the slow start: it counts only once
+   * control began */
   plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
-                              .lockstep = 1, .duration_s = 0.010};
+                              .lockstep = 1, .duration_s = 0.010, .silence_s = 0.010};
   ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f.node),
                    FIRAS_OK);
   ck_assert_int_eq(plant_node_run(f.node), FIRAS_OK);
@@ -163,6 +173,74 @@ START_TEST(plant_node_duplicate_answer)
   ck_assert_int_eq(f.last.commands_dropped, 0); /* a duplicate is no fault */
   ck_assert_int_eq(f.last.faults, 0);
   plant_node_destroy(f.node);
+}
+END_TEST
+
+/* A lossy controller: answers each state at once, but its first answer to
+ * state lose_tick is lost, and from state silent_from on it says nothing. */
+static int fake_wait_lossy(void *ctx, int64_t timeout_ns)
+{
+  (void)timeout_ns;
+  fake_t *f = ctx;
+  if (f->answer_tick < 0 || f->answer_tick >= f->silent_from)
+    return 0;
+  if (f->answer_tick == f->lose_tick && f->copies[f->lose_tick] == 1) {
+    f->answer_tick = -1; /* lost on the bus */
+    return 1;
+  }
+  send_tick(f, f->answer_tick);
+  f->answer_tick = -1;
+  return 1;
+}
+
+static firas_status_t run_lossy(fake_t *f, double silence_s)
+{
+  load();
+  firas_channels_t ch;
+  ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
+  const plant_io_t io = {.ctx = f, .wait = fake_wait_lossy,
+                         .publish = fake_publish, .stopping = never};
+  plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
+                              .lockstep = 1, .duration_s = 0.010,
+                              .silence_s = silence_s};
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f->node),
+                   FIRAS_OK);
+  firas_status_t st = plant_node_run(f->node);
+  plant_node_destroy(f->node);
+  return st;
+}
+
+/* The answer to state 5 lost: the plant offers state 5 again (after
+ * PLANT_RESEND_NS), takes its answer, never brakes, and goes on. */
+START_TEST(plant_node_resends_lost_state)
+{
+  static fake_t f;
+  f.answer_tick = -1, f.bad_sent = 1, f.lose_tick = 5, f.silent_from = INT64_MAX;
+  ck_assert_int_eq(run_lossy(&f, 0), FIRAS_OK);
+  ck_assert_int_eq(f.copies[5], 2);
+  for (int k = 0; k <= 10; k++)
+    if (k != 5)
+      ck_assert_int_eq(f.copies[k], 1);
+  ck_assert_int_eq(f.states, 12);
+  ck_assert_int_eq(f.last.tick, 10);
+  ck_assert_int_eq(f.last.commands_applied, 10);
+  ck_assert_int_eq(f.last.commands_dropped, 0);
+  ck_assert_int_eq(f.faults_seen & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
+}
+END_TEST
+
+/* Silent from state 4 on: state 4 offered again and again, never a step
+ * nor a brake, and after silence_s the run ends (FIRAS_ERR_TIMEOUT). */
+START_TEST(plant_node_silence_ends_run)
+{
+  static fake_t f;
+  f.answer_tick = -1, f.bad_sent = 1, f.lose_tick = -1, f.silent_from = 4;
+  ck_assert_int_eq(run_lossy(&f, 0.1), FIRAS_ERR_TIMEOUT);
+  ck_assert_int_eq(f.last.tick, 4);
+  ck_assert_int_eq(f.last.commands_applied, 4);
+  ck_assert_int_gt(f.copies[4], 1);
+  ck_assert_int_eq(f.copies[5], 0);
+  ck_assert_int_eq(f.faults_seen & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
 }
 END_TEST
 
@@ -319,6 +397,7 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"plant_node", "plant_node", 60, NULL, NULL,
      {FIRAS_TEST(plant_node_lockstep), FIRAS_TEST(plant_node_duplicate_answer),
+      FIRAS_TEST(plant_node_resends_lost_state), FIRAS_TEST(plant_node_silence_ends_run),
       FIRAS_TEST(plant_node_objects_rate), FIRAS_TEST(plant_node_end_after_mission),
       FIRAS_TEST(plant_node_scenario_on_request)}},
     {NULL}};

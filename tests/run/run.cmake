@@ -114,3 +114,23 @@ add_test(NAME run.moving_world
   COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/moving_world.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/scenarios/moving.json block)
 set_tests_properties(run.moving_world PROPERTIES TIMEOUT 240)
+
+# Lockstep under load: two runs, one with every core busy, identical
+# ARM_STATE streams (alone: it loads the machine on purpose).
+add_test(NAME run.lockstep_under_load
+  COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/lockstep_load.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
+set_tests_properties(run.lockstep_under_load PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Packet loss (./firas run --drop-percent, nftables in the test's private
+# namespace): lockstep and real time at 10 % reach with no contact; real
+# time at 30 % ends safely and says why.
+foreach(case "lockstep;10;reach" "realtime;10;reach" "realtime;30;safe")
+  list(GET case 0 mode)
+  list(GET case 1 percent)
+  list(GET case 2 expect)
+  add_test(NAME run.loss_${mode}_${percent}
+    COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/loss.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json ${mode} ${percent} ${expect})
+  set_tests_properties(run.loss_${mode}_${percent} PROPERTIES TIMEOUT 240)
+endforeach()

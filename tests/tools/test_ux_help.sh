@@ -60,6 +60,10 @@ for f in "$dir/fifo" /dev/zero "$dir"; do
   expect_refused "not a regular file" "$build/bin/firas-scenario-check" "$f"
 done
 expect_refused "cannot make a writable folder" "$root/firas" run --out /proc/firas/run "$root/scenarios/theta4.json"
+for p in 101 -1 10.5 x ""; do
+  expect_refused "drop-percent: expected a whole number 0..100" "$root/firas" run --drop-percent "$p" "$root/scenarios/theta4.json"
+done
+expect_refused "only on the run's private bus" env -u FIRAS_IN_NETNS "$root/firas" run --host-bus --drop-percent 10 --out "$dir/hostbus" "$root/scenarios/theta4.json"
 echo '{}' >"$dir/bad.json"
 expect_refused "name: expected" "$root/firas" run --out "$dir/refused" "$dir/bad.json"
 [ ! -e "$dir/refused" ] || fail "./firas run left an empty --out folder for a refused scenario"

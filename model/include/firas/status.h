@@ -23,7 +23,8 @@ typedef enum {
   FIRAS_ERR_NOMEM,       /**< allocation failed */
   FIRAS_ERR_LCM,         /**< LCM could not be created or failed */
   FIRAS_ERR_UNSTABLE,    /**< simulation state non-finite or exploding */
-  FIRAS_ERR_STALE        /**< message older than one already seen */
+  FIRAS_ERR_STALE,       /**< message older than one already seen */
+  FIRAS_ERR_TIMEOUT      /**< a peer stayed silent past its limit */
 } firas_status_t;
 
 /** Human-readable text for a status (a static string, never NULL; unknown

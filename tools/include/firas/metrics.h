@@ -107,6 +107,9 @@ typedef struct {
   int num_states;
   int64_t first_tick, last_tick;
   int tick_gaps;          /**< missing ticks between consecutive states */
+  int states_again;       /**< states logged again (same tick as the one
+                               before: the lockstep plant re-sends the state
+                               whose command is late or lost) */
   int watchdog_ticks;     /**< states braked by the watchdog after control started */
   int64_t commands_dropped; /**< plant's count at the last state */
   int64_t deadline_misses;  /**< plant's count at the last state */
