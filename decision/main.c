@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include "firas/guard.h"
 #include "firas/proc.h"
@@ -86,6 +87,11 @@ static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *
     int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
     if (a & MISSION_PUBLISH_STATUS)
       firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
+    /* the last word said 4 times more, 20 ms apart: on a lossy bus the
+     * run's end (the plant's --end-after) and its log hang on it */
+    for (int k = 0; (a & MISSION_DONE) && k < 4 && !firas_proc_stopping(); k++)
+      if (nanosleep(&(struct timespec){0, 20000000L}, NULL) == 0)
+        firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
     if (a & MISSION_DONE)
       return;
     if (a & MISSION_PUBLISH)
