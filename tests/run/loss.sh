@@ -20,7 +20,7 @@ cat "$out/stdout.txt" | tail -n 4
 }
 grep -q "dropping $percent % of the bus's packets" "$out/stdout.txt" ||
   { echo "no packet loss applied"; exit 1; }
-"$build/bin/firas-summary" --json "$out/check.json" "$out/run/run.lcmlog" >/dev/null || true
+"$build/bin/firas-summary" --json "$out/check.json" --log "$out/run/run.lcmlog" >/dev/null || true
 python3 - "$out/check.json" "$mode" "$expect" "$status" "$out/stdout.txt" "$out/run/plant.txt" <<'PY'
 import json, re, sys
 path, mode, expect, status = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
