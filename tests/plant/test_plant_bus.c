@@ -539,14 +539,18 @@ START_TEST(watchdog_lockstep)
   s->sin_amp = 1.5; /* the arm is moving when the controller goes quiet */
   s->silent_from = 0;
   pid_t pid = spawn(argv, err_path);
-  pump_ms(s, 150); /* a late controller: state 0 offered again, WAITING */
-  ck_assert_msg(s->nrec >= 2, "%d offers of state 0 in 150 ms", s->nrec);
+  /* a late controller: state 0 offered again, WAITING (a loaded machine
+   * may take long to start the plant: no time is judged) */
+  const int64_t until = firas_wall_ns() + 20000 * MS;
+  while (s->nrec < 3 && firas_wall_ns() < until)
+    lcm_handle_timeout(s->lcm, 5);
+  ck_assert_msg(s->nrec >= 3, "%d offers of state 0 in 20 s", s->nrec);
   for (int k = 0; k < s->nrec; k++) {
     ck_assert_int_eq(s->recs[k].tick, 0);
     ck_assert_int_eq(s->recs[k].faults, FIRAS_ARM_STATE_T_FAULT_WAITING);
     ck_assert_int_eq(memcmp(s->recs[k].q, s->recs[0].q, sizeof(double) * 4), 0);
   }
-  printf("lockstep, no controller yet: state 0 offered %d times in 150 ms\n", s->nrec);
+  printf("lockstep, no controller yet: state 0 offered %d times\n", s->nrec);
   s->silent_from = 500;
   int64_t end = firas_wall_ns() + 20000 * MS;
   while (s->last_answered < 499 && firas_wall_ns() < end)

@@ -53,9 +53,9 @@ done
 # all for 200 ms mid-run (SIGSTOP, SIGCONT).
 run loaded &
 runner=$!
+sleep 1 # mid-run (the loaded run takes seconds)
 until exe=$(descendant "$runner" firas-execution); do sleep 0.05; done
-sleep 1
-kill -STOP "$exe"
+kill -STOP "$exe" || { echo "the run's execution ended within 1 s"; wait "$runner"; exit 1; }
 sleep 0.2
 kill -CONT "$exe"
 wait "$runner"
