@@ -191,9 +191,9 @@ static void print_run(const run_t *r)
     printf("\n");
   }
   printf("  plant: %d watchdog ticks, %lld commands dropped, %lld deadline misses, %d tick gaps, "
-         "%lld foreign commands\n",
+         "%lld foreign commands, %d states offered again\n",
          m->watchdog_ticks, (long long)m->commands_dropped, (long long)m->deadline_misses,
-         m->tick_gaps, (long long)m->foreign_commands);
+         m->tick_gaps, (long long)m->foreign_commands, m->states_again);
 }
 
 static cJSON *vec3(const double v[3]) { return cJSON_CreateDoubleArray(v, 3); }
@@ -234,6 +234,7 @@ static void run_json(const run_t *r, int all_reached, cJSON *root)
   cJSON_AddNumberToObject(root, "states", m->num_states);
   cJSON_AddNumberToObject(root, "sim_time_s", m->sim_time_s);
   cJSON_AddNumberToObject(root, "tick_gaps", m->tick_gaps);
+  cJSON_AddNumberToObject(root, "states_again", m->states_again);
   cJSON_AddNumberToObject(root, "watchdog_ticks", m->watchdog_ticks);
   cJSON_AddNumberToObject(root, "commands_dropped", (double)m->commands_dropped);
   cJSON_AddNumberToObject(root, "foreign_commands", (double)m->foreign_commands);

@@ -290,14 +290,15 @@ def main():
         f.write("\n".join(lines))
         if kept:
             f.write("\n" + kept)
-    print("wrote docs/results.md" + (" (the sections of ./firas suite and ./firas faults kept)" if kept else ""))
+    print("wrote docs/results.md" + (" (the sections of other commands kept)" if kept else ""))
 
 
 # Sections other commands regenerate (./firas suite: tools/random_scenes.py;
-# ./firas faults: tools/fault_matrix.sh), kept as they are when the paper's
-# figures are rewritten.
-KEPT = [("<!-- random_scenes.py: begin", "<!-- random_scenes.py: end -->"),
-        ("<!-- fault_matrix.sh: begin", "<!-- fault_matrix.sh: end -->")]
+# ./firas faults: tools/fault_matrix.sh; the loss table: tools/loss_table.py),
+# kept as they are when the paper's figures are rewritten.
+KEPT = (("<!-- random_scenes.py: begin", "<!-- random_scenes.py: end -->"),
+        ("<!-- fault_matrix.sh: begin", "<!-- fault_matrix.sh: end -->"),
+        ("<!-- loss_table.py: begin", "<!-- loss_table.py: end -->"))
 
 
 def kept_sections(path):
