@@ -3,12 +3,10 @@
 // to a moving one (origins composed, inertias combined about the merged
 // centre of mass, collision elements carried over), and fits each moving
 // link's capsule around its collision geometry (firas/capsule.h).
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -128,15 +126,17 @@ firas_status_t parse_file(Import &im, urdf::ModelInterfaceSharedPtr &model)
   if (im.file.empty())
     return scn_fail(im.c, "arm.urdf", "%s", why.c_str());
   im.folder = folder_of(im.file);
-  std::ifstream in(im.file);
-  if (!in)
-    return scn_fail(im.c, "arm.urdf", "%s: cannot open: %s", im.file.c_str(),
-                    std::strerror(errno));
-  std::stringstream text;
-  text << in.rdbuf();
+  // As the scenario's own file: a regular file, FIRAS_SCENARIO_MAX_BYTES at
+  // most (a FIFO or /dev/zero named as the URDF is refused, not waited on).
+  char *text = nullptr, why_io[FIRAS_ERR_LEN];
+  size_t len = 0;
+  if (scn_read_all(im.file.c_str(), &text, &len, why_io, sizeof why_io) != FIRAS_OK)
+    return scn_fail(im.c, "arm.urdf", "%s", why_io);
+  const std::string xml(text, len);
+  std::free(text);
   Capture cap;
   console_bridge::useOutputHandler(&cap);
-  model = urdf::parseURDF(text.str());
+  model = urdf::parseURDF(xml);
   console_bridge::restorePreviousOutputHandler();
   if (!model) {
     for (char &ch : cap.last)

@@ -294,7 +294,8 @@ START_TEST(errors)
 END_TEST
 
 // The scenario's own keys about the URDF: a name the chain does not use is
-// an error (a typo), a locked position outside the joint's limits too.
+// an error (a typo), a locked position outside the joint's limits too, and
+// a URDF that is not a regular file (/dev/zero) is refused, not read.
 START_TEST(override_errors)
 {
   static const char *const arms[][2] = {
@@ -307,6 +308,9 @@ START_TEST(override_errors)
       {"\"urdf\": \"branch.urdf\", \"locked_joints\": {\"side_joint\": 0.1}, "
        "\"capsules\": {\"side\": {\"start\": [0, 0, 0], \"tip\": [0, 0, 1], \"radius\": 0.1}}",
        "inline.json: arm.capsules.side: expected a moving link of the chain"},
+      // A URDF that is not a regular file: refused at once, never read.
+      {"\"urdf\": \"/dev/zero\"",
+       "inline.json: arm.urdf: /dev/zero: cannot open: not a regular file"},
   };
   const char *a = arms[_i][0], *want = arms[_i][1];
   char text[2048], err[FIRAS_ERR_LEN];
@@ -328,6 +332,6 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"urdf", "kdl", 60, NULL, NULL, {FIRAS_TEST_LOOP(same_as_kdl, 0, num_cases)}},
     {"urdf", "errors", 60, NULL, NULL,
-     {FIRAS_TEST_LOOP(errors, 0, num_bad), FIRAS_TEST_LOOP(override_errors, 0, 3)}},
+     {FIRAS_TEST_LOOP(errors, 0, num_bad), FIRAS_TEST_LOOP(override_errors, 0, 4)}},
     {"urdf", "self_contained", 60, NULL, NULL, {FIRAS_TEST_LOOP(self_contained, 0, num_cases)}},
     {NULL, NULL, 0, NULL, NULL, {}}};
