@@ -33,6 +33,10 @@ target_link_libraries(firas_kdl PUBLIC firas_model PkgConfig::KDL)
 add_executable(firas-bench firas_bench.c)
 target_link_libraries(firas-bench PRIVATE firas_task_control firas_kdl firas_log firas_proc m)
 
+# A soak's figures from its log and its processes' memory (./firas soak).
+add_executable(firas-soak-report soak_report.c)
+target_link_libraries(firas-soak-report PRIVATE firas_log firas_proc m)
+
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)
 
@@ -45,4 +49,4 @@ target_link_libraries(firas-certify PRIVATE firas_planner firas_proc PkgConfig::
 
 # The tools a user runs, installed beside the levels (cmake --install).
 install(TARGETS firas-summary firas-world-latency firas-scenario-check firas-progress
-  firas-bench firas-logger firas-certify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  firas-bench firas-logger firas-certify firas-soak-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

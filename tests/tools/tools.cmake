@@ -28,3 +28,17 @@ add_test(NAME tools.ops
 add_executable(test_stall ${CMAKE_CURRENT_LIST_DIR}/test_stall.c)
 target_link_libraries(test_stall PRIVATE firas_log firas_check_main m)
 add_test(NAME tools.stall COMMAND test_stall ${CMAKE_SOURCE_DIR}/scenarios/trap.json)
+
+# ./firas soak, 21 s: its report's format and nothing left running
+# (test_soak.sh). The 10-minute soak is a benchmark, not in ctest unless
+# configured with -DFIRAS_SOAK_BENCH=ON (then ctest -R bench.soak_10min;
+# ctest -E bench leaves it out); docs/benchmarks.md has its figures.
+add_test(NAME tools.soak COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_soak.sh
+  ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools.soak PROPERTIES TIMEOUT 180)
+option(FIRAS_SOAK_BENCH "register the 10-minute soak as ctest bench.soak_10min" OFF)
+if(FIRAS_SOAK_BENCH)
+  add_test(NAME bench.soak_10min COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/test_soak.sh
+    ${CMAKE_SOURCE_DIR} 10)
+  set_tests_properties(bench.soak_10min PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# A real-time soak (./firas soak): one set of processes runs a mission
+# over and over for MINUTES of wall time, and the soak reports from the
+# log and from /proc (firas-soak-report), never from what a process says
+# of itself: each process's RSS over time and its growth after the
+# warm-up, deadline misses, watchdog ticks, dropped commands, and whether
+# the log is complete.
+#
+# How the mission repeats: a plan holds at most FIRAS_MAX_PLAN (32) ops,
+# so the soak runs SCENARIO with its plan's ops repeated R = 32 / (N + 1)
+# times (N ops each), each repetition followed by a hold at its last goal
+# of MINUTES * 60 / R s, so that the plan outlasts MINUTES; `./firas run
+# --timeout` ends the run at MINUTES (decision's wall timeout). Nothing of
+# the levels changes: the same processes stay up through every repetition.
+#
+#   soak.sh FIRAS BIN OUT MINUTES SCENARIO [SAMPLE_S]
+# FIRAS: the ./firas script; BIN: its build's bin folder; OUT: the soak's
+# folder (the run's outputs, rss.tsv: 'SECONDS NAME PID RSS_KB' every
+# SAMPLE_S s (default 2), report.txt). Exit: firas-soak-report's (0 a
+# complete log and flat memory, 1 not), 2 bad input, 3 something left
+# running or a run that did not start.
+set -euo pipefail
+[ $# -ge 5 ] && [ $# -le 6 ] || { echo "usage: soak.sh FIRAS BIN OUT MINUTES SCENARIO [SAMPLE_S]" >&2; exit 2; }
+firas=$1 bin=$2 out=$3 minutes=$4 scenario=$5 sample=${6:-2}
+bad() { echo "firas soak: $*" >&2; exit 2; }
+[[ $minutes =~ ^[0-9]+(\.[0-9]+)?$ ]] || bad "MINUTES: expected a number > 0, got '$minutes'"
+secs=$(awk -v m="$minutes" 'BEGIN { s = int(m * 60 + 0.999); print (s > 0 && s <= 86400) ? s : 0 }')
+[ "$secs" -gt 0 ] || bad "MINUTES: expected a number in (0, 1440], got '$minutes'"
+[ -f "$scenario" ] || bad "$scenario: no such file"
+[ ! -e "$out" ] || [ -z "$(ls -A "$out" 2>/dev/null)" ] || bad "--out $out: not an empty folder"
+mkdir -p "$out" 2>/dev/null && [ -w "$out" ] || bad "--out $out: cannot make a writable folder there"
+out=$(realpath "$out")
+
+# The repeated plan (python3's json: the plan's ops as the file has them).
+plan=$(python3 - "$scenario" "$secs" <<'PY'
+import json, sys
+sc = json.load(open(sys.argv[1]))
+ops, secs = sc.get("plan"), int(sys.argv[2])
+if not isinstance(ops, list) or not ops or len(ops) > 31:
+    sys.exit(f"firas soak: {sys.argv[1]}: plan: expected 1 to 31 ops to repeat")
+last = ops[-1]
+goal = last.get("goal") or last["points"][-1]["point"]
+reps = 32 // (len(ops) + 1)
+hold = max(2.0, secs / reps)
+rest = {"op": "hold", "goal": goal, "duration": hold, "tolerance": 0.01,
+        "timeout": hold + 30}
+print(json.dumps((ops + [rest]) * reps, separators=(",", ":")))
+PY
+) || exit 2
+
+# A prefix of its own: every process of this run names it (the logger, the
+# log): the sampler finds them, and only them, in /proc.
+prefix=soak$$_
+names=" firas-logger firas-plant firas-execution firas-strategic firas-decision firas-progress "
+ours() { # PIDs of this soak's processes
+  local f pid
+  for f in $(grep -alsF -e "$prefix" -e "$out/run.lcmlog" /proc/[0-9]*/cmdline); do
+    pid=${f#/proc/} pid=${pid%/cmdline}
+    case $names in *" $(cat "/proc/$pid/comm" 2>/dev/null) "*) echo "$pid" ;; esac
+  done
+}
+
+"$firas" run --realtime --no-render --timeout "$secs" --prefix "$prefix" --out "$out" \
+  --set "plan=$plan" "$scenario" >"$out/run.txt" 2>&1 &
+run=$!
+t0=$(date +%s.%N)
+: >"$out/rss.tsv"
+while kill -0 "$run" 2>/dev/null; do
+  t=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+  for pid in $(ours); do
+    kb=$(sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$pid/status" 2>/dev/null) || continue
+    [ -z "$kb" ] || echo "$t $(cat "/proc/$pid/comm" 2>/dev/null) $pid $kb" >>"$out/rss.tsv"
+  done
+  sleep "$sample"
+done
+wait "$run" && rc=0 || rc=$?
+left=$(ours | wc -l)
+echo "soak: $minutes min of ${scenario##*/} (plan: its ops repeated, then a hold, $(echo "$plan" |
+  grep -o '"op"' | wc -l) ops), run exit $rc ($(tail -n 1 "$out/run.txt"))" | tee "$out/report.txt"
+[ -s "$out/run.lcmlog" ] || { echo "firas soak: the run did not start (see $out/run.txt)" >&2; exit 3; }
+warm=$(awk -v s="$secs" 'BEGIN { w = s / 5; print (w < 60) ? w : 60 }')
+rc=0
+"$bin/firas-soak-report" --rss "$out/rss.tsv" --prefix "$prefix" --warmup "$warm" \
+  "$out/run.lcmlog" | tee -a "$out/report.txt" || rc=${PIPESTATUS[0]}
+echo "left running: $left" | tee -a "$out/report.txt"
+[ "$left" -eq 0 ] || exit 3
+exit "$rc"
