@@ -76,3 +76,53 @@ foreach(t exec_task exec_status action action_status scenario_msg arm_state arm_
     20 ${FIRAS_TEST_DATA}/fuzz)
   set_tests_properties(fuzz.${t} PROPERTIES TIMEOUT 120)
 endforeach()
+
+# The scenario loader's harness (fuzz_scenario.c): the whole of model/
+# compiled again with clang and the sanitizers, so that libFuzzer sees the
+# loader's coverage, the URDF import and the mesh capsules included.
+get_target_property(model_srcs firas_model SOURCES)
+get_target_property(model_dir firas_model SOURCE_DIR)
+set(scn_obj_dir ${CMAKE_BINARY_DIR}/fuzz_objs/model)
+file(MAKE_DIRECTORY ${scn_obj_dir})
+set(scn_incs -D_GNU_SOURCE -I${model_dir}/include -I${model_dir})
+foreach(d ${CJSON_INCLUDE_DIRS} ${URDFDOM_INCLUDE_DIRS} ${ASSIMP_INCLUDE_DIRS})
+  list(APPEND scn_incs -I${d})
+endforeach()
+get_target_property(eigen_incs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(d ${eigen_incs})
+  list(APPEND scn_incs -isystem ${d})
+endforeach()
+set(scn_flags -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+  -fno-sanitize-recover=all)
+# clang++ beside the clang found (clang-14: clang++-14).
+get_filename_component(clang_dir ${FIRAS_CLANG} DIRECTORY)
+get_filename_component(clang_name ${FIRAS_CLANG} NAME)
+string(REGEX REPLACE "^clang" "clang++" clangxx_name ${clang_name})
+set(FIRAS_CLANGXX ${clang_dir}/${clangxx_name})
+file(GLOB model_hdrs ${model_dir}/*.h ${model_dir}/*.hpp ${model_dir}/include/firas/*.h)
+# One object per source (a build with -j compiles them side by side).
+set(scn_objs)
+foreach(s ${model_srcs})
+  get_filename_component(n ${s} NAME_WE)
+  if(s MATCHES "\\.cpp$")
+    set(cc ${FIRAS_CLANGXX} -std=c++17)
+  else()
+    set(cc ${FIRAS_CLANG} -std=c11)
+  endif()
+  add_custom_command(OUTPUT ${scn_obj_dir}/${n}.o
+    COMMAND ${cc} ${scn_flags} ${scn_incs} -c ${model_dir}/${s} -o ${scn_obj_dir}/${n}.o
+    DEPENDS ${model_dir}/${s} ${model_hdrs}
+    COMMENT "clang: model/${s} for the scenario fuzzer" VERBATIM)
+  list(APPEND scn_objs ${scn_obj_dir}/${n}.o)
+endforeach()
+set(scn_bin ${CMAKE_BINARY_DIR}/tests/bin/fuzz_scenario)
+add_custom_command(OUTPUT ${scn_bin}
+  COMMAND ${FIRAS_CLANGXX} ${scn_flags} -fsanitize=fuzzer ${scn_incs}
+    -x c ${CMAKE_CURRENT_LIST_DIR}/fuzz_scenario.c -x none ${scn_objs}
+    ${CJSON_LDFLAGS} ${URDFDOM_LDFLAGS} ${ASSIMP_LDFLAGS} -lm -o ${scn_bin}
+  DEPENDS ${CMAKE_CURRENT_LIST_DIR}/fuzz_scenario.c ${scn_objs}
+  COMMENT "clang: fuzz_scenario (libFuzzer, ASan, UBSan)" VERBATIM)
+add_custom_target(fuzz_scenario ALL DEPENDS ${scn_bin})
+add_test(NAME fuzz.scenario COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/run_fuzz_scenario.sh
+  ${scn_bin} 20 ${CMAKE_SOURCE_DIR})
+set_tests_properties(fuzz.scenario PROPERTIES TIMEOUT 120)
