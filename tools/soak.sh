@@ -7,9 +7,14 @@
 # the log is complete.
 #
 # How the mission repeats: a plan holds at most FIRAS_MAX_PLAN (32) ops,
-# so the soak runs SCENARIO with its plan's ops repeated R = 32 / (N + 1)
-# times (N ops each), each repetition followed by a hold at its last goal
-# of MINUTES * 60 / R s, so that the plan outlasts MINUTES; `./firas run
+# so the soak runs SCENARIO with a plan that goes back and forth: its ops,
+# then back to the first op's goal (each op undone in reverse order: a path
+# by its points reversed, a move by a move to the previous op's goal; holds
+# left out), so that the next cycle starts where the first did; the cycle
+# repeated R = 32 / (its ops + 1) times, each followed by a hold at the
+# first goal of MINUTES * 60 / R s, so that the plan outlasts MINUTES (a
+# mission's end pose is not its start: mission.json's first op, from its
+# last op's goal, stalls on the post); `./firas run
 # --timeout` ends the run at MINUTES (decision's wall timeout). Nothing of
 # the levels changes: the same processes stay up through every repetition.
 #
@@ -36,15 +41,30 @@ plan=$(python3 - "$scenario" "$secs" <<'PY'
 import json, sys
 sc = json.load(open(sys.argv[1]))
 ops, secs = sc.get("plan"), int(sys.argv[2])
-if not isinstance(ops, list) or not ops or len(ops) > 31:
-    sys.exit(f"firas soak: {sys.argv[1]}: plan: expected 1 to 31 ops to repeat")
-last = ops[-1]
-goal = last.get("goal") or last["points"][-1]["point"]
-reps = 32 // (len(ops) + 1)
+if not isinstance(ops, list) or not ops or len(ops) > 15:
+    sys.exit(f"firas soak: {sys.argv[1]}: plan: expected 1 to 15 ops to repeat")
+def end(op):
+    return op.get("goal") or op["points"][-1]["point"]
+# Back: from the last op's end to the first op's, each op undone in turn
+# (a path by its points in reverse, anything else by a move; holds left out).
+back = []
+for k in range(len(ops) - 1, 0, -1):
+    op, to = ops[k], end(ops[k - 1])
+    if op["op"] == "hold":
+        continue
+    step = {"op": "move", "goal": to, "tolerance": 0.01, "timeout": op.get("timeout", 30)}
+    if op["op"] == "path":
+        pts = [dict(p) for p in reversed(op["points"][:-1])] + [{"point": to}]
+        step = {"op": "path", "points": pts, "tolerance": 0.01, "timeout": op.get("timeout", 40)}
+    back.append(step)
+cycle = ops + back
+reps = 32 // (len(cycle) + 1)
+if reps < 1:
+    sys.exit(f"firas soak: {sys.argv[1]}: plan: too many ops to repeat within 32")
 hold = max(2.0, secs / reps)
-rest = {"op": "hold", "goal": goal, "duration": hold, "tolerance": 0.01,
+rest = {"op": "hold", "goal": end(ops[0]), "duration": hold, "tolerance": 0.01,
         "timeout": hold + 30}
-print(json.dumps((ops + [rest]) * reps, separators=(",", ":")))
+print(json.dumps((cycle + [rest]) * reps, separators=(",", ":")))
 PY
 ) || exit 2
 
@@ -75,7 +95,7 @@ while kill -0 "$run" 2>/dev/null; do
 done
 wait "$run" && rc=0 || rc=$?
 left=$(ours | wc -l)
-echo "soak: $minutes min of ${scenario##*/} (plan: its ops repeated, then a hold, $(echo "$plan" |
+echo "soak: $minutes min of ${scenario##*/} (plan: its ops there and back, then a hold, $(echo "$plan" |
   grep -o '"op"' | wc -l) ops), run exit $rc ($(tail -n 1 "$out/run.txt"))" | tee "$out/report.txt"
 [ -s "$out/run.lcmlog" ] || { echo "firas soak: the run did not start (see $out/run.txt)" >&2; exit 3; }
 warm=$(awk -v s="$secs" 'BEGIN { w = s / 5; print (w < 60) ? w : 60 }')

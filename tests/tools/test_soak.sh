@@ -18,7 +18,7 @@ cmp -s "$r" "$out/stdout.txt" || fail "report.txt is not what was printed"
 grep -Eq '^soak: [0-9.]+ min of mission.json \(plan: .*, [0-9]+ ops\), run exit [0-9]+' "$r" || fail "no soak line"
 grep -Eq '^log: [0-9]+ ARM_STATE \(ticks [0-9]+\.\.[0-9]+ over [0-9.]+ s of wall time\), [0-9]+ ticks missing, [0-9]+ out of order; [0-9]+ MISSION_STATUS \(sequence [0-9]+\.\.[0-9]+\), [0-9]+ sequences missing$' "$r" || fail "no log line"
 grep -Eq '^plant: [0-9]+ deadline misses \([0-9.]+ % of ticks\), [0-9]+ watchdog ticks \(and [0-9]+ waiting for a first command\), [0-9]+ commands dropped, [0-9]+ applied, [0-9]+ ticks with contact$' "$r" || fail "no plant line"
-grep -Eq '^mission: 30 ops, [0-9]+ done, [0-9]+ failed' "$r" || fail "no mission line (30 ops: mission.json's 4 and a hold, 6 times)"
+grep -Eq '^mission: 28 ops, [0-9]+ done, [0-9]+ failed' "$r" || fail "no mission line (28 ops: mission.json's 4, 2 back and a hold, 4 times)"
 grep -Eq '^rss KB at( +[0-9]+s){11}$' "$r" || fail "no RSS table header"
 for p in firas-logger firas-plant firas-execution firas-strategic firas-decision firas-progress; do
   grep -Eq "^$p( +[0-9]+){11}\$" "$r" || fail "no RSS row of $p"
