@@ -592,7 +592,8 @@ static int creeping_allowed(const strategic_node_t *nd)
 }
 
 /* A lock: STALLED (but in the goal-aware final approach), or no progress
- * along the route for lock_window_s. */
+ * along the route for lock_window_s (but within the goal's tolerance: a
+ * hold longer than the window was a lock). */
 static void detect_lock(strategic_node_t *nd)
 {
   if (nd->exec.state == FIRAS_EXEC_STATUS_T_STALLED && !creeping_allowed(nd)) {
@@ -601,6 +602,11 @@ static void detect_lock(strategic_node_t *nd)
   }
   double r = remaining(nd);
   double tol = strat_target(nd) ? strat_target(nd)->tolerance : 0;
+  if (r <= tol) { /* at the goal (a hold keeps it there): not a lock */
+    nd->best = r;
+    nd->best_utime = nd->utime;
+    return;
+  }
   double step = fmin(nd->opt.lock_progress_m, 0.1 * fmax(0, nd->best - tol));
   if (r < nd->best - step || nd->best == INFINITY) {
     nd->best = r;

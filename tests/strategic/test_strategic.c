@@ -469,6 +469,31 @@ START_TEST(node_done_no_unlock_and_resync)
 }
 END_TEST
 
+/* A hold longer than the lock window (2 s) at the goal is no lock: the
+ * tool stays put because it is there (a soak's 150 s hold was LOCKED). */
+START_TEST(node_holds_past_the_lock_window)
+{
+  load();
+  node(NULL);
+  state(1000);
+  double tool[3];
+  firas_fk(nd->model, nd->data, sc.q0);
+  firas_tool(nd->model, nd->data, tool, NULL);
+  nd->action_id = 1;
+  firas_plan_op_t op = move_op(tool);
+  op.op = FIRAS_OP_HOLD;
+  op.hold_s = 20;
+  op.timeout_s = 40;
+  strat_action_start(nd, &op);
+  poll_at(1000);
+  for (int64_t u = 1000; u < 8000000; u += 250000) {
+    exec_status(u, FIRAS_EXEC_STATUS_T_MOVING, 1.0);
+    poll_at(u);
+  }
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+}
+END_TEST
+
 START_TEST(node_timeout_silent_fault)
 {
   load();
@@ -547,5 +572,6 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(node_lets_the_goal_aware_approach_creep),
       FIRAS_TEST(node_done_no_unlock_and_resync),
       FIRAS_TEST(node_timeout_silent_fault),
+      FIRAS_TEST(node_holds_past_the_lock_window),
       FIRAS_TEST(node_refuses_an_attitude_the_arm_cannot_hold)}},
     {NULL}};
