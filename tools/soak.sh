@@ -11,10 +11,12 @@
 # then back to the first op's goal (each op undone in reverse order: a path
 # by its points reversed, a move by a move to the previous op's goal; holds
 # left out), so that the next cycle starts where the first did; the cycle
-# repeated R = 32 / (its ops + 1) times, each followed by a hold at the
-# first goal of MINUTES * 60 / R s, so that the plan outlasts MINUTES (a
-# mission's end pose is not its start: mission.json's first op, from its
-# last op's goal, stalls on the post); `./firas run
+# repeated R = 32 / (its ops + 1) times, with a hold of MINUTES * 60 / R s
+# at the turn (the last op's goal: mission.json's "out and up", clear of
+# the objects; a long hold at its first goal, by the post, is reported
+# stalled by strategic), so that the plan outlasts MINUTES (a mission's
+# end pose is not its start: mission.json's first op, from its last op's
+# goal, stalls on the post); `./firas run
 # --timeout` ends the run at MINUTES (decision's wall timeout). Nothing of
 # the levels changes: the same processes stay up through every repetition.
 #
@@ -62,9 +64,9 @@ reps = 32 // (len(cycle) + 1)
 if reps < 1:
     sys.exit(f"firas soak: {sys.argv[1]}: plan: too many ops to repeat within 32")
 hold = max(2.0, secs / reps)
-rest = {"op": "hold", "goal": end(ops[0]), "duration": hold, "tolerance": 0.01,
+rest = {"op": "hold", "goal": end(ops[-1]), "duration": hold, "tolerance": 0.01,
         "timeout": hold + 30}
-print(json.dumps((cycle + [rest]) * reps, separators=(",", ":")))
+print(json.dumps((ops + [rest] + back) * reps, separators=(",", ":")))
 PY
 ) || exit 2
 
