@@ -7,7 +7,7 @@ source "$(dirname "$0")/test_ux_lib.sh"
 tmp=$(mktemp "${TMPDIR:-/tmp}/firas-ux-help.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
 for tool in firas-plant firas-execution firas-strategic firas-decision firas-progress firas-render firas-summary \
-    firas-scenario-check firas-logger firas-bench firas-certify firas-world-latency; do
+    firas-scenario-check firas-logger firas-bench firas-certify firas-world-latency firas-soak-report; do
   bin=$build/bin/$tool
   if [ ! -x "$bin" ]; then
     [ "$tool" = firas-render ] && { echo "$tool not built: skipped"; continue; }
@@ -19,7 +19,7 @@ for tool in firas-plant firas-execution firas-strategic firas-decision firas-pro
   "$bin" --no-such-flag >"$tmp" 2>&1 || st=$?
   [ "$st" = 2 ] || fail "$tool --no-such-flag exited $st, expected 2"
 done
-for cmd in run replay plot suite setup build demo test results; do
+for cmd in run replay plot suite soak setup build demo test results; do
   out=$("$root/firas" "$cmd" --help) || fail "./firas $cmd --help exited $?"
   grep -q "usage: firas $cmd" <<<"$out" || fail "./firas $cmd --help: $out"
 done
