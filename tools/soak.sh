@@ -90,8 +90,11 @@ t0=$(date +%s.%N)
 while kill -0 "$run" 2>/dev/null; do
   t=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   for pid in $(ours); do
+    # the name first: a process ending between two reads of /proc must not
+    # leave a line without its name
+    name=$(cat "/proc/$pid/comm" 2>/dev/null) || continue
     kb=$(sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$pid/status" 2>/dev/null) || continue
-    [ -z "$kb" ] || echo "$t $(cat "/proc/$pid/comm" 2>/dev/null) $pid $kb" >>"$out/rss.tsv"
+    [ -z "$name" ] || [ -z "$kb" ] || echo "$t $name $pid $kb" >>"$out/rss.tsv"
   done
   sleep "$sample"
 done

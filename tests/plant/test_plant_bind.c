@@ -96,7 +96,10 @@ static int g_stop_after; /* states (0: never) */
 static fake_t *g_fake;
 static int stop_after(void) { return g_stop_after > 0 && g_fake->states >= g_stop_after; }
 
-static void run(fake_t *f, int intruder, int64_t silent_from)
+/* A lockstep run of the node, `silence_s` (0: the default) its silence
+ * limit, `want` what plant_node_run must return. */
+static void run_until(fake_t *f, int intruder, int64_t silent_from, double silence_s,
+                      firas_status_t want)
 {
   memset(f, 0, sizeof *f);
   g_fake = f;
@@ -109,11 +112,17 @@ static void run(fake_t *f, int intruder, int64_t silent_from)
   const plant_io_t io = {.ctx = f, .wait = fake_wait, .publish = fake_publish,
                          .stopping = stop_after};
   plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
-                              .lockstep = 1, .duration_s = TICKS * 0.001};
+                              .lockstep = 1, .duration_s = TICKS * 0.001,
+                              .silence_s = silence_s};
   ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f->node), FIRAS_OK);
-  ck_assert_int_eq(plant_node_run(f->node), FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(f->node), want);
   ck_assert_int_eq(f->last.run_id, plant_node_run_id(f->node));
   plant_node_destroy(f->node);
+}
+
+static void run(fake_t *f, int intruder, int64_t silent_from)
+{
+  run_until(f, intruder, silent_from, 0, FIRAS_OK);
 }
 
 /* Another instance answering every state, 40 N.m on joint 1: the same q at
@@ -156,28 +165,25 @@ START_TEST(plant_bind_foreign_run)
 }
 END_TEST
 
-/* The holder goes silent after tick 10 while the intruder keeps answering:
- * refused while the holder may still speak, granted only once the plant
- * braked (the watchdog time without the holder); then it drives. */
-START_TEST(plant_bind_takeover_after_silence)
+/* The holder goes silent after tick 10 while the intruder keeps answering.
+ * In lockstep sim time waits for the holder and the arm is never braked,
+ * so nobody takes over by racing it: the intruder stays refused, state 10
+ * is offered again, and the holder's silence ends the run (the silence
+ * limit). In real time a new controller takes over after the watchdog's
+ * brake: run.kill_execution restarts execution and judges that from the
+ * log. */
+START_TEST(plant_bind_no_takeover_in_lockstep)
 {
   load();
   static fake_t f;
-  run(&f, 1, 10);
-  ck_assert_int_eq(f.holder[10], HOLDER);
-  int first_intruder = -1;
-  for (int t = 0; t <= TICKS && first_intruder < 0; t++)
-    if (f.holder[t] == INTRUDER)
-      first_intruder = t;
-  ck_assert_msg(first_intruder > 10, "the intruder never took over");
-  /* the state before the grant was braked by the watchdog */
-  ck_assert(f.faults[first_intruder - 1] & FIRAS_ARM_STATE_T_FAULT_WATCHDOG);
-  for (int t = 1; t < first_intruder; t++)
+  run_until(&f, 1, 10, 0.3, FIRAS_ERR_TIMEOUT);
+  ck_assert_int_eq(f.last.tick, 10);
+  for (int t = 1; t <= 10; t++)
     ck_assert_int_eq(f.holder[t], HOLDER);
-  for (int t = first_intruder; t <= TICKS; t++)
-    ck_assert_int_eq(f.holder[t], INTRUDER);
+  ck_assert_int_eq(f.last.holder_id, HOLDER);
+  ck_assert_int_eq(f.last.commands_applied, 10);
   ck_assert_int_ge(f.last.foreign_commands, 1 + 10); /* ticks 0..10, refused */
-  ck_assert_int_eq(f.faults[TICKS] & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
+  ck_assert_int_eq(f.last.faults & FIRAS_ARM_STATE_T_FAULT_WATCHDOG, 0);
 }
 END_TEST
 
@@ -204,5 +210,5 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"plant_bind", "plant_bind", 60, NULL, NULL,
      {FIRAS_TEST(plant_bind_foreign_instance), FIRAS_TEST(plant_bind_foreign_run),
-      FIRAS_TEST(plant_bind_takeover_after_silence), FIRAS_TEST(plant_bind_new_run_id)}},
+      FIRAS_TEST(plant_bind_no_takeover_in_lockstep), FIRAS_TEST(plant_bind_new_run_id)}},
     {NULL}};
