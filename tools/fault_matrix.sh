@@ -129,13 +129,14 @@ still alive after the stop.
 
 $rows
 
-What the table does not see: a restarted plant starts its ticks at 0 and
-its arm at the scenario's start; execution (and firas-summary) drop its
-states as older than the last tick until it passes the old plant's (its
-plant.2.txt: \"control resumed at tick N\" after N braked ticks), so those
-ticks, and where the arm was during them, are not in the log's figures.
-Recognising a restarted plant by a new run id is the run-id binding's part
-of issue 10. The recorder's restart: its first log ends where the SIGKILL
+What the table does not see: a restarted plant draws a new run id and
+starts its ticks at 0 with its arm at the scenario's start (it keeps no
+state); execution, strategic and the log's reader follow it once the old
+plant has been silent 0.2 s. The arm's jump back to its start is not a
+figure of this table. A restarted execution is a new controller: the
+plant grants it the arm only once the arm is braked and the old holder
+has been silent for the watchdog time, hence its rows' watchdog ticks.
+The recorder's restart: its first log ends where the SIGKILL
 cut it (its buffered tail lost), hence more missing ticks than the
 ${DOWN_S} s it was down.
 <!-- fault_matrix.sh: end -->"
