@@ -80,6 +80,11 @@ double sphere_max(F &&fn)
     double step = 2.0 / N;
     static const double dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
                                       {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+    // Compass search with expansion: a step that gains is doubled for the
+    // next (up to the grid's spacing), one that does not is halved. Without
+    // the doubling, following a long thin ridge (an elongated shape: a 21 m
+    // by 5 cm superquadric took 1.5 s) costs its length over the step.
+    const double step0 = step;
     while (step > 1e-11) {
       bool moved = false;
       for (const auto &d : dirs) {
@@ -94,7 +99,7 @@ double sphere_max(F &&fn)
           break;
         }
       }
-      if (!moved) step *= 0.5;
+      step = moved ? std::min(step0, 2 * step) : 0.5 * step;
     }
     best = std::max(best, v);
   }
