@@ -34,8 +34,11 @@
 # call run_start from the shell that lives as long as the run, not from a
 # $(...) or a background subshell that exits first.
 
-# Start: in `start` order, waiting `pause` s after one (the logger subscribes
-# at start: give it that moment before any traffic). Stop: in `stop` order,
+# Start: in `start` order; after a process with a `pause`, wait until it
+# has written its first line to its stderr file (the logger's "recording"
+# comes once it has subscribed: no traffic may come before that), up to 20
+# s or its exit; `pause` s instead when its stderr goes nowhere (no
+# RUN_ERR_DIR). A fixed 0.3 s was too short on a loaded machine. Stop: in `stop` order,
 # with `signal`, waiting up to `grace` s before SIGKILL, after `settle` s of
 # quiet: the plant first (no state after it), then who answers it, then the
 # watchers; the recorder last, once the bus is quiet, with time to write out
@@ -97,6 +100,21 @@ run_start() {
   RUN_PID[$name]=$!
 }
 
+# run_wait_ready NAME: waits for NAME's first line on its stderr file (see
+# the table's `pause`).
+run_wait_ready() {
+  local name=$1 err=${RUN_ERR_DIR:+$RUN_ERR_DIR/$1.txt} i
+  if [ -z "$err" ]; then
+    sleep "${RUN_COL_pause[$name]}"
+    return
+  fi
+  for ((i = 0; i < 1000; i++)); do
+    [ ! -s "$err" ] || return 0
+    run_alive "${RUN_PID[$name]}" || return 0
+    sleep 0.02
+  done
+}
+
 # run_start_all NAME...: starts those processes in the table's start order.
 run_start_all() {
   local name want
@@ -104,7 +122,7 @@ run_start_all() {
     for want in "$@"; do
       [ "$want" = "$name" ] || continue
       run_start "$name" || return
-      [ "${RUN_COL_pause[$name]}" = 0 ] || sleep "${RUN_COL_pause[$name]}"
+      [ "${RUN_COL_pause[$name]}" = 0 ] || run_wait_ready "$name"
     done
   done
 }
