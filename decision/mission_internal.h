@@ -6,6 +6,7 @@
 #define FIRAS_DECISION_MISSION_INTERNAL_H
 
 #include "firas/action.h"
+#include "firas/bus.h"
 #include "mission_node.h"
 
 #define KINDS_KEPT 16   /* attempt kinds named in a line */
@@ -47,8 +48,8 @@ struct mission_node {
   int failed_op;            /* -1: none */
   int replans;
   int64_t latest_utime;     /* the latest sim time of any status, us */
-  int64_t id_base;          /* added to every action_id: 0, or above the ids
-                               of an earlier decision (mission_node_on_status) */
+  int64_t id_base;          /* added to every action_id: 0, or the journal's
+                               (a resumed mission, mission_journal.c) */
   firas_plan_op_t work;     /* the op as the action in force carries it */
   firas_action_t action;
   firas_action_storage_t storage;
@@ -64,7 +65,19 @@ struct mission_node {
   int32_t op_attempts[FIRAS_MAX_PLAN], op_replans[FIRAS_MAX_PLAN];
   int64_t op_start[FIRAS_MAX_PLAN], op_end[FIRAS_MAX_PLAN];
   firas_mission_status_t status; /* its arrays point at the per-op ones */
+  /* the binding one level up (mission_node.h) */
+  int64_t instance_id;      /* ours, in every ACTION and MISSION_STATUS */
+  firas_holder_t strategic; /* the strategic instance whose statuses we take */
+  int64_t run_id;           /* the run of its last status (0: none yet) */
+  int64_t foreign;          /* statuses dropped: another decision's, strategic's */
+  int64_t now_ns;           /* the last poll's wall time */
+  int64_t refused_since_ns; /* statuses name another decision since (-1: not) */
+  int64_t refused_by;       /* ... that decision */
 };
+/* Statuses naming another decision as holder, none ours, this long (wall
+ * time): the mission ends FAILED NOT_IN_CONTROL. Twice the holder's
+ * silence, so that a restarted decision's takeover is not one. */
+#define MISSION_REFUSED_NS (2 * FIRAS_HOLDER_SILENT_NS)
 
 int64_t mission_action_id(const mission_node_t *nd, int op, int attempt);
 /* The action in force becomes nd->work under id; 0 on success. */

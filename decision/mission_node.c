@@ -27,28 +27,43 @@ int64_t mission_action_id(const mission_node_t *nd, int op, int attempt) /* atte
   return nd->id_base + (int64_t)(op + 1) * MISSION_IDS_PER_OP + attempt;
 }
 
-/* A status of an action above ours before any of ours: an earlier decision
- * (restarted without its journal) had strategic run it, and strategic
- * refuses older ids. The ids go on above it (a new base), and the action in
- * force is sent again with its new id: a new sender is seen as new. */
-static void rebase_above(mission_node_t *nd, int64_t seen_id)
+
+/* The binding (mission_node.h): 1 when m is addressed to us (our action's
+ * holder is us) and of the strategic instance we follow; else counted. */
+static int status_bound(mission_node_t *nd, const firas_action_status_t *m)
 {
-  const int64_t base = (seen_id / MISSION_IDS_PER_RUN + 1) * MISSION_IDS_PER_RUN;
-  const int64_t id = nd->action.action_id - nd->id_base + base;
-  fprintf(nd->log, "firas-decision: action %lld of an earlier decision in force: "
-                   "action ids go on from %lld\n", (long long)seen_id, (long long)base);
-  nd->id_base = base;
-  if (mission_send(nd, id) != 0)
-    mission_fail_op(nd, FIRAS_MISSION_STATUS_T_REASON_BAD_ACTION, "could not send it again");
+  if (m->action_holder_id != nd->instance_id) {
+    nd->foreign++;
+    if (m->action_holder_id != 0 && nd->refused_since_ns < 0)
+      nd->refused_since_ns = nd->now_ns, nd->refused_by = m->action_holder_id;
+    return 0;
+  }
+  nd->refused_since_ns = -1;
+  const int64_t before = nd->strategic.holder_id;
+  int took_over;
+  if (!firas_holder_take(&nd->strategic, m->instance_id, nd->now_ns, FIRAS_HOLDER_SILENT_NS,
+                         &took_over)) {
+    nd->foreign++; /* a second strategic that took our action too */
+    return 0;
+  }
+  if (took_over) /* the first is no news */
+    fprintf(nd->log, "firas-decision: ACTION_STATUS from strategic %llx (%s %llx)\n",
+            (unsigned long long)m->instance_id, "silent:", (unsigned long long)before);
+  nd->run_id = m->run_id;
+  return 1;
+}
+
+int64_t mission_node_instance_id(const mission_node_t *nd)
+{
+  return nd->instance_id;
 }
 
 void mission_node_on_status(mission_node_t *nd, const firas_action_status_t *m)
 {
+  if (!status_bound(nd, m))
+    return;
   if (m->utime > nd->latest_utime)
     nd->latest_utime = m->utime;
-  if (!nd->done && !nd->s.seen && nd->action.action_id > 0 &&
-      m->action_id > nd->action.action_id)
-    rebase_above(nd, m->action_id);
   if (nd->done || m->action_id != nd->action.action_id)
     return;
   seen_t *s = &nd->s;
@@ -82,6 +97,7 @@ int mission_send(mission_node_t *nd, int64_t id)
   if (firas_action_from_op(&nd->work, id, nd->sc->num_joints, &nd->storage,
                            &nd->action) != FIRAS_OK)
     return -1;
+  nd->action.instance_id = nd->instance_id, nd->action.run_id = nd->run_id;
   memset(&nd->s, 0, sizeof nd->s);
   nd->next_pub = 0;
   nd->op_start_ns = -1;
@@ -189,9 +205,23 @@ static void action_ended(mission_node_t *nd)
   }
 }
 
+/* Refused by strategic for MISSION_REFUSED_NS: the mission ends. */
+static void refused(mission_node_t *nd)
+{
+  char why[160];
+  snprintf(why, sizeof why, "not in control: strategic takes decision %llx's actions, "
+           "not ours (%llx), for %.3g s of wall time", (unsigned long long)nd->refused_by,
+           (unsigned long long)nd->instance_id, MISSION_REFUSED_NS * 1e-9);
+  mission_report_failure(nd, FIRAS_MISSION_STATUS_T_REASON_NOT_IN_CONTROL, why);
+  abort_mission(nd, FIRAS_MISSION_STATUS_T_REASON_NOT_IN_CONTROL);
+}
+
 int mission_node_poll(mission_node_t *nd, int64_t now_ns, int stopping)
 {
   int ask = 0;
+  nd->now_ns = now_ns;
+  if (!nd->done && nd->refused_since_ns >= 0 && now_ns - nd->refused_since_ns > MISSION_REFUSED_NS)
+    refused(nd);
   if (!nd->done && stopping)
     abort_mission(nd, FIRAS_MISSION_STATUS_T_REASON_STOPPED);
   else if (!nd->done && now_ns > nd->wall_end)
@@ -220,6 +250,8 @@ int mission_node_poll(mission_node_t *nd, int64_t now_ns, int stopping)
     return ask;
   nd->next_pub = now_ns + (nd->s.seen ? REPUBLISH_NS : FIRST_REPUBLISH_NS);
   nd->action.utime = nd->latest_utime;
+  nd->action.instance_id = nd->instance_id;
+  nd->action.run_id = nd->run_id;
   return ask | MISSION_PUBLISH;
 }
 
@@ -265,7 +297,13 @@ firas_status_t mission_node_create(const firas_scenario_t *sc,
   nd->out = opt->out, nd->log = opt->log;
   nd->wall_end = opt->start_ns + (int64_t)(fmin(opt->wall_timeout_s, 1e9) * 1e9);
   nd->failed_op = -1;
+  nd->refused_since_ns = -1;
+  nd->now_ns = opt->start_ns;
   nd->outcome = FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING;
+  if (firas_random_id(&nd->instance_id) != FIRAS_OK) {
+    free(nd);
+    return FIRAS_ERR_IO;
+  }
   for (int k = 0; k < sc->num_ops; k++)
     nd->op_start[k] = nd->op_end[k] = -1;
   /* every op must fit before the mission starts */

@@ -101,7 +101,18 @@ enum { MISSION_PUBLISH = 1, MISSION_DONE = 2, MISSION_PUBLISH_STATUS = 4 };
 int mission_node_poll(mission_node_t *node, int64_t now_ns, int stopping);
 
 /* An ACTION_STATUS (borrowed for the call; nothing of its arrays or its
- * detail string is kept by reference). */
+ * detail string is kept by reference).
+ * The binding one level up (docs/architecture.md): the node draws its
+ * instance id at creation (firas_random_id); every ACTION and
+ * MISSION_STATUS carries it and the run id of the last status taken. A
+ * status is taken only when its action_holder_id is us (a replayed log's,
+ * another decision's are not: counted in MISSION_STATUS foreign_messages)
+ * and from one strategic instance (firas_holder_take over the last poll's
+ * now_ns: another after FIRAS_HOLDER_SILENT_NS of its silence). Statuses
+ * naming another decision and none naming us for MISSION_REFUSED_NS (2 s
+ * of wall time): the mission ends FAILED NOT_IN_CONTROL, with a line
+ * naming the holder. A strategic's own NOT_IN_CONTROL is an op's failure
+ * reason, never retried. */
 void mission_node_on_status(mission_node_t *node,
                             const firas_action_status_t *msg);
 
@@ -115,6 +126,9 @@ const firas_action_t *mission_node_action(const mission_node_t *node);
 /* The mission's status (arrays in the node's storage); its utime is the
  * latest sim time seen. */
 const firas_mission_status_t *mission_node_status(const mission_node_t *node);
+
+/* Our instance id (never 0). */
+int64_t mission_node_instance_id(const mission_node_t *node);
 
 /* Once MISSION_DONE: 0 if every op was done, 1 if the mission failed. */
 int mission_node_failed(const mission_node_t *node);

@@ -126,4 +126,7 @@ void mission_fill_status(mission_node_t *nd)
   m->op_replans = nd->op_replans;
   m->op_start_utime = nd->op_start;
   m->op_end_utime = nd->op_end;
+  m->run_id = nd->run_id;
+  m->instance_id = nd->instance_id;
+  m->foreign_messages = nd->foreign;
 }

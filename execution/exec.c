@@ -29,6 +29,10 @@ struct exec_node {
   /* the binding (exec.h): our instance id, the plant we follow */
   int64_t instance_id;
   firas_run_follow_t run;
+  /* the strategic instance whose EXEC_TASKs are taken (exec.h) */
+  firas_holder_t holder;
+  int64_t holder_silent_ns;
+  firas_drop_log_t foreign; /* tasks of another run or instance */
   int have_answer; /* cmd answers the last state (cmd.tick) */
 
   /* task: current, and the one that replaces it at the next state; each
@@ -129,6 +133,9 @@ firas_status_t exec_node_create(const firas_model_t *model,
   nd->status_every = status_every;
   nd->log = log;
   nd->drops = (firas_drop_log_t){.program = "firas-execution", .log = log};
+  nd->foreign = (firas_drop_log_t){.program = "firas-execution", .log = log};
+  nd->holder_silent_ns = FIRAS_HOLDER_SILENT_NS;
+  nd->status.instance_id = nd->instance_id;
   nd->state = FIRAS_EXEC_STATUS_T_IDLE;
   nd->info.damping_scale_min = 1.0;
   nd->info.stiffness_scale = 1.0;
@@ -190,8 +197,48 @@ static int attitude_holds(exec_node_t *nd, const firas_exec_task_t *t,
   return st == FIRAS_OK && r.holds;
 }
 
+/* 1 when t is of the run followed and of the strategic instance holding
+ * execution (exec.h); else counted in foreign_messages, logged, 0. A new
+ * holder's task ids start over. */
+static int task_bound(exec_node_t *nd, const firas_exec_task_t *t)
+{
+  if (t->run_id != 0 && nd->run.have && t->run_id != nd->run.run_id) {
+    firas_drop(&nd->foreign, "EXEC_TASK %lld: run id %llx, not the live plant's %llx",
+               (long long)t->task_id, (unsigned long long)t->run_id,
+               (unsigned long long)nd->run.run_id);
+    nd->status.foreign_messages = nd->foreign.dropped;
+    return 0;
+  }
+  const int64_t before = nd->holder.holder_id;
+  int took_over;
+  if (!firas_holder_take(&nd->holder, t->instance_id, firas_wall_ns(), nd->holder_silent_ns,
+                         &took_over)) {
+    firas_drop(&nd->foreign, "EXEC_TASK %lld: strategic %llx does not hold execution "
+               "(%llx does)", (long long)t->task_id, (unsigned long long)t->instance_id,
+               (unsigned long long)before);
+    nd->status.foreign_messages = nd->foreign.dropped;
+    return 0;
+  }
+  if (before != nd->holder.holder_id) {
+    if (nd->log)
+      fprintf(nd->log, "firas-execution: EXEC_TASK from strategic %llx (%s %llx)\n",
+              (unsigned long long)t->instance_id, took_over ? "silent:" : "first; before:",
+              (unsigned long long)before);
+    nd->admitted_task_id = nd->latest_task_id = nd->unchecked_upto = 0;
+  }
+  nd->status.task_holder_id = nd->holder.holder_id;
+  return 1;
+}
+
+void exec_set_holder_silence(exec_node_t *nd, int64_t silent_ns)
+{
+  nd->holder_silent_ns = silent_ns;
+}
+
 exec_task_result_t exec_task_admit(exec_node_t *nd, const firas_exec_task_t *t)
 {
+  if (!task_bound(nd, t))
+    return EXEC_TASK_DROPPED;
   if (t->task_id > 0 && t->task_id < nd->admitted_task_id) {
     drop(nd, "EXEC_TASK: task_id %lld older than %lld", (long long)t->task_id,
          (long long)nd->admitted_task_id);
@@ -418,6 +465,7 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
     o->attitude_error = in->attitude_error;
   }
   o->messages_dropped = nd->drops.dropped;
+  o->run_id = nd->run.run_id;
   /* field figures since the previous status, then a fresh interval */
   const int no = nd->have_task ? nd->task.num_objects : 0;
   o->num_objects = no;

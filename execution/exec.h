@@ -121,6 +121,19 @@ exec_task_result_t exec_on_task(exec_node_t *node, const firas_exec_task_t *task
  *    and logged: EXEC_TASK_DROPPED; EXEC_TASK_NONE: nothing finished.
  */
 exec_task_result_t exec_task_admit(exec_node_t *node, const firas_exec_task_t *task);
+/*
+ * The binding one level up, first in exec_task_admit (exec_task_t.lcm): a
+ * task of another run_id than the plant followed (0: the sender knows none
+ * yet, taken) is dropped; then only the strategic instance holding
+ * execution is taken (firas_holder_take, bus.h): the first valid one, and
+ * another only once the holder sent no EXEC_TASK for FIRAS_HOLDER_SILENT_NS
+ * of wall time (strategic republishes every 250 ms); its task ids start
+ * over. Both drops count in EXEC_STATUS foreign_messages (not in
+ * messages_dropped), logged; task_holder_id names the holder, so that a
+ * refused strategic knows it. exec_set_holder_silence: that silence, ns
+ * (tests).
+ */
+void exec_set_holder_silence(exec_node_t *node, int64_t silent_ns);
 int exec_task_prepare(exec_node_t *node, const firas_exec_task_t *task);
 exec_task_result_t exec_task_collect(exec_node_t *node);
 /* The task that becomes current at the next state (after an ACCEPTED), or

@@ -76,6 +76,23 @@ int firas_run_follow(firas_run_follow_t *f, int64_t run_id, int64_t now, int64_t
   return 1;
 }
 
+int firas_holder_take(firas_holder_t *h, int64_t instance_id, int64_t now, int64_t silent,
+                      int *took_over)
+{
+  if (took_over)
+    *took_over = 0;
+  if (instance_id == 0)
+    return 0;
+  if (h->holder_id != 0 && instance_id != h->holder_id) {
+    if (now - h->seen < silent)
+      return 0;
+    if (took_over)
+      *took_over = 1;
+  }
+  *h = (firas_holder_t){instance_id, now};
+  return 1;
+}
+
 firas_status_t firas_channels_make(firas_channels_t *out, const char *prefix)
 {
   if (!out)
@@ -148,6 +165,7 @@ const char *firas_action_reason_name(int reason)
   case FIRAS_ACTION_STATUS_T_REASON_ATTITUDE_LOST: return "ATTITUDE_LOST";
   case FIRAS_ACTION_STATUS_T_REASON_INTERRUPTED: return "INTERRUPTED";
   case FIRAS_ACTION_STATUS_T_REASON_SUPERSEDED: return "SUPERSEDED";
+  case FIRAS_ACTION_STATUS_T_REASON_NOT_IN_CONTROL: return "NOT_IN_CONTROL";
   default: return "?";
   }
 }

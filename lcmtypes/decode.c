@@ -164,10 +164,9 @@ firas_status_t firas_world_decode_fixed(const void *buf, int len, firas_poses_ms
 
 /* mission_status_t in its field order (the guard has checked the
  * layout): the head, the detail string, then the op arrays. */
-firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *outcome,
-                                              int64_t *end_utime)
+firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, firas_mission_end_t *out)
 {
-  if (!outcome || !end_utime)
+  if (!out)
     return FIRAS_ERR_INVALID_ARG;
   firas_status_t st = firas_mission_status_guard(buf, len, NULL, 0);
   if (st != FIRAS_OK)
@@ -176,7 +175,7 @@ firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *
   (void)rd_i64(&r); /* fingerprint */
   const int64_t utime = rd_i64(&r);
   (void)rd_i64(&r); /* sequence */
-  *outcome = (int8_t)rd_bytes(&r, 1);
+  out->outcome = (int8_t)rd_bytes(&r, 1);
   r.pos += 1 + 4 + 8 + 4 + 4; /* policy, current_op, action_id, replans, failed_op */
   const int32_t detail = rd_i32(&r); /* the detail's length, its NUL included */
   r.pos += detail;
@@ -187,9 +186,11 @@ firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *
     int64_t e = rd_i64(&r);
     end = e > end ? e : end;
   }
+  out->run_id = rd_i64(&r);
+  out->instance_id = rd_i64(&r);
   if (r.bad)
     return FIRAS_ERR_SIZE;
-  *end_utime = end >= 0 ? end : utime;
+  out->end_utime = end >= 0 ? end : utime;
   return FIRAS_OK;
 }
 

@@ -47,6 +47,8 @@ struct plant_node {
   firas_drop_log_t drops;
   int braking, waiting;
   int mission_heard;         /* the mission's end fixed max_ticks */
+  firas_holder_t decision;   /* the decision whose MISSION_STATUS is heard */
+  int64_t foreign_missions;  /* MISSION_STATUSes of another run or decision */
 
   /* The binding (node.h): this run's id, the instance holding the arm (0:
    * none yet), commands of any other instance or run, and their count at
@@ -218,11 +220,25 @@ void plant_node_on_command(plant_node_t *r, const void *buf, int len)
 
 void plant_node_on_mission(plant_node_t *r, const void *buf, int len)
 {
-  int8_t outcome;
-  int64_t end_utime;
+  firas_mission_end_t e;
   if (r->opt.end_after_s <= 0 || r->mission_heard ||
-      firas_mission_end_decode_fixed(buf, len, &outcome, &end_utime) != FIRAS_OK)
+      firas_mission_end_decode_fixed(buf, len, &e) != FIRAS_OK)
     return;
+  /* only this run's, of one decision instance (node.h): a replayed log's
+   * DONE or a refused second decision's end nothing */
+  if ((e.run_id != 0 && e.run_id != r->run_id) ||
+      !firas_holder_take(&r->decision, e.instance_id, firas_wall_ns(), FIRAS_MISSION_SILENT_NS,
+                         NULL)) {
+    if (r->foreign_missions++ % 50 == 0) /* a replay repeats them: a line per 50 */
+      fprintf(r->log, PROG ": MISSION_STATUS of run %llx, decision %llx: not this run's "
+              "(%llx) or its decision's (%llx): dropped (%lld so far)\n",
+              (unsigned long long)e.run_id, (unsigned long long)e.instance_id,
+              (unsigned long long)r->run_id, (unsigned long long)r->decision.holder_id,
+              (long long)r->foreign_missions);
+    return;
+  }
+  const int8_t outcome = e.outcome;
+  const int64_t end_utime = e.end_utime;
   if (outcome != FIRAS_MISSION_STATUS_T_OUTCOME_DONE &&
       outcome != FIRAS_MISSION_STATUS_T_OUTCOME_FAILED &&
       outcome != FIRAS_MISSION_STATUS_T_OUTCOME_HELD)

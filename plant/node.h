@@ -105,7 +105,12 @@ void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len
 
 /* A MISSION_STATUS's bytes (with end_after_s > 0): once the mission has
  * ended (DONE, FAILED or HELD), the run stops end_after_s of sim time after
- * the mission's end (firas_mission_end_decode_fixed), so that a run's
+ * the mission's end (firas_mission_end_decode_fixed). Only this run's
+ * (run_id ours, or 0: its decision heard no status yet) and of one
+ * decision instance (firas_holder_take: the first heard, another after
+ * FIRAS_MISSION_SILENT_NS of its silence): a replayed log's DONE or a
+ * refused second decision's FAILED ends nothing (counted, a line per 50),
+ * so that a run's
  * length is a fixed sim time whatever the wall clock. Heard only after that
  * time: one line, and the run stops at the next step. Does not allocate. */
 void plant_node_on_mission(plant_node_t *node, const void *buf, int len);

@@ -241,6 +241,7 @@ void strat_action_start(strategic_node_t *nd, const firas_plan_op_t *op)
 {
   nd->op = *op;
   nd->running = 1;
+  nd->refused_since_ns = -1; /* a fresh refusal clock per action */
   nd->planned = nd->routed = 0;
   nd->state = FIRAS_ACTION_STATUS_T_STATE_RUNNING;
   nd->reason = FIRAS_ACTION_STATUS_T_REASON_NONE;
@@ -638,6 +639,14 @@ void strat_action_step(strategic_node_t *nd)
                      FIRAS_ACTION_STATUS_T_REASON_EXECUTION_SILENT,
                      "no EXEC_STATUS for %.3g s of wall time (is "
                      "firas-execution running?)", nd->opt.silent_wall_s);
+    return;
+  }
+  if (nd->refused_since_ns >= 0 && nd->now_ns - nd->refused_since_ns > STRAT_REFUSED_NS) {
+    strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
+                     FIRAS_ACTION_STATUS_T_REASON_NOT_IN_CONTROL,
+                     "not in control: execution takes strategic %llx's tasks, not ours "
+                     "(%llx), for %.3g s of wall time", (unsigned long long)nd->task_holder,
+                     (unsigned long long)nd->instance_id, STRAT_REFUSED_NS * 1e-9);
     return;
   }
   advance_route(nd);

@@ -53,7 +53,11 @@ firas_status_t strategic_node_create(const firas_scenario_t *sc,
   nd->log = log;
   nd->next_task_id = 1;
   nd->start_utime = -1;
-  firas_status_t st = firas_model_create(sc, &nd->model);
+  nd->refused_since_ns = -1;
+  nd->holder_silent_ns = FIRAS_HOLDER_SILENT_NS;
+  firas_status_t st = firas_random_id(&nd->instance_id);
+  if (st == FIRAS_OK)
+    st = firas_model_create(sc, &nd->model);
   if (st == FIRAS_OK)
     st = firas_data_create(nd->model, &nd->data);
   if (st == FIRAS_OK)
@@ -78,11 +82,51 @@ void strategic_node_destroy(strategic_node_t *nd)
   free(nd);
 }
 
+/* 1 when msg's run is the plant's we follow (or either is unknown yet). */
+static int of_our_run(const strategic_node_t *nd, int64_t run_id)
+{
+  return run_id == 0 || !nd->run.have || run_id == nd->run.run_id;
+}
+
+/* The binding (node.h): 1 when msg is of our run and of the decision
+ * instance holding us (*took_over: a new one after the holder's silence). */
+static int action_bound(strategic_node_t *nd, const firas_action_t *msg, int *took_over)
+{
+  const int64_t before = nd->decision.holder_id;
+  if (!of_our_run(nd, msg->run_id)) {
+    nd->foreign++;
+    strat_log(nd, "dropped action %lld: run id %llx, not the live plant's %llx",
+              (long long)msg->action_id, (unsigned long long)msg->run_id,
+              (unsigned long long)nd->run.run_id);
+    return 0;
+  }
+  if (!firas_holder_take(&nd->decision, msg->instance_id, nd->now_ns, nd->holder_silent_ns,
+                         took_over)) {
+    if (nd->foreign++ % 20 == 0) /* a live rival republishes 4 a second */
+      strat_log(nd, "dropped action %lld: decision %llx does not hold strategic "
+                "(%llx does)", (long long)msg->action_id,
+                (unsigned long long)msg->instance_id, (unsigned long long)before);
+    return 0;
+  }
+  if (before != nd->decision.holder_id)
+    strat_log(nd, "ACTION from decision %llx (%s %llx)", (unsigned long long)msg->instance_id,
+              *took_over ? "silent:" : "first; before:", (unsigned long long)before);
+  return 1;
+}
+
+void strategic_set_holder_silence(strategic_node_t *nd, int64_t silent_ns)
+{
+  nd->holder_silent_ns = silent_ns;
+}
+
 void strategic_on_action(strategic_node_t *nd, const firas_action_t *msg)
 {
-  if (msg->action_id == nd->action_id)
+  int took_over;
+  if (!action_bound(nd, msg, &took_over))
+    return;
+  if (!took_over && msg->action_id == nd->action_id)
     return; /* republished: already ours */
-  if (msg->action_id < nd->action_id) {
+  if (!took_over && msg->action_id < nd->action_id) {
     strat_log(nd, "dropped action %lld: older than the current one",
               (long long)msg->action_id);
     return;
@@ -134,13 +178,22 @@ void strategic_on_state(strategic_node_t *nd,
 void strategic_on_exec_status(strategic_node_t *nd,
                               const firas_exec_status_t *msg)
 {
+  if (!of_our_run(nd, msg->run_id)) { /* a replayed log's, an old run's */
+    nd->foreign++;
+    return;
+  }
   /* a controller the plant refuses (another holds the arm): not the one
    * that moves it, its status is no word on our task */
   if (msg->state == FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL)
     return;
-  if (msg->task_id > nd->max_task_seen)
-    nd->max_task_seen = msg->task_id;
   nd->exec_seen_ns = nd->now_ns; /* execution is alive */
+  nd->task_holder = msg->task_holder_id;
+  if (msg->task_holder_id != 0 && msg->task_holder_id != nd->instance_id) {
+    if (nd->refused_since_ns < 0) /* execution takes another strategic's tasks */
+      nd->refused_since_ns = nd->now_ns;
+    return;
+  }
+  nd->refused_since_ns = -1;
   if (!nd->task_sent || msg->task_id != nd->task.task_id)
     return;
   nd->exec = *msg;
@@ -231,6 +284,8 @@ static void build_task(strategic_node_t *nd)
   const strat_point_t *tg = strat_target(nd);
   t->utime = nd->utime;
   t->task_id = nd->next_task_id++;
+  t->instance_id = nd->instance_id;
+  t->run_id = nd->run.have ? nd->run.run_id : 0;
   strat_attractive_point(nd, t->goal);
   memcpy(t->kp, nd->kp, sizeof t->kp);
   t->xi1 = sc->control.xi1;
@@ -281,16 +336,6 @@ void strat_select(strategic_node_t *nd, int force)
   }
 }
 
-/* The task_ids go on above any that execution has seen (a restart). */
-static void resync_task_id(strategic_node_t *nd)
-{
-  if (nd->max_task_seen >= nd->next_task_id) {
-    nd->next_task_id = nd->max_task_seen + 1;
-    if (nd->task_sent && nd->max_task_seen > nd->task.task_id)
-      nd->task_dirty = 1; /* ours would be refused as older */
-  }
-}
-
 static void build_status(strategic_node_t *nd)
 {
   firas_action_status_t *s = &nd->status;
@@ -325,6 +370,10 @@ static void build_status(strategic_node_t *nd)
   for (int i = 0; i < nd->num_holding; i++)
     nd->st_holding[i] = nd->holding[i];
   s->holding = nd->st_holding;
+  s->run_id = nd->run.have ? nd->run.run_id : 0;
+  s->instance_id = nd->instance_id;
+  s->action_holder_id = nd->decision.holder_id;
+  s->foreign_messages = nd->foreign;
 }
 
 static int publish_due(int64_t now, int64_t *last, int64_t period, int dirty)
@@ -342,7 +391,6 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
   if (nd->state_fresh && firas_fk(nd->model, nd->data, nd->q) == FIRAS_OK)
     firas_tool(nd->model, nd->data, nd->tool, NULL);
   nd->state_fresh = 0;
-  resync_task_id(nd);
   if (nd->running && stopping)
     strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
                      FIRAS_ACTION_STATUS_T_REASON_INTERRUPTED,
@@ -374,6 +422,11 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
     send |= STRATEGIC_SEND_STATUS;
   }
   return send;
+}
+
+int64_t strategic_instance_id(const strategic_node_t *nd)
+{
+  return nd->instance_id;
 }
 
 const firas_exec_task_t *strategic_task(const strategic_node_t *nd)

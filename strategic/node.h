@@ -26,9 +26,19 @@
  *    signal.
  * Tasks: published at once, every 50 ms of wall time until a status
  * carries the task_id, then every 250 ms (a restarted execution picks it
- * up). task_ids continue above the highest any EXEC_STATUS carried, so a
- * restarted strategic level is not refused as older. ACTION_STATUS: on
- * every change of state and every status_wall_s.
+ * up). ACTION_STATUS: on every change of state and every status_wall_s.
+ *
+ * The binding one level up (docs/architecture.md): the node draws its
+ * instance id at creation (firas_random_id); every EXEC_TASK carries it
+ * and the run id of the plant followed (ARM_STATE, firas_run_follow), and
+ * its task_ids start at 1 (execution knows a new instance as new). ACTION
+ * is taken only from one decision instance (firas_holder_take: the first,
+ * another once the holder sent none for FIRAS_HOLDER_SILENT_NS, clocked by
+ * strategic_poll's now_ns; a new holder's action replaces the current one
+ * whatever its id); an ACTION or EXEC_STATUS of another run id is dropped;
+ * both counted in ACTION_STATUS foreign_messages. An EXEC_STATUS naming
+ * another strategic as task_holder_id is no word on our task; named so for
+ * STRAT_REFUSED_NS of wall time, the action ends FAILED NOT_IN_CONTROL.
  */
 #ifndef FIRAS_STRATEGIC_NODE_H
 #define FIRAS_STRATEGIC_NODE_H
@@ -90,6 +100,11 @@ void strategic_on_exec_status(strategic_node_t *node,
  * by WORLD itself. Returns 1 when taken. */
 int strategic_on_world(strategic_node_t *node, firas_status_t rc,
                        const firas_poses_msg_t *world);
+
+/* Our instance id; the decision holder's silence before a takeover, ns
+ * (FIRAS_HOLDER_SILENT_NS unless set: tests). */
+int64_t strategic_instance_id(const strategic_node_t *node);
+void strategic_set_holder_silence(strategic_node_t *node, int64_t silent_ns);
 
 /* What strategic_poll asks the caller to publish. */
 enum { STRATEGIC_SEND_TASK = 1, STRATEGIC_SEND_STATUS = 2 };

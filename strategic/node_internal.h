@@ -13,6 +13,10 @@
 
 #define STRAT_MAX_ATTEMPTS 16
 #define STRAT_DETAIL_LEN 240
+/* Refused by execution this long (wall time, another strategic's tasks
+ * taken): the action ends NOT_IN_CONTROL. Twice the holder's silence, so
+ * that a restarted strategic's takeover is not one. */
+#define STRAT_REFUSED_NS (2 * FIRAS_HOLDER_SILENT_NS)
 
 /* One point of the route the tool follows. */
 typedef struct {
@@ -44,7 +48,13 @@ struct strategic_node {
   int32_t exec_closest[FIRAS_MAX_OBJECTS];
   int exec_fresh;           /* a status of our task since the last poll */
   int64_t exec_seen_ns;     /* wall time of the last status of our task */
-  int64_t max_task_seen;    /* highest task_id any EXEC_STATUS carried */
+  /* the binding one level up (node.h) */
+  int64_t instance_id;      /* ours, in every EXEC_TASK and ACTION_STATUS */
+  firas_holder_t decision;  /* the decision instance whose ACTIONs we take */
+  int64_t holder_silent_ns; /* its silence before another takes over */
+  int64_t foreign;          /* ACTIONs and EXEC_STATUSes dropped (other run, instance) */
+  int64_t refused_since_ns; /* execution takes another's tasks since (-1: not) */
+  int64_t task_holder;      /* the strategic execution names (0: none yet) */
   int64_t now_ns;
   int have_world;
   int64_t world_tick;       /* of the last WORLD taken */

@@ -40,6 +40,18 @@ static int grow(void **arr, int cap, size_t size)
     }                                                                          \
   } while (0)
 
+/* The upper levels' messages of another run than the one followed (a
+ * replayed log's; run_id 0: the sender had heard no run yet, kept): the
+ * one just appended to arr is taken back, freed, counted in num_foreign. */
+#define DROP_FOREIGN(log, arr, num, cleanup, run)                              \
+  do {                                                                         \
+    if ((num) > 0 && (log)->arr[(num)-1].run_id != 0 && (run).have &&          \
+        (log)->arr[(num)-1].run_id != (run).run_id) {                          \
+      cleanup(&(log)->arr[--(num)]);                                           \
+      (log)->num_foreign++;                                                    \
+    }                                                                          \
+  } while (0)
+
 /* The run a log follows, as execution does (firas_run_follow, in the
  * logger's time); its commands, then only those of a controller that held
  * the arm (keep_holders). */
@@ -58,6 +70,22 @@ static int of_the_run(firas_run_follow_t *f, const lcm_eventlog_event_t *ev, int
   if (firas_arm_command_decode_fixed(ev->data, ev->datalen, &c) != FIRAS_OK)
     return 1;
   return !f->have || c.run_id == f->run_id;
+}
+
+/* 1 when the MISSION_STATUS event ev is of the run followed (its run_id,
+ * or 0: its decision heard none yet) and of one decision instance (the
+ * first, another after FIRAS_MISSION_SILENT_NS of its silence, in the
+ * logger's time), as the plant's --end-after takes it: a replayed log's
+ * DONE, a refused second decision's FAILED are not the run's. */
+static int mission_of_the_run(const firas_run_follow_t *f, firas_holder_t *h,
+                              const lcm_eventlog_event_t *ev)
+{
+  firas_mission_end_t e;
+  if (firas_mission_end_decode_fixed(ev->data, ev->datalen, &e) != FIRAS_OK)
+    return 1; /* APPEND counts it as undecoded */
+  if (e.run_id != 0 && f->have && e.run_id != f->run_id)
+    return 0;
+  return firas_holder_take(h, e.instance_id, ev->timestamp, FIRAS_MISSION_SILENT_NS / 1000, NULL);
 }
 
 /* Leaves out the commands of every instance no kept state names as the
@@ -173,10 +201,14 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   int cap_ms = 0;
   lcm_eventlog_event_t *ev;
   firas_run_follow_t run = {0};
+  firas_holder_t decision = {0};
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     const int is_state = !strcmp(ev->channel, ch.arm_state);
     if ((is_state || !strcmp(ev->channel, ch.arm_command)) && !of_the_run(&run, ev, is_state))
+      log->num_foreign++;
+    else if (!strcmp(ev->channel, ch.mission_status) &&
+             !mission_of_the_run(&run, &decision, ev))
       log->num_foreign++;
     else if (is_state)
       APPEND(log, states, &log->state_wall_us, log->num_states, cap_s, firas_arm_state_t,
@@ -184,18 +216,24 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
     else if (!strcmp(ev->channel, ch.arm_command))
       APPEND(log, commands, &log->command_wall_us, log->num_commands, cap_c, firas_arm_command_t,
              firas_arm_command_decode_guarded, ev);
-    else if (!strcmp(ev->channel, ch.exec_task))
+    else if (!strcmp(ev->channel, ch.exec_task)) {
       APPEND(log, tasks, (int64_t **)NULL, log->num_tasks, cap_t, firas_exec_task_t,
              firas_exec_task_decode_guarded, ev);
-    else if (!strcmp(ev->channel, ch.exec_status))
+      DROP_FOREIGN(log, tasks, log->num_tasks, firas_exec_task_t_decode_cleanup, run);
+    } else if (!strcmp(ev->channel, ch.exec_status)) {
       APPEND(log, statuses, (int64_t **)NULL, log->num_statuses, cap_st, firas_exec_status_t,
              firas_exec_status_decode_guarded, ev);
-    else if (!strcmp(ev->channel, ch.action))
+      DROP_FOREIGN(log, statuses, log->num_statuses, firas_exec_status_t_decode_cleanup, run);
+    } else if (!strcmp(ev->channel, ch.action)) {
       APPEND(log, actions, &log->action_wall_us, log->num_actions, cap_a, firas_action_t,
              firas_action_decode_guarded, ev);
-    else if (!strcmp(ev->channel, ch.action_status))
+      DROP_FOREIGN(log, actions, log->num_actions, firas_action_t_decode_cleanup, run);
+    } else if (!strcmp(ev->channel, ch.action_status)) {
       APPEND(log, action_statuses, &log->action_status_wall_us, log->num_action_statuses, cap_as,
              firas_action_status_t, firas_action_status_decode_guarded, ev);
+      DROP_FOREIGN(log, action_statuses, log->num_action_statuses,
+                   firas_action_status_t_decode_cleanup, run);
+    }
     else if (!strcmp(ev->channel, ch.objects))
       APPEND(log, objects, (int64_t **)NULL, log->num_objects_msgs, cap_o, firas_objects_t,
              firas_objects_decode_guarded, ev);

@@ -28,6 +28,7 @@ static struct {
   int64_t id, since_ns, utime;
   int bad, answered;
   char why[200];
+  int64_t holder; /* the decision instance whose action it answers */
 } cur;
 
 static void publish(lcm_t *lcm, int8_t state, int8_t reason, const char *detail)
@@ -41,7 +42,8 @@ static void publish(lcm_t *lcm, int8_t state, int8_t reason, const char *detail)
       .utime = cur.utime + 1000000, .action_id = cur.id, .state = state,
       .reason = reason, .detail = (char *)detail, .distance = 0.0011,
       .num_stages = 1, .num_attempts = cur.id == lock_id ? 2 : 0, .attempts = att,
-      .num_holding = cur.id == lock_id, .holding = holding};
+      .num_holding = cur.id == lock_id, .holding = holding,
+      .instance_id = 0x57a7, .action_holder_id = cur.holder};
   firas_action_status_t_publish(lcm, ch_status, &m);
 }
 
@@ -60,6 +62,7 @@ static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
   if (msg->action_id <= cur.id)
     return; /* a republication */
   cur.id = msg->action_id;
+  cur.holder = msg->instance_id;
   cur.since_ns = firas_wall_ns();
   cur.utime = msg->utime;
   cur.bad = st != FIRAS_OK;

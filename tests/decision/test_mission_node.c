@@ -78,6 +78,8 @@ static void close_streams(void)
   fclose(lg);
 }
 
+#define STRAT_ID 0x57a7 /* the one strategic instance of these tests */
+
 /* A status of action `id`; attempts: `kinds`, n of them; one holding object. */
 static void status_full(mission_node_t *nd, int64_t id, int8_t state, int8_t reason,
                         int64_t utime, double distance, const int8_t *kinds, int n,
@@ -92,7 +94,9 @@ static void status_full(mission_node_t *nd, int64_t id, int8_t state, int8_t rea
                              .reason = reason, .detail = detail,
                              .distance = distance, .num_stages = 1,
                              .num_attempts = n, .attempts = att,
-                             .num_holding = holding >= 0, .holding = hold};
+                             .num_holding = holding >= 0, .holding = hold,
+                             .instance_id = STRAT_ID,
+                             .action_holder_id = mission_node_instance_id(nd)};
   mission_node_on_status(nd, &m);
   mission_node_waited(nd, 0);
 }
@@ -232,7 +236,9 @@ static void locked_at(mission_node_t *nd, int64_t id, int64_t utime, int path_in
                              .reason = FIRAS_ACTION_STATUS_T_REASON_STALLED_UNRESOLVED,
                              .detail = detail, .distance = 0.2, .tool = {0.1, 0.2, 0.3},
                              .num_joints = sc.num_joints, .q = q, .num_holding = 1,
-                             .holding = hold, .path_index = path_index};
+                             .holding = hold, .path_index = path_index,
+                             .instance_id = STRAT_ID,
+                             .action_holder_id = mission_node_instance_id(nd)};
   mission_node_on_status(nd, &m);
   mission_node_waited(nd, 0);
 }
@@ -531,20 +537,41 @@ START_TEST(silent_strategic_then_wall_timeout)
 }
 END_TEST
 
-START_TEST(higher_action_id_rebases)
+/* The binding one level up (mission_node.h): a status addressed to
+ * another decision (a replayed log's DONE) or from a second strategic is
+ * no word on our action, counted; statuses naming only another decision
+ * for MISSION_REFUSED_NS end the mission NOT_IN_CONTROL. */
+START_TEST(binding_one_level_up)
 {
   mission_node_t *nd = mission(100);
+  const int64_t me = mission_node_instance_id(nd);
+  ck_assert(me != 0);
   ck_assert_int_eq(POLL(nd, 0), MISSION_PUBLISH);
-  /* an earlier decision's action in force (restarted without a journal):
-   * strategic refuses 1001 as older, so the ids go on above 2001 */
-  status(nd, 2001, RUNNING, NONE, 200000);
-  ck_assert_int_eq(mission_node_action(nd)->action_id, 33000 + 1001);
-  ck_assert_int_eq(POLL(nd, 50 * MS), MISSION_PUBLISH);
-  status(nd, 2001, RUNNING, NONE, 250000); /* lower now: ignored */
-  ck_assert_int_eq(mission_node_action(nd)->action_id, 34001);
-  status(nd, 34001, RUNNING, NONE, 300000);
-  ck_assert_int_eq(POLL(nd, 100 * MS), MISSION_PUBLISH);
-  ck_assert_int_eq(POLL(nd, 340 * MS), 0); /* acknowledged */
+  ck_assert_int_eq(mission_node_action(nd)->instance_id, me);
+  char detail[] = "replayed";
+  firas_action_status_t m = {.utime = 100000, .action_id = 1001,
+                             .state = DONE, .reason = REACHED, .detail = detail,
+                             .num_stages = 1, .instance_id = STRAT_ID,
+                             .action_holder_id = me + 1, .run_id = 0x77};
+  mission_node_on_status(nd, &m); /* an old run's DONE of the same id */
+  mission_node_waited(nd, 0);
+  status(nd, 1001, RUNNING, NONE, 150000); /* ours: STRAT_ID holds */
+  m.action_holder_id = me, m.instance_id = STRAT_ID + 1; /* a second strategic */
+  mission_node_on_status(nd, &m);
+  mission_node_waited(nd, 0);
+  POLL(nd, 100 * MS); /* the status filled */
+  ck_assert_int_eq(st(nd)->outcome, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING);
+  ck_assert_int_eq(st(nd)->op_state[0], FIRAS_MISSION_STATUS_T_OP_RUNNING);
+  ck_assert_int_eq(st(nd)->foreign_messages, 2);
+  ck_assert_int_eq(st(nd)->instance_id, me);
+  /* only another decision's statuses from now on: not in control */
+  m.action_holder_id = me + 1;
+  for (int k = 2; k < 40 && !(POLL(nd, k * 100 * MS) & MISSION_DONE); k++)
+    mission_node_on_status(nd, &m), mission_node_waited(nd, 0);
+  ck_assert_int_eq(st(nd)->outcome, FIRAS_MISSION_STATUS_T_OUTCOME_FAILED);
+  ck_assert_int_eq(st(nd)->op_reason[0], FIRAS_MISSION_STATUS_T_REASON_NOT_IN_CONTROL);
+  close_streams();
+  ck_assert_ptr_nonnull(strstr(g_out, "not in control: strategic takes"));
   mission_node_destroy(nd);
 }
 END_TEST
@@ -633,6 +660,6 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(path_replanned_from_its_next_point),
       FIRAS_TEST(no_path_and_the_policies), FIRAS_TEST(retry_budget_per_reason),
       FIRAS_TEST(journal_resumes_a_restart), FIRAS_TEST(silent_strategic_then_wall_timeout),
-      FIRAS_TEST(stale_action_ids_ignored), FIRAS_TEST(higher_action_id_rebases), FIRAS_TEST(wall_timeout_while_running_and_signal),
+      FIRAS_TEST(stale_action_ids_ignored), FIRAS_TEST(binding_one_level_up), FIRAS_TEST(wall_timeout_while_running_and_signal),
       FIRAS_TEST(create_rejects)}},
     {NULL}};

@@ -147,6 +147,7 @@ int main(int argc, char **argv)
   firas_exec_task_t t;
   memset(&t, 0, sizeof t);
   t.task_id = 1;
+  t.instance_id = 0x5eed; /* one strategic instance (exec_task_t.lcm) */
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
   t.xi1 = sc.control.xi1;

@@ -124,6 +124,7 @@ int main(int argc, char **argv)
     sleep_until(next);
     next += period;
     t.task_id = FIRST_ID + k;
+    t.instance_id = 0x5eed; /* one strategic instance */
     const int len = firas_exec_task_t_encode(buf, 0, (int)sizeof buf, &t);
     if (len > 0 && lcm_publish(lcm, ch.exec_task, buf, len) == 0)
       sent++;

@@ -67,6 +67,7 @@ static firas_exec_task_t task(int64_t id)
   t.num_joints = sc.num_joints;
   t.rho_q = g_rho_q;
   t.task_id = id;
+  t.instance_id = 0x5eed; /* one strategic instance (exec_task_t.lcm) */
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
   t.xi1 = sc.control.xi1;
@@ -853,8 +854,60 @@ START_TEST(binding_run_and_instance)
 }
 END_TEST
 
+/* The binding one level up (exec.h, exec_task_admit): the first strategic
+ * instance holds execution; another's tasks are dropped and counted in
+ * foreign_messages while the holder is live, whatever their ids; a task of
+ * another run is dropped; after the holder's silence, the new instance
+ * takes over and its ids start over (task 1 after 7 is new, not older). */
+START_TEST(binding_one_level_up)
+{
+  setup();
+  const int64_t run = 0x4242, a = 0xa1, b = 0xb2;
+  exec_arm_state_t s = state_at(0);
+  s.run_id = run;
+  exec_on_state(node, 0, &s); /* the plant followed: run */
+  firas_exec_task_t t = task(7);
+  t.instance_id = a, t.run_id = run;
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_ACCEPTED);
+  ck_assert_int_eq(exec_node_status(node)->task_holder_id, a);
+  ck_assert_int_eq(exec_node_status(node)->instance_id, exec_node_instance_id(node));
+  firas_exec_task_t u = task(100); /* a live holder: refused, however high */
+  u.instance_id = b, u.run_id = run;
+  ck_assert_int_eq(exec_on_task(node, &u), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(exec_node_status(node)->foreign_messages, 1);
+  ck_assert_int_eq(exec_node_task(node)->task_id, 7);
+  ck_assert_int_eq(exec_node_status(node)->task_holder_id, a);
+  firas_exec_task_t r = task(8); /* the holder's, but a replayed run's */
+  r.instance_id = a, r.run_id = run + 1;
+  ck_assert_int_eq(exec_on_task(node, &r), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(exec_node_status(node)->foreign_messages, 2);
+  ck_assert_int_eq(exec_node_task(node)->task_id, 7);
+  s = state_at(1);
+  s.run_id = run;
+  exec_on_state(node, 0, &s);
+  ck_assert_int_eq(exec_node_status(node)->run_id, run);
+  ck_assert_int_eq(exec_node_status(node)->foreign_messages, 2);
+  ck_assert_int_eq(dropped(), 0); /* not counted as malformed */
+  /* the holder silent past the silence time: b takes over from its id 1 */
+  exec_set_holder_silence(node, 1000000); /* 1 ms */
+  struct timespec quiet = {0, 5000000L};
+  nanosleep(&quiet, NULL);
+  u.task_id = 1;
+  ck_assert_int_eq(exec_on_task(node, &u), EXEC_TASK_ACCEPTED);
+  ck_assert_int_eq(exec_node_task(node)->task_id, 1);
+  ck_assert_int_eq(exec_node_status(node)->task_holder_id, b);
+  t.task_id = 9; /* the old holder back at once: b is live */
+  exec_set_holder_silence(node, FIRAS_HOLDER_SILENT_NS);
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED);
+  ck_assert_int_eq(exec_node_status(node)->foreign_messages, 3);
+  t.instance_id = 0; /* no instance: never taken */
+  ck_assert_int_eq(exec_on_task(node, &t), EXEC_TASK_DROPPED);
+  teardown();
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"exec", "node", 0, NULL, NULL,
      {FIRAS_TEST(silent_before_a_task_then_answers_every_state), FIRAS_TEST(bad_states_dropped_and_counted), FIRAS_TEST(reached_with_hysteresis), FIRAS_TEST(stalled_after_grace_and_stall_time), FIRAS_TEST(fault_while_plant_flags_it), FIRAS_TEST(status_every_n_states), FIRAS_TEST(no_allocation_per_state), FIRAS_TEST(bad_field_tasks_dropped), FIRAS_TEST(field_status_over_interval), FIRAS_TEST(attitude_judged_against_the_arm), FIRAS_TEST(attitude_judged_at_the_first_state), FIRAS_TEST(attitude_and_posture_carried_to_the_law), FIRAS_TEST(world_moves_the_field),
-      FIRAS_TEST(binding_run_and_instance)}},
+      FIRAS_TEST(binding_run_and_instance), FIRAS_TEST(binding_one_level_up)}},
     {NULL}};

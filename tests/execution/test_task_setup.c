@@ -230,6 +230,7 @@ static firas_exec_task_t field_task(int64_t id)
   ck_assert_int_eq(firas_task_from_field(&fields[s], sc.num_joints, &storage[s], &t),
                    FIRAS_OK);
   t.task_id = id;
+  t.instance_id = 0x5eed; /* one strategic instance (exec_task_t.lcm) */
   memcpy(t.goal, sc.plan[0].goal, sizeof t.goal);
   memcpy(t.kp, sc.control.kp, sizeof t.kp);
   t.xi1 = sc.control.xi1;

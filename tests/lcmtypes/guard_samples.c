@@ -72,6 +72,7 @@ static int exec_task(int v, void *buf, int cap)
     dbls(joints[r], FIRAS_MAX_JOINTS);
   for (int i = 0; i < FIRAS_MAX_OBJECTS; i++)
     ints[1][i] = rand() % FIRAS_MAX_OBJECTS - 1;
+  m.instance_id = rand() + 1, m.run_id = rand() + 1;
   return firas_exec_task_t_encoded_size(&m) > cap ? -1 : firas_exec_task_t_encode(buf, 0, cap, &m);
 }
 
@@ -83,6 +84,8 @@ static int exec_status(int v, void *buf, int cap)
   dbls(m.tool, 3), dbls(m.goal, 3), dbls(clearance, FIRAS_MAX_OBJECTS);
   m.distance = dbl(), m.speed = dbl(), m.min_limit_margin = dbl();
   m.world_version = rand(), m.world_tick = rand();
+  m.run_id = rand() + 1, m.instance_id = rand() + 1, m.task_holder_id = rand();
+  m.foreign_messages = rand();
   return firas_exec_status_t_encoded_size(&m) > cap ? -1
                                                      : firas_exec_status_t_encode(buf, 0, cap, &m);
 }
@@ -103,6 +106,7 @@ static int action(int v, void *buf, int cap)
   }
   dbls(m.goal, 3), dbls(m.tool_axis, 3), dbls(m.direction, 3), dbls(m.attitude_rpy, 3);
   m.tolerance = dbl(), m.timeout_s = dbl(), m.posture_gain = dbl();
+  m.instance_id = rand() + 1, m.run_id = rand() + 1;
   return firas_action_t_encoded_size(&m) > cap ? -1 : firas_action_t_encode(buf, 0, cap, &m);
 }
 
@@ -124,6 +128,8 @@ static int action_status(int v, void *buf, int cap)
     ints[0][i] = ints[1][i] = i;
   }
   dbls(m.tool, 3), dbls(m.target, 3), dbls(joints[0], FIRAS_MAX_JOINTS);
+  m.run_id = rand() + 1, m.instance_id = rand() + 1, m.action_holder_id = rand();
+  m.foreign_messages = rand();
   return firas_action_status_t_encoded_size(&m) > cap
              ? -1
              : firas_action_status_t_encode(buf, 0, cap, &m);
@@ -229,6 +235,7 @@ static int mission_status(int v, void *buf, int cap)
     states[i] = (int8_t)(i % 4), reasons[i] = (int8_t)(i % 17);
     longs[0][i] = rand(), longs[1][i] = -1;
   }
+  m.run_id = rand() + 1, m.instance_id = rand() + 1, m.foreign_messages = rand();
   return firas_mission_status_t_encoded_size(&m) > cap
              ? -1
              : firas_mission_status_t_encode(buf, 0, cap, &m);

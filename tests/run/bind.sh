@@ -6,11 +6,22 @@
 #             own instance id): the same q at every tick, foreign counted
 #   second    a second firas-execution started mid-run: refused
 #             (NOT_IN_CONTROL), foreign counted, the goal reached by the first
-#   replay    an old (real-time) run's ARM_STATE and ARM_COMMAND replayed at
-#             4x onto a live run (lcm-logplayer): the same q at every tick as
-#             the run alone, the live controller never answers the old run,
-#             the old commands dropped and counted, the summary says done
-# Run inside tools/netns.sh. usage: bind.sh BUILD SCENARIO intruder|second|replay
+#   replay    an old (real-time) run's whole log (ARM_STATE, ARM_COMMAND and
+#   replay1   the upper levels' EXEC_TASK/EXEC_STATUS/ACTION/ACTION_STATUS/
+#             MISSION_STATUS, its REACHED and DONE included) replayed at 4x
+#             (replay) or 1x (replay1) onto a live run (lcm-logplayer): the
+#             same q at every tick as the run alone, the live controller
+#             never answers the old run, the old commands dropped and
+#             counted; the live mission's ops and end are the run alone's,
+#             the plant stopped no earlier than that end (the replayed DONE
+#             ended and credited nothing), the levels counted foreign
+#             messages, the summary says done
+#   strategic a second firas-strategic started mid-run: execution keeps the
+#             first's tasks, the second's ACTION_STATUS says NOT_IN_CONTROL
+#   decision  a second firas-decision started mid-run: strategic keeps the
+#             first's actions, the second's MISSION_STATUS says NOT_IN_CONTROL
+# Run inside tools/netns.sh.
+# usage: bind.sh BUILD SCENARIO intruder|second|replay|replay1|strategic|decision
 set -euo pipefail
 build=$1 scenario=$2 mode=$3
 source "$(dirname "$0")/../../tools/run_processes.sh"
@@ -66,12 +77,22 @@ start_second() {
   "$build/bin/firas-execution" --scenario "$scenario" --lockstep \
     2>"$out/second.txt" & extra=$!
 }
+replay_speed=4
 start_replay() {
   granted
-  lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra=$!
+  lcm-logplayer -s "$replay_speed" \
+    -e '^(ARM_STATE|ARM_COMMAND|EXEC_TASK|EXEC_STATUS|ACTION|ACTION_STATUS|MISSION_STATUS)$' \
+    "$out/old.lcmlog" & extra=$!
 }
+# A second upper level, mid-run (its stderr in $out/second.txt).
+start_second_level() {
+  granted
+  "$build/bin/firas-$1" --scenario "$scenario" 2>"$out/second.txt" >/dev/null & extra=$!
+}
+start_second_strategic() { start_second_level strategic; }
+start_second_decision() { start_second_level decision; }
 
-[ "$mode" = second ] || run alone
+case $mode in second|strategic|decision) ;; *) run alone ;; esac
 case $mode in
   intruder)
     run intruded start_intruder
@@ -82,9 +103,18 @@ case $mode in
     grep -q "foreign command" "$out/second.summary" ||
       { echo "the summary reports no foreign command"; cat "$out/second.summary"; exit 1; }
     "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
-  replay)
+  replay|replay1)
+    [ "$mode" = replay ] || replay_speed=1
     RUN_PLANT_MODE= run old
     run replayed start_replay
-    "$build/tests/bin/bind_judge" replay "$out/alone.lcmlog" "$out/replayed.lcmlog" ;;
+    dt=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sim"]["dt"])' "$scenario")
+    "$build/tests/bin/bind_judge" replay "$out/alone.lcmlog" "$out/replayed.lcmlog" \
+      "$RUN_END_AFTER" "$dt" ;;
+  strategic|decision)
+    # real time: the mission lasts for the second to start, take the action
+    # and be refused for 2 s of wall time
+    RUN_PLANT_MODE= RUN_END_AFTER=4 run "$mode" "start_second_$mode"
+    grep -i "not in control\|does not hold" "$out/second.txt" | head -n 2 || true
+    "$build/tests/bin/bind_judge" "$mode" "$out/$mode.lcmlog" ;;
   *) echo "bind.sh: unknown mode $mode" >&2; exit 2 ;;
 esac

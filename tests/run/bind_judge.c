@@ -9,7 +9,24 @@
  *                               NOT_IN_CONTROL; the plant counted it foreign
  *   bind_judge replay REF LOG   another run's states and commands crossed
  *                               the bus; the live controller never answered
- *                               them; the live q is REF's; counted foreign
+ *                               them; the live q is REF's; counted foreign;
+ *                               and the upper levels: another run's
+ *                               MISSION_STATUS DONE crossed the bus, yet the
+ *                               live mission's last status (its run id) has
+ *                               REF's ops (states, end times), the plant
+ *                               stopped no earlier than that end plus
+ *                               END_AFTER_S, execution and strategic counted
+ *                               foreign messages
+ *   bind_judge strategic LOG    two strategic instances sent EXEC_TASK; one
+ *                               held execution all along (task_holder_id);
+ *                               the other's ACTION_STATUS said NOT_IN_CONTROL
+ *   bind_judge decision LOG     two decision instances sent ACTION; one held
+ *                               strategic all along (action_holder_id); the
+ *                               other's MISSION_STATUS said NOT_IN_CONTROL;
+ *                               the holder's mission DONE
+ *   bind_judge takeover LOG     execution's task_holder_id changed once, to
+ *                               the instance of a second strategic's tasks;
+ *                               the mission DONE
  * Exit 0 if all holds, 1 (one line per failure) if not, 2 on bad usage. */
 #include <lcm/eventlog.h>
 #include <stdio.h>
@@ -32,7 +49,35 @@ typedef struct {
   long cmds_other_run, cmds_other_run_by_holder, cmds_40, cmds_not_holder;
   int64_t instances[2];
   long not_in_control;
+  /* the upper levels (the live run's) */
+  int64_t task_senders[2], action_senders[2], task_holder, action_holder;
+  int task_holders_seen, action_holders_seen;
+  long other_run_done, exec_foreign, strat_foreign;
+  long strat_not_in_control, decision_not_in_control;
+  int have_mission;
+  firas_mission_status_t mission; /* the live run's last, of the first decision */
+  int64_t mission_instance;
 } run_t;
+
+static void note_instance(int64_t *seen, int64_t id)
+{
+  for (int k = 0; k < 2; k++) {
+    if (seen[k] == id)
+      return;
+    if (seen[k] == 0) {
+      seen[k] = id;
+      return;
+    }
+  }
+}
+
+static void note_holder(int64_t *holder, int *changes, int64_t id)
+{
+  if (id != 0 && id != *holder) {
+    (*changes)++;
+    *holder = id;
+  }
+}
 
 static int failures;
 #define CHECK(c, ...) \
@@ -68,13 +113,68 @@ static void on_command(run_t *r, const firas_arm_command_fixed_t *c)
   }
   r->cmds_40 += c->num_joints > 0 && c->tau[0] == 40.0;
   r->cmds_not_holder += r->holder != 0 && c->instance_id != r->holder;
-  for (int k = 0; k < 2; k++) {
-    if (r->instances[k] == c->instance_id)
-      break;
-    if (r->instances[k] == 0) {
-      r->instances[k] = c->instance_id;
-      break;
+  note_instance(r->instances, c->instance_id);
+}
+
+/* The upper levels' messages (lcm-gen decoded, guarded). */
+static void on_upper(run_t *r, const lcm_eventlog_event_t *ev)
+{
+  const char *ch = ev->channel;
+  if (!strcmp(ch, FIRAS_CH_EXEC_TASK)) {
+    firas_exec_task_t t;
+    if (firas_exec_task_decode_guarded(ev->data, ev->datalen, &t, NULL, 0) != FIRAS_OK)
+      return;
+    if (t.run_id == r->run_id || t.run_id == 0)
+      note_instance(r->task_senders, t.instance_id);
+    firas_exec_task_t_decode_cleanup(&t);
+  } else if (!strcmp(ch, FIRAS_CH_EXEC_STATUS)) {
+    firas_exec_status_t st;
+    if (firas_exec_status_decode_guarded(ev->data, ev->datalen, &st, NULL, 0) != FIRAS_OK)
+      return;
+    r->not_in_control += st.state == FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL;
+    if (st.run_id == r->run_id && st.state != FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL) {
+      note_holder(&r->task_holder, &r->task_holders_seen, st.task_holder_id);
+      r->exec_foreign = st.foreign_messages > r->exec_foreign ? st.foreign_messages : r->exec_foreign;
     }
+    firas_exec_status_t_decode_cleanup(&st);
+  } else if (!strcmp(ch, FIRAS_CH_ACTION)) {
+    firas_action_t a;
+    if (firas_action_decode_guarded(ev->data, ev->datalen, &a, NULL, 0) != FIRAS_OK)
+      return;
+    if (a.run_id == r->run_id || a.run_id == 0)
+      note_instance(r->action_senders, a.instance_id);
+    firas_action_t_decode_cleanup(&a);
+  } else if (!strcmp(ch, FIRAS_CH_ACTION_STATUS)) {
+    firas_action_status_t a;
+    if (firas_action_status_decode_guarded(ev->data, ev->datalen, &a, NULL, 0) != FIRAS_OK)
+      return;
+    if (a.run_id == r->run_id) {
+      if (a.reason == FIRAS_ACTION_STATUS_T_REASON_NOT_IN_CONTROL)
+        r->strat_not_in_control++;
+      else
+        note_holder(&r->action_holder, &r->action_holders_seen, a.action_holder_id);
+      r->strat_foreign = a.foreign_messages > r->strat_foreign ? a.foreign_messages : r->strat_foreign;
+    }
+    firas_action_status_t_decode_cleanup(&a);
+  } else if (!strcmp(ch, FIRAS_CH_MISSION_STATUS)) {
+    firas_mission_status_t m;
+    if (firas_mission_status_decode_guarded(ev->data, ev->datalen, &m, NULL, 0) != FIRAS_OK)
+      return;
+    const int ours = m.run_id == r->run_id || m.run_id == 0;
+    r->other_run_done += !ours && m.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
+    if (ours && r->mission_instance == 0)
+      r->mission_instance = m.instance_id;
+    if (ours && m.instance_id != r->mission_instance) {
+      r->decision_not_in_control +=
+          m.num_ops > 0 && m.op_reason[0] == FIRAS_MISSION_STATUS_T_REASON_NOT_IN_CONTROL;
+    } else if (ours) {
+      if (r->have_mission)
+        firas_mission_status_t_decode_cleanup(&r->mission);
+      r->mission = m;
+      r->have_mission = 1;
+      return; /* kept */
+    }
+    firas_mission_status_t_decode_cleanup(&m);
   }
 }
 
@@ -92,18 +192,14 @@ static void load(const char *path, run_t *r)
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     firas_arm_state_fixed_t s;
     firas_arm_command_fixed_t c;
-    firas_exec_status_t st;
     if (!strcmp(ev->channel, FIRAS_CH_ARM_STATE) &&
         firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) == FIRAS_OK)
       on_state(r, &s);
     else if (!strcmp(ev->channel, FIRAS_CH_ARM_COMMAND) &&
              firas_arm_command_decode_fixed(ev->data, ev->datalen, &c) == FIRAS_OK)
       on_command(r, &c);
-    else if (!strcmp(ev->channel, FIRAS_CH_EXEC_STATUS) &&
-             firas_exec_status_decode_guarded(ev->data, ev->datalen, &st, NULL, 0) == FIRAS_OK) {
-      r->not_in_control += st.state == FIRAS_EXEC_STATUS_T_NOT_IN_CONTROL;
-      firas_exec_status_t_decode_cleanup(&st);
-    }
+    else if (r->run_id != 0)
+      on_upper(r, ev);
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
@@ -112,6 +208,42 @@ static void load(const char *path, run_t *r)
          (unsigned long long)r->run_id, (long long)r->last_tick, (unsigned long long)r->holder,
          r->holders_seen, (long long)r->last_foreign, r->other_states, r->cmds_other_run,
          r->cmds_40, r->not_in_control);
+  printf("%s: task holder %llx (%d), action holder %llx (%d), %ld other-run DONE, foreign "
+         "%ld (execution) %ld (strategic), NOT_IN_CONTROL %ld (strategic) %ld (decision), "
+         "mission outcome %d\n", path, (unsigned long long)r->task_holder, r->task_holders_seen,
+         (unsigned long long)r->action_holder, r->action_holders_seen, r->other_run_done,
+         r->exec_foreign, r->strat_foreign, r->strat_not_in_control,
+         r->decision_not_in_control, r->have_mission ? r->mission.outcome : -1);
+}
+
+/* The live missions of a and b ended alike: every op's state and end. */
+static void same_ops(const run_t *a, const run_t *b)
+{
+  CHECK(a->have_mission && b->have_mission, "no MISSION_STATUS of the live run");
+  if (!a->have_mission || !b->have_mission)
+    return;
+  CHECK(b->mission.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE, "the live mission is not DONE");
+  CHECK(a->mission.num_ops == b->mission.num_ops, "%d ops, the reference %d",
+        b->mission.num_ops, a->mission.num_ops);
+  for (int k = 0; k < a->mission.num_ops && k < b->mission.num_ops; k++)
+    CHECK(a->mission.op_state[k] == b->mission.op_state[k] &&
+              a->mission.op_end_utime[k] == b->mission.op_end_utime[k],
+          "op %d: state %d end %lld us, the reference's %d %lld", k, b->mission.op_state[k],
+          (long long)b->mission.op_end_utime[k], a->mission.op_state[k],
+          (long long)a->mission.op_end_utime[k]);
+}
+
+/* The plant stopped no earlier than the live mission's end + end_after_s. */
+static void stopped_after_the_end(const run_t *r, double end_after_s, double dt_s)
+{
+  if (!r->have_mission)
+    return;
+  int64_t end = -1;
+  for (int k = 0; k < r->mission.num_ops; k++)
+    end = r->mission.op_end_utime[k] > end ? r->mission.op_end_utime[k] : end;
+  const int64_t stop = (int64_t)((double)end * 1e-6 / dt_s + end_after_s / dt_s) - 1;
+  CHECK(end > 0 && r->last_tick >= stop, "the plant stopped at tick %lld, before the live "
+        "mission's end (%lld us) + %g s", (long long)r->last_tick, (long long)end, end_after_s);
 }
 
 /* The live q of b is a's, bit for bit, at every tick up to the end of the
@@ -154,7 +286,7 @@ int main(int argc, char **argv)
     CHECK(run.cmds_not_holder > 0, "no command of another controller than the holder");
     CHECK(run.not_in_control > 0, "no EXEC_STATUS said NOT_IN_CONTROL");
     CHECK(run.last_foreign > 0, "the plant counted no foreign command");
-  } else if (argc == 4 && !strcmp(argv[1], "replay")) {
+  } else if ((argc == 4 || argc == 6) && !strcmp(argv[1], "replay")) {
     load(argv[2], &ref);
     load(argv[3], &run);
     same_q(&ref, &run);
@@ -164,8 +296,48 @@ int main(int argc, char **argv)
           "the live controller answered %ld replayed states", run.cmds_other_run_by_holder);
     CHECK(run.last_foreign > 0, "the plant counted no foreign command");
     CHECK(run.holders_seen == 1, "the arm changed hands %d times", run.holders_seen);
+    if (argc == 6) { /* the whole log replayed: the upper levels too */
+      same_ops(&ref, &run);
+      stopped_after_the_end(&run, atof(argv[4]), atof(argv[5]));
+      CHECK(run.other_run_done > 0, "no replayed MISSION_STATUS DONE crossed the bus");
+      CHECK(run.exec_foreign > 0, "execution counted no foreign message");
+      CHECK(run.strat_foreign > 0, "strategic counted no foreign message");
+      CHECK(run.task_holders_seen == 1 && run.action_holders_seen == 1,
+            "execution's holder changed %d times, strategic's %d", run.task_holders_seen,
+            run.action_holders_seen);
+    }
+  } else if (argc == 3 && !strcmp(argv[1], "strategic")) {
+    load(argv[2], &run);
+    CHECK(run.task_senders[1] != 0, "only one strategic sent EXEC_TASK");
+    CHECK(run.task_holders_seen == 1, "execution's holder changed %d times",
+          run.task_holders_seen);
+    CHECK(run.strat_not_in_control > 0, "no ACTION_STATUS said NOT_IN_CONTROL");
+    CHECK(run.exec_foreign > 0, "execution counted no foreign EXEC_TASK");
+    CHECK(run.have_mission && run.mission.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
+          "the mission is not DONE");
+  } else if (argc == 3 && !strcmp(argv[1], "decision")) {
+    load(argv[2], &run);
+    CHECK(run.action_senders[1] != 0, "only one decision sent ACTION");
+    CHECK(run.action_holders_seen == 1, "strategic's holder changed %d times",
+          run.action_holders_seen);
+    CHECK(run.decision_not_in_control > 0, "no second decision's MISSION_STATUS said "
+          "NOT_IN_CONTROL");
+    CHECK(run.strat_foreign > 0, "strategic counted no foreign ACTION");
+    CHECK(run.have_mission && run.mission.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
+          "the mission is not DONE");
+  } else if (argc == 3 && !strcmp(argv[1], "takeover")) {
+    load(argv[2], &run);
+    CHECK(run.task_senders[1] != 0, "only one strategic instance sent EXEC_TASK");
+    CHECK(run.task_holders_seen == 2, "execution's holder changed %d times, not once after "
+          "the first", run.task_holders_seen);
+    CHECK(run.task_holder == run.task_senders[1], "execution's last holder %llx is not the "
+          "restarted strategic %llx", (unsigned long long)run.task_holder,
+          (unsigned long long)run.task_senders[1]);
+    CHECK(run.have_mission && run.mission.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
+          "the mission is not DONE");
   } else {
-    fprintf(stderr, "usage: bind_judge same REF LOG | refused LOG | replay REF LOG\n");
+    fprintf(stderr, "usage: bind_judge same REF LOG | refused LOG | replay REF LOG "
+            "[END_AFTER_S DT_S] | strategic LOG | decision LOG | takeover LOG\n");
     return 2;
   }
   return failures ? 1 : 0;

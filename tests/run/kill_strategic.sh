@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Kills the strategic level mid-action (real-time plant), restarts it, and
-# judges the log. Run inside tools/netns.sh.
+# judges the log (and, with bind_judge, that execution took the new
+# instance's tasks after the old one's silence). Run inside tools/netns.sh.
 # usage: kill_strategic.sh BUILD SCENARIO
 set -euo pipefail
 build=$1 scenario=$2
@@ -29,3 +30,6 @@ if [ "$status" != 0 ]; then
   echo "mission failed ($status)"; tail -n 20 "$out"/*.txt; exit 1
 fi
 "$build/tests/bin/test_strategic_fault" "$scenario" "$out/run.lcmlog" "$kill_us" "$restart_us"
+# the takeover through the instance id: execution's task holder changed
+# once, to the restarted strategic's (after the first's silence)
+"$build/tests/bin/bind_judge" takeover "$out/run.lcmlog"

@@ -43,7 +43,7 @@ add_executable(intruder ${CMAKE_CURRENT_LIST_DIR}/intruder.c)
 target_link_libraries(intruder PRIVATE firas_lcmtypes)
 add_executable(bind_judge ${CMAKE_CURRENT_LIST_DIR}/bind_judge.c)
 target_link_libraries(bind_judge PRIVATE firas_lcmtypes)
-foreach(mode intruder second replay)
+foreach(mode intruder second replay replay1 strategic decision)
   add_test(NAME run.bind_${mode}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/bind.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/theta4.json ${mode})

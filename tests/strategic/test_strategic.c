@@ -8,6 +8,7 @@
 
 #include "active_set.h"
 #include "firas/bus.h"
+#include "firas/action.h"
 #include "node_internal.h"
 #include "unlock.h"
 
@@ -440,7 +441,8 @@ START_TEST(node_done_no_unlock_and_resync)
   strategic_options_t opt = strategic_options_default();
   opt.unlock = 0;
   node(&opt);
-  /* a previous strategic level's task 41 is in force in execution */
+  /* a previous strategic level's task 41 is in force in execution: ours
+   * start at 1 all the same (ids are per instance, exec_task_t.lcm) */
   firas_exec_status_t old = {.utime = 500, .task_id = 41,
                              .state = FIRAS_EXEC_STATUS_T_MOVING};
   strategic_on_exec_status(nd, &old);
@@ -448,7 +450,8 @@ START_TEST(node_done_no_unlock_and_resync)
   firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
   strat_action_start(nd, &op);
   poll_at(1000);
-  ck_assert_int_eq(strategic_task(nd)->task_id, 42);
+  ck_assert_int_eq(strategic_task(nd)->task_id, 1);
+  ck_assert_int_eq(strategic_task(nd)->instance_id, strategic_instance_id(nd));
   exec_status(2000, FIRAS_EXEC_STATUS_T_STALLED, 0.05);
   poll_at(2000);
   ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_LOCKED);
@@ -562,6 +565,79 @@ START_TEST(node_refuses_an_attitude_the_arm_cannot_hold)
 }
 END_TEST
 
+/* An ACTION of decision instance `from`, action `id`, run `run`. */
+static void action_from(int64_t from, int64_t id, int64_t run)
+{
+  firas_plan_op_t op = move_op((double[]){0.9, 0, 0.25});
+  firas_action_t a;
+  static firas_action_storage_t st;
+  memset(&a, 0, sizeof a);
+  ck_assert_int_eq(firas_action_from_op(&op, id, sc.num_joints, &st, &a), FIRAS_OK);
+  a.instance_id = from, a.run_id = run;
+  strategic_on_action(nd, &a);
+}
+
+/* The binding one level up (node.h): the first decision instance holds
+ * strategic; another's ACTION is dropped and counted while the holder is
+ * live, and takes over (its ids from 1) after the holder's silence; an
+ * ACTION or EXEC_STATUS of another run is dropped and counted; EXEC_STATUS
+ * naming another strategic as holder is no word on our task, and for
+ * STRAT_REFUSED_NS it ends the action NOT_IN_CONTROL. */
+START_TEST(node_binding_one_level_up)
+{
+  load();
+  node(NULL);
+  const int64_t run = 0x99, me = strategic_instance_id(nd);
+  firas_arm_state_fixed_t s;
+  memset(&s, 0, sizeof s);
+  s.utime = 1000, s.num_joints = sc.num_joints, s.run_id = run;
+  memcpy(s.q, sc.q0, sc.num_joints * sizeof *s.q);
+  strategic_on_state(nd, &s); /* the plant followed: run */
+  action_from(0xd1, 5, run);
+  ck_assert_int_eq(nd->action_id, 5);
+  poll_at(1000);
+  ck_assert_int_eq(strategic_task(nd)->run_id, run);
+  ck_assert_int_eq(strategic_status(nd)->action_holder_id, 0xd1);
+  ck_assert_int_eq(strategic_status(nd)->instance_id, me);
+  action_from(0xd2, 900, run); /* a second decision: refused, whatever its id */
+  ck_assert_int_eq(nd->action_id, 5);
+  action_from(0xd1, 6, run + 1); /* the holder's id, a replayed run */
+  ck_assert_int_eq(nd->action_id, 5);
+  firas_exec_status_t old = {.utime = 900, .task_id = strategic_task(nd)->task_id,
+                             .state = FIRAS_EXEC_STATUS_T_REACHED, .run_id = run + 1};
+  strategic_on_exec_status(nd, &old); /* a replayed REACHED: no word */
+  ck_assert_int_eq(nd->exec_fresh, 0);
+  wall += 300000000; /* a status is due */
+  poll_at(2000);
+  ck_assert_int_eq(strategic_status(nd)->foreign_messages, 3);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+  /* execution names another strategic: refused, then NOT_IN_CONTROL */
+  firas_exec_status_t other = {.utime = 2000, .task_id = strategic_task(nd)->task_id,
+                               .state = FIRAS_EXEC_STATUS_T_REACHED, .run_id = run,
+                               .task_holder_id = me + 1};
+  strategic_on_exec_status(nd, &other);
+  ck_assert_int_eq(nd->exec_fresh, 0);
+  for (int k = 0; k < 30 && nd->running; k++) {
+    wall += 100000000; /* 0.1 s */
+    strategic_on_exec_status(nd, &other);
+    state(3000 + k);
+    strategic_poll(nd, wall, 0);
+  }
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_FAILED);
+  ck_assert_int_eq(strategic_status(nd)->reason, FIRAS_ACTION_STATUS_T_REASON_NOT_IN_CONTROL);
+  ck_assert_ptr_nonnull(strstr(strategic_status(nd)->detail, "not in control"));
+  /* the holder silent past the silence time: 0xd2 takes over from id 1 */
+  wall += FIRAS_HOLDER_SILENT_NS + 1;
+  strategic_poll(nd, wall, 0);
+  action_from(0xd2, 1, run);
+  ck_assert_int_eq(nd->action_id, 1);
+  ck_assert(nd->running);
+  poll_at(4000);
+  ck_assert_int_eq(strategic_status(nd)->action_holder_id, 0xd2);
+  ck_assert_int_eq(strategic_status(nd)->state, FIRAS_ACTION_STATUS_T_STATE_RUNNING);
+}
+END_TEST
+
 const firas_tcase_t firas_tcases[] = {
     {"geometry", "geometry", 60, NULL, NULL,
      {FIRAS_TEST(opening_of_a_void), FIRAS_TEST(active_set_selects_and_keeps),
@@ -573,5 +649,6 @@ const firas_tcase_t firas_tcases[] = {
       FIRAS_TEST(node_done_no_unlock_and_resync),
       FIRAS_TEST(node_timeout_silent_fault),
       FIRAS_TEST(node_holds_past_the_lock_window),
-      FIRAS_TEST(node_refuses_an_attitude_the_arm_cannot_hold)}},
+      FIRAS_TEST(node_refuses_an_attitude_the_arm_cannot_hold),
+      FIRAS_TEST(node_binding_one_level_up)}},
     {NULL}};

@@ -179,17 +179,23 @@ firas_status_t firas_objects_decode_fixed(const void *buf, int len,
 firas_status_t firas_world_decode_fixed(const void *buf, int len,
                                         firas_poses_msg_t *out);
 
+/** What firas_mission_end_decode_fixed reads of a MISSION_STATUS. */
+typedef struct {
+  int8_t outcome;      /* OUTCOME_* */
+  int64_t end_utime;   /* the sim time the mission ended, us: the latest
+                          op_end_utime (the message's utime if no op ended) */
+  int64_t run_id;      /* the run its decision follows (0: none yet) */
+  int64_t instance_id; /* its decision's instance id */
+} firas_mission_end_t;
+
 /**
  * The end of a mission from a MISSION_STATUS (mission_status_t.lcm), read
- * without allocating (the guard's checks first: firas_mission_status_guard):
- * *outcome (OUTCOME_*) and *end_utime, the sim time the mission ended, us:
- * the latest op_end_utime (the message's utime if no op ended). Values not
- * judged beyond the layout.
+ * without allocating (the guard's checks first: firas_mission_status_guard)
+ * into *out. Values not judged beyond the layout.
  * @return FIRAS_OK; the guard's codes (FIRAS_ERR_INVALID_ARG: a NULL
  *         pointer, another type's fingerprint, a malformed message).
  */
-firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, int8_t *outcome,
-                                              int64_t *end_utime);
+firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, firas_mission_end_t *out);
 
 /**
  * Encodes m as an OBJECTS (version ignored) or a WORLD message into buf
@@ -254,6 +260,33 @@ typedef struct {
  */
 int firas_run_follow(firas_run_follow_t *f, int64_t run_id, int64_t now, int64_t gone,
                      int *restarted);
+
+/** The binding one level up (docs/architecture.md): the one sender
+ *  instance a level takes a message kind from (EXEC_TASK at execution,
+ *  ACTION at strategic, ACTION_STATUS at decision, MISSION_STATUS at the
+ *  plant's --end-after and in a log). Zero-initialise. */
+typedef struct {
+  int64_t holder_id; /* the instance taken from (0: none yet) */
+  int64_t seen;      /* when its last message came (the caller's clock) */
+} firas_holder_t;
+
+/** The holder's silence (wall time) after which another instance takes
+ *  over: four of its senders' republications (every 250 ms: EXEC_TASK,
+ *  ACTION, ACTION_STATUS; MISSION_STATUS every second is judged with
+ *  FIRAS_MISSION_SILENT_NS). */
+#define FIRAS_HOLDER_SILENT_NS 1000000000LL
+#define FIRAS_MISSION_SILENT_NS 3000000000LL
+
+/**
+ * Whether a message of instance_id (never 0), arriving at time now (any
+ * clock; silent in its unit), is to be taken: 1 if h holds none (the first
+ * valid sender takes it), or instance_id holds it, or the holder has sent
+ * nothing for `silent` (a takeover: *took_over, if not NULL, is set to 1);
+ * h is then updated. 0 (h unchanged): another instance while the holder is
+ * live, or instance_id 0. Never races a live holder. Does not allocate.
+ */
+int firas_holder_take(firas_holder_t *h, int64_t instance_id, int64_t now, int64_t silent,
+                      int *took_over);
 
 #ifdef __cplusplus
 }

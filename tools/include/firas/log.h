@@ -52,8 +52,10 @@ typedef struct {
   int num_foreign;   /**< ARM_STATEs of another plant while the one followed
                           was alive (a replayed log's), and ARM_COMMANDs of
                           another run or of a controller that never held
-                          the arm: left out of states / commands (see
-                          firas_log_load) */
+                          the arm, upper levels' messages of another run,
+                          and MISSION_STATUSes of another run or
+                          decision instance: left out of states / commands
+                          / mission_statuses (see firas_log_load) */
 } firas_log_t;
 
 /**
@@ -83,6 +85,12 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
  * and ARM_COMMANDs of that run from a controller some state names as the
  * holder (all of the run's if none does); the rest (a replayed log's, an
  * intruder's, a refused controller's) is counted in num_foreign.
+ * EXEC_TASK, EXEC_STATUS, ACTION and ACTION_STATUS of another run_id than
+ * the followed plant's (0 kept: the sender had heard none) likewise.
+ * MISSION_STATUS likewise (the run's verdict): only those of the run
+ * followed (run_id, or 0 before its decision heard a status) and of one
+ * decision instance (the first, another only after 3 s of its silence in
+ * the logger's time, FIRAS_MISSION_SILENT_NS), as the plant's --end-after.
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);
