@@ -92,6 +92,9 @@ start_second_level() {
 start_second_strategic() { start_second_level strategic; }
 start_second_decision() { start_second_level decision; }
 
+# the replays: a live run long enough for the whole old log to cross (its
+# DONE included) at 1x as at 4x
+case $mode in replay) RUN_END_AFTER=8 ;; replay1) RUN_END_AFTER=20 ;; esac
 case $mode in second|strategic|decision) ;; *) run alone ;; esac
 case $mode in
   intruder)

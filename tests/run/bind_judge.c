@@ -13,7 +13,7 @@
  *                               and the upper levels: another run's
  *                               MISSION_STATUS DONE crossed the bus, yet the
  *                               live mission's last status (its run id) has
- *                               REF's ops (states, end times), the plant
+ *                               REF's ops (states; ends within 0.1 s), the plant
  *                               stopped no earlier than that end plus
  *                               END_AFTER_S, execution and strategic counted
  *                               foreign messages
@@ -216,7 +216,11 @@ static void load(const char *path, run_t *r)
          r->decision_not_in_control, r->have_mission ? r->mission.outcome : -1);
 }
 
-/* The live missions of a and b ended alike: every op's state and end. */
+/* The live missions of a and b ended alike: every op's state, and its end
+ * within OP_END_SLACK_US of sim time (the arm's ticks are lockstep's, the
+ * upper levels read the bus on the wall clock: their judgement may fall a
+ * few statuses apart). */
+#define OP_END_SLACK_US 100000
 static void same_ops(const run_t *a, const run_t *b)
 {
   CHECK(a->have_mission && b->have_mission, "no MISSION_STATUS of the live run");
@@ -227,7 +231,7 @@ static void same_ops(const run_t *a, const run_t *b)
         b->mission.num_ops, a->mission.num_ops);
   for (int k = 0; k < a->mission.num_ops && k < b->mission.num_ops; k++)
     CHECK(a->mission.op_state[k] == b->mission.op_state[k] &&
-              a->mission.op_end_utime[k] == b->mission.op_end_utime[k],
+              llabs(a->mission.op_end_utime[k] - b->mission.op_end_utime[k]) <= OP_END_SLACK_US,
           "op %d: state %d end %lld us, the reference's %d %lld", k, b->mission.op_state[k],
           (long long)b->mission.op_end_utime[k], a->mission.op_state[k],
           (long long)a->mission.op_end_utime[k]);

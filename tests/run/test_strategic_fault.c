@@ -54,10 +54,12 @@ START_TEST(restarted_strategic_took_over_without_a_jump)
   int64_t before = last_task_before(restart_us);
   int first = -1;
   for (int i = 0; i < lg->num_commands && first < 0; i++)
-    if (lg->command_wall_us[i] > restart_us && lg->commands[i].task_id > before)
+    if (lg->command_wall_us[i] > restart_us && lg->commands[i].task_id != before)
       first = i;
+  /* task ids are per strategic instance: the restarted one's start over
+   * (tests/run/bind_judge.c takeover checks the instance id itself) */
   ck_assert_msg(first > 100, "no command with a task of the restarted strategic "
-                "level (ids above %lld)", (long long)before);
+                "level (another than %lld)", (long long)before);
   /* the torque step at the hand-over against the steps just before it */
   const int n = sc.num_joints;
   for (int j = 0; j < n; j++) {
