@@ -334,7 +334,7 @@ static void run_extra(extra_t *x, double end_after_s)
 /* A MISSION_STATUS DONE whose last op ended at 20 ms, heard at tick 30:
  * the run stops at 20 ms + end_after 15 ms = tick 35, whenever it was heard
  * (before 100 ms of --duration); without end_after it runs to 100. */
-static int mission_done(uint8_t *buf, int cap, int8_t outcome)
+static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id)
 {
   int8_t st[2] = {FIRAS_MISSION_STATUS_T_OP_DONE, FIRAS_MISSION_STATUS_T_OP_DONE};
   int8_t rs[2] = {1, 1};
@@ -344,8 +344,15 @@ static int mission_done(uint8_t *buf, int cap, int8_t outcome)
                               .current_op = -1, .failed_op = -1, .detail = "done",
                               .num_ops = 2, .op_state = st, .op_reason = rs,
                               .op_attempts = at, .op_replans = rp,
-                              .op_start_utime = t0, .op_end_utime = t1};
+                              .op_start_utime = t0, .op_end_utime = t1,
+                              .run_id = run_id, .instance_id = 0xdec1};
   return firas_mission_status_t_encode(buf, 0, cap, &m);
+}
+
+/* run_id 0: its decision heard no status yet (taken) */
+static int mission_done(uint8_t *buf, int cap, int8_t outcome)
+{
+  return mission_done_of(buf, cap, outcome, 0);
 }
 
 START_TEST(plant_node_end_after_mission)
@@ -369,6 +376,14 @@ START_TEST(plant_node_end_after_mission)
   x.at = 30, x.intake = plant_node_on_mission;
   x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
   run_extra(&x, 0);
+  ck_assert_int_eq(x.f.last.tick, 100);
+  /* another run's DONE (a replayed log's): ends nothing */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission;
+  x.extra_len = mission_done_of(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
+                                0x1234567);
+  run_extra(&x, 0.015);
+  ck_assert_int_eq(x.sent, 1);
   ck_assert_int_eq(x.f.last.tick, 100);
 }
 END_TEST

@@ -54,7 +54,7 @@ run() {
   if [ "$status" != 0 ]; then
     echo "$name: mission failed ($status)"; tail -n 5 "$RUN_ERR_DIR"/*.txt; exit 1
   fi
-  "$build/bin/firas-summary" --scenario "$scenario" --log "$out/$name.lcmlog" \
+  "$build/bin/firas-summary" --scenario "$RUN_SCENARIO" --log "$out/$name.lcmlog" \
     --json "$out/$name.json" >"$out/$name.summary" ||
     { echo "$name: the summary says the run failed"; cat "$out/$name.summary"; exit 1; }
   tail -n 1 "$out/$name.summary"
@@ -108,7 +108,11 @@ case $mode in
     "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
   replay|replay1)
     [ "$mode" = replay ] || replay_speed=1
-    RUN_PLANT_MODE= run old
+    # the old run's mission ends sooner (a looser tolerance): a replayed
+    # DONE that ended the live run would stop it before its own end
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); s["plan"][0]["tolerance"]=0.08
+json.dump(s, open(sys.argv[2], "w"))' "$scenario" "$out/old.json"
+    RUN_PLANT_MODE= RUN_SCENARIO=$out/old.json run old
     run replayed start_replay
     dt=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["sim"]["dt"])' "$scenario")
     "$build/tests/bin/bind_judge" replay "$out/alone.lcmlog" "$out/replayed.lcmlog" \
