@@ -203,7 +203,8 @@ START_TEST(bad_strings_and_fingerprints)
 END_TEST
 
 /* Each file of tests/data/fuzz/crashes, TYPE-what.bin, is refused by
- * TYPE's guard (each crashed or leaked lcm-gen's decoder unguarded). */
+ * TYPE's guard (each crashed or leaked lcm-gen's decoder unguarded); the
+ * scenario loader's regression files (scenario-what.json) are fuzz.scenario's. */
 START_TEST(regression_files_refused)
 {
   DIR *d = opendir(FIRAS_FUZZ_CRASHES);
@@ -211,7 +212,8 @@ START_TEST(regression_files_refused)
   int files = 0;
   struct dirent *e;
   while ((e = readdir(d)) != NULL) {
-    if (e->d_name[0] == '.')
+    size_t n = strlen(e->d_name);
+    if (e->d_name[0] == '.' || n < 4 || strcmp(e->d_name + n - 4, ".bin") != 0)
       continue;
     char type[64], path[1024];
     snprintf(type, sizeof type, "%.*s", (int)strcspn(e->d_name, "-"), e->d_name);
