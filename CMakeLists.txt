@@ -20,6 +20,8 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+# libsodium: the MAC of the authenticated mode (--key, lcmtypes/mac.c).
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # Mesh files (STL, COLLADA) of a URDF's collision geometry (model/mesh_file.c).
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 # URDF files (model/urdf.cpp) and, in the tests, KDL's tree from the same.

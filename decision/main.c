@@ -33,6 +33,7 @@ static const char usage[] =
     "                     resume from it if it exists (a restart)\n"
     "  --no-replan        a lock strategic hands up fails its op (no global\n"
     "                     replanning: the levels below alone, for comparison)\n"
+    FIRAS_PROC_KEY_USAGE
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
@@ -80,22 +81,30 @@ static firas_status_t replan(void *user, const double *q, const double goal[3],
 }
 
 /* The mission on the bus until it is over. */
+/* MISSION_STATUS or ACTION out, signed with --key (firas/mac.h). */
+#define SEND(type, ch, msg)                                                   \
+  do {                                                                        \
+    int rc_;                                                                  \
+    FIRAS_MAC_PUBLISH(type, lcm, &p->key, ch, msg, rc_);                      \
+    (void)rc_;                                                                \
+  } while (0)
+
 static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *app)
 {
   for (;;) {
     world_bus_poll(&app->world);
     int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
     if (a & MISSION_PUBLISH_STATUS)
-      firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
+      SEND(firas_mission_status_t, p->ch.mission_status, mission_node_status(node));
     /* the last word said 4 times more, 20 ms apart: on a lossy bus the
      * run's end (the plant's --end-after) and its log hang on it */
     for (int k = 0; (a & MISSION_DONE) && k < 4 && !firas_proc_stopping(); k++)
       if (nanosleep(&(struct timespec){0, 20000000L}, NULL) == 0)
-        firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
+        SEND(firas_mission_status_t, p->ch.mission_status, mission_node_status(node));
     if (a & MISSION_DONE)
       return;
     if (a & MISSION_PUBLISH)
-      firas_action_t_publish(lcm, p->ch.action, mission_node_action(node));
+      SEND(firas_action_t, p->ch.action, mission_node_action(node));
     firas_status_t st = firas_proc_handle(p, lcm, 10, NULL);
     mission_node_waited(node, st != FIRAS_OK);
   }
@@ -113,7 +122,7 @@ int main(int argc, char **argv)
       {0}};
   const firas_proc_spec_t spec = {
       .program = "firas-decision", .usage = usage, .flags = flags,
-      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
+      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS | FIRAS_PROC_KEY};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
@@ -141,15 +150,17 @@ int main(int argc, char **argv)
     replan_destroy(a.replan);
     return firas_proc_exit_code(st);
   }
-  lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
-  (void)world_bus_start(&a.world, lcm, &p.ch, sc.num_objects, &a.drops); /* as lcm_subscribe */
+  static firas_mac_sub_t sub; /* as lcm_subscribe without --key */
+  (void)firas_mac_subscribe(&sub, lcm, &p.key, p.ch.action_status, on_status, &a,
+                            firas_mac_bad_to_drops, &a.drops);
+  (void)world_bus_start(&a.world, lcm, &p.key, &p.ch, sc.num_objects, &a.drops);
   /* A replan takes a core for seconds: the control loop comes first (best effort). */
   (void)setpriority(PRIO_PROCESS, 0, 19);
   firas_proc_signals(0);
   run(&p, lcm, a.node, &a);
   int failed = mission_node_failed(a.node);
   world_bus_stop(&a.world);
-  lcm_unsubscribe(lcm, sub);
+  lcm_unsubscribe(lcm, sub.sub);
   lcm_destroy(lcm);
   mission_node_destroy(a.node);
   replan_destroy(a.replan);

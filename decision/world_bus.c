@@ -4,9 +4,11 @@
 static void publish(world_bus_t *wb)
 {
   int len = firas_world_encode_fixed(world_model_world(&wb->model), wb->buf,
-                                     (int)sizeof wb->buf);
+                                     FIRAS_POSES_MSG_MAX_BYTES);
   if (len > 0)
-    lcm_publish(wb->lcm, wb->channel, wb->buf, len);
+    len = firas_mac_sign(wb->key, wb->channel, wb->buf, len, (int)sizeof wb->buf);
+  if (len > 0)
+    lcm_publish(wb->lcm, wb->channel, wb->buf, (unsigned)len);
   world_model_published(&wb->model, firas_wall_ns());
 }
 
@@ -25,13 +27,14 @@ static void on_objects(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     publish(wb);
 }
 
-firas_status_t world_bus_start(world_bus_t *wb, lcm_t *lcm, const firas_channels_t *ch,
-                               int num_objects, firas_drop_log_t *drops)
+firas_status_t world_bus_start(world_bus_t *wb, lcm_t *lcm, const firas_mac_key_t *key,
+                               const firas_channels_t *ch, int num_objects,
+                               firas_drop_log_t *drops)
 {
-  wb->lcm = lcm, wb->channel = ch->world, wb->drops = drops;
+  wb->lcm = lcm, wb->key = key, wb->channel = ch->world, wb->drops = drops;
   world_model_init(&wb->model, num_objects);
-  wb->sub = lcm_subscribe(lcm, ch->objects, on_objects, wb);
-  return wb->sub ? FIRAS_OK : FIRAS_ERR_LCM;
+  return firas_mac_subscribe(&wb->sub, lcm, key, ch->objects, on_objects, wb,
+                             firas_mac_bad_to_drops, drops);
 }
 
 void world_bus_poll(world_bus_t *wb)
@@ -42,7 +45,7 @@ void world_bus_poll(world_bus_t *wb)
 
 void world_bus_stop(world_bus_t *wb)
 {
-  if (wb->sub)
-    lcm_unsubscribe(wb->lcm, wb->sub);
-  wb->sub = NULL;
+  if (wb->sub.sub)
+    lcm_unsubscribe(wb->lcm, wb->sub.sub);
+  wb->sub.sub = NULL;
 }

@@ -18,14 +18,17 @@ typedef struct {
   const char *channel;       /* WORLD's */
   firas_drop_log_t *drops;   /* refused OBJECTS are counted and logged here */
   world_model_t model;
-  lcm_subscription_t *sub;
-  unsigned char buf[FIRAS_POSES_MSG_MAX_BYTES];
+  const firas_mac_key_t *key; /* --key (key->on 0: none) */
+  firas_mac_sub_t sub;        /* OBJECTS, through the MAC check */
+  unsigned char buf[FIRAS_POSES_MSG_MAX_BYTES + FIRAS_MAC_TRAILER_BYTES];
 } world_bus_t;
 
-/* Subscribes OBJECTS on ch (lcm and drops borrowed, outlive wb) for a
- * scenario of num_objects. FIRAS_OK or FIRAS_ERR_LCM. */
-firas_status_t world_bus_start(world_bus_t *wb, lcm_t *lcm, const firas_channels_t *ch,
-                               int num_objects, firas_drop_log_t *drops);
+/* Subscribes OBJECTS on ch (lcm, key and drops borrowed, outlive wb) for a
+ * scenario of num_objects; WORLD signed and OBJECTS checked with key when
+ * key->on (firas/mac.h). FIRAS_OK or FIRAS_ERR_LCM. */
+firas_status_t world_bus_start(world_bus_t *wb, lcm_t *lcm, const firas_mac_key_t *key,
+                               const firas_channels_t *ch, int num_objects,
+                               firas_drop_log_t *drops);
 
 /* Between waits: WORLD again when it is due without a new observation. */
 void world_bus_poll(world_bus_t *wb);

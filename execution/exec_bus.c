@@ -9,20 +9,30 @@
 #define PROG "firas-execution"
 
 
+/* The len bytes encoded in a->buf out on channel, with their MAC after
+ * them in the same buffer when there is a key. */
+static void send(exec_bus_t *a, const char *channel, int len)
+{
+  if (len > 0)
+    len = firas_mac_sign(a->key, channel, a->buf, len, (int)sizeof a->buf);
+  if (len > 0)
+    lcm_publish(a->lcm, channel, a->buf, (unsigned)len);
+}
+
 static void publish(exec_bus_t *a, int mask)
 {
-  if (mask & EXEC_SEND_COMMAND) {
-    int len = firas_arm_command_t_encode(a->buf, 0, sizeof a->buf,
-                                         exec_node_command(a->node));
-    if (len > 0)
-      lcm_publish(a->lcm, a->ch->arm_command, a->buf, len);
-  }
-  if (mask & EXEC_SEND_STATUS) {
-    int len = firas_exec_status_t_encode(a->buf, 0, sizeof a->buf,
-                                         exec_node_status(a->node));
-    if (len > 0)
-      lcm_publish(a->lcm, a->ch->exec_status, a->buf, len);
-  }
+  const int room = (int)sizeof a->buf - (a->key->on ? FIRAS_MAC_TRAILER_BYTES : 0);
+  if (mask & EXEC_SEND_COMMAND)
+    send(a, a->ch->arm_command,
+         firas_arm_command_t_encode(a->buf, 0, room, exec_node_command(a->node)));
+  if (mask & EXEC_SEND_STATUS)
+    send(a, a->ch->exec_status,
+         firas_exec_status_t_encode(a->buf, 0, room, exec_node_status(a->node)));
+}
+
+static void on_bad(void *node, const char *channel, const char *why)
+{
+  exec_on_bad_message(node, channel, why);
 }
 
 /* A state answered: a finished set-up collected, the command published. */
@@ -94,9 +104,11 @@ firas_status_t exec_bus_run(const firas_proc_t *p, const firas_scenario_t *sc,
   firas_status_t st = firas_proc_lcm(p, &a->lcm);
   if (st != FIRAS_OK)
     return st;
-  lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
-  lcm_subscribe(a->lcm, p->ch.exec_task, on_task, a);
-  lcm_subscribe(a->lcm, p->ch.world, on_world, a);
+  a->key = &p->key;
+  const char *chs[3] = {p->ch.arm_state, p->ch.exec_task, p->ch.world};
+  const lcm_msg_handler_t hs[3] = {on_state, on_task, on_world};
+  for (int k = 0; k < 3; k++) /* as lcm_subscribe without --key */
+    (void)firas_mac_subscribe(&a->subs[k], a->lcm, a->key, chs[k], hs[k], a, on_bad, a->node);
   if ((st = task_worker_start(a->node, &a->worker)) != FIRAS_OK) {
     lcm_destroy(a->lcm);
     return st;

@@ -22,6 +22,8 @@ typedef struct {
   int wait_world;        /* ... and for WORLD, when the scenario's world evolves */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */
+  const firas_mac_key_t *key; /* --key (key->on 0: none), set by exec_bus_run */
+  firas_mac_sub_t subs[3];    /* ARM_STATE, EXEC_TASK, WORLD (firas/mac.h) */
 } exec_bus_t;
 
 /* The node (a->node, a->lockstep, a->wait_world, a->ch set by the caller)

@@ -32,6 +32,7 @@ static const char usage[] =
     "  --world-ahead S    WORLD extrapolated to each state by at most S s (0.05)\n"
     "  --ignore-world     objects stay where the task put them (tests)\n"
     FIRAS_PROC_REALTIME_USAGE
+    FIRAS_PROC_KEY_USAGE
     "  --version          the firas version\n";
 
 int main(int argc, char **argv)
@@ -53,7 +54,7 @@ int main(int argc, char **argv)
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
       .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS |
-                FIRAS_PROC_REALTIME};
+                FIRAS_PROC_REALTIME | FIRAS_PROC_KEY};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);

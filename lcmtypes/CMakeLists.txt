@@ -32,11 +32,13 @@ add_custom_command(
   COMMENT "lcm-gen -c firas types")
 set(FIRAS_LCM_FILES ${lcm_files} PARENT_SCOPE)
 
-add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c guard.c task.c action.c)
+add_library(firas_lcmtypes STATIC ${gen_srcs} bus.c decode.c guard.c task.c action.c mac.c)
 target_include_directories(firas_lcmtypes PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # firas_model for firas_status_t, FIRAS_MAX_JOINTS (the decoders' storage)
 # and the field of forces (the task codec).
 target_link_libraries(firas_lcmtypes PUBLIC PkgConfig::LCM firas_model m)
+# libsodium: the MAC trailer of the authenticated mode (mac.c, firas/mac.h).
+target_link_libraries(firas_lcmtypes PRIVATE PkgConfig::SODIUM)
 
 add_library(firas_proc STATIC proc.c)
 target_link_libraries(firas_proc PUBLIC firas_lcmtypes)
@@ -58,7 +60,7 @@ firas_shared_from_archive(firas_lcmtypes_shared firas_lcmtypes lcmtypes
 install(TARGETS firas_lcmtypes_shared EXPORT firasTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/firas/bus.h include/firas/guard.h include/firas/task.h
-  include/firas/action.h ${gen_hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/firas)
+  include/firas/action.h include/firas/mac.h ${gen_hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/firas)
 install(FILES ${lcm_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/firas/lcmtypes)
 set(py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
 set(py_files ${py_dir}/firas/__init__.py)

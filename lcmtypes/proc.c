@@ -26,7 +26,7 @@
 /* getopt_long values of the common flags; own flags are OWN + index. */
 enum {
   C_SCENARIO = 1, C_PREFIX, C_LCM_URL, C_HELP, C_VERSION, C_RT_PRIORITY,
-  C_CPU, C_PACKAGE_PATH, OWN = 256
+  C_CPU, C_PACKAGE_PATH, C_KEY, OWN = 256
 };
 
 /* The common flags with a value to check, parsed like own flags. */
@@ -127,6 +127,8 @@ static int build_options(const firas_proc_spec_t *s, struct option *o)
     o[k++] = (struct option){"prefix", required_argument, NULL, C_PREFIX};
   if (s->common & FIRAS_PROC_LCM_URL)
     o[k++] = (struct option){"lcm-url", required_argument, NULL, C_LCM_URL};
+  if (s->common & FIRAS_PROC_KEY)
+    o[k++] = (struct option){"key", required_argument, NULL, C_KEY};
   if (s->common & FIRAS_PROC_REALTIME) {
     o[k++] = (struct option){"rt-priority", required_argument, NULL,
                              C_RT_PRIORITY};
@@ -173,6 +175,7 @@ static int take(const firas_proc_spec_t *s, int c, char **argv,
   case C_SCENARIO: p->scenario = optarg; return 0;
   case C_PREFIX: p->prefix = optarg; return 0;
   case C_LCM_URL: p->lcm_url = optarg; return 0;
+  case C_KEY: p->key_path = optarg; return 0;
   case C_PACKAGE_PATH: return prepend_package_path(s, optarg);
   case C_RT_PRIORITY:
     if (set_own(s, &rt_priority_flag, optarg))
@@ -198,7 +201,21 @@ static int take(const firas_proc_spec_t *s, int c, char **argv,
   }
 }
 
-/* After the flags: arguments, --scenario, channel names. */
+/* --key FILE: loaded now, so that a bad file ends the process before it
+ * touches the bus (one line naming the file, never its bytes). */
+static firas_status_t load_key(const firas_proc_spec_t *s, firas_proc_t *p)
+{
+  char why[256];
+  if (!p->key_path)
+    return FIRAS_OK;
+  if (firas_mac_key_load(p->key_path, &p->key, why, sizeof why) != FIRAS_OK) {
+    fprintf(stderr, "%s: --key: %s\n", s->program, why);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  return FIRAS_OK;
+}
+
+/* After the flags: arguments, --scenario, channel names, the key. */
 static firas_status_t check_rest(const firas_proc_spec_t *s, int argc,
                                  char **argv, firas_proc_t *p)
 {
@@ -226,13 +243,13 @@ static firas_status_t check_rest(const firas_proc_spec_t *s, int argc,
             "characters)\n", s->program, FIRAS_CHANNEL_MAX - 1);
     return FIRAS_ERR_INVALID_ARG;
   }
-  return FIRAS_OK;
+  return load_key(s, p);
 }
 
 firas_status_t firas_proc_parse(const firas_proc_spec_t *spec, int argc,
                                 char **argv, firas_proc_t *out)
 {
-  struct option opts[MAX_FLAGS + 8];
+  struct option opts[MAX_FLAGS + 10];
   if (!spec || !spec->program || !spec->usage || !argv || !out ||
       build_options(spec, opts))
     return FIRAS_ERR_INVALID_ARG;

@@ -39,6 +39,7 @@ static const char usage[] =
     "(MISSION_STATUS)\n"
     FIRAS_PROC_REALTIME_USAGE
     "                     (real time only: not with --lockstep)\n"
+    FIRAS_PROC_KEY_USAGE
     "  --help             this text\n"
     "  --version          the firas version\n"
     "Exit status: 0 done, 2 bad flag or scenario, 3 simulation became "
@@ -48,6 +49,7 @@ typedef struct {
   const firas_proc_t *proc;
   lcm_t *lcm;
   plant_node_t *node;
+  firas_mac_buf_t signed_buf; /* with --key: a message and its MAC */
 } edge_t;
 
 /* plant_io_t on LCM: wait on the socket, handle what arrived. */
@@ -77,7 +79,8 @@ static int edge_publish(void *ctx, const char *channel, const void *buf,
                         int len)
 {
   edge_t *e = ctx;
-  return lcm_publish(e->lcm, channel, buf, (unsigned)len) == 0 ? 0 : -1;
+  return firas_mac_publish(e->lcm, &e->proc->key, channel, buf, len, &e->signed_buf) == 0
+             ? 0 : -1;
 }
 
 /* Every subscription: its bytes to one of the node's intakes. */
@@ -92,6 +95,11 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel,
   (void)channel;
   const route_t *r = user;
   r->intake(r->e->node, rbuf->data, (int)rbuf->data_size);
+}
+
+static void on_bad(void *node, const char *channel, const char *why)
+{
+  plant_node_on_bad_message(node, channel, why);
 }
 
 int main(int argc, char **argv)
@@ -114,7 +122,7 @@ int main(int argc, char **argv)
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
       .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS |
-                FIRAS_PROC_REALTIME};
+                FIRAS_PROC_REALTIME | FIRAS_PROC_KEY};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
@@ -142,16 +150,18 @@ int main(int argc, char **argv)
                               {&e, plant_node_on_mission}};
   const char *channels[3] = {p.ch.arm_command, p.ch.scenario_request,
                              opt.end_after_s > 0 ? p.ch.mission_status : NULL};
-  lcm_subscription_t *subs[3] = {NULL, NULL, NULL};
+  static firas_mac_sub_t subs[3]; /* through the MAC check with --key */
   for (int k = 0; k < 3; k++)
     if (channels[k])
-      subs[k] = lcm_subscribe(e.lcm, channels[k], on_message, &routes[k]);
+      (void)firas_mac_subscribe(&subs[k], e.lcm, &p.key, channels[k], on_message, &routes[k],
+                                on_bad, e.node); /* as lcm_subscribe */
   firas_proc_signals(0);
   st = plant_node_run(e.node);
   for (int k = 0; k < 3; k++)
-    if (subs[k])
-      lcm_unsubscribe(e.lcm, subs[k]);
+    if (subs[k].sub)
+      lcm_unsubscribe(e.lcm, subs[k].sub);
   lcm_destroy(e.lcm);
+  firas_mac_buf_free(&e.signed_buf);
   plant_node_destroy(e.node);
   return firas_proc_exit_code(st);
 }

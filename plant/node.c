@@ -365,6 +365,14 @@ static int publish_scenario(plant_node_t *r)
   return 0;
 }
 
+void plant_node_on_bad_message(plant_node_t *r, const char *channel, const char *why)
+{
+  if (strcmp(channel, r->ch.arm_command) == 0)
+    drop(r, FIRAS_DECODE_NO_TICK, "%s", why);
+  else
+    firas_drop(&r->request_drops, "%s: %s", channel, why);
+}
+
 void plant_node_on_scenario_request(plant_node_t *r, const void *buf, int len)
 {
   char why[160];

@@ -110,6 +110,12 @@ void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len
  * time: one line, and the run stops at the next step. Does not allocate. */
 void plant_node_on_mission(plant_node_t *node, const void *buf, int len);
 
+/** A message of channel refused before it reached an intake (its MAC,
+ *  firas/mac.h): counted and logged as the intake counts a bad one (an
+ *  ARM_COMMAND in commands_dropped; the others in their drop logs). Does
+ *  not allocate. */
+void plant_node_on_bad_message(plant_node_t *node, const char *channel, const char *why);
+
 /* Runs until stopped, --duration or the mission's end plus end_after_s.
  * Lockstep: a step only on the command answering the last state, which is
  * offered again every PLANT_RESEND_NS until it comes (counted, and a second

@@ -25,6 +25,7 @@ static const char usage[] =
     "                   (the execution level alone, for comparison)\n"
     "  --full-field     every object and PSP of the scenario in every task\n"
     "                   (no active set, no staging), for comparison\n"
+    FIRAS_PROC_KEY_USAGE
     "  --version        the firas version\n"
     "Listens to ACTION, ARM_STATE, EXEC_STATUS, WORLD; sends EXEC_TASK and\n"
     "ACTION_STATUS. What it decides goes to stderr, one line each.\n"
@@ -35,6 +36,8 @@ typedef struct {
   const firas_channels_t *ch;
   lcm_t *lcm;
   firas_drop_log_t drops; /* messages that could not be decoded */
+  const firas_mac_key_t *key; /* --key (key->on 0: none) */
+  firas_mac_sub_t subs[4];    /* through the MAC check (firas/mac.h) */
 } app_t;
 
 /* Every message through its guarded decoder (firas/guard.h): a refused one
@@ -92,18 +95,24 @@ static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
 
 static firas_status_t run(const firas_proc_t *p, app_t *a)
 {
-  lcm_subscribe(a->lcm, p->ch.action, on_action, a);
-  lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
-  lcm_subscribe(a->lcm, p->ch.exec_status, on_status, a);
-  lcm_subscribe(a->lcm, p->ch.world, on_world, a);
+  const char *chs[4] = {p->ch.action, p->ch.arm_state, p->ch.exec_status, p->ch.world};
+  const lcm_msg_handler_t hs[4] = {on_action, on_state, on_status, on_world};
+  a->key = &p->key;
+  for (int k = 0; k < 4; k++) /* as lcm_subscribe without --key */
+    (void)firas_mac_subscribe(&a->subs[k], a->lcm, a->key, chs[k], hs[k], a,
+                              firas_mac_bad_to_drops, &a->drops);
   firas_proc_signals(0);
   for (;;) {
     int stopping = firas_proc_stopping();
     int send = strategic_poll(a->node, firas_wall_ns(), stopping);
+    int rc = 0; /* a lost message is sent again */
     if (send & STRATEGIC_SEND_TASK)
-      firas_exec_task_t_publish(a->lcm, p->ch.exec_task, strategic_task(a->node));
+      FIRAS_MAC_PUBLISH(firas_exec_task_t, a->lcm, a->key, p->ch.exec_task,
+                        strategic_task(a->node), rc);
     if (send & STRATEGIC_SEND_STATUS)
-      firas_action_status_t_publish(a->lcm, p->ch.action_status, strategic_status(a->node));
+      FIRAS_MAC_PUBLISH(firas_action_status_t, a->lcm, a->key, p->ch.action_status,
+                        strategic_status(a->node), rc);
+    (void)rc;
     if (stopping)
       return FIRAS_OK;
     /* everything waiting, then one poll (only the latest arm state matters) */
@@ -127,7 +136,7 @@ int main(int argc, char **argv)
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
-      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS};
+      .common = FIRAS_PROC_SCENARIO_REQUIRED | FIRAS_PROC_BUS | FIRAS_PROC_KEY};
   firas_proc_t p;
   static firas_scenario_t sc; /* large: keep it off the stack */
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);

@@ -40,6 +40,10 @@ target_link_libraries(firas-soak-report PRIVATE firas_log firas_proc m)
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)
 
+# A key file for the authenticated mode (--key FILE, docs/security.md).
+add_executable(firas-keygen firas_keygen.c)
+target_link_libraries(firas-keygen PRIVATE firas_proc)
+
 add_subdirectory(render)
 
 # Whether a scenario's plan has a collision-free solution at all, op by op
@@ -49,4 +53,4 @@ target_link_libraries(firas-certify PRIVATE firas_planner firas_proc PkgConfig::
 
 # The tools a user runs, installed beside the levels (cmake --install).
 install(TARGETS firas-summary firas-world-latency firas-scenario-check firas-progress
-  firas-bench firas-logger firas-certify firas-soak-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  firas-bench firas-logger firas-certify firas-soak-report firas-keygen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

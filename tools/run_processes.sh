@@ -23,6 +23,8 @@
 #   RUN_STRATEGIC_ARGS  firas-strategic's own flags (--no-unlock, --full-field)
 #   RUN_EXECUTION_ARGS  firas-execution's own flags (--ignore-world, --world-ahead S)
 #   RUN_DECISION_ARGS   firas-decision's own flags (--no-replan)
+#   RUN_KEY           a key file: plant, execution, strategic and decision
+#                     get --key FILE (the authenticated mode, docs/security.md)
 #   RUN_ERR_DIR       each process's stderr goes to RUN_ERR_DIR/NAME.txt
 #                     (empty: /dev/null)
 #   RUN_SETSID        1: each process in a session of its own (setsid), so
@@ -46,10 +48,10 @@
 RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   6    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     5    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
-  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_END_AFTER:+--end-after "$RUN_END_AFTER"} ${RUN_RT_ARGS-}'
-  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-}'
-  'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-}'
-  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_DECISION_ARGS-}'
+  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_END_AFTER:+--end-after "$RUN_END_AFTER"} ${RUN_RT_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
+  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
+  'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
+  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_DECISION_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
 )
 
 declare -gA RUN_PID=()    # name -> pid of the running process ("" once stopped)

@@ -6,6 +6,11 @@
 #             own instance id): the same q at every tick, foreign counted
 #   second    a second firas-execution started mid-run: refused
 #             (NOT_IN_CONTROL), foreign counted, the goal reached by the first
+#   keyed     (--key) a keyed run alone, then one with three intruders: the
+#             holder's ids copied with no MAC, the same with a wrong key, and
+#             an old keyed run's ARM_STATE and ARM_COMMAND replayed at 4x:
+#             the same q at every tick, the forged commands counted dropped,
+#             the replayed ones foreign, the summary says done
 #   replay    an old (real-time) run's ARM_STATE and ARM_COMMAND replayed at
 #             4x onto a live run (lcm-logplayer): the same q at every tick as
 #             the run alone, the live controller never answers the old run,
@@ -17,7 +22,8 @@ source "$(dirname "$0")/../../tools/run_processes.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-bind.XXXXXX")
 extra=
 cleanup() {
-  [ -n "$extra" ] && kill "$extra" 2>/dev/null || true
+  # shellcheck disable=SC2086
+  [ -n "$extra" ] && kill $extra 2>/dev/null || true
   run_kill_all; wait 2>/dev/null || true; [ -n "${BIND_KEEP:-}" ] || rm -rf "$out"
 }
 trap cleanup EXIT
@@ -38,7 +44,8 @@ run() {
   local status=0
   run_wait decision || status=$?
   run_wait plant || true
-  [ -n "$extra" ] && { kill -TERM "$extra" 2>/dev/null || true; wait "$extra" || true; extra=; }
+  # shellcheck disable=SC2086 # extra: the pids of the hook's programs
+  [ -n "$extra" ] && { kill -TERM $extra 2>/dev/null || true; wait $extra || true; extra=; }
   run_stop_all
   if [ "$status" != 0 ]; then
     echo "$name: mission failed ($status)"; tail -n 5 "$RUN_ERR_DIR"/*.txt; exit 1
@@ -66,11 +73,22 @@ start_second() {
   "$build/bin/firas-execution" --scenario "$scenario" --lockstep \
     2>"$out/second.txt" & extra=$!
 }
+start_forgers() {
+  granted
+  "$build/tests/bin/intruder" --copy-holder >"$out/nomac.txt" & extra=$!
+  "$build/tests/bin/intruder" --copy-holder --key "$out/wrong.key" >"$out/wrongkey.txt" &
+  extra="$extra $!"
+  lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra="$extra $!"
+}
 start_replay() {
   granted
   lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra=$!
 }
 
+if [ "$mode" = keyed ]; then
+  "$build/bin/firas-keygen" "$out/run.key" && "$build/bin/firas-keygen" "$out/wrong.key"
+  RUN_KEY=$out/run.key
+fi
 [ "$mode" = second ] || run alone
 case $mode in
   intruder)
@@ -82,6 +100,13 @@ case $mode in
     grep -q "foreign command" "$out/second.summary" ||
       { echo "the summary reports no foreign command"; cat "$out/second.summary"; exit 1; }
     "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
+  keyed)
+    RUN_PLANT_MODE= run old # another keyed run (real time), to replay
+    run forged start_forgers
+    cat "$out/nomac.txt" "$out/wrongkey.txt"
+    grep -q "MAC" "$out/forged/plant.txt" ||
+      { echo "the plant's log names no refused MAC"; tail -n 5 "$out/forged/plant.txt"; exit 1; }
+    "$build/tests/bin/bind_judge" keyed "$out/alone.lcmlog" "$out/forged.lcmlog" ;;
   replay)
     RUN_PLANT_MODE= run old
     run replayed start_replay

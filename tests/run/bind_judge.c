@@ -7,6 +7,12 @@
  *   bind_judge refused LOG      two controllers commanded the live run; one
  *                               held the arm all along; the other said
  *                               NOT_IN_CONTROL; the plant counted it foreign
+ *   bind_judge keyed REF LOG    (--key runs) LOG's live q is REF's; forged
+ *                               40 N.m commands (no MAC, a wrong key, the
+ *                               holder's ids copied) and another keyed run's
+ *                               states and commands crossed the bus; the
+ *                               plant counted the forged ones dropped, the
+ *                               replayed ones foreign; one holder all along
  *   bind_judge replay REF LOG   another run's states and commands crossed
  *                               the bus; the live controller never answered
  *                               them; the live q is REF's; counted foreign
@@ -22,7 +28,7 @@
 #define MAX_TICKS 200000
 
 typedef struct {
-  int64_t run_id, holder, last_foreign;
+  int64_t run_id, holder, last_foreign, last_dropped;
   int holders_seen;         /* changes of a non-zero holder */
   int64_t last_tick;
   double (*q)[FIRAS_MAX_JOINTS];
@@ -51,6 +57,7 @@ static void on_state(run_t *r, const firas_arm_state_fixed_t *s)
     r->holder = s->holder_id;
   }
   r->last_foreign = s->foreign_commands;
+  r->last_dropped = s->commands_dropped;
   r->last_tick = s->tick;
   r->nj = s->num_joints;
   if (s->tick >= 0 && s->tick < MAX_TICKS) {
@@ -107,10 +114,12 @@ static void load(const char *path, run_t *r)
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
-  printf("%s: run %llx to tick %lld, holder %llx (%d), %lld foreign, %ld other-run states, "
+  printf("%s: run %llx to tick %lld, holder %llx (%d), %lld foreign, %lld dropped, "
+         "%ld other-run states, "
          "%ld other-run commands, %ld 40 N.m commands, %ld NOT_IN_CONTROL\n", path,
          (unsigned long long)r->run_id, (long long)r->last_tick, (unsigned long long)r->holder,
-         r->holders_seen, (long long)r->last_foreign, r->other_states, r->cmds_other_run,
+         r->holders_seen, (long long)r->last_foreign, (long long)r->last_dropped,
+         r->other_states, r->cmds_other_run,
          r->cmds_40, r->not_in_control);
 }
 
@@ -154,6 +163,18 @@ int main(int argc, char **argv)
     CHECK(run.cmds_not_holder > 0, "no command of another controller than the holder");
     CHECK(run.not_in_control > 0, "no EXEC_STATUS said NOT_IN_CONTROL");
     CHECK(run.last_foreign > 0, "the plant counted no foreign command");
+  } else if (argc == 4 && !strcmp(argv[1], "keyed")) {
+    load(argv[2], &ref);
+    load(argv[3], &run);
+    same_q(&ref, &run);
+    CHECK(run.cmds_40 > 0, "no forged command crossed the bus");
+    CHECK(run.last_dropped >= run.cmds_40 / 2,
+          "the plant counted %lld commands dropped of %ld forged", (long long)run.last_dropped,
+          run.cmds_40);
+    CHECK(run.other_states > 0, "no replayed state crossed the bus");
+    CHECK(run.cmds_other_run > 0, "no replayed command crossed the bus");
+    CHECK(run.last_foreign > 0, "the plant counted no replayed command foreign");
+    CHECK(run.holders_seen == 1, "the arm changed hands %d times", run.holders_seen);
   } else if (argc == 4 && !strcmp(argv[1], "replay")) {
     load(argv[2], &ref);
     load(argv[3], &run);
@@ -165,7 +186,7 @@ int main(int argc, char **argv)
     CHECK(run.last_foreign > 0, "the plant counted no foreign command");
     CHECK(run.holders_seen == 1, "the arm changed hands %d times", run.holders_seen);
   } else {
-    fprintf(stderr, "usage: bind_judge same REF LOG | refused LOG | replay REF LOG\n");
+    fprintf(stderr, "usage: bind_judge same REF LOG | refused LOG | keyed REF LOG | replay REF LOG\n");
     return 2;
   }
   return failures ? 1 : 0;

@@ -2,13 +2,17 @@
  * once with its own ARM_COMMAND (40 N.m on joint 1, 0 on the others; the
  * state's tick, utime and run id; an instance id of its own), until
  * SIGTERM or SIGINT. Prints how many it sent. Run inside tools/netns.sh.
- * usage: intruder [PREFIX] */
+ * With --copy-holder its commands carry the holder's instance id (read from
+ * ARM_STATE: what a malicious sender can do); with --key FILE they carry a
+ * MAC of that key (firas/mac.h: a wrong key, for the keyed tests).
+ * usage: intruder [--copy-holder] [--key FILE] [PREFIX] */
 #include <lcm/lcm.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "firas/bus.h"
+#include "firas/mac.h"
 #include "firas_arm_command_t.h"
 
 static volatile sig_atomic_t stop;
@@ -18,6 +22,8 @@ typedef struct {
   lcm_t *lcm;
   firas_channels_t ch;
   int64_t instance_id;
+  int copy_holder;
+  firas_mac_key_t key;
   long sent;
 } intruder_t;
 
@@ -31,15 +37,31 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
   double tau[FIRAS_MAX_JOINTS] = {40.0};
   firas_arm_command_t c = {.utime = s.utime, .tick = s.tick, .num_joints = s.num_joints,
                            .tau = tau, .run_id = s.run_id, .instance_id = x->instance_id};
-  if (firas_arm_command_t_publish(x->lcm, x->ch.arm_command, &c) == 0)
+  if (x->copy_holder && s.holder_id != 0)
+    c.instance_id = s.holder_id;
+  int rc;
+  FIRAS_MAC_PUBLISH(firas_arm_command_t, x->lcm, &x->key, x->ch.arm_command, &c, rc);
+  if (rc == 0)
     x->sent++;
 }
 
 int main(int argc, char **argv)
 {
-  intruder_t x = {0};
-  if (argc > 2 || firas_channels_make(&x.ch, argc == 2 ? argv[1] : "") != FIRAS_OK) {
-    fprintf(stderr, "usage: intruder [PREFIX]\n");
+  static intruder_t x;
+  char why[300];
+  int a = 1;
+  for (; a < argc && argv[a][0] == '-'; a++) {
+    if (!strcmp(argv[a], "--copy-holder"))
+      x.copy_holder = 1;
+    else if (!strcmp(argv[a], "--key") && a + 1 < argc &&
+             firas_mac_key_load(argv[a + 1], &x.key, why, sizeof why) == FIRAS_OK)
+      a++;
+    else
+      break;
+  }
+  if (a < argc - 1 || (a < argc && argv[a][0] == '-') ||
+      firas_channels_make(&x.ch, a < argc ? argv[a] : "") != FIRAS_OK) {
+    fprintf(stderr, "usage: intruder [--copy-holder] [--key FILE] [PREFIX]\n");
     return 2;
   }
   if (firas_random_id(&x.instance_id) != FIRAS_OK || !(x.lcm = lcm_create(NULL))) {

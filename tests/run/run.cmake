@@ -38,12 +38,14 @@ add_test(NAME run.kill_execution
 set_tests_properties(run.kill_execution PROPERTIES TIMEOUT 60)
 
 # One controller holds the arm (issue 10), judged from the bus: an intruder
-# answering every state, a second execution mid-run, a log replayed at 4x.
+# answering every state, a second execution mid-run, a log replayed at 4x;
+# keyed: with --key, forged commands (no MAC, a wrong key) and a keyed log
+# of another run replayed at 4x change nothing.
 add_executable(intruder ${CMAKE_CURRENT_LIST_DIR}/intruder.c)
 target_link_libraries(intruder PRIVATE firas_lcmtypes)
 add_executable(bind_judge ${CMAKE_CURRENT_LIST_DIR}/bind_judge.c)
 target_link_libraries(bind_judge PRIVATE firas_lcmtypes)
-foreach(mode intruder second replay)
+foreach(mode intruder second replay keyed)
   add_test(NAME run.bind_${mode}
     COMMAND ${FIRAS_NETNS} ${CMAKE_CURRENT_LIST_DIR}/bind.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_SOURCE_DIR}/scenarios/theta4.json ${mode})

@@ -37,6 +37,7 @@
 #include <lcm/lcm.h>
 
 #include "firas/bus.h"
+#include "firas/mac.h"
 #include "firas/status.h"
 
 #ifdef __cplusplus
@@ -73,10 +74,19 @@ enum {
   FIRAS_PROC_LCM_URL = 8u,           /**< --lcm-url URL */
   FIRAS_PROC_BUS = 12u,              /**< --prefix and --lcm-url */
   FIRAS_PROC_REALTIME = 16u,         /**< --rt-priority N, --cpu N */
-  FIRAS_PROC_PACKAGE_PATH = 32u      /**< --package-path DIRS (implied by
+  FIRAS_PROC_PACKAGE_PATH = 32u,     /**< --package-path DIRS (implied by
                                           FIRAS_PROC_SCENARIO): prepended to
                                           $FIRAS_PACKAGE_PATH (docs/urdf.md) */
+  FIRAS_PROC_KEY = 64u               /**< --key FILE: the authenticated mode
+                                          (firas/mac.h, docs/security.md);
+                                          the file is loaded and checked by
+                                          the parse (a bad one: exit 2) */
 };
+
+/** The --help line of --key, for a usage text. */
+#define FIRAS_PROC_KEY_USAGE                                                 \
+  "  --key FILE         authenticated mode: every message signed and\n"      \
+  "                     checked with the key in FILE (docs/security.md)\n"
 
 /** --rt-priority when not given: SCHED_FIFO 40, below the kernel's
  *  threaded interrupt handlers (50) that carry the bus's traffic. */
@@ -118,6 +128,8 @@ typedef struct {
   long rt_priority;     /**< --rt-priority (0..99; 0: off), else
                              FIRAS_PROC_RT_PRIORITY_DEFAULT */
   long cpu;             /**< --cpu, -1 if not given */
+  const char *key_path; /**< --key, NULL if not given */
+  firas_mac_key_t key;  /**< the key loaded from key_path (key.on 0: none) */
 } firas_proc_t;
 
 /**
