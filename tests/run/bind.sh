@@ -6,6 +6,11 @@
 #             own instance id): the same q at every tick, foreign counted
 #   second    a second firas-execution started mid-run: refused
 #             (NOT_IN_CONTROL), foreign counted, the goal reached by the first
+#   keyed     (--key) a keyed run alone, then one with three intruders: the
+#             holder's ids copied with no MAC, the same with a wrong key, and
+#             an old keyed run's ARM_STATE and ARM_COMMAND replayed at 4x:
+#             the same q at every tick, the forged commands counted dropped,
+#             the replayed ones foreign, the summary says done
 #   replay    an old (real-time) run's whole log (ARM_STATE, ARM_COMMAND and
 #   replay1   the upper levels' EXEC_TASK/EXEC_STATUS/ACTION/ACTION_STATUS/
 #             MISSION_STATUS, its REACHED and DONE included) replayed at 4x
@@ -21,14 +26,15 @@
 #   decision  a second firas-decision started mid-run: strategic keeps the
 #             first's actions, the second's MISSION_STATUS says NOT_IN_CONTROL
 # Run inside tools/netns.sh.
-# usage: bind.sh BUILD SCENARIO intruder|second|replay|replay1|strategic|decision
+# usage: bind.sh BUILD SCENARIO intruder|second|replay|replay1|strategic|decision|keyed
 set -euo pipefail
 build=$1 scenario=$2 mode=$3
 source "$(dirname "$0")/../../tools/run_processes.sh"
 out=$(mktemp -d "${TMPDIR:-/tmp}/firas-bind.XXXXXX")
 extra=
 cleanup() {
-  [ -n "$extra" ] && kill "$extra" 2>/dev/null || true
+  # shellcheck disable=SC2086
+  [ -n "$extra" ] && kill $extra 2>/dev/null || true
   run_kill_all; wait 2>/dev/null || true; [ -n "${BIND_KEEP:-}" ] || rm -rf "$out"
 }
 trap cleanup EXIT
@@ -49,7 +55,8 @@ run() {
   local status=0
   run_wait decision || status=$?
   run_wait plant || true
-  [ -n "$extra" ] && { kill -TERM "$extra" 2>/dev/null || true; wait "$extra" || true; extra=; }
+  # shellcheck disable=SC2086 # extra: the pids of the hook's programs
+  [ -n "$extra" ] && { kill -TERM $extra 2>/dev/null || true; wait $extra || true; extra=; }
   run_stop_all
   if [ "$status" != 0 ]; then
     echo "$name: mission failed ($status)"; tail -n 5 "$RUN_ERR_DIR"/*.txt; exit 1
@@ -78,6 +85,13 @@ start_second() {
     2>"$out/second.txt" & extra=$!
 }
 replay_speed=4
+start_forgers() {
+  granted
+  "$build/tests/bin/intruder" --copy-holder >"$out/nomac.txt" & extra=$!
+  "$build/tests/bin/intruder" --copy-holder --key "$out/wrong.key" >"$out/wrongkey.txt" &
+  extra="$extra $!"
+  lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra="$extra $!"
+}
 start_replay() {
   granted
   lcm-logplayer -s "$replay_speed" \
@@ -92,6 +106,10 @@ start_second_level() {
 start_second_strategic() { start_second_level strategic; }
 start_second_decision() { start_second_level decision; }
 
+if [ "$mode" = keyed ]; then
+  "$build/bin/firas-keygen" "$out/run.key" && "$build/bin/firas-keygen" "$out/wrong.key"
+  RUN_KEY=$out/run.key
+fi
 # the replays: a live run long enough for the whole old log to cross (its
 # DONE included) at 1x as at 4x
 case $mode in replay) RUN_END_AFTER=8 ;; replay1) RUN_END_AFTER=20 ;; esac
@@ -106,6 +124,13 @@ case $mode in
     grep -q "foreign command" "$out/second.summary" ||
       { echo "the summary reports no foreign command"; cat "$out/second.summary"; exit 1; }
     "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
+  keyed)
+    RUN_PLANT_MODE= run old # another keyed run (real time), to replay
+    run forged start_forgers
+    cat "$out/nomac.txt" "$out/wrongkey.txt"
+    grep -q "MAC" "$out/forged/plant.txt" ||
+      { echo "the plant's log names no refused MAC"; tail -n 5 "$out/forged/plant.txt"; exit 1; }
+    "$build/tests/bin/bind_judge" keyed "$out/alone.lcmlog" "$out/forged.lcmlog" ;;
   replay|replay1)
     [ "$mode" = replay ] || replay_speed=1
     # the old run's mission ends sooner (a looser tolerance): a replayed
