@@ -76,7 +76,8 @@ static const field_t exec_task_f[] = {
     COUNT("num_posture", FIRAS_MAX_JOINTS),
     ARR("posture_q", K_F64, 0, "num_posture", NULL, NULL),
     ARR("posture_kq", K_F64, 0, "num_posture", NULL, NULL), F64("goal_radius"),
-    ARR("object_ids", K_I32, 0, "num_objects", NULL, NULL)};
+    ARR("object_ids", K_I32, 0, "num_objects", NULL, NULL),
+    I64("answers_tick")};
 LAYOUT(exec_task_l, "exec_task_t", exec_task_f);
 
 static const field_t exec_status_f[] = {
@@ -88,7 +89,9 @@ static const field_t exec_status_f[] = {
     ARR("clearance", K_F64, 0, "num_objects", NULL, NULL),
     ARR("closest_psp", K_I32, 0, "num_objects", NULL, NULL),
     I8("penetration"), I8("speed_bounded"), F64("min_limit_margin"),
-    F64("attitude_error"), I64("world_version"), I64("world_tick")};
+    F64("attitude_error"), I64("world_version"), I64("world_tick"),
+    I8("sync"), COUNT("num_joints", FIRAS_MAX_JOINTS),
+    ARR("q", K_F64, 0, "num_joints", NULL, NULL)};
 LAYOUT(exec_status_l, "exec_status_t", exec_status_f);
 
 static const field_t action_f[] = {
@@ -104,7 +107,8 @@ static const field_t action_f[] = {
     ARR("via_has_posture", K_I8, 0, "num_via", NULL, NULL),
     COUNT("num_joints", FIRAS_MAX_JOINTS),
     ARR("via_posture", K_F64, 0, "num_via", "num_joints", NULL),
-    F64("posture_gain"), I32("unlock_attempts"), F64("unlock_time_s")};
+    F64("posture_gain"), I32("unlock_attempts"), F64("unlock_time_s"),
+    I64("answers_tick")};
 LAYOUT(action_l, "action_t", action_f);
 
 static const field_t attempt_f[] = {
@@ -126,7 +130,8 @@ static const field_t action_status_f[] = {
     COUNT("num_joints", FIRAS_MAX_JOINTS),
     ARR("q", K_F64, 0, "num_joints", NULL, NULL),
     COUNT("num_holding", FIRAS_MAX_OBJECTS),
-    ARR("holding", K_I32, 0, "num_holding", NULL, NULL)};
+    ARR("holding", K_I32, 0, "num_holding", NULL, NULL),
+    I64("sync_tick")};
 LAYOUT(action_status_l, "action_status_t", action_status_f);
 
 static const field_t mission_status_f[] = {

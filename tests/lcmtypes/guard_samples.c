@@ -72,6 +72,7 @@ static int exec_task(int v, void *buf, int cap)
     dbls(joints[r], FIRAS_MAX_JOINTS);
   for (int i = 0; i < FIRAS_MAX_OBJECTS; i++)
     ints[1][i] = rand() % FIRAS_MAX_OBJECTS - 1;
+  m.answers_tick = rand() - 1;
   return firas_exec_task_t_encoded_size(&m) > cap ? -1 : firas_exec_task_t_encode(buf, 0, cap, &m);
 }
 
@@ -83,6 +84,8 @@ static int exec_status(int v, void *buf, int cap)
   dbls(m.tool, 3), dbls(m.goal, 3), dbls(clearance, FIRAS_MAX_OBJECTS);
   m.distance = dbl(), m.speed = dbl(), m.min_limit_margin = dbl();
   m.world_version = rand(), m.world_tick = rand();
+  m.sync = (int8_t)(rand() % 2), m.num_joints = count(v, FIRAS_MAX_JOINTS), m.q = joints[3];
+  dbls(joints[3], FIRAS_MAX_JOINTS);
   return firas_exec_status_t_encoded_size(&m) > cap ? -1
                                                      : firas_exec_status_t_encode(buf, 0, cap, &m);
 }
@@ -103,6 +106,7 @@ static int action(int v, void *buf, int cap)
   }
   dbls(m.goal, 3), dbls(m.tool_axis, 3), dbls(m.direction, 3), dbls(m.attitude_rpy, 3);
   m.tolerance = dbl(), m.timeout_s = dbl(), m.posture_gain = dbl();
+  m.answers_tick = rand() - 1;
   return firas_action_t_encoded_size(&m) > cap ? -1 : firas_action_t_encode(buf, 0, cap, &m);
 }
 
@@ -124,6 +128,7 @@ static int action_status(int v, void *buf, int cap)
     ints[0][i] = ints[1][i] = i;
   }
   dbls(m.tool, 3), dbls(m.target, 3), dbls(joints[0], FIRAS_MAX_JOINTS);
+  m.sync_tick = rand() - 1;
   return firas_action_status_t_encoded_size(&m) > cap
              ? -1
              : firas_action_status_t_encode(buf, 0, cap, &m);
