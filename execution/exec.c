@@ -86,6 +86,8 @@ struct exec_node {
   int64_t applied_version, applied_tick;
   /* what the status's arrays point to */
   double st_clearance[FIRAS_MAX_OBJECTS];
+  double st_q[FIRAS_MAX_JOINTS];
+  int sync_every; /* upper lockstep: a sync status every this many ticks (0: none) */
   int32_t st_psp[FIRAS_MAX_OBJECTS];
 };
 
@@ -136,6 +138,7 @@ firas_status_t exec_node_create(const firas_model_t *model,
   nd->cmd.tau = nd->tau;
   nd->status.damping_scale_min = 1.0;
   nd->status.clearance = nd->st_clearance;
+  nd->status.q = nd->st_q;
   nd->status.closest_psp = nd->st_psp;
   nd->status.min_limit_margin = FIRAS_CONTROL_FAR;
   reset_acc(nd);
@@ -395,6 +398,21 @@ static int8_t next_state(exec_node_t *nd, const exec_arm_state_t *s)
   return FIRAS_EXEC_STATUS_T_MOVING;
 }
 
+void exec_set_sync(exec_node_t *nd, int on)
+{
+  nd->sync_every = on ? nd->status_every : 0;
+}
+
+int exec_sync_every(const exec_node_t *nd)
+{
+  return nd->sync_every;
+}
+
+int exec_is_sync_tick(const exec_node_t *nd, int64_t tick)
+{
+  return nd->sync_every > 0 && tick >= 0 && tick % nd->sync_every == 0;
+}
+
 static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
 {
   firas_exec_status_t *o = &nd->status;
@@ -430,6 +448,9 @@ static void fill_status(exec_node_t *nd, const exec_arm_state_t *s)
   o->min_limit_margin = nd->acc_margin;
   o->world_version = nd->applied_version;
   o->world_tick = nd->applied_tick;
+  o->sync = (int8_t)exec_is_sync_tick(nd, s->tick);
+  o->num_joints = nd->n;
+  memcpy(nd->st_q, s->q, sizeof(double) * nd->n);
   reset_acc(nd);
 }
 
@@ -568,7 +589,8 @@ int exec_on_state(exec_node_t *nd, firas_status_t rc,
   memcpy(nd->last_q, s->q, sizeof(double) * nd->n);
   nd->states_seen++;
   int out = 0;
-  int periodic = nd->states_seen % nd->status_every == 0;
+  int periodic = nd->sync_every ? exec_is_sync_tick(nd, s->tick)
+                                : nd->states_seen % nd->status_every == 0;
 
   int task_changed = 0;
   if (nd->have_pending && !pending_attitude_holds(nd, s))

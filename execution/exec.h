@@ -202,6 +202,15 @@ const exec_arm_state_t *exec_release(exec_node_t *node, int64_t now_ns, firas_st
  * test's negative control); ahead_max_s <= 0: no extrapolation. */
 void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);
 
+/* Lockstep through the levels (docs/lockstep.md). exec_set_sync(on): the
+ * status of every tick that is a multiple of the status period is a sync
+ * status (EXEC_STATUS.sync = 1, sent whatever the task), which strategic
+ * answers; exec_sync_every: that period in ticks (0: off);
+ * exec_is_sync_tick: 1 if `tick` is a sync tick. Never allocate. */
+void exec_set_sync(exec_node_t *node, int on);
+int exec_sync_every(const exec_node_t *node);
+int exec_is_sync_tick(const exec_node_t *node, int64_t tick);
+
 /* Last control info (valid once a command was sent). */
 const firas_control_info_t *exec_node_info(const exec_node_t *node);
 

@@ -14,12 +14,36 @@
 #include "firas/proc.h"
 #include "task_worker.h"
 
+/* --upper-lockstep (docs/lockstep.md): a task strategic stamped with the
+ * sync tick it answers, waiting for its tick (answers_tick + the period). */
+#define EXEC_SYNC_QUEUE 4
+typedef struct {
+  int64_t at;          /* the tick it starts at */
+  firas_exec_task_t *t; /* owned */
+} exec_queued_t;
+
+typedef struct {
+  int on;                  /* --upper-lockstep */
+  int64_t run_id;          /* the plant run the ticks below belong to */
+  int64_t sent;            /* tick of the last sync status sent (-1: none) */
+  int64_t reply;           /* highest answers_tick heard (-1: none) */
+  int64_t sent_ns, said_ns; /* wall time it last went out; of the last wait line */
+  int held;                /* 1: `state` waits for the answer to `sent` */
+  exec_arm_state_t state;
+  firas_status_t rc;
+  int nq;
+  exec_queued_t q[EXEC_SYNC_QUEUE];
+  int len;                 /* the sync status's bytes, sent again while late */
+  unsigned char buf[4096];
+} exec_sync_t;
+
 typedef struct {
   lcm_t *lcm;
   exec_node_t *node;
   task_worker_t *worker; /* sets tasks up off the tick */
   int lockstep;          /* --lockstep: a state waits for a set-up */
   int wait_world;        /* ... and for WORLD, when the scenario's world evolves */
+  exec_sync_t sync;      /* --upper-lockstep: tasks at the ticks strategic stamps */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */
 } exec_bus_t;

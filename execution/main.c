@@ -16,7 +16,8 @@
 static const char usage[] =
     "usage: firas-execution --scenario FILE [--prefix P] [--lcm-url URL]\n"
     "                       [--status-every N] [--lockstep] [--rt-priority N]\n"
-    "                       [--cpu N] [--world-ahead S] [--ignore-world] [--help]\n"
+    "                       [--cpu N] [--world-ahead S] [--ignore-world]\n"
+    "                       [--upper-lockstep] [--help]\n"
     "  --scenario FILE    scenario JSON (the arm model, dt, efforts)\n"
     FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P         channel prefix (default none)\n"
@@ -29,6 +30,13 @@ static const char usage[] =
     "                     state after it arrived and the run is reproducible;\n"
     "                     without it, a task starts at the first state after\n"
     "                     its set-up finished and no state ever waits\n"
+    "  --upper-lockstep   with --lockstep and a firas-strategic --lockstep (./firas\n"
+    "                     run passes both): the status of every tick that is a\n"
+    "                     multiple of --status-every is a sync status; the state\n"
+    "                     a period later waits for strategic's answer to it (the\n"
+    "                     status sent again every 20 ms while it is late), and a\n"
+    "                     task starts exactly a period after the status it\n"
+    "                     answers (docs/lockstep.md)\n"
     "  --world-ahead S    WORLD extrapolated to each state by at most S s (0.05)\n"
     "  --ignore-world     objects stay where the task put them (tests)\n"
     FIRAS_PROC_REALTIME_USAGE
@@ -45,6 +53,8 @@ int main(int argc, char **argv)
        .min = 1, .max = 1000000, .expected = "an integer >= 1"},
       {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &a.lockstep,
        .value = 1},
+      {.name = "upper-lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &a.sync.on,
+       .value = 1},
       {.name = "world-ahead", .kind = FIRAS_FLAG_DOUBLE, .out = &world_ahead,
        .min = 0, .max = 1, .expected = "seconds in [0, 1]"},
       {.name = "ignore-world", .kind = FIRAS_FLAG_SWITCH, .out = &ignore_world,
@@ -59,6 +69,10 @@ int main(int argc, char **argv)
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
+  if (a.sync.on && !a.lockstep) {
+    fprintf(stderr, PROG ": --upper-lockstep needs --lockstep\n");
+    return 2;
+  }
   (void)firas_proc_realtime(&p); /* answers the plant: always; before the
                                     node copies stderr; refused: a warning */
   firas_model_t *model = NULL;
@@ -70,8 +84,10 @@ int main(int argc, char **argv)
   a.ch = &p.ch;
   firas_control_options_t copt = firas_control_options_from_scenario(&sc);
   st = exec_node_create(model, &copt, (int)status_every, stderr, &a.node);
-  if (st == FIRAS_OK)
+  if (st == FIRAS_OK) {
     exec_set_world_options(a.node, !ignore_world, world_ahead);
+    exec_set_sync(a.node, a.sync.on);
+  }
   for (int i = 0; i < sc.num_objects; i++) /* a still world: nothing to wait for */
     a.wait_world |= a.lockstep && firas_object_evolves(&sc.objects[i]);
   if (st != FIRAS_OK)
