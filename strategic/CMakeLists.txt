@@ -7,6 +7,6 @@ target_include_directories(firas_strategic_node PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 set_target_properties(firas_strategic_node PROPERTIES FIRAS_PRIVATE_TO strategic)
 target_link_libraries(firas_strategic_node PUBLIC firas_model firas_lcmtypes m)
 
-add_executable(firas-strategic main.c)
+add_executable(firas-strategic main.c strategic_bus.c lockstep.c)
 target_link_libraries(firas-strategic PRIVATE firas_strategic_node firas_proc)
 install(TARGETS firas-strategic RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

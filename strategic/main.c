@@ -2,21 +2,20 @@
  * firas-strategic: the strategic level (paper II.3, III). Turns each ACTION
  * of the decision level into EXEC_TASKs for the execution level and
  * reports ACTION_STATUS; the logic (route, stages, active set, locks and
- * unlocking) is node.c / action.c; this file parses flags and moves bytes.
+ * unlocking) is node.c / action.c, the bytes strategic_bus.c; this file
+ * parses flags.
  * Runs until a signal. Exit: 0 stopped, 1 the bus failed, 2 usage error.
  */
-#include <lcm/lcm.h>
 #include <stdio.h>
 
-#include "firas/guard.h"
 #include "firas/proc.h"
-#include "node.h"
+#include "strategic_bus.h"
 
 #define PROG "firas-strategic"
 
 static const char usage[] =
     "usage: firas-strategic --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                       [--no-unlock] [--full-field] [--help]\n"
+    "                       [--no-unlock] [--full-field] [--lockstep] [--help]\n"
     "  --scenario FILE  scenario JSON: the arm, its gains, the objects\n"
     FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P       channel prefix (default none)\n"
@@ -25,105 +24,21 @@ static const char usage[] =
     "                   (the execution level alone, for comparison)\n"
     "  --full-field     every object and PSP of the scenario in every task\n"
     "                   (no active set, no staging), for comparison\n"
+    "  --lockstep       steps on execution's sync statuses only, on sim time,\n"
+    "                   each once decision answered the last (docs/lockstep.md)\n"
     "  --version        the firas version\n"
     "Listens to ACTION, ARM_STATE, EXEC_STATUS, WORLD; sends EXEC_TASK and\n"
     "ACTION_STATUS. What it decides goes to stderr, one line each.\n"
     "exit status: 0 stopped by a signal, 1 the bus failed, 2 usage error\n";
 
-typedef struct {
-  strategic_node_t *node;
-  const firas_channels_t *ch;
-  lcm_t *lcm;
-  firas_drop_log_t drops; /* messages that could not be decoded */
-} app_t;
-
-/* Every message through its guarded decoder (firas/guard.h): a refused one
- * is counted and logged, never handed to the node. */
-static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
-                      void *user)
-{
-  app_t *a = user;
-  firas_action_t m;
-  char why[256];
-  if (firas_action_decode_guarded(rbuf->data, (int)rbuf->data_size, &m, why,
-                                  sizeof why) != FIRAS_OK) {
-    firas_drop(&a->drops, "%s: %s", channel, why);
-    return;
-  }
-  strategic_on_action(a->node, &m);
-  firas_action_t_decode_cleanup(&m);
-}
-
-static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
-{
-  app_t *a = user;
-  firas_arm_state_fixed_t st;
-  firas_status_t rc =
-      firas_arm_state_decode_fixed(rbuf->data, (int)rbuf->data_size, &st);
-  if (rc == FIRAS_OK)
-    strategic_on_state(a->node, &st);
-  else
-    firas_drop(&a->drops, "%s: not an arm_state_t of at most %d joints (%s)",
-               channel, FIRAS_MAX_JOINTS, firas_strerror(rc));
-}
-
-static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
-                      void *user)
-{
-  app_t *a = user;
-  firas_exec_status_t m;
-  char why[256];
-  if (firas_exec_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m,
-                                       why, sizeof why) != FIRAS_OK) {
-    firas_drop(&a->drops, "%s: %s", channel, why);
-    return;
-  }
-  strategic_on_exec_status(a->node, &m);
-  firas_exec_status_t_decode_cleanup(&m);
-}
-
-static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
-{
-  static firas_poses_msg_t w; /* fixed storage: nothing allocates */
-  if (!strategic_on_world(((app_t *)a)->node,
-                          firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w))
-    firas_drop(&((app_t *)a)->drops, "%s: not a WORLD of the scenario's objects", channel);
-}
-
-static firas_status_t run(const firas_proc_t *p, app_t *a)
-{
-  lcm_subscribe(a->lcm, p->ch.action, on_action, a);
-  lcm_subscribe(a->lcm, p->ch.arm_state, on_state, a);
-  lcm_subscribe(a->lcm, p->ch.exec_status, on_status, a);
-  lcm_subscribe(a->lcm, p->ch.world, on_world, a);
-  firas_proc_signals(0);
-  for (;;) {
-    int stopping = firas_proc_stopping();
-    int send = strategic_poll(a->node, firas_wall_ns(), stopping);
-    if (send & STRATEGIC_SEND_TASK)
-      firas_exec_task_t_publish(a->lcm, p->ch.exec_task, strategic_task(a->node));
-    if (send & STRATEGIC_SEND_STATUS)
-      firas_action_status_t_publish(a->lcm, p->ch.action_status, strategic_status(a->node));
-    if (stopping)
-      return FIRAS_OK;
-    /* everything waiting, then one poll (only the latest arm state matters) */
-    int handled = 0, timeout_ms = 10, n = 0;
-    do {
-      firas_status_t st = firas_proc_handle(p, a->lcm, timeout_ms, &handled);
-      if (st != FIRAS_OK)
-        return st;
-      timeout_ms = 0;
-    } while (handled && ++n < 1000);
-  }
-}
-
 int main(int argc, char **argv)
 {
   strategic_options_t opt = strategic_options_default();
-  int no_unlock = 0;
+  int no_unlock = 0, lockstep = 0;
   const firas_flag_t flags[] = {
       {.name = "no-unlock", .kind = FIRAS_FLAG_SWITCH, .out = &no_unlock, .value = 1},
       {.name = "full-field", .kind = FIRAS_FLAG_SWITCH, .out = &opt.full_field, .value = 1},
+      {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &lockstep, .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = PROG, .usage = usage, .flags = flags,
@@ -134,16 +49,18 @@ int main(int argc, char **argv)
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
   opt.unlock = !no_unlock;
-  app_t a = {.ch = &p.ch, .drops = {.program = PROG, .log = stderr}};
+  static strategic_app_t a; /* large (the lockstep buffer) */
+  a = (strategic_app_t){.ch = &p.ch, .drops = {.program = PROG, .log = stderr}};
   if ((st = strategic_node_create(&sc, &opt, stderr, &a.node)) != FIRAS_OK) {
     fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
     return 1;
   }
   if ((st = firas_proc_lcm(&p, &a.lcm)) == FIRAS_OK) {
+    strat_lockstep_init(&a.ls, lockstep, a.node, a.lcm, &p.ch);
     fprintf(stderr, PROG ": %s, %d objects, channels %s*%s%s\n", sc.name,
             sc.num_objects, p.prefix, opt.unlock ? "" : ", no unlocking",
             opt.full_field ? ", full field" : "");
-    st = run(&p, &a);
+    st = strategic_bus_run(&p, &a);
     lcm_destroy(a.lcm);
   }
   strategic_node_destroy(a.node);

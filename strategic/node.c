@@ -251,6 +251,7 @@ static void build_task(strategic_node_t *nd)
     t->posture_q = nd->task_q;
     t->posture_kq = nd->task_kq;
   }
+  t->answers_tick = -1; /* strategic_lockstep_step stamps it */
   nd->task_sent = nd->task_new = 1;
   nd->task_seen = 0;
   nd->exec_fresh = 0;
@@ -325,6 +326,7 @@ static void build_status(strategic_node_t *nd)
   for (int i = 0; i < nd->num_holding; i++)
     nd->st_holding[i] = nd->holding[i];
   s->holding = nd->st_holding;
+  s->sync_tick = -1; /* strategic_lockstep_step stamps it */
 }
 
 static int publish_due(int64_t now, int64_t *last, int64_t period, int dirty)
@@ -374,6 +376,25 @@ int strategic_poll(strategic_node_t *nd, int64_t now_ns, int stopping)
     send |= STRATEGIC_SEND_STATUS;
   }
   return send;
+}
+
+int strategic_lockstep_step(strategic_node_t *nd, const firas_exec_status_t *msg)
+{
+  const int n = nd->sc->num_joints;
+  if (msg->num_joints == n && firas_all_finite(msg->q, n)) {
+    memcpy(nd->q, msg->q, n * sizeof *nd->q);
+    nd->utime = msg->utime;
+    nd->tick = msg->tick;
+    nd->have_state = 1;
+    nd->state_fresh = 1;
+  }
+  strategic_on_exec_status(nd, msg);
+  (void)strategic_poll(nd, msg->utime * 1000, 0); /* sim time, ns */
+  build_status(nd);
+  nd->status_dirty = nd->task_new = 0;
+  nd->status.sync_tick = msg->tick;
+  nd->task.answers_tick = msg->tick;
+  return STRATEGIC_SEND_TASK | STRATEGIC_SEND_STATUS;
 }
 
 const firas_exec_task_t *strategic_task(const strategic_node_t *nd)

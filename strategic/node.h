@@ -99,6 +99,15 @@ enum { STRATEGIC_SEND_TASK = 1, STRATEGIC_SEND_STATUS = 2 };
  * (a running action ends FAILED INTERRUPTED). Returns STRATEGIC_SEND_*. */
 int strategic_poll(strategic_node_t *node, int64_t now_ns, int stopping);
 
+/* Lockstep through the levels (--lockstep, docs/lockstep.md): the one step
+ * of a sync EXEC_STATUS (msg->sync = 1; its q the state, its utime the
+ * clock of every timer, so that nothing here hangs on wall time): the
+ * status as strategic_on_exec_status, then strategic_poll. The task (task_id
+ * 0 before any) comes out stamped answers_tick = msg->tick and the status
+ * sync_tick = msg->tick: publish both. Returns STRATEGIC_SEND_TASK |
+ * STRATEGIC_SEND_STATUS. */
+int strategic_lockstep_step(strategic_node_t *node, const firas_exec_status_t *msg);
+
 /* The task and status to publish (arrays in the node's storage). */
 const firas_exec_task_t *strategic_task(const strategic_node_t *node);
 const firas_action_status_t *strategic_status(const strategic_node_t *node);

@@ -1,0 +1,50 @@
+/*
+ * firas-strategic --lockstep (docs/lockstep.md): execution's sync
+ * EXEC_STATUSes stepped in tick order, each once, each after decision
+ * answered the ACTION_STATUS of the one before; every step answered with
+ * an EXEC_TASK and an ACTION_STATUS stamped with its tick. The bytes of
+ * main.c's process; the step itself is strategic_lockstep_step (node.h).
+ */
+#ifndef FIRAS_STRATEGIC_LOCKSTEP_H
+#define FIRAS_STRATEGIC_LOCKSTEP_H
+
+#include <lcm/lcm.h>
+#include <stdint.h>
+
+#include "firas/proc.h"
+#include "node.h"
+
+typedef struct {
+  int on;                  /* --lockstep */
+  strategic_node_t *node;  /* borrowed */
+  lcm_t *lcm;              /* borrowed */
+  const firas_channels_t *ch;
+  int64_t done;            /* tick of the last sync status stepped (-1: none) */
+  int64_t sent;            /* sync_tick of the last ACTION_STATUS sent (-1: none) */
+  int64_t reply;           /* highest answers_tick decision sent (-1: none) */
+  int final;               /* decision's last word heard: nothing to wait for */
+  int64_t sent_ns, said_ns; /* wall time: our status last sent; the last wait line */
+  int pending_len;         /* > 0: a sync status waiting for decision's answer */
+  unsigned char pending[65536];
+} strat_lockstep_t;
+
+/* Ready to run: on, node, lcm and ch as given, nothing heard yet. */
+void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,
+                         lcm_t *lcm, const firas_channels_t *ch);
+
+/* An ACTION decoded (before strategic_on_action): its answers_tick counted
+ * (INT64_MAX: decision's last word). */
+void strat_lockstep_on_action(strat_lockstep_t *ls, const firas_action_t *m);
+
+/* An EXEC_STATUS decoded (`data`, `len` its bytes): a sync status newer
+ * than the last stepped is kept and stepped as soon as decision's answer
+ * is in; the last stepped one again gets our answer again; others are no
+ * input in lockstep. */
+void strat_lockstep_on_status(strat_lockstep_t *ls, const void *data, int len,
+                              const firas_exec_status_t *m);
+
+/* After each wait for traffic: the kept status stepped if decision's
+ * answer came, else our status again every 20 ms of wall time. */
+void strat_lockstep_poll(strat_lockstep_t *ls);
+
+#endif
