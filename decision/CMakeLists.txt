@@ -36,7 +36,7 @@ set_target_properties(firas_world_model PROPERTIES FIRAS_PRIVATE_TO decision)
 target_link_libraries(firas_world_model PUBLIC firas_lcmtypes m)
 
 # world_bus.c: the world representation's bytes (OBJECTS in, WORLD out).
-add_executable(firas-decision main.c world_bus.c)
+add_executable(firas-decision main.c world_bus.c mission_bus.c)
 target_link_libraries(firas-decision PRIVATE firas_mission_node firas_world_model firas_proc)
 install(TARGETS firas-decision RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ---- end of firas-decision -------------------------------------------------

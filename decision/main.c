@@ -13,17 +13,18 @@
 #include <math.h>
 #include <stdio.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include "firas/guard.h"
 #include "firas/proc.h"
+#include "mission_bus.h"
 #include "mission_node.h"
 #include "replan.h"
 #include "world_bus.h"
 
 static const char usage[] =
     "usage: firas-decision --scenario FILE [--prefix P] [--lcm-url URL]\n"
-    "                      [--wall-timeout S] [--journal FILE] [--no-replan] [--help]\n"
+    "                      [--wall-timeout S] [--journal FILE] [--no-replan]\n"
+    "                      [--lockstep] [--help]\n"
     "  --scenario FILE    scenario JSON: its plan is the mission\n"
     FIRAS_PROC_PACKAGE_PATH_USAGE
     "  --prefix P         channel prefix (default none)\n"
@@ -33,40 +34,19 @@ static const char usage[] =
     "                     resume from it if it exists (a restart)\n"
     "  --no-replan        a lock strategic hands up fails its op (no global\n"
     "                     replanning: the levels below alone, for comparison)\n"
+    "  --lockstep         with strategic's --lockstep (./firas run passes it):\n"
+    "                     answers each of its sync statuses, after taking it,\n"
+    "                     with the ACTION stamped with its tick, and only then\n"
+    "                     (docs/lockstep.md)\n"
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
-
-typedef struct {
-  mission_node_t *node;
-  const firas_scenario_t *sc;
-  replan_t *replan;
-  firas_drop_log_t drops; /* messages that could not be decoded */
-  world_bus_t world; /* OBJECTS in, WORLD out */
-} app_t;
-
-/* Through the guarded decoder (firas/guard.h): a refused status is counted
- * and logged, never handed to the node. */
-static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
-                      void *user)
-{
-  app_t *a = user;
-  firas_action_status_t m;
-  char why[256];
-  if (firas_action_status_decode_guarded(rbuf->data, (int)rbuf->data_size, &m,
-                                         why, sizeof why) != FIRAS_OK) {
-    firas_drop(&a->drops, "%s: %s", channel, why);
-    return;
-  }
-  mission_node_on_status(a->node, &m);
-  firas_action_status_t_decode_cleanup(&m);
-}
 
 /* The replan hook: the planner among the objects as the world has them at
  * the call (a snapshot: the plan does not foresee motions). */
 static firas_status_t replan(void *user, const double *q, const double goal[3],
                              replan_result_t *out)
 {
-  const app_t *a = user;
+  const mission_app_t *a = user;
   static firas_object_spec_t now[FIRAS_MAX_OBJECTS];
   int n = world_model_objects(&a->world.model, a->sc->objects, a->sc->num_objects, now, NULL);
   if (n < 0)
@@ -76,40 +56,19 @@ static firas_status_t replan(void *user, const double *q, const double goal[3],
   o.margin_m = a->sc->mission.plan_margin_m;
   o.min_margin_m = fmin(o.min_margin_m, o.margin_m);
   o.seed = a->sc->mission.plan_seed;
-  return replan_plan(a->replan, now, n, q, goal, &o, out);
-}
-
-/* The mission on the bus until it is over. */
-static void run(const firas_proc_t *p, lcm_t *lcm, mission_node_t *node, app_t *app)
-{
-  for (;;) {
-    world_bus_poll(&app->world);
-    int a = mission_node_poll(node, firas_wall_ns(), firas_proc_stopping());
-    if (a & MISSION_PUBLISH_STATUS)
-      firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
-    /* the last word said 4 times more, 20 ms apart: on a lossy bus the
-     * run's end (the plant's --end-after) and its log hang on it */
-    for (int k = 0; (a & MISSION_DONE) && k < 4 && !firas_proc_stopping(); k++)
-      if (nanosleep(&(struct timespec){0, 20000000L}, NULL) == 0)
-        firas_mission_status_t_publish(lcm, p->ch.mission_status, mission_node_status(node));
-    if (a & MISSION_DONE)
-      return;
-    if (a & MISSION_PUBLISH)
-      firas_action_t_publish(lcm, p->ch.action, mission_node_action(node));
-    firas_status_t st = firas_proc_handle(p, lcm, 10, NULL);
-    mission_node_waited(node, st != FIRAS_OK);
-  }
+  return replan_plan((replan_t *)a->replan, now, n, q, goal, &o, out);
 }
 
 int main(int argc, char **argv)
 {
   mission_options_t o = mission_options_default();
-  int no_replan = 0;
+  int no_replan = 0, lockstep = 0;
   const firas_flag_t flags[] = {
       {.name = "wall-timeout", .kind = FIRAS_FLAG_DOUBLE, .out = &o.wall_timeout_s,
        .min = 0, .max = HUGE_VAL, .min_exclusive = 1, .expected = "seconds > 0"},
       {.name = "journal", .kind = FIRAS_FLAG_STRING, .out = &o.journal},
       {.name = "no-replan", .kind = FIRAS_FLAG_SWITCH, .out = &no_replan, .value = 1},
+      {.name = "lockstep", .kind = FIRAS_FLAG_SWITCH, .out = &lockstep, .value = 1},
       {0}};
   const firas_proc_spec_t spec = {
       .program = "firas-decision", .usage = usage, .flags = flags,
@@ -119,39 +78,42 @@ int main(int argc, char **argv)
   firas_status_t st = firas_proc_start(&spec, argc, argv, &p, &sc);
   if (st != FIRAS_OK || p.exit_now)
     return firas_proc_exit_code(st);
-  static app_t a; /* large (the WORLD buffer) */
-  a = (app_t){.sc = &sc, .drops = {.program = "firas-decision", .log = stderr}};
-  if ((st = replan_create(&sc, &a.replan)) != FIRAS_OK) {
+  static mission_app_t a; /* large (the WORLD buffer) */
+  a = (mission_app_t){.sc = &sc, .drops = {.program = "firas-decision", .log = stderr},
+                      .ls = {.on = lockstep, .done = -1, .due = -1}};
+  replan_t *rp = NULL;
+  if ((st = replan_create(&sc, &rp)) != FIRAS_OK) {
     fprintf(stderr, "firas-decision: the global planner: %s\n", firas_strerror(st));
     return firas_proc_exit_code(st);
   }
   lcm_t *lcm = NULL;
   if ((st = firas_proc_lcm(&p, &lcm)) != FIRAS_OK) {
-    replan_destroy(a.replan);
+    replan_destroy(rp);
     return firas_proc_exit_code(st);
   }
   /* The mission's wall clock starts now, as the bus opens. */
   o.start_ns = firas_wall_ns();
+  a.replan = rp;
   o.replan = no_replan ? NULL : replan, o.replan_user = &a;
   st = mission_node_create(&sc, &o, &a.node);
   if (st != FIRAS_OK) {
     fprintf(stderr, "firas-decision: the plan does not fit ACTION messages, or the "
             "journal is not this plan's\n");
     lcm_destroy(lcm);
-    replan_destroy(a.replan);
+    replan_destroy(rp);
     return firas_proc_exit_code(st);
   }
-  lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, on_status, &a);
+  lcm_subscription_t *sub = lcm_subscribe(lcm, p.ch.action_status, mission_bus_on_status, &a);
   (void)world_bus_start(&a.world, lcm, &p.ch, sc.num_objects, &a.drops); /* as lcm_subscribe */
   /* A replan takes a core for seconds: the control loop comes first (best effort). */
   (void)setpriority(PRIO_PROCESS, 0, 19);
   firas_proc_signals(0);
-  run(&p, lcm, a.node, &a);
+  mission_bus_run(&p, lcm, &a);
   int failed = mission_node_failed(a.node);
   world_bus_stop(&a.world);
   lcm_unsubscribe(lcm, sub);
   lcm_destroy(lcm);
   mission_node_destroy(a.node);
-  replan_destroy(a.replan);
+  replan_destroy(rp);
   return failed ? 1 : 0;
 }

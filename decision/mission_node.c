@@ -220,6 +220,7 @@ int mission_node_poll(mission_node_t *nd, int64_t now_ns, int stopping)
     return ask;
   nd->next_pub = now_ns + (nd->s.seen ? REPUBLISH_NS : FIRST_REPUBLISH_NS);
   nd->action.utime = nd->latest_utime;
+  nd->action.answers_tick = -1; /* not an answer: real time */
   return ask | MISSION_PUBLISH;
 }
 
@@ -292,6 +293,13 @@ void mission_node_destroy(mission_node_t *node) { free(node); }
 const firas_action_t *mission_node_action(const mission_node_t *node)
 {
   return &node->action;
+}
+
+const firas_action_t *mission_node_answer(mission_node_t *nd, int64_t tick)
+{
+  nd->action.utime = nd->latest_utime;
+  nd->action.answers_tick = tick;
+  return &nd->action;
 }
 
 const firas_mission_status_t *mission_node_status(const mission_node_t *node)

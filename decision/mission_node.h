@@ -112,6 +112,11 @@ void mission_node_waited(mission_node_t *node, int lcm_failed);
 /* The action in force (arrays in the node's storage). */
 const firas_action_t *mission_node_action(const mission_node_t *node);
 
+/* Lockstep (docs/lockstep.md): the ACTION in force as the answer to the
+ * sync ACTION_STATUS of `tick` (answers_tick = tick; INT64_MAX: the last
+ * word, the mission is over), utime the latest sim time seen. */
+const firas_action_t *mission_node_answer(mission_node_t *node, int64_t tick);
+
 /* The mission's status (arrays in the node's storage); its utime is the
  * latest sim time seen. */
 const firas_mission_status_t *mission_node_status(const mission_node_t *node);
