@@ -37,6 +37,10 @@ target_link_libraries(firas-bench PRIVATE firas_task_control firas_kdl firas_log
 add_executable(firas-soak-report soak_report.c)
 target_link_libraries(firas-soak-report PRIVATE firas_log firas_proc m)
 
+# A log's ARM_STATE stream, bit for bit (tools/repeat_lockstep.sh compares runs).
+add_executable(firas-state-stream state_stream.c)
+target_link_libraries(firas-state-stream PRIVATE firas_log firas_proc)
+
 add_executable(firas-logger firas_logger.c)
 target_link_libraries(firas-logger PRIVATE firas_proc)
 

@@ -11,6 +11,10 @@
 #   RUN_LCM_URL       the logger's --lcm-url (empty: LCM_DEFAULT_URL or LCM's default)
 #   RUN_PLANT_MODE    "--lockstep", or "" for real time (execution gets it
 #                     too: in lockstep a state waits for a task's set-up)
+#   RUN_LEVELS_LOCKSTEP  1 (with RUN_PLANT_MODE --lockstep): every level in
+#                     lockstep too (execution --upper-lockstep, strategic and
+#                     decision --lockstep: docs/lockstep.md), for runs with
+#                     all of them; empty: the upper levels on wall time
 #   RUN_WATCHDOG_MS   the plant's --watchdog-ms (empty: the scenario's)
 #   RUN_END_AFTER     the plant's --end-after S (empty: none): it exits S s
 #                     of sim time after the mission's end, so a run's length
@@ -47,9 +51,9 @@ RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   6    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     5    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
   'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_END_AFTER:+--end-after "$RUN_END_AFTER"} ${RUN_RT_ARGS-}'
-  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-}'
-  'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_STRATEGIC_ARGS-}'
-  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_DECISION_ARGS-}'
+  'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} ${RUN_LEVELS_LOCKSTEP:+--upper-lockstep} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-}'
+  'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_LEVELS_LOCKSTEP:+--lockstep} ${RUN_STRATEGIC_ARGS-}'
+  'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_LEVELS_LOCKSTEP:+--lockstep} ${RUN_DECISION_ARGS-}'
 )
 
 declare -gA RUN_PID=()    # name -> pid of the running process ("" once stopped)

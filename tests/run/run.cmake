@@ -174,3 +174,13 @@ foreach(case "lockstep;10;reach" "realtime;10;reach" "realtime;30;safe")
             ${CMAKE_SOURCE_DIR}/scenarios/obstacle.json ${mode} ${percent} ${expect})
   set_tests_properties(run.loss_${mode}_${percent} PROPERTIES TIMEOUT 240)
 endforeach()
+
+# Lockstep through every level (docs/lockstep.md): two runs of the
+# multi-level mission, the first with every core busy, the second quiet:
+# the whole ARM_STATE stream identical, bit for bit, the stop tick
+# included (tools/repeat_lockstep.sh; alone: it loads the machine).
+add_test(NAME run.repeat_lockstep
+  COMMAND ${FIRAS_NETNS} env FIRAS_BUILD_DIR=${CMAKE_BINARY_DIR} FIRAS_REPEAT_LOAD=odd
+          ${CMAKE_SOURCE_DIR}/tools/repeat_lockstep.sh ${CMAKE_SOURCE_DIR}/firas
+          ${CMAKE_BINARY_DIR}/bin 2 ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
+set_tests_properties(run.repeat_lockstep PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
