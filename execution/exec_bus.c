@@ -9,7 +9,7 @@
 #include "firas/guard.h"
 
 #define PROG "firas-execution"
-#define SYNC_RESEND_NS 20000000LL /* as the lockstep plant re-offers its state */
+#define SYNC_RESEND_NS 5000000LL /* a round trip takes well under 1 ms */
 #define SYNC_SAY_NS 1000000000LL  /* a line per second while strategic is late */
 
 

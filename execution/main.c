@@ -34,7 +34,7 @@ static const char usage[] =
     "                     run passes both): the status of every tick that is a\n"
     "                     multiple of --status-every is a sync status; the state\n"
     "                     a period later waits for strategic's answer to it (the\n"
-    "                     status sent again every 20 ms while it is late), and a\n"
+    "                     status sent again every 5 ms while it is late), and a\n"
     "                     task starts exactly a period after the status it\n"
     "                     answers (docs/lockstep.md)\n"
     "  --world-ahead S    WORLD extrapolated to each state by at most S s (0.05)\n"

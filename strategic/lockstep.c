@@ -7,7 +7,7 @@
 #include "firas/guard.h"
 
 #define PROG "firas-strategic"
-#define RESEND_NS 20000000LL /* as the lockstep plant re-offers its state */
+#define RESEND_NS 5000000LL /* a round trip takes well under 1 ms */
 #define SAY_NS 1000000000LL  /* a line per second while decision is late */
 
 void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,

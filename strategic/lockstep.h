@@ -44,7 +44,7 @@ void strat_lockstep_on_status(strat_lockstep_t *ls, const void *data, int len,
                               const firas_exec_status_t *m);
 
 /* After each wait for traffic: the kept status stepped if decision's
- * answer came, else our status again every 20 ms of wall time. */
+ * answer came, else our status again every 5 ms of wall time. */
 void strat_lockstep_poll(strat_lockstep_t *ls);
 
 #endif

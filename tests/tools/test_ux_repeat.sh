@@ -2,11 +2,10 @@
 # A lockstep run's length is the scenario's, not the wall clock's: two
 # `./firas run`s of SCENARIO log the same states up to TAIL_TICKS after the
 # mission's end, with the same joint positions there bit for bit, and the
-# plant (--end-after) stops there, judged from the logs (log_digest). The
-# plant learns the end from MISSION_STATUS, over the wall clock: on a
-# loaded machine it can hear it after that tick and stop at once, later
-# (said, not failed, for one of the two runs: the states up to the tick are
-# still compared). Inside
+# plant (--end-after) stops there, judged from the logs (log_digest). In
+# lockstep through every level (docs/lockstep.md) the plant cannot run past
+# the mission's end before it hears it, so both runs stop on that tick
+# (tests/run run.repeat_lockstep compares whole streams). Inside
 # tools/netns.sh.
 # usage: test_ux_repeat.sh BUILD SCENARIO TAIL_TICKS
 build=$1 scenario=$2 tail_ticks=$3
@@ -30,13 +29,9 @@ read -r _ states _ end _ q0 _ <"$out/digest1.txt"
 [ "$end" -ge 0 ] || fail "no mission end in the log"
 [ "$q0" != none ] || fail "no state at tick $((end + tail_ticks)), $tail_ticks after the mission's end ($end)"
 [ "$states" = $((end + tail_ticks + 1)) ] || fail "$states states for ticks 0..$((end + tail_ticks))"
-on_time=0
 for i in 1 2; do
   last=$(sed -n 's/^last_tick //p' "$out/digest$i.txt")
-  [ "$last" -ge $((end + tail_ticks)) ] || fail "run $i stopped at tick $last, before $((end + tail_ticks))"
-  if [ "$last" = $((end + tail_ticks)) ]; then on_time=$((on_time + 1))
-  else echo "note: run $i's plant heard the mission's end late and stopped at tick $last"; fi
+  [ "$last" = $((end + tail_ticks)) ] ||
+    fail "run $i stopped at tick $last, not $tail_ticks after the mission's end ($end)"
 done
-# one late stop is the load's; two, the plant's stop rule
-[ "$on_time" -ge 1 ] || fail "neither run stopped $tail_ticks ticks after the mission's end ($end)"
 echo "ok"
