@@ -53,4 +53,4 @@ target_link_libraries(firas-certify PRIVATE firas_planner firas_proc PkgConfig::
 
 # The tools a user runs, installed beside the levels (cmake --install).
 install(TARGETS firas-summary firas-world-latency firas-scenario-check firas-progress
-  firas-bench firas-logger firas-certify firas-soak-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  firas-bench firas-logger firas-certify firas-soak-report firas-state-stream RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
