@@ -126,7 +126,9 @@ double rect_sd2(double A, double B, double r, double z, double g[2])
 {
   double qr = r - A, qz = std::fabs(z) - B;
   double orr = std::max(qr, 0.0), oz = std::max(qz, 0.0);
-  double out = std::hypot(orr, oz);
+  // hypot(a, 0) is a exactly: beside the rim one of the two is 0 and the
+  // libm call (the tick's costliest step here) is skipped, bit for bit
+  double out = oz == 0.0 ? orr : orr == 0.0 ? oz : std::hypot(orr, oz);
   if (out > 0) {
     g[0] = orr / out;
     g[1] = sgn(z) * oz / out;
@@ -165,25 +167,22 @@ double cone_sd2(double R, double h, double r, double z, double g[2])
   bool base = db <= ds;
   double d = base ? db : ds;
   double cr = base ? br : sr, cz = base ? bz : sz;
-  // the outward normal of the closest segment, for points on the surface
-  double L = std::hypot(2 * h, R);
-  double nr = base ? 0.0 : 2 * h / L, nz = base ? -1.0 : R / L;
   if (d > 1e-300) {
     double s = inside ? -1.0 : 1.0;
     g[0] = s * (r - cr) / d;
     g[1] = s * (z - cz) / d;
     // at the rim, exactly on the surface seen from outside (r - cr) may be 0
-  } else {
-    g[0] = nr;
-    g[1] = nz;
+  } else { // the outward normal of the closest segment, on the surface
+    double L = std::hypot(2 * h, R);
+    g[0] = base ? 0.0 : 2 * h / L;
+    g[1] = base ? -1.0 : R / L;
   }
   return inside ? -d : d;
 }
 
-// Lifts a meridian gradient (d/dr, d/dz) to 3-D.
-Vec3 lift2(const Vec3 &x, const double g[2])
+// Lifts a meridian gradient (d/dr, d/dz) at x to 3-D; r = hypot(x0, x1).
+Vec3 lift2(const Vec3 &x, double r, const double g[2])
 {
-  double r = std::hypot(x[0], x[1]);
   if (r > 0) return Vec3(g[0] * x[0] / r, g[0] * x[1] / r, g[1]);
   return Vec3(g[0], 0, g[1]);
 }
@@ -215,7 +214,7 @@ double sd_local(const firas_primitive_t *p, const Vec3 &x, Vec3 *grad)
     double r = std::hypot(x[0], x[1]);
     d = p->type == FIRAS_PRIM_CYLINDER ? rect_sd2(sz[0], sz[1], r, x[2], g2)
                                        : cone_sd2(sz[0], sz[1], r, x[2], g2);
-    gl = lift2(x, g2);
+    gl = lift2(x, r, g2);
     break;
   }
   case FIRAS_PRIM_SPHERE: {

@@ -264,6 +264,101 @@ END_TEST
 
 /* An ellipsoid / superquadric with equal axes and exponents 2 is a sphere:
  * the iterative distance must equal |x| - r. */
+/* The cylinder's and the cone's closed forms as they were before the tick's
+ * hypot calls were cut (model/world_distance.cpp: rect_sd2, cone_sd2,
+ * lift2), every hypot taken: the reference the shipped ones must equal bit
+ * for bit (the control law's forces are identical, not close). */
+static double ref_sgn(double v) { return v < 0 ? -1.0 : 1.0; }
+
+static double ref_rect(double A, double B, double r, double z, double g[2])
+{
+  double qr = r - A, qz = fabs(z) - B, orr = fmax(qr, 0.0), oz = fmax(qz, 0.0);
+  double out = hypot(orr, oz);
+  if (out > 0) {
+    g[0] = orr / out;
+    g[1] = ref_sgn(z) * oz / out;
+    return out;
+  }
+  g[0] = qr >= qz ? 1 : 0;
+  g[1] = qr >= qz ? 0 : ref_sgn(z);
+  return qr >= qz ? qr : qz;
+}
+
+static void ref_seg(double ar, double az, double br, double bz, double pr, double pz,
+                    double *cr, double *cz)
+{
+  double dr = br - ar, dz = bz - az;
+  double t = ((pr - ar) * dr + (pz - az) * dz) / (dr * dr + dz * dz);
+  t = fmin(1.0, fmax(0.0, t));
+  *cr = ar + t * dr;
+  *cz = az + t * dz;
+}
+
+static double ref_cone(double R, double h, double r, double z, double g[2])
+{
+  double br, bz, sr, sz;
+  ref_seg(0, -h, R, -h, r, z, &br, &bz);
+  ref_seg(R, -h, 0, h, r, z, &sr, &sz);
+  double db = hypot(r - br, z - bz), ds = hypot(r - sr, z - sz);
+  int inside = z >= -h && r * 2 * h + R * z <= R * h, base = db <= ds;
+  double d = base ? db : ds, cr = base ? br : sr, cz = base ? bz : sz;
+  double L = hypot(2 * h, R);
+  double s = inside ? -1.0 : 1.0;
+  g[0] = d > 1e-300 ? s * (r - cr) / d : base ? 0.0 : 2 * h / L;
+  g[1] = d > 1e-300 ? s * (z - cz) / d : base ? -1.0 : R / L;
+  return inside ? -d : d;
+}
+
+/* Point k of the walk for shape (A, h): uniform near the shape, then on
+ * the axis, beside the side, above the caps, on the surface and the rim. */
+static void meridian_point(int k, double A, double h, double x[3])
+{
+  const double a = 2 * M_PI * drand48();
+  double r = 2.5 * A * drand48(), z = 2.5 * h * (2 * drand48() - 1);
+  switch (k % 6) {
+  case 1: r = 0; z = k % 12 == 1 ? h : z; break; /* the axis, the apex */
+  case 2: r = A * (1 + drand48()); z = h * (2 * drand48() - 1); break;
+  case 3: r = A * drand48(); z = (drand48() < 0.5 ? -1 : 1) * h * (1 + drand48()); break;
+  case 4: r = A; break;
+  case 5: r = A; z = drand48() < 0.5 ? -h : h; break;
+  }
+  x[0] = r * cos(a);
+  x[1] = r * sin(a);
+  x[2] = z;
+}
+
+START_TEST(meridian_distances_bit_for_bit)
+{
+  for (int shape = 0; shape < 4; shape++) { /* cylinders, cones; both slender and squat */
+    firas_prim_spec_t s;
+    memset(&s, 0, sizeof s); /* at the origin, unrotated: local = world, bit for bit */
+    s.type = shape < 2 ? FIRAS_PRIM_CYLINDER : FIRAS_PRIM_CONE;
+    s.size[0] = shape % 2 ? 0.4 : 0.06;
+    s.size[1] = shape % 2 ? 0.05 : 0.3;
+    ck_assert_int_eq(firas_primitive_init(&s, &P), FIRAS_OK);
+    srand48(123 + shape);
+    for (int k = 0; k < 60000; k++) {
+      double x[3], g[3], g2[2], gr[3];
+      meridian_point(k, s.size[0], s.size[1], x);
+      const double r = hypot(x[0], x[1]);
+      double dr = shape < 2 ? ref_rect(s.size[0], s.size[1], r, x[2], g2)
+                            : ref_cone(s.size[0], s.size[1], r, x[2], g2);
+      gr[0] = r > 0 ? g2[0] * x[0] / r : g2[0];
+      gr[1] = r > 0 ? g2[0] * x[1] / r : 0;
+      gr[2] = g2[1];
+      const double d = firas_primitive_distance(&P, x, g);
+      /* == is bit for bit but for a zero's sign, which the frame's rotation
+       * (to_world_dir, with 0 * terms) sets the same way before and after */
+      ck_assert_msg(memcmp(&d, &dr, sizeof d) == 0 && g[0] == gr[0] && g[1] == gr[1] &&
+                        g[2] == gr[2],
+                    "%s at (%.17g %.17g %.17g): %.17g (%.17g %.17g %.17g), before "
+                    "%.17g (%.17g %.17g %.17g)", shape < 2 ? "cylinder" : "cone", x[0], x[1],
+                    x[2], d, g[0], g[1], g[2], dr, gr[0], gr[1], gr[2]);
+    }
+  }
+}
+END_TEST
+
 START_TEST(iterative_distance_on_spheres)
 {
   for (int t = 0; t < 2; t++) {
@@ -984,7 +1079,8 @@ const firas_tcase_t firas_tcases[] = {
     {"distance", "core", 600, NULL, NULL,
      {FIRAS_TEST_LOOP(distance_gradient_matches_finite_differences, 0, NSHAPES), FIRAS_TEST_LOOP(capsule_clearance_matches_brute_force, 0, NSHAPES)}},
     {"distance_exact", "core", 600, NULL, NULL,
-     {FIRAS_TEST(distance_known_points), FIRAS_TEST(iterative_distance_on_spheres)}},
+     {FIRAS_TEST(distance_known_points), FIRAS_TEST(iterative_distance_on_spheres),
+      FIRAS_TEST(meridian_distances_bit_for_bit)}},
     {"influence", "core", 600, NULL, NULL,
      {FIRAS_TEST_LOOP(f0_covers_the_influence_distance, 0, NSHAPES), FIRAS_TEST_LOOP(void_envelope_and_f0, 0, NSHAPES)}},
     {"mesh", "core", 600, NULL, NULL, {FIRAS_TEST_LOOP(primitive_mesh_on_surface_closed_outward, 0, NSHAPES)}},
