@@ -326,7 +326,8 @@ void closest_first(firas_control_t *c, const firas_field_t *f, FieldInfo *fi)
     int best = 0;
     double blb = INFINITY;
     for (int k = 0; k < f->num_psps; k++) {
-      const double lb = object_lb(c, i, c->pk[k]) - f->psps[k].radius;
+      c->lb[i][k] = object_lb(c, i, c->pk[k]);
+      const double lb = c->lb[i][k] - f->psps[k].radius;
       if (lb < blb) {
         blb = lb;
         best = k;
@@ -416,7 +417,7 @@ double psp_clearance(firas_control_t *c, int i, const Psp &ps, FieldInfo *fi,
   if (ps.k == c->first_k[i]) {
     clear = c->first_d[i] - ps.rad;
     std::memcpy(gd, c->first_g[i], 3 * sizeof(double));
-  } else if (object_lb(c, i, ps.pw) - ps.rad < std::max(fi->clearance[i], ob->influence)) {
+  } else if (c->lb[i][ps.k] - ps.rad < std::max(fi->clearance[i], ob->influence)) {
     clear = obj_distance(c, ps.k, i, ps.pw, gd) - ps.rad;
     if (clear < fi->clearance[i]) {
       fi->clearance[i] = clear;

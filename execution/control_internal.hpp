@@ -85,6 +85,9 @@ struct firas_control {
   double pk[FIRAS_MAX_PSPS][3];
   int first_k[FIRAS_MAX_OBJECTS];
   double first_d[FIRAS_MAX_OBJECTS], first_g[FIRAS_MAX_OBJECTS][3];
+  // Per object and PSP, this tick: the lower bound of the object's
+  // distance at the PSP's centre (object_lb), taken once by closest_first.
+  double lb[FIRAS_MAX_OBJECTS][FIRAS_MAX_PSPS];
   // Per void of the object being evaluated: level and gradient at p.
   double void_g[FIRAS_MAX_OBJECT_PRIMS];
   Vec3 void_grad[FIRAS_MAX_OBJECT_PRIMS];
