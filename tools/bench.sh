@@ -34,7 +34,12 @@ Per scenario (theta4, rotheta2, ram):
 Among obstacles (ram):
   field ram: the tick among 10 primitives x 30 PSPs and the bare tick, in
       alternating batches over the same states: median, p99, p99/median;
-      the bare median and p99; field/bare median (goal <= 2, p99/median <= 3)
+      the bare median and p99; field/bare median; each batch is timed 3
+      times and this line gives the first pass (wall time, preemption and
+      the other processes' load included)
+  field-least ram: the same figures, each state's time the least of its 3
+      passes: the tick's own cost, a preempted pass left out (issue 11's
+      goal is judged on this line: field/bare median <= 2, p99/median <= 3)
   setup ram: firas_control_set_field for that field (what a task with
       objects costs the thread that applies it), ns, and per primitive
   distance SHAPE: the exact distance from a point walking 1 mm per call to

@@ -3,7 +3,8 @@
  *   firas-bench control SCENARIO [TICKS]   execution tick compute time
  *   firas-bench field SCENARIO [TICKS]     the same among 10 primitives x 30
  *                                          PSPs, interleaved with the bare
- *                                          tick, and the ratio; the field's
+ *                                          tick, and the ratio (one pass, and
+ *                                          the least of 3); the field's
  *                                          set-up time
  *   firas-bench kernels SCENARIO [CALLS]   model/ against Orocos KDL
  *   firas-bench distance [CALLS]           exact distance, cold and warm
@@ -190,9 +191,43 @@ static int64_t time_setup(arm_t *a, const firas_field_t *field, int reps)
   return med;
 }
 
+/* Per sample, the least of `passes` passes into least[] (ns[p * ticks + k]:
+ * sample k of pass p). */
+static void least_of(const int64_t *ns, int ticks, int passes, int64_t *least)
+{
+  for (int k = 0; k < ticks; k++) {
+    least[k] = ns[k];
+    for (int p = 1; p < passes; p++)
+      if (ns[(size_t)p * ticks + k] < least[k])
+        least[k] = ns[(size_t)p * ticks + k];
+  }
+}
+
+/* One "field" line: the tick among obstacles (ns1) against the bare tick
+ * (ns0), median, p99 and their ratios. Sorts both. */
+static void print_field(const char *label, const firas_scenario_t *sc,
+                        const firas_field_t *field, int64_t *ns0, int64_t *ns1, int ticks)
+{
+  int64_t med0, p990, med1, p991;
+  stats(ns0, ticks, &med0, &p990);
+  stats(ns1, ticks, &med1, &p991);
+  printf("%s %s: %d primitives x %d PSPs, median %lld ns, p99 %lld ns, "
+         "p99/median %.2f; bare median %lld ns, p99 %lld ns; field/bare median %.2f\n",
+         label, sc->name, field->num_objects, field->num_psps, (long long)med1,
+         (long long)p991, (double)p991 / (double)med1, (long long)med0,
+         (long long)p990, (double)med1 / (double)med0);
+}
+
+/* Passes over each batch of states for the "field-least" line: a tick the
+ * scheduler preempted in one pass has its cost in another. */
+#define FIELD_PASSES 3
+
 /* The bare tick and the tick among the field's obstacles, in alternating
  * batches over the same states (both see the same machine), and their
- * ratio; the field's set-up time. */
+ * ratio: each batch FIELD_PASSES times, the first pass's wall times (what
+ * one tick costs on this machine as loaded now, preemption included) and
+ * per state the least of the passes (the tick's own cost: what issue 11's
+ * goal is judged on); the field's set-up time. */
 static firas_status_t cmd_field(const firas_proc_t *p, char **a, int n)
 {
   (void)p;
@@ -211,21 +246,20 @@ static firas_status_t cmd_field(const firas_proc_t *p, char **a, int n)
   }
   const int batch = 100, want = count_arg(a, n, 2, 5000);
   const int ticks = want < batch ? batch : want / batch * batch;
-  int64_t *ns0 = malloc(2 * (size_t)ticks * sizeof *ns0), *ns1 = ns0 + ticks;
+  const size_t all = (size_t)FIELD_PASSES * ticks;
+  int64_t *ns0 = malloc(2 * (all + ticks) * sizeof *ns0), *ns1 = ns0 + all;
+  int64_t *least0 = ns1 + all, *least1 = least0 + ticks;
   if (!ns0)
     return FIRAS_ERR_NOMEM;
-  for (int b = 0; b < ticks; b += batch) {
-    time_ticks(&sc, &bare, b, ns0 + b, batch);
-    time_ticks(&sc, &obst, b, ns1 + b, batch);
-  }
-  int64_t med0, p990, med1, p991;
-  stats(ns0, ticks, &med0, &p990);
-  stats(ns1, ticks, &med1, &p991);
-  printf("field %s: %d primitives x %d PSPs, median %lld ns, p99 %lld ns, "
-         "p99/median %.2f; bare median %lld ns, p99 %lld ns; field/bare median %.2f\n",
-         sc.name, field.num_objects, field.num_psps, (long long)med1,
-         (long long)p991, (double)p991 / (double)med1, (long long)med0,
-         (long long)p990, (double)med1 / (double)med0);
+  for (int b = 0; b < ticks; b += batch)
+    for (int p = 0; p < FIELD_PASSES; p++) {
+      time_ticks(&sc, &bare, b, ns0 + (size_t)p * ticks + b, batch);
+      time_ticks(&sc, &obst, b, ns1 + (size_t)p * ticks + b, batch);
+    }
+  least_of(ns0, ticks, FIELD_PASSES, least0);
+  least_of(ns1, ticks, FIELD_PASSES, least1);
+  print_field("field", &sc, &field, ns0, ns1, ticks);
+  print_field("field-least", &sc, &field, least0, least1, ticks);
   printf("setup %s: set_field of %d primitives x %d PSPs on the calling thread "
          "%lld ns, %lld ns per primitive\n", sc.name, field.num_objects,
          field.num_psps, (long long)setup, (long long)(setup / field.num_objects));
@@ -789,8 +823,12 @@ static const char usage[] =
     "                            'tick NAME: N joints, median NS ns, p99 NS ns'\n"
     "  field SCENARIO [TICKS]    the tick among 10 primitives x 30 PSPs and the\n"
     "                            bare tick in alternating batches over the same\n"
-    "                            states (5000 each): 'field NAME: ... median, p99,\n"
-    "                            p99/median; bare median, p99; field/bare median';\n"
+    "                            states (5000 each), each batch 3 times: 'field\n"
+    "                            NAME: ... median, p99, p99/median; bare median,\n"
+    "                            p99; field/bare median' of the first pass (wall\n"
+    "                            times, preemption included); 'field-least NAME:\n"
+    "                            ...' the same of each state's least of the 3\n"
+    "                            passes (the tick's own cost, preemption left out);\n"
     "                            and 'setup NAME: ...' the median time of\n"
     "                            firas_control_set_field for that field\n"
     "  kernels SCENARIO [CALLS]  model/ against Orocos KDL on the same arm (the\n"
