@@ -40,6 +40,13 @@ Among obstacles (ram):
   field-least ram: the same figures, each state's time the least of its 3
       passes: the tick's own cost, a preempted pass left out (issue 11's
       goal is judged on this line: field/bare median <= 2, p99/median <= 3)
+  field-random ram, field-random-least ram: the same two lines among 10
+      random primitives of the six types (box, cylinder, cone, sphere,
+      ellipsoid, superquadric; 3-15 cm, random orientations, 0.3-1 m from
+      the base: a user's clutter within reach) with the shipped clutter
+      scenario's influence, 0.1 m; the same seed every run. The line above
+      keeps its fixed ring of five types with a 0.6 m influence (most PSPs
+      inside most objects' influence), for comparison with earlier runs
   setup ram: firas_control_set_field for that field (what a task with
       objects costs the thread that applies it), ns, and per primitive
   distance SHAPE: the exact distance from a point walking 1 mm per call to

@@ -174,6 +174,41 @@ static void bench_field(const firas_scenario_t *sc, firas_field_t *f)
     f->num_psps = 30;
 }
 
+/* The field of the "field-random" lines: ten primitives of random type
+ * (box, cylinder, cone, sphere, ellipsoid, superquadric), size 3-15 cm,
+ * pose and orientation, 0.3-1 m from the arm's base (a user's clutter
+ * within its reach), the influence of the shipped clutter scenario, and
+ * the same PSPs as bench_field's. Seeded: the same scene every run. */
+static void random_field(const firas_scenario_t *sc, firas_field_t *f)
+{
+  firas_field_from_scenario(sc, f);
+  f->num_objects = 10;
+  srand48(2026);
+  for (int i = 0; i < 10; i++) {
+    firas_object_spec_t *o = &f->objects[i];
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "r%d", i);
+    o->num_primitives = 1;
+    firas_prim_spec_t *p = &o->primitives[0];
+    p->type = (firas_prim_type_t)(lrand48() % 6);
+    const double a = 2 * 3.14159265358979 * drand48(), r = 0.3 + 0.7 * drand48();
+    p->pose.xyz[0] = r * cos(a);
+    p->pose.xyz[1] = r * sin(a);
+    p->pose.xyz[2] = 0.8 * drand48();
+    for (int k = 0; k < 3; k++) {
+      p->pose.rpy[k] = 3.14159265358979 * (2 * drand48() - 1);
+      p->size[k] = 0.03 + 0.12 * drand48();
+      p->exponents[k] = 2 + 6 * drand48(); /* read for superquadrics only */
+    }
+    if (p->type == FIRAS_PRIM_SPHERE)
+      p->size[1] = p->size[2] = p->size[0];
+    o->eta = 0.002;     /* bench_field's */
+    o->influence = 0.1; /* scenarios/clutter.json's (ram.json has no objects) */
+  }
+  if (f->num_psps > 30)
+    f->num_psps = 30;
+}
+
 /* Times firas_control_set_field(field) (the set-up a task with objects
  * costs the thread that applies it): the median of `reps` calls, ns. */
 static int64_t time_setup(arm_t *a, const firas_field_t *field, int reps)
@@ -222,6 +257,45 @@ static void print_field(const char *label, const firas_scenario_t *sc,
  * scheduler preempted in one pass has its cost in another. */
 #define FIELD_PASSES 3
 
+/* The lines `label` and `label`-least for `field` (see cmd_field). */
+static firas_status_t field_lines(const char *label, const firas_scenario_t *sc,
+                                  const firas_field_t *field, int ticks)
+{
+  arm_t bare, obst;
+  firas_status_t st = arm_create(sc, &bare);
+  if (st != FIRAS_OK || (st = arm_create(sc, &obst)) != FIRAS_OK)
+    return st;
+  char why[FIRAS_ERR_LEN] = "";
+  if (firas_field_check(field, sc->num_joints, why, sizeof why) != FIRAS_OK ||
+      firas_control_set_field(obst.ctl, field) != FIRAS_OK) {
+    fprintf(stderr, "firas-bench: the %s benchmark field was refused: %s\n", label, why);
+    arm_destroy(&bare);
+    arm_destroy(&obst);
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  const int batch = 100;
+  const size_t all = (size_t)FIELD_PASSES * ticks;
+  int64_t *ns0 = malloc(2 * (all + ticks) * sizeof *ns0), *ns1 = ns0 + all;
+  int64_t *least0 = ns1 + all, *least1 = least0 + ticks;
+  if (!ns0)
+    return FIRAS_ERR_NOMEM;
+  for (int b = 0; b < ticks; b += batch)
+    for (int p = 0; p < FIELD_PASSES; p++) {
+      time_ticks(sc, &bare, b, ns0 + (size_t)p * ticks + b, batch);
+      time_ticks(sc, &obst, b, ns1 + (size_t)p * ticks + b, batch);
+    }
+  least_of(ns0, ticks, FIELD_PASSES, least0);
+  least_of(ns1, ticks, FIELD_PASSES, least1);
+  char least[64];
+  snprintf(least, sizeof least, "%s-least", label);
+  print_field(label, sc, field, ns0, ns1, ticks);
+  print_field(least, sc, field, least0, least1, ticks);
+  free(ns0);
+  arm_destroy(&bare);
+  arm_destroy(&obst);
+  return FIRAS_OK;
+}
+
 /* The bare tick and the tick among the field's obstacles, in alternating
  * batches over the same states (both see the same machine), and their
  * ratio: each batch FIELD_PASSES times, the first pass's wall times (what
@@ -232,40 +306,27 @@ static firas_status_t cmd_field(const firas_proc_t *p, char **a, int n)
 {
   (void)p;
   static firas_scenario_t sc;
-  static firas_field_t field;
-  arm_t bare, obst;
+  static firas_field_t field, scattered;
+  arm_t obst;
   firas_status_t st = load(a[1], &sc);
-  if (st != FIRAS_OK || (st = arm_create(&sc, &bare)) != FIRAS_OK ||
-      (st = arm_create(&sc, &obst)) != FIRAS_OK)
+  if (st != FIRAS_OK || (st = arm_create(&sc, &obst)) != FIRAS_OK)
     return st;
   bench_field(&sc, &field);
   int64_t setup = time_setup(&obst, &field, 9);
+  arm_destroy(&obst);
   if (setup < 0) {
     fprintf(stderr, "firas-bench: the benchmark field was refused\n");
     return FIRAS_ERR_INVALID_ARG;
   }
   const int batch = 100, want = count_arg(a, n, 2, 5000);
   const int ticks = want < batch ? batch : want / batch * batch;
-  const size_t all = (size_t)FIELD_PASSES * ticks;
-  int64_t *ns0 = malloc(2 * (all + ticks) * sizeof *ns0), *ns1 = ns0 + all;
-  int64_t *least0 = ns1 + all, *least1 = least0 + ticks;
-  if (!ns0)
-    return FIRAS_ERR_NOMEM;
-  for (int b = 0; b < ticks; b += batch)
-    for (int p = 0; p < FIELD_PASSES; p++) {
-      time_ticks(&sc, &bare, b, ns0 + (size_t)p * ticks + b, batch);
-      time_ticks(&sc, &obst, b, ns1 + (size_t)p * ticks + b, batch);
-    }
-  least_of(ns0, ticks, FIELD_PASSES, least0);
-  least_of(ns1, ticks, FIELD_PASSES, least1);
-  print_field("field", &sc, &field, ns0, ns1, ticks);
-  print_field("field-least", &sc, &field, least0, least1, ticks);
+  random_field(&sc, &scattered);
+  if ((st = field_lines("field", &sc, &field, ticks)) != FIRAS_OK ||
+      (st = field_lines("field-random", &sc, &scattered, ticks)) != FIRAS_OK)
+    return st;
   printf("setup %s: set_field of %d primitives x %d PSPs on the calling thread "
          "%lld ns, %lld ns per primitive\n", sc.name, field.num_objects,
          field.num_psps, (long long)setup, (long long)(setup / field.num_objects));
-  free(ns0);
-  arm_destroy(&bare);
-  arm_destroy(&obst);
   return FIRAS_OK;
 }
 
@@ -829,6 +890,10 @@ static const char usage[] =
     "                            times, preemption included); 'field-least NAME:\n"
     "                            ...' the same of each state's least of the 3\n"
     "                            passes (the tick's own cost, preemption left out);\n"
+    "                            'field-random NAME: ...' and 'field-random-least\n"
+    "                            NAME: ...' the same among 10 random primitives\n"
+    "                            of the 6 types (3-15 cm, 0.3-1 m from the base,\n"
+    "                            influence 0.1 m);\n"
     "                            and 'setup NAME: ...' the median time of\n"
     "                            firas_control_set_field for that field\n"
     "  kernels SCENARIO [CALLS]  model/ against Orocos KDL on the same arm (the\n"

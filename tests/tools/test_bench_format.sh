@@ -18,7 +18,7 @@ for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
   for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" \
-      "field ram:" "field-least ram:" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
+      "field ram:" "field-least ram:" "field-random ram" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
   done
@@ -51,6 +51,9 @@ for s in theta4 rotheta2 ram; do
 done
 expect "field ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
 expect "field-least ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
+for line in field-random field-random-least; do
+  expect "$line ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
+done
 expect "setup ram: set_field of 10 primitives x 30 PSPs on the calling thread $N ns, $N ns per primitive"
 for shape in ellipsoid superquadric; do
   expect "distance $shape: cold median $N ns, p99 $N ns; warm median $N ns, p99 $N ns; warm started $R"
