@@ -24,6 +24,7 @@ Exit status: 0 mission (--goal: action) done, 1 failed (or held, or
 locked), 2 bad usage, 3 no outcome heard within --wait seconds of wall time.
 """
 import argparse
+import secrets
 import json
 import select
 import sys
@@ -47,12 +48,16 @@ ACTION_ENDED = {action_status_t.STATE_DONE, action_status_t.STATE_LOCKED,
                 action_status_t.STATE_FAILED}
 
 
-def move_action(action_id, goal, tolerance, utime):
+def move_action(action_id, instance_id, run_id, goal, tolerance, utime):
     """A MOVE action (lcmtypes/action_t.lcm): every field the strategic
     level checks (lcmtypes/action.c) set, the rest zero: no path, no
-    attitude, no via-points."""
+    attitude, no via-points. instance_id: this sender's own random id (the
+    strategic level takes ACTIONs from one sender: the first, docs/
+    architecture.md); run_id: the plant's run (0: none heard yet)."""
     a = action_t()
     a.utime, a.action_id, a.op = utime, action_id, action_t.OP_MOVE
+    a.instance_id, a.run_id = instance_id, run_id
+    a.answers_tick = -1  # not a lockstep answer
     a.goal = list(goal)
     a.tolerance, a.rest_speed, a.timeout_s = tolerance, 0.01, 10.0
     a.attitude = action_t.ATTITUDE_NONE
@@ -73,6 +78,7 @@ class Follower:
         self.mission = None  # the latest mission_status_t
         self.action = None   # the latest action_status_t about our ACTION
         self.action_id = None
+        self.instance_id = secrets.randbits(63) or 1  # never 0
         self.next_line_s = 0.0
 
     def on_state(self, channel, data):
@@ -90,7 +96,8 @@ class Follower:
 
     def on_action_status(self, channel, data):
         a = action_status_t.decode(data)
-        if a.action_id == self.action_id:
+        # ours: the action we sent, by a strategic level that takes our ACTIONs
+        if a.action_id == self.action_id and a.action_holder_id == self.instance_id:
             self.action = a
 
     def state(self):
@@ -169,14 +176,14 @@ def main(argv=None):
     print(f"drive_run: listening on {a.prefix or '(no prefix)'}ARM_STATE, "
           f"EXEC_STATUS, MISSION_STATUS, ACTION_STATUS", file=sys.stderr, flush=True)
     if a.goal:
-        # > 0 and above any earlier sender's (a lower id is dropped)
-        f.action_id = int(time.time() * 1000)
+        f.action_id = 1  # > 0, increasing per sender (instance_id)
     end = time.monotonic() + a.wait
     next_send = 0.0
     while not f.ended() and time.monotonic() < end:
         if a.goal and time.monotonic() >= next_send:
             s = f.state()
-            msg = move_action(f.action_id, a.goal, a.tolerance, s.utime if s else 0)
+            msg = move_action(f.action_id, f.instance_id, s.run_id if s else 0, a.goal,
+                              a.tolerance, s.utime if s else 0)
             bus.publish(a.prefix + "ACTION", msg.encode())
             next_send = time.monotonic() + 0.25
         # handle everything waiting, then print at most one line

@@ -165,9 +165,10 @@ def kinematics_error(run):
     reported for that tick (nan: no status)."""
     index = {int(k): i for i, k in enumerate(run.tick)}
     worst = float("nan")
-    for k, tool in zip(run.st_tick[::10], run.tool_status[::10]):
+    idle = exec_status_t.IDLE  # no task held yet: no tool point reported
+    for k, tool, state in zip(run.st_tick[::10], run.tool_status[::10], run.state[::10]):
         i = index.get(int(k))
-        if i is None:
+        if i is None or state == idle:
             continue
         e = float(np.linalg.norm(run.tool[i] - tool))
         worst = e if not worst >= e else worst
