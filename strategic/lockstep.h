@@ -36,8 +36,8 @@ void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,
                          lcm_t *lcm, const firas_channels_t *ch,
                          const firas_mac_key_t *key);
 
-/* An ACTION decoded (before strategic_on_action): its answers_tick counted
- * (INT64_MAX: decision's last word). */
+/* An ACTION strategic_on_action took (of the decision holding us): its
+ * answers_tick counted (INT64_MAX: decision's last word). */
 void strat_lockstep_on_action(strat_lockstep_t *ls, const firas_action_t *m);
 
 /* An EXEC_STATUS decoded (`data`, `len` its bytes): a sync status newer

@@ -119,17 +119,17 @@ void strategic_set_holder_silence(strategic_node_t *nd, int64_t silent_ns)
   nd->holder_silent_ns = silent_ns;
 }
 
-void strategic_on_action(strategic_node_t *nd, const firas_action_t *msg)
+int strategic_on_action(strategic_node_t *nd, const firas_action_t *msg)
 {
   int took_over;
   if (!action_bound(nd, msg, &took_over))
-    return;
+    return 0;
   if (!took_over && msg->action_id == nd->action_id)
-    return; /* republished: already ours */
+    return 1; /* republished: already ours */
   if (!took_over && msg->action_id < nd->action_id) {
     strat_log(nd, "dropped action %lld: older than the current one",
               (long long)msg->action_id);
-    return;
+    return 1;
   }
   if (nd->running)
     strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
@@ -150,9 +150,10 @@ void strategic_on_action(strategic_node_t *nd, const firas_action_t *msg)
     nd->routed = 0;  /* and sends no task */
     strat_action_end(nd, FIRAS_ACTION_STATUS_T_STATE_FAILED,
                      FIRAS_ACTION_STATUS_T_REASON_BAD_ACTION, "%s", why);
-    return;
+    return 1;
   }
   strat_action_start(nd, &op);
+  return 1;
 }
 
 void strategic_on_state(strategic_node_t *nd,

@@ -84,8 +84,10 @@ firas_status_t strategic_node_create(const firas_scenario_t *sc,
                                      FILE *log, strategic_node_t **out);
 void strategic_node_destroy(strategic_node_t *node); /* NULL: no-op */
 
-/* Inputs (borrowed for the call). */
-void strategic_on_action(strategic_node_t *node, const firas_action_t *msg);
+/* Inputs (borrowed for the call). strategic_on_action: 1 if the ACTION is
+ * of our run and of the decision instance that holds us (taken, or a
+ * republication), 0 if dropped as foreign. */
+int strategic_on_action(strategic_node_t *node, const firas_action_t *msg);
 void strategic_on_state(strategic_node_t *node,
                         const firas_arm_state_fixed_t *state);
 void strategic_on_exec_status(strategic_node_t *node,

@@ -19,9 +19,10 @@ static void on_action(const lcm_recv_buf_t *rbuf, const char *channel,
     firas_drop(&a->drops, "%s: %s", channel, why);
     return;
   }
-  /* lockstep: it arrives before the next sync status, which waits for it */
-  strat_lockstep_on_action(&a->ls, &m);
-  strategic_on_action(a->node, &m);
+  /* lockstep: it arrives before the next sync status, which waits for it;
+   * a foreign one (another decision, a replayed log) answers nothing */
+  if (strategic_on_action(a->node, &m))
+    strat_lockstep_on_action(&a->ls, &m);
   firas_action_t_decode_cleanup(&m);
 }
 
