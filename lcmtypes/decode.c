@@ -190,7 +190,8 @@ firas_status_t firas_mission_end_decode_fixed(const void *buf, int len, firas_mi
   out->instance_id = rd_i64(&r);
   if (r.bad)
     return FIRAS_ERR_SIZE;
-  out->end_utime = end >= 0 ? end : utime;
+  out->end_utime =
+      end >= 0 && out->outcome != FIRAS_MISSION_STATUS_T_OUTCOME_HELD ? end : utime;
   return FIRAS_OK;
 }
 

@@ -333,7 +333,8 @@ static void run_extra(extra_t *x, double end_after_s)
 
 /* A MISSION_STATUS DONE whose last op ended at 20 ms, heard at tick 30:
  * the run stops at 20 ms + end_after 15 ms = tick 35, whenever it was heard
- * (before 100 ms of --duration); without end_after it runs to 100. */
+ * (before 100 ms of --duration); without end_after it runs to 100; HELD
+ * ends at the message's utime (29 ms) + 15 ms. */
 static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id)
 {
   int8_t st[2] = {FIRAS_MISSION_STATUS_T_OP_DONE, FIRAS_MISSION_STATUS_T_OP_DONE};
@@ -365,6 +366,13 @@ START_TEST(plant_node_end_after_mission)
   run_extra(&x, 0.015);
   ck_assert_int_eq(x.sent, 1);
   ck_assert_int_eq(x.f.last.tick, 35);
+  /* HELD: the hold after a failed op ended when decision said so (the
+   * message's utime, 29 ms), not at the last op's end: tick 29 + 15 */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission;
+  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_HELD);
+  run_extra(&x, 0.015);
+  ck_assert_int_eq(x.f.last.tick, 44);
   /* still running: no end */
   memset(&x, 0, sizeof x);
   x.at = 30, x.intake = plant_node_on_mission;

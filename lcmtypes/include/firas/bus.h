@@ -183,7 +183,9 @@ firas_status_t firas_world_decode_fixed(const void *buf, int len,
 typedef struct {
   int8_t outcome;      /* OUTCOME_* */
   int64_t end_utime;   /* the sim time the mission ended, us: the latest
-                          op_end_utime (the message's utime if no op ended) */
+                          op_end_utime (the message's utime if no op ended,
+                          or if the outcome is HELD: the hold after the
+                          failed op ended then, and no op's end says so) */
   int64_t run_id;      /* the run its decision follows (0: none yet) */
   int64_t instance_id; /* its decision's instance id */
 } firas_mission_end_t;
