@@ -12,7 +12,9 @@
 
 #define FIRST_REPUBLISH_NS 50000000LL /* until a status carries the action */
 #define REPUBLISH_NS 250000000LL      /* then */
-#define STATUS_PERIOD_NS 1000000000LL /* MISSION_STATUS at least this often */
+#define STATUS_PERIOD_NS 250000000LL /* MISSION_STATUS at least this often: a
+                                      restarted decision is known within 1 s of
+                                      the old one's silence (FIRAS_HOLDER_SILENT_NS) */
 #define SILENT_NOTE_NS 2000000000LL   /* a log line after this much silence */
 #define HOLD_TIMEOUT_MARGIN_S 10.0    /* the hold policy's HOLD: timeout - hold_s */
 #define HOLD_TOLERANCE_MIN_M 0.01     /* ... and its tolerance at least */

@@ -33,7 +33,7 @@
  * mission.hold_s, then the mission HELD). WALL_TIMEOUT, a signal (STOPPED)
  * and LCM_ERROR end the mission FAILED at once.
  *
- * MISSION_STATUS (mission_status_t.lcm) is to be published every second
+ * MISSION_STATUS (mission_status_t.lcm) is to be published every 250 ms
  * of wall time and on every change (mission_node_poll says when). With a
  * journal file every change is written there first (atomically, the
  * status and the action in force, LCM-encoded); a node created over an

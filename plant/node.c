@@ -227,7 +227,7 @@ void plant_node_on_mission(plant_node_t *r, const void *buf, int len)
   /* only this run's, of one decision instance (node.h): a replayed log's
    * DONE or a refused second decision's end nothing */
   if ((e.run_id != 0 && e.run_id != r->run_id) ||
-      !firas_holder_take(&r->decision, e.instance_id, firas_wall_ns(), FIRAS_MISSION_SILENT_NS,
+      !firas_holder_take(&r->decision, e.instance_id, firas_wall_ns(), FIRAS_HOLDER_SILENT_NS,
                          NULL)) {
     if (r->foreign_missions++ % 50 == 0) /* a replay repeats them: a line per 50 */
       fprintf(r->log, PROG ": MISSION_STATUS of run %llx, decision %llx: not this run's "

@@ -108,7 +108,7 @@ void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len
  * the mission's end (firas_mission_end_decode_fixed). Only this run's
  * (run_id ours, or 0: its decision heard no status yet) and of one
  * decision instance (firas_holder_take: the first heard, another after
- * FIRAS_MISSION_SILENT_NS of its silence): a replayed log's DONE or a
+ * FIRAS_HOLDER_SILENT_NS of its silence): a replayed log's DONE or a
  * refused second decision's FAILED ends nothing (counted, a line per 50),
  * so that a run's
  * length is a fixed sim time whatever the wall clock. Heard only after that

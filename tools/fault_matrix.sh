@@ -136,6 +136,10 @@ plant has been silent 0.2 s. The arm's jump back to its start is not a
 figure of this table. A restarted execution is a new controller: the
 plant grants it the arm only once the arm is braked and the old holder
 has been silent for the watchdog time, hence its rows' watchdog ticks.
+A restarted strategic or decision is a new instance too: execution takes
+its tasks, strategic its actions, and the plant and the log's reader its
+MISSION_STATUS, once the old one has been silent 1 s (it republishes
+every 250 ms); the restarted decision resumes from its journal.
 The recorder's restart: its first log ends where the SIGKILL
 cut it (its buffered tail lost), hence more missing ticks than the
 ${DOWN_S} s it was down.

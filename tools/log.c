@@ -74,7 +74,7 @@ static int of_the_run(firas_run_follow_t *f, const lcm_eventlog_event_t *ev, int
 
 /* 1 when the MISSION_STATUS event ev is of the run followed (its run_id,
  * or 0: its decision heard none yet) and of one decision instance (the
- * first, another after FIRAS_MISSION_SILENT_NS of its silence, in the
+ * first, another after FIRAS_HOLDER_SILENT_NS of its silence, in the
  * logger's time), as the plant's --end-after takes it: a replayed log's
  * DONE, a refused second decision's FAILED are not the run's. */
 static int mission_of_the_run(const firas_run_follow_t *f, firas_holder_t *h,
@@ -85,7 +85,7 @@ static int mission_of_the_run(const firas_run_follow_t *f, firas_holder_t *h,
     return 1; /* APPEND counts it as undecoded */
   if (e.run_id != 0 && f->have && e.run_id != f->run_id)
     return 0;
-  return firas_holder_take(h, e.instance_id, ev->timestamp, FIRAS_MISSION_SILENT_NS / 1000, NULL);
+  return firas_holder_take(h, e.instance_id, ev->timestamp, FIRAS_HOLDER_SILENT_NS / 1000, NULL);
 }
 
 /* Leaves out the commands of every instance no kept state names as the

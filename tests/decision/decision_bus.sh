@@ -82,7 +82,8 @@ rc=0; wait "$dp" || rc=$?
 grep -q '^op 1/3 move goal \[0.5 0 0.4\]: STOPPED' "$tmp/sig.out" || fail "signal: no line"
 
 # 5. the command line (the skeleton's)
-"$dec" --help | grep -q '^usage: firas-decision --scenario FILE' || fail "--help"
+help=$("$dec" --help) || fail "--help exited $?"
+grep -q '^usage: firas-decision --scenario FILE' <<<"$help" || fail "--help"
 "$dec" --version | grep -q '^firas ' || fail "--version"
 for args in "" "--scenario $scn --wall-timeout 0" "--scenario /no/such.json" "--scenario $scn --bogus"; do
   rc=0; "$dec" $args >/dev/null 2>"$tmp/usage.err" || rc=$?

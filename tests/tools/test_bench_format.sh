@@ -24,8 +24,10 @@ for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
   done
   [ ! -e "$tmp/nobuild" ] || fail "$help built something"
 done
-"$build/bin/firas-bench" --help | grep -q 'kernels SCENARIO' || fail "firas-bench --help"
-"$build/bin/firas-bench" --help | grep -q 'activeset RUN.lcmlog' || fail "firas-bench --help: activeset"
+# (into a file first: grep -q leaving a pipe early would SIGPIPE the writer)
+"$build/bin/firas-bench" --help >"$tmp/bench_help.txt" || fail "firas-bench --help exited $?"
+grep -q 'kernels SCENARIO' "$tmp/bench_help.txt" || fail "firas-bench --help"
+grep -q 'activeset RUN.lcmlog' "$tmp/bench_help.txt" || fail "firas-bench --help: activeset"
 
 # A quick run: every line, with numbers.
 st=0

@@ -274,10 +274,8 @@ typedef struct {
 
 /** The holder's silence (wall time) after which another instance takes
  *  over: four of its senders' republications (every 250 ms: EXEC_TASK,
- *  ACTION, ACTION_STATUS; MISSION_STATUS every second is judged with
- *  FIRAS_MISSION_SILENT_NS). */
+ *  ACTION, ACTION_STATUS, MISSION_STATUS). */
 #define FIRAS_HOLDER_SILENT_NS 1000000000LL
-#define FIRAS_MISSION_SILENT_NS 3000000000LL
 
 /**
  * Whether a message of instance_id (never 0), arriving at time now (any

@@ -90,7 +90,7 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
  * MISSION_STATUS likewise (the run's verdict): only those of the run
  * followed (run_id, or 0 before its decision heard a status) and of one
  * decision instance (the first, another only after 3 s of its silence in
- * the logger's time, FIRAS_MISSION_SILENT_NS), as the plant's --end-after.
+ * the logger's time, FIRAS_HOLDER_SILENT_NS), as the plant's --end-after.
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);
