@@ -42,6 +42,11 @@ static const char usage[] =
     "  --version          the firas version\n"
     "exit status: 0 every op done, 1 the mission failed, 2 usage error\n";
 
+/* Lockstep: the planner's budget in RRTConnect iterations, not wall time
+ * (a loaded machine must not cut a search short): mission.plan_time_s
+ * times this nominal rate (of the order this machine's searches run at). */
+#define PLAN_ITERATIONS_PER_S 5000.0
+
 /* The replan hook: the planner among the objects as the world has them at
  * the call (a snapshot: the plan does not foresee motions). */
 static firas_status_t replan(void *user, const double *q, const double goal[3],
@@ -57,6 +62,8 @@ static firas_status_t replan(void *user, const double *q, const double goal[3],
   o.margin_m = a->sc->mission.plan_margin_m;
   o.min_margin_m = fmin(o.min_margin_m, o.margin_m);
   o.seed = a->sc->mission.plan_seed;
+  if (a->ls.on)
+    o.max_iterations = (unsigned)fmin(ceil(o.time_limit_s * PLAN_ITERATIONS_PER_S), 1e9);
   return replan_plan((replan_t *)a->replan, now, n, q, goal, &o, out);
 }
 

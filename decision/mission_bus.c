@@ -64,6 +64,20 @@ static void finish(const firas_proc_t *p, lcm_t *lcm, mission_app_t *app)
   }
 }
 
+/* Lockstep, the mission over: the levels below still wait for the WORLD of
+ * every tick until the plant stops (--end-after), so WORLD is served until
+ * the plant has been silent for WORLD_PLANT_GONE_NS (or we are stopped). */
+#define WORLD_PLANT_GONE_NS 1000000000LL
+static void serve_world(const firas_proc_t *p, lcm_t *lcm, mission_app_t *app)
+{
+  while (app->ls.on && !firas_proc_stopping() &&
+         firas_wall_ns() - app->world.heard_ns < WORLD_PLANT_GONE_NS) {
+    world_bus_poll(&app->world);
+    if (firas_proc_handle(p, lcm, 10, NULL) != FIRAS_OK)
+      return;
+  }
+}
+
 void mission_bus_run(const firas_proc_t *p, lcm_t *lcm, mission_app_t *app)
 {
   mission_node_t *node = app->node;
@@ -75,6 +89,7 @@ void mission_bus_run(const firas_proc_t *p, lcm_t *lcm, mission_app_t *app)
       SEND(firas_mission_status_t, p->ch.mission_status, mission_node_status(node));
     if (a & MISSION_DONE) {
       finish(p, lcm, app);
+      serve_world(p, lcm, app);
       return;
     }
     if (ls->on && ls->due >= 0) { /* the node took it (waited): its answer */

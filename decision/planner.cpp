@@ -13,6 +13,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -258,7 +259,12 @@ firas_status_t search(firas_planner *p, const double *q_start, const double goal
   og::RRTConnect rrt(si);
   rrt.setProblemDefinition(pdef);
   rrt.setup();
-  ob::PlannerStatus status = rrt.solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
+  // It stops at its first solution; else at the budget: iterations (a
+  // function of the seed alone) or wall time.
+  ob::PlannerStatus status =
+      o.max_iterations > 0
+          ? rrt.solve(ob::IterationTerminationCondition(o.max_iterations))
+          : rrt.solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
   out->goal_samples = region->valid_samples();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     out->outcome = out->goal_samples > 0 ? FIRAS_PLAN_NO_PATH : FIRAS_PLAN_NO_GOAL;
@@ -296,6 +302,7 @@ firas_planner_options_t firas_planner_options_default(void)
 {
   firas_planner_options_t o;
   o.time_limit_s = 2.0;
+  o.max_iterations = 0;
   o.margin_m = 0.01;
   o.joint_margin = 0.01;
   o.goal_tolerance_m = 0.002;

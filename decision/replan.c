@@ -236,6 +236,7 @@ static firas_status_t plan_once(replan_t *r, const double *q_start, const double
 {
   firas_planner_options_t po = firas_planner_options_default();
   po.time_limit_s = o->time_limit_s, po.margin_m = margin;
+  po.max_iterations = o->max_iterations;
   po.goal_tolerance_m = GOAL_TOLERANCE_M, po.seed = o->seed + r->calls++;
   double start[FIRAS_MAX_JOINTS];
   int escaped;

@@ -44,6 +44,8 @@ typedef struct {
 typedef struct {
   double time_limit_s;   /* planner budget per search, s of wall time, > 0
                             (default 2; at most two searches, below) */
+  unsigned max_iterations; /* > 0: the budget in RRTConnect iterations
+                            instead of time (lockstep; default 0) */
   double margin_m;       /* clearance kept from every object, m (default
                             0.05: the field's repulsion lets the arm follow
                             a plan that keeps clear of its strongest part) */

@@ -12,18 +12,20 @@ static void publish(world_bus_t *wb)
   world_model_published(&wb->model, firas_wall_ns());
 }
 
-/* OBJECTS, decoded without allocating: a new observation goes out as WORLD. */
+/* OBJECTS, decoded without allocating: a new observation goes out as WORLD,
+ * and so does the last one again when the plant offers its tick again. */
 static void on_objects(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
   world_bus_t *wb = user;
   static firas_poses_msg_t m;
+  wb->heard_ns = firas_wall_ns();
   char why[256] = "undecodable";
   world_result_t r = WORLD_REFUSED;
   if (firas_objects_decode_fixed(rbuf->data, (int)rbuf->data_size, &m) == FIRAS_OK)
     r = world_model_on_objects(&wb->model, &m, why, sizeof why);
   if (r == WORLD_REFUSED)
     firas_drop(wb->drops, "%s: %s", channel, why);
-  else if (r == WORLD_NEW)
+  else /* new, or offered again: the lockstep plant waits, a WORLD was lost maybe */
     publish(wb);
 }
 
@@ -32,6 +34,7 @@ firas_status_t world_bus_start(world_bus_t *wb, lcm_t *lcm, const firas_mac_key_
                                firas_drop_log_t *drops)
 {
   wb->lcm = lcm, wb->key = key, wb->channel = ch->world, wb->drops = drops;
+  wb->heard_ns = 0;
   world_model_init(&wb->model, num_objects);
   return firas_mac_subscribe(&wb->sub, lcm, key, ch->objects, on_objects, wb,
                              firas_mac_bad_to_drops, drops);

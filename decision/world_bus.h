@@ -20,6 +20,7 @@ typedef struct {
   world_model_t model;
   const firas_mac_key_t *key; /* --key (key->on 0: none) */
   firas_mac_sub_t sub;        /* OBJECTS, through the MAC check */
+  int64_t heard_ns;           /* wall time of the last OBJECTS heard (0: none) */
   unsigned char buf[FIRAS_POSES_MSG_MAX_BYTES + FIRAS_MAC_TRAILER_BYTES];
 } world_bus_t;
 

@@ -36,7 +36,8 @@ void world_model_init(world_model_t *w, int num_objects);
 typedef enum {
   WORLD_NEW = 0,    /* taken: publish WORLD now (version +1 if it changed) */
   WORLD_REPEAT,     /* the tick of the last one again (a lockstep plant
-                       offering state 0 again): nothing to do */
+                       offering its state again): WORLD again, unchanged
+                       (a level may wait for it) */
   WORLD_REFUSED     /* invalid or older: `why` says which field */
 } world_result_t;
 

@@ -79,12 +79,11 @@ struct exec_node {
   double acc_margin;
   /* the evolving world: the last WORLD taken (exec_on_world), how far its
    * observation may be extrapolated, and what the last tick applied */
-  int have_world, follow_world, world_moving;
-  /* lockstep's wait for WORLD (exec_hold): the state held, since when */
-  int holding, world_late;
+  int have_world, follow_world;
+  /* lockstep's wait for WORLD (exec_hold): the state held */
+  int holding;
   exec_arm_state_t held;
   firas_status_t held_rc;
-  int64_t held_ns;
   double world_ahead_max_s;
   firas_poses_msg_t world;
   int64_t applied_version, applied_tick;
@@ -530,47 +529,38 @@ int exec_on_world(exec_node_t *nd, firas_status_t rc, const firas_poses_msg_t *w
                (long long)nd->world.tick);
     return 0;
   }
-  int moving = 0;
-  for (int i = 0; i < p->num_objects; i++)
-    moving |= (p->present[i] && (p->velocity[i][0] != 0 || p->velocity[i][1] != 0 ||
-                                 p->velocity[i][2] != 0)) ||
-              (nd->have_world && i < nd->world.poses.num_objects &&
-               p->present[i] != nd->world.poses.present[i]);
-  nd->world_moving = moving;
   nd->world = *w;
   nd->have_world = 1;
-  nd->world_late = 0;
   return 1;
 }
 
-int exec_hold(exec_node_t *nd, firas_status_t rc, const exec_arm_state_t *st, int64_t now_ns)
+int exec_hold(exec_node_t *nd, firas_status_t rc, const exec_arm_state_t *st)
 {
   if (nd->holding)
     return 1;
-  if (nd->world_late || rc != FIRAS_OK || !exec_world_behind(nd, st->tick))
+  if (rc != FIRAS_OK || !exec_world_behind(nd, st->tick))
     return 0;
-  nd->held = *st, nd->held_rc = rc, nd->held_ns = now_ns, nd->holding = 1;
+  nd->held = *st, nd->held_rc = rc, nd->holding = 1;
   return 1;
 }
 
-const exec_arm_state_t *exec_release(exec_node_t *nd, int64_t now_ns, firas_status_t *rc)
+const exec_arm_state_t *exec_release(exec_node_t *nd, firas_status_t *rc)
 {
-  if (!nd->holding)
+  if (!nd->holding || exec_world_behind(nd, nd->held.tick))
     return NULL;
-  if (exec_world_behind(nd, nd->held.tick)) {
-    if (now_ns - nd->held_ns <= EXEC_WORLD_WAIT_NS)
-      return NULL;
-    nd->world_late = 1; /* decision slow or gone: answer as it is */
-  }
   nd->holding = 0;
   *rc = nd->held_rc;
   return &nd->held;
 }
 
+int64_t exec_held_tick(const exec_node_t *nd)
+{
+  return nd->holding ? nd->held.tick : -1;
+}
+
 int exec_world_behind(const exec_node_t *nd, int64_t tick)
 {
-  const int64_t lag = nd->world_moving ? EXEC_WORLD_SYNC_TICKS : EXEC_WORLD_QUIET_TICKS;
-  return nd->have_world && nd->follow_world && tick - nd->world.tick > lag;
+  return nd->follow_world && (!nd->have_world || nd->world.tick < tick);
 }
 
 /* The current field placed where the last WORLD says, its observation

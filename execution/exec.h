@@ -188,29 +188,25 @@ int64_t exec_node_instance_id(const exec_node_t *node);
  */
 #define EXEC_WORLD_AHEAD_MAX_S 0.05
 int exec_on_world(exec_node_t *node, firas_status_t rc, const firas_poses_msg_t *world);
-/* Lockstep (the plant waits for execution, not for decision's WORLD): 1
- * when the WORLD held is older than state `tick` by more than
- * EXEC_WORLD_SYNC_TICKS while the last WORLD showed a motion (else by more
- * than EXEC_WORLD_QUIET_TICKS, OBJECTS' quiet period and one), so that the
- * caller lets WORLD catch up before answering the state (at most
- * EXEC_WORLD_WAIT_NS of wall time; main.c asks only when the scenario has
- * an object that evolves); 0 before any WORLD or when
- * WORLD is ignored. */
-#define EXEC_WORLD_SYNC_TICKS 1
-#define EXEC_WORLD_QUIET_TICKS 11
-#define EXEC_WORLD_WAIT_NS 5000000LL
+/* Lockstep (the plant waits for execution, not for decision's WORLD;
+ * docs/lockstep.md): the state of tick t is answered with exactly the
+ * WORLD of tick t (D = 0: the plant publishes OBJECTS t, observed every
+ * tick in lockstep when the world evolves, before state t). exec_world_behind:
+ * 1 when WORLD is followed and the WORLD held is not yet of `tick` (none,
+ * or older), so that the caller waits for it (main.c asks only when the
+ * scenario has an object that evolves); 0 when WORLD is ignored. */
 int exec_world_behind(const exec_node_t *node, int64_t tick);
 /* The wait itself, on the thread of exec_on_state (main.c only moves the
- * bytes). exec_hold: in lockstep, a state (rc: its decode status) with
- * WORLD behind is held (copied; 1), unless a wait was in vain since the
- * last WORLD; while one is held every state is (the plant offering it
- * again: 1, ignored); else 0: answer it now. exec_release: the held state
- * to answer now (rc its status), or NULL: once WORLD caught up (call it
- * after exec_on_world), or after EXEC_WORLD_WAIT_NS of wall time (then no
- * state waits again until a WORLD arrives). Never allocate. */
-int exec_hold(exec_node_t *node, firas_status_t rc, const exec_arm_state_t *st,
-              int64_t now_ns);
-const exec_arm_state_t *exec_release(exec_node_t *node, int64_t now_ns, firas_status_t *rc);
+ * bytes). exec_hold: a state (rc: its decode status) with WORLD behind is
+ * held (copied; 1); while one is held every state is (the plant offering
+ * it again: 1, ignored); else 0: answer it now. exec_release: the held
+ * state to answer now (rc its status) once WORLD of its tick came (call it
+ * after exec_on_world), else NULL: no wall-clock cap (a silent decision
+ * stalls sim time; the plant's --silence-limit ends the run).
+ * exec_held_tick: the held state's tick, -1 if none. Never allocate. */
+int exec_hold(exec_node_t *node, firas_status_t rc, const exec_arm_state_t *st);
+const exec_arm_state_t *exec_release(exec_node_t *node, firas_status_t *rc);
+int64_t exec_held_tick(const exec_node_t *node);
 /* follow 0: WORLD is ignored (the field stays at the task's geometry: a
  * test's negative control); ahead_max_s <= 0: no extrapolation. */
 void exec_set_world_options(exec_node_t *node, int follow, double ahead_max_s);

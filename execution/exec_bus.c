@@ -132,7 +132,7 @@ static void answer(exec_bus_t *a, firas_status_t rc, const exec_arm_state_t *st)
 /* Past the wait for strategic: the wait for WORLD, then the answer. */
 static void answer_when_world(exec_bus_t *a, firas_status_t rc, const exec_arm_state_t *st)
 {
-  if (!(a->wait_world && exec_hold(a->node, rc, st, firas_wall_ns())))
+  if (!(a->wait_world && exec_hold(a->node, rc, st)))
     answer(a, rc, st); /* else once WORLD catches up (release_held) */
 }
 
@@ -189,13 +189,28 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel,
   answer_when_world(a, rc, &st);
 }
 
-/* Lockstep: the state held for WORLD, when it is to be answered. */
+/* Lockstep: the state held for WORLD, answered once the WORLD of its tick
+ * came; while it is late, a line a second (decision republishes WORLD when
+ * the plant offers the state again, and every 100 ms). */
 static void release_held(exec_bus_t *a)
 {
   firas_status_t rc;
-  const exec_arm_state_t *st = exec_release(a->node, firas_wall_ns(), &rc);
-  if (st)
+  const exec_arm_state_t *st = exec_release(a->node, &rc);
+  if (st) {
+    a->world_said_ns = 0;
     answer(a, rc, st);
+    return;
+  }
+  const int64_t tick = exec_held_tick(a->node), now = firas_wall_ns();
+  if (tick < 0)
+    return;
+  if (a->world_said_ns == 0)
+    a->world_said_ns = now;
+  else if (now - a->world_said_ns >= SYNC_SAY_NS) {
+    fprintf(stderr, PROG ": lockstep: state %lld waits for decision's WORLD of its "
+            "tick\n", (long long)tick);
+    a->world_said_ns = now;
+  }
 }
 
 static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
@@ -253,7 +268,7 @@ firas_status_t exec_bus_run(const firas_proc_t *p, const firas_scenario_t *sc,
   while (st == FIRAS_OK && !firas_proc_stopping()) {
     st = firas_proc_handle(p, a->lcm, 2, NULL);
     sync_release(a); /* strategic's answer late: the status again */
-    release_held(a); /* a state held for WORLD too long */
+    release_held(a); /* WORLD late: a line a second */
   }
   sync_forget(&a->sync);
   task_worker_stop(a->worker);

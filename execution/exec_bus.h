@@ -44,6 +44,7 @@ typedef struct {
   task_worker_t *worker; /* sets tasks up off the tick */
   int lockstep;          /* --lockstep: a state waits for a set-up */
   int wait_world;        /* ... and for WORLD, when the scenario's world evolves */
+  int64_t world_said_ns; /* wall time of the last line while WORLD is late (0: none) */
   exec_sync_t sync;      /* --upper-lockstep: tasks at the ticks strategic stamps */
   const firas_channels_t *ch;
   unsigned char buf[4096]; /* encode buffer: publishing never allocates */

@@ -89,8 +89,7 @@ int main(int argc, char **argv)
     exec_set_world_options(a.node, !ignore_world, world_ahead);
     exec_set_sync(a.node, a.sync.on);
   }
-  for (int i = 0; i < sc.num_objects; i++) /* a still world: nothing to wait for */
-    a.wait_world |= a.lockstep && firas_object_evolves(&sc.objects[i]);
+  a.wait_world = a.lockstep && firas_scenario_evolves(&sc); /* else nothing to wait for */
   if (st != FIRAS_OK)
     fprintf(stderr, PROG ": %s: %s\n", p.scenario, firas_strerror(st));
   else

@@ -93,6 +93,14 @@ int firas_object_evolves(const firas_object_spec_t *ob)
                 ob->disappears_at > 0.0);
 }
 
+int firas_scenario_evolves(const firas_scenario_t *sc)
+{
+  for (int i = 0; sc && i < sc->num_objects; i++)
+    if (firas_object_evolves(&sc->objects[i]))
+      return 1;
+  return 0;
+}
+
 static int finite3(const double a[3])
 {
   return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);

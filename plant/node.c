@@ -603,7 +603,9 @@ static void set_timing(plant_node_t *r)
   r->silence_ns = llround(r->silence_s * 1e9);
   r->dt_ns = llround(sc->sim.dt_s * 1e9);
   r->objects_quiet_ticks = llround(PLANT_OBJECTS_QUIET_S / sc->sim.dt_s);
-  if (r->objects_quiet_ticks < 1)
+  /* lockstep: an evolving world observed every tick, so that the levels
+   * can wait for the WORLD of each tick (docs/lockstep.md) */
+  if (r->objects_quiet_ticks < 1 || (r->opt.lockstep && firas_scenario_evolves(sc)))
     r->objects_quiet_ticks = 1;
   r->max_ticks = r->opt.duration_s > 0
                      ? (int64_t)ceil(r->opt.duration_s / sc->sim.dt_s - 1e-9)

@@ -18,6 +18,60 @@ void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,
   ls->done = ls->sent = ls->reply = -1;
   ls->final = ls->pending_len = 0;
   ls->sent_ns = ls->said_ns = 0;
+  ls->wait_world = 0;
+  ls->world_newest = -1;
+  ls->world_said_ns = 0;
+  for (int i = 0; i < STRAT_WORLD_RING; i++)
+    ls->world[i].tick = -1;
+}
+
+int strat_lockstep_on_world(strat_lockstep_t *ls, firas_status_t rc,
+                            const firas_poses_msg_t *w)
+{
+  if (!strategic_world_valid(ls->node, rc, w) || w->tick < 0)
+    return 0;
+  ls->world[w->tick % STRAT_WORLD_RING] = *w;
+  if (w->tick > ls->world_newest)
+    ls->world_newest = w->tick;
+  return 1;
+}
+
+/* The WORLD of tick s applied before its step: that very one, or (lost)
+ * the newest kept before it. */
+static void apply_world(strat_lockstep_t *ls, int64_t s)
+{
+  const firas_poses_msg_t *best = NULL;
+  for (int i = 0; i < STRAT_WORLD_RING; i++) {
+    const firas_poses_msg_t *w = &ls->world[i];
+    if (w->tick >= 0 && w->tick <= s && (!best || w->tick > best->tick))
+      best = w;
+  }
+  if (!best)
+    return;
+  if (best->tick != s)
+    fprintf(stderr, PROG ": --lockstep: the WORLD of tick %lld was lost: stepped "
+            "with tick %lld's\n", (long long)s, (long long)best->tick);
+  (void)strategic_on_world(ls->node, FIRAS_OK, best);
+}
+
+/* With an evolving world: 1 once a WORLD of sync tick s or newer came
+ * (decision sends one per tick, again when the plant offers its state
+ * again); else a line a second. */
+static int world_ready(strat_lockstep_t *ls, int64_t s)
+{
+  if (!ls->wait_world || ls->world_newest >= s) {
+    ls->world_said_ns = 0;
+    return 1;
+  }
+  const int64_t now = firas_wall_ns();
+  if (ls->world_said_ns == 0)
+    ls->world_said_ns = now;
+  else if (now - ls->world_said_ns >= SAY_NS) {
+    fprintf(stderr, PROG ": --lockstep: the status of tick %lld waits for "
+            "decision's WORLD of its tick\n", (long long)s);
+    ls->world_said_ns = now;
+  }
+  return 0;
 }
 
 void strat_lockstep_on_action(strat_lockstep_t *ls, const firas_action_t *m)
@@ -53,6 +107,8 @@ static void step(strat_lockstep_t *ls, const void *buf, int len)
   char why[256];
   if (firas_exec_status_decode_guarded(buf, len, &m, why, sizeof why) != FIRAS_OK)
     return; /* it was decoded once already: cannot happen */
+  if (ls->wait_world)
+    apply_world(ls, m.tick);
   (void)strategic_lockstep_step(ls->node, &m);
   ls->done = ls->sent = m.tick;
   ls->sent_ns = ls->said_ns = firas_wall_ns();
@@ -65,7 +121,8 @@ void strat_lockstep_poll(strat_lockstep_t *ls)
 {
   if (!ls->on || ls->pending_len == 0)
     return;
-  if (ls->final || ls->sent < 0 || ls->reply >= ls->sent) {
+  if ((ls->final || ls->sent < 0 || ls->reply >= ls->sent) &&
+      world_ready(ls, ls->pending_tick)) {
     int len = ls->pending_len;
     ls->pending_len = 0;
     step(ls, ls->pending, len);
@@ -106,9 +163,13 @@ void strat_lockstep_on_status(strat_lockstep_t *ls, const void *data, int len,
     return; /* older (a restarted plant's first sync status is tick 0) */
   if (len <= 0 || (size_t)len > sizeof ls->pending)
     return;
-  if (m->tick < ls->done) /* a restarted plant: its ticks from 0 */
-    ls->done = ls->sent = ls->reply = -1;
+  if (m->tick < ls->done) { /* a restarted plant: its ticks from 0 */
+    ls->done = ls->sent = ls->reply = ls->world_newest = -1;
+    for (int i = 0; i < STRAT_WORLD_RING; i++)
+      ls->world[i].tick = -1;
+  }
   memcpy(ls->pending, data, (size_t)len);
   ls->pending_len = len;
+  ls->pending_tick = m->tick;
   strat_lockstep_poll(ls);
 }

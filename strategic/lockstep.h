@@ -15,6 +15,10 @@
 #include "firas/proc.h"
 #include "node.h"
 
+/* WORLDs kept: more than the ticks execution can run ahead of a sync status
+ * not yet answered (one status period, 10 by default) */
+#define STRAT_WORLD_RING 64
+
 typedef struct {
   int on;                  /* --lockstep */
   strategic_node_t *node;  /* borrowed */
@@ -27,7 +31,15 @@ typedef struct {
   int final;               /* decision's last word heard: nothing to wait for */
   int64_t sent_ns, said_ns; /* wall time: our status last sent; the last wait line */
   int pending_len;         /* > 0: a sync status waiting for decision's answer */
+  int64_t pending_tick;    /* its tick */
   unsigned char pending[65536];
+  /* the evolving world (set wait_world after init when the scenario's world
+   * evolves): the WORLDs heard, by tick modulo STRAT_WORLD_RING; each sync
+   * status of tick s is stepped with the WORLD of tick s */
+  int wait_world;
+  int64_t world_newest;    /* tick of the newest WORLD heard (-1: none) */
+  int64_t world_said_ns;   /* wall time of the last line while WORLD is late */
+  firas_poses_msg_t world[STRAT_WORLD_RING];
 } strat_lockstep_t;
 
 /* Ready to run: on, node, lcm, ch and key (borrowed) as given, nothing
@@ -48,7 +60,16 @@ void strat_lockstep_on_status(strat_lockstep_t *ls, const void *data, int len,
                               const firas_exec_status_t *m);
 
 /* After each wait for traffic: the kept status stepped if decision's
- * answer came, else our status again every 5 ms of wall time. */
+ * answer came (and, with wait_world, a WORLD of its tick or newer), else
+ * our status again every 5 ms of wall time. */
 void strat_lockstep_poll(strat_lockstep_t *ls);
+
+/* A WORLD (decoded; rc its status) kept for the step of its tick if
+ * strategic_world_valid; 1 when kept. The step of tick s applies the WORLD
+ * of tick s (strategic_on_world); if that one was lost on the bus, the
+ * newest kept before s, said in a line (the run may then differ from
+ * another). Never allocates. */
+int strat_lockstep_on_world(strat_lockstep_t *ls, firas_status_t rc,
+                            const firas_poses_msg_t *w);
 
 #endif

@@ -8,6 +8,7 @@
  */
 #include <stdio.h>
 
+#include "firas/motion.h"
 #include "firas/proc.h"
 #include "strategic_bus.h"
 
@@ -58,6 +59,7 @@ int main(int argc, char **argv)
   }
   if ((st = firas_proc_lcm(&p, &a.lcm)) == FIRAS_OK) {
     strat_lockstep_init(&a.ls, lockstep, a.node, a.lcm, &p.ch, &p.key);
+    a.ls.wait_world = lockstep && firas_scenario_evolves(&sc); /* docs/lockstep.md */
     fprintf(stderr, PROG ": %s, %d objects, channels %s*%s%s\n", sc.name,
             sc.num_objects, p.prefix, opt.unlock ? "" : ", no unlocking",
             opt.full_field ? ", full field" : "");

@@ -209,16 +209,24 @@ void strategic_on_exec_status(strategic_node_t *nd,
   nd->task_seen = 1;
 }
 
-int strategic_on_world(strategic_node_t *nd, firas_status_t rc,
-                       const firas_poses_msg_t *w)
+int strategic_world_valid(const strategic_node_t *nd, firas_status_t rc,
+                          const firas_poses_msg_t *w)
 {
   const firas_object_poses_t *p = &w->poses;
-  if (rc != FIRAS_OK || p->num_objects != nd->sc->num_objects ||
-      (nd->have_world && w->tick < nd->world_tick))
+  if (rc != FIRAS_OK || p->num_objects != nd->sc->num_objects)
     return 0;
   for (int i = 0; i < p->num_objects; i++)
     if (!firas_all_finite(p->displacement[i], 3) || !firas_all_finite(p->velocity[i], 3))
       return 0;
+  return 1;
+}
+
+int strategic_on_world(strategic_node_t *nd, firas_status_t rc,
+                       const firas_poses_msg_t *w)
+{
+  const firas_object_poses_t *p = &w->poses;
+  if (!strategic_world_valid(nd, rc, w) || (nd->have_world && w->tick < nd->world_tick))
+    return 0;
   nd->have_world = 1;
   nd->world_tick = w->tick;
   if (strat_world_move(&nd->world, p, 2 * nd->opt.reselect_s)) {

@@ -100,6 +100,11 @@ void strategic_on_exec_status(strategic_node_t *node,
  * by WORLD itself. Returns 1 when taken. */
 int strategic_on_world(strategic_node_t *node, firas_status_t rc,
                        const firas_poses_msg_t *world);
+/* 1 if `world` (rc: its decode status) is one of the scenario's objects
+ * with finite displacements and velocities (what strategic_on_world checks
+ * before its tick), else 0. */
+int strategic_world_valid(const strategic_node_t *node, firas_status_t rc,
+                          const firas_poses_msg_t *world);
 
 /* Our instance id; the decision holder's silence before a takeover, ns
  * (FIRAS_HOLDER_SILENT_NS unless set: tests). */

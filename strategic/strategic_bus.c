@@ -58,12 +58,16 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel,
   firas_exec_status_t_decode_cleanup(&m);
 }
 
-static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *a)
+/* WORLD: taken at once, or in lockstep with an evolving world kept for the
+ * step of its tick (lockstep.h). */
+static void on_world(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
   static firas_poses_msg_t w; /* fixed storage: nothing allocates */
-  if (!strategic_on_world(((strategic_app_t *)a)->node,
-                          firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w), &w))
-    firas_drop(&((strategic_app_t *)a)->drops, "%s: not a WORLD of the scenario's objects", channel);
+  strategic_app_t *a = user;
+  const firas_status_t rc = firas_world_decode_fixed(rbuf->data, (int)rbuf->data_size, &w);
+  if (!(a->ls.wait_world ? strat_lockstep_on_world(&a->ls, rc, &w)
+                         : strategic_on_world(a->node, rc, &w)))
+    firas_drop(&a->drops, "%s: not a WORLD of the scenario's objects", channel);
 }
 
 firas_status_t strategic_bus_run(const firas_proc_t *p, strategic_app_t *a)

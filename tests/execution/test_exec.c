@@ -628,43 +628,36 @@ START_TEST(world_moves_the_field)
     }
   }
   ck_assert_int_eq(alloc_counter - allocs0, 0);
-  /* lockstep's wait: behind by more than 1 tick while the last WORLD moves,
-   * by more than the quiet period + 1 while it does not */
+  /* lockstep's wait: the state of tick t answered with the WORLD of tick t
+   * exactly (moving or not), however long it takes: no wall-clock cap */
   w = world_at(2000, 5000, d1, v1, 1);
   exec_on_world(node, FIRAS_OK, &w);
-  ck_assert_int_eq(exec_world_behind(node, 2000 + EXEC_WORLD_SYNC_TICKS), 0);
-  ck_assert_int_eq(exec_world_behind(node, 2001 + EXEC_WORLD_SYNC_TICKS), 1);
-  w = world_at(2010, 5001, d1, zero, 1);
+  ck_assert_int_eq(exec_world_behind(node, 2000), 0);
+  ck_assert_int_eq(exec_world_behind(node, 2001), 1);
+  w = world_at(2010, 5001, d1, zero, 1); /* still: the same rule */
   exec_on_world(node, FIRAS_OK, &w);
-  ck_assert_int_eq(exec_world_behind(node, 2010 + EXEC_WORLD_QUIET_TICKS), 0);
-  ck_assert_int_eq(exec_world_behind(node, 2011 + EXEC_WORLD_QUIET_TICKS), 1);
-  w = world_at(2020, 5002, d1, zero, 0); /* gone: a change, as a motion */
-  exec_on_world(node, FIRAS_OK, &w);
-  ck_assert_int_eq(exec_world_behind(node, 2022), 1);
-  /* the wait: held while behind, released when WORLD catches up, or after
-   * EXEC_WORLD_WAIT_NS (then no wait until the next WORLD) */
+  ck_assert_int_eq(exec_world_behind(node, 2010), 0);
+  ck_assert_int_eq(exec_world_behind(node, 2011), 1);
   firas_status_t rc = FIRAS_ERR_IO;
   s = state_at(2030);
-  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 1000), 1);
-  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 1001), 1); /* offered again */
-  ck_assert_ptr_null(exec_release(node, 2000, &rc));
-  w = world_at(2029, 5003, d1, v1, 1);
+  ck_assert_int_eq(exec_held_tick(node), -1);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s), 1);
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s), 1); /* offered again */
+  ck_assert_int_eq(exec_held_tick(node), 2030);
+  ck_assert_ptr_null(exec_release(node, &rc));
+  w = world_at(2029, 5002, d1, v1, 1); /* not yet its tick */
   exec_on_world(node, FIRAS_OK, &w);
-  const exec_arm_state_t *h = exec_release(node, 3000, &rc);
+  ck_assert_ptr_null(exec_release(node, &rc));
+  w = world_at(2030, 5003, d1, v1, 1);
+  exec_on_world(node, FIRAS_OK, &w);
+  const exec_arm_state_t *h = exec_release(node, &rc);
   ck_assert_ptr_nonnull(h);
   ck_assert_int_eq(h->tick, 2030);
   ck_assert_int_eq(rc, FIRAS_OK);
-  ck_assert_ptr_null(exec_release(node, 3001, &rc)); /* nothing held */
-  s = state_at(2032);
-  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 10000), 1);
-  ck_assert_ptr_null(exec_release(node, 10000 + EXEC_WORLD_WAIT_NS, &rc));
-  ck_assert_ptr_nonnull(exec_release(node, 10001 + EXEC_WORLD_WAIT_NS, &rc));
-  s = state_at(2033); /* late: no wait */
-  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 20000000), 0);
-  exec_on_world(node, FIRAS_OK, &w);
-  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s, 20000001), 1); /* a WORLD: waits again */
-  ck_assert_ptr_nonnull(exec_release(node, 40000000, &rc));
-  ck_assert_int_eq(exec_hold(node, FIRAS_ERR_SIZE, &s, 40000001), 0); /* undecodable: at once */
+  ck_assert_ptr_null(exec_release(node, &rc)); /* nothing held */
+  ck_assert_int_eq(exec_hold(node, FIRAS_OK, &s), 0); /* its WORLD in: at once */
+  s = state_at(2031);
+  ck_assert_int_eq(exec_hold(node, FIRAS_ERR_SIZE, &s), 0); /* undecodable: at once */
   /* follow off: the task's geometry again at the next task */
   exec_set_world_options(node, 0, 0);
   ck_assert_int_eq(exec_world_behind(node, 100000), 0); /* ignored: never waits */

@@ -186,3 +186,12 @@ add_test(NAME run.repeat_lockstep
           ${CMAKE_SOURCE_DIR}/tools/repeat_lockstep.sh ${CMAKE_SOURCE_DIR}/firas
           ${CMAKE_BINARY_DIR}/bin 2 ${CMAKE_SOURCE_DIR}/scenarios/mission.json)
 set_tests_properties(run.repeat_lockstep PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Lockstep with an evolving world (docs/lockstep.md: each level uses the
+# WORLD of the very tick): two runs of moving.json, the first with every
+# core busy, the second quiet: the whole ARM_STATE stream identical.
+add_test(NAME run.repeat_lockstep_moving
+  COMMAND ${FIRAS_NETNS} env FIRAS_BUILD_DIR=${CMAKE_BINARY_DIR} FIRAS_REPEAT_LOAD=odd
+          ${CMAKE_SOURCE_DIR}/tools/repeat_lockstep.sh ${CMAKE_SOURCE_DIR}/firas
+          ${CMAKE_BINARY_DIR}/bin 2 ${CMAKE_SOURCE_DIR}/scenarios/moving.json)
+set_tests_properties(run.repeat_lockstep_moving PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

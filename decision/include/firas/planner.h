@@ -59,7 +59,14 @@ extern "C" {
 
 /** Planning options; start from firas_planner_options_default(). */
 typedef struct {
-  double time_limit_s;     /**< wall time for the search, s, > 0. Default 2 */
+  double time_limit_s;     /**< wall time for the search, s, > 0. Default 2
+                                (unused when max_iterations > 0) */
+  unsigned max_iterations; /**< > 0: the search ends after this many
+                                RRTConnect iterations instead (OMPL's
+                                IterationTerminationCondition), whatever
+                                the wall time: its outcome is then a
+                                function of the seed alone (lockstep,
+                                docs/lockstep.md). 0: time_limit_s. Default 0 */
   double margin_m;         /**< clearance every link capsule keeps from
                                 every object along the path, m, >= 0.
                                 Default 0.01 */
@@ -143,7 +150,8 @@ firas_status_t firas_planner_set_objects(firas_planner_t *planner,
 
 /**
  * Plans a path from q_start to a configuration that puts the tool point
- * within opt->goal_tolerance_m of goal, within opt->time_limit_s.
+ * within opt->goal_tolerance_m of goal, within opt->time_limit_s (or
+ * opt->max_iterations).
  * Not finding one is not an error: out->outcome says why.
  * @param q_start  n values, rad or m
  * @param goal     tool goal, world frame, m

@@ -60,6 +60,10 @@ firas_status_t firas_object_motion_at(const firas_object_spec_t *ob, double t_s,
  *  NONE, appears_at > 0 or disappears_at > 0), else 0 (also NULL): a
  *  zeroed spec is static. */
 int firas_object_evolves(const firas_object_spec_t *ob);
+/* 1 if any object of the scenario evolves (firas_object_evolves), else 0
+ * (sc NULL: 0). In lockstep such a world is observed every tick
+ * (docs/lockstep.md). */
+int firas_scenario_evolves(const firas_scenario_t *sc);
 
 /**
  * Translates a built object rigidly by delta (m, world frame): every
