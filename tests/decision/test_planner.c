@@ -121,6 +121,31 @@ START_TEST(test_free_path)
 }
 END_TEST
 
+/* Lockstep's budget: iterations, not wall time. A wall-time limit far too
+ * short to find obstacle.json's path is ignored when max_iterations is set
+ * (the search runs its iterations: found, the same path again); a budget
+ * of one iteration finds none. */
+START_TEST(test_iteration_budget)
+{
+  load("obstacle.json");
+  firas_planner_options_t o = firas_planner_options_default();
+  o.margin_m = 0.05;
+  o.time_limit_s = 1e-9;
+  o.max_iterations = 200000;
+  plan(sc.q0, sc.plan[0].goal, &o);
+  ck_assert_str_eq(firas_plan_outcome_name(res.outcome), "found");
+  const int nw = res.num_waypoints;
+  const double last = res.q[nw - 1][0];
+  plan(sc.q0, sc.plan[0].goal, &o);
+  ck_assert_int_eq(res.num_waypoints, nw);
+  ck_assert(res.q[nw - 1][0] == last);
+  o.max_iterations = 1;
+  o.time_limit_s = 100;
+  plan(sc.q0, sc.plan[0].goal, &o);
+  ck_assert_str_ne(firas_plan_outcome_name(res.outcome), "found");
+}
+END_TEST
+
 /* The spatial arm with a wider margin. */
 START_TEST(test_free_path_ram)
 {
@@ -260,7 +285,7 @@ END_TEST
 
 const firas_tcase_t firas_tcases[] = {
     {"planner", "paths", 60, NULL, NULL,
-     {FIRAS_TEST(test_free_path), FIRAS_TEST(test_free_path_ram), FIRAS_TEST(test_walled_in),
+     {FIRAS_TEST(test_free_path), FIRAS_TEST(test_iteration_budget), FIRAS_TEST(test_free_path_ram), FIRAS_TEST(test_walled_in),
       FIRAS_TEST(test_deterministic)}},
     {"planner", "inputs", 30, NULL, NULL, {FIRAS_TEST(test_bad_inputs)}},
     {NULL}};
