@@ -245,9 +245,9 @@ START_TEST(plant_node_silence_ends_run)
 }
 END_TEST
 
-/* OBJECTS: every 10 ticks while nothing moves, every tick while an object
- * moves (ticks 51..70: linear from 0.05 s for 0.02 s), the true poses. */
-START_TEST(plant_node_objects_rate)
+/* OBJECTS of a lockstep plant over 100 ticks: the fake's count, the
+ * moving ticks among them (51..70), the largest gap. */
+static void objects_run(int moves, fake_t *f, int *moving, int *max_gap)
 {
   load();
   firas_object_spec_t *o = &sc.objects[sc.num_objects++];
@@ -258,32 +258,46 @@ START_TEST(plant_node_objects_rate)
   o->primitives[0].pose.xyz[0] = 2.0;
   o->primitives[0].size[0] = o->primitives[0].size[1] = o->primitives[0].size[2] = 0.05;
   o->eta = 0.01, o->influence = 0.1;
-  o->motion = (firas_motion_spec_t){.kind = FIRAS_MOTION_LINEAR, .velocity = {0, 0.5, 0},
-                                    .start_s = 0.05, .duration_s = 0.02};
-  static fake_t f;
-  f.answer_tick = -1;
+  if (moves)
+    o->motion = (firas_motion_spec_t){.kind = FIRAS_MOTION_LINEAR, .velocity = {0, 0.5, 0},
+                                      .start_s = 0.05, .duration_s = 0.02};
+  memset(f, 0, sizeof *f);
+  f->answer_tick = -1;
   firas_channels_t ch;
   ck_assert_int_eq(firas_channels_make(&ch, "T/"), FIRAS_OK);
-  const plant_io_t io = {.ctx = &f, .wait = fake_wait,
+  const plant_io_t io = {.ctx = f, .wait = fake_wait,
                          .publish = fake_publish, .stopping = never};
   plant_node_options_t opt = {.scenario_path = FIRAS_SCENARIO_DIR "/theta4.json",
                               .lockstep = 1, .duration_s = 0.100};
-  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f.node), FIRAS_OK);
-  ck_assert_int_eq(plant_node_run(f.node), FIRAS_OK);
-  plant_node_destroy(f.node);
-  int moving = 0, max_gap = 0;
-  for (int k = 0; k < f.objects; k++) {
-    const int64_t t = f.objects_tick[k];
-    moving += t >= 51 && t <= 70;
+  ck_assert_int_eq(plant_node_create(&sc, &opt, &ch, &io, stderr, &f->node), FIRAS_OK);
+  ck_assert_int_eq(plant_node_run(f->node), FIRAS_OK);
+  plant_node_destroy(f->node);
+  *moving = *max_gap = 0;
+  for (int k = 0; k < f->objects; k++) {
+    const int64_t t = f->objects_tick[k];
+    *moving += t >= 51 && t <= 70;
     if (k > 0)
-      max_gap = (int)fmax(max_gap, (double)(t - f.objects_tick[k - 1]));
+      *max_gap = (int)fmax(*max_gap, (double)(t - f->objects_tick[k - 1]));
   }
-  printf("OBJECTS: %d messages in 100 ticks, %d while moving, largest gap %d ticks\n",
-         f.objects, moving, max_gap);
-  ck_assert_int_eq(f.objects_tick[0], 0);
-  ck_assert_int_eq(moving, 20);
+  printf("OBJECTS (%s): %d messages in 100 ticks, %d while moving, largest gap %d ticks\n",
+         moves ? "an object evolves" : "a still world", f->objects, *moving, *max_gap);
+  ck_assert_int_eq(f->objects_tick[0], 0);
+}
+
+/* OBJECTS: a still world every 10 ticks; in lockstep, a world with an
+ * object that evolves every tick (docs/lockstep.md: the levels wait for
+ * the WORLD of each tick), the true poses. */
+START_TEST(plant_node_objects_rate)
+{
+  static fake_t f;
+  int moving, max_gap;
+  objects_run(0, &f, &moving, &max_gap);
   ck_assert_int_le(max_gap, 10);
-  ck_assert_int_le(f.objects, 20 + 12);
+  ck_assert_int_le(f.objects, 12);
+  objects_run(1, &f, &moving, &max_gap);
+  ck_assert_int_eq(moving, 20);
+  ck_assert_int_eq(max_gap, 1);
+  ck_assert_int_ge(f.objects, 100);
   ck_assert(f.max_pose_error == 0.0);
 }
 END_TEST
