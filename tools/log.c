@@ -72,12 +72,21 @@ static int of_the_run(firas_run_follow_t *f, const lcm_eventlog_event_t *ev, int
   return !f->have || c.run_id == f->run_id;
 }
 
+/* The decision whose MISSION_STATUS is the run's, and whether it ended
+ * the mission (DONE, FAILED, HELD: the mission is over, nobody takes over). */
+typedef struct {
+  firas_holder_t holder;
+  int over;
+} mission_holder_t;
+
 /* 1 when the MISSION_STATUS event ev is of the run followed (its run_id,
  * or 0: its decision heard none yet) and of one decision instance (the
  * first, another after FIRAS_HOLDER_SILENT_NS of its silence, in the
- * logger's time), as the plant's --end-after takes it: a replayed log's
- * DONE, a refused second decision's FAILED are not the run's. */
-static int mission_of_the_run(const firas_run_follow_t *f, firas_holder_t *h,
+ * logger's time, unless the holder ended the mission), as the plant's
+ * --end-after takes it: a replayed log's DONE, a refused second
+ * decision's FAILED (before or after the first's end) are not the run's;
+ * a decision restarted mid-mission is. */
+static int mission_of_the_run(const firas_run_follow_t *f, mission_holder_t *m,
                               const lcm_eventlog_event_t *ev)
 {
   firas_mission_end_t e;
@@ -85,7 +94,15 @@ static int mission_of_the_run(const firas_run_follow_t *f, firas_holder_t *h,
     return 1; /* APPEND counts it as undecoded */
   if (e.run_id != 0 && f->have && e.run_id != f->run_id)
     return 0;
-  return firas_holder_take(h, e.instance_id, ev->timestamp, FIRAS_HOLDER_SILENT_NS / 1000, NULL);
+  if (m->over && e.instance_id != m->holder.holder_id)
+    return 0;
+  if (!firas_holder_take(&m->holder, e.instance_id, ev->timestamp,
+                         FIRAS_HOLDER_SILENT_NS / 1000, NULL))
+    return 0;
+  m->over |= e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE ||
+             e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_FAILED ||
+             e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_HELD;
+  return 1;
 }
 
 /* Leaves out the commands of every instance no kept state names as the
@@ -201,7 +218,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   int cap_ms = 0;
   lcm_eventlog_event_t *ev;
   firas_run_follow_t run = {0};
-  firas_holder_t decision = {0};
+  mission_holder_t decision = {0};
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     const int is_state = !strcmp(ev->channel, ch.arm_state);

@@ -14,7 +14,10 @@
 #   RUN_LEVELS_LOCKSTEP  1 (with RUN_PLANT_MODE --lockstep): every level in
 #                     lockstep too (execution --upper-lockstep, strategic and
 #                     decision --lockstep: docs/lockstep.md), for runs with
-#                     all of them; empty: the upper levels on wall time
+#                     all of them; empty: the upper levels on wall time.
+#                     The plant's --silence-limit is then 60 s, not 5: a
+#                     replan holds every level for its wall time (no_path's
+#                     failing search took 7.2 s on a loaded machine)
 #   RUN_WATCHDOG_MS   the plant's --watchdog-ms (empty: the scenario's)
 #   RUN_END_AFTER     the plant's --end-after S (empty: none): it exits S s
 #                     of sim time after the mission's end, so a run's length
@@ -55,7 +58,7 @@
 RUN_PROCESSES=(
   'logger    firas-logger    1     0.3   6    INT    60    0.2    -      --force ${RUN_LCM_URL:+--lcm-url="$RUN_LCM_URL"} "$RUN_LOG"'
   'progress  firas-progress  2     0     5    TERM   5     0      -      --prefix "${RUN_PREFIX-}"'
-  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_END_AFTER:+--end-after "$RUN_END_AFTER"} ${RUN_RT_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
+  'plant     firas-plant     3     0     1    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} --prefix "${RUN_PREFIX-}" ${RUN_WATCHDOG_MS:+--watchdog-ms "$RUN_WATCHDOG_MS"} ${RUN_END_AFTER:+--end-after "$RUN_END_AFTER"} ${RUN_LEVELS_LOCKSTEP:+--silence-limit 60} ${RUN_RT_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
   'execution firas-execution 4     0     2    TERM   5     0      -      --scenario "$RUN_SCENARIO" ${RUN_PLANT_MODE-} ${RUN_LEVELS_LOCKSTEP:+--upper-lockstep} --prefix "${RUN_PREFIX-}" ${RUN_RT_ARGS-} ${RUN_EXECUTION_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
   'strategic firas-strategic 5     0     3    TERM   5     0      -      --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" ${RUN_LEVELS_LOCKSTEP:+--lockstep} ${RUN_STRATEGIC_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
   'decision  firas-decision  6     0     4    TERM   5     0      err    --scenario "$RUN_SCENARIO" --prefix "${RUN_PREFIX-}" --wall-timeout "$RUN_WALL_TIMEOUT" ${RUN_JOURNAL:+--journal "$RUN_JOURNAL"} ${RUN_LEVELS_LOCKSTEP:+--lockstep} ${RUN_DECISION_ARGS-} ${RUN_KEY:+--key "$RUN_KEY"}'
