@@ -23,6 +23,7 @@
 #include "firas/bus.h"
 #include "firas/log.h"
 #include "firas/metrics.h"
+#include "firas_mission_status_t.h"
 #include "firas_scenario_msg_t.h"
 
 static const char *summary_bin, *theta4_path;
@@ -581,6 +582,58 @@ static void teardown(void)
     fprintf(stderr, "test_tools_ops: could not remove %s\n", tmpdir);
 }
 
+/* ---- whose MISSION_STATUS is the run's ---------------------------------- */
+
+/* One decision's status every 250 ms (the logger's time = its utime). */
+static void put_mission(int64_t u, int64_t instance, int8_t outcome)
+{
+  firas_mission_status_t ms = {.utime = u, .sequence = 1, .outcome = outcome,
+                               .current_op = -1, .failed_op = -1, .detail = (char *)"-",
+                               .instance_id = instance};
+  WRITE(firas_mission_status_t, FIRAS_CH_MISSION_STATUS, u, &ms);
+}
+
+/* A's statuses from a_from to a_to (DONE at a_to if a_done, else it dies
+ * there), B's from b_from to 5 s (its last FAILED); the mission the log's
+ * reader takes. */
+static const firas_mission_status_t *mission_of(int64_t a_to, int a_done, int64_t b_from)
+{
+  static char path[64];
+  snprintf(path, sizeof path, "%s/mission.lcmlog", tmpdir);
+  remove(path);
+  g_log = lcm_eventlog_create(path, "w");
+  ck_assert_ptr_nonnull(g_log);
+  const int8_t running = FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING;
+  for (int64_t u = 0; u <= 5000000; u += 250000) {
+    if (u <= a_to)
+      put_mission(u, 0xa, u == a_to && a_done ? FIRAS_MISSION_STATUS_T_OUTCOME_DONE : running);
+    if (u >= b_from)
+      put_mission(u + 1, 0xb, u == 5000000 ? FIRAS_MISSION_STATUS_T_OUTCOME_FAILED : running);
+  }
+  lcm_eventlog_destroy(g_log);
+  firas_log_destroy(lg);
+  ck_assert_int_eq(firas_log_load(path, NULL, &lg), FIRAS_OK);
+  const firas_mission_status_t *ms = firas_log_mission(lg);
+  ck_assert_ptr_nonnull(ms);
+  return ms;
+}
+
+/* The decision that holds (the first) stays the run's once it ended the
+ * mission, whoever speaks after it (a refused second decision outliving
+ * it); one that died mid-mission gives way to its restart after 1 s of
+ * silence (FIRAS_HOLDER_SILENT_NS), never to a second one while it lives. */
+START_TEST(mission_of_the_holding_decision)
+{
+  const firas_mission_status_t *ms = mission_of(2000000, 1, 1000000);
+  ck_assert_int_eq(ms->instance_id, 0xa);
+  ck_assert_int_eq(ms->outcome, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
+  ms = mission_of(1000000, 0, 2500000); /* A killed at 1 s, restarted as B */
+  ck_assert_int_eq(ms->instance_id, 0xb);
+  ms = mission_of(5000000, 0, 1000000); /* A alive throughout: B refused */
+  ck_assert_int_eq(ms->instance_id, 0xa);
+}
+END_TEST
+
 int firas_test_args(int argc, char **argv, const char **only_case)
 {
   (void)only_case;
@@ -600,4 +653,5 @@ const firas_tcase_t firas_tcases[] = {
     {"tools_ops", "summary", 60, setup, teardown,
      {FIRAS_TEST(summary_per_op), FIRAS_TEST(summary_verdict),
       FIRAS_TEST(summary_per_task_without_strategic)}},
+    {"tools_ops", "mission", 60, setup, teardown, {FIRAS_TEST(mission_of_the_holding_decision)}},
     {NULL}};
