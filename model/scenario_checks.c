@@ -209,9 +209,20 @@ firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s)
                       "firas_primitive_init refuses");
       }
     if (st == FIRAS_OK && firas_object_init(spec, &objs[i]) != FIRAS_OK) {
+      /* name a primitive whose f0 search gave up, if it is one */
+      for (int k = 0; k < spec->num_primitives && st == FIRAS_OK; k++) {
+        firas_primitive_init(&spec->primitives[k], &tmp);
+        if (firas_primitive_f0(&tmp, spec->influence) == 0.0) {
+          prim_path(p, i, 0, k);
+          st = scn_fail(c, p, "expected a shape whose influence level f0 the "
+                        "world model can find, got one too elongated for its "
+                        "search (it did not converge)");
+        }
+      }
       scn_mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
-      st = scn_fail(c, p, "expected an object the world model accepts, got one "
-                    "firas_object_init refuses");
+      if (st == FIRAS_OK)
+        st = scn_fail(c, p, "expected an object the world model accepts, got "
+                      "one firas_object_init refuses");
     }
   }
   if (st == FIRAS_OK) st = check_voids(c, s, objs);

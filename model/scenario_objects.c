@@ -30,6 +30,7 @@ static firas_status_t parse_primitive(const ctx_t *c, const cJSON *obj,
   static const char *const keys[] = {"type", "xyz", "rpy", "size", "exponents",
                                      NULL};
   const range_t exp_range = {2.0, MAX_EXPONENT, 0, 0};
+  const range_t size_range = {0.0, FIRAS_MAX_PRIM_SIZE, 1, 0};
   GOT_BUF;
   if (!cJSON_IsObject(obj))
     return scn_fail(c, path, "expected an object (a primitive), got %s",
@@ -46,12 +47,12 @@ static firas_status_t parse_primitive(const ctx_t *c, const cJSON *obj,
 
   char want[160], arr_what[96];
   int n = prim_size_len[type];
-  scn_array_text(n, POSITIVE, arr_what, sizeof arr_what);
+  scn_array_text(n, size_range, arr_what, sizeof arr_what);
   snprintf(want, sizeof want, "%s for a %s: %s", prim_size_what[type],
            prim_types[type], arr_what);
   int given;
   TRY(scn_get_array(c, obj, path, "size", want, n, n, 1, &it, p, &given));
-  TRY(scn_to_vector(c, it, p, n, POSITIVE, pr->size));
+  TRY(scn_to_vector(c, it, p, n, size_range, pr->size));
   if (pr->type == FIRAS_PRIM_SPHERE) pr->size[1] = pr->size[2] = pr->size[0];
   /* cylinder, cone: the third entry repeats the radius so all are > 0 */
   if (n == 2) pr->size[2] = pr->size[0];

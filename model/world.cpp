@@ -49,12 +49,14 @@ firas_status_t firas_object_init(const firas_object_spec_t *spec, firas_object_t
     firas_status_t st = firas_primitive_init(&spec->primitives[i], &out->primitives[i]);
     if (st != FIRAS_OK) return st;
     out->f0[i] = f0_outer(&out->primitives[i], spec->influence);
+    if (std::isnan(out->f0[i])) return FIRAS_ERR_INVALID_ARG;
   }
   for (int j = 0; j < spec->num_voids; j++) {
     firas_status_t st = firas_primitive_init(&spec->voids[j], &out->voids[j]);
     if (st != FIRAS_OK) return st;
     make_inner(&out->voids[j]);
     out->f0_void[j] = f0_inner(&out->voids[j], spec->influence);
+    if (std::isnan(out->f0_void[j])) return FIRAS_ERR_INVALID_ARG;
   }
   out->num_primitives = spec->num_primitives;
   out->num_voids = spec->num_voids;

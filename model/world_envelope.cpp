@@ -33,6 +33,15 @@ template <class F>
 double sphere_max(F &&fn)
 {
   constexpr int N = 32, K = 6;
+  // The compass searches below took at most 4,336 evaluations for any f0
+  // of the shipped scenes and tests, 1.2e5 for a 10 m pole 10 cm thick and
+  // 4.5e5 for a 3 m by 1 mm rod (measured). One that has not converged
+  // after 10^6, about 0.4 s (a 100 m by 0.1 mm superquadric, whose
+  // envelope's values reach 1e24 so that a step's "gain" is rounding), is
+  // given up rather than searched for minutes: NaN, which f0_outer and
+  // f0_inner pass on and firas_object_init refuses.
+  constexpr long kMaxEvals = 1000000;
+  long evals = 0;
   double bv[K];
   Vec3 bn[K];
   for (int k = 0; k < K; k++) bv[k] = -kInf;
@@ -87,6 +96,7 @@ double sphere_max(F &&fn)
     const double step0 = step;
     while (step > 1e-11) {
       bool moved = false;
+      if ((evals += 8) > kMaxEvals) return kNaN;
       for (const auto &d : dirs) {
         double a2 = a + step * d[0], b2 = b + step * d[1];
         Vec3 n = (n0 + a2 * t1 + b2 * t2).normalized();
@@ -115,7 +125,7 @@ double f0_outer(const firas_primitive_t *p, double d)
   double m = sphere_max([&](const Vec3 &n) {
     return env_local(p, support_local(p, n) + d * n, nullptr);
   });
-  return m + kF0Margin * (1 + std::fabs(m));
+  return m + kF0Margin * (1 + std::fabs(m)); // NaN stays NaN
 }
 
 // Level of -f that a void's barrier reaches at distance d inside the void's
@@ -170,6 +180,7 @@ double f0_inner(const firas_primitive_t *p, double d)
     m = sphere_max([&](const Vec3 &n) {
       return -env_local(p, support_local(p, n) - d * n, nullptr);
     });
+    if (std::isnan(m)) return m; // not converged (std::min would hide it)
     break;
   }
   }
@@ -233,7 +244,7 @@ bool valid_size(const firas_prim_spec_t *s)
   default: n = 3; break;
   }
   for (int i = 0; i < n; i++)
-    if (!std::isfinite(s->size[i]) || !(s->size[i] > 0)) return false;
+    if (!(s->size[i] > 0 && s->size[i] <= FIRAS_MAX_PRIM_SIZE)) return false;
   return true;
 }
 
@@ -335,7 +346,8 @@ double firas_primitive_f(const firas_primitive_t *prim, const double x[3], doubl
 double firas_primitive_f0(const firas_primitive_t *prim, double influence_m)
 {
   if (!prim || !std::isfinite(influence_m) || !(influence_m > 0)) return 0.0;
-  return f0_outer(prim, std::min(influence_m, kFar));
+  double f0 = f0_outer(prim, std::min(influence_m, kFar));
+  return std::isnan(f0) ? 0.0 : f0;
 }
 
 } // extern "C"

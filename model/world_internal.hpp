@@ -26,6 +26,7 @@ using Mat3 = Eigen::Matrix3d;
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 // Each |u|^e term of f (and its derivative) is clamped here: f stays finite
 // for any finite input, however far (3 terms of 1e200 cannot overflow).

@@ -994,6 +994,43 @@ START_TEST(no_nan_anywhere)
 }
 END_TEST
 
+/* A size above FIRAS_MAX_PRIM_SIZE is refused; a superquadric so elongated
+ * that its f0 search does not converge (the scenario fuzzer's 401 m by 5 cm
+ * one ran for minutes) is refused by firas_object_init, f0 0, after a
+ * bounded search; a long thin rod that does converge keeps its f0. */
+START_TEST(size_bound_and_unconverged_f0)
+{
+  firas_prim_spec_t s = shape_spec(5);
+  firas_primitive_t p;
+  s.size[0] = FIRAS_MAX_PRIM_SIZE;
+  ck_assert_int_eq(firas_primitive_init(&s, &p), FIRAS_OK);
+  s.size[0] = 401;
+  ck_assert_int_eq(firas_primitive_init(&s, &p), FIRAS_ERR_INVALID_ARG);
+  s.size[0] = nextafter(FIRAS_MAX_PRIM_SIZE, INFINITY);
+  ck_assert_int_eq(firas_primitive_init(&s, &p), FIRAS_ERR_INVALID_ARG);
+
+  static firas_object_spec_t os;
+  static firas_object_t obj;
+  memset(&os, 0, sizeof os);
+  os.num_primitives = 1;
+  os.eta = 1;
+  os.influence = 0.1;
+  firas_prim_spec_t *q = &os.primitives[0];
+  q->type = FIRAS_PRIM_SUPERQUADRIC;
+  q->exponents[0] = q->exponents[1] = 4;
+  q->exponents[2] = 2;
+  q->pose.rpy[0] = 0.1, q->pose.rpy[1] = 0.2, q->pose.rpy[2] = 0.3;
+  q->size[0] = 100, q->size[1] = q->size[2] = 1e-4;
+  ck_assert_int_eq(firas_primitive_init(q, &p), FIRAS_OK);
+  ck_assert_double_eq(firas_primitive_f0(&p, 0.1), 0);
+  ck_assert_int_eq(firas_object_init(&os, &obj), FIRAS_ERR_INVALID_ARG);
+  q->size[0] = 3, q->size[1] = 1e-3, q->size[2] = 5e-4;
+  ck_assert_int_eq(firas_object_init(&os, &obj), FIRAS_OK);
+  ck_assert(isfinite(obj.f0[0]) && obj.f0[0] > 0);
+  ck_assert_double_eq(obj.f0[0], firas_primitive_f0(&obj.primitives[0], 0.1));
+}
+END_TEST
+
 START_TEST(bad_arguments)
 {
   firas_prim_spec_t s = shape_spec(0);
@@ -1088,7 +1125,8 @@ const firas_tcase_t firas_tcases[] = {
      {FIRAS_TEST(hollow_box_distance_and_mesh), FIRAS_TEST(open_enclosure_mesh_has_an_opening), FIRAS_TEST(object_union_and_influence)}},
     {"robust", "core", 600, NULL, NULL, {FIRAS_TEST_LOOP(no_nan_anywhere, 0, NSHAPES)}},
     {"robust_args", "core", 600, NULL, NULL,
-     {FIRAS_TEST(bad_arguments), FIRAS_TEST(evaluation_does_not_allocate)}},
+     {FIRAS_TEST(bad_arguments), FIRAS_TEST(size_bound_and_unconverged_f0),
+      FIRAS_TEST(evaluation_does_not_allocate)}},
     /* iterative distances: ellipsoid and superquadric only */
     {"distance_iterative", "core", 600, NULL, NULL,
      {FIRAS_TEST_LOOP(iterative_distance_is_nearest_point, 4, 6),

@@ -57,6 +57,7 @@ typedef struct {
 
 #define FIRAS_MAX_OBJECTS 32
 #define FIRAS_MAX_OBJECT_PRIMS 8 /**< primitives per object; voids likewise */
+#define FIRAS_MAX_PRIM_SIZE 100.0 /**< m: a primitive's size entries are in (0, 100] */
 #define FIRAS_MAX_PSPS 256
 
 typedef enum {
@@ -72,7 +73,7 @@ typedef enum {
 typedef struct {
   firas_prim_type_t type;
   firas_pose_t pose;   /**< primitive frame in the world */
-  double size[3];      /**< m, meaning per type above; all > 0 after loading */
+  double size[3];      /**< m, meaning per type above; all in (0, FIRAS_MAX_PRIM_SIZE] after loading */
   double exponents[3]; /**< superquadric only (given, each >= 2): f = sum |x_i/a_i|^e_i - 1;
                             0 for the other types (their envelope is fixed, see world.h) */
 } firas_prim_spec_t;

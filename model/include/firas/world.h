@@ -43,7 +43,8 @@ typedef struct {
  * Builds a primitive from its spec (frame from pose.xyz/rpy, envelope
  * parameters per type). Does not allocate.
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, unknown type, a
- *         non-finite pose, a size not > 0, a superquadric exponent not >= 2);
+ *         non-finite pose, a size not in (0, FIRAS_MAX_PRIM_SIZE], a
+ *         superquadric exponent not >= 2);
  *         *out is zeroed first.
  */
 firas_status_t firas_primitive_init(const firas_prim_spec_t *spec,
@@ -102,8 +103,10 @@ double firas_primitive_distance_warm(const firas_primitive_t *prim,
  * its distance from the surface is `influence_m`: chosen so that every
  * point within influence_m of the true surface has f <= f0 (documented in
  * docs/world.md). A maximisation over the unit sphere: costly (~10^4
- * envelope evaluations), meant for initialisation. 0 for NULL or an
- * influence_m that is not finite and > 0.
+ * envelope evaluations), meant for initialisation. 0 for NULL, an
+ * influence_m that is not finite and > 0, or a shape so elongated that
+ * the search does not converge within 10^6 evaluations (about 0.1 s: a
+ * 100 m by 0.1 mm superquadric).
  */
 double firas_primitive_f0(const firas_primitive_t *prim, double influence_m);
 
@@ -125,7 +128,8 @@ typedef struct {
  * cost per primitive and void). Does not allocate.
  * @return FIRAS_OK; FIRAS_ERR_INVALID_ARG (NULL pointer, counts out of
  *         range, eta or influence not finite and > 0, an unknown contact
- *         mode, or a primitive firas_primitive_init refuses).
+ *         mode, a primitive firas_primitive_init refuses, or one whose
+ *         f0 search does not converge, see firas_primitive_f0).
  */
 firas_status_t firas_object_init(const firas_object_spec_t *spec,
                                  firas_object_t *out);
