@@ -31,6 +31,12 @@ Per scenario (theta4, rotheta2, ram):
       two (1 would be a loop as fast as the bus's round trip; goal >= 0.8)
   realtime NAME: the plant on the wall clock: its deadline misses over the
       window, of how many ticks, with the other core idle or loaded
+  realtime-tasks ram: the same for plant and execution alone while
+      firas-bench tasks, the only sender, publishes an EXEC_TASK of 10
+      objects every 100 ms (the scenario's first op, its objects padded by
+      costly shapes beyond every influence); how many were sent, and how
+      many execution ran (distinct task ids in its EXEC_STATUS): a task's
+      set-up must never delay a tick (goal: 0 misses)
 Among obstacles (ram):
   field ram: the tick among 10 primitives x 30 PSPs and the bare tick, in
       alternating batches over the same states: median, p99, p99/median;
@@ -121,12 +127,12 @@ fi
 # A run's processes (plant, execution, strategic, decision), their arguments and stop order.
 source "$root/tools/run_processes.sh"
 RUN_BIN=$bin RUN_WALL_TIMEOUT=$(awk -v s="$rt_seconds" 'BEGIN { print int(s) + 20 }')
-PONG="" BUSY=""
+PONG="" BUSY="" TASKS=""
 cleanup() {
   run_kill_all
   local pid
-  for pid in $PONG $BUSY; do kill -KILL "$pid" 2>/dev/null || true; done
-  PONG="" BUSY=""
+  for pid in $PONG $BUSY $TASKS; do kill -KILL "$pid" 2>/dev/null || true; done
+  PONG="" BUSY="" TASKS=""
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -169,6 +175,31 @@ realtime_line() {
   echo "realtime $name: $misses deadline misses of $ticks ticks in $rt_seconds s, other core $other"
 }
 
+# The plant and execution on the wall clock while firas-bench tasks sends
+# an EXEC_TASK of 10 objects every 100 ms (no strategic level: it is the
+# only sender), the other core as for realtime_line.
+realtime_tasks_line() {
+  local name=$1 misses ticks other=idle sent started nobj npsp out
+  out=$(mktemp "${TMPDIR:-/tmp}/firas-bench-tasks.XXXXXX")
+  if [ "$load_core" = 1 ]; then
+    other="loaded (busy loop on CPU $(($(nproc) - 1)))"
+    taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
+  fi
+  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=""
+  run_start_all plant execution
+  "$bin/firas-bench" tasks "$RUN_SCENARIO" 100 "$rt_seconds" >"$out" & TASKS=$!
+  read -r _ misses ticks < <("$bin/firas-bench" watch "$rt_seconds")
+  wait "$TASKS" || { echo "bench.sh: firas-bench tasks failed" >&2; TASKS=""; rm -f "$out"; return 1; }
+  TASKS=""
+  run_stop_all
+  [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }
+  read -r sent started nobj npsp <"$out"
+  rm -f "$out"
+  echo "realtime-tasks $name: $misses deadline misses of $ticks ticks in $rt_seconds s while" \
+    "$sent tasks of $nobj objects x $npsp PSPs arrived every 100 ms ($started run by execution)," \
+    "other core $other"
+}
+
 # A scenario run end to end, then its ticks replayed with the active set
 # and with the whole field. The run's folder goes away after.
 activeset_line() {
@@ -203,6 +234,7 @@ bench_run() (
     lockstep_line "$name"
     realtime_line "$name"
   done
+  realtime_tasks_line ram
   kill -KILL "$PONG" 2>/dev/null || true
   wait "$PONG" 2>/dev/null || true
   PONG=""

@@ -20,9 +20,15 @@ PATTERNS = {
                            rf"{NUM} after; lockstep/ping-pong {NUM}$"),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
-    "field": re.compile(rf"^field (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
+    **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
                         rf"p99 {NUM} ns, p99/median {NUM}; bare median {NUM} ns, p99 {NUM} ns; "
-                        rf"field/bare median {NUM}$"),
+                        rf"field/bare median {NUM}$")
+       for kind, line in (("field", "field"), ("field_least", "field-least"),
+                          ("field_random", "field-random"),
+                          ("field_random_least", "field-random-least"))},
+    "realtime_tasks": re.compile(rf"^realtime-tasks (\S+): {NUM} deadline misses of {NUM} ticks in "
+                                 rf"{NUM} s while (\d+) tasks of (\d+) objects x (\d+) PSPs arrived "
+                                 rf"every 100 ms \((\d+) run by execution\), other core (.*)$"),
     "setup": re.compile(rf"^setup (\S+): .* thread {NUM} ns, {NUM} ns per primitive$"),
     "distance": re.compile(rf"^distance (\S+): cold median {NUM} ns, p99 {NUM} ns; "
                            rf"warm median {NUM} ns, p99 {NUM} ns; warm started {NUM}$"),
@@ -70,11 +76,22 @@ def by_name(runs, kind, name, index):
     return [g[index] for r in runs for g in r[kind] if g[0] == name]
 
 
+def field_cell(f):
+    """A field line's figures: median, p99, the ratio to the bare tick."""
+    us = 1e-3
+    return (f"{rng([g[3] for g in f], us)} µs median, p99 {rng([g[4] for g in f], us)} µs "
+            f"({rng([g[8] for g in f], fmt='{:.2f}')}× the bare tick of the same run, "
+            f"{rng([g[6] for g in f], us)} µs; p99/median {rng([g[5] for g in f], fmt='{:.2f}')})")
+
+
 def issue_table(runs):
     us = 1e-3
     tick_med = by_name(runs, "tick", "ram", 2)
     tick_p99 = by_name(runs, "tick", "ram", 3)
     f = [g for r in runs for g in r["field"]]
+    fl = [g for r in runs for g in r["field_least"]]
+    frl = [g for r in runs for g in r["field_random_least"]]
+    rtt = [g for r in runs for g in r["realtime_tasks"]]
     nobj, npsp = f[0][1], f[0][2]
     setup = [g for r in runs for g in r["setup"]]
     rt = [g for r in runs for g in r["realtime"]]
@@ -82,14 +99,20 @@ def issue_table(runs):
     rows = [
         ("execution tick, ram, no obstacles",
          f"{rng(tick_med, us)} µs median, p99 {rng(tick_p99, us)} µs", "keep"),
-        (f"execution tick, ram among {nobj} primitives × {npsp} PSPs",
-         f"{rng([g[3] for g in f], us)} µs median, p99 {rng([g[4] for g in f], us)} µs "
-         f"({rng([g[8] for g in f], fmt='{:.2f}')}× the bare tick of the same run, "
-         f"{rng([g[6] for g in f], us)} µs; p99/median {rng([g[5] for g in f], fmt='{:.2f}')})",
-         "≤ 2× the bare tick, median; p99 ≤ 3× its median"),
+        (f"execution tick, ram among {nobj} primitives × {npsp} PSPs (the fixed ring, "
+         "0.6 m influence), each state's least of 3 passes",
+         field_cell(fl) + f"; first pass: {rng([g[3] for g in f], us)} µs median, "
+         f"p99 {rng([g[4] for g in f], us)} µs", "≤ 2× the bare tick, median; p99 ≤ 3× its median"),
+        (f"the same among {nobj} random primitives of the six types (0.1 m influence)",
+         field_cell(frl), "(not in the issue)"),
         ("setting a new task with objects",
          f"firas_control_set_field of {nobj} primitives: {rng([g[1] for g in setup], 1e-6, '{:.2f}')} ms "
-         f"({rng([g[2] for g in setup], 1e-6, '{:.2f}')} ms per primitive), on the thread that applies it",
+         f"({rng([g[2] for g in setup], 1e-6, '{:.2f}')} ms per primitive), on the worker thread; "
+         f"in real time, plant and execution alone, other core {rtt[0][8]}: "
+         f"{rng([g[1] for g in rtt], fmt='{:.0f}')} misses of ~{rng([g[2] for g in rtt], fmt='{:.0f}')} "
+         f"ticks in {rtt[0][3]} s while {rng([g[4] for g in rtt], fmt='{:.0f}')} tasks of "
+         f"{rtt[0][5]} objects arrived every 100 ms ({rng([g[7] for g in rtt], fmt='{:.0f}')} "
+         "run by execution)",
          "never delays a tick: 0 deadline misses while tasks with 10 objects arrive "
          "every 100 ms in real time"),
         ("exact distance, ellipsoid / superquadric",

@@ -10,6 +10,8 @@
  *   firas-bench distance [CALLS]           exact distance, cold and warm
  *   firas-bench pong [SECONDS]             answers every PING with a PONG
  *   firas-bench ping [SECONDS]             round trips per second to pong
+ *   firas-bench tasks SCENARIO [PERIOD_MS [S]]  EXEC_TASKs of 10 objects
+ *                                          every period (tools/bench_tasks.c)
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
  *   firas-bench activeset RUN.lcmlog [PASSES]  a run's ticks replayed
@@ -24,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench_tasks.h"
 #include "firas/bus.h"
 #include "firas/control.h"
 #include "firas/kdl_kernels.h"
@@ -911,6 +914,14 @@ static const char usage[] =
     "  pong [S]                  answers every PING with a PONG for S s (30)\n"
     "  ping [S]                  round trips per second to pong over S s (3):\n"
     "                            prints the rate\n"
+    "  tasks SCENARIO [PERIOD_MS [S]]\n"
+    "                            an EXEC_TASK every PERIOD_MS (100) for S s (10),\n"
+    "                            as one strategic instance: the scenario's first\n"
+    "                            op with its objects padded to 10 by costly\n"
+    "                            shapes 3 m away (beyond every influence), new\n"
+    "                            task ids; EXEC_STATUS heard meanwhile: prints\n"
+    "                            'SENT STARTED OBJECTS PSPS' (STARTED: distinct\n"
+    "                            task ids of ours execution reported running)\n"
     "  watch [S] [PREFIX]        ARM_STATE over S s (3): prints 'RATE MISSES\n"
     "                            TICKS' (ticks/s, the plant's deadline misses)\n"
     "  activeset RUN.lcmlog [PASSES]\n"
@@ -957,6 +968,7 @@ static const struct {
     {"kernels", 1, "a SCENARIO", cmd_kernels},
     {"pong", 0, "", cmd_pong},
     {"ping", 0, "", cmd_ping},
+    {"tasks", 1, "a SCENARIO", bench_tasks},
     {"watch", 0, "", cmd_watch},
 };
 
@@ -980,7 +992,7 @@ int main(int argc, char **argv)
 {
   const firas_proc_spec_t spec = {
       .program = "firas-bench", .usage = usage, .common = FIRAS_PROC_BUS | FIRAS_PROC_SCENARIO,
-      .min_args = 1, .max_args = 3, .args_name = "a measurement"};
+      .min_args = 1, .max_args = 4, .args_name = "a measurement"};
   firas_proc_t p;
   firas_status_t st = firas_proc_parse(&spec, argc, argv, &p);
   if (st != FIRAS_OK || p.exit_now)

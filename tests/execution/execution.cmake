@@ -65,12 +65,6 @@ target_compile_definitions(test_task_setup PRIVATE
 add_test(NAME execution.task_setup COMMAND test_task_setup)
 set_tests_properties(execution.task_setup PROPERTIES TIMEOUT 120)
 
-# A sender of 10-object EXEC_TASKs every 100 ms: the real-time measurement
-# of the set-up off the tick (not a test: run it beside ./firas run
-# --realtime on one private bus, see its header).
-add_executable(exec_task_flood ${CMAKE_CURRENT_LIST_DIR}/exec_task_flood.c)
-target_link_libraries(exec_task_flood PRIVATE firas_model firas_lcmtypes)
-
 # The attitude potential and the joint posture attraction: exact gradients,
 # damping and stiffness bounds, energy, RAM holding an axis or a frame,
 # posture on a redundant arm, off means off, no allocation.

@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
-  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" \
+  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" "realtime-tasks ram:" \
       "field ram:" "field-least ram:" "field-random ram" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
@@ -28,6 +28,7 @@ done
 "$build/bin/firas-bench" --help >"$tmp/bench_help.txt" || fail "firas-bench --help exited $?"
 grep -q 'kernels SCENARIO' "$tmp/bench_help.txt" || fail "firas-bench --help"
 grep -q 'activeset RUN.lcmlog' "$tmp/bench_help.txt" || fail "firas-bench --help: activeset"
+grep -q 'tasks SCENARIO' "$tmp/bench_help.txt" || fail "firas-bench --help: tasks"
 
 # A quick run: every line, with numbers.
 st=0
@@ -51,6 +52,10 @@ for s in theta4 rotheta2 ram; do
   expect "lockstep $s: $N ticks/s; bare ping-pong $N before, $N after; lockstep/ping-pong $R"
   expect "realtime $s: $N deadline misses of $N ticks in 1 s, other core loaded \(busy loop on CPU $N\)"
 done
+# 10 tasks in the 1 s window, and execution ran some (its EXEC_STATUS
+# names them; a newer task may replace one whose set-up has not started):
+# the set-up off the tick happened, not only the sending
+expect "realtime-tasks ram: $N deadline misses of $N ticks in 1 s while 10 tasks of 10 objects x $N PSPs arrived every 100 ms \\([1-9][0-9]* run by execution\\), other core loaded \\(busy loop on CPU $N\\)"
 expect "field ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
 expect "field-least ram: 10 primitives x 30 PSPs, median $N ns, p99 $N ns, p99/median $R; bare median $N ns, p99 $N ns; field/bare median $R"
 for line in field-random field-random-least; do
@@ -86,8 +91,9 @@ done
 # machine's 108 µs has no decimals), the run.
 F='[0-9]+(\.[0-9]+)?'
 for row in "execution tick, ram, no obstacles \| $F µs" \
-    "execution tick, ram among 10 primitives × 30 PSPs \| $F µs median" \
-    "setting a new task with objects \| firas_control_set_field of 10 primitives: $F ms" \
+    "execution tick, ram among 10 primitives × 30 PSPs \(the fixed ring, 0.6 m influence\), each state's least of 3 passes \| $F µs median" \
+    "the same among 10 random primitives of the six types \(0.1 m influence\) \| $F µs median" \
+    "setting a new task with objects \| firas_control_set_field of 10 primitives: $F ms .* $N misses of ~$N ticks in 1 s while 10 tasks of 10 objects arrived every 100 ms" \
     "exact distance, ellipsoid / superquadric \| ellipsoid: cold $F µs median" \
     "real-time, 1 s per scenario, other core loaded" \
     "lockstep loop rate over the bare LCM ping-pong" \
