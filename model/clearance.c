@@ -106,9 +106,10 @@ static void search_pair(search_t *s, int i, int j)
 {
   const axis_t *x = &s->ax[i];
   interval_t stack[STACK];
-  int n = (int)ceil(x->len / COARSE_M);
-  if (n > STACK / 2)
-    n = STACK / 2;
+  /* the number of coarse samples, capped before the conversion (an axis
+   * of 1e22 m would overflow an int: the scenario fuzzer found one) */
+  const double segments = ceil(x->len / COARSE_M);
+  const int n = segments > STACK / 2 ? STACK / 2 : segments > 0 ? (int)segments : 0;
   int top = 0;
   double tprev = 0, dprev = surf_dist(s, i, j, 0);
   for (int k = 0; k <= n; k++) {
