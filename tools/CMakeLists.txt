@@ -30,7 +30,7 @@ target_include_directories(firas_kdl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(firas_kdl PUBLIC firas_model PkgConfig::KDL)
 
 # The benchmark's measuring parts (tools/bench.sh runs them).
-add_executable(firas-bench firas_bench.c bench_tasks.c)
+add_executable(firas-bench firas_bench.c bench_realtime.c)
 target_link_libraries(firas-bench PRIVATE firas_task_control firas_kdl firas_log firas_proc m)
 
 # A soak's figures from its log and its processes' memory (./firas soak).

@@ -31,6 +31,11 @@ Per scenario (theta4, rotheta2, ram):
       two (1 would be a loop as fast as the bus's round trip; goal >= 0.8)
   realtime NAME: the plant on the wall clock: its deadline misses over the
       window, of how many ticks, with the other core idle or loaded
+  realtime-floor: the machine's own floor under those misses: a loop that
+      only sleeps to a 1 kHz deadline with the plant's real-time set-up
+      (SCHED_FIFO 40, mlockall), same window and load, a miss counted as
+      the plant counts one (woken a period late), and its worst lateness
+      (a virtual machine's pauses show here, whatever firas does)
   realtime-tasks ram: the same for plant and execution alone while
       firas-bench tasks, the only sender, publishes an EXEC_TASK of 10
       objects every 100 ms (the scenario's first op, its objects padded by
@@ -159,32 +164,48 @@ lockstep_line() {
     "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))")"
 }
 
-# The plant on the wall clock; with --load-other-core a busy loop on the
-# last CPU meanwhile.
+# With --load-other-core, a busy loop on the last CPU from busy_start to
+# busy_stop; $other says which.
+busy_start() {
+  other=idle
+  [ "$load_core" = 1 ] || return 0
+  other="loaded (busy loop on CPU $(($(nproc) - 1)))"
+  taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
+}
+busy_stop() {
+  [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }
+}
+
+# The plant on the wall clock, the other core idle or loaded.
 realtime_line() {
-  local name=$1 misses ticks other=idle
-  if [ "$load_core" = 1 ]; then
-    other="loaded (busy loop on CPU $(($(nproc) - 1)))"
-    taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
-  fi
+  local name=$1 misses ticks other
+  busy_start
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=""
   run_start_all plant execution strategic decision
   read -r _ misses ticks < <("$bin/firas-bench" watch "$rt_seconds")
   run_stop_all
-  [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }
+  busy_stop
   echo "realtime $name: $misses deadline misses of $ticks ticks in $rt_seconds s, other core $other"
+}
+
+# The machine's own floor under those misses: a loop that only sleeps to
+# a 1 kHz deadline at the plant's priority, same window, same load.
+realtime_floor_line() {
+  local misses ticks worst other
+  busy_start
+  read -r misses ticks worst < <("$bin/firas-bench" floor "$rt_seconds")
+  busy_stop
+  echo "realtime-floor: $misses deadline misses of $ticks ticks in $rt_seconds s (worst wake-up" \
+    "$worst us late), a bare loop at the plant's priority, other core $other"
 }
 
 # The plant and execution on the wall clock while firas-bench tasks sends
 # an EXEC_TASK of 10 objects every 100 ms (no strategic level: it is the
 # only sender), the other core as for realtime_line.
 realtime_tasks_line() {
-  local name=$1 misses ticks other=idle sent started nobj npsp out
+  local name=$1 misses ticks other sent started nobj npsp out
   out=$(mktemp "${TMPDIR:-/tmp}/firas-bench-tasks.XXXXXX")
-  if [ "$load_core" = 1 ]; then
-    other="loaded (busy loop on CPU $(($(nproc) - 1)))"
-    taskset -c "$(($(nproc) - 1))" bash -c 'while :; do :; done' & BUSY=$!
-  fi
+  busy_start
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=""
   run_start_all plant execution
   "$bin/firas-bench" tasks "$RUN_SCENARIO" 100 "$rt_seconds" >"$out" & TASKS=$!
@@ -192,7 +213,7 @@ realtime_tasks_line() {
   wait "$TASKS" || { echo "bench.sh: firas-bench tasks failed" >&2; TASKS=""; rm -f "$out"; return 1; }
   TASKS=""
   run_stop_all
-  [ -z "$BUSY" ] || { kill -KILL "$BUSY" 2>/dev/null || true; wait "$BUSY" 2>/dev/null || true; BUSY=""; }
+  busy_stop
   read -r sent started nobj npsp <"$out"
   rm -f "$out"
   echo "realtime-tasks $name: $misses deadline misses of $ticks ticks in $rt_seconds s while" \
@@ -234,6 +255,7 @@ bench_run() (
     lockstep_line "$name"
     realtime_line "$name"
   done
+  realtime_floor_line
   realtime_tasks_line ram
   kill -KILL "$PONG" 2>/dev/null || true
   wait "$PONG" 2>/dev/null || true

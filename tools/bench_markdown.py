@@ -26,6 +26,9 @@ PATTERNS = {
        for kind, line in (("field", "field"), ("field_least", "field-least"),
                           ("field_random", "field-random"),
                           ("field_random_least", "field-random-least"))},
+    "realtime_floor": re.compile(rf"^realtime-floor: {NUM} deadline misses of {NUM} ticks in {NUM} s "
+                                 rf"\(worst wake-up {NUM} us late\), a bare loop at the plant's priority, "
+                                 rf"other core (.*)$"),
     "realtime_tasks": re.compile(rf"^realtime-tasks (\S+): {NUM} deadline misses of {NUM} ticks in "
                                  rf"{NUM} s while (\d+) tasks of (\d+) objects x (\d+) PSPs arrived "
                                  rf"every 100 ms \((\d+) run by execution\), other core (.*)$"),
@@ -92,6 +95,7 @@ def issue_table(runs):
     fl = [g for r in runs for g in r["field_least"]]
     frl = [g for r in runs for g in r["field_random_least"]]
     rtt = [g for r in runs for g in r["realtime_tasks"]]
+    floor = [g for r in runs for g in r["realtime_floor"]]
     nobj, npsp = f[0][1], f[0][2]
     setup = [g for r in runs for g in r["setup"]]
     rt = [g for r in runs for g in r["realtime"]]
@@ -125,7 +129,10 @@ def issue_table(runs):
          "exact to 1e-9 m"),
         (f"real-time, {rt[0][3]} s per scenario, other core {rt[0][4]}",
          "; ".join(f"{s} {rng(by_name(runs, 'realtime', s, 1), fmt='{:.0f}')} misses of "
-                   f"~{rng(by_name(runs, 'realtime', s, 2), fmt='{:.0f}')} ticks" for s in SCENARIOS),
+                   f"~{rng(by_name(runs, 'realtime', s, 2), fmt='{:.0f}')} ticks" for s in SCENARIOS) +
+         f"; the machine's floor (a bare loop at the plant's priority): "
+         f"{rng([g[0] for g in floor], fmt='{:.0f}')} misses of ~{rng([g[1] for g in floor], fmt='{:.0f}')} "
+         f"ticks, worst wake-up {rng([g[3] for g in floor], fmt='{:.0f}')} µs late",
          "0 misses in 60 s with the other core fully loaded"),
         ("lockstep loop rate over the bare LCM ping-pong (same run, before and after)",
          "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "

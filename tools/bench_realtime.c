@@ -1,4 +1,12 @@
-/* firas-bench tasks: EXEC_TASKs with 10 objects at a fixed period, the
+/* The real-time measurements of firas-bench.
+ *
+ * floor: what the machine itself allows, the wake-up lateness of a loop
+ * that does nothing but sleep to a 1 kHz deadline at the plant's priority
+ * (a plant's deadline miss is a wake-up a period late: the same count).
+ * On a virtual machine the hypervisor's pauses show here, whatever the
+ * processes do; the plant's misses are to be read against it.
+ *
+ * tasks: EXEC_TASKs with 10 objects at a fixed period, the
  * sender of the benchmark's realtime-tasks line (tools/bench.sh: plant and
  * execution in real time, this beside them, firas-bench watch counting
  * the plant's deadline misses): a task's set-up must never delay a tick
@@ -16,11 +24,13 @@
  * messages heard meanwhile, whose task holder is this sender, give the
  * number of distinct task ids of ours that execution ran. */
 #include <lcm/lcm.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
-#include "bench_tasks.h"
+#include "bench_realtime.h"
 #include "firas/bus.h"
 #include "firas/field.h"
 #include "firas/guard.h"
@@ -156,4 +166,32 @@ firas_status_t bench_tasks(const firas_proc_t *p, char **a, int n)
   lcm_destroy(lcm);
   printf("%ld %lld %d %d\n", sent, (long long)h.started, NUM_OBJECTS, (int)t.num_psps);
   return sent == total ? FIRAS_OK : FIRAS_ERR_LCM;
+}
+
+firas_status_t bench_floor(const firas_proc_t *p, char **a, int n)
+{
+  const double seconds = n > 1 ? atof(a[1]) : 10.0;
+  const double dt_ms = n > 2 ? atof(a[2]) : 1.0;
+  if (!(seconds > 0) || !(dt_ms > 0)) {
+    fprintf(stderr, "firas-bench: floor: S > 0 and DT_MS > 0 expected\n");
+    return FIRAS_ERR_INVALID_ARG;
+  }
+  (void)firas_proc_realtime(p); /* refused: one warning line, measured anyway */
+  const int64_t dt = (int64_t)(dt_ms * 1e6), ticks = (int64_t)(seconds * 1e3 / dt_ms);
+  int64_t deadline = firas_wall_ns(), misses = 0, worst = 0;
+  for (int64_t k = 0; k < ticks; k++) {
+    deadline += dt;
+    struct timespec ts = {(time_t)(deadline / 1000000000LL), (long)(deadline % 1000000000LL)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) != 0) {
+    }
+    const int64_t late = firas_wall_ns() - deadline;
+    if (late > worst)
+      worst = late;
+    if (late > dt) { /* as the plant: a miss, re-anchored */
+      misses++;
+      deadline += late;
+    }
+  }
+  printf("%lld %lld %.0f\n", (long long)misses, (long long)ticks, (double)worst * 1e-3);
+  return FIRAS_OK;
 }

@@ -1,6 +1,7 @@
-/* firas-bench tasks (tools/bench_tasks.c). */
-#ifndef FIRAS_TOOLS_BENCH_TASKS_H
-#define FIRAS_TOOLS_BENCH_TASKS_H
+/* firas-bench tasks and floor: the real-time measurements
+ * (tools/bench_realtime.c). */
+#ifndef FIRAS_TOOLS_BENCH_REALTIME_H
+#define FIRAS_TOOLS_BENCH_REALTIME_H
 
 #include "firas/proc.h"
 
@@ -11,5 +12,13 @@
  * task ids of its own that execution reported running). FIRAS_OK when
  * every task was published. */
 firas_status_t bench_tasks(const firas_proc_t *p, char **a, int n);
+
+/* floor [S] [DT_MS]: the platform's floor under the plant's deadline
+ * misses: with the plant's real-time set-up (firas_proc_realtime of p's
+ * --rt-priority, default SCHED_FIFO 40, mlockall), a loop that only sleeps
+ * to its next deadline every DT_MS (1) for S s (10), counting a miss as the
+ * plant does (woken more than one period late; the deadline then
+ * re-anchored). Prints 'MISSES TICKS WORST_US'. */
+firas_status_t bench_floor(const firas_proc_t *p, char **a, int n);
 
 #endif

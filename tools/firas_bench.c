@@ -10,8 +10,10 @@
  *   firas-bench distance [CALLS]           exact distance, cold and warm
  *   firas-bench pong [SECONDS]             answers every PING with a PONG
  *   firas-bench ping [SECONDS]             round trips per second to pong
+ *   firas-bench floor [S [DT_MS]]          the machine's own wake-up misses
+ *                                          at the plant's priority
  *   firas-bench tasks SCENARIO [PERIOD_MS [S]]  EXEC_TASKs of 10 objects
- *                                          every period (tools/bench_tasks.c)
+ *                                          every period (tools/bench_realtime.c)
  *   firas-bench watch [SECONDS] [PREFIX]   ARM_STATE rate and the plant's
  *                                          deadline misses over a window
  *   firas-bench activeset RUN.lcmlog [PASSES]  a run's ticks replayed
@@ -26,7 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench_tasks.h"
+#include "bench_realtime.h"
 #include "firas/bus.h"
 #include "firas/control.h"
 #include "firas/kdl_kernels.h"
@@ -914,6 +916,13 @@ static const char usage[] =
     "  pong [S]                  answers every PING with a PONG for S s (30)\n"
     "  ping [S]                  round trips per second to pong over S s (3):\n"
     "                            prints the rate\n"
+    "  floor [S [DT_MS]]         the machine's floor under the plant's misses:\n"
+    "                            a loop that only sleeps to a deadline every\n"
+    "                            DT_MS (1) for S s (10), at the plant's real-time\n"
+    "                            set-up (--rt-priority, default SCHED_FIFO 40;\n"
+    "                            mlockall), a miss counted as the plant counts\n"
+    "                            one (woken a period late): 'MISSES TICKS\n"
+    "                            WORST_US' (the worst lateness, us)\n"
     "  tasks SCENARIO [PERIOD_MS [S]]\n"
     "                            an EXEC_TASK every PERIOD_MS (100) for S s (10),\n"
     "                            as one strategic instance: the scenario's first\n"
@@ -965,6 +974,7 @@ static const struct {
     {"control", 1, "a SCENARIO", cmd_control},
     {"distance", 0, "", cmd_distance},
     {"field", 1, "a SCENARIO", cmd_field},
+    {"floor", 0, "", bench_floor},
     {"kernels", 1, "a SCENARIO", cmd_kernels},
     {"pong", 0, "", cmd_pong},
     {"ping", 0, "", cmd_ping},

@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
-  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" "realtime-tasks ram:" \
+  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "realtime NAME:" "realtime-floor:" "realtime-tasks ram:" \
       "field ram:" "field-least ram:" "field-random ram" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
@@ -29,6 +29,7 @@ done
 grep -q 'kernels SCENARIO' "$tmp/bench_help.txt" || fail "firas-bench --help"
 grep -q 'activeset RUN.lcmlog' "$tmp/bench_help.txt" || fail "firas-bench --help: activeset"
 grep -q 'tasks SCENARIO' "$tmp/bench_help.txt" || fail "firas-bench --help: tasks"
+grep -q 'floor \[S' "$tmp/bench_help.txt" || fail "firas-bench --help: floor"
 
 # A quick run: every line, with numbers.
 st=0
@@ -52,6 +53,7 @@ for s in theta4 rotheta2 ram; do
   expect "lockstep $s: $N ticks/s; bare ping-pong $N before, $N after; lockstep/ping-pong $R"
   expect "realtime $s: $N deadline misses of $N ticks in 1 s, other core loaded \(busy loop on CPU $N\)"
 done
+expect "realtime-floor: $N deadline misses of 1000 ticks in 1 s \\(worst wake-up $N us late\\), a bare loop at the plant's priority, other core loaded \\(busy loop on CPU $N\\)"
 # 10 tasks in the 1 s window, and execution ran some (its EXEC_STATUS
 # names them; a newer task may replace one whose set-up has not started):
 # the set-up off the tick happened, not only the sending
@@ -95,7 +97,7 @@ for row in "execution tick, ram, no obstacles \| $F µs" \
     "the same among 10 random primitives of the six types \(0.1 m influence\) \| $F µs median" \
     "setting a new task with objects \| firas_control_set_field of 10 primitives: $F ms .* $N misses of ~$N ticks in 1 s while 10 tasks of 10 objects arrived every 100 ms" \
     "exact distance, ellipsoid / superquadric \| ellipsoid: cold $F µs median" \
-    "real-time, 1 s per scenario, other core loaded" \
+    "real-time, 1 s per scenario, other core loaded .* \\| .*; the machine's floor \\(a bare loop at the plant's priority\\): $N misses of ~1000 ticks, worst wake-up $N(–$N)? µs late \\|" \
     "lockstep loop rate over the bare LCM ping-pong" \
     "ram \| mass matrix \| $N \| $N \| $R" \
     "## Tick cost: active set against the whole field" \
