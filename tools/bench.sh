@@ -28,7 +28,11 @@ Per scenario (theta4, rotheta2, ram):
       the command for its last state arrives): ARM_STATE ticks/s; a bare LCM
       ping-pong between two processes (an ARM_STATE-sized message each way)
       measured right before and right after it; lockstep / the mean of the
-      two (1 would be a loop as fast as the bus's round trip; goal >= 0.8)
+      two (1 would be a loop as fast as the bus's round trip; goal >= 0.8);
+      the CPU time (user + system, from /proc) each of the four processes
+      used per tick over the window: where a tick's time goes. The pong
+      process runs only during the pings (every process on the bus wakes
+      for every message)
   realtime NAME: the plant on the wall clock: its deadline misses over the
       window, of how many ticks, with the other core idle or loaded
   realtime-floor: the machine's own floor under those misses: a loop that
@@ -151,17 +155,41 @@ machine_line() {
     "$(uname -sr), load $(loadavg)"
 }
 
-# Lockstep ticks/s with a bare ping-pong right before and right after.
+# A bare LCM ping-pong between two processes: round trips/s over ping_s.
+# The pong process lives only meanwhile (and ends by itself 10 s after):
+# one more listener on the bus would wake on every message of what runs
+# beside it.
+pingpong() {
+  "$bin/firas-bench" pong "$(awk -v s="$ping_s" 'BEGIN { print s + 10 }')" & PONG=$!
+  "$bin/firas-bench" ping "$ping_s"
+  kill -KILL "$PONG" 2>/dev/null || true
+  wait "$PONG" 2>/dev/null || true
+  PONG=""
+}
+
+# CPU time a process has used so far, in clock ticks (user + system).
+cpu_of() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
+
+# Lockstep ticks/s with a bare ping-pong right before and right after,
+# and the CPU time each process spent per tick over the window.
 lockstep_line() {
-  local name=$1 before after rate
-  before=$("$bin/firas-bench" ping "$ping_s")
+  local name=$1 before after rate ticks p cpu=() hz per=""
+  before=$(pingpong)
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep
   run_start_all plant execution strategic decision
-  read -r rate _ _ < <("$bin/firas-bench" watch "$lock_s")
+  for p in plant execution strategic decision; do cpu+=("$(cpu_of "$(run_pid $p)")"); done
+  read -r rate _ ticks < <("$bin/firas-bench" watch "$lock_s")
+  hz=$(getconf CLK_TCK)
+  local i=0
+  for p in plant execution strategic decision; do
+    per+="${per:+, }$p $(awk -v a="${cpu[$i]}" -v b="$(cpu_of "$(run_pid $p)")" -v hz="$hz" -v n="$ticks" \
+      'BEGIN { printf "%.0f", (n > 0 ? (b - a) * 1e6 / hz / n : 0) }') us"
+    i=$((i + 1))
+  done
   run_stop_all
-  after=$("$bin/firas-bench" ping "$ping_s")
+  after=$(pingpong)
   echo "lockstep $name: $rate ticks/s; bare ping-pong $before before, $after after;" \
-    "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))")"
+    "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))"); CPU per tick: $per"
 }
 
 # With --load-other-core, a busy loop on the last CPU from busy_start to
@@ -248,7 +276,6 @@ bench_run() (
   machine_line
   echo "options: quick $([ $quick = 1 ] && echo yes || echo no), real time $rt_seconds s per scenario," \
     "other core $([ $load_core = 1 ] && echo loaded || echo idle)"
-  "$bin/firas-bench" pong 100000 & PONG=$!
   for name in "${scenarios[@]}"; do
     "$bin/firas-bench" control "$root/scenarios/$name.json" "$ticks"
     "$bin/firas-bench" kernels "$root/scenarios/$name.json" "$calls"
@@ -257,9 +284,6 @@ bench_run() (
   done
   realtime_floor_line
   realtime_tasks_line ram
-  kill -KILL "$PONG" 2>/dev/null || true
-  wait "$PONG" 2>/dev/null || true
-  PONG=""
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"
   "$bin/firas-bench" distance "$calls" | while read -r shape cm cp wm wp share rest; do
     echo "distance $shape: cold median $cm ns, p99 $cp ns; warm median $wm ns, p99 $wp ns;" \

@@ -17,7 +17,8 @@ PATTERNS = {
     "tick": re.compile(rf"^tick (\S+): (\d+) joints, median {NUM} ns, p99 {NUM} ns$"),
     "kdl": re.compile(rf"^kdl (\S+) (.+): firas {NUM} ns, KDL {NUM} ns, firas/KDL {NUM}$"),
     "lockstep": re.compile(rf"^lockstep (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
-                           rf"{NUM} after; lockstep/ping-pong {NUM}$"),
+                           rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant (\d+) us, "
+                           rf"execution (\d+) us, strategic (\d+) us, decision (\d+) us$"),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
     **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
@@ -138,7 +139,11 @@ def issue_table(runs):
          "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "
                    f"ticks/s)" for s in SCENARIOS) +
          f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
-         "round trips/s",
+         "round trips/s; CPU per tick (µs): " +
+         "; ".join(f"{s} plant {rng(by_name(runs, 'lockstep', s, 5), fmt='{:.0f}')}, execution "
+                   f"{rng(by_name(runs, 'lockstep', s, 6), fmt='{:.0f}')}, strategic "
+                   f"{rng(by_name(runs, 'lockstep', s, 7), fmt='{:.0f}')}, decision "
+                   f"{rng(by_name(runs, 'lockstep', s, 8), fmt='{:.0f}')}" for s in SCENARIOS),
          "≥ 0.8"),
     ]
     out = ["| figure | now | goal |", "|---|---|---|"]
