@@ -30,7 +30,8 @@ Per scenario (theta4, rotheta2, ram):
       measured right before and right after it; lockstep / the mean of the
       two (1 would be a loop as fast as the bus's round trip; goal >= 0.8);
       the CPU time (user + system, from /proc) each of the four processes
-      used per tick over the window: where a tick's time goes. The pong
+      used per tick over the window: where a tick's time goes ("ended":
+      the process ended within it, as decision does after the mission). The pong
       process runs only during the pings (every process on the bus wakes
       for every message)
   realtime NAME: the plant on the wall clock: its deadline misses over the
@@ -167,8 +168,9 @@ pingpong() {
   PONG=""
 }
 
-# CPU time a process has used so far, in clock ticks (user + system).
-cpu_of() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
+# CPU time a process has used so far, in clock ticks (user + system);
+# nothing once it has ended.
+cpu_of() { [ -n "$1" ] && awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || true; }
 
 # Lockstep ticks/s with a bare ping-pong right before and right after,
 # and the CPU time each process spent per tick over the window.
@@ -182,8 +184,10 @@ lockstep_line() {
   hz=$(getconf CLK_TCK)
   local i=0
   for p in plant execution strategic decision; do
+    # (a process that ended within the window, as decision does once the
+    # mission is over, is said so)
     per+="${per:+, }$p $(awk -v a="${cpu[$i]}" -v b="$(cpu_of "$(run_pid $p)")" -v hz="$hz" -v n="$ticks" \
-      'BEGIN { printf "%.0f", (n > 0 ? (b - a) * 1e6 / hz / n : 0) }') us"
+      'BEGIN { if (a == "" || b == "") print "ended"; else printf "%.0f us", (n > 0 ? (b - a) * 1e6 / hz / n : 0) }')"
     i=$((i + 1))
   done
   run_stop_all

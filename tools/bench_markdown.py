@@ -11,14 +11,15 @@ import re
 import sys
 
 NUM = r"([0-9.]+)"
+CPU = r"(\d+ us|ended)"  # a process's CPU per tick, or "ended" within the window
 PATTERNS = {
     "machine": re.compile(r"^machine: (.*), load ([0-9. ]+)$"),
     "options": re.compile(r"^options: (.*)$"),
     "tick": re.compile(rf"^tick (\S+): (\d+) joints, median {NUM} ns, p99 {NUM} ns$"),
     "kdl": re.compile(rf"^kdl (\S+) (.+): firas {NUM} ns, KDL {NUM} ns, firas/KDL {NUM}$"),
     "lockstep": re.compile(rf"^lockstep (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
-                           rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant (\d+) us, "
-                           rf"execution (\d+) us, strategic (\d+) us, decision (\d+) us$"),
+                           rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant {CPU}, "
+                           rf"execution {CPU}, strategic {CPU}, decision {CPU}$"),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
     **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
@@ -78,6 +79,16 @@ def rng(values, scale=1.0, fmt=None):
 
 def by_name(runs, kind, name, index):
     return [g[index] for r in runs for g in r[kind] if g[0] == name]
+
+
+def cpu_cell(values):
+    """The range of a process's CPU per tick over the runs, µs; the runs in
+    which it ended within the window are said."""
+    us = [v.split()[0] for v in values if v != "ended"]
+    ended = len(values) - len(us)
+    cell = rng(us, fmt="{:.0f}") if us else ""
+    return cell + (f"{' (' if cell else ''}ended in {ended} of {len(values)} runs{')' if cell else ''}"
+                   if ended else "")
 
 
 def field_cell(f):
@@ -140,10 +151,10 @@ def issue_table(runs):
                    f"ticks/s)" for s in SCENARIOS) +
          f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
          "round trips/s; CPU per tick (µs): " +
-         "; ".join(f"{s} plant {rng(by_name(runs, 'lockstep', s, 5), fmt='{:.0f}')}, execution "
-                   f"{rng(by_name(runs, 'lockstep', s, 6), fmt='{:.0f}')}, strategic "
-                   f"{rng(by_name(runs, 'lockstep', s, 7), fmt='{:.0f}')}, decision "
-                   f"{rng(by_name(runs, 'lockstep', s, 8), fmt='{:.0f}')}" for s in SCENARIOS),
+         "; ".join(f"{s} " + ", ".join(f"{p} {cpu_cell(by_name(runs, 'lockstep', s, i))}"
+                                       for i, p in ((5, "plant"), (6, "execution"),
+                                                    (7, "strategic"), (8, "decision")))
+                   for s in SCENARIOS),
          "≥ 0.8"),
     ]
     out = ["| figure | now | goal |", "|---|---|---|"]

@@ -50,7 +50,7 @@ for s in theta4 rotheta2 ram; do
       'every link Jacobian \(6 x n each\)' 'gravity torques' 'mass matrix'; do
     expect "kdl $s $k: firas $N ns, KDL $N ns, firas/KDL $R"
   done
-  expect "lockstep $s: $N ticks/s; bare ping-pong $N before, $N after; lockstep/ping-pong $R; CPU per tick: plant $N us, execution $N us, strategic $N us, decision $N us"
+  expect "lockstep $s: $N ticks/s; bare ping-pong $N before, $N after; lockstep/ping-pong $R; CPU per tick: plant $N us, execution $N us, strategic $N us, decision ($N us|ended)"
   expect "realtime $s: $N deadline misses of $N ticks in 1 s, other core loaded \(busy loop on CPU $N\)"
 done
 expect "realtime-floor: $N deadline misses of 1000 ticks in 1 s \\(worst wake-up $N us late\\), a bare loop at the plant's priority, other core loaded \\(busy loop on CPU $N\\)"
