@@ -219,10 +219,11 @@ firas_status_t scn_check_geometry(const ctx_t *c, const firas_scenario_t *s)
                         "search (it did not converge)");
         }
       }
-      scn_mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
-      if (st == FIRAS_OK)
+      if (st == FIRAS_OK) {
+        scn_mark_truncated(p, snprintf(p, PATH_LEN, "objects[%d]", i));
         st = scn_fail(c, p, "expected an object the world model accepts, got "
                       "one firas_object_init refuses");
+      }
     }
   }
   if (st == FIRAS_OK) st = check_voids(c, s, objs);
