@@ -34,6 +34,10 @@ Per scenario (theta4, rotheta2, ram):
       the process ended within it, as decision does after the mission). The pong
       process runs only during the pings (every process on the bus wakes
       for every message)
+  lockstep-pair theta4: the same with plant and execution alone
+      (firas-bench tasks stands in for strategic: the scenario's first op,
+      sent again every second): the control loop's own rate, without the
+      upper levels on the bus
   realtime NAME: the plant on the wall clock: its deadline misses over the
       window, of how many ticks, with the other core idle or loaded
   realtime-floor: the machine's own floor under those misses: a loop that
@@ -174,25 +178,34 @@ cpu_of() { [ -n "$1" ] && awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null 
 
 # Lockstep ticks/s with a bare ping-pong right before and right after,
 # and the CPU time each process spent per tick over the window.
+#   lockstep_line NAME            plant, execution, strategic, decision
+#   lockstep_line NAME pair       plant and execution alone, the task from
+#                                 firas-bench tasks (the same again every
+#                                 second: the first may come before
+#                                 execution listens)
 lockstep_line() {
-  local name=$1 before after rate ticks p cpu=() hz per=""
+  local name=$1 label=lockstep procs=(plant execution strategic decision)
+  local before after rate ticks p cpu=() hz per="" i=0
+  [ "${2:-}" != pair ] || label=lockstep-pair procs=(plant execution)
   before=$(pingpong)
   RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep
-  run_start_all plant execution strategic decision
-  for p in plant execution strategic decision; do cpu+=("$(cpu_of "$(run_pid $p)")"); done
+  run_start_all "${procs[@]}"
+  [ "$label" = lockstep ] ||
+    { "$bin/firas-bench" tasks "$RUN_SCENARIO" 1000 100 >/dev/null & TASKS=$!; }
+  for p in "${procs[@]}"; do cpu+=("$(cpu_of "$(run_pid $p)")"); done
   read -r rate _ ticks < <("$bin/firas-bench" watch "$lock_s")
   hz=$(getconf CLK_TCK)
-  local i=0
-  for p in plant execution strategic decision; do
+  for p in "${procs[@]}"; do
     # (a process that ended within the window, as decision does once the
     # mission is over, is said so)
     per+="${per:+, }$p $(awk -v a="${cpu[$i]}" -v b="$(cpu_of "$(run_pid $p)")" -v hz="$hz" -v n="$ticks" \
       'BEGIN { if (a == "" || b == "") print "ended"; else printf "%.0f us", (n > 0 ? (b - a) * 1e6 / hz / n : 0) }')"
     i=$((i + 1))
   done
+  [ -z "$TASKS" ] || { kill -KILL "$TASKS" 2>/dev/null || true; wait "$TASKS" 2>/dev/null || true; TASKS=""; }
   run_stop_all
   after=$(pingpong)
-  echo "lockstep $name: $rate ticks/s; bare ping-pong $before before, $after after;" \
+  echo "$label $name: $rate ticks/s; bare ping-pong $before before, $after after;" \
     "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))"); CPU per tick: $per"
 }
 
@@ -286,6 +299,7 @@ bench_run() (
     lockstep_line "$name"
     realtime_line "$name"
   done
+  lockstep_line theta4 pair
   realtime_floor_line
   realtime_tasks_line ram
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"

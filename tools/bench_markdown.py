@@ -20,6 +20,9 @@ PATTERNS = {
     "lockstep": re.compile(rf"^lockstep (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
                            rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant {CPU}, "
                            rf"execution {CPU}, strategic {CPU}, decision {CPU}$"),
+    "lockstep_pair": re.compile(rf"^lockstep-pair (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
+                                rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant {CPU}, "
+                                rf"execution {CPU}$"),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
     **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
@@ -150,7 +153,11 @@ def issue_table(runs):
          "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "
                    f"ticks/s)" for s in SCENARIOS) +
          f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
-         "round trips/s; CPU per tick (µs): " +
+         "round trips/s; plant and execution alone: " +
+         "; ".join(f"{g[0]} {rng([h[4] for r in runs for h in r['lockstep_pair'] if h[0] == g[0]], fmt='{:.2f}')} "
+                   f"({rng([h[1] for r in runs for h in r['lockstep_pair'] if h[0] == g[0]], fmt='{:.0f}')} ticks/s)"
+                   for g in runs[0]["lockstep_pair"]) +
+         "; CPU per tick (µs): " +
          "; ".join(f"{s} " + ", ".join(f"{p} {cpu_cell(by_name(runs, 'lockstep', s, i))}"
                                        for i, p in ((5, "plant"), (6, "execution"),
                                                     (7, "strategic"), (8, "decision")))
