@@ -123,6 +123,7 @@ int main(int argc, char **argv)
   world_bus_stop(&a.world);
   lcm_unsubscribe(lcm, sub.sub);
   lcm_destroy(lcm);
+  firas_mac_buf_free(&a.out);
   mission_node_destroy(a.node);
   replan_destroy(rp);
   return failed ? 1 : 0;

@@ -40,7 +40,7 @@ void mission_bus_on_status(const lcm_recv_buf_t *rbuf, const char *channel,
 #define SEND(type, ch, msg)                                                   \
   do {                                                                        \
     int rc_;                                                                  \
-    FIRAS_MAC_PUBLISH(type, lcm, &p->key, ch, msg, rc_);                      \
+    FIRAS_MAC_PUBLISH(type, lcm, &p->key, ch, msg, &app->out, rc_);           \
     (void)rc_;                                                                \
   } while (0)
 

@@ -13,6 +13,7 @@
 #include <lcm/lcm.h>
 
 #include "firas/bus.h"
+#include "firas/mac.h"
 #include "firas/proc.h"
 #include "mission_node.h"
 #include "world_bus.h"
@@ -30,6 +31,7 @@ typedef struct {
   firas_drop_log_t drops;  /* messages that could not be decoded */
   world_bus_t world;       /* OBJECTS in, WORLD out */
   mission_lockstep_t ls;
+  firas_mac_buf_t out;     /* what we publish, signed with --key */
 } mission_app_t;
 
 /* ACTION_STATUS's handler (lcm_subscribe with the app as user). */

@@ -177,6 +177,29 @@ void firas_mac_buf_free(firas_mac_buf_t *b)
   }
 }
 
+int firas_mac_buf_reserve(firas_mac_buf_t *b, int len)
+{
+  if (!b || len < 0)
+    return -1;
+  const size_t need = (size_t)len + FIRAS_MAC_TRAILER_BYTES;
+  if (b->cap < need) {
+    unsigned char *p = realloc(b->p, need);
+    if (!p)
+      return -1;
+    b->p = p, b->cap = need;
+  }
+  return 0;
+}
+
+int firas_mac_publish_buf(lcm_t *lcm, const firas_mac_key_t *key, const char *channel,
+                          firas_mac_buf_t *b, int len)
+{
+  if (!lcm || !channel || !b || !b->p || len < 0 || (size_t)len > b->cap)
+    return -1;
+  const int n = firas_mac_sign(key, channel, b->p, len, (int)b->cap);
+  return n < 0 ? -1 : lcm_publish(lcm, channel, b->p, (unsigned)n);
+}
+
 int firas_mac_publish(lcm_t *lcm, const firas_mac_key_t *key, const char *channel,
                       const void *buf, int len, firas_mac_buf_t *scratch)
 {
@@ -184,18 +207,10 @@ int firas_mac_publish(lcm_t *lcm, const firas_mac_key_t *key, const char *channe
     return -1;
   if (!key || !key->on)
     return lcm_publish(lcm, channel, buf, (unsigned)len);
-  size_t need = (size_t)len + FIRAS_MAC_TRAILER_BYTES;
-  if (!scratch)
+  if (firas_mac_buf_reserve(scratch, len) != 0)
     return -1;
-  if (scratch->cap < need) {
-    unsigned char *p = realloc(scratch->p, need);
-    if (!p)
-      return -1;
-    scratch->p = p, scratch->cap = need;
-  }
   memcpy(scratch->p, buf, (size_t)len);
-  int n = firas_mac_sign(key, channel, scratch->p, len, (int)need);
-  return n < 0 ? -1 : lcm_publish(lcm, channel, scratch->p, (unsigned)n);
+  return firas_mac_publish_buf(lcm, key, channel, scratch, len);
 }
 
 void firas_mac_bad_to_drops(void *drops, const char *channel, const char *why)

@@ -12,9 +12,9 @@
 
 void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,
                          lcm_t *lcm, const firas_channels_t *ch,
-                         const firas_mac_key_t *key)
+                         const firas_mac_key_t *key, firas_mac_buf_t *out)
 {
-  ls->on = on, ls->node = node, ls->lcm = lcm, ls->ch = ch, ls->key = key;
+  ls->on = on, ls->node = node, ls->lcm = lcm, ls->ch = ch, ls->key = key, ls->out = out;
   ls->done = ls->sent = ls->reply = -1;
   ls->final = ls->pending_len = 0;
   ls->sent_ns = ls->said_ns = 0;
@@ -88,7 +88,7 @@ static void publish_task(strat_lockstep_t *ls)
 {
   int rc;
   FIRAS_MAC_PUBLISH(firas_exec_task_t, ls->lcm, ls->key, ls->ch->exec_task,
-                    strategic_task(ls->node), rc);
+                    strategic_task(ls->node), ls->out, rc);
   (void)rc; /* a lost answer is asked for again */
 }
 
@@ -96,7 +96,7 @@ static void publish_status(strat_lockstep_t *ls)
 {
   int rc;
   FIRAS_MAC_PUBLISH(firas_action_status_t, ls->lcm, ls->key, ls->ch->action_status,
-                    strategic_status(ls->node), rc);
+                    strategic_status(ls->node), ls->out, rc);
   (void)rc; /* sent again while decision's answer is late */
 }
 

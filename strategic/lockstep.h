@@ -25,6 +25,7 @@ typedef struct {
   lcm_t *lcm;              /* borrowed */
   const firas_channels_t *ch;
   const firas_mac_key_t *key; /* --key: what we send is signed */
+  firas_mac_buf_t *out;    /* borrowed: what we publish from */
   int64_t done;            /* tick of the last sync status stepped (-1: none) */
   int64_t sent;            /* sync_tick of the last ACTION_STATUS sent (-1: none) */
   int64_t reply;           /* highest answers_tick decision sent (-1: none) */
@@ -42,11 +43,11 @@ typedef struct {
   firas_poses_msg_t world[STRAT_WORLD_RING];
 } strat_lockstep_t;
 
-/* Ready to run: on, node, lcm, ch and key (borrowed) as given, nothing
- * heard yet. */
+/* Ready to run: on, node, lcm, ch, key and out (borrowed) as given,
+ * nothing heard yet. */
 void strat_lockstep_init(strat_lockstep_t *ls, int on, strategic_node_t *node,
                          lcm_t *lcm, const firas_channels_t *ch,
-                         const firas_mac_key_t *key);
+                         const firas_mac_key_t *key, firas_mac_buf_t *out);
 
 /* An ACTION strategic_on_action took (of the decision holding us): its
  * answers_tick counted (INT64_MAX: decision's last word). */

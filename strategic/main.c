@@ -58,7 +58,7 @@ int main(int argc, char **argv)
     return 1;
   }
   if ((st = firas_proc_lcm(&p, &a.lcm)) == FIRAS_OK) {
-    strat_lockstep_init(&a.ls, lockstep, a.node, a.lcm, &p.ch, &p.key);
+    strat_lockstep_init(&a.ls, lockstep, a.node, a.lcm, &p.ch, &p.key, &a.out);
     a.ls.wait_world = lockstep && firas_scenario_evolves(&sc); /* docs/lockstep.md */
     fprintf(stderr, PROG ": %s, %d objects, channels %s*%s%s\n", sc.name,
             sc.num_objects, p.prefix, opt.unlock ? "" : ", no unlocking",
@@ -66,6 +66,7 @@ int main(int argc, char **argv)
     st = strategic_bus_run(&p, &a);
     lcm_destroy(a.lcm);
   }
+  firas_mac_buf_free(&a.out);
   strategic_node_destroy(a.node);
   return st == FIRAS_OK ? 0 : firas_proc_exit_code(st);
 }

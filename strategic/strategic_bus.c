@@ -86,10 +86,10 @@ firas_status_t strategic_bus_run(const firas_proc_t *p, strategic_app_t *a)
     int rc = 0; /* a lost message is sent again */
     if (send & STRATEGIC_SEND_TASK)
       FIRAS_MAC_PUBLISH(firas_exec_task_t, a->lcm, &p->key, p->ch.exec_task,
-                        strategic_task(a->node), rc);
+                        strategic_task(a->node), &a->out, rc);
     if (send & STRATEGIC_SEND_STATUS)
       FIRAS_MAC_PUBLISH(firas_action_status_t, a->lcm, &p->key, p->ch.action_status,
-                        strategic_status(a->node), rc);
+                        strategic_status(a->node), &a->out, rc);
     (void)rc;
     if (stopping)
       return FIRAS_OK;

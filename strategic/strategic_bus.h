@@ -21,6 +21,7 @@ typedef struct {
   firas_drop_log_t drops; /* messages that could not be decoded */
   strat_lockstep_t ls;    /* --lockstep */
   firas_mac_sub_t subs[4]; /* through the MAC check (firas/mac.h) */
+  firas_mac_buf_t out;     /* what we publish, signed with --key */
 } strategic_app_t;
 
 /* The node on the bus until a signal (a->node, a->lcm, a->ch and a->ls set

@@ -4,7 +4,8 @@
  * run id in the message, a cut trailer, no trailer, another key: refused.
  * The key file: missing, a directory, a FIFO, the wrong size, group- or
  * world-readable: refused with a line naming the file and never its
- * bytes; --key through the skeleton exits 2. Also the MAC's cost, printed. */
+ * bytes; --key through the skeleton exits 2. The bytes each way of
+ * publishing sends. Also the MAC's cost, printed. */
 #include "check_main.h"
 #include <fcntl.h>
 #include <stdio.h>
@@ -180,6 +181,79 @@ END_TEST
 
 /* The cost of a MAC on an ARM_COMMAND of 7 joints (printed: a figure, not
  * an assertion). */
+/* The bytes each way of publishing puts on a bus (LCM's in-process memq://
+ * provider, no network): the macro and firas_mac_publish sign the same
+ * message into the same bytes, the message's encoding then its trailer;
+ * without a key the bytes are exactly the message's (what lcm-gen's
+ * _publish sends). The buffer grows once, then is reused. */
+typedef struct {
+  unsigned char b[1024];
+  int len, count;
+} heard_t;
+
+static void on_raw(const lcm_recv_buf_t *rbuf, const char *ch, void *user)
+{
+  (void)ch;
+  heard_t *h = user;
+  ck_assert_int_le((int)rbuf->data_size, (int)sizeof h->b);
+  memcpy(h->b, rbuf->data, rbuf->data_size);
+  h->len = (int)rbuf->data_size;
+  h->count++;
+}
+
+START_TEST(publish_through_the_buffer)
+{
+  firas_mac_key_t k, off = {0};
+  ck_assert_int_eq(firas_mac_key_load(keyfile, &k, NULL, 0), FIRAS_OK);
+  lcm_t *lcm = lcm_create("memq://");
+  ck_assert_ptr_nonnull(lcm);
+  heard_t h = {0};
+  lcm_subscribe(lcm, "ARM_COMMAND", on_raw, &h);
+  double tau[7] = {1, 2, 3, 4, 5, 6, 7};
+  firas_arm_command_t c = {.utime = 5, .tick = 42, .num_joints = 7, .tau = tau,
+                           .task_id = 3, .run_id = 11, .instance_id = 99};
+  unsigned char plain[512];
+  const int n = firas_arm_command_t_encode(plain, 0, sizeof plain, &c);
+  ck_assert_int_gt(n, 0);
+  firas_mac_buf_t buf = {0};
+  int rc = -1;
+
+  FIRAS_MAC_PUBLISH(firas_arm_command_t, lcm, &k, "ARM_COMMAND", &c, &buf, rc);
+  ck_assert_int_eq(rc, 0);
+  ck_assert_int_eq(lcm_handle_timeout(lcm, 1000), 1);
+  ck_assert_int_eq(h.len, n + FIRAS_MAC_TRAILER_BYTES);
+  ck_assert_mem_eq(h.b, plain, (size_t)n);
+  char why[96];
+  ck_assert_int_eq(check(&k, "ARM_COMMAND", h.b, h.len, why), FIRAS_OK);
+  unsigned char *first = buf.p;
+  ck_assert_uint_ge(buf.cap, (size_t)n + FIRAS_MAC_TRAILER_BYTES);
+
+  unsigned char signed_by_macro[1024];
+  memcpy(signed_by_macro, h.b, (size_t)h.len);
+  firas_mac_buf_t scratch = {0};
+  ck_assert_int_eq(firas_mac_publish(lcm, &k, "ARM_COMMAND", plain, n, &scratch), 0);
+  ck_assert_int_eq(lcm_handle_timeout(lcm, 1000), 1);
+  ck_assert_int_eq(h.len, n + FIRAS_MAC_TRAILER_BYTES);
+  ck_assert_mem_eq(h.b, signed_by_macro, (size_t)h.len);
+
+  FIRAS_MAC_PUBLISH(firas_arm_command_t, lcm, &off, "ARM_COMMAND", &c, &buf, rc);
+  ck_assert_int_eq(rc, 0);
+  ck_assert_int_eq(lcm_handle_timeout(lcm, 1000), 1);
+  ck_assert_int_eq(h.len, n);
+  ck_assert_mem_eq(h.b, plain, (size_t)n);
+  ck_assert_ptr_eq(buf.p, first); /* the same size again: no new allocation */
+  ck_assert_int_eq(h.count, 3);
+
+  ck_assert_int_eq(firas_mac_buf_reserve(NULL, 1), -1);
+  ck_assert_int_eq(firas_mac_buf_reserve(&buf, -1), -1);
+  ck_assert_int_eq(firas_mac_publish_buf(lcm, &k, "ARM_COMMAND", &buf, (int)buf.cap + 1), -1);
+  firas_mac_buf_free(&buf);
+  firas_mac_buf_free(&scratch);
+  ck_assert_ptr_null(buf.p);
+  lcm_destroy(lcm);
+}
+END_TEST
+
 START_TEST(cost)
 {
   firas_mac_key_t k;
@@ -204,5 +278,5 @@ END_TEST
 const firas_tcase_t firas_tcases[] = {
     {"mac", "mac", 60, setup, teardown,
      {FIRAS_TEST(sign_verify), FIRAS_TEST(key_file_checks), FIRAS_TEST(proc_key_flag),
-      FIRAS_TEST(cost)}},
+      FIRAS_TEST(publish_through_the_buffer), FIRAS_TEST(cost)}},
     {NULL}};

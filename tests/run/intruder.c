@@ -25,6 +25,7 @@ typedef struct {
   int copy_holder;
   firas_mac_key_t key;
   long sent;
+  firas_mac_buf_t out;
 } intruder_t;
 
 static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -40,7 +41,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
   if (x->copy_holder && s.holder_id != 0)
     c.instance_id = s.holder_id;
   int rc;
-  FIRAS_MAC_PUBLISH(firas_arm_command_t, x->lcm, &x->key, x->ch.arm_command, &c, rc);
+  FIRAS_MAC_PUBLISH(firas_arm_command_t, x->lcm, &x->key, x->ch.arm_command, &c, &x->out, rc);
   if (rc == 0)
     x->sent++;
 }
@@ -76,5 +77,6 @@ int main(int argc, char **argv)
     lcm_handle_timeout(x.lcm, 100);
   printf("intruder %llx: %ld commands sent\n", (unsigned long long)x.instance_id, x.sent);
   lcm_destroy(x.lcm);
+  firas_mac_buf_free(&x.out);
   return 0;
 }

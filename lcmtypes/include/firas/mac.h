@@ -30,7 +30,6 @@
 
 #include <stddef.h>
 #include <stdint.h>
-#include <stdlib.h> /* FIRAS_MAC_PUBLISH */
 
 #include <lcm/lcm.h>
 
@@ -96,40 +95,47 @@ firas_status_t firas_mac_verify(const firas_mac_key_t *key, const char *channel,
                                 const void *buf, int len, int *msg_len, char *why,
                                 size_t whylen);
 
-/** A growing scratch buffer for firas_mac_publish (zero-initialise; free
- *  with firas_mac_buf_free). It allocates when a message longer than any
- *  before is published (the first of each size: not on a steady tick). */
+/** A growing buffer a sender publishes from (zero-initialise; free with
+ *  firas_mac_buf_free). It allocates when a message longer than any before
+ *  is published (the first of each size: not on a steady tick). */
 typedef struct {
   unsigned char *p;
   size_t cap;
 } firas_mac_buf_t;
 void firas_mac_buf_free(firas_mac_buf_t *b);
 
+/** Room in b for len bytes and a trailer. @return 0; -1 if b is NULL,
+ *  len < 0 or memory is short. */
+int firas_mac_buf_reserve(firas_mac_buf_t *b, int len);
+
+/**
+ * Publishes the len bytes at b->p on channel (room reserved by
+ * firas_mac_buf_reserve), signed in place when key is on, else as they are.
+ * @return lcm_publish's 0 / -1; -1 also for a NULL argument or len < 0.
+ */
+int firas_mac_publish_buf(lcm_t *lcm, const firas_mac_key_t *key, const char *channel,
+                          firas_mac_buf_t *b, int len);
+
 /**
  * Publishes len bytes at buf on channel, signed when key is on (copied into
- * scratch with the trailer), else as lcm_publish does.
+ * scratch with the trailer, then firas_mac_publish_buf), else as
+ * lcm_publish does.
  * @return lcm_publish's 0 / -1; -1 also if scratch cannot grow.
  */
 int firas_mac_publish(lcm_t *lcm, const firas_mac_key_t *key, const char *channel,
                       const void *buf, int len, firas_mac_buf_t *scratch);
 
-/** Publishes an lcm-gen message (type firas_X_t) signed when key is on,
- *  else through firas_X_t_publish: its bytes are then those of today.
- *  rc gets 0 / -1. Allocates as lcm-gen's _publish does. */
-#define FIRAS_MAC_PUBLISH(type, lcm, key, channel, msg, rc)                     \
+/** Publishes an lcm-gen message (type firas_X_t): encoded into buf (a
+ *  firas_mac_buf_t *, grown as firas_mac_buf_reserve does), then
+ *  firas_mac_publish_buf, signed when key is on. Without a key its bytes
+ *  are those firas_X_t_publish sends. rc gets 0 / -1. */
+#define FIRAS_MAC_PUBLISH(type, lcm, key, channel, msg, buf, rc)                \
   do {                                                                          \
-    if (!(key) || !(key)->on) {                                                 \
-      (rc) = type##_publish((lcm), (channel), (msg));                           \
-      break;                                                                    \
-    }                                                                           \
     int n_ = type##_encoded_size(msg);                                          \
-    unsigned char *b_ = malloc((size_t)n_ + FIRAS_MAC_TRAILER_BYTES);           \
     (rc) = -1;                                                                  \
-    if (b_ && type##_encode(b_, 0, n_, (msg)) == n_) {                          \
-      int s_ = firas_mac_sign((key), (channel), b_, n_, n_ + FIRAS_MAC_TRAILER_BYTES); \
-      (rc) = s_ > 0 ? lcm_publish((lcm), (channel), b_, (unsigned)s_) : -1;     \
-    }                                                                           \
-    free(b_);                                                                   \
+    if (firas_mac_buf_reserve((buf), n_) == 0 &&                                \
+        type##_encode((buf)->p, 0, n_, (msg)) == n_)                            \
+      (rc) = firas_mac_publish_buf((lcm), (key), (channel), (buf), n_);         \
   } while (0)
 
 /** What a subscription does with a message whose MAC is refused: count and
