@@ -225,10 +225,13 @@ void plant_node_on_mission(plant_node_t *r, const void *buf, int len)
       firas_mission_end_decode_fixed(buf, len, &e) != FIRAS_OK)
     return;
   /* only this run's, of one decision instance (node.h): a replayed log's
-   * DONE or a refused second decision's end nothing */
-  if ((e.run_id != 0 && e.run_id != r->run_id) ||
-      !firas_holder_take(&r->decision, e.instance_id, firas_wall_ns(), FIRAS_HOLDER_SILENT_NS,
-                         NULL)) {
+   * DONE or a refused second decision's end nothing; a decision of no run
+   * yet (run_id 0) neither takes nor keeps the binding, and its end counts
+   * only while no decision of this run was heard */
+  const int bound = e.run_id == r->run_id &&
+                    firas_holder_take(&r->decision, e.instance_id, firas_wall_ns(),
+                                      FIRAS_HOLDER_SILENT_NS, NULL);
+  if (!bound && !(e.run_id == 0 && r->decision.holder_id == 0)) {
     if (r->foreign_missions++ % 50 == 0) /* a replay repeats them: a line per 50 */
       fprintf(r->log, PROG ": MISSION_STATUS of run %llx, decision %llx: not this run's "
               "(%llx) or its decision's (%llx): dropped (%lld so far)\n",

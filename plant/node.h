@@ -106,11 +106,14 @@ void plant_node_on_scenario_request(plant_node_t *node, const void *buf, int len
 /* A MISSION_STATUS's bytes (with end_after_s > 0): once the mission has
  * ended (DONE, FAILED or HELD), the run stops end_after_s of sim time after
  * the mission's end (firas_mission_end_decode_fixed). Only this run's
- * (run_id ours, or 0: its decision heard no status yet) and of one
- * decision instance (firas_holder_take: the first heard, another after
- * FIRAS_HOLDER_SILENT_NS of its silence): a replayed log's DONE or a
- * refused second decision's FAILED ends nothing (counted, a line per 50),
- * so that a run's
+ * (run_id ours) and of one decision instance (firas_holder_take: the first
+ * heard, another after FIRAS_HOLDER_SILENT_NS of its silence): a replayed
+ * log's DONE or a refused second decision's FAILED ends nothing (counted,
+ * a line per 50). A decision that heard no status yet (run_id 0: a live
+ * one starting, or a replayed one's first seconds) never takes the
+ * binding, so a replay cannot hold it off the run's own decision; its end
+ * (a decision that never reached strategic) counts only while no decision
+ * of this run has been heard. So that a run's
  * length is a fixed sim time whatever the wall clock. Heard only after that
  * time: one line, and the run stops at the next step. Does not allocate. */
 void plant_node_on_mission(plant_node_t *node, const void *buf, int len);

@@ -305,15 +305,19 @@ END_TEST
 /* ---- the run's end and the scenario on request --------------------------- */
 
 /* A controller answering each state that also, at state `at`, hands the
- * node one other message (`extra`: a MISSION_STATUS or a request),
- * after `pause_ns` of wall time (the request: past the answer gap). */
-typedef struct {
+ * node one other message (`extra`: a MISSION_STATUS or a request; built
+ * then by `make` when it must name the run, whose id the node draws), after
+ * `pause_ns` of wall time (the request: past the answer gap), and just
+ * before it `pre` if any (another decision's status). */
+typedef struct extra extra_t;
+struct extra {
   fake_t f;
   int64_t at, pause_ns;
-  uint8_t extra[256];
-  int extra_len, sent;
+  uint8_t extra[256], pre[256];
+  int extra_len, pre_len, sent;
   void (*intake)(plant_node_t *, const void *, int);
-} extra_t;
+  void (*make)(extra_t *x);
+};
 
 static int fake_wait_extra(void *ctx, int64_t timeout_ns)
 {
@@ -322,6 +326,10 @@ static int fake_wait_extra(void *ctx, int64_t timeout_ns)
     struct timespec t = {0, (long)x->pause_ns};
     if (x->pause_ns > 0)
       nanosleep(&t, NULL);
+    if (x->make)
+      x->make(x);
+    if (x->pre_len > 0)
+      x->intake(x->f.node, x->pre, x->pre_len);
     x->intake(x->f.node, x->extra, x->extra_len);
     x->sent = 1;
   }
@@ -349,7 +357,8 @@ static void run_extra(extra_t *x, double end_after_s)
  * the run stops at 20 ms + end_after 15 ms = tick 35, whenever it was heard
  * (before 100 ms of --duration); without end_after it runs to 100; HELD
  * ends at the message's utime (29 ms) + 15 ms. */
-static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id)
+static int mission_status_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id,
+                             int64_t instance_id)
 {
   int8_t st[2] = {FIRAS_MISSION_STATUS_T_OP_DONE, FIRAS_MISSION_STATUS_T_OP_DONE};
   int8_t rs[2] = {1, 1};
@@ -360,8 +369,30 @@ static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id
                               .num_ops = 2, .op_state = st, .op_reason = rs,
                               .op_attempts = at, .op_replans = rp,
                               .op_start_utime = t0, .op_end_utime = t1,
-                              .run_id = run_id, .instance_id = 0xdec1};
+                              .run_id = run_id, .instance_id = instance_id};
   return firas_mission_status_t_encode(buf, 0, cap, &m);
+}
+
+static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id)
+{
+  return mission_status_of(buf, cap, outcome, run_id, 0xdec1);
+}
+
+/* decision 0xdec1's DONE, of the node's run */
+static void this_runs_done(extra_t *x)
+{
+  x->extra_len = mission_done_of(x->extra, sizeof x->extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
+                                 x->f.last.run_id);
+}
+
+/* decision 0xdec1 of the node's run running, then 0xdec2 (of no run: never
+ * addressed) FAILED */
+static void rivals_failure(extra_t *x)
+{
+  x->pre_len = mission_status_of(x->pre, sizeof x->pre, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING,
+                                 x->f.last.run_id, 0xdec1);
+  x->extra_len = mission_status_of(x->extra, sizeof x->extra,
+                                   FIRAS_MISSION_STATUS_T_OUTCOME_FAILED, 0, 0xdec2);
 }
 
 /* run_id 0: its decision heard no status yet (taken) */
@@ -406,6 +437,22 @@ START_TEST(plant_node_end_after_mission)
                                 0x1234567);
   run_extra(&x, 0.015);
   ck_assert_int_eq(x.sent, 1);
+  ck_assert_int_eq(x.f.last.tick, 100);
+  /* a decision of no run yet (run_id 0: a replayed log's first seconds)
+   * heard first takes no binding: this run's decision's DONE ends the run */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission, x.make = this_runs_done;
+  x.pre_len = mission_status_of(x.pre, sizeof x.pre, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING,
+                                0, 0xdec0);
+  run_extra(&x, 0.015);
+  ck_assert_int_eq(x.f.last.tick, 35);
+  /* once a decision of this run is heard, a second's FAILED of no run (it
+   * was refused, never addressed) ends nothing */
+  memset(&x, 0, sizeof x);
+  x.at = 30, x.intake = plant_node_on_mission, x.make = rivals_failure;
+  run_extra(&x, 0.015);
+  ck_assert_int_gt(x.pre_len, 0);
+  ck_assert_int_gt(x.extra_len, 0);
   ck_assert_int_eq(x.f.last.tick, 100);
 }
 END_TEST

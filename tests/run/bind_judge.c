@@ -167,9 +167,12 @@ static void on_upper(run_t *r, const lcm_eventlog_event_t *ev)
     firas_mission_status_t m;
     if (firas_mission_status_decode_guarded(ev->data, ev->datalen, &m, NULL, 0) != FIRAS_OK)
       return;
+    /* of the live run, or of no run (a decision never addressed); the
+     * run's decision is the first to name the live run (a replayed one's
+     * first seconds name none) */
     const int ours = m.run_id == r->run_id || m.run_id == 0;
     r->other_run_done += !ours && m.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
-    if (ours && r->mission_instance == 0)
+    if (r->run_id != 0 && m.run_id == r->run_id && r->mission_instance == 0)
       r->mission_instance = m.instance_id;
     if (ours && m.instance_id != r->mission_instance) {
       r->decision_not_in_control +=
