@@ -52,19 +52,76 @@ static int grow(void **arr, int cap, size_t size)
     }                                                                          \
   } while (0)
 
-/* The run a log follows, as execution does (firas_run_follow, in the
- * logger's time); its commands, then only those of a controller that held
- * the arm (keep_holders). */
+/* The run a log follows (of_the_run, below); its commands, then only
+ * those of a controller that held the arm (keep_holders). */
 #define LOG_MAX_HOLDERS 64
 
-/* 1 when the ARM_STATE or ARM_COMMAND event ev is of the run followed. */
-static int of_the_run(firas_run_follow_t *f, const lcm_eventlog_event_t *ev, int is_state)
+/* Each plant's span in the log: its run id, its first and last ARM_STATE
+ * (the logger's time). A log is read whole, so whether a plant was gone
+ * when another run's state came is known, not guessed from a silence: a
+ * lockstep plant or the logger stalled for longer than a live receiver's
+ * FIRAS_PLANT_GONE_NS would otherwise hand the run to a replay. */
+#define LOG_MAX_RUNS 64
+typedef struct {
+  int n;
+  struct {
+    int64_t run_id, first, last;
+  } r[LOG_MAX_RUNS];
+} log_runs_t;
+
+/* The spans of the plants of the log at path (its ARM_STATEs on channel
+ * arm_state); past LOG_MAX_RUNS plants, the later ones have none. */
+static firas_status_t read_runs(const char *path, const char *arm_state, log_runs_t *runs)
+{
+  lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
+  if (!el)
+    return FIRAS_ERR_IO;
+  runs->n = 0;
+  lcm_eventlog_event_t *ev;
+  while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
+    firas_arm_state_fixed_t s;
+    if (!strcmp(ev->channel, arm_state) &&
+        firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) == FIRAS_OK) {
+      int k = 0;
+      while (k < runs->n && runs->r[k].run_id != s.run_id)
+        k++;
+      if (k == runs->n && k < LOG_MAX_RUNS)
+        runs->r[runs->n++].run_id = s.run_id, runs->r[k].first = ev->timestamp;
+      if (k < runs->n)
+        runs->r[k].last = ev->timestamp;
+    }
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(el);
+  return FIRAS_OK;
+}
+
+static int run_span(const log_runs_t *runs, int64_t run_id)
+{
+  for (int k = 0; k < runs->n; k++)
+    if (runs->r[k].run_id == run_id)
+      return k;
+  return -1;
+}
+
+/* 1 when the ARM_STATE or ARM_COMMAND event ev is of the run followed: the
+ * first plant's, then another's only if it began after the followed one's
+ * last state (a restarted plant); a plant whose states interleave with the
+ * followed one's (a replayed log's) never is. */
+static int of_the_run(firas_run_follow_t *f, const log_runs_t *runs,
+                      const lcm_eventlog_event_t *ev, int is_state)
 {
   if (is_state) {
     firas_arm_state_fixed_t s;
     if (firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) != FIRAS_OK)
       return 1; /* APPEND counts it as undecoded */
-    return firas_run_follow(f, s.run_id, ev->timestamp, FIRAS_PLANT_GONE_NS / 1000, NULL);
+    if (f->have && s.run_id != f->run_id) {
+      const int a = run_span(runs, f->run_id), b = run_span(runs, s.run_id);
+      if (a < 0 || b < 0 || runs->r[b].first <= runs->r[a].last)
+        return 0;
+    }
+    *f = (firas_run_follow_t){1, s.run_id, ev->timestamp};
+    return 1;
   }
   firas_arm_command_fixed_t c;
   if (firas_arm_command_decode_fixed(ev->data, ev->datalen, &c) != FIRAS_OK)
@@ -79,13 +136,16 @@ typedef struct {
   int over;
 } mission_holder_t;
 
-/* 1 when the MISSION_STATUS event ev is of the run followed (its run_id,
- * or 0: its decision heard none yet) and of one decision instance (the
- * first, another after FIRAS_HOLDER_SILENT_NS of its silence, in the
- * logger's time, unless the holder ended the mission), as the plant's
- * --end-after takes it: a replayed log's DONE, a refused second
- * decision's FAILED (before or after the first's end) are not the run's;
- * a decision restarted mid-mission is. */
+/* 1 when the MISSION_STATUS event ev is of the run followed and of one
+ * decision instance (the first, another after FIRAS_HOLDER_SILENT_NS of
+ * its silence, in the logger's time, unless the holder ended the mission),
+ * as the plant's --end-after takes it: a replayed log's DONE, a refused
+ * second decision's FAILED (before or after the first's end) are not the
+ * run's; a decision restarted mid-mission is. A decision of no run yet
+ * (run_id 0: starting, never addressed, or a replayed one's first
+ * seconds) never takes the binding: its statuses are the run's only while
+ * no decision of the run was heard (a mission that never reached
+ * strategic), and its end then ends it. */
 static int mission_of_the_run(const firas_run_follow_t *f, mission_holder_t *m,
                               const lcm_eventlog_event_t *ev)
 {
@@ -96,46 +156,88 @@ static int mission_of_the_run(const firas_run_follow_t *f, mission_holder_t *m,
     return 0;
   if (m->over && e.instance_id != m->holder.holder_id)
     return 0;
-  if (!firas_holder_take(&m->holder, e.instance_id, ev->timestamp,
-                         FIRAS_HOLDER_SILENT_NS / 1000, NULL))
+  if (e.run_id == 0 ? m->holder.holder_id != 0
+                    : !firas_holder_take(&m->holder, e.instance_id, ev->timestamp,
+                                         FIRAS_HOLDER_SILENT_NS / 1000, NULL))
     return 0;
-  m->over |= e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE ||
-             e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_FAILED ||
-             e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_HELD;
+  const int ends = e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_DONE ||
+                   e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_FAILED ||
+                   e.outcome == FIRAS_MISSION_STATUS_T_OUTCOME_HELD;
+  if (ends && e.run_id == 0) /* the only decision there was: nobody takes over */
+    m->holder = (firas_holder_t){e.instance_id, ev->timestamp};
+  m->over |= ends;
   return 1;
 }
 
-/* Leaves out the commands of every instance no kept state names as the
- * holder (an intruder's, a refused controller's); all of them if none
- * does (a log from before the binding). */
+/* The instances some kept message names as the holder of a level. */
+typedef struct {
+  int64_t id[LOG_MAX_HOLDERS];
+  int n;
+} holders_t;
+
+static void note_holder(holders_t *h, int64_t id)
+{
+  int k = 0;
+  while (k < h->n && h->id[k] != id)
+    k++;
+  if (id != 0 && k == h->n && k < LOG_MAX_HOLDERS)
+    h->id[h->n++] = id;
+}
+
+static int named(const holders_t *h, int64_t id)
+{
+  for (int k = 0; k < h->n; k++)
+    if (h->id[k] == id)
+      return 1;
+  return 0;
+}
+
+/* Leaves out of arr (and its receive times, wall, if not NULL) the
+ * messages of every instance h does not name (counted in num_foreign);
+ * all of them kept if h names none (a log from before the binding). */
+#define KEEP_NAMED(log, arr, num, wall, cleanup, h)                            \
+  do {                                                                         \
+    if ((h).n == 0)                                                            \
+      break;                                                                   \
+    int kept_ = 0;                                                             \
+    for (int i_ = 0; i_ < (num); i_++) {                                       \
+      if (!named(&(h), (log)->arr[i_].instance_id)) {                          \
+        cleanup(&(log)->arr[i_]);                                              \
+        (log)->num_foreign++;                                                  \
+        continue;                                                              \
+      }                                                                        \
+      (log)->arr[kept_] = (log)->arr[i_];                                      \
+      if (wall)                                                                \
+        (*(int64_t **)(wall))[kept_] = (*(int64_t **)(wall))[i_];              \
+      kept_++;                                                                 \
+    }                                                                          \
+    (num) = kept_;                                                             \
+  } while (0)
+
+/* Only the holders' messages: the commands of the controllers the kept
+ * states name (not an intruder's, a refused one's), the tasks of the
+ * strategic instances the run's EXEC_STATUSes name, the actions of the
+ * decisions the run's ACTION_STATUSes name (not a replayed log's first
+ * ones, which name no run: their sender had heard none). */
 static void keep_holders(firas_log_t *log)
 {
-  int64_t holders[LOG_MAX_HOLDERS];
-  int nh = 0;
+  holders_t runs = {0}, arm = {0}, tasks = {0}, actions = {0}; /* runs: the followed plants' */
   for (int i = 0; i < log->num_states; i++) {
-    const int64_t h = log->states[i].holder_id;
-    int k = 0;
-    while (k < nh && holders[k] != h)
-      k++;
-    if (h != 0 && k == nh && nh < LOG_MAX_HOLDERS)
-      holders[nh++] = h;
+    note_holder(&runs, log->states[i].run_id);
+    note_holder(&arm, log->states[i].holder_id);
   }
-  if (nh == 0)
-    return;
-  int kept = 0;
-  for (int i = 0; i < log->num_commands; i++) {
-    int k = 0;
-    while (k < nh && holders[k] != log->commands[i].instance_id)
-      k++;
-    if (k == nh) {
-      firas_arm_command_t_decode_cleanup(&log->commands[i]);
-      log->num_foreign++;
-      continue;
-    }
-    log->commands[kept] = log->commands[i];
-    log->command_wall_us[kept++] = log->command_wall_us[i];
-  }
-  log->num_commands = kept;
+  for (int i = 0; i < log->num_statuses; i++)
+    if (named(&runs, log->statuses[i].run_id))
+      note_holder(&tasks, log->statuses[i].task_holder_id);
+  for (int i = 0; i < log->num_action_statuses; i++)
+    if (named(&runs, log->action_statuses[i].run_id))
+      note_holder(&actions, log->action_statuses[i].action_holder_id);
+  KEEP_NAMED(log, commands, log->num_commands, &log->command_wall_us,
+             firas_arm_command_t_decode_cleanup, arm);
+  KEEP_NAMED(log, tasks, log->num_tasks, (int64_t **)NULL, firas_exec_task_t_decode_cleanup,
+             tasks);
+  KEEP_NAMED(log, actions, log->num_actions, &log->action_wall_us, firas_action_t_decode_cleanup,
+             actions);
 }
 
 /* Keeps the scenario of a SCENARIO event (the last one wins). */
@@ -206,6 +308,9 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   firas_status_t st = firas_log_check(path, NULL, 0);
   if (st != FIRAS_OK)
     return st;
+  log_runs_t runs;
+  if ((st = read_runs(path, ch.arm_state, &runs)) != FIRAS_OK)
+    return st;
   lcm_eventlog_t *el = lcm_eventlog_create(path, "r");
   if (!el)
     return FIRAS_ERR_IO;
@@ -222,7 +327,7 @@ firas_status_t firas_log_load(const char *path, const char *prefix,
   while ((ev = lcm_eventlog_read_next_event(el)) != NULL) {
     log->num_events++;
     const int is_state = !strcmp(ev->channel, ch.arm_state);
-    if ((is_state || !strcmp(ev->channel, ch.arm_command)) && !of_the_run(&run, ev, is_state))
+    if ((is_state || !strcmp(ev->channel, ch.arm_command)) && !of_the_run(&run, &runs, ev, is_state))
       log->num_foreign++;
     else if (!strcmp(ev->channel, ch.mission_status) &&
              !mission_of_the_run(&run, &decision, ev))

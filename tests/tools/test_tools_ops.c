@@ -585,31 +585,36 @@ static void teardown(void)
 /* ---- whose MISSION_STATUS is the run's ---------------------------------- */
 
 /* One decision's status every 250 ms (the logger's time = its utime). */
-static void put_mission(int64_t u, int64_t instance, int8_t outcome)
+static void put_mission(int64_t u, int64_t instance, int64_t run_id, int8_t outcome)
 {
   firas_mission_status_t ms = {.utime = u, .sequence = 1, .outcome = outcome,
                                .current_op = -1, .failed_op = -1, .detail = (char *)"-",
-                               .instance_id = instance};
+                               .run_id = run_id, .instance_id = instance};
   WRITE(firas_mission_status_t, FIRAS_CH_MISSION_STATUS, u, &ms);
 }
 
-/* A's statuses from a_from to a_to (DONE at a_to if a_done, else it dies
- * there), B's from b_from to 5 s (its last FAILED); the mission the log's
- * reader takes. */
-static const firas_mission_status_t *mission_of(int64_t a_to, int a_done, int64_t b_from)
+/* A decision's statuses from `from` to `to` µs, its last `last` (RUNNING:
+ * it dies there), of run run_id (0: it heard none). */
+typedef struct {
+  int64_t instance, run_id, from, to;
+  int8_t last;
+} speaker_t;
+
+#define RUN_R 0x77
+#define RUNNING FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING
+
+/* The mission the log's reader takes from the decisions' statuses. */
+static const firas_mission_status_t *mission_of(const speaker_t *sp, int n)
 {
   static char path[64];
   snprintf(path, sizeof path, "%s/mission.lcmlog", tmpdir);
   remove(path);
   g_log = lcm_eventlog_create(path, "w");
   ck_assert_ptr_nonnull(g_log);
-  const int8_t running = FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING;
-  for (int64_t u = 0; u <= 5000000; u += 250000) {
-    if (u <= a_to)
-      put_mission(u, 0xa, u == a_to && a_done ? FIRAS_MISSION_STATUS_T_OUTCOME_DONE : running);
-    if (u >= b_from)
-      put_mission(u + 1, 0xb, u == 5000000 ? FIRAS_MISSION_STATUS_T_OUTCOME_FAILED : running);
-  }
+  for (int64_t u = 0; u <= 5000000; u += 250000)
+    for (int k = 0; k < n; k++)
+      if (u >= sp[k].from && u <= sp[k].to)
+        put_mission(u + k, sp[k].instance, sp[k].run_id, u == sp[k].to ? sp[k].last : RUNNING);
   lcm_eventlog_destroy(g_log);
   firas_log_destroy(lg);
   ck_assert_int_eq(firas_log_load(path, NULL, &lg), FIRAS_OK);
@@ -624,13 +629,105 @@ static const firas_mission_status_t *mission_of(int64_t a_to, int a_done, int64_
  * silence (FIRAS_HOLDER_SILENT_NS), never to a second one while it lives. */
 START_TEST(mission_of_the_holding_decision)
 {
-  const firas_mission_status_t *ms = mission_of(2000000, 1, 1000000);
+  const int8_t done = FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
+  const int8_t failed = FIRAS_MISSION_STATUS_T_OUTCOME_FAILED;
+  const speaker_t a_done[] = {{0xa, RUN_R, 0, 2000000, done}, {0xb, RUN_R, 1000000, 5000000, failed}};
+  const firas_mission_status_t *ms = mission_of(a_done, 2);
   ck_assert_int_eq(ms->instance_id, 0xa);
-  ck_assert_int_eq(ms->outcome, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
-  ms = mission_of(1000000, 0, 2500000); /* A killed at 1 s, restarted as B */
-  ck_assert_int_eq(ms->instance_id, 0xb);
-  ms = mission_of(5000000, 0, 1000000); /* A alive throughout: B refused */
+  ck_assert_int_eq(ms->outcome, done);
+  /* A killed at 1 s, restarted as B */
+  const speaker_t restart[] = {{0xa, RUN_R, 0, 1000000, RUNNING}, {0xb, RUN_R, 2500000, 5000000, failed}};
+  ck_assert_int_eq(mission_of(restart, 2)->instance_id, 0xb);
+  /* A alive throughout: B refused */
+  const speaker_t rival[] = {{0xa, RUN_R, 0, 5000000, RUNNING}, {0xb, RUN_R, 1000000, 5000000, failed}};
+  ck_assert_int_eq(mission_of(rival, 2)->instance_id, 0xa);
+}
+END_TEST
+
+/* A decision of no run (run_id 0: a replayed log's first seconds, or a
+ * second decision never addressed) takes no binding: heard before the
+ * run's own, it does not hold that one off (its DONE 0.5 s later is the
+ * mission); heard after it, its FAILED is not the run's. Alone (a mission
+ * that never reached strategic), its statuses are the mission. */
+START_TEST(mission_of_no_run_binds_nothing)
+{
+  const int8_t done = FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
+  const int8_t failed = FIRAS_MISSION_STATUS_T_OUTCOME_FAILED;
+  const speaker_t replayed_first[] = {{0xc, 0, 0, 5000000, RUNNING},
+                                      {0xa, RUN_R, 250000, 750000, done}};
+  const firas_mission_status_t *ms = mission_of(replayed_first, 2);
   ck_assert_int_eq(ms->instance_id, 0xa);
+  ck_assert_int_eq(ms->outcome, done);
+  const speaker_t second_after[] = {{0xa, RUN_R, 0, 3000000, done}, {0xb, 0, 500000, 4000000, failed}};
+  ms = mission_of(second_after, 2);
+  ck_assert_int_eq(ms->instance_id, 0xa);
+  ck_assert_int_eq(ms->outcome, done);
+  const speaker_t alone[] = {{0xd, 0, 0, 3000000, failed}};
+  ms = mission_of(alone, 1);
+  ck_assert_int_eq(ms->instance_id, 0xd);
+  ck_assert_int_eq(ms->outcome, failed);
+}
+END_TEST
+
+/* ---- whose states and actions are the run's ----------------------------- */
+
+static void put_run_state(int64_t u, int64_t run_id)
+{
+  double q[4] = {0}, qd[4] = {0}, tau[4] = {0};
+  firas_arm_state_t s = {.utime = u, .tick = u / DT_US, .num_joints = 4, .q = q, .qd = qd,
+                         .tau = tau, .closest_object = -1, .run_id = run_id,
+                         .holder_id = run_id == RUN_R ? 0xc0 : 0xc1};
+  WRITE(firas_arm_state_t, FIRAS_CH_ARM_STATE, u, &s);
+}
+
+/* The live plant R pauses 300 ms at 0.3 s (a stalled lockstep plant:
+ * longer than a live receiver's FIRAS_PLANT_GONE_NS) while a replayed
+ * log's plant O speaks from 0.1 s to 1.5 s, outliving R (gone at 1 s); a
+ * restarted plant N from 2 s. The log follows R, then N, never O.
+ * Decision 0xd (named by R's ACTION_STATUS) and the replayed one 0xe
+ * (its first ACTIONs name no run) both send action 1: 0xd's is the run's. */
+START_TEST(log_follows_the_run_not_a_replay)
+{
+  static char path[64];
+  snprintf(path, sizeof path, "%s/replayed.lcmlog", tmpdir);
+  remove(path);
+  g_log = lcm_eventlog_create(path, "w");
+  ck_assert_ptr_nonnull(g_log);
+  prepare(V_MIXED);
+  int live = 0, restarted = 0;
+  for (int64_t u = 0; u <= 2200000; u += DT_US) {
+    if (u <= 1000000 && (u < 300000 || u >= 600000))
+      put_run_state(u, RUN_R), live++;
+    if (u >= 100000 && u <= 1500000)
+      put_run_state(u + 1, 0x0d);
+    if (u >= 2000000)
+      put_run_state(u, 0x4e), restarted++;
+    for (int k = 0; u == 50000 && k < 2; k++) {
+      static firas_action_storage_t storage;
+      firas_action_t a = {.utime = u};
+      ck_assert_int_eq(firas_action_from_op(&sc.plan[0], 1, sc.num_joints, &storage, &a),
+                       FIRAS_OK);
+      a.instance_id = k ? 0xe : 0xd;
+      WRITE(firas_action_t, FIRAS_CH_ACTION, u + k, &a);
+    }
+    if (u == 60000) {
+      double q[4] = {0};
+      firas_action_status_t st = {.utime = u, .action_id = 1,
+                                  .state = FIRAS_ACTION_STATUS_T_STATE_RUNNING,
+                                  .detail = (char *)"-", .num_stages = 1, .num_joints = 4,
+                                  .q = q, .run_id = RUN_R, .action_holder_id = 0xd};
+      WRITE(firas_action_status_t, FIRAS_CH_ACTION_STATUS, u, &st);
+    }
+  }
+  lcm_eventlog_destroy(g_log);
+  firas_log_destroy(lg);
+  ck_assert_int_eq(firas_log_load(path, NULL, &lg), FIRAS_OK);
+  ck_assert_int_eq(lg->num_undecoded, 0);
+  ck_assert_int_eq(lg->num_states, live + restarted);
+  for (int i = 0; i < lg->num_states; i++)
+    ck_assert(lg->states[i].run_id != 0x0d);
+  ck_assert_int_eq(lg->num_actions, 1);
+  ck_assert_int_eq(firas_log_action(lg, 1)->instance_id, 0xd);
 }
 END_TEST
 
@@ -653,5 +750,7 @@ const firas_tcase_t firas_tcases[] = {
     {"tools_ops", "summary", 60, setup, teardown,
      {FIRAS_TEST(summary_per_op), FIRAS_TEST(summary_verdict),
       FIRAS_TEST(summary_per_task_without_strategic)}},
-    {"tools_ops", "mission", 60, setup, teardown, {FIRAS_TEST(mission_of_the_holding_decision)}},
+    {"tools_ops", "mission", 60, setup, teardown, {FIRAS_TEST(mission_of_the_holding_decision),
+                                                   FIRAS_TEST(mission_of_no_run_binds_nothing),
+                                                   FIRAS_TEST(log_follows_the_run_not_a_replay)}},
     {NULL}};

@@ -80,17 +80,25 @@ firas_status_t firas_log_check(const char *path, char *why, size_t why_len);
  *         FIRAS_ERR_NOMEM. A message that does not decode is counted in
  *         num_undecoded, not an error.
  * The arm's traffic is the run's own only: the plant of the first
- * ARM_STATE is followed, one of another run id only once the followed one
- * published nothing for 200 ms of the logger's time (a restarted plant),
+ * ARM_STATE is followed, one of another run id only if its first state in
+ * the log came after the followed one's last (a restarted plant: the log
+ * is read twice, so this is known, where a live receiver must guess it
+ * from 200 ms of silence; a replayed log's states interleave with the live
+ * plant's and are never followed, however long the live one paused),
  * and ARM_COMMANDs of that run from a controller some state names as the
  * holder (all of the run's if none does); the rest (a replayed log's, an
  * intruder's, a refused controller's) is counted in num_foreign.
  * EXEC_TASK, EXEC_STATUS, ACTION and ACTION_STATUS of another run_id than
- * the followed plant's (0 kept: the sender had heard none) likewise.
+ * the followed plant's (0 kept: the sender had heard none) likewise, and
+ * EXEC_TASKs and ACTIONs of an instance that no EXEC_STATUS or
+ * ACTION_STATUS of the run names as its holder (task_holder_id,
+ * action_holder_id; all kept if none names one): a replayed log's first
+ * ACTIONs name no run, and are its decision's, not the run's.
  * MISSION_STATUS likewise (the run's verdict): only those of the run
- * followed (run_id, or 0 before its decision heard a status) and of one
- * decision instance (the first, another only after 3 s of its silence in
- * the logger's time, FIRAS_HOLDER_SILENT_NS), as the plant's --end-after.
+ * followed and of one decision instance (the first, another only after
+ * 1 s of its silence in the logger's time, FIRAS_HOLDER_SILENT_NS), as the
+ * plant's --end-after; those of a decision of no run yet (run_id 0) only
+ * while no decision of the run was heard (mission_of_the_run, log.c).
  */
 firas_status_t firas_log_load(const char *path, const char *prefix,
                               firas_log_t **out);
