@@ -214,11 +214,14 @@ static int named(const holders_t *h, int64_t id)
     (num) = kept_;                                                             \
   } while (0)
 
-/* Only the holders' messages: the commands of the controllers the kept
- * states name (not an intruder's, a refused one's), the tasks of the
- * strategic instances the run's EXEC_STATUSes name, the actions of the
- * decisions the run's ACTION_STATUSes name (not a replayed log's first
- * ones, which name no run: their sender had heard none). */
+/* Only the holders' messages, down the chain: the commands and
+ * EXEC_STATUSes of the controllers the kept states name (not an
+ * intruder's, a refused execution's); the tasks and ACTION_STATUSes of the
+ * strategic instances those EXEC_STATUSes name (not a refused strategic's
+ * NOT_IN_CONTROL about the same action); the actions of the decisions
+ * those ACTION_STATUSes name (not a replayed log's first ones, which name
+ * no run: their sender had heard none). Holders are named only by
+ * messages of a followed plant's run. */
 static void keep_holders(firas_log_t *log)
 {
   holders_t runs = {0}, arm = {0}, tasks = {0}, actions = {0}; /* runs: the followed plants' */
@@ -226,16 +229,20 @@ static void keep_holders(firas_log_t *log)
     note_holder(&runs, log->states[i].run_id);
     note_holder(&arm, log->states[i].holder_id);
   }
+  KEEP_NAMED(log, commands, log->num_commands, &log->command_wall_us,
+             firas_arm_command_t_decode_cleanup, arm);
+  KEEP_NAMED(log, statuses, log->num_statuses, (int64_t **)NULL,
+             firas_exec_status_t_decode_cleanup, arm);
   for (int i = 0; i < log->num_statuses; i++)
     if (named(&runs, log->statuses[i].run_id))
       note_holder(&tasks, log->statuses[i].task_holder_id);
+  KEEP_NAMED(log, tasks, log->num_tasks, (int64_t **)NULL, firas_exec_task_t_decode_cleanup,
+             tasks);
+  KEEP_NAMED(log, action_statuses, log->num_action_statuses, &log->action_status_wall_us,
+             firas_action_status_t_decode_cleanup, tasks);
   for (int i = 0; i < log->num_action_statuses; i++)
     if (named(&runs, log->action_statuses[i].run_id))
       note_holder(&actions, log->action_statuses[i].action_holder_id);
-  KEEP_NAMED(log, commands, log->num_commands, &log->command_wall_us,
-             firas_arm_command_t_decode_cleanup, arm);
-  KEEP_NAMED(log, tasks, log->num_tasks, (int64_t **)NULL, firas_exec_task_t_decode_cleanup,
-             tasks);
   KEEP_NAMED(log, actions, log->num_actions, &log->action_wall_us, firas_action_t_decode_cleanup,
              actions);
 }

@@ -685,7 +685,10 @@ static void put_run_state(int64_t u, int64_t run_id)
  * log's plant O speaks from 0.1 s to 1.5 s, outliving R (gone at 1 s); a
  * restarted plant N from 2 s. The log follows R, then N, never O.
  * Decision 0xd (named by R's ACTION_STATUS) and the replayed one 0xe
- * (its first ACTIONs name no run) both send action 1: 0xd's is the run's. */
+ * (its first ACTIONs name no run) both send action 1: 0xd's is the run's;
+ * of the statuses, only the holders' down the chain: execution 0xc0 (the
+ * states' holder), strategic 0x5a (0xc0's task holder), not a refused
+ * execution's or strategic's. */
 START_TEST(log_follows_the_run_not_a_replay)
 {
   static char path[64];
@@ -710,14 +713,24 @@ START_TEST(log_follows_the_run_not_a_replay)
       a.instance_id = k ? 0xe : 0xd;
       WRITE(firas_action_t, FIRAS_CH_ACTION, u + k, &a);
     }
-    if (u == 60000) {
-      double q[4] = {0};
-      firas_action_status_t st = {.utime = u, .action_id = 1,
-                                  .state = FIRAS_ACTION_STATUS_T_STATE_RUNNING,
-                                  .detail = (char *)"-", .num_stages = 1, .num_joints = 4,
-                                  .q = q, .run_id = RUN_R, .action_holder_id = 0xd};
-      WRITE(firas_action_status_t, FIRAS_CH_ACTION_STATUS, u, &st);
-    }
+    if (u == 60000) /* the refused execution 0xc9 names the refused strategic */
+      for (int k = 0; k < 2; k++) {
+        firas_exec_status_t es = {.utime = u, .task_id = 1, .state = FIRAS_EXEC_STATUS_T_MOVING,
+                                  .run_id = RUN_R, .instance_id = k ? 0xc9 : 0xc0,
+                                  .task_holder_id = k ? 0x5b : 0x5a};
+        WRITE(firas_exec_status_t, FIRAS_CH_EXEC_STATUS, u + k, &es);
+      }
+    if (u == 70000) /* the holder strategic 0x5a's word, then the refused 0x5b's */
+      for (int k = 0; k < 2; k++) {
+        double q[4] = {0};
+        firas_action_status_t st = {
+            .utime = u, .action_id = 1,
+            .state = k ? FIRAS_ACTION_STATUS_T_STATE_FAILED : FIRAS_ACTION_STATUS_T_STATE_RUNNING,
+            .reason = k ? FIRAS_ACTION_STATUS_T_REASON_NOT_IN_CONTROL : 0, .detail = (char *)"-",
+            .num_stages = 1, .num_joints = 4, .q = q, .run_id = RUN_R,
+            .instance_id = k ? 0x5b : 0x5a, .action_holder_id = 0xd};
+        WRITE(firas_action_status_t, FIRAS_CH_ACTION_STATUS, u + k, &st);
+      }
   }
   lcm_eventlog_destroy(g_log);
   firas_log_destroy(lg);
@@ -726,6 +739,10 @@ START_TEST(log_follows_the_run_not_a_replay)
   ck_assert_int_eq(lg->num_states, live + restarted);
   for (int i = 0; i < lg->num_states; i++)
     ck_assert(lg->states[i].run_id != 0x0d);
+  ck_assert_int_eq(lg->num_statuses, 1);
+  ck_assert_int_eq(lg->statuses[0].instance_id, 0xc0);
+  ck_assert_int_eq(lg->num_action_statuses, 1);
+  ck_assert_int_eq(lg->action_statuses[0].instance_id, 0x5a);
   ck_assert_int_eq(lg->num_actions, 1);
   ck_assert_int_eq(firas_log_action(lg, 1)->instance_id, 0xd);
 }
