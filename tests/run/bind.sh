@@ -21,10 +21,12 @@
 #             the plant stopped no earlier than that end (the replayed DONE
 #             ended and credited nothing), the levels counted foreign
 #             messages, the summary says done
-#   strategic a second firas-strategic started mid-run: execution keeps the
-#             first's tasks, the second's ACTION_STATUS says NOT_IN_CONTROL
-#   decision  a second firas-decision started mid-run: strategic keeps the
-#             first's actions, the second's MISSION_STATUS says NOT_IN_CONTROL
+#   strategic a second firas-strategic started mid-run (a mission with a
+#             hold, long enough to refuse it): execution keeps the first's
+#             tasks, the second's ACTION_STATUS says NOT_IN_CONTROL
+#   decision  a second firas-decision started mid-run (the same): strategic
+#             keeps the first's actions, the second's MISSION_STATUS says
+#             NOT_IN_CONTROL
 # Run inside tools/netns.sh.
 # usage: bind.sh BUILD SCENARIO intruder|second|replay|replay1|strategic|decision|keyed
 set -euo pipefail
@@ -52,8 +54,18 @@ run() {
   mkdir -p "$RUN_ERR_DIR"
   run_start_all logger plant execution strategic decision
   [ -z "$hook" ] || "$hook"
-  local status=0
+  local status=0 k limit=$((2 * ${RUN_END_AFTER%.*} + 30))
   run_wait decision || status=$?
+  # the plant ends END_AFTER s of sim time after the mission's end it took:
+  # still running well after that, it never took it (a line, not a hang)
+  for k in $(seq $((20 * limit))); do
+    run_alive "$(run_pid plant)" || break
+    sleep 0.05
+  done
+  if run_alive "$(run_pid plant)"; then
+    echo "$name: the plant took no end of the mission ($limit s after" \
+      "the decision exited); its log ends:"; tail -n 4 "$RUN_ERR_DIR/plant.txt"; exit 1
+  fi
   run_wait plant || true
   # shellcheck disable=SC2086 # extra: the pids of the hook's programs
   [ -n "$extra" ] && { kill -TERM $extra 2>/dev/null || true; wait $extra || true; extra=; }
@@ -67,16 +79,26 @@ run() {
   tail -n 1 "$out/$name.summary"
 }
 
-# Until the plant granted the arm to the run's execution (its log line):
-# the first valid command wins it while the plant waits, so an intruder
-# there before the controller would hold it (only a key tells them apart).
-granted() {
+# await_line NAME PATTERN WHAT: until process NAME's log has a line with
+# PATTERN (30 s at most: then WHAT, the log's end, and the test fails).
+await_line() {
   local k
   for k in $(seq 600); do
-    grep -q "the arm is granted" "$RUN_ERR_DIR/plant.txt" 2>/dev/null && return 0
+    grep -q "$2" "$RUN_ERR_DIR/$1.txt" 2>/dev/null && return 0
     sleep 0.05
   done
-  echo "the plant never granted the arm"; exit 1
+  echo "$3; its log ends:"; tail -n 3 "$RUN_ERR_DIR/$1.txt"; exit 1
+}
+# Until the plant granted the arm to the run's execution: the first valid
+# command wins it while the plant waits, so an intruder there before the
+# controller would hold it (only a key tells them apart).
+granted() { await_line plant "the arm is granted" "the plant never granted the arm"; }
+# Until strategic took the live decision's first ACTION: a decision's first
+# ACTIONs name no run (it learns it from strategic's answer), so a replayed
+# log's first ones heard before it would hold strategic for a second
+# (docs/security.md, the window the binding leaves).
+strategic_bound() {
+  await_line strategic "ACTION from decision" "strategic never took the decision's ACTION"
 }
 start_intruder() { granted; "$build/tests/bin/intruder" >"$out/intruder.txt" & extra=$!; }
 start_second() {
@@ -93,7 +115,7 @@ start_forgers() {
   lcm-logplayer -s 4 -e '^ARM_(STATE|COMMAND)$' "$out/old.lcmlog" & extra="$extra $!"
 }
 start_replay() {
-  granted
+  granted; strategic_bound
   lcm-logplayer -s "$replay_speed" \
     -e '^(ARM_STATE|ARM_COMMAND|EXEC_TASK|EXEC_STATUS|ACTION|ACTION_STATUS|MISSION_STATUS)$' \
     "$out/old.lcmlog" & extra=$!
@@ -101,7 +123,7 @@ start_replay() {
 # A second upper level, mid-run (its stderr in $out/second.txt).
 start_second_level() {
   granted
-  "$build/bin/firas-$1" --scenario "$scenario" 2>"$out/second.txt" >/dev/null & extra=$!
+  "$build/bin/firas-$1" --scenario "$RUN_SCENARIO" 2>"$out/second.txt" >/dev/null & extra=$!
 }
 start_second_strategic() { start_second_level strategic; }
 start_second_decision() { start_second_level decision; }
@@ -109,6 +131,7 @@ start_second_decision() { start_second_level decision; }
 if [ "$mode" = keyed ]; then
   "$build/bin/firas-keygen" "$out/run.key" && "$build/bin/firas-keygen" "$out/wrong.key"
   RUN_KEY=$out/run.key
+  RUN_END_AFTER=8 # the forged run lasts for the forgers and the replay to start
 fi
 # the replays: a live run long enough for the whole old log to cross (its
 # DONE included) at 1x as at 4x
@@ -125,7 +148,7 @@ case $mode in
       { echo "the summary reports no foreign command"; cat "$out/second.summary"; exit 1; }
     "$build/tests/bin/bind_judge" refused "$out/second.lcmlog" ;;
   keyed)
-    RUN_PLANT_MODE= run old # another keyed run (real time), to replay
+    RUN_PLANT_MODE= RUN_END_AFTER=2 run old # another keyed run (real time), to replay
     run forged start_forgers
     cat "$out/nomac.txt" "$out/wrongkey.txt"
     grep -q "MAC" "$out/forged/plant.txt" ||
@@ -143,9 +166,15 @@ json.dump(s, open(sys.argv[2], "w"))' "$scenario" "$out/old.json"
     "$build/tests/bin/bind_judge" replay "$out/alone.lcmlog" "$out/replayed.lcmlog" \
       "$RUN_END_AFTER" "$dt" ;;
   strategic|decision)
-    # real time: the mission lasts for the second to start, take the action
-    # and be refused for 2 s of wall time
-    RUN_PLANT_MODE= RUN_END_AFTER=4 run "$mode" "start_second_$mode"
+    # real time, the move then a hold of 6 s at the goal: the first decision
+    # lives on for the second to start (late on a loaded machine), take the
+    # action and be refused for 2 s of wall time; were the first's mission
+    # over and it silent for 1 s, a second would take over by right
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); g=s["plan"][0]["goal"]
+s["plan"].append({"op": "hold", "goal": g, "duration": 6, "tolerance": 0.005,
+                   "timeout": 12})
+json.dump(s, open(sys.argv[2], "w"))' "$scenario" "$out/held.json"
+    RUN_PLANT_MODE= RUN_END_AFTER=2 RUN_SCENARIO=$out/held.json run "$mode" "start_second_$mode"
     grep -i "not in control\|does not hold" "$out/second.txt" | head -n 2 || true
     "$build/tests/bin/bind_judge" "$mode" "$out/$mode.lcmlog" ;;
   *) echo "bind.sh: unknown mode $mode" >&2; exit 2 ;;
