@@ -373,87 +373,70 @@ static int mission_status_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_
   return firas_mission_status_t_encode(buf, 0, cap, &m);
 }
 
-static int mission_done_of(uint8_t *buf, int cap, int8_t outcome, int64_t run_id)
+/* Whose MISSION_STATUS: a decision of no run yet (run_id 0: it heard no
+ * status), of the node's run, or of another (a replayed log's). */
+enum { NO_RUN, THIS_RUN, OTHER_RUN };
+typedef struct {
+  int8_t outcome;
+  int run;
+  int64_t instance; /* 0: nothing said */
+} said_t;
+
+/* One case: what `pre` and then the status itself say, heard at state 30,
+ * with --end-after end_after_s; the tick the run stopped at. */
+typedef struct {
+  const char *what;
+  said_t pre, said;
+  double end_after_s;
+  int64_t tick;
+} mission_case_t;
+
+static const mission_case_t *g_case;
+
+static int64_t run_of(const extra_t *x, int run)
 {
-  return mission_status_of(buf, cap, outcome, run_id, 0xdec1);
+  return run == THIS_RUN ? x->f.last.run_id : run == OTHER_RUN ? 0x1234567 : 0;
 }
 
-/* decision 0xdec1's DONE, of the node's run */
-static void this_runs_done(extra_t *x)
+static void make_case(extra_t *x)
 {
-  x->extra_len = mission_done_of(x->extra, sizeof x->extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
-                                 x->f.last.run_id);
-}
-
-/* decision 0xdec1 of the node's run running, then 0xdec2 (of no run: never
- * addressed) FAILED */
-static void rivals_failure(extra_t *x)
-{
-  x->pre_len = mission_status_of(x->pre, sizeof x->pre, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING,
-                                 x->f.last.run_id, 0xdec1);
-  x->extra_len = mission_status_of(x->extra, sizeof x->extra,
-                                   FIRAS_MISSION_STATUS_T_OUTCOME_FAILED, 0, 0xdec2);
-}
-
-/* run_id 0: its decision heard no status yet (taken) */
-static int mission_done(uint8_t *buf, int cap, int8_t outcome)
-{
-  return mission_done_of(buf, cap, outcome, 0);
+  const said_t *pre = &g_case->pre, *said = &g_case->said;
+  if (pre->instance)
+    x->pre_len = mission_status_of(x->pre, sizeof x->pre, pre->outcome, run_of(x, pre->run),
+                                   pre->instance);
+  x->extra_len = mission_status_of(x->extra, sizeof x->extra, said->outcome,
+                                   run_of(x, said->run), said->instance);
+  ck_assert_int_gt(x->extra_len, 0);
 }
 
 START_TEST(plant_node_end_after_mission)
 {
-  static extra_t x;
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission;
-  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
-  ck_assert_int_gt(x.extra_len, 0);
-  run_extra(&x, 0.015);
-  ck_assert_int_eq(x.sent, 1);
-  ck_assert_int_eq(x.f.last.tick, 35);
-  /* HELD: the hold after a failed op ended when decision said so (the
-   * message's utime, 29 ms), not at the last op's end: tick 29 + 15 */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission;
-  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_HELD);
-  run_extra(&x, 0.015);
-  ck_assert_int_eq(x.f.last.tick, 44);
-  /* still running: no end */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission;
-  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING);
-  run_extra(&x, 0.015);
-  ck_assert_int_eq(x.f.last.tick, 100);
-  /* not asked to end the run: MISSION_STATUS changes nothing */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission;
-  x.extra_len = mission_done(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE);
-  run_extra(&x, 0);
-  ck_assert_int_eq(x.f.last.tick, 100);
-  /* another run's DONE (a replayed log's): ends nothing */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission;
-  x.extra_len = mission_done_of(x.extra, sizeof x.extra, FIRAS_MISSION_STATUS_T_OUTCOME_DONE,
-                                0x1234567);
-  run_extra(&x, 0.015);
-  ck_assert_int_eq(x.sent, 1);
-  ck_assert_int_eq(x.f.last.tick, 100);
-  /* a decision of no run yet (run_id 0: a replayed log's first seconds)
-   * heard first takes no binding: this run's decision's DONE ends the run */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission, x.make = this_runs_done;
-  x.pre_len = mission_status_of(x.pre, sizeof x.pre, FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING,
-                                0, 0xdec0);
-  run_extra(&x, 0.015);
-  ck_assert_int_eq(x.f.last.tick, 35);
-  /* once a decision of this run is heard, a second's FAILED of no run (it
-   * was refused, never addressed) ends nothing */
-  memset(&x, 0, sizeof x);
-  x.at = 30, x.intake = plant_node_on_mission, x.make = rivals_failure;
-  run_extra(&x, 0.015);
-  ck_assert_int_gt(x.pre_len, 0);
-  ck_assert_int_gt(x.extra_len, 0);
-  ck_assert_int_eq(x.f.last.tick, 100);
+  const int8_t done = FIRAS_MISSION_STATUS_T_OUTCOME_DONE;
+  const int8_t running = FIRAS_MISSION_STATUS_T_OUTCOME_RUNNING;
+  static const mission_case_t cases[] = {
+      {"DONE, its last op ended at 20 ms: 20 ms + 15 ms", {0}, {done, NO_RUN, 0xdec1}, 0.015,
+       35},
+      {"HELD: when decision said so (the message's utime, 29 ms), not at the last op's end",
+       {0}, {FIRAS_MISSION_STATUS_T_OUTCOME_HELD, NO_RUN, 0xdec1}, 0.015, 44},
+      {"still running: no end", {0}, {running, NO_RUN, 0xdec1}, 0.015, 100},
+      {"not asked to end the run", {0}, {done, NO_RUN, 0xdec1}, 0, 100},
+      {"another run's DONE (a replayed log's)", {0}, {done, OTHER_RUN, 0xdec1}, 0.015, 100},
+      {"a decision of no run (a replayed log's first seconds) heard first takes no binding",
+       {running, NO_RUN, 0xdec0}, {done, THIS_RUN, 0xdec1}, 0.015, 35},
+      {"this run's decision heard: a second's FAILED of no run (never addressed)",
+       {running, THIS_RUN, 0xdec1}, {FIRAS_MISSION_STATUS_T_OUTCOME_FAILED, NO_RUN, 0xdec2},
+       0.015, 100},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+    static extra_t x;
+    memset(&x, 0, sizeof x);
+    g_case = &cases[k];
+    x.at = 30, x.intake = plant_node_on_mission, x.make = make_case;
+    run_extra(&x, cases[k].end_after_s);
+    ck_assert_int_eq(x.sent, 1);
+    ck_assert_msg(x.f.last.tick == cases[k].tick, "%s: stopped at tick %lld, not %lld",
+                  cases[k].what, (long long)x.f.last.tick, (long long)cases[k].tick);
+  }
 }
 END_TEST
 
