@@ -12,17 +12,22 @@ import sys
 
 NUM = r"([0-9.]+)"
 CPU = r"(\d+ us|ended)"  # a process's CPU per tick, or "ended" within the window
+
+
+def lockstep_re(label, procs):
+    """A lockstep line: its rate, the ping-pong around it, each process's CPU."""
+    cpu = ", ".join(f"{p} {CPU}" for p in procs)
+    return re.compile(rf"^{label} (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
+                      rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: {cpu}$")
+
+
 PATTERNS = {
     "machine": re.compile(r"^machine: (.*), load ([0-9. ]+)$"),
     "options": re.compile(r"^options: (.*)$"),
     "tick": re.compile(rf"^tick (\S+): (\d+) joints, median {NUM} ns, p99 {NUM} ns$"),
     "kdl": re.compile(rf"^kdl (\S+) (.+): firas {NUM} ns, KDL {NUM} ns, firas/KDL {NUM}$"),
-    "lockstep": re.compile(rf"^lockstep (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
-                           rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant {CPU}, "
-                           rf"execution {CPU}, strategic {CPU}, decision {CPU}$"),
-    "lockstep_pair": re.compile(rf"^lockstep-pair (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
-                                rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: plant {CPU}, "
-                                rf"execution {CPU}$"),
+    "lockstep": lockstep_re("lockstep", ("plant", "execution", "strategic", "decision")),
+    "lockstep_pair": lockstep_re("lockstep-pair", ("plant", "execution")),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
     **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
@@ -154,8 +159,8 @@ def issue_table(runs):
                    f"ticks/s)" for s in SCENARIOS) +
          f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
          "round trips/s; plant and execution alone: " +
-         "; ".join(f"{g[0]} {rng([h[4] for r in runs for h in r['lockstep_pair'] if h[0] == g[0]], fmt='{:.2f}')} "
-                   f"({rng([h[1] for r in runs for h in r['lockstep_pair'] if h[0] == g[0]], fmt='{:.0f}')} ticks/s)"
+         "; ".join(f"{g[0]} {rng(by_name(runs, 'lockstep_pair', g[0], 4), fmt='{:.2f}')} "
+                   f"({rng(by_name(runs, 'lockstep_pair', g[0], 1), fmt='{:.0f}')} ticks/s)"
                    for g in runs[0]["lockstep_pair"]) +
          "; CPU per tick (µs): " +
          "; ".join(f"{s} " + ", ".join(f"{p} {cpu_cell(by_name(runs, 'lockstep', s, i))}"
