@@ -25,19 +25,27 @@ Per scenario (theta4, rotheta2, ram):
       Jacobian, every link Jacobian (KDL: one solver call per link), the
       gravity torques, the mass matrix
   lockstep NAME: plant + execution + strategic + decision in lockstep (the plant steps when
-      the command for its last state arrives): ARM_STATE ticks/s; a bare LCM
-      ping-pong between two processes (an ARM_STATE-sized message each way)
-      measured right before and right after it; lockstep / the mean of the
-      two (1 would be a loop as fast as the bus's round trip; goal >= 0.8);
-      the CPU time (user + system, from /proc) each of the four processes
-      used per tick over the window: where a tick's time goes ("ended":
-      the process ended within it, as decision does after the mission). The pong
-      process runs only during the pings (every process on the bus wakes
-      for every message)
+      the command for its last state arrives): ARM_STATE ticks/s, the mean
+      of 5 rounds (2 with --quick); a bare LCM ping-pong between two
+      processes (an ARM_STATE-sized message each way) in the same rounds,
+      while the run's processes are stopped (SIGSTOP) and on a port of its
+      own: the mean, the least and the most; lockstep / ping-pong (1 would
+      be a loop as fast as the bus's round trip; goal >= 0.8); the CPU time
+      (user + system, from /proc) each of the four processes used per tick
+      over the rounds: where a tick's time goes ("ended": the process
+      ended within them, as decision does after the mission). The ticks
+      are counted from two ARM_STATEs a window apart, off the bus in
+      between, and the pong process runs only during the pings: every
+      process on a bus wakes for every message of it, so a watcher would
+      slow down what it measures
   lockstep-pair theta4: the same with plant and execution alone
       (firas-bench tasks stands in for strategic: the scenario's first op,
-      sent again every second): the control loop's own rate, without the
-      upper levels on the bus
+      sent every 500 ms for 2 s, before the rounds): the control loop's own
+      rate, without the upper levels on the bus
+  lockstep-one-cpu theta4: the four again, plant and execution with --cpu 0
+      (./firas run --cpu 0), and the ping-pong's two processes on CPU 0 as
+      well: a loop that never waits for an idle CPU to wake (on a VM, waking
+      an idle vCPU is the round trip's largest part)
   realtime NAME: the plant on the wall clock: its deadline misses over the
       window, of how many ticks, with the other core idle or loaded
   realtime-floor: the machine's own floor under those misses: a loop that
@@ -133,9 +141,9 @@ active_scenarios=(obstacle ram_obstacles theta4_enclosure clutter trap wall)
 
 # The sizes of a run.
 if [ "$quick" = 1 ]; then
-  ticks=2000 field_ticks=500 calls=5000 ping_s=0.3 lock_s=0.3 frames=5
+  ticks=2000 field_ticks=500 calls=5000 ping_s=0.3 lock_s=0.3 lock_rounds=2 frames=5
 else
-  ticks=20000 field_ticks=5000 calls=100000 ping_s=2 lock_s=2 frames=90
+  ticks=20000 field_ticks=5000 calls=100000 ping_s=1 lock_s=1 lock_rounds=5 frames=90
 fi
 
 # A run's processes (plant, execution, strategic, decision), their arguments and stop order.
@@ -160,13 +168,20 @@ machine_line() {
     "$(uname -sr), load $(loadavg)"
 }
 
-# A bare LCM ping-pong between two processes: round trips/s over ping_s.
-# The pong process lives only meanwhile (and ends by itself 10 s after):
-# one more listener on the bus would wake on every message of what runs
-# beside it.
+# A bare LCM ping-pong between two processes: round trips/s over ping_s,
+# on a port of its own (pp_url): the processes of a run, stopped
+# meanwhile, are not its listeners (every process on a bus wakes for every
+# message of it). The pong process lives only meanwhile (and ends by
+# itself 10 s after).
+pp_url=${LCM_DEFAULT_URL:-}
+[[ $pp_url == udpm://*:7667* ]] && pp_url=${pp_url/:7667/:7668} ||
+  { echo "bench.sh: LCM_DEFAULT_URL '$pp_url' is not tools/netns.sh's (run through it)" >&2; exit 2; }
+#   pingpong [CPU]   both processes on that CPU only (default: any)
 pingpong() {
-  "$bin/firas-bench" pong "$(awk -v s="$ping_s" 'BEGIN { print s + 10 }')" & PONG=$!
-  "$bin/firas-bench" ping "$ping_s"
+  local on=()
+  [ -z "${1:-}" ] || on=(taskset -c "$1")
+  "${on[@]}" "$bin/firas-bench" --lcm-url "$pp_url" pong "$(awk -v s="$ping_s" 'BEGIN { print s + 10 }')" & PONG=$!
+  "${on[@]}" "$bin/firas-bench" --lcm-url "$pp_url" ping "$ping_s"
   kill -KILL "$PONG" 2>/dev/null || true
   wait "$PONG" 2>/dev/null || true
   PONG=""
@@ -176,37 +191,58 @@ pingpong() {
 # nothing once it has ended.
 cpu_of() { [ -n "$1" ] && awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || true; }
 
-# Lockstep ticks/s with a bare ping-pong right before and right after,
-# and the CPU time each process spent per tick over the window.
+# Lockstep ticks/s against a bare ping-pong in interleaved windows: each
+# of lock_rounds rounds stops the run's processes (SIGSTOP: in lockstep
+# nothing ticks), pings, lets them go on and counts the plant's ticks over
+# lock_s (firas-bench watch: two states, off the bus in between), so both
+# see the machine as it is in the same seconds. The CPU time each process
+# spent per tick over the rounds.
 #   lockstep_line NAME            plant, execution, strategic, decision
-#   lockstep_line NAME pair       plant and execution alone, the task from
-#                                 firas-bench tasks (the same again every
-#                                 second: the first may come before
+#   lockstep_line NAME pair       plant and execution alone, given the
+#                                 task of firas-bench tasks, which has
+#                                 ended before the first round (again every
+#                                 500 ms for 2 s: the first may come before
 #                                 execution listens)
+#   lockstep_line NAME one-cpu    the four, plant and execution with --cpu
+#                                 0, and the ping-pong on CPU 0 too
 lockstep_line() {
   local name=$1 label=lockstep procs=(plant execution strategic decision)
-  local before after rate ticks p cpu=() hz per="" i=0
-  [ "${2:-}" != pair ] || label=lockstep-pair procs=(plant execution)
-  before=$(pingpong)
-  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep
+  local pids=() cpu=() pps=() rates=() rate ticks sum=0 p hz per="" i=0 r out pp lo hi on=""
+  case ${2:-} in
+    pair) label=lockstep-pair procs=(plant execution) ;;
+    one-cpu) label=lockstep-one-cpu on=0 ;;
+  esac
+  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE=--lockstep RUN_RT_ARGS=${on:+--cpu $on}
   run_start_all "${procs[@]}"
-  [ "$label" = lockstep ] ||
-    { "$bin/firas-bench" tasks "$RUN_SCENARIO" 1000 100 >/dev/null & TASKS=$!; }
-  for p in "${procs[@]}"; do cpu+=("$(cpu_of "$(run_pid $p)")"); done
-  read -r rate _ ticks < <("$bin/firas-bench" watch "$lock_s")
+  RUN_RT_ARGS=""
+  if [ "$label" = lockstep-pair ]; then
+    out=$("$bin/firas-bench" tasks "$RUN_SCENARIO" 500 2) || { echo "bench.sh: firas-bench tasks failed" >&2; return 1; }
+    read -r _ r _ <<<"$out"
+    [ "$r" -gt 0 ] || { echo "bench.sh: execution ran none of firas-bench tasks' tasks ($out)" >&2; return 1; }
+  fi
+  for p in "${procs[@]}"; do pids+=("$(run_pid $p)"); cpu+=("$(cpu_of "$(run_pid $p)")"); done
+  for ((r = 0; r < lock_rounds; r++)); do
+    kill -STOP "${pids[@]}" 2>/dev/null || true # (decision may have ended)
+    pps+=("$(pingpong "$on")")
+    kill -CONT "${pids[@]}" 2>/dev/null || true
+    read -r rate _ ticks < <("$bin/firas-bench" watch "$lock_s")
+    rates+=("$rate")
+    sum=$((sum + ticks))
+  done
   hz=$(getconf CLK_TCK)
   for p in "${procs[@]}"; do
     # (a process that ended within the window, as decision does once the
     # mission is over, is said so)
-    per+="${per:+, }$p $(awk -v a="${cpu[$i]}" -v b="$(cpu_of "$(run_pid $p)")" -v hz="$hz" -v n="$ticks" \
+    per+="${per:+, }$p $(awk -v a="${cpu[$i]}" -v b="$(cpu_of "${pids[$i]}")" -v hz="$hz" -v n="$sum" \
       'BEGIN { if (a == "" || b == "") print "ended"; else printf "%.0f us", (n > 0 ? (b - a) * 1e6 / hz / n : 0) }')"
     i=$((i + 1))
   done
-  [ -z "$TASKS" ] || { kill -KILL "$TASKS" 2>/dev/null || true; wait "$TASKS" 2>/dev/null || true; TASKS=""; }
   run_stop_all
-  after=$(pingpong)
-  echo "$label $name: $rate ticks/s; bare ping-pong $before before, $after after;" \
-    "lockstep/ping-pong $(ratio "$rate" "$(((before + after) / 2))"); CPU per tick: $per"
+  read -r rate pp lo hi < <(printf '%s\n' "${rates[@]}" "${pps[@]}" | awk -v k="${#rates[@]}" '
+    NR <= k { t += $1; next } { $1 += 0; s += $1; if (lo == "" || $1 < lo) lo = $1; if ($1 > hi) hi = $1 }
+    END { printf "%.0f %.0f %.0f %.0f\n", t / k, s / k, lo, hi }')
+  echo "$label $name: $rate ticks/s; bare ping-pong $pp ($lock_rounds rounds interleaved, $lo to $hi);" \
+    "lockstep/ping-pong $(ratio "$rate" "$pp"); CPU per tick: $per"
 }
 
 # With --load-other-core, a busy loop on the last CPU from busy_start to
@@ -300,6 +336,7 @@ bench_run() (
     realtime_line "$name"
   done
   lockstep_line theta4 pair
+  lockstep_line theta4 one-cpu
   realtime_floor_line
   realtime_tasks_line ram
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"

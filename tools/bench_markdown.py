@@ -15,10 +15,12 @@ CPU = r"(\d+ us|ended)"  # a process's CPU per tick, or "ended" within the windo
 
 
 def lockstep_re(label, procs):
-    """A lockstep line: its rate, the ping-pong around it, each process's CPU."""
+    """A lockstep line: its rate, the ping-pong of its rounds (mean, rounds,
+    least, most), the ratio, each process's CPU."""
     cpu = ", ".join(f"{p} {CPU}" for p in procs)
-    return re.compile(rf"^{label} (\S+): {NUM} ticks/s; bare ping-pong {NUM} before, "
-                      rf"{NUM} after; lockstep/ping-pong {NUM}; CPU per tick: {cpu}$")
+    return re.compile(rf"^{label} (\S+): {NUM} ticks/s; bare ping-pong {NUM} \((\d+) rounds "
+                      rf"interleaved, {NUM} to {NUM}\); lockstep/ping-pong {NUM}; "
+                      rf"CPU per tick: {cpu}$")
 
 
 PATTERNS = {
@@ -28,6 +30,7 @@ PATTERNS = {
     "kdl": re.compile(rf"^kdl (\S+) (.+): firas {NUM} ns, KDL {NUM} ns, firas/KDL {NUM}$"),
     "lockstep": lockstep_re("lockstep", ("plant", "execution", "strategic", "decision")),
     "lockstep_pair": lockstep_re("lockstep-pair", ("plant", "execution")),
+    "lockstep_one_cpu": lockstep_re("lockstep-one-cpu", ("plant", "execution", "strategic", "decision")),
     "realtime": re.compile(rf"^realtime (\S+): {NUM} deadline misses of {NUM} ticks in "
                            rf"{NUM} s, other core (.*)$"),
     **{kind: re.compile(rf"^{line} (\S+): (\d+) primitives x (\d+) PSPs, median {NUM} ns, "
@@ -119,7 +122,7 @@ def issue_table(runs):
     nobj, npsp = f[0][1], f[0][2]
     setup = [g for r in runs for g in r["setup"]]
     rt = [g for r in runs for g in r["realtime"]]
-    lock = {s: by_name(runs, "lockstep", s, 4) for s in SCENARIOS}
+    lock = {s: by_name(runs, "lockstep", s, 6) for s in SCENARIOS}
     rows = [
         ("execution tick, ram, no obstacles",
          f"{rng(tick_med, us)} µs median, p99 {rng(tick_p99, us)} µs", "keep"),
@@ -154,18 +157,23 @@ def issue_table(runs):
          f"{rng([g[0] for g in floor], fmt='{:.0f}')} misses of ~{rng([g[1] for g in floor], fmt='{:.0f}')} "
          f"ticks, worst wake-up {rng([g[3] for g in floor], fmt='{:.0f}')} µs late",
          "0 misses in 60 s with the other core fully loaded"),
-        ("lockstep loop rate over the bare LCM ping-pong (same run, before and after)",
+        ("lockstep loop rate over the bare LCM ping-pong (same run, interleaved windows)",
          "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "
                    f"ticks/s)" for s in SCENARIOS) +
-         f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (2, 3)], fmt='{:.0f}')} "
+         f"; ping-pong {rng([g[i] for r in runs for g in r['lockstep'] for i in (4, 5)], fmt='{:.0f}')} "
          "round trips/s; plant and execution alone: " +
-         "; ".join(f"{g[0]} {rng(by_name(runs, 'lockstep_pair', g[0], 4), fmt='{:.2f}')} "
+         "; ".join(f"{g[0]} {rng(by_name(runs, 'lockstep_pair', g[0], 6), fmt='{:.2f}')} "
                    f"({rng(by_name(runs, 'lockstep_pair', g[0], 1), fmt='{:.0f}')} ticks/s)"
                    for g in runs[0]["lockstep_pair"]) +
+         "; plant and execution on CPU 0, against a ping-pong on CPU 0: " +
+         "; ".join(f"{g[0]} {rng(by_name(runs, 'lockstep_one_cpu', g[0], 6), fmt='{:.2f}')} "
+                   f"({rng(by_name(runs, 'lockstep_one_cpu', g[0], 1), fmt='{:.0f}')} ticks/s, "
+                   f"ping-pong {rng([x for r in runs for h in r['lockstep_one_cpu'] for x in (h[4], h[5])], fmt='{:.0f}')})"
+                   for g in runs[0]["lockstep_one_cpu"]) +
          "; CPU per tick (µs): " +
          "; ".join(f"{s} " + ", ".join(f"{p} {cpu_cell(by_name(runs, 'lockstep', s, i))}"
-                                       for i, p in ((5, "plant"), (6, "execution"),
-                                                    (7, "strategic"), (8, "decision")))
+                                       for i, p in ((7, "plant"), (8, "execution"),
+                                                    (9, "strategic"), (10, "decision")))
                    for s in SCENARIOS),
          "≥ 0.8"),
     ]

@@ -22,11 +22,13 @@
  *                                          the ratio
  * LCM URL from --lcm-url or LCM_DEFAULT_URL: run inside tools/netns.sh.
  * Exit: 0 measured, 2 bad arguments, scenario or log, 1 the bus failed. */
+#include <errno.h>
 #include <lcm/lcm.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bench_realtime.h"
 #include "firas/bus.h"
@@ -847,34 +849,53 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   w->misses = msg->deadline_misses;
 }
 
+/* The first ARM_STATE past the lockstep wait heard on a bus joined only
+ * for it (into w): the watch must not be a listener of the loop it
+ * measures, as every process on the bus wakes for every message. */
+static firas_status_t watch_sample(const firas_proc_t *p, const char *ch, watch_t *w)
+{
+  lcm_t *lcm = NULL;
+  if (firas_proc_lcm(p, &lcm) != FIRAS_OK)
+    return FIRAS_ERR_LCM;
+  *w = (watch_t){0};
+  firas_arm_state_t_subscribe(lcm, ch, on_state, w);
+  const int64_t give_up = firas_wall_ns() + 10000000000LL;
+  while (!w->seen && firas_wall_ns() < give_up)
+    lcm_handle_timeout(lcm, 100);
+  lcm_destroy(lcm);
+  if (w->seen)
+    return FIRAS_OK;
+  fprintf(stderr, "firas-bench: no ARM_STATE on %s\n", ch);
+  return FIRAS_ERR_LCM;
+}
+
+/* The plant's rate and misses between two states sampled `seconds` apart,
+ * off the bus in between. */
 static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
 {
   const double seconds = n > 1 ? atof(a[1]) : 3;
-  lcm_t *lcm = NULL;
   firas_channels_t chs;
   if (firas_channels_make(&chs, n > 2 ? a[2] : p->prefix) != FIRAS_OK) {
     fprintf(stderr, "firas-bench: PREFIX: too long\n");
     return FIRAS_ERR_INVALID_ARG;
   }
-  if (firas_proc_lcm(p, &lcm) != FIRAS_OK)
-    return FIRAS_ERR_LCM;
-  const char *ch = chs.arm_state;
-  watch_t w = {0};
-  firas_arm_state_t_subscribe(lcm, ch, on_state, &w);
-  int64_t give_up = firas_wall_ns() + 10000000000LL;
-  while (w.seen < 2 && firas_wall_ns() < give_up)
-    lcm_handle_timeout(lcm, 100);
-  int64_t end = firas_wall_ns() + (int64_t)(seconds * 1e9);
-  while (firas_wall_ns() < end)
-    lcm_handle_timeout(lcm, 100);
-  lcm_destroy(lcm);
-  if (w.seen < 2 || w.last_ns == w.first_ns) {
-    fprintf(stderr, "firas-bench: no ARM_STATE on %s\n", ch);
+  watch_t w0, w1;
+  firas_status_t st = watch_sample(p, chs.arm_state, &w0);
+  if (st != FIRAS_OK)
+    return st;
+  const struct timespec nap = {(time_t)seconds,
+                               (long)((seconds - (double)(time_t)seconds) * 1e9)};
+  while (nanosleep(&nap, NULL) != 0 && errno == EINTR)
+    ; /* (a signal: the run is being stopped; the sample below says so) */
+  if ((st = watch_sample(p, chs.arm_state, &w1)) != FIRAS_OK)
+    return st;
+  if (w1.first_ns == w0.first_ns || w1.first_tick <= w0.first_tick) {
+    fprintf(stderr, "firas-bench: the plant did not step in %g s\n", seconds);
     return FIRAS_ERR_LCM;
   }
   printf("%.0f %lld %lld\n",
-         (double)(w.last_tick - w.first_tick) / ((double)(w.last_ns - w.first_ns) * 1e-9),
-         (long long)(w.misses - w.misses0), (long long)(w.last_tick - w.first_tick));
+         (double)(w1.first_tick - w0.first_tick) / ((double)(w1.first_ns - w0.first_ns) * 1e-9),
+         (long long)(w1.misses0 - w0.misses0), (long long)(w1.first_tick - w0.first_tick));
   return FIRAS_OK;
 }
 
@@ -931,8 +952,10 @@ static const char usage[] =
     "                            task ids; EXEC_STATUS heard meanwhile: prints\n"
     "                            'SENT STARTED OBJECTS PSPS' (STARTED: distinct\n"
     "                            task ids of ours execution reported running)\n"
-    "  watch [S] [PREFIX]        ARM_STATE over S s (3): prints 'RATE MISSES\n"
-    "                            TICKS' (ticks/s, the plant's deadline misses)\n"
+    "  watch [S] [PREFIX]        two ARM_STATEs S s (3) apart, off the bus in\n"
+    "                            between (a listener would slow the loop it\n"
+    "                            measures): prints 'RATE MISSES TICKS' (ticks/s,\n"
+    "                            the plant's deadline misses and ticks between)\n"
     "  activeset RUN.lcmlog [PASSES]\n"
     "                            a run's logged ARM_STATEs (those an ARM_COMMAND\n"
     "                            of a logged task answered) through\n"
