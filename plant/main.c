@@ -34,7 +34,9 @@ static const char usage[] =
     "  --end-after S      exit 0 S seconds of sim time after the mission's end "
     "(MISSION_STATUS)\n"
     FIRAS_PROC_REALTIME_USAGE
-    "                     (real time only: not with --lockstep)\n"
+    "                     (with --lockstep: --cpu only, which keeps the loop\n"
+    "                     on one CPU when execution has the same --cpu: no\n"
+    "                     idle CPU to wake per message, docs/performance.md)\n"
     FIRAS_PROC_KEY_USAGE
     "  --help             this text\n"
     "  --version          the firas version\n"
@@ -70,8 +72,12 @@ int main(int argc, char **argv)
   if (watchdog_ms > 0)
     opt.watchdog_s = watchdog_ms * 1e-3;
   opt.scenario_path = p.scenario;
-  if (!opt.lockstep) /* before the node copies stderr: its lines off the tick */
-    (void)firas_proc_realtime(&p); /* refused: one warning line, go on */
+  firas_proc_t rt = p; /* lockstep has no deadline: the CPU, no priority */
+  if (opt.lockstep)
+    rt.rt_priority = 0;
+  /* before the node copies stderr (its lines off the tick); refused: one
+     warning line, go on */
+  (void)firas_proc_realtime(&rt);
   static plant_bus_t e;
   const plant_io_t io = plant_bus_io(&e, &p);
   if ((st = plant_node_create(&sc, &opt, &p.ch, &io, stderr, &e.node)))

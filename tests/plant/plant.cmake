@@ -55,3 +55,8 @@ add_executable(test_plant_capsule_start ${CMAKE_CURRENT_LIST_DIR}/test_plant_cap
 target_link_libraries(test_plant_capsule_start PRIVATE firas_plant_core firas_planner
   firas_strategic_node firas_check_main m)
 add_test(NAME plant.capsule_start COMMAND test_plant_capsule_start)
+
+# --lockstep takes --cpu, not --rt-priority, in every thread.
+add_test(NAME plant.lockstep_cpu COMMAND ${FIRAS_NETNS} sh
+  ${CMAKE_CURRENT_LIST_DIR}/lockstep_cpu.sh $<TARGET_FILE:firas-plant>
+  ${CMAKE_SOURCE_DIR}/scenarios/theta4.json)
