@@ -53,6 +53,11 @@ Per scenario (theta4, rotheta2, ram):
       (SCHED_FIFO 40, mlockall), same window and load, a miss counted as
       the plant counts one (woken a period late), and its worst lateness
       (a virtual machine's pauses show here, whatever firas does)
+  realtime-beside ram: plant and execution on CPU 0 (--cpu 0) and that
+      loop on CPU 0 too, in the same window, the other core as for the
+      realtime lines: the plant's misses beside the floor's of the very
+      seconds and CPU it ran in (the floor swings from one minute and one
+      vCPU to the next: a window apart says less)
   realtime-tasks ram: the same for plant and execution alone while
       firas-bench tasks, the only sender, publishes an EXEC_TASK of 10
       objects every 100 ms (the scenario's first op, its objects padded by
@@ -149,12 +154,12 @@ fi
 # A run's processes (plant, execution, strategic, decision), their arguments and stop order.
 source "$root/tools/run_processes.sh"
 RUN_BIN=$bin RUN_WALL_TIMEOUT=$(awk -v s="$rt_seconds" 'BEGIN { print int(s) + 20 }')
-PONG="" BUSY="" TASKS=""
+PONG="" BUSY="" TASKS="" FLOOR=""
 cleanup() {
   run_kill_all
   local pid
-  for pid in $PONG $BUSY $TASKS; do kill -KILL "$pid" 2>/dev/null || true; done
-  PONG="" BUSY="" TASKS=""
+  for pid in $PONG $BUSY $TASKS $FLOOR; do kill -KILL "$pid" 2>/dev/null || true; done
+  PONG="" BUSY="" TASKS="" FLOOR=""
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -280,6 +285,29 @@ realtime_floor_line() {
     "$worst us late), a bare loop at the plant's priority, other core $other"
 }
 
+# The four on the wall clock, plant and execution on CPU 0, and the
+# floor's loop on CPU 0 in the same window (it wakes for a few µs a
+# period: it delays no tick by a period).
+realtime_beside_line() {
+  local name=$1 misses ticks fm ft fw other out
+  out=$(mktemp "${TMPDIR:-/tmp}/firas-bench-floor.XXXXXX")
+  busy_start
+  RUN_SCENARIO=$root/scenarios/$name.json RUN_PLANT_MODE="" RUN_RT_ARGS="--cpu 0"
+  run_start_all plant execution strategic decision
+  RUN_RT_ARGS=""
+  taskset -c 0 "$bin/firas-bench" floor "$rt_seconds" >"$out" & FLOOR=$!
+  read -r _ misses ticks < <("$bin/firas-bench" watch "$rt_seconds")
+  wait "$FLOOR" || { echo "bench.sh: firas-bench floor failed" >&2; FLOOR=""; rm -f "$out"; return 1; }
+  FLOOR=""
+  run_stop_all
+  busy_stop
+  read -r fm ft fw <"$out"
+  rm -f "$out"
+  echo "realtime-beside $name: plant and execution on CPU 0, $misses deadline misses of $ticks ticks" \
+    "in $rt_seconds s; the floor's loop on CPU 0 in the same window, $fm misses of $ft ticks" \
+    "(worst wake-up $fw us late), other core $other"
+}
+
 # The plant and execution on the wall clock while firas-bench tasks sends
 # an EXEC_TASK of 10 objects every 100 ms (no strategic level: it is the
 # only sender), the other core as for realtime_line.
@@ -338,6 +366,7 @@ bench_run() (
   lockstep_line theta4 pair
   lockstep_line theta4 one-cpu
   realtime_floor_line
+  realtime_beside_line ram
   realtime_tasks_line ram
   "$bin/firas-bench" field "$root/scenarios/ram.json" "$field_ticks"
   "$bin/firas-bench" distance "$calls" | while read -r shape cm cp wm wp share rest; do

@@ -39,6 +39,10 @@ PATTERNS = {
        for kind, line in (("field", "field"), ("field_least", "field-least"),
                           ("field_random", "field-random"),
                           ("field_random_least", "field-random-least"))},
+    "realtime_beside": re.compile(rf"^realtime-beside (\S+): plant and execution on CPU 0, {NUM} deadline "
+                                  rf"misses of {NUM} ticks in {NUM} s; the floor's loop on CPU 0 in the "
+                                  rf"same window, {NUM} misses of {NUM} ticks \(worst wake-up {NUM} us "
+                                  rf"late\), other core (.*)$"),
     "realtime_floor": re.compile(rf"^realtime-floor: {NUM} deadline misses of {NUM} ticks in {NUM} s "
                                  rf"\(worst wake-up {NUM} us late\), a bare loop at the plant's priority, "
                                  rf"other core (.*)$"),
@@ -155,7 +159,10 @@ def issue_table(runs):
                    f"~{rng(by_name(runs, 'realtime', s, 2), fmt='{:.0f}')} ticks" for s in SCENARIOS) +
          f"; the machine's floor (a bare loop at the plant's priority): "
          f"{rng([g[0] for g in floor], fmt='{:.0f}')} misses of ~{rng([g[1] for g in floor], fmt='{:.0f}')} "
-         f"ticks, worst wake-up {rng([g[3] for g in floor], fmt='{:.0f}')} µs late",
+         f"ticks, worst wake-up {rng([g[3] for g in floor], fmt='{:.0f}')} µs late; "
+         "plant and execution on CPU 0 beside that loop on CPU 0, the same window, plant / floor misses: " +
+         ", ".join(f"{g[0]} run {k + 1} {float(g[1]):.0f} / {float(g[4]):.0f}"
+                   for k, r in enumerate(runs) for g in r["realtime_beside"]),
          "0 misses in 60 s with the other core fully loaded"),
         ("lockstep loop rate over the bare LCM ping-pong (same run, interleaved windows)",
          "; ".join(f"{s} {rng(lock[s], fmt='{:.2f}')} ({rng(by_name(runs, 'lockstep', s, 1), fmt='{:.0f}')} "

@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 for help in "$root/tools/bench.sh --help" "$root/firas bench --help" \
     "$root/firas bench --quick --help"; do
   FIRAS_BUILD_DIR=$tmp/nobuild $help >"$tmp/help.txt" 2>&1 || fail "$help exited $?"
-  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "lockstep-pair theta4:" "lockstep-one-cpu theta4:" "realtime NAME:" "realtime-floor:" "realtime-tasks ram:" \
+  for key in "machine:" "tick NAME:" "kdl NAME KERNEL:" "lockstep NAME:" "lockstep-pair theta4:" "lockstep-one-cpu theta4:" "realtime NAME:" "realtime-floor:" "realtime-beside ram:" "realtime-tasks ram:" \
       "field ram:" "field-least ram:" "field-random ram" "setup ram:" "distance SHAPE:" "activeset NAME:" "render WxH:" "--quick" "--realtime-seconds" \
       "--load-other-core" "--markdown"; do
     grep -qF -- "$key" "$tmp/help.txt" || fail "$help does not explain '$key'"
@@ -56,6 +56,7 @@ done
 expect "lockstep-pair theta4: $N ticks/s; bare ping-pong $N \\(2 rounds interleaved, $N to $N\\); lockstep/ping-pong $R; CPU per tick: plant $N us, execution $N us"
 expect "lockstep-one-cpu theta4: $N ticks/s; bare ping-pong $N \\(2 rounds interleaved, $N to $N\\); lockstep/ping-pong $R; CPU per tick: plant $N us, execution $N us, strategic $N us, decision ($N us|ended)"
 expect "realtime-floor: $N deadline misses of 1000 ticks in 1 s \\(worst wake-up $N us late\\), a bare loop at the plant's priority, other core loaded \\(busy loop on CPU $N\\)"
+expect "realtime-beside ram: plant and execution on CPU 0, $N deadline misses of $N ticks in 1 s; the floor's loop on CPU 0 in the same window, $N misses of 1000 ticks \\(worst wake-up $N us late\\), other core loaded \\(busy loop on CPU $N\\)"
 # 10 tasks in the 1 s window, and execution ran some (its EXEC_STATUS
 # names them; a newer task may replace one whose set-up has not started):
 # the set-up off the tick happened, not only the sending
@@ -99,7 +100,7 @@ for row in "execution tick, ram, no obstacles \| $F µs" \
     "the same among 10 random primitives of the six types \(0.1 m influence\) \| $F µs median" \
     "setting a new task with objects \| firas_control_set_field of 10 primitives: $F ms .* $N misses of ~$N ticks in 1 s while 10 tasks of 10 objects arrived every 100 ms" \
     "exact distance, ellipsoid / superquadric \| ellipsoid: cold $F µs median" \
-    "real-time, 1 s per scenario, other core loaded .* \\| .*; the machine's floor \\(a bare loop at the plant's priority\\): $N misses of ~1000 ticks, worst wake-up $N(–$N)? µs late \\|" \
+    "real-time, 1 s per scenario, other core loaded .* \\| .*; the machine's floor \\(a bare loop at the plant's priority\\): $N misses of ~1000 ticks, worst wake-up $N(–$N)? µs late; plant and execution on CPU 0 beside that loop on CPU 0, the same window, plant / floor misses: ram run 1 $N / $N \\|" \
     "lockstep loop rate over the bare LCM ping-pong .* plant and execution alone: theta4 $R \\($N ticks/s\\); plant and execution on CPU 0, against a ping-pong on CPU 0: theta4 $R \\($N ticks/s, ping-pong $N(–$N)?\\)" \
     "ram \| mass matrix \| $N \| $N \| $R" \
     "## Tick cost: active set against the whole field" \
