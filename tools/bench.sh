@@ -36,8 +36,7 @@ Per scenario (theta4, rotheta2, ram):
       ended within them, as decision does after the mission). The ticks
       are counted from two ARM_STATEs a window apart, off the bus in
       between, and the pong process runs only during the pings: every
-      process on a bus wakes for every message of it, so a watcher would
-      slow down what it measures
+      process on a bus wakes for every message of it, a watcher too
   lockstep-pair theta4: the same with plant and execution alone
       (firas-bench tasks stands in for strategic: the scenario's first op,
       sent every 500 ms for 2 s, before the rounds): the control loop's own
