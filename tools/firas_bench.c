@@ -826,8 +826,9 @@ static firas_status_t cmd_ping(const firas_proc_t *p, char **a, int n)
   return FIRAS_OK;
 }
 
+/* One ARM_STATE as the watch heard it: its tick, its deadline misses, when. */
 typedef struct {
-  int64_t first_tick, last_tick, first_ns, last_ns, misses0, misses;
+  int64_t tick, ns, misses;
   int seen;
 } watch_t;
 
@@ -839,14 +840,12 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *ch,
   watch_t *w = user;
   if (msg->faults & FIRAS_ARM_STATE_T_FAULT_WAITING)
     return; /* lockstep, not started yet */
-  if (!w->seen++) {
-    w->first_tick = msg->tick;
-    w->first_ns = firas_wall_ns();
-    w->misses0 = msg->deadline_misses;
-  }
-  w->last_tick = msg->tick;
-  w->last_ns = firas_wall_ns();
+  if (w->seen)
+    return;
+  w->tick = msg->tick;
+  w->ns = firas_wall_ns();
   w->misses = msg->deadline_misses;
+  w->seen = 1;
 }
 
 /* The first ARM_STATE past the lockstep wait heard on a bus joined only
@@ -873,7 +872,12 @@ static firas_status_t watch_sample(const firas_proc_t *p, const char *ch, watch_
  * off the bus in between. */
 static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
 {
-  const double seconds = n > 1 ? atof(a[1]) : 3;
+  char *end = NULL;
+  const double seconds = n > 1 ? strtod(a[1], &end) : 3;
+  if (n > 1 && (end == a[1] || *end || !(seconds > 0 && seconds < 86400))) {
+    fprintf(stderr, "firas-bench: watch: S '%s': expected seconds > 0\n", a[1]);
+    return FIRAS_ERR_INVALID_ARG;
+  }
   firas_channels_t chs;
   if (firas_channels_make(&chs, n > 2 ? a[2] : p->prefix) != FIRAS_OK) {
     fprintf(stderr, "firas-bench: PREFIX: too long\n");
@@ -889,13 +893,13 @@ static firas_status_t cmd_watch(const firas_proc_t *p, char **a, int n)
     ; /* (a signal: the run is being stopped; the sample below says so) */
   if ((st = watch_sample(p, chs.arm_state, &w1)) != FIRAS_OK)
     return st;
-  if (w1.first_ns == w0.first_ns || w1.first_tick <= w0.first_tick) {
+  if (w1.tick <= w0.tick) {
     fprintf(stderr, "firas-bench: the plant did not step in %g s\n", seconds);
     return FIRAS_ERR_LCM;
   }
   printf("%.0f %lld %lld\n",
-         (double)(w1.first_tick - w0.first_tick) / ((double)(w1.first_ns - w0.first_ns) * 1e-9),
-         (long long)(w1.misses0 - w0.misses0), (long long)(w1.first_tick - w0.first_tick));
+         (double)(w1.tick - w0.tick) / ((double)(w1.ns - w0.ns) * 1e-9),
+         (long long)(w1.misses - w0.misses), (long long)(w1.tick - w0.tick));
   return FIRAS_OK;
 }
 
