@@ -51,11 +51,20 @@ for _ in $(seq $((2 * $(nproc)))); do
 done
 # ... and, the worst of a busy machine, its controller not scheduled at
 # all for 200 ms mid-run (SIGSTOP, SIGCONT).
+# Mid-run: once the loaded run's log holds a few hundred states (the file
+# grows as the logger writes, about 480 bytes a tick of theta4's), not
+# after a fixed sleep: a loaded run can be over within 1 s.
 run loaded &
 runner=$!
-sleep 1 # mid-run (the loaded run takes seconds)
-until exe=$(descendant "$runner" firas-execution); do sleep 0.05; done
-kill -STOP "$exe" || { echo "the run's execution ended within 1 s"; wait "$runner"; exit 1; }
+log=$out/loaded/run.lcmlog
+until [ "$(stat -c %s "$log" 2>/dev/null || echo 0)" -ge 200000 ] &&
+    exe=$(descendant "$runner" firas-execution); do
+  kill -0 "$runner" 2>/dev/null || {
+    echo "the loaded run ended before it was mid-run (its log: $(stat -c %s "$log" 2>/dev/null || echo no) bytes)"
+    wait "$runner" || true; exit 1; }
+  sleep 0.02
+done
+kill -STOP "$exe" || { echo "the run's execution ended before it was stopped"; wait "$runner"; exit 1; }
 sleep 0.2
 kill -CONT "$exe"
 wait "$runner"
@@ -72,6 +81,10 @@ for name, r in (("quiet", a), ("loaded", b)):
 for name, r in (("quiet", a), ("loaded", b)):
     assert r["summary"]["watchdog_ticks"] == 0, f"{name}: the lockstep plant braked"
     assert r["summary"]["tick_gaps"] == 0, f"{name}: the log lost states"
+# The 200 ms stop happened mid-run: the plant offered its state again every
+# 20 ms meanwhile (states_again counts them), some 10 more than quiet.
+again = [r["summary"].get("states_again", 0) for r in (a, b)]
+assert again[1] >= again[0] + 5, f"states offered again {again}: the stop missed the run"
 # The run's end is the upper levels' (strategic judges the goal reached,
 # decision ends the mission, the plant stops 0.5 s of sim time later): they
 # are not lockstepped, so the stream's length may differ by a few ticks;
