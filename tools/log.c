@@ -69,6 +69,15 @@ typedef struct {
   } r[LOG_MAX_RUNS];
 } log_runs_t;
 
+/* The index of run_id's span in runs, -1 if none. */
+static int run_span(const log_runs_t *runs, int64_t run_id)
+{
+  for (int k = 0; k < runs->n; k++)
+    if (runs->r[k].run_id == run_id)
+      return k;
+  return -1;
+}
+
 /* The spans of the plants of the log at path (its ARM_STATEs on channel
  * arm_state); past LOG_MAX_RUNS plants, the later ones have none. */
 static firas_status_t read_runs(const char *path, const char *arm_state, log_runs_t *runs)
@@ -82,26 +91,18 @@ static firas_status_t read_runs(const char *path, const char *arm_state, log_run
     firas_arm_state_fixed_t s;
     if (!strcmp(ev->channel, arm_state) &&
         firas_arm_state_decode_fixed(ev->data, ev->datalen, &s) == FIRAS_OK) {
-      int k = 0;
-      while (k < runs->n && runs->r[k].run_id != s.run_id)
-        k++;
-      if (k == runs->n && k < LOG_MAX_RUNS)
-        runs->r[runs->n++].run_id = s.run_id, runs->r[k].first = ev->timestamp;
-      if (k < runs->n)
+      int k = run_span(runs, s.run_id);
+      if (k < 0 && runs->n < LOG_MAX_RUNS) {
+        k = runs->n++;
+        runs->r[k].run_id = s.run_id, runs->r[k].first = ev->timestamp;
+      }
+      if (k >= 0)
         runs->r[k].last = ev->timestamp;
     }
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(el);
   return FIRAS_OK;
-}
-
-static int run_span(const log_runs_t *runs, int64_t run_id)
-{
-  for (int k = 0; k < runs->n; k++)
-    if (runs->r[k].run_id == run_id)
-      return k;
-  return -1;
 }
 
 /* 1 when the ARM_STATE or ARM_COMMAND event ev is of the run followed: the
@@ -175,21 +176,18 @@ typedef struct {
   int n;
 } holders_t;
 
-static void note_holder(holders_t *h, int64_t id)
-{
-  int k = 0;
-  while (k < h->n && h->id[k] != id)
-    k++;
-  if (id != 0 && k == h->n && k < LOG_MAX_HOLDERS)
-    h->id[h->n++] = id;
-}
-
 static int named(const holders_t *h, int64_t id)
 {
   for (int k = 0; k < h->n; k++)
     if (h->id[k] == id)
       return 1;
   return 0;
+}
+
+static void note_holder(holders_t *h, int64_t id)
+{
+  if (id != 0 && !named(h, id) && h->n < LOG_MAX_HOLDERS)
+    h->id[h->n++] = id;
 }
 
 /* Leaves out of arr (and its receive times, wall, if not NULL) the
